@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Rebuild public/wasm/ebike.wasm from native/*.c with Debian's Emscripten.
+# The output is committed and a test checks that this script reproduces it byte
+# for byte, so the flags below must stay deterministic (no debug info, no paths).
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+out="${1:-$here/../public/wasm/ebike.wasm}"
+export NODE_PATH="${NODE_PATH:-/usr/share/nodejs}"
+command -v emcc >/dev/null || { echo "emcc not found: apt-get install -y emscripten node-acorn" >&2; exit 1; }
+exports=$(sed -n 's/^[a-z ]*\*\? *\(plant_[a-z_]*\)(.*/_\1/p' "$here/plant.h" | sort -u | paste -sd, -)
+cd "$here"
+emcc -O2 -std=c11 -ffp-contract=off -Wall -Wextra -Werror \
+  --no-entry -sSTANDALONE_WASM -sALLOW_MEMORY_GROWTH=1 -sINITIAL_MEMORY=1MB -sTOTAL_STACK=64KB \
+  -sEXPORTED_FUNCTIONS="[_malloc,_free,${exports}]" \
+  -o "$out" plant.c

@@ -1,0 +1,284 @@
+/*
+ * C unit tests of native/plant.c against closed forms and conservation laws.
+ * Prints "N passed, N failed" and exits non-zero on any failure.
+ */
+#include "plant.h"
+#include "detmath.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+static int passed, failed;
+
+#define CHECK(cond, ...)                                                                                               \
+  do {                                                                                                                 \
+    if (cond) {                                                                                                        \
+      ++passed;                                                                                                        \
+    } else {                                                                                                           \
+      ++failed;                                                                                                        \
+      printf("FAIL %s:%d: ", __FILE__, __LINE__);                                                                      \
+      printf(__VA_ARGS__);                                                                                             \
+      printf("\n");                                                                                                    \
+    }                                                                                                                  \
+  } while (0)
+
+static double rel(double a, double b) { return fabs(a - b) / fmax(fabs(b), 1e-300); }
+static const double MILE = 1609.344;
+
+static double out(const plant *p, int id) { return plant_outputs(p)[id]; }
+
+/* Scenario 3 of Appendix B.3: flat to 2 mi, −2 % to 5 mi, +2 % to 7 mi, flat. */
+static void set_s3(plant *p) {
+  const double x[] = {0, 2 * MILE, 2 * MILE, 5 * MILE, 5 * MILE, 7 * MILE, 7 * MILE};
+  const double a[] = {0, 0, -0.02, -0.02, 0.02, 0.02, 0};
+  plant_set_grade_table(p, x, a, 7);
+}
+
+static void test_detmath(void) {
+  double worst_s = 0, worst_c = 0, worst_p = 0;
+  for (int k = -600; k <= 600; ++k) {
+    const double x = k * 0.001;
+    worst_s = fmax(worst_s, fabs(det_sin(x) - sin(x)));
+    worst_c = fmax(worst_c, fabs(det_cos(x) - cos(x)));
+  }
+  for (double x = 1e-20; x < 1e20; x *= 3.7) worst_p = fmax(worst_p, rel(det_pow_m1_5(x), pow(x, -0.2)));
+  CHECK(worst_s < 3e-16, "det_sin off libm by %g", worst_s);
+  CHECK(worst_c < 3e-16, "det_cos off libm by %g", worst_c);
+  CHECK(worst_p < 1e-14, "det_pow_m1_5 off pow by %g relative", worst_p);
+}
+
+/* With a battery too large to discharge, the flat ride settles where the motor
+ * torque balances the resisting torques: i = ΣT/α and ω = (V − Re·i)/α. */
+static void test_flat_steady_state(int model) {
+  plant *p = plant_create();
+  plant_set(p, PLANT_S_MODEL, model);
+  plant_set(p, PLANT_S_CB, 1e9);
+  plant_set(p, PLANT_S_STOP_LOW_ON, 0);
+  plant_reset(p);
+  plant_advance_adaptive(p, 20000.0);
+  const double M = 40.257 * 9.81 + 700.0;
+  const double t_res = 0.2806 + 0.58115 + 0.3345 * M * 0.0045;
+  const double i_cf = t_res / 4.971;
+  const double V = out(p, PLANT_O_VOLTAGE);
+  const double w_cf = (V - 20.0853 * i_cf) / 4.971;
+  CHECK(rel(out(p, PLANT_O_CURRENT), i_cf) < 1e-6, "model %d: steady current %.12g vs closed form %.12g", model,
+        out(p, PLANT_O_CURRENT), i_cf);
+  CHECK(rel(out(p, PLANT_O_WHEEL_OMEGA), w_cf) < 1e-6, "model %d: steady ω %.12g vs closed form %.12g", model,
+        out(p, PLANT_O_WHEEL_OMEGA), w_cf);
+  CHECK(fabs(i_cf - 0.505) < 0.001, "closed-form current %.6g should be the notes' 0.505 A", i_cf);
+  plant_destroy(p);
+}
+
+/* Figure 5.6: the 70 kg rider peaks near 6 mph after the launch, then slows as
+ * the voltage falls; the run's minimum after the launch is its last speed. */
+static void test_launch_peak(void) {
+  plant *p = plant_create();
+  plant_reset(p);
+  plant_advance_adaptive(p, 1e9);
+  const double mph = 3600.0 / MILE;
+  CHECK(out(p, PLANT_O_MAX_SPEED) * mph > 5.8 && out(p, PLANT_O_MAX_SPEED) * mph < 6.1, "peak %g mph",
+        out(p, PLANT_O_MAX_SPEED) * mph);
+  CHECK(out(p, PLANT_O_MIN_SPEED) == out(p, PLANT_O_SPEED), "min after launch %g = final %g",
+        out(p, PLANT_O_MIN_SPEED), out(p, PLANT_O_SPEED));
+  CHECK(fabs(out(p, PLANT_O_SPEED) * mph - 4.5) < 0.1, "final speed %g mph (notes: 4.5 at 40 V)",
+        out(p, PLANT_O_SPEED) * mph);
+  plant_destroy(p);
+}
+
+static void test_battery_stop_exact(void) {
+  plant *p = plant_create();
+  plant_reset(p);
+  const int st = plant_advance_adaptive(p, 1e9);
+  CHECK(st == PLANT_STOP_VOLTAGE_LOW, "stops on low voltage, status %d", st);
+  CHECK(fabs(out(p, PLANT_O_VOLTAGE) - 40.0) < 1e-9, "stops at 40 V exactly, got %.15g", out(p, PLANT_O_VOLTAGE));
+  CHECK(fabs(out(p, PLANT_O_CHARGE_OUT) - 8640.0) < 1e-6, "uses Cb·10 V = 8640 C, got %.12g",
+        out(p, PLANT_O_CHARGE_OUT));
+  const double minutes = out(p, PLANT_O_TIME) / 60.0;
+  CHECK(fabs(minutes / 277.0 - 1.0) < 0.05, "Table 5.1 duration 277 min ±5 %%, got %.2f", minutes);
+  CHECK(out(p, PLANT_O_BALANCE) < 1e-9, "energy balance %g", out(p, PLANT_O_BALANCE));
+  plant_destroy(p);
+}
+
+/* Coulomb friction alone (battery mode, empty battery): ω falls linearly and the
+ * bike stops at t = J·ω0/T after rolling r·J·ω0²/(2T). */
+static void test_coast_to_rest(void) {
+  plant *p = plant_create();
+  plant_set(p, PLANT_S_START_VOLTAGE, 0.0);
+  plant_set(p, PLANT_S_STOP_LOW_ON, 0);
+  plant_set(p, PLANT_S_MODEL, PLANT_MODEL_CORRECTED);
+  plant_set(p, PLANT_S_START_SPEED, 3.0);
+  plant_reset(p);
+  const int st = plant_advance_adaptive(p, 1e9);
+  const double M = 40.257 * 9.81 + 700.0, r = 0.3345;
+  const double J = 0.1194 + (M / 9.81) * r * r + 0.1012;
+  const double T = 0.2806 + 0.58115 + r * M * 0.0045;
+  const double w0 = 3.0 / r;
+  CHECK(st == PLANT_STALLED, "coasting ends stalled, status %d", st);
+  CHECK(rel(out(p, PLANT_O_TIME), J * w0 / T) < 1e-9, "stop time %.12g vs %.12g", out(p, PLANT_O_TIME), J * w0 / T);
+  CHECK(rel(out(p, PLANT_O_DISTANCE), r * J * w0 * w0 / (2 * T)) < 1e-9, "stop distance %.12g vs %.12g",
+        out(p, PLANT_O_DISTANCE), r * J * w0 * w0 / (2 * T));
+  CHECK(out(p, PLANT_O_SPEED) == 0.0, "at rest exactly, speed %g", out(p, PLANT_O_SPEED));
+  CHECK(out(p, PLANT_O_BALANCE) < 1e-9, "energy balance %g", out(p, PLANT_O_BALANCE));
+  plant_destroy(p);
+}
+
+/* Static friction holds the bike on a gentle slope; on a steep one it rolls back. */
+static void test_hold_and_roll_back(void) {
+  const double x[] = {0.0}, gentle[] = {0.001}, steep[] = {0.05};
+  plant *p = plant_create();
+  plant_set(p, PLANT_S_MODE, PLANT_MODE_MANUAL);
+  plant_set(p, PLANT_S_STOP_LOW_ON, 0);
+  plant_set_grade_table(p, x, gentle, 1);
+  plant_reset(p);
+  CHECK(plant_status_of(p) == PLANT_STALLED, "held on 0.1 %% slope, status %d", plant_status_of(p));
+  plant_set_grade_table(p, x, steep, 1);
+  plant_reset(p);
+  plant_advance_adaptive(p, 60.0);
+  CHECK(out(p, PLANT_O_SPEED) < -0.1, "rolls back on a 5 %% slope, speed %g", out(p, PLANT_O_SPEED));
+  CHECK(out(p, PLANT_O_CURRENT) <= 0.0, "manual mode never draws current, i = %g", out(p, PLANT_O_CURRENT));
+  CHECK(out(p, PLANT_O_BALANCE) < 1e-9, "energy balance %g", out(p, PLANT_O_BALANCE));
+  plant_destroy(p);
+}
+
+/* The mode clamps hold over a whole hilly ride, sampled every second. */
+static void test_mode_clamps(void) {
+  for (int mode = 0; mode < 3; ++mode) {
+    plant *p = plant_create();
+    set_s3(p);
+    plant_set(p, PLANT_S_MODE, mode);
+    if (mode == PLANT_MODE_MANUAL) {
+      plant_set(p, PLANT_S_PEDAL_TORQUE, 20);
+      plant_set(p, PLANT_S_MAX_TIME, 4000);
+    }
+    plant_reset(p);
+    plant_record(p, 1.0);
+    plant_advance_adaptive(p, 1e9);
+    const double *s = plant_series(p);
+    const int rows = plant_series_rows(p), cols = plant_series_cols();
+    double imin = 1e9, imax = -1e9;
+    for (int r = 0; r < rows; ++r) {
+      imin = fmin(imin, s[r * cols + PLANT_C_CURRENT]);
+      imax = fmax(imax, s[r * cols + PLANT_C_CURRENT]);
+    }
+    if (mode == PLANT_MODE_BATTERY) CHECK(imin >= 0.0, "battery mode: min current %g", imin);
+    if (mode == PLANT_MODE_MANUAL) CHECK(imax <= 0.0, "manual mode: max current %g", imax);
+    if (mode == PLANT_MODE_REGEN) CHECK(imin < -0.5 && imax > 0.5, "regen: current %g..%g both ways", imin, imax);
+    CHECK(rows > 100, "mode %d: %d rows recorded", mode, rows);
+    CHECK(out(p, PLANT_O_BALANCE) < 1e-8, "mode %d: energy balance %g", mode, out(p, PLANT_O_BALANCE));
+    plant_destroy(p);
+  }
+}
+
+/* Recording the series reads the dense output and leaves the run untouched. */
+static void test_recording_does_not_perturb(void) {
+  plant *a = plant_create(), *b = plant_create();
+  set_s3(a);
+  set_s3(b);
+  plant_reset(a);
+  plant_reset(b);
+  plant_record(b, 7.0);
+  plant_advance_adaptive(a, 1e9);
+  plant_advance_adaptive(b, 1e9);
+  CHECK(out(a, PLANT_O_DISTANCE) == out(b, PLANT_O_DISTANCE), "same final distance with and without recording");
+  /* A row at t = 700 s against a run that stops exactly there. */
+  plant *c = plant_create();
+  set_s3(c);
+  plant_set(c, PLANT_S_RTOL, 1e-12);
+  plant_reset(c);
+  plant_advance_adaptive(c, 700.0);
+  const double *row = plant_series(b) + 100 * plant_series_cols();
+  CHECK(row[PLANT_C_TIME] == 700.0, "row 100 at t = 700 s, got %g", row[PLANT_C_TIME]);
+  CHECK(rel(row[PLANT_C_DISTANCE], out(c, PLANT_O_DISTANCE)) < 1e-8, "dense distance %.12g vs %.12g",
+        row[PLANT_C_DISTANCE], out(c, PLANT_O_DISTANCE));
+  CHECK(rel(row[PLANT_C_SPEED], out(c, PLANT_O_SPEED)) < 1e-7, "dense speed %.12g vs %.12g", row[PLANT_C_SPEED],
+        out(c, PLANT_O_SPEED));
+  plant_destroy(a);
+  plant_destroy(b);
+  plant_destroy(c);
+}
+
+/* Plants share nothing: interleaving two gives what each gives alone. */
+static void test_independent_instances(void) {
+  plant *a = plant_create(), *b = plant_create(), *solo = plant_create();
+  plant_set(b, PLANT_S_RIDER_WEIGHT, 800.0);
+  plant_reset(a);
+  plant_reset(b);
+  plant_reset(solo);
+  for (int k = 0; k < 20000; ++k) {
+    plant_step_fixed(a, 0.05);
+    plant_step_fixed(b, 0.05);
+    plant_step_fixed(solo, 0.05);
+  }
+  CHECK(memcmp(plant_outputs(a), plant_outputs(solo), sizeof(double) * PLANT_NOUTPUTS) == 0,
+        "interleaved plant equals a solo plant bit for bit");
+  CHECK(out(b, PLANT_O_DISTANCE) != out(a, PLANT_O_DISTANCE), "the other plant went its own way");
+  plant_destroy(a);
+  plant_destroy(b);
+  plant_destroy(solo);
+}
+
+/* Fixed steps also stop exactly on events and split at grade steps, so they
+ * agree with the adaptive run. */
+static void test_fixed_matches_adaptive(void) {
+  plant *a = plant_create(), *f = plant_create();
+  set_s3(a);
+  set_s3(f);
+  plant_reset(a);
+  plant_reset(f);
+  plant_advance_adaptive(a, 1e9);
+  while (plant_status_of(f) == PLANT_RUNNING) plant_advance_fixed(f, 0.1, 1000);
+  CHECK(rel(out(f, PLANT_O_DISTANCE), out(a, PLANT_O_DISTANCE)) < 1e-7, "fixed %.12g vs adaptive %.12g m",
+        out(f, PLANT_O_DISTANCE), out(a, PLANT_O_DISTANCE));
+  CHECK(fabs(out(f, PLANT_O_VOLTAGE) - 40.0) < 1e-9, "fixed run ends at 40 V: %.15g", out(f, PLANT_O_VOLTAGE));
+  plant_destroy(a);
+  plant_destroy(f);
+}
+
+static void test_bad_input(void) {
+  plant *p = plant_create();
+  CHECK(plant_set(p, PLANT_S_GEAR, 5.0) == -1 && strstr(plant_error(p), "gear_ratio"), "gear 5: %s",
+        plant_error(p));
+  CHECK(plant_set(p, PLANT_S_RIDER_WEIGHT, NAN) == -1 && strstr(plant_error(p), "rider_weight_n"), "NaN: %s",
+        plant_error(p));
+  CHECK(plant_set(p, PLANT_S_RIDER_WEIGHT, -1.0) == -1, "negative weight refused");
+  CHECK(plant_set(p, PLANT_S_MODE, 1.5) == -1 && strstr(plant_error(p), "drive_mode"), "mode 1.5: %s",
+        plant_error(p));
+  CHECK(plant_get(p, PLANT_S_GEAR) == 1.4, "a refused value leaves the old one");
+  const double xs[] = {0, 10, 5}, as[] = {0, 0, 0};
+  CHECK(plant_set_grade_table(p, xs, as, 3) == -1 && strstr(plant_error(p), "decreases at point 2"), "%s",
+        plant_error(p));
+  const double xn[] = {0, NAN}, an[] = {0, 0};
+  CHECK(plant_set_grade_table(p, xn, an, 2) == -1 && strstr(plant_error(p), "point 1"), "%s", plant_error(p));
+  const double xa[] = {0}, aa[] = {1.0};
+  CHECK(plant_set_grade_table(p, xa, aa, 1) == -1 && strstr(plant_error(p), "angle"), "%s", plant_error(p));
+  /* A violently unstable fixed step: whatever happens, no output is ever non-finite. */
+  plant_set(p, PLANT_S_MODEL, PLANT_MODEL_CORRECTED);
+  plant_set(p, PLANT_S_JR, 1e-6);
+  plant_set(p, PLANT_S_JF, 0.0);
+  plant_set(p, PLANT_S_BIKE_MASS, 0.0);
+  plant_set(p, PLANT_S_RIDER_WEIGHT, 0.0);
+  plant_reset(p);
+  for (int k = 0; k < 2000 && plant_status_of(p) == PLANT_RUNNING; ++k) plant_step_fixed(p, 1.0);
+  int finite = 1;
+  for (int k = 0; k < PLANT_NOUTPUTS; ++k) finite &= isfinite(plant_outputs(p)[k]) ? 1 : 0;
+  CHECK(finite, "outputs stay finite after a numeric error");
+  plant_destroy(p);
+}
+
+int main(void) {
+  test_detmath();
+  test_flat_steady_state(PLANT_MODEL_THESIS);
+  test_flat_steady_state(PLANT_MODEL_CORRECTED);
+  test_launch_peak();
+  test_battery_stop_exact();
+  test_coast_to_rest();
+  test_hold_and_roll_back();
+  test_mode_clamps();
+  test_recording_does_not_perturb();
+  test_independent_instances();
+  test_fixed_matches_adaptive();
+  test_bad_input();
+  printf("native plant: %d passed, %d failed\n", passed, failed);
+  return failed ? 1 : 0;
+}
