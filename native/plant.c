@@ -670,8 +670,10 @@ int plant_set(plant *p, int id, double value) {
     return -1;
   }
   if (value < setting_mins[id] || value > setting_maxs[id]) {
-    snprintf(p->err, sizeof p->err, "%s: %g %s is outside the allowed range %g to %g", name, value, setting_units[id],
-             setting_mins[id], setting_maxs[id]);
+    const char *unit = setting_units[id];
+    if (strcmp(unit, "1") == 0 || strcmp(unit, "enum") == 0 || strcmp(unit, "bool") == 0) unit = "";
+    snprintf(p->err, sizeof p->err, "%s: %g%s%s is outside the allowed range %g to %g", name, value, *unit ? " " : "",
+             unit, setting_mins[id], setting_maxs[id]);
     return -1;
   }
   if (is_enum_setting(id) && value != floor(value)) {

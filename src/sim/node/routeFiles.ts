@@ -1,0 +1,18 @@
+/** Node-only access to the route library in public/routes. */
+import { readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { parseRouteText, RouteFormatError, type Route } from '../routes.ts';
+
+export const ROUTES_DIR = fileURLToPath(new URL('../../../public/routes/', import.meta.url));
+
+export function readRouteFile(path: string): Route {
+  let text: string;
+  try {
+    text = readFileSync(path, 'utf8');
+  } catch (e) {
+    throw new RouteFormatError(`${path}: cannot read (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
+  }
+  return parseRouteText(text, path);
+}
+
+export const loadLibraryRoute = (id: string): Route => readRouteFile(`${ROUTES_DIR}${id}.json`);

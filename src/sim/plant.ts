@@ -1,0 +1,146 @@
+/**
+ * Typed TypeScript face of the C plant (native/plant.c, figures 4.15/4.16).
+ * Settings and outputs are addressed by the unit-carrying names of native/plant.h;
+ * outputs are read through a Float64Array over wasm memory, so stepping and
+ * reading allocate nothing.
+ */
+import type { EbikeCore } from './wasm/ebikeCore.ts';
+import { OUTPUTS, SERIES_COLUMNS, SETTINGS } from './plantLayout.generated.ts';
+
+export type SettingName = (typeof SETTINGS)[number]['name'];
+export type OutputName = (typeof OUTPUTS)[number];
+export type SeriesColumn = (typeof SERIES_COLUMNS)[number];
+export type Settings = Partial<Record<SettingName, number>>;
+
+export const DRIVE_MODES = ['battery', 'regen', 'manual'] as const;
+export type DriveMode = (typeof DRIVE_MODES)[number];
+export const MODEL_VARIANTS = ['thesis', 'corrected'] as const;
+export type ModelVariant = (typeof MODEL_VARIANTS)[number];
+
+export const STATUS = ['running', 'voltage-low', 'voltage-high', 'distance', 'time', 'stalled', 'numeric-error'] as const;
+export type PlantStatus = (typeof STATUS)[number];
+
+const settingIndex = new Map<string, number>(SETTINGS.map((s, i) => [s.name, i]));
+const outputIndex = new Map<string, number>(OUTPUTS.map((o, i) => [o, i]));
+
+export const settingId = (name: SettingName): number => settingIndex.get(name)!;
+export const outputId = (name: OutputName): number => outputIndex.get(name)!;
+export const settingInfo = (name: SettingName) => SETTINGS[settingId(name)];
+
+/** A refused setting or grade table; the message names the field and the range. */
+export class PlantInputError extends Error {
+  override name = 'PlantInputError';
+}
+
+export interface Series {
+  columns: readonly SeriesColumn[];
+  rows: number;
+  /** Row-major copy: value of column c in row r is data[r * columns.length + c]. */
+  data: Float64Array;
+}
+
+export class Plant {
+  readonly core: EbikeCore;
+  private readonly ptr: number;
+  private outView: Float64Array;
+
+  constructor(core: EbikeCore, settings: Settings = {}) {
+    this.core = core;
+    this.ptr = core.exports.plant_create();
+    if (!this.ptr) throw new Error('plant_create failed: out of wasm memory');
+    this.outView = this.core.f64(core.exports.plant_outputs(this.ptr), OUTPUTS.length);
+    this.setMany(settings);
+    this.reset();
+  }
+
+  /** Takes effect at the next step; a refused value leaves the old one in place. */
+  set(name: SettingName, value: number): void {
+    const id = settingIndex.get(name);
+    if (id === undefined) throw new PlantInputError(`unknown setting "${name}"`);
+    if (this.core.exports.plant_set(this.ptr, id, value) !== 0) throw new PlantInputError(this.error());
+  }
+
+  setMany(settings: Settings): void {
+    for (const [name, value] of Object.entries(settings)) this.set(name as SettingName, value as number);
+  }
+
+  get(name: SettingName): number {
+    return this.core.exports.plant_get(this.ptr, settingId(name));
+  }
+
+  /** Road angle θ (rad) against distance (m), piecewise linear; a repeated distance makes a step. */
+  setGradeTable(distance_m: ArrayLike<number>, angle_rad: ArrayLike<number>): void {
+    const n = distance_m.length;
+    if (angle_rad.length !== n) {
+      throw new PlantInputError(`grade table: ${n} distances but ${angle_rad.length} angles`);
+    }
+    const x = this.core.exports;
+    const bytes = Math.max(1, n) * 8;
+    const xp = x.malloc(bytes);
+    const ap = x.malloc(bytes);
+    try {
+      this.core.f64(xp, n).set(Array.from(distance_m));
+      this.core.f64(ap, n).set(Array.from(angle_rad));
+      if (x.plant_set_grade_table(this.ptr, xp, ap, n) !== 0) throw new PlantInputError(this.error());
+    } finally {
+      x.free(xp);
+      x.free(ap);
+    }
+  }
+
+  reset(): void {
+    this.core.exports.plant_reset(this.ptr);
+  }
+
+  /** One fixed step (the plant splits it internally at events and grade breakpoints). */
+  stepFixed(dt_s: number): PlantStatus {
+    return STATUS[this.core.exports.plant_step_fixed(this.ptr, dt_s)];
+  }
+
+  advanceFixed(dt_s: number, steps: number): PlantStatus {
+    return STATUS[this.core.exports.plant_advance_fixed(this.ptr, dt_s, steps)];
+  }
+
+  /** Error-controlled integration until t_end_s or the run's end. */
+  advanceAdaptive(t_end_s = Number.MAX_VALUE): PlantStatus {
+    return STATUS[this.core.exports.plant_advance_adaptive(this.ptr, t_end_s)];
+  }
+
+  /** Record a row every interval_s (0 = off) from the dense output, plus the final state. */
+  record(interval_s: number): void {
+    if (this.core.exports.plant_record(this.ptr, interval_s) !== 0) throw new PlantInputError(this.error());
+  }
+
+  series(): Series {
+    const x = this.core.exports;
+    const rows = x.plant_series_rows(this.ptr);
+    const cols = SERIES_COLUMNS.length;
+    const ptr = x.plant_series(this.ptr);
+    const data = rows > 0 ? this.core.f64(ptr, rows * cols).slice() : new Float64Array(0);
+    return { columns: SERIES_COLUMNS, rows, data };
+  }
+
+  get status(): PlantStatus {
+    return STATUS[this.core.exports.plant_status_of(this.ptr)];
+  }
+
+  /** Every output, in OUTPUTS order; the same array object until wasm memory grows. */
+  get outputs(): Float64Array {
+    if (this.outView.buffer !== this.core.memory) {
+      this.outView = this.core.f64(this.core.exports.plant_outputs(this.ptr), OUTPUTS.length);
+    }
+    return this.outView;
+  }
+
+  read(name: OutputName): number {
+    return this.outputs[outputIndex.get(name)!];
+  }
+
+  error(): string {
+    return this.core.cString(this.core.exports.plant_error(this.ptr));
+  }
+
+  destroy(): void {
+    this.core.exports.plant_destroy(this.ptr);
+  }
+}

@@ -1,0 +1,80 @@
+/**
+ * The wasm module built from native/ (public/wasm/ebike.wasm), instantiated by our
+ * own loader: Emscripten's standalone output needs only one import, and this works
+ * the same in Node, a Worker and the page.
+ */
+
+/** The C functions the module exports (see native/plant.h). Pointers are numbers. */
+export interface EbikeExports {
+  memory: WebAssembly.Memory;
+  _initialize(): void;
+  malloc(bytes: number): number;
+  free(ptr: number): void;
+  plant_create(): number;
+  plant_destroy(p: number): void;
+  plant_set(p: number, id: number, value: number): number;
+  plant_get(p: number, id: number): number;
+  plant_set_grade_table(p: number, xPtr: number, aPtr: number, n: number): number;
+  plant_reset(p: number): void;
+  plant_step_fixed(p: number, dt: number): number;
+  plant_advance_fixed(p: number, dt: number, n: number): number;
+  plant_advance_adaptive(p: number, tEnd: number): number;
+  plant_record(p: number, interval: number): number;
+  plant_series(p: number): number;
+  plant_series_rows(p: number): number;
+  plant_series_cols(): number;
+  plant_series_col_name(c: number): number;
+  plant_status_of(p: number): number;
+  plant_outputs(p: number): number;
+  plant_error(p: number): number;
+  plant_setting_count(): number;
+  plant_setting_name(id: number): number;
+  plant_setting_unit(id: number): number;
+  plant_setting_description(id: number): number;
+  plant_setting_default(id: number): number;
+  plant_setting_min(id: number): number;
+  plant_setting_max(id: number): number;
+  plant_output_count(): number;
+  plant_output_name(id: number): number;
+}
+
+const decoder = new TextDecoder();
+
+export class EbikeCore {
+  readonly exports: EbikeExports;
+
+  constructor(instance: WebAssembly.Instance) {
+    this.exports = instance.exports as unknown as EbikeExports;
+    this.exports._initialize();
+  }
+
+  get memory(): ArrayBuffer {
+    return this.exports.memory.buffer;
+  }
+
+  cString(ptr: number): string {
+    const bytes = new Uint8Array(this.memory);
+    let end = ptr;
+    while (bytes[end] !== 0) end++;
+    return decoder.decode(bytes.subarray(ptr, end));
+  }
+
+  /** A Float64Array over wasm memory; invalid once memory grows, so callers re-fetch by buffer identity. */
+  f64(ptr: number, length: number): Float64Array {
+    return new Float64Array(this.memory, ptr, length);
+  }
+}
+
+const imports: WebAssembly.Imports = {
+  // Memory growth needs no action here: views are re-created when the buffer changes.
+  env: { emscripten_notify_memory_growth: () => undefined },
+};
+
+export async function instantiateEbike(bytes: BufferSource): Promise<EbikeCore> {
+  const { instance } = await WebAssembly.instantiate(bytes, imports);
+  return new EbikeCore(instance);
+}
+
+export function instantiateEbikeSync(module: WebAssembly.Module): EbikeCore {
+  return new EbikeCore(new WebAssembly.Instance(module, imports));
+}
