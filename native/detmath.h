@@ -45,6 +45,8 @@ static inline double det_cos(double x) {
  * scalings by 32. Used only by the step-size controller. */
 static inline double det_pow_m1_5(double x) {
   double scale = 1.0;
+  if (!(x >= 1e-300)) x = 1e-300; /* also catches NaN */
+  if (!(x <= 1e300)) x = 1e300;   /* and infinity, which would never scale down */
   while (x >= 32.0) { x /= 32.0; scale *= 0.5; }
   while (x < 1.0) { x *= 32.0; scale *= 2.0; }
   double z = 1.0 + (x - 1.0) / 31.0; /* the chord: below the concave root, so Newton converges */

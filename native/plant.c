@@ -38,7 +38,8 @@ enum { G_VLOW, G_VHIGH, G_XMAX, G_TMAX, G_SEG, G_CLAMP, G_ISIGN, G_MOTION, G_ACC
 
 #define MAX_ANGLE_RAD 0.6
 #define MAX_EVENTS_PER_STEP 64
-#define MAX_STEPS_PER_CALL 20000000L
+#define MAX_STEPS_PER_CALL 2000000L
+#define MAX_SUBSTEPS 10000
 #define TWO_PI 6.283185307179586
 
 typedef struct {
@@ -56,6 +57,7 @@ typedef struct {
 
 typedef struct {
   double weight_n, inertia_mass, j_total, bt;
+  double tau_mech_s; /* J·Re/α²: how fast the motor's back-EMF damps the wheel */
 } derived;
 
 struct plant {
@@ -149,6 +151,7 @@ static void derive(plant *p) {
   const double r = s[PLANT_S_RADIUS], jr = s[PLANT_S_JR];
   d->bt = 1.0 + d->inertia_mass * r * r / jr + s[PLANT_S_JF] / jr;
   d->j_total = jr * d->bt;
+  d->tau_mech_s = d->j_total * s[PLANT_S_RE] / (s[PLANT_S_ALPHA] * s[PLANT_S_ALPHA]);
 }
 
 /* ---- grade table ----------------------------------------------------------- */
@@ -743,7 +746,7 @@ static int attempt(plant *p, double h, int adaptive, double *h_taken, double *h_
   dp_step(p, st, h, x1, adaptive ? &err : NULL);
   if (adaptive) {
     double fac;
-    if (!(err == err)) err = 1e10;
+    if (!isfinite(err)) err = 1e10;
     fac = (err <= 1e-30) ? 5.0 : 0.9 * det_pow_m1_5(err);
     if (fac > 5.0) fac = 5.0;
     if (fac < 0.2) fac = 0.2;
@@ -842,12 +845,21 @@ int plant_step_fixed(plant *p, double dt) {
     snprintf(p->err, sizeof p->err, "dt: %g s is not a positive finite step", dt);
     return p->status;
   }
-  const double t_end = p->t + dt;
-  for (int n = 0; n < MAX_EVENTS_PER_STEP && p->status == PLANT_RUNNING; ++n) {
-    double h = t_end - p->t, taken = 0.0, sug = 0.0;
-    if (h <= 4.0 * DBL_EPSILON * fabs(t_end)) break;
-    attempt(p, h, 0, &taken, &sug);
-    if (taken == h) break;
+  /* An explicit step is stable only for h below about 3·τ (the motor's damping
+   * time constant), so a step longer than τ is split into equal sub-steps. The
+   * thesis's parameters (τ ≈ 10–100 s) never need this at dashboard steps. */
+  const double tau = p->dv.tau_mech_s;
+  int nsub = 1;
+  if (dt > tau) nsub = dt / tau >= MAX_SUBSTEPS ? MAX_SUBSTEPS : (int)ceil(dt / tau);
+  const double t_start = p->t;
+  for (int k = 1; k <= nsub && p->status == PLANT_RUNNING; ++k) {
+    const double t_end = k == nsub ? t_start + dt : t_start + dt * ((double)k / nsub);
+    for (int n = 0; n < MAX_EVENTS_PER_STEP && p->status == PLANT_RUNNING; ++n) {
+      double h = t_end - p->t, taken = 0.0, sug = 0.0;
+      if (h <= 4.0 * DBL_EPSILON * fabs(t_end)) break;
+      attempt(p, h, 0, &taken, &sug);
+      if (taken == h) break;
+    }
   }
   series_close(p);
   refresh_outputs(p);
@@ -865,8 +877,10 @@ int plant_advance_adaptive(plant *p, double t_end) {
   while (p->status == PLANT_RUNNING && p->t < t_end) {
     if (--budget < 0) {
       p->status = PLANT_NUMERIC_ERROR;
-      snprintf(p->err, sizeof p->err, "adaptive integrator: step budget exhausted at t = %g s (stiff parameters?)",
-               p->t);
+      snprintf(p->err, sizeof p->err,
+               "adaptive integrator: over %ld steps by t = %g s; the motor time constant J·Re/α² = %g s is too short "
+               "for this ride (stiff settings)",
+               MAX_STEPS_PER_CALL, p->t, p->dv.tau_mech_s);
       break;
     }
     const double rest = t_end - p->t;

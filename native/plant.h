@@ -33,32 +33,32 @@ extern "C" {
  * load time and docs are generated from it.
  */
 #define PLANT_SETTINGS(X) \
-  X(ALPHA, alpha_nm_per_a, 4.971, 1e-3, 1e3, "N·m/A", "Motor torque constant α (§4.2.1)") \
-  X(RE, re_ohm, 20.0853, 1e-6, 1e4, "Ω", "Equivalent electrical resistance Re (§4.3.2)") \
-  X(CB, cb_f, 864.0, 1e-3, 1e9, "F", "Battery capacitance Cb (App. A)") \
-  X(RADIUS, wheel_radius_m, 0.3345, 0.05, 2.0, "m", "Tire radius r (App. A)") \
-  X(JR, jr_kgm2, 0.1194, 1e-6, 100.0, "kg·m²", "Rear-wheel inertia Jr (App. B.2)") \
-  X(JF, jf_kgm2, 0.1012, 0.0, 100.0, "kg·m²", "Front-wheel inertia Jf = (0.1014+0.1010)/2 (App. B.2)") \
-  X(TFR, tfr_nm, 0.2806, 0.0, 100.0, "N·m", "Rear-wheel friction torque Tfr (App. B.2)") \
-  X(TFF, tff_nm, 0.58115, 0.0, 100.0, "N·m", "Front hub friction torque Tff = (0.7383+0.4240)/2 (App. B.2)") \
-  X(CRR, rolling_coeff, 0.0045, 0.0, 1.0, "1", "Rolling resistance coefficient (§4.1.1)") \
-  X(BIKE_MASS, bike_mass_kg, 40.257, 0.0, 1000.0, "kg", "Bicycle mass without rider (§4.1.5)") \
-  X(GRAVITY, gravity_mps2, 9.81, 0.1, 100.0, "m/s²", "Gravity (App. B.2)") \
-  X(RIDER_WEIGHT, rider_weight_n, 700.0, 0.0, 1e4, "N", "Rider weight in newtons (the thesis gives 700 N and 800 N)") \
+  X(ALPHA, alpha_nm_per_a, 4.971, 0.01, 20.0, "N·m/A", "Motor torque constant α (§4.2.1)") \
+  X(RE, re_ohm, 20.0853, 0.05, 1000.0, "Ω", "Equivalent electrical resistance Re (§4.3.2)") \
+  X(CB, cb_f, 864.0, 1.0, 1e9, "F", "Battery capacitance Cb (App. A)") \
+  X(RADIUS, wheel_radius_m, 0.3345, 0.1, 1.0, "m", "Tire radius r (App. A)") \
+  X(JR, jr_kgm2, 0.1194, 0.01, 10.0, "kg·m²", "Rear-wheel inertia Jr (App. B.2)") \
+  X(JF, jf_kgm2, 0.1012, 0.0, 10.0, "kg·m²", "Front-wheel inertia Jf = (0.1014+0.1010)/2 (App. B.2)") \
+  X(TFR, tfr_nm, 0.2806, 0.0, 20.0, "N·m", "Rear-wheel friction torque Tfr (App. B.2)") \
+  X(TFF, tff_nm, 0.58115, 0.0, 20.0, "N·m", "Front hub friction torque Tff = (0.7383+0.4240)/2 (App. B.2)") \
+  X(CRR, rolling_coeff, 0.0045, 0.0, 0.1, "1", "Rolling resistance coefficient (§4.1.1)") \
+  X(BIKE_MASS, bike_mass_kg, 40.257, 1.0, 500.0, "kg", "Bicycle mass without rider (§4.1.5)") \
+  X(GRAVITY, gravity_mps2, 9.81, 1.0, 30.0, "m/s²", "Gravity (App. B.2)") \
+  X(RIDER_WEIGHT, rider_weight_n, 700.0, 0.0, 5000.0, "N", "Rider weight in newtons (the thesis gives 700 N and 800 N)") \
   X(MODEL, model_variant, 0.0, 0.0, 1.0, "enum", "0 = thesis (weight in N inside bt, App. B.2), 1 = corrected (mass in kg)") \
   X(MODE, drive_mode, 0.0, 0.0, 2.0, "enum", "0 = battery (i ≥ 0), 1 = regeneration (i free), 2 = manual/charging (i ≤ 0)") \
   X(GEAR, gear_ratio, 1.4, 1.2, 4.6, "1", "CVT ratio g = wheel speed / pedal speed (§4.1.4)") \
-  X(PEDAL_TORQUE, pedal_torque_nm, 0.0, 0.0, 500.0, "N·m", "Rider's pedal torque e1") \
-  X(START_VOLTAGE, start_voltage_v, 50.0, 0.0, 1e3, "V", "Battery voltage at reset") \
+  X(PEDAL_TORQUE, pedal_torque_nm, 0.0, 0.0, 200.0, "N·m", "Rider's pedal torque e1") \
+  X(START_VOLTAGE, start_voltage_v, 50.0, 0.0, 200.0, "V", "Battery voltage at reset") \
   X(START_SPEED, start_speed_mps, 0.0, -50.0, 50.0, "m/s", "Bike speed at reset") \
   X(STOP_LOW_ON, stop_below_on, 1.0, 0.0, 1.0, "bool", "End the run when the voltage falls below stop_below_v") \
-  X(STOP_LOW, stop_below_v, 40.0, 0.0, 1e3, "V", "Lower voltage limit (chapter V: 40 V)") \
+  X(STOP_LOW, stop_below_v, 40.0, 0.0, 200.0, "V", "Lower voltage limit (chapter V: 40 V)") \
   X(STOP_HIGH_ON, stop_above_on, 0.0, 0.0, 1.0, "bool", "End the run when the voltage rises above stop_above_v") \
-  X(STOP_HIGH, stop_above_v, 50.0, 0.0, 1e3, "V", "Upper voltage limit (chapter V: 50 V)") \
+  X(STOP_HIGH, stop_above_v, 50.0, 0.0, 200.0, "V", "Upper voltage limit (chapter V: 50 V)") \
   X(MAX_DISTANCE, max_distance_m, 1e9, 0.0, 1e9, "m", "End the run at this distance (a route's end)") \
   X(MAX_TIME, max_time_s, 1e6, 0.0, 1e9, "s", "End the run at this time") \
-  X(RTOL, rtol, 1e-10, 1e-14, 1e-2, "1", "Adaptive integrator: relative tolerance") \
-  X(ATOL_SCALE, atol_scale, 1e-10, 1e-16, 1e-2, "1", "Adaptive integrator: absolute tolerance as a fraction of each state's nominal size")
+  X(RTOL, rtol, 1e-10, 1e-14, 1e-3, "1", "Adaptive integrator: relative tolerance") \
+  X(ATOL_SCALE, atol_scale, 1e-10, 1e-16, 1e-3, "1", "Adaptive integrator: absolute tolerance as a fraction of each state's nominal size")
 
 typedef enum {
 #define PLANT_X_ENUM(id, name, def, lo, hi, unit, desc) PLANT_S_##id,

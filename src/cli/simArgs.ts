@@ -99,9 +99,19 @@ function choice<T extends string>(option: string, text: string, choices: readonl
 export const GRAVITY_MPS2 = settingInfo('gravity_mps2').default;
 
 export function parseSimArgs(argv: string[]): SimArgs | 'help' {
+  // "--gear -1" should reach the range check, not read as an option named "-1".
+  const joined: string[] = [];
+  for (let i = 0; i < argv.length; i++) {
+    const next = argv[i + 1];
+    const opt = argv[i].slice(2) as keyof typeof OPTIONS;
+    if (argv[i].startsWith('--') && OPTIONS[opt]?.type === 'string' && next !== undefined && /^-[\d.]|^-Inf/.test(next)) {
+      joined.push(`${argv[i]}=${next}`);
+      i++;
+    } else joined.push(argv[i]);
+  }
   let parsed;
   try {
-    parsed = parseArgs({ args: argv, options: OPTIONS, strict: true, allowPositionals: false });
+    parsed = parseArgs({ args: joined, options: OPTIONS, strict: true, allowPositionals: false });
   } catch (e) {
     throw new UsageError((e as Error).message);
   }

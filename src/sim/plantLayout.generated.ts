@@ -3,23 +3,23 @@ export const SETTINGS = [
   {
     "name": "alpha_nm_per_a",
     "default": 4.971,
-    "min": 0.001,
-    "max": 1000,
+    "min": 0.01,
+    "max": 20,
     "unit": "N·m/A",
     "description": "Motor torque constant α (§4.2.1)"
   },
   {
     "name": "re_ohm",
     "default": 20.0853,
-    "min": 0.000001,
-    "max": 10000,
+    "min": 0.05,
+    "max": 1000,
     "unit": "Ω",
     "description": "Equivalent electrical resistance Re (§4.3.2)"
   },
   {
     "name": "cb_f",
     "default": 864,
-    "min": 0.001,
+    "min": 1,
     "max": 1000000000,
     "unit": "F",
     "description": "Battery capacitance Cb (App. A)"
@@ -27,16 +27,16 @@ export const SETTINGS = [
   {
     "name": "wheel_radius_m",
     "default": 0.3345,
-    "min": 0.05,
-    "max": 2,
+    "min": 0.1,
+    "max": 1,
     "unit": "m",
     "description": "Tire radius r (App. A)"
   },
   {
     "name": "jr_kgm2",
     "default": 0.1194,
-    "min": 0.000001,
-    "max": 100,
+    "min": 0.01,
+    "max": 10,
     "unit": "kg·m²",
     "description": "Rear-wheel inertia Jr (App. B.2)"
   },
@@ -44,7 +44,7 @@ export const SETTINGS = [
     "name": "jf_kgm2",
     "default": 0.1012,
     "min": 0,
-    "max": 100,
+    "max": 10,
     "unit": "kg·m²",
     "description": "Front-wheel inertia Jf = (0.1014+0.1010)/2 (App. B.2)"
   },
@@ -52,7 +52,7 @@ export const SETTINGS = [
     "name": "tfr_nm",
     "default": 0.2806,
     "min": 0,
-    "max": 100,
+    "max": 20,
     "unit": "N·m",
     "description": "Rear-wheel friction torque Tfr (App. B.2)"
   },
@@ -60,7 +60,7 @@ export const SETTINGS = [
     "name": "tff_nm",
     "default": 0.58115,
     "min": 0,
-    "max": 100,
+    "max": 20,
     "unit": "N·m",
     "description": "Front hub friction torque Tff = (0.7383+0.4240)/2 (App. B.2)"
   },
@@ -68,23 +68,23 @@ export const SETTINGS = [
     "name": "rolling_coeff",
     "default": 0.0045,
     "min": 0,
-    "max": 1,
+    "max": 0.1,
     "unit": "1",
     "description": "Rolling resistance coefficient (§4.1.1)"
   },
   {
     "name": "bike_mass_kg",
     "default": 40.257,
-    "min": 0,
-    "max": 1000,
+    "min": 1,
+    "max": 500,
     "unit": "kg",
     "description": "Bicycle mass without rider (§4.1.5)"
   },
   {
     "name": "gravity_mps2",
     "default": 9.81,
-    "min": 0.1,
-    "max": 100,
+    "min": 1,
+    "max": 30,
     "unit": "m/s²",
     "description": "Gravity (App. B.2)"
   },
@@ -92,7 +92,7 @@ export const SETTINGS = [
     "name": "rider_weight_n",
     "default": 700,
     "min": 0,
-    "max": 10000,
+    "max": 5000,
     "unit": "N",
     "description": "Rider weight in newtons (the thesis gives 700 N and 800 N)"
   },
@@ -124,7 +124,7 @@ export const SETTINGS = [
     "name": "pedal_torque_nm",
     "default": 0,
     "min": 0,
-    "max": 500,
+    "max": 200,
     "unit": "N·m",
     "description": "Rider's pedal torque e1"
   },
@@ -132,7 +132,7 @@ export const SETTINGS = [
     "name": "start_voltage_v",
     "default": 50,
     "min": 0,
-    "max": 1000,
+    "max": 200,
     "unit": "V",
     "description": "Battery voltage at reset"
   },
@@ -156,7 +156,7 @@ export const SETTINGS = [
     "name": "stop_below_v",
     "default": 40,
     "min": 0,
-    "max": 1000,
+    "max": 200,
     "unit": "V",
     "description": "Lower voltage limit (chapter V: 40 V)"
   },
@@ -172,7 +172,7 @@ export const SETTINGS = [
     "name": "stop_above_v",
     "default": 50,
     "min": 0,
-    "max": 1000,
+    "max": 200,
     "unit": "V",
     "description": "Upper voltage limit (chapter V: 50 V)"
   },
@@ -196,7 +196,7 @@ export const SETTINGS = [
     "name": "rtol",
     "default": 1e-10,
     "min": 1e-14,
-    "max": 0.01,
+    "max": 0.001,
     "unit": "1",
     "description": "Adaptive integrator: relative tolerance"
   },
@@ -204,7 +204,7 @@ export const SETTINGS = [
     "name": "atol_scale",
     "default": 1e-10,
     "min": 1e-16,
-    "max": 0.01,
+    "max": 0.001,
     "unit": "1",
     "description": "Adaptive integrator: absolute tolerance as a fraction of each state's nominal size"
   }

@@ -46,6 +46,9 @@ static void test_detmath(void) {
   CHECK(worst_s < 3e-16, "det_sin off libm by %g", worst_s);
   CHECK(worst_c < 3e-16, "det_cos off libm by %g", worst_c);
   CHECK(worst_p < 1e-14, "det_pow_m1_5 off pow by %g relative", worst_p);
+  /* Degenerate error norms must not hang the step-size controller. */
+  CHECK(det_pow_m1_5(INFINITY) > 0.0 && det_pow_m1_5(0.0) > 0.0 && det_pow_m1_5(NAN) > 0.0,
+        "det_pow_m1_5 returns for inf, 0 and NaN");
 }
 
 /* With a battery too large to discharge, the flat ride settles where the motor
