@@ -34,6 +34,7 @@
 #include <string.h>
 
 enum { XP3, XQ, XX, XH, LBOUT, LBIN, LPED, LRE, LFR, LFF, LROLL, LPE, NX };
+enum { NX_CONTROLLED = XH + 1 };
 enum { G_VLOW, G_VHIGH, G_XMAX, G_TMAX, G_SEG, G_CLAMP, G_ISIGN, G_MOTION, G_ACCEL, NG };
 
 #define MAX_ANGLE_RAD 0.6
@@ -58,20 +59,30 @@ typedef struct {
 typedef struct {
   double weight_n, inertia_mass, j_total, bt;
   double tau_mech_s; /* J·Re/α²: how fast the motor's back-EMF damps the wheel */
+  /* Products and reciprocals the right-hand side would otherwise redo each call. */
+  double inv_jr, inv_cb, inv_re, inv_bt, t_pedal, r_weight, r_weight_crr, t_fric_fixed;
+  double re, tfr, tff, weight_crr;
 } derived;
+
+typedef struct {
+  double x0, a0, slope, sin_a, cos_a;
+  int flat;
+} segment;
 
 struct plant {
   double set[PLANT_NSETTINGS];
   derived dv;
   double t, x[NX], x0[NX];
   modes m;
+  segment segc; /* the line of the grade segment m.seg */
   int status;
   int launched;
   double min_speed, min_speed_all, max_speed, max_rpm;
   double ke0; /* kinetic energy the ledger counts from */
   double h_next;
   stages st;   /* the last step's stages; st.k[0] = f(x) when k1_valid */
-  int k1_valid;
+  int k1_valid; /* also: g_start holds the guards at x */
+  double g_start[NG];
   double *series; /* recorded rows of PLANT_NSERIES columns */
   int srows, scap, sclosed;
   double sinterval, snext, snext_k;
@@ -81,6 +92,11 @@ struct plant {
   double out[PLANT_NOUTPUTS];
   char err[200];
 };
+
+/* A loop, not memcpy: wasm has no inline memcpy for these small fixed sizes. */
+static inline void copy_n(double *dst, const double *src, int n) {
+  for (int j = 0; j < n; ++j) dst[j] = src[j];
+}
 
 /* ---- the settings table ---------------------------------------------------- */
 
@@ -152,19 +168,45 @@ static void derive(plant *p) {
   d->bt = 1.0 + d->inertia_mass * r * r / jr + s[PLANT_S_JF] / jr;
   d->j_total = jr * d->bt;
   d->tau_mech_s = d->j_total * s[PLANT_S_RE] / (s[PLANT_S_ALPHA] * s[PLANT_S_ALPHA]);
+  d->inv_jr = 1.0 / jr;
+  d->inv_cb = 1.0 / s[PLANT_S_CB];
+  d->inv_re = 1.0 / s[PLANT_S_RE];
+  d->inv_bt = 1.0 / d->bt;
+  d->t_pedal = s[PLANT_S_PEDAL_TORQUE] / s[PLANT_S_GEAR];
+  d->r_weight = r * d->weight_n;
+  d->r_weight_crr = r * d->weight_n * s[PLANT_S_CRR];
+  d->t_fric_fixed = s[PLANT_S_TFR] + s[PLANT_S_TFF];
+  d->re = s[PLANT_S_RE];
+  d->tfr = s[PLANT_S_TFR];
+  d->tff = s[PLANT_S_TFF];
+  d->weight_crr = d->weight_n * s[PLANT_S_CRR];
 }
 
 /* ---- grade table ----------------------------------------------------------- */
 
-static double grade_angle(const plant *p, int seg, double x) {
-  if (p->gn == 0) return 0.0;
-  if (seg < 0) return p->ga[0];
-  if (seg >= p->gn - 1) return p->ga[p->gn - 1];
-  const double x0 = p->gx[seg], x1 = p->gx[seg + 1];
-  const double a0 = p->ga[seg], a1 = p->ga[seg + 1];
-  /* Within a locked segment the line is extrapolated, so a stage that overshoots
-   * a breakpoint sees a smooth right-hand side. */
-  return a0 + (a1 - a0) * (x - x0) / (x1 - x0);
+/* The locked segment's line θ = a0 + slope·(x − x0), and sin/cos when it is flat
+ * (every thesis profile), so the right-hand side evaluates no series then. */
+static void cache_segment(plant *p) {
+  segment *c = &p->segc;
+  const int n = p->gn, k = p->m.seg;
+  c->x0 = 0.0;
+  c->slope = 0.0;
+  if (n == 0)
+    c->a0 = 0.0;
+  else if (k < 0)
+    c->a0 = p->ga[0];
+  else if (k >= n - 1)
+    c->a0 = p->ga[n - 1];
+  else {
+    /* Within a locked segment the line is extrapolated, so a stage that overshoots
+     * a breakpoint sees a smooth right-hand side. */
+    c->x0 = p->gx[k];
+    c->a0 = p->ga[k];
+    c->slope = (p->ga[k + 1] - p->ga[k]) / (p->gx[k + 1] - p->gx[k]);
+  }
+  c->flat = c->slope == 0.0;
+  c->sin_a = det_sin(c->a0);
+  c->cos_a = det_cos(c->a0);
 }
 
 /* The segment that holds x when moving in direction dir (ties go the way of travel). */
@@ -227,6 +269,7 @@ int plant_set_grade_table(plant *p, const double *x_m, const double *angle_rad, 
   p->ga = ga;
   p->gn = n;
   p->m.seg = find_segment(p, p->x[XX], p->m.motion >= 0 ? 1 : -1);
+  cache_segment(p);
   p->k1_valid = 0;
   return 0;
 }
@@ -239,46 +282,53 @@ typedef struct {
   double p3dot;
 } forces;
 
-static void eval_forces(const plant *p, const modes *m, const double *x, forces *f) {
+static inline __attribute__((always_inline)) void eval_forces(const plant *p, const modes *m, const double *x,
+                                                             forces *f) {
   const double *s = p->set;
-  const double r = s[PLANT_S_RADIUS];
-  const double M = p->dv.weight_n;
-  f->omega = (m->motion == 0) ? 0.0 : x[XP3] / s[PLANT_S_JR];
-  f->v = r * f->omega;
-  f->V = x[XQ] / s[PLANT_S_CB];
-  f->i_raw = (f->V - s[PLANT_S_ALPHA] * f->omega) / s[PLANT_S_RE];
+  const derived *d = &p->dv;
+  const segment *c = &p->segc;
+  f->omega = (m->motion == 0) ? 0.0 : x[XP3] * d->inv_jr;
+  f->v = s[PLANT_S_RADIUS] * f->omega;
+  f->V = x[XQ] * d->inv_cb;
+  f->i_raw = (f->V - s[PLANT_S_ALPHA] * f->omega) * d->inv_re;
   f->i = m->clamp ? 0.0 : f->i_raw;
-  f->theta = grade_angle(p, m->seg, x[XX]);
-  f->sin_t = det_sin(f->theta);
-  f->cos_t = det_cos(f->theta);
-  f->t_pedal = s[PLANT_S_PEDAL_TORQUE] / s[PLANT_S_GEAR];
+  if (c->flat) {
+    f->theta = c->a0;
+    f->sin_t = c->sin_a;
+    f->cos_t = c->cos_a;
+  } else {
+    f->theta = c->a0 + c->slope * (x[XX] - c->x0);
+    f->sin_t = det_sin(f->theta);
+    f->cos_t = det_cos(f->theta);
+  }
+  f->t_pedal = d->t_pedal;
   f->t_motor = s[PLANT_S_ALPHA] * f->i;
-  f->t_grade = -r * M * f->sin_t;
-  f->t_fric = s[PLANT_S_TFR] + s[PLANT_S_TFF] + r * M * s[PLANT_S_CRR] * f->cos_t;
+  f->t_grade = -d->r_weight * f->sin_t;
+  f->t_fric = d->t_fric_fixed + d->r_weight_crr * f->cos_t;
   f->t_other = f->t_pedal + f->t_motor + f->t_grade;
   f->t_net = (m->motion == 0) ? 0.0 : f->t_other - (double)m->motion * f->t_fric;
-  f->p3dot = f->t_net / p->dv.bt;
+  f->p3dot = f->t_net * d->inv_bt;
 }
 
-static void rhs(plant *p, const modes *m, const double *x, double *dx) {
+static void rhs(plant *p, const modes *m, const double *x, double *restrict dx) {
   forces f;
   eval_forces(p, m, x, &f);
-  const double *s = p->set;
-  const double M = p->dv.weight_n;
+  const derived *d = &p->dv;
   const double speed_abs = fabs(f.v), omega_abs = fabs(f.omega);
   const double p_batt = f.V * f.i;
+  const int out = m->isign > 0;
   dx[XP3] = f.p3dot;
   dx[XQ] = -f.i;
   dx[XX] = f.v;
   dx[XH] = f.v * f.sin_t;
-  dx[LBOUT] = (m->isign > 0) ? p_batt : 0.0;
-  dx[LBIN] = (m->isign > 0) ? 0.0 : -p_batt;
+  dx[LBOUT] = out ? p_batt : 0.0;
+  dx[LBIN] = out ? 0.0 : -p_batt;
   dx[LPED] = f.t_pedal * f.omega;
-  dx[LRE] = s[PLANT_S_RE] * f.i * f.i;
-  dx[LFR] = s[PLANT_S_TFR] * omega_abs;
-  dx[LFF] = s[PLANT_S_TFF] * omega_abs;
-  dx[LROLL] = M * s[PLANT_S_CRR] * f.cos_t * speed_abs;
-  dx[LPE] = M * f.sin_t * f.v;
+  dx[LRE] = d->re * f.i * f.i;
+  dx[LFR] = d->tfr * omega_abs;
+  dx[LFF] = d->tff * omega_abs;
+  dx[LROLL] = d->weight_crr * f.cos_t * speed_abs;
+  dx[LPE] = d->weight_n * f.sin_t * f.v;
   p->rhs_evals++;
 }
 
@@ -314,6 +364,9 @@ static void classify(plant *p, int dir_hint) {
   modes *m = &p->m;
   forces f;
   const int mode = (int)p->set[PLANT_S_MODE];
+  const int dir = p->x[XP3] > 0.0 ? 1 : p->x[XP3] < 0.0 ? -1 : dir_hint;
+  m->seg = find_segment(p, p->x[XX], dir);
+  cache_segment(p);
   if (p->x[XP3] > 0.0)
     m->motion = 1;
   else if (p->x[XP3] < 0.0)
@@ -327,7 +380,10 @@ static void classify(plant *p, int dir_hint) {
     eval_forces(p, m, p->x, &f);
     if (fabs(f.t_other) > f.t_fric) m->motion = f.t_other > 0.0 ? 1 : -1;
   }
-  m->seg = find_segment(p, p->x[XX], m->motion != 0 ? m->motion : dir_hint);
+  if (m->motion != 0 && m->motion != dir) {
+    m->seg = find_segment(p, p->x[XX], m->motion);
+    cache_segment(p);
+  }
   m->clamp = 0;
   m->isign = 1;
   eval_forces(p, m, p->x, &f);
@@ -352,9 +408,10 @@ static const double B1 = 35.0 / 384.0, B3 = 500.0 / 1113.0, B4 = 125.0 / 192.0, 
 static const double E1 = 71.0 / 57600.0, E3 = -71.0 / 16695.0, E4 = 71.0 / 1920.0, E5 = -17253.0 / 339200.0,
                     E6 = 22.0 / 525.0, E7 = -1.0 / 40.0;
 
-/* One step of length h from p->x with st->k[0] = f(p->x). Writes x1; if err is
- * not NULL, also st->k[6] = f(x1) and the scaled error norm into *err. */
-static void dp_step(plant *p, stages *st, double h, double *x1, double *err) {
+/* One step of length h from p->x with st->k[0] = f(p->x). Writes x1; with
+ * want_k7 or err, also st->k[6] = f(x1) (the next step's first stage); with err,
+ * the scaled error norm. */
+static void dp_step(plant *p, stages *st, double h, double *x1, int want_k7, double *err) {
   double y[NX];
   double(*k)[NX] = st->k;
   const double *x0 = p->x;
@@ -375,23 +432,25 @@ static void dp_step(plant *p, stages *st, double h, double *x1, double *err) {
     x1[j] = x0[j] + h * (B1 * k[0][j] + B3 * k[2][j] + B4 * k[3][j] + B5 * k[4][j] + B6 * k[5][j]);
   if (p->m.motion == 0) x1[XP3] = 0.0; /* at rest the momentum is exactly zero */
   st->has_k7 = 0;
-  if (!err) return;
+  if (!want_k7 && !err) return;
   rhs(p, m, x1, k[6]);
   st->has_k7 = 1;
+  if (!err) return;
   const double rtol = p->set[PLANT_S_RTOL];
   const double atol = p->set[PLANT_S_ATOL_SCALE];
   /* Nominal sizes make the absolute tolerance meaningful for each state's unit. */
-  const double nominal[NX] = {p->set[PLANT_S_JR] * 30.0, p->set[PLANT_S_CB] * 50.0, 1e4, 100.0, 1e5, 1e5, 1e5,
-                              1e5,                       1e5,                       1e5, 1e5,   1e5};
+  const double nominal[NX_CONTROLLED] = {p->set[PLANT_S_JR] * 30.0, p->set[PLANT_S_CB] * 50.0, 1e4, 100.0};
+  /* The error is controlled on the physical states; the ledger quadratures are
+   * smooth functions of them and ride along (the energy-balance check confirms). */
   double sum = 0.0;
-  for (j = 0; j < NX; ++j) {
+  for (j = 0; j < NX_CONTROLLED; ++j) {
     const double e =
         h * (E1 * k[0][j] + E3 * k[2][j] + E4 * k[3][j] + E5 * k[4][j] + E6 * k[5][j] + E7 * k[6][j]);
     const double sc = atol * nominal[j] + rtol * fmax(fabs(x0[j]), fabs(x1[j]));
     const double q = e / sc;
     sum += q * q;
   }
-  *err = sqrt(sum / NX);
+  *err = sqrt(sum / NX_CONTROLLED);
 }
 
 /* Dormand–Prince's 4th-order continuous extension (Hairer & Wanner's dopri5):
@@ -743,7 +802,7 @@ static int attempt(plant *p, double h, int adaptive, double *h_taken, double *h_
     rhs(p, &p->m, p->x, st->k[0]);
     p->k1_valid = 1;
   }
-  dp_step(p, st, h, x1, adaptive ? &err : NULL);
+  dp_step(p, st, h, x1, 1, adaptive ? &err : NULL);
   if (adaptive) {
     double fac;
     if (!isfinite(err)) err = 1e10;
@@ -760,7 +819,10 @@ static int attempt(plant *p, double h, int adaptive, double *h_taken, double *h_
     *h_taken = 0.0;
     return 1;
   }
-  eval_guards(p, &p->m, p->t, p->x, g0);
+  if (p->k1_valid == 2)
+    copy_n(g0, p->g_start, NG);
+  else
+    eval_guards(p, &p->m, p->t, p->x, g0);
   eval_guards(p, &p->m, p->t + h, x1, g1);
   int k = -1;
   double best = 2.0;
@@ -775,19 +837,22 @@ static int attempt(plant *p, double h, int adaptive, double *h_taken, double *h_
   }
   double x0[NX];
   const double t0 = p->t;
-  memcpy(x0, p->x, sizeof x0);
+  copy_n(x0, p->x, NX);
   if (k < 0) {
-    memcpy(p->x, x1, sizeof x1);
+    copy_n(p->x, x1, NX);
     p->t += h;
     *h_taken = h;
     p->steps++;
     series_record_step(p, x0, t0, st, h);
     update_stats(p);
-    /* First same as last: f(x1) starts the next step. */
-    if (st->has_k7)
-      memcpy(st->k[0], st->k[6], sizeof st->k[0]);
-    else
+    /* First same as last: f(x1) and the guards at x1 start the next step. */
+    if (st->has_k7) {
+      copy_n(st->k[0], st->k[6], NX);
+      copy_n(p->g_start, g1, NG);
+      p->k1_valid = 2;
+    } else {
       p->k1_valid = 0;
+    }
     return 1;
   }
   /* Illinois on the step length: the smallest h* that takes guard k just below 0. */
@@ -798,7 +863,11 @@ static int attempt(plant *p, double h, int adaptive, double *h_taken, double *h_
   for (int it = 0; it < 200 && hi - lo > tol; ++it) {
     double hm = hi - ghi * (hi - lo) / (ghi - glo);
     if (!(hm > lo && hm < hi)) hm = 0.5 * (lo + hi);
-    dp_step(p, st, hm, xs, NULL);
+    /* Keep a tolerance's distance from the ends: once the estimate has converged,
+     * the next probe lands across the root and closes the bracket. */
+    if (hm - lo < 0.5 * tol) hm = lo + 0.5 * tol;
+    if (hi - hm < 0.5 * tol) hm = hi - 0.5 * tol;
+    dp_step(p, st, hm, xs, 0, NULL);
     eval_guards(p, &p->m, p->t + hm, xs, gs);
     /* Another guard crossed first: chase that one instead. */
     int first = k;
@@ -826,8 +895,8 @@ static int attempt(plant *p, double h, int adaptive, double *h_taken, double *h_
       side = 1;
     }
   }
-  dp_step(p, st, hi, xs, NULL);
-  memcpy(p->x, xs, sizeof xs);
+  dp_step(p, st, hi, xs, 0, NULL);
+  copy_n(p->x, xs, NX);
   p->t += hi;
   *h_taken = hi;
   p->steps++;
@@ -839,11 +908,12 @@ static int attempt(plant *p, double h, int adaptive, double *h_taken, double *h_
   return 1;
 }
 
-int plant_step_fixed(plant *p, double dt) {
-  if (p->status != PLANT_RUNNING) return p->status;
+/* One fixed step without refreshing the outputs (callers do that once). */
+static void fixed_step(plant *p, double dt) {
+  if (p->status != PLANT_RUNNING) return;
   if (!(dt > 0.0) || !isfinite(dt)) {
     snprintf(p->err, sizeof p->err, "dt: %g s is not a positive finite step", dt);
-    return p->status;
+    return;
   }
   /* An explicit step is stable only for h below about 3·τ (the motor's damping
    * time constant), so a step longer than τ is split into equal sub-steps. The
@@ -861,13 +931,14 @@ int plant_step_fixed(plant *p, double dt) {
       if (taken == h) break;
     }
   }
-  series_close(p);
-  refresh_outputs(p);
-  return p->status;
 }
 
+int plant_step_fixed(plant *p, double dt) { return plant_advance_fixed(p, dt, 1); }
+
 int plant_advance_fixed(plant *p, double dt, int n) {
-  for (int k = 0; k < n && p->status == PLANT_RUNNING; ++k) plant_step_fixed(p, dt);
+  for (int k = 0; k < n && p->status == PLANT_RUNNING; ++k) fixed_step(p, dt);
+  series_close(p);
+  refresh_outputs(p);
   return p->status;
 }
 
