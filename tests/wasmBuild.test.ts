@@ -36,3 +36,11 @@ describe('wasm build', () => {
     expect(r.status).toBe(0);
   });
 });
+
+describe('docs/validation.md', () => {
+  it('is what npm run validate writes from the committed plant', () => {
+    const r = spawnSync('npx', ['tsx', `${root}src/cli/validate.ts`, '--stdout'], { encoding: 'utf8', cwd: root });
+    expect(r.status).toBe(0);
+    expect(r.stdout).toBe(readFileSync(`${root}docs/validation.md`, 'utf8'));
+  });
+});
