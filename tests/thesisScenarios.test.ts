@@ -62,3 +62,18 @@ describe('the two variants differ only in transients', () => {
     expect(corrected.max_speed_mph).toBeGreaterThan(2 * thesis.max_speed_mph);
   });
 });
+
+describe('no chatter at clamps, grade steps and standstill', () => {
+  // Each mode switch is one located event; chatter would show as thousands.
+  it.each(['thesis-s2-regen', 'thesis-s3-battery', 'thesis-s3-regen'])('%s at a fixed 0.05 s step', (id) => {
+    const fixed = runScenarioById(id, {}, { integrator: 'fixed', dt_s: 0.05 }).summary;
+    const adaptive = runScenarioById(id).summary;
+    expect(fixed.events).toBeLessThan(20);
+    expect(fixed.events).toBe(adaptive.events);
+  });
+  it('a standing start on a hold-able slope in manual mode ends stalled at once', () => {
+    const s = runScenarioById('thesis-s1-manual-g1.2', { pedal_torque_nm: 0 }).summary;
+    expect(s.stop_reason).toBe('stalled');
+    expect(s.duration_s).toBe(0);
+  });
+});
