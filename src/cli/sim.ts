@@ -2,26 +2,16 @@
  * npm run --silent sim -- --scenario ID [--json] [--csv FILE] [overrides]
  * Exit codes: 0 done, 2 bad input (the message names the option or field), 1 failure.
  */
-import { readFileSync, writeFileSync } from 'node:fs';
+import { writeFileSync } from 'node:fs';
 import { parseSimArgs, USAGE, UsageError } from './simArgs.ts';
 import { parseGradeCsv } from '../sim/gradeCsv.ts';
 import { loadEbikeNode } from '../sim/node/loadWasm.ts';
-import { loadLibraryRoute, readRouteFile } from '../sim/node/routeFiles.ts';
+import { loadLibraryRoute, readRoadFile, readRouteFile } from '../sim/node/routeFiles.ts';
 import { PlantInputError } from '../sim/plant.ts';
-import { RouteFormatError, type GradeTable } from '../sim/routes.ts';
+import { RouteFormatError } from '../sim/routes.ts';
 import { runRide } from '../sim/run.ts';
 import { findScenario, SCENARIOS } from '../sim/scenarios.ts';
 import { seriesToCsv } from '../sim/seriesCsv.ts';
-
-function readGradeCsv(path: string): GradeTable {
-  let text: string;
-  try {
-    text = readFileSync(path, 'utf8');
-  } catch (e) {
-    throw new RouteFormatError(`${path}: cannot read (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
-  }
-  return parseGradeCsv(text, path);
-}
 
 function main(argv: string[]): number {
   const args = parseSimArgs(argv);
@@ -39,7 +29,7 @@ function main(argv: string[]): number {
   const grade = args.routeFile
     ? readRouteFile(args.routeFile).grade
     : args.gradeCsvFile
-      ? readGradeCsv(args.gradeCsvFile)
+      ? parseGradeCsv(readRoadFile(args.gradeCsvFile), args.gradeCsvFile)
       : loadLibraryRoute(scenario.routeId).grade;
   const result = runRide(loadEbikeNode(), { ...scenario.settings, ...args.overrides }, grade, {
     integrator: args.integrator,

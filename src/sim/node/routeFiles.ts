@@ -5,14 +5,15 @@ import { parseRouteText, RouteFormatError, type Route } from '../routes.ts';
 
 export const ROUTES_DIR = fileURLToPath(new URL('../../../public/routes/', import.meta.url));
 
-export function readRouteFile(path: string): Route {
-  let text: string;
+/** A road file's text; an unreadable file is a RouteFormatError naming it. */
+export function readRoadFile(path: string): string {
   try {
-    text = readFileSync(path, 'utf8');
+    return readFileSync(path, 'utf8');
   } catch (e) {
     throw new RouteFormatError(`${path}: cannot read (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
   }
-  return parseRouteText(text, path);
 }
+
+export const readRouteFile = (path: string): Route => parseRouteText(readRoadFile(path), path);
 
 export const loadLibraryRoute = (id: string): Route => readRouteFile(`${ROUTES_DIR}${id}.json`);
