@@ -670,8 +670,17 @@ static void update_stats(plant *p) {
   if (p->launched && fabs(v) < p->min_speed) p->min_speed = fabs(v);
 }
 
-/* At rest with no current nothing can change until an input does. */
-static void check_stall(plant *p) {
+/* A stop rule already broken (a limit moved past the present state, or a start
+ * beyond it) ends the run now: its guard can no longer cross. At rest with no
+ * current nothing can change until an input does. */
+static void check_status(plant *p) {
+  if (p->status != PLANT_RUNNING) return;
+  double g[NG];
+  eval_guards(p, &p->m, p->t, p->x, g);
+  if (g[G_VLOW] < 0.0) p->status = PLANT_STOP_VOLTAGE_LOW;
+  else if (g[G_VHIGH] < 0.0) p->status = PLANT_STOP_VOLTAGE_HIGH;
+  else if (g[G_XMAX] < 0.0) p->status = PLANT_STOP_DISTANCE;
+  else if (g[G_TMAX] < 0.0) p->status = PLANT_STOP_TIME;
   if (p->status != PLANT_RUNNING || p->m.motion != 0) return;
   forces f;
   eval_forces(p, &p->m, p->x, &f);
@@ -717,7 +726,7 @@ void plant_reset(plant *p) {
   p->max_speed = 0.0;
   p->max_rpm = 0.0;
   update_stats(p);
-  check_stall(p);
+  check_status(p);
   refresh_outputs(p);
 }
 
@@ -752,7 +761,7 @@ int plant_set(plant *p, int id, double value) {
   p->ke0 += 0.5 * (p->dv.j_total - old_j) * omega * omega;
   if (p->status == PLANT_STALLED) p->status = PLANT_RUNNING;
   classify(p, p->m.motion != 0 ? p->m.motion : 1);
-  check_stall(p);
+  check_status(p);
   refresh_outputs(p);
   return 0;
 }
@@ -787,7 +796,7 @@ static void apply_event(plant *p, int k) {
   default: break;
   }
   classify(p, p->m.motion != 0 ? p->m.motion : 1);
-  check_stall(p);
+  check_status(p);
 }
 
 /*

@@ -248,6 +248,18 @@ static void test_bad_input(void) {
   CHECK(plant_set(p, PLANT_S_MODE, 1.5) == -1 && strstr(plant_error(p), "drive_mode"), "mode 1.5: %s",
         plant_error(p));
   CHECK(plant_get(p, PLANT_S_GEAR) == 1.4, "a refused value leaves the old one");
+  /* A limit moved behind the present state ends the run instead of never firing. */
+  plant_reset(p);
+  plant_advance_fixed(p, 0.1, 100);
+  plant_set(p, PLANT_S_MAX_DISTANCE, 1.0);
+  CHECK(plant_status_of(p) == PLANT_STOP_DISTANCE, "max distance behind the bike stops it, status %d",
+        plant_status_of(p));
+  plant_set(p, PLANT_S_START_VOLTAGE, 38.0);
+  plant_set(p, PLANT_S_MAX_DISTANCE, 1e9);
+  plant_reset(p);
+  CHECK(plant_status_of(p) == PLANT_STOP_VOLTAGE_LOW, "a start below the lower limit ends at once, status %d",
+        plant_status_of(p));
+  plant_set(p, PLANT_S_START_VOLTAGE, 50.0);
   const double xs[] = {0, 10, 5}, as[] = {0, 0, 0};
   CHECK(plant_set_grade_table(p, xs, as, 3) == -1 && strstr(plant_error(p), "decreases at point 2"), "%s",
         plant_error(p));
