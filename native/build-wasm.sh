@@ -9,7 +9,12 @@ export NODE_PATH="${NODE_PATH:-/usr/share/nodejs}"
 command -v emcc >/dev/null || { echo "emcc not found: apt-get install -y emscripten node-acorn" >&2; exit 1; }
 exports=$(sed -n 's/^[a-z ]*\*\? *\(plant_[a-z_]*\)(.*/_\1/p' "$here/plant.h" | sort -u | paste -sd, -)
 cd "$here"
-emcc -O2 -std=c11 -ffp-contract=off -Wall -Wextra -Werror \
+# Speed (wasm fixed-step was 0.7× native): -O3 unrolls dp_step's stage loops, which
+# lets clang drop the stage states the inlined rhs never reads (natively gcc -O2
+# vectorizes those loops instead); -fno-builtin-memcpy keeps copy_n a loop, since
+# clang made it a call to musl's memcpy, about 15 % of the time. Neither flag
+# changes floating-point results (the native-vs-wasm test checks every bit).
+emcc -O3 -fno-builtin-memcpy -std=c11 -ffp-contract=off -Wall -Wextra -Werror \
   --no-entry -sSTANDALONE_WASM -sALLOW_MEMORY_GROWTH=1 -sINITIAL_MEMORY=1MB -sTOTAL_STACK=64KB \
   -sEXPORTED_FUNCTIONS="[_malloc,_free,${exports}]" \
   -o "$out" plant.c

@@ -93,7 +93,9 @@ struct plant {
   char err[200];
 };
 
-/* A loop, not memcpy: wasm has no inline memcpy for these small fixed sizes. */
+/* A loop, not memcpy: wasm has no inline memcpy for these small fixed sizes, and
+ * musl's out-of-line one is slow for them. clang would turn the loop back into a
+ * memcpy call; build-wasm.sh passes -fno-builtin-memcpy to keep it a loop. */
 static inline void copy_n(double *dst, const double *src, int n) {
   for (int j = 0; j < n; ++j) dst[j] = src[j];
 }
@@ -310,7 +312,10 @@ static inline __attribute__((always_inline)) void eval_forces(const plant *p, co
   f->p3dot = f->t_net * d->inv_bt;
 }
 
-static void rhs(plant *p, const modes *m, const double *x, double *restrict dx) {
+/* Always inlined (into dp_step above all): it reads only x[XP3], x[XQ] and x[XX], so
+ * inlined, the compiler can skip the other stage states that no stage reads. */
+static inline __attribute__((always_inline)) void rhs(plant *p, const modes *m, const double *x,
+                                                      double *restrict dx) {
   forces f;
   eval_forces(p, m, x, &f);
   const derived *d = &p->dv;
