@@ -1,0 +1,245 @@
+/**
+ * The messages between the page and the simulation Worker, and the Worker side's
+ * handling of them as a plain object (SchedulerSession): a command in, events and
+ * their transferables out. Keeping it free of Worker globals lets Node tests drive
+ * it exactly as the Worker does, and lets a worker pool reuse it.
+ *
+ * Every command may carry an id; its reply (status, or error) carries it back as
+ * replyTo, so the page can turn commands into promises. Refused input never throws
+ * out of handle(): it becomes an error event naming the field, and the ride goes on.
+ *
+ * The frame clock is the page's: it sends `tick` once per animation frame with the
+ * wall time since the last one (see worker/simClient.ts for why).
+ */
+import { PlantInputError, type PlantStatus, type SeriesColumn, type SettingName, type Settings } from './plant.ts';
+import { RouteFormatError, type GradeTable } from './routes.ts';
+import type { Integrator } from './run.ts';
+import { RideScheduler, SchedulerInputError, type RideSnapshot, type SchedulerOptions } from './scheduler.ts';
+import type { EbikeCore } from './wasm/ebikeCore.ts';
+
+interface Tagged {
+  /** Echoed as replyTo on the reply. */
+  id?: number;
+}
+
+export type SimCommand = Tagged &
+  (
+    | { type: 'load'; settings: Settings; grade: GradeTable; options?: SchedulerOptions }
+    | { type: 'play' }
+    | { type: 'pause' }
+    | { type: 'step' }
+    | { type: 'reset' }
+    | { type: 'setWarp'; warp: number }
+    | { type: 'setInputs'; inputs: Settings }
+    | { type: 'runToEnd' }
+    | { type: 'tick'; wallDt_s: number }
+  );
+
+export type SimCommandType = SimCommand['type'];
+
+export const COMMAND_TYPES: readonly SimCommandType[] = [
+  'load',
+  'play',
+  'pause',
+  'step',
+  'reset',
+  'setWarp',
+  'setInputs',
+  'runToEnd',
+  'tick',
+];
+
+export interface SnapshotEvent {
+  type: 'snapshot';
+  replyTo?: number;
+  /** Counts snapshots since the worker started, so the page can tell a lost or reordered one. */
+  seq: number;
+  restart: boolean;
+  integrator: Integrator;
+  columns: readonly SeriesColumn[];
+  rows: number;
+  /** Row-major rows × columns.length (transferred). */
+  data: Float64Array;
+  /** Every output in OUTPUTS order (transferred). */
+  outputs: Float64Array;
+}
+
+export interface StatusEvent {
+  type: 'status';
+  replyTo?: number;
+  playing: boolean;
+  warp: number;
+  dt_s: number;
+  time_s: number;
+  plantStatus: PlantStatus;
+  accumulator_s: number;
+  /** What the plant uses now, so controls can follow a reset. */
+  settings: Partial<Record<SettingName, number>>;
+  pendingInputs: Settings;
+}
+
+export interface ErrorEvent {
+  type: 'error';
+  replyTo?: number;
+  /** The command refused, or 'message' for one that could not be read, 'plant' for a failed run, 'init'. */
+  command: SimCommandType | 'message' | 'plant' | 'init';
+  /** The setting or argument at fault, when there is one. */
+  field?: string;
+  message: string;
+}
+
+export type SimEvent = SnapshotEvent | StatusEvent | ErrorEvent;
+
+export interface Outgoing {
+  events: SimEvent[];
+  transfer: ArrayBuffer[];
+}
+
+/** A plant message starts with the setting's name ("drive_mode: 3 is outside …"). */
+function fieldOf(e: PlantInputError): string | undefined {
+  return /^unknown setting "([^"]+)"/.exec(e.message)?.[1] ?? /^([a-z_][a-z0-9_.]*):/i.exec(e.message)?.[1];
+}
+
+export function errorEvent(command: ErrorEvent['command'], e: unknown, replyTo?: number): ErrorEvent {
+  const base = { type: 'error' as const, command, ...(replyTo === undefined ? {} : { replyTo }) };
+  if (e instanceof SchedulerInputError) return { ...base, field: e.field, message: e.message };
+  if (e instanceof PlantInputError) {
+    const field = fieldOf(e);
+    return { ...base, ...(field ? { field } : {}), message: e.message };
+  }
+  if (e instanceof RouteFormatError) return { ...base, field: 'grade', message: e.message };
+  const message = e instanceof Error ? e.message : String(e);
+  return { ...base, message: `${command} failed: ${message}` };
+}
+
+function isCommand(msg: unknown): msg is SimCommand {
+  return (
+    typeof msg === 'object' &&
+    msg !== null &&
+    COMMAND_TYPES.includes((msg as { type?: unknown }).type as SimCommandType) &&
+    ((msg as Tagged).id === undefined || typeof (msg as Tagged).id === 'number')
+  );
+}
+
+/** One ride at a time, as one Worker holds it. */
+export class SchedulerSession {
+  private scheduler: RideScheduler | undefined;
+  private seq = 0;
+  private reportedNumericError = false;
+  private lastReported = '';
+
+  constructor(readonly core: EbikeCore) {}
+
+  handle(msg: unknown): Outgoing {
+    const out: Outgoing = { events: [], transfer: [] };
+    if (!isCommand(msg)) {
+      const type = typeof msg === 'object' && msg !== null ? JSON.stringify((msg as { type?: unknown }).type) : typeof msg;
+      out.events.push({ type: 'error', command: 'message', message: `not a simulator command (type ${type})` });
+      return out;
+    }
+    try {
+      this.dispatch(msg, out);
+    } catch (e) {
+      out.events.push(errorEvent(msg.type, e, msg.id));
+    }
+    return out;
+  }
+
+  private dispatch(cmd: SimCommand, out: Outgoing): void {
+    if (cmd.type === 'load') return this.load(cmd, out);
+    const s = this.scheduler;
+    if (!s) {
+      const reply = cmd.id === undefined ? {} : { replyTo: cmd.id };
+      out.events.push({ type: 'error', command: cmd.type, ...reply, message: `${cmd.type}: no ride loaded yet (send load first)` });
+      return;
+    }
+    switch (cmd.type) {
+      case 'tick':
+        this.pushSnapshot(out, s.advance(cmd.wallDt_s), cmd.id);
+        // A ride that ends or stops playing inside a frame tells the page without being asked.
+        if (this.statusKey(s) !== this.lastReported) this.pushStatus(out);
+        return;
+      case 'play':
+        s.play();
+        break;
+      case 'pause':
+        s.pause();
+        break;
+      case 'setWarp':
+        s.setWarp(cmd.warp);
+        break;
+      case 'setInputs':
+        s.setInputs(cmd.inputs);
+        break;
+      case 'step':
+        this.pushSnapshot(out, s.step());
+        break;
+      case 'reset':
+        this.reportedNumericError = false;
+        this.pushSnapshot(out, s.reset());
+        break;
+      case 'runToEnd':
+        this.pushSnapshot(out, s.runToEnd());
+        break;
+    }
+    this.pushStatus(out, cmd.id);
+  }
+
+  private load(cmd: Extract<SimCommand, { type: 'load' }>, out: Outgoing): void {
+    const next = new RideScheduler(this.core, { settings: cmd.settings, grade: cmd.grade }, cmd.options ?? {});
+    if (this.scheduler) {
+      next.setWarp(this.scheduler.warp);
+      this.scheduler.destroy();
+    }
+    this.scheduler = next;
+    this.reportedNumericError = false;
+    this.pushSnapshot(out, next.current());
+    this.pushStatus(out, cmd.id);
+  }
+
+  private pushSnapshot(out: Outgoing, snap: RideSnapshot, replyTo?: number): void {
+    out.events.push({
+      type: 'snapshot',
+      ...(replyTo === undefined ? {} : { replyTo }),
+      seq: this.seq++,
+      restart: snap.restart,
+      integrator: snap.integrator,
+      columns: snap.columns,
+      rows: snap.rows,
+      data: snap.data,
+      outputs: snap.outputs,
+    });
+    out.transfer.push(snap.data.buffer as ArrayBuffer, snap.outputs.buffer as ArrayBuffer);
+    if (snap.status === 'numeric-error' && !this.reportedNumericError) {
+      this.reportedNumericError = true;
+      out.events.push({ type: 'error', command: 'plant', message: this.scheduler?.plantError ?? 'numeric error' });
+    }
+  }
+
+  private statusKey(s: RideScheduler): string {
+    return `${s.playing}|${s.status}|${s.warp}`;
+  }
+
+  private pushStatus(out: Outgoing, replyTo?: number): void {
+    const s = this.scheduler!;
+    const reply = replyTo === undefined ? {} : { replyTo };
+    this.lastReported = this.statusKey(s);
+    out.events.push({
+      type: 'status',
+      ...reply,
+      playing: s.playing,
+      warp: s.warp,
+      dt_s: s.dt_s,
+      time_s: s.time_s,
+      plantStatus: s.status,
+      accumulator_s: s.accumulator_s,
+      settings: s.settings(),
+      pendingInputs: s.pendingInputs(),
+    });
+  }
+
+  destroy(): void {
+    this.scheduler?.destroy();
+    this.scheduler = undefined;
+  }
+}
