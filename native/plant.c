@@ -784,21 +784,26 @@ static int all_finite(const double *x) {
   return 1;
 }
 
-/* After the state has crossed guard k: switch modes, or end the run. */
-static void apply_event(plant *p, int k) {
-  p->events++;
-  switch (k) {
-  case G_VLOW: p->status = PLANT_STOP_VOLTAGE_LOW; break;
-  case G_VHIGH: p->status = PLANT_STOP_VOLTAGE_HIGH; break;
-  case G_XMAX: p->status = PLANT_STOP_DISTANCE; break;
-  case G_TMAX: p->status = PLANT_STOP_TIME; break;
-  case G_MOTION:
-    if (p->m.motion != 0) p->x[XP3] = 0.0; /* came to rest (or reverses, decided by classify) */
-    break;
-  case G_ACCEL:
-    if (p->m.asign > 0) p->launched = 1; /* first peak of speed: the launch is over */
-    break;
-  default: break;
+/* After the state has crossed the guards flagged in crossed[]: switch modes, or end
+ * the run. Several can cross at one instant (a stop on a grade breakpoint). */
+static void apply_events(plant *p, const int *crossed) {
+  /* The first stop rule in guard order names the reason. */
+  for (int k = 0; k < NG; ++k) {
+    if (!crossed[k]) continue;
+    p->events++;
+    switch (k) {
+    case G_VLOW: if (p->status == PLANT_RUNNING) p->status = PLANT_STOP_VOLTAGE_LOW; break;
+    case G_VHIGH: if (p->status == PLANT_RUNNING) p->status = PLANT_STOP_VOLTAGE_HIGH; break;
+    case G_XMAX: if (p->status == PLANT_RUNNING) p->status = PLANT_STOP_DISTANCE; break;
+    case G_TMAX: if (p->status == PLANT_RUNNING) p->status = PLANT_STOP_TIME; break;
+    case G_MOTION:
+      if (p->m.motion != 0) p->x[XP3] = 0.0; /* came to rest (or reverses, decided by classify) */
+      break;
+    case G_ACCEL:
+      if (p->m.asign > 0) p->launched = 1; /* first peak of speed: the launch is over */
+      break;
+    default: break;
+    }
   }
   classify(p, p->m.motion != 0 ? p->m.motion : 1);
   check_status(p);
@@ -838,21 +843,21 @@ static int attempt(plant *p, double h, int adaptive, double *h_taken, double *h_
   else
     eval_guards(p, &p->m, p->t, p->x, g0);
   eval_guards(p, &p->m, p->t + h, x1, g1);
-  int k = -1;
-  double best = 2.0;
+  /* The guards that hold at the start are the live ones; the step crosses an event
+   * when their minimum goes negative. */
+  int live[NG], any = 0;
+  double g0min = 1e300, g1min = 1e300;
   for (int j = 0; j < NG; ++j) {
-    if (g0[j] >= 0.0 && g1[j] < 0.0) {
-      const double frac = g0[j] / (g0[j] - g1[j]);
-      if (frac < best) {
-        best = frac;
-        k = j;
-      }
-    }
+    live[j] = g0[j] >= 0.0;
+    if (!live[j]) continue;
+    if (g0[j] < g0min) g0min = g0[j];
+    if (g1[j] < g1min) g1min = g1[j];
+    if (g1[j] < 0.0) any = 1;
   }
   double x0[NX];
   const double t0 = p->t;
   copy_n(x0, p->x, NX);
-  if (k < 0) {
+  if (!any) {
     copy_n(p->x, x1, NX);
     p->t += h;
     *h_taken = h;
@@ -869,9 +874,10 @@ static int attempt(plant *p, double h, int adaptive, double *h_taken, double *h_
     }
     return 1;
   }
-  /* Illinois on the step length: the smallest h* that takes guard k just below 0. */
+  /* Illinois on the step length for F(h) = min of the live guards, which is continuous,
+   * ≥ 0 at 0 and < 0 at h: its first root is the earliest event, whichever guard it is. */
   double xs[NX], gs[NG];
-  double lo = 0.0, hi = h, glo = g0[k], ghi = g1[k];
+  double lo = 0.0, hi = h, glo = g0min, ghi = g1min;
   int side = 0;
   const double tol = 4.0 * DBL_EPSILON * fabs(p->t + h) + 1e-12;
   for (int it = 0; it < 200 && hi - lo > tol; ++it) {
@@ -883,20 +889,9 @@ static int attempt(plant *p, double h, int adaptive, double *h_taken, double *h_
     if (hi - hm < 0.5 * tol) hm = hi - 0.5 * tol;
     dp_step(p, st, hm, xs, 0, NULL);
     eval_guards(p, &p->m, p->t + hm, xs, gs);
-    /* Another guard crossed first: chase that one instead. */
-    int first = k;
+    double gm = 1e300;
     for (int j = 0; j < NG; ++j)
-      if (j != k && g0[j] >= 0.0 && gs[j] < 0.0) first = j;
-    if (first != k) {
-      k = first;
-      hi = hm;
-      ghi = gs[k];
-      lo = 0.0;
-      glo = g0[k];
-      side = 0;
-      continue;
-    }
-    const double gm = gs[k];
+      if (live[j] && gs[j] < gm) gm = gs[j];
     if (gm < 0.0) {
       hi = hm;
       ghi = gm;
@@ -910,13 +905,16 @@ static int attempt(plant *p, double h, int adaptive, double *h_taken, double *h_
     }
   }
   dp_step(p, st, hi, xs, 0, NULL);
+  eval_guards(p, &p->m, p->t + hi, xs, gs);
+  int crossed[NG];
+  for (int j = 0; j < NG; ++j) crossed[j] = live[j] && gs[j] < 0.0;
   copy_n(p->x, xs, NX);
   p->t += hi;
   *h_taken = hi;
   p->steps++;
   series_record_step(p, x0, t0, st, hi);
   update_stats(p);
-  apply_event(p, k);
+  apply_events(p, crossed);
   update_stats(p);
   p->k1_valid = 0;
   return 1;
@@ -980,8 +978,13 @@ int plant_advance_adaptive(plant *p, double t_end) {
       }
       continue;
     }
-    /* A step clipped to land on t_end says nothing about the next step's size. */
+    /* A step clipped to land on t_end says nothing about the next step's size; one
+     * cut short by an event grows from the length it really had. */
+    if (taken < h) sug = fmin(sug, 5.0 * taken);
     if (!clipped || sug > p->h_next) p->h_next = sug;
+    /* A nearly polynomial solution estimates almost no error, so without a ceiling
+     * the step would grow without bound and events would be hunted across eons. */
+    if (p->h_next > p->set[PLANT_S_MAX_STEP]) p->h_next = p->set[PLANT_S_MAX_STEP];
     if (clipped && taken == h) p->t = t_end;
   }
   series_close(p);

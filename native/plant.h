@@ -58,7 +58,8 @@ extern "C" {
   X(MAX_DISTANCE, max_distance_m, 1e9, 0.0, 1e9, "m", "End the run at this distance (a route's end)") \
   X(MAX_TIME, max_time_s, 1e6, 0.0, 1e9, "s", "End the run at this time") \
   X(RTOL, rtol, 1e-10, 1e-14, 1e-3, "1", "Adaptive integrator: relative tolerance") \
-  X(ATOL_SCALE, atol_scale, 1e-10, 1e-16, 1e-3, "1", "Adaptive integrator: absolute tolerance as a fraction of each state's nominal size")
+  X(ATOL_SCALE, atol_scale, 1e-10, 1e-16, 1e-3, "1", "Adaptive integrator: absolute tolerance as a fraction of each state's nominal size") \
+  X(MAX_STEP, max_step_s, 600.0, 1e-3, 1e5, "s", "Adaptive integrator: longest step")
 
 typedef enum {
 #define PLANT_X_ENUM(id, name, def, lo, hi, unit, desc) PLANT_S_##id,

@@ -207,6 +207,14 @@ export const SETTINGS = [
     "max": 0.001,
     "unit": "1",
     "description": "Adaptive integrator: absolute tolerance as a fraction of each state's nominal size"
+  },
+  {
+    "name": "max_step_s",
+    "default": 600,
+    "min": 0.001,
+    "max": 100000,
+    "unit": "s",
+    "description": "Adaptive integrator: longest step"
   }
 ] as const;
 

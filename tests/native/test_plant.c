@@ -238,6 +238,34 @@ static void test_fixed_matches_adaptive(void) {
   plant_destroy(f);
 }
 
+/* Many short constant-angle segments (a route's derived grade): every breakpoint is
+ * an event, and the adaptive run must match one with a single long segment. Once
+ * the step grew without bound here and root-finding ping-ponged between guards. */
+static void test_many_short_segments(void) {
+  enum { N = 1500 };
+  static double x[N + 2], a[N + 2];
+  for (int k = 0; k <= N; ++k) {
+    x[k] = 10.0 * k;
+    a[k] = -0.02;
+  }
+  x[N + 1] = 10.0 * N;
+  a[N + 1] = 0.0;
+  const double x2[] = {0.0, 10.0 * N, 10.0 * N}, a2[] = {-0.02, -0.02, 0.0};
+  plant *p = plant_create(), *q = plant_create();
+  plant_set_grade_table(p, x, a, N + 2);
+  plant_set_grade_table(q, x2, a2, 3);
+  plant_reset(p);
+  plant_reset(q);
+  plant_advance_adaptive(p, 1e9);
+  plant_advance_adaptive(q, 1e9);
+  CHECK(rel(out(p, PLANT_O_DISTANCE), out(q, PLANT_O_DISTANCE)) < 1e-8, "segmented %.12g vs single %.12g m",
+        out(p, PLANT_O_DISTANCE), out(q, PLANT_O_DISTANCE));
+  CHECK(out(p, PLANT_O_EVENTS) >= N, "every breakpoint is an event: %g", out(p, PLANT_O_EVENTS));
+  CHECK(out(p, PLANT_O_BALANCE) < 1e-9, "energy balance %g", out(p, PLANT_O_BALANCE));
+  plant_destroy(p);
+  plant_destroy(q);
+}
+
 static void test_bad_input(void) {
   plant *p = plant_create();
   CHECK(plant_set(p, PLANT_S_GEAR, 5.0) == -1 && strstr(plant_error(p), "gear_ratio"), "gear 5: %s",
@@ -293,6 +321,7 @@ int main(void) {
   test_recording_does_not_perturb();
   test_independent_instances();
   test_fixed_matches_adaptive();
+  test_many_short_segments();
   test_bad_input();
   printf("native plant: %d passed, %d failed\n", passed, failed);
   return failed ? 1 : 0;
