@@ -1,0 +1,103 @@
+/**
+ * From the raw coordinates of any importer to a checked GeoRoute: at least two
+ * points, latitudes in [−90, 90]°, longitudes in [−180, 180]°, distances by
+ * haversine (geodesy.ts), and one elevation policy for every format:
+ *
+ * - no usable elevation at all → needsElevation, no elevation_m on any point;
+ * - some missing, NaN or implausible (outside [MIN_ELEVATION_M, MAX_ELEVATION_M]) →
+ *   linear interpolation in distance between the nearest usable neighbours (the
+ *   ends take the nearest usable value), with a warning that counts them.
+ */
+import { cumulativeDistance_m } from './geodesy.ts';
+import { RouteImportError, type GeoFormat, type GeoPoint, type GeoRoute } from './geoRoute.ts';
+
+/** Lower than the Dead Sea shore, higher than any road: outside is a broken value, not a place. */
+export const MIN_ELEVATION_M = -500;
+export const MAX_ELEVATION_M = 9000;
+/** Far above a day's GPS track at 1 Hz (86 400) and the 200 000-point benchmark. */
+export const DEFAULT_MAX_POINTS = 1_000_000;
+
+export interface RawTrack {
+  lat_deg: number[];
+  lon_deg: number[];
+  /** NaN where the file has no usable elevation. */
+  elevation_m: number[];
+}
+
+export interface RouteMeta {
+  name: string;
+  source: string;
+  licence: string;
+  format: GeoFormat;
+  /** Prefix of every message: the file name. */
+  where: string;
+  warnings: string[];
+  maxPoints?: number;
+}
+
+const usable = (h: number): boolean => Number.isFinite(h) && h >= MIN_ELEVATION_M && h <= MAX_ELEVATION_M;
+
+export function buildRoute(raw: RawTrack, meta: RouteMeta): GeoRoute {
+  const { where } = meta;
+  const n = raw.lat_deg.length;
+  const maxPoints = meta.maxPoints ?? DEFAULT_MAX_POINTS;
+  if (n === 0) throw new RouteImportError(`${where}: the file holds no points`);
+  if (n === 1) throw new RouteImportError(`${where}: the file holds only one point; a route needs at least two`);
+  if (n > maxPoints) throw new RouteImportError(`${where}: ${n} points is more than the limit of ${maxPoints}`);
+  for (let k = 0; k < n; k++) {
+    const lat = raw.lat_deg[k];
+    const lon = raw.lon_deg[k];
+    if (!(Math.abs(lat) <= 90) || !(Math.abs(lon) <= 180)) {
+      throw new RouteImportError(`${where}: point ${k + 1} has latitude ${lat}°, longitude ${lon}°, outside ±90°/±180°`);
+    }
+  }
+  const distance_m = cumulativeDistance_m(raw.lat_deg, raw.lon_deg);
+  if (distance_m[n - 1] === 0) throw new RouteImportError(`${where}: all ${n} points are at the same place`);
+
+  const warnings = [...meta.warnings];
+  const elevation_m = fillElevations(raw.elevation_m, distance_m, warnings);
+  const points: GeoPoint[] = new Array(n);
+  for (let k = 0; k < n; k++) {
+    points[k] = elevation_m
+      ? { lat_deg: raw.lat_deg[k], lon_deg: raw.lon_deg[k], elevation_m: elevation_m[k], distance_m: distance_m[k] }
+      : { lat_deg: raw.lat_deg[k], lon_deg: raw.lon_deg[k], distance_m: distance_m[k] };
+  }
+  if (!elevation_m) warnings.push('no point has an elevation: the route needs elevation (elevation client or flat fallback)');
+  return {
+    name: meta.name,
+    source: meta.source,
+    licence: meta.licence,
+    format: meta.format,
+    points,
+    needsElevation: !elevation_m,
+    warnings,
+  };
+}
+
+/** The elevations with gaps interpolated, or undefined when there is nothing to interpolate from. */
+function fillElevations(h: number[], x: Float64Array, warnings: string[]): number[] | undefined {
+  const n = h.length;
+  let bad = 0;
+  for (let k = 0; k < n; k++) if (!usable(h[k])) bad++;
+  if (bad === n) return undefined;
+  if (bad === 0) return h;
+  const out = h.slice();
+  let prev = -1; // index of the last usable elevation
+  for (let k = 0; k <= n; k++) {
+    if (k < n && !usable(h[k])) continue;
+    for (let j = prev + 1; j < k; j++) {
+      if (prev < 0) out[j] = h[k];
+      else if (k === n) out[j] = h[prev];
+      else {
+        const span = x[k] - x[prev];
+        const t = span > 0 ? (x[j] - x[prev]) / span : 0;
+        out[j] = h[prev] + t * (h[k] - h[prev]);
+      }
+    }
+    prev = k;
+  }
+  warnings.push(
+    `${bad} of ${n} points had a missing, non-numeric or implausible elevation (outside ${MIN_ELEVATION_M}…${MAX_ELEVATION_M} m); interpolated along the route`,
+  );
+  return out;
+}

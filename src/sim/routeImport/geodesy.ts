@@ -1,0 +1,31 @@
+/**
+ * Distance on the sphere (haversine), radius R = 6 371 008.8 m (IUGG mean radius):
+ *
+ *   a = sin²(Δφ/2) + cos φ1 · cos φ2 · sin²(Δλ/2),   d = 2R · asin(√a)      (m; φ, λ in rad)
+ *
+ * Why a sphere and not the WGS-84 ellipsoid (Vincenty, Karney): over a ride the
+ * spherical distance is within 0.3 % of the geodesic at Cleveland's latitude
+ * (at most 0.5 % anywhere), well inside GPS track error and the thesis's rounding
+ * of distances, and haversine is stable for the metre-scale steps of a GPS track.
+ */
+export const EARTH_RADIUS_M = 6_371_008.8;
+const RAD_PER_DEG = Math.PI / 180;
+
+export function haversine_m(lat1_deg: number, lon1_deg: number, lat2_deg: number, lon2_deg: number): number {
+  const phi1 = lat1_deg * RAD_PER_DEG;
+  const phi2 = lat2_deg * RAD_PER_DEG;
+  const sDphi = Math.sin((phi2 - phi1) / 2);
+  const sDlambda = Math.sin(((lon2_deg - lon1_deg) * RAD_PER_DEG) / 2);
+  const a = sDphi * sDphi + Math.cos(phi1) * Math.cos(phi2) * sDlambda * sDlambda;
+  return 2 * EARTH_RADIUS_M * Math.asin(Math.min(1, Math.sqrt(a)));
+}
+
+/** Cumulative distances along parallel arrays of latitudes and longitudes. */
+export function cumulativeDistance_m(lat_deg: ArrayLike<number>, lon_deg: ArrayLike<number>): Float64Array {
+  const n = lat_deg.length;
+  const d = new Float64Array(n);
+  for (let k = 1; k < n; k++) {
+    d[k] = d[k - 1] + haversine_m(lat_deg[k - 1], lon_deg[k - 1], lat_deg[k], lon_deg[k]);
+  }
+  return d;
+}
