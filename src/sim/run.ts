@@ -2,7 +2,7 @@
  * A whole ride from start to stop, fixed-step or adaptive, with its summary.
  * Used by the CLI, the validation report, the tests and the benchmarks alike.
  */
-import { DRIVE_MODES, MODEL_VARIANTS, Plant, type PlantStatus, type Series, type Settings } from './plant.ts';
+import { DRIVE_MODES, MODEL_VARIANTS, outputId, Plant, STATUS, type OutputName, type PlantStatus, type Series, type Settings } from './plant.ts';
 import type { GradeTable } from './routes.ts';
 import type { EbikeCore } from './wasm/ebikeCore.ts';
 import { J_PER_WH, mpsToMph, mToMi } from './units.ts';
@@ -33,6 +33,7 @@ export interface RunSummary {
   final_speed_mph: number;
   min_speed_mph: number;
   max_speed_mph: number;
+  max_speed_mps: number;
   max_pedal_rpm: number;
   energy_balance_rel_error: number;
   energy_wh: {
@@ -57,13 +58,18 @@ export interface RunResult {
 }
 
 export function summarize(plant: Plant, integrator: Integrator): RunSummary {
-  const r = (name: Parameters<Plant['read']>[0]) => plant.read(name);
-  const wh = (name: Parameters<Plant['read']>[0]) => r(name) / J_PER_WH;
+  return summarizeOutputs(plant.outputs, plant.get('model_variant'), integrator);
+}
+
+/** The summary from a plant's outputs (OUTPUTS order), e.g. a snapshot posted by the ride Worker. */
+export function summarizeOutputs(outputs: ArrayLike<number>, model_variant: number, integrator: Integrator): RunSummary {
+  const r = (name: OutputName) => outputs[outputId(name)];
+  const wh = (name: OutputName) => r(name) / J_PER_WH;
   return {
-    model: MODEL_VARIANTS[plant.get('model_variant')],
-    mode: DRIVE_MODES[plant.get('drive_mode')],
+    model: MODEL_VARIANTS[model_variant],
+    mode: DRIVE_MODES[r('drive_mode')],
     integrator,
-    stop_reason: plant.status,
+    stop_reason: STATUS[r('status')],
     distance_mi: mToMi(r('distance_m')),
     distance_m: r('distance_m'),
     duration_min: r('time_s') / 60,
@@ -73,6 +79,7 @@ export function summarize(plant: Plant, integrator: Integrator): RunSummary {
     final_speed_mph: mpsToMph(r('speed_mps')),
     min_speed_mph: mpsToMph(r('min_speed_mps')),
     max_speed_mph: mpsToMph(r('max_speed_mps')),
+    max_speed_mps: r('max_speed_mps'),
     max_pedal_rpm: r('max_pedal_rpm'),
     energy_balance_rel_error: r('energy_balance_rel_error'),
     energy_wh: {

@@ -1,12 +1,12 @@
 /**
- * The page in real Chromium (Debian's, driven by playwright-core), fully offline:
- * it loads the wasm, runs thesis-s1-battery-70 and shows the CLI's numbers.
- * Skipped where Chromium is missing, except under CI, which installs it.
+ * The dashboard in real Chromium (Debian's, driven by playwright-core), with every
+ * request off localhost refused, as on a machine without network. Skipped where
+ * Chromium is missing, except under CI, which installs it.
  */
-import { existsSync } from 'node:fs';
+import { existsSync, readFileSync } from 'node:fs';
 import type { AddressInfo } from 'node:net';
 import { fileURLToPath } from 'node:url';
-import { chromium, type Browser } from 'playwright-core';
+import { chromium, type Browser, type Page } from 'playwright-core';
 import { createServer, type ViteDevServer } from 'vite';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { runScenarioById } from '../helpers.ts';
@@ -15,7 +15,7 @@ const CHROMIUM = '/usr/bin/chromium';
 const root = fileURLToPath(new URL('../..', import.meta.url));
 const enabled = existsSync(CHROMIUM) || !!process.env.CI;
 
-describe.runIf(enabled)('the page in Chromium', () => {
+describe.runIf(enabled)('the dashboard in Chromium, offline', () => {
   let server: ViteDevServer;
   let browser: Browser;
   let base: string;
@@ -34,30 +34,102 @@ describe.runIf(enabled)('the page in Chromium', () => {
     await server?.close();
   });
 
-  it('loads offline, runs scenario 1 and shows the CLI summary', async () => {
-    const page = await browser.newPage();
-    const offsite: string[] = [];
-    await page.route('**/*', (route) => {
-      const url = route.request().url();
-      if (url.startsWith(base)) return route.continue();
-      offsite.push(url);
-      return route.abort();
-    });
+  /** A fresh page with no network beyond the app's own server. */
+  async function openPage(context = browser): Promise<{ page: Page; errors: string[] }> {
+    const page = await context.newPage({ viewport: { width: 1300, height: 1400 } });
     const errors: string[] = [];
     page.on('pageerror', (e) => errors.push(e.message));
+    await page.route('**/*', (route) => (route.request().url().startsWith(base) ? route.continue() : route.abort()));
     await page.goto(base);
-    await page.getByText('Plant loaded').waitFor();
-    await page.getByTestId('route-select').selectOption('thesis-s1-battery-70');
-    await page.getByTestId('run').click();
-    await page.getByText('ran in').waitFor();
+    await page.getByText('Ready').first().waitFor({ timeout: 20_000 });
+    return { page, errors };
+  }
+
+  const readAmps = async (page: Page) => Number((await page.getByTestId('readout-current').innerText()).split(' ')[0]);
+
+  it('runs thesis scenario 1 to the end and shows the CLI summary', async () => {
+    const { page, errors } = await openPage();
+    await page.getByTestId('route-select').selectOption('thesis-s1-flat');
+    await page.getByText('Ready').first().waitFor();
+    await page.getByTestId('to-end').click();
+    await page.getByText('Ride ended').waitFor({ timeout: 20_000 });
     const summary = await page.getByTestId('summary').innerText();
     const cli = runScenarioById('thesis-s1-battery-70').summary;
     expect(summary).toContain(`${cli.distance_mi.toFixed(2)} mi`);
     expect(summary).toContain(`${cli.duration_min.toFixed(1)} min`);
-    expect(summary).toContain(`${cli.mean_current_a.toFixed(3)} A`);
+    expect(summary).toContain(`${cli.energy_wh.battery_out.toFixed(1)} Wh`);
     expect(summary).toContain('voltage-low');
+    await expect.poll(() => page.getByTestId('map').locator('xpath=..').innerText()).toContain('offline');
     expect(errors).toEqual([]);
-    expect(offsite).toEqual([]);
     await page.close();
+  });
+
+  it('switching to regeneration mid-ride on a descent reverses the current', async () => {
+    const { page, errors } = await openPage();
+    await page.getByTestId('route-select').selectOption('thesis-s3');
+    await page.getByText('Ready').first().waitFor();
+    await page.getByTestId('warp').selectOption('1000');
+    await page.getByTestId('run').click();
+    // Scenario 3 descends from 2 mi to 5 mi; battery mode cannot brake, so the current goes to 0.
+    await expect.poll(async () => Number((await page.getByTestId('readout-distance').innerText()).split(' ')[0]), { timeout: 30_000 }).toBeGreaterThan(2.6);
+    await page.getByTestId('pause').click();
+    expect(await readAmps(page)).toBe(0);
+    await page.getByTestId('mode-select').selectOption('1');
+    await page.getByTestId('run').click();
+    await expect.poll(() => readAmps(page), { timeout: 10_000 }).toBeLessThan(-0.3);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('imports a GPX file and shows its profile and route', async () => {
+    const { page, errors } = await openPage();
+    await page.getByTestId('route-import').setInputFiles(fileURLToPath(new URL('../fixtures/routes/hill-loop.gpx', import.meta.url)));
+    await expect.poll(() => page.locator('#route-info').innerText()).toContain('Imported from hill-loop.gpx');
+    const points = await page.evaluate(() => {
+      const el = document.getElementById('plot-elevation') as unknown as { data: { y: number[] }[] };
+      return el.data[0].y.length;
+    });
+    expect(points).toBeGreaterThan(5);
+    expect(await page.locator('.leaflet-overlay-pane path').count()).toBeGreaterThan(0);
+    const [download] = await Promise.all([page.waitForEvent('download'), page.getByTestId('export-geojson').click()]);
+    const exported = JSON.parse(readFileSync(await download.path(), 'utf8'));
+    expect(JSON.stringify(exported)).toContain('-81.593');
+    const [csv] = await Promise.all([page.waitForEvent('download'), page.getByTestId('export-gpx').click()]);
+    expect(readFileSync(await csv.path(), 'utf8')).toContain('<trkpt');
+    const bad = await page.evaluate(async () => {
+      const input = document.querySelector('[data-testid=route-import]') as HTMLInputElement;
+      const dt = new DataTransfer();
+      dt.items.add(new File(['not xml at all'], 'broken.gpx'));
+      input.files = dt.files;
+      input.dispatchEvent(new Event('change'));
+      await new Promise((r) => setTimeout(r, 300));
+      return document.getElementById('status')!.textContent;
+    });
+    expect(bad).toMatch(/broken\.gpx/);
+    // The imported route is still there.
+    expect(await page.locator('#route-info').innerText()).toContain('hill-loop.gpx');
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('keeps the settings across a reload', async () => {
+    const context = await browser.newContext();
+    const page = await context.newPage();
+    await page.route('**/*', (route) => (route.request().url().startsWith(base) ? route.continue() : route.abort()));
+    await page.goto(base);
+    await page.getByText('Ready').first().waitFor({ timeout: 20_000 });
+    await page.getByTestId('route-select').selectOption('thesis-s2');
+    await page.getByTestId('mode-select').selectOption('1');
+    await page.getByTestId('gear-input').fill('2.2');
+    await page.getByTestId('gear-input').dispatchEvent('change');
+    await page.getByTestId('mass-input').fill('80');
+    await page.getByTestId('mass-input').dispatchEvent('change');
+    await page.reload();
+    await page.getByText('Ready').first().waitFor({ timeout: 20_000 });
+    expect(await page.getByTestId('route-select').inputValue()).toBe('thesis-s2');
+    expect(await page.getByTestId('mode-select').inputValue()).toBe('1');
+    expect(await page.getByTestId('gear-input').inputValue()).toBe('2.2');
+    expect(await page.getByTestId('mass-input').inputValue()).toBe('80');
+    await context.close();
   });
 });

@@ -1,0 +1,77 @@
+/**
+ * npm run bench:ui — the dashboard in headless Chromium, from a production build
+ * served on localhost. Prints:
+ *   - frame times over a 60 s ride at 100× warp with every chart streaming
+ *     (target: median ≥ 55 fps, no task over 50 ms);
+ *   - navigation to interactive, cold (target < 1.5 s);
+ *   - the gzipped size of the JavaScript shipped (target < 1.5 MB).
+ * A benchmark, not a test: nothing fails. BENCH_UI_SECONDS shortens the ride.
+ */
+import { readdirSync, readFileSync } from 'node:fs';
+import { gzipSync } from 'node:zlib';
+import type { AddressInfo } from 'node:net';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+import { build, preview } from 'vite';
+
+const root = fileURLToPath(new URL('..', import.meta.url));
+const seconds = Number(process.env.BENCH_UI_SECONDS ?? 60);
+
+await build({ root, logLevel: 'error' });
+const assets = `${root}dist/assets/`;
+const jsFiles = readdirSync(assets).filter((f) => f.endsWith('.js'));
+const gzBytes = jsFiles.reduce((sum, f) => sum + gzipSync(readFileSync(assets + f)).length, 0);
+
+const server = await preview({ root, logLevel: 'error', preview: { host: '127.0.0.1', port: 0 } });
+const base = `http://127.0.0.1:${(server.httpServer.address() as AddressInfo).port}`;
+const browser = await chromium.launch({
+  executablePath: '/usr/bin/chromium',
+  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+});
+const context = await browser.newContext({ viewport: { width: 1300, height: 1400 } });
+const page = await context.newPage();
+await page.route('**/*', (r) => (r.request().url().startsWith(base) ? r.continue() : r.abort()));
+await page.addInitScript(() => {
+  const w = window as unknown as { __longTasks: number[]; __ready?: number };
+  w.__longTasks = [];
+  new PerformanceObserver((list) => list.getEntries().forEach((e) => w.__longTasks.push(e.duration))).observe({ type: 'longtask', buffered: true });
+  new MutationObserver(() => {
+    if (w.__ready === undefined && document.getElementById('status')?.textContent?.startsWith('Ready')) w.__ready = performance.now();
+  }).observe(document, { subtree: true, childList: true, characterData: true });
+});
+await page.goto(base);
+await page.waitForFunction(() => (window as unknown as { __ready?: number }).__ready !== undefined, undefined, { timeout: 30_000 });
+const tti_ms = await page.evaluate(() => (window as unknown as { __ready: number }).__ready);
+
+await page.getByTestId('warp').selectOption('100');
+await page.evaluate(() => ((window as unknown as { __longTasks: number[] }).__longTasks.length = 0));
+await page.getByTestId('run').click();
+// A string, not a function: tsx's name-keeping helpers do not exist inside the page.
+const frames: number[] = await page.evaluate(`new Promise((resolve) => {
+  const times = [];
+  const t0 = performance.now();
+  function tick(t) {
+    times.push(t);
+    if (t - t0 < ${seconds * 1000}) requestAnimationFrame(tick);
+    else resolve(times);
+  }
+  requestAnimationFrame(tick);
+})`);
+const longTasks = await page.evaluate(() => (window as unknown as { __longTasks: number[] }).__longTasks);
+const distance = await page.getByTestId('readout-distance').innerText();
+await browser.close();
+await server.close();
+
+const dts = frames.slice(1).map((t, k) => t - frames[k]).sort((a, b) => a - b);
+const q = (p: number) => dts[Math.min(dts.length - 1, Math.floor(p * dts.length))];
+const rows: [string, string][] = [
+  [`frames over ${seconds} s at 100× (ride reached ${distance})`, String(dts.length)],
+  ['median fps (target ≥ 55)', (1000 / q(0.5)).toFixed(1)],
+  ['5th-percentile fps', (1000 / q(0.95)).toFixed(1)],
+  ['longest frame', `${dts[dts.length - 1].toFixed(1)} ms`],
+  ['long tasks > 50 ms (target 0)', `${longTasks.filter((d) => d > 50).length} (longest ${Math.max(0, ...longTasks).toFixed(0)} ms)`],
+  ['navigation to interactive, cold (target < 1.5 s)', `${(tti_ms / 1000).toFixed(3)} s`],
+  [`JavaScript shipped, gzipped (${jsFiles.length} files, target < 1.5 MB)`, `${(gzBytes / 1024 / 1024).toFixed(3)} MB`],
+];
+const width = Math.max(...rows.map(([k]) => k.length));
+for (const [k, v] of rows) console.log(`${k.padEnd(width)}  ${v}`);

@@ -1,0 +1,6 @@
+/** The routes shipped in public/routes, in the order the route picker shows them. */
+export const LIBRARY_ROUTES = [
+  { id: 'thesis-s1-flat', label: 'Thesis scenario 1: flat road' },
+  { id: 'thesis-s2', label: 'Thesis scenario 2: +2 %, −2 %, +1.5 %' },
+  { id: 'thesis-s3', label: 'Thesis scenario 3: −2 %, +2 % (App. B.3)' },
+] as const;
