@@ -59,6 +59,19 @@ const frames: number[] = await page.evaluate(`new Promise((resolve) => {
 })`);
 const longTasks = await page.evaluate(() => (window as unknown as { __longTasks: number[] }).__longTasks);
 const distance = await page.getByTestId('readout-distance').innerText();
+await page.getByTestId('pause').click();
+
+// A 200,000-point GPX: from choosing the file to the route and profile on screen.
+const pts: string[] = [];
+for (let k = 0; k < 200_000; k++) {
+  pts.push(`<trkpt lat="${(41.5 + k * 1e-6).toFixed(7)}" lon="${(-81.6 + k * 1e-6).toFixed(7)}"><ele>${(200 + 10 * Math.sin(k / 5000)).toFixed(2)}</ele></trkpt>`);
+}
+const gpx = `<?xml version="1.0"?><gpx version="1.1" creator="bench" xmlns="http://www.topografix.com/GPX/1/1"><trk><name>Big</name><trkseg>${pts.join('')}</trkseg></trk></gpx>`;
+const tImport0 = Date.now();
+await page.getByTestId('route-import').setInputFiles({ name: 'big.gpx', mimeType: 'application/gpx+xml', buffer: Buffer.from(gpx) });
+await page.waitForFunction(() => document.getElementById('route-info')?.dataset.importMs !== undefined, undefined, { timeout: 60_000 });
+const importWall_ms = Date.now() - tImport0;
+const import_ms = Number(await page.locator('#route-info').getAttribute('data-import-ms'));
 await browser.close();
 await server.close();
 
@@ -72,6 +85,7 @@ const rows: [string, string][] = [
   ['long tasks > 50 ms (target 0)', `${longTasks.filter((d) => d > 50).length} (longest ${Math.max(0, ...longTasks).toFixed(0)} ms)`],
   ['navigation to interactive, cold (target < 1.5 s)', `${(tti_ms / 1000).toFixed(3)} s`],
   [`JavaScript shipped, gzipped (${jsFiles.length} files, target < 1.5 MB)`, `${(gzBytes / 1024 / 1024).toFixed(3)} MB`],
+  ['import of a 200,000-point GPX, in the page (target < 1 s)', `${(import_ms / 1000).toFixed(3)} s (${(importWall_ms / 1000).toFixed(1)} s with the 20 MB file upload)`],
 ];
 const width = Math.max(...rows.map(([k]) => k.length));
 for (const [k, v] of rows) console.log(`${k.padEnd(width)}  ${v}`);

@@ -319,3 +319,15 @@ describe('Open-Meteo elevation client (recorded responses, no network)', () => {
     checkGradeTable(routeGradeTable(filled).grade, 'filled');
   });
 });
+
+describe('dragging a profile point (manual fallback)', () => {
+  it('moves the dragged point by Δh, tapers to the neighbours and leaves the rest alone', async () => {
+    const { dragElevation } = await import('../src/sim/elevation/dragElevation.ts');
+    const points = Array.from({ length: 11 }, (_, k) => ({ lat_deg: 41.5, lon_deg: -81.6 + k * 0.001, distance_m: k * 100, elevation_m: 200 }));
+    const route = { name: 't', source: 't', licence: 'x', format: 'geojson' as const, points, needsElevation: false, warnings: [] };
+    const out = dragElevation(route, 300, 500, 700, 20);
+    const h = out.points.map((p) => p.elevation_m);
+    expect(h).toEqual([200, 200, 200, 200, 210, 220, 210, 200, 200, 200, 200]);
+    expect(route.points[5].elevation_m).toBe(200); // the original is not mutated
+  });
+});

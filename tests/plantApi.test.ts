@@ -128,3 +128,11 @@ describe('route library', () => {
     expect(r.licence.length).toBeGreaterThan(3);
   });
 });
+
+describe('the route picker', () => {
+  it('offers exactly the files of public/routes', async () => {
+    const { LIBRARY_ROUTES } = await import('../src/sim/routeLibrary.ts');
+    const files = readdirSync(ROUTES_DIR).filter((f) => f.endsWith('.json')).map((f) => f.replace(/\.json$/, ''));
+    expect(LIBRARY_ROUTES.map((r) => r.id).sort()).toEqual(files.sort());
+  });
+});

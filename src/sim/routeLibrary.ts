@@ -3,4 +3,6 @@ export const LIBRARY_ROUTES = [
   { id: 'thesis-s1-flat', label: 'Thesis scenario 1: flat road' },
   { id: 'thesis-s2', label: 'Thesis scenario 2: +2 %, −2 %, +1.5 %' },
   { id: 'thesis-s3', label: 'Thesis scenario 3: −2 %, +2 % (App. B.3)' },
+  { id: 'reconstructed-shaker-to-downtown', label: 'Shaker Heights → downtown Cleveland (reconstructed, ch. I)' },
+  { id: 'reconstructed-test-drive-1', label: 'Test drive 1, 12 mi (reconstructed, ch. VII)' },
 ] as const;

@@ -27,6 +27,7 @@ const CHANNELS = [
 ] as const;
 
 const CONFIG = { responsive: true, displaylogo: false, scrollZoom: true };
+const MAX_POINTS_PER_TRACE = 1500;
 
 export class LiveCharts {
   private units!: Units;
@@ -89,6 +90,13 @@ export class LiveCharts {
   async append(samples: Sample[]): Promise<void> {
     if (samples.length === 0) return;
     this.current.push(...samples);
+    // Plotly redraws a whole trace on every update, so a long ride is thinned to
+    // every other point whenever it outgrows the bound: the cost per update stays flat.
+    if (this.current.length > MAX_POINTS_PER_TRACE) {
+      this.current = this.current.filter((_, k) => k % 2 === 1 || k === this.current.length - 1);
+      await this.redraw();
+      return;
+    }
     const xs = samples.map((s) => this.x(s));
     await Plotly.extendTraces(
       this.el,

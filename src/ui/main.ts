@@ -13,6 +13,7 @@ import { SimClient } from '../sim/worker/simClient.ts';
 import { routeToGeoJson, routeToGpx } from '../sim/routeImport/exportRoute.ts';
 import { SERIES_COLUMNS } from '../sim/plantLayout.generated.ts';
 import { seriesToCsv } from '../sim/seriesCsv.ts';
+import { dragElevation } from '../sim/elevation/dragElevation.ts';
 import type { SnapshotEvent, StatusEvent } from '../sim/schedulerProtocol.ts';
 import { controls, readNumber, setStatus, writeControls } from './controlsForm.ts';
 import { DEFAULT_STATE, encodeShare, loadState, saveState, type DashboardState } from './dashboardState.ts';
@@ -128,10 +129,13 @@ async function useCustom(route: Parameters<typeof geoRoad>[0], notes: string[]):
 
 async function importFile(file: File): Promise<void> {
   setStatus(`Importing ${file.name}…`);
+  const t0 = performance.now();
   try {
     const text = await file.text();
     const route = importRoute(text, { fileName: file.name, xml: browserXmlParser() });
     await useCustom(route, [`Imported from ${file.name}.`]);
+    // Read by npm run bench:ui: file chosen → route, profile and plant ready.
+    controls.routeInfo.dataset.importMs = String(performance.now() - t0);
   } catch (e) {
     // The current route stays as it was.
     setStatus((e as Error).message, true);
@@ -373,6 +377,27 @@ controls.gradeWindow.addEventListener('change', () => {
   state = { ...state, grade_window_m: v };
   remember();
   if (road?.geo) void showRoad(geoRoad(road.geo, road.notes.slice(0, 1), v));
+});
+
+const profileEdit = $<HTMLInputElement>('profile-edit');
+profileEdit.addEventListener('change', () => {
+  if (profileEdit.checked && !road?.geo) {
+    profileEdit.checked = false;
+    setStatus('Only a route with map geometry has elevations to edit; draw or import one.', true);
+    return;
+  }
+  profile.enableDrag(profileEdit.checked, (k, elevation_m) => {
+    if (!road?.geo) return;
+    // The route point nearest the dragged profile point moves; its neighbours anchor the change.
+    const xs = road.geo.points.map((p) => p.distance_m);
+    const j = nearestByDistance(xs, road.profile.distance_m[k]);
+    const delta = elevation_m - road.profile.elevation_m[k];
+    const edited = dragElevation(road.geo, xs[Math.max(0, j - 1)], xs[j], xs[Math.min(xs.length - 1, j + 1)], delta);
+    state = { ...state, routeId: 'custom', custom: geoToStored(edited) };
+    controls.route.value = 'custom';
+    remember();
+    void showRoad(geoRoad(edited, road.notes.slice(0, 1), state.grade_window_m));
+  });
 });
 
 renderCompare($('compare'), undefined, undefined, units(), '', '');

@@ -10,6 +10,7 @@ import 'leaflet/dist/leaflet.css';
 import '@geoman-io/leaflet-geoman-free/dist/leaflet-geoman.css';
 
 export const OSM_TILES = 'https://tile.openstreetmap.org/{z}/{x}/{y}.png';
+const MAX_DRAWN_POINTS = 4000;
 const OSM_ATTRIBUTION = '&copy; <a href="https://www.openstreetmap.org/copyright">OpenStreetMap</a> contributors';
 
 export interface LatLon {
@@ -31,6 +32,8 @@ export class MapView {
   private readonly bike: L.CircleMarker;
   private readonly highlight: L.CircleMarker;
   private points: LatLon[] = [];
+  /** Which route points the drawn polyline uses. */
+  private drawnIndex: number[] = [];
 
   constructor(el: HTMLElement, private readonly note: HTMLElement, private readonly cb: MapCallbacks, tileUrl = OSM_TILES) {
     this.map = L.map(el, { center: [41.5, -81.6], zoom: 11, keyboard: true });
@@ -85,7 +88,12 @@ export class MapView {
       return;
     }
     this.setNote('geometry', '');
-    const latlngs = points.map((p) => L.latLng(p.lat_deg, p.lon_deg));
+    // The screen needs no more than a few thousand vertices; the full route stays for positions.
+    const step = Math.max(1, Math.ceil(points.length / MAX_DRAWN_POINTS));
+    this.drawnIndex = [];
+    for (let k = 0; k < points.length; k += step) this.drawnIndex.push(k);
+    if (this.drawnIndex[this.drawnIndex.length - 1] !== points.length - 1) this.drawnIndex.push(points.length - 1);
+    const latlngs = this.drawnIndex.map((k) => L.latLng(points[k].lat_deg, points[k].lon_deg));
     this.route = L.polyline(latlngs, { color: '#0b5cad', weight: 4 }).addTo(this.map);
     this.route.on('mousemove', (e: L.LeafletMouseEvent) => this.cb.onHover(this.nearest(e.latlng)));
     this.route.on('mouseout', () => this.cb.onHover(-1));
@@ -100,10 +108,10 @@ export class MapView {
     this.map.fitBounds(this.route.getBounds(), { padding: [16, 16] });
   }
 
+  /** The route point nearest the pointer, among the drawn ones (a few thousand at most). */
   private nearest(p: L.LatLng): number {
     let best = -1, bestD = Infinity;
-    // A linear scan is fine: hover events are rare next to the thousands of points it checks.
-    for (let k = 0; k < this.points.length; k++) {
+    for (const k of this.drawnIndex) {
       const d = (this.points[k].lat_deg - p.lat) ** 2 + (this.points[k].lon_deg - p.lng) ** 2;
       if (d < bestD) {
         bestD = d;

@@ -35,6 +35,7 @@ export class ProfileView {
       yaxis: { title: { text: `elevation (${u.elevationLabel})` } },
       yaxis2: { title: { text: 'grade (%)' }, overlaying: 'y', side: 'right', zeroline: false },
       shapes: [],
+      dragmode: this.dragOn ? false : 'zoom',
     };
   }
 
@@ -60,6 +61,61 @@ export class ProfileView {
         ? []
         : [{ type: 'line', xref: 'x', yref: 'paper', x0: this.units.distance(distance_m), x1: this.units.distance(distance_m), y0: 0, y1: 1, line: { color: '#c2410c', width: 2 } }];
     await Plotly.relayout(this.el, { shapes });
+  }
+
+  /**
+   * Dragging a point of the elevation trace (the manual elevation fallback): a press
+   * within a few pixels of a point picks it, the release reports its new height in
+   * metres. While editing, Plotly's own drag (zoom) is off.
+   */
+  enableDrag(on: boolean, onDragEnd: (k: number, elevation_m: number) => void): void {
+    this.dragHandler?.();
+    this.dragHandler = undefined;
+    this.dragOn = on;
+    void Plotly.relayout(this.el, { dragmode: on ? false : 'zoom' });
+    if (!on) return;
+    type Axis = { l2p(v: number): number; p2l(px: number): number };
+    const plot = this.el as unknown as { _fullLayout: { xaxis: Axis; yaxis: Axis; _size: { l: number; t: number } } };
+    let picked = -1;
+    const local = (e: MouseEvent) => {
+      const box = this.el.getBoundingClientRect();
+      const size = plot._fullLayout._size;
+      return { px: e.clientX - box.left - size.l, py: e.clientY - box.top - size.t };
+    };
+    const down = (e: MouseEvent) => {
+      const { px, py } = local(e);
+      const { xaxis, yaxis } = plot._fullLayout;
+      let best = 12;
+      picked = -1;
+      this.profile.distance_m.forEach((x, k) => {
+        const d = Math.hypot(xaxis.l2p(this.units.distance(x)) - px, yaxis.l2p(this.units.elevation(this.profile.elevation_m[k])) - py);
+        if (d < best) {
+          best = d;
+          picked = k;
+        }
+      });
+      if (picked >= 0) e.preventDefault();
+    };
+    const up = (e: MouseEvent) => {
+      if (picked < 0) return;
+      const k = picked;
+      picked = -1;
+      const shown = plot._fullLayout.yaxis.p2l(local(e).py);
+      onDragEnd(k, shown / this.units.elevation(1));
+    };
+    this.el.addEventListener('mousedown', down, true);
+    window.addEventListener('mouseup', up);
+    this.dragHandler = () => {
+      this.el.removeEventListener('mousedown', down, true);
+      window.removeEventListener('mouseup', up);
+    };
+  }
+
+  private dragHandler?: () => void;
+  private dragOn = false;
+
+  get points(): Profile {
+    return this.profile;
   }
 
   highlight(k: number): void {

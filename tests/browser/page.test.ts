@@ -96,6 +96,28 @@ describe.runIf(enabled)('the dashboard in Chromium, offline', () => {
     expect(JSON.stringify(exported)).toContain('-81.593');
     const [csv] = await Promise.all([page.waitForEvent('download'), page.getByTestId('export-gpx').click()]);
     expect(readFileSync(await csv.path(), 'utf8')).toContain('<trkpt');
+    // The manual fallback: drag a profile point 40 px up and see that point rise.
+    await page.getByTestId('profile-edit').check();
+    const before = await page.evaluate(() => {
+      const el = document.getElementById('plot-elevation') as unknown as {
+        data: { y: number[] }[];
+        _fullLayout: { xaxis: { l2p(v: number): number }; yaxis: { l2p(v: number): number }; _size: { l: number; t: number } };
+        getBoundingClientRect(): DOMRect;
+        __x?: number[];
+      };
+      const data = el.data[0] as unknown as { x: number[]; y: number[] };
+      const k = Math.floor(data.x.length / 2);
+      const box = el.getBoundingClientRect();
+      const L = el._fullLayout;
+      return { k, y: data.y[k], px: box.left + L._size.l + L.xaxis.l2p(data.x[k]), py: box.top + L._size.t + L.yaxis.l2p(data.y[k]) };
+    });
+    await page.mouse.move(before.px, before.py);
+    await page.mouse.down();
+    await page.mouse.move(before.px, before.py - 40, { steps: 4 });
+    await page.mouse.up();
+    await expect
+      .poll(() => page.evaluate((k) => (document.getElementById('plot-elevation') as unknown as { data: { y: number[] }[] }).data[0].y[k], before.k))
+      .toBeGreaterThan(before.y + 1);
     const bad = await page.evaluate(async () => {
       const input = document.querySelector('[data-testid=route-import]') as HTMLInputElement;
       const dt = new DataTransfer();
@@ -108,6 +130,24 @@ describe.runIf(enabled)('the dashboard in Chromium, offline', () => {
     expect(bad).toMatch(/broken\.gpx/);
     // The imported route is still there.
     expect(await page.locator('#route-info').innerText()).toContain('hill-loop.gpx');
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('imports 200,000 GPX points without freezing the page', async () => {
+    const { page, errors } = await openPage();
+    const pts: string[] = [];
+    for (let k = 0; k < 200_000; k++) {
+      pts.push(`<trkpt lat="${(41.5 + k * 1e-6).toFixed(7)}" lon="${(-81.6 + k * 1e-6).toFixed(7)}"><ele>${(200 + 10 * Math.sin(k / 5000)).toFixed(2)}</ele></trkpt>`);
+    }
+    const gpx = `<?xml version="1.0"?><gpx version="1.1" creator="test" xmlns="http://www.topografix.com/GPX/1/1"><trk><name>Big</name><trkseg>${pts.join('')}</trkseg></trk></gpx>`;
+    await page.getByTestId('route-import').setInputFiles({ name: 'big.gpx', mimeType: 'application/gpx+xml', buffer: Buffer.from(gpx) });
+    await expect.poll(() => page.locator('#route-info').innerText(), { timeout: 20_000 }).toContain('big.gpx');
+    await page.getByText('Ready').first().waitFor({ timeout: 20_000 });
+    // Still responsive: a click is handled at once.
+    const t0 = Date.now();
+    await page.getByTestId('step').click();
+    expect(Date.now() - t0).toBeLessThan(2000);
     expect(errors).toEqual([]);
     await page.close();
   });
