@@ -27,7 +27,7 @@ const CHANNELS = [
 ] as const;
 
 const CONFIG = { responsive: true, displaylogo: false, scrollZoom: true };
-const MAX_POINTS_PER_TRACE = 1500;
+const MAX_POINTS_PER_TRACE = 800;
 
 export class LiveCharts {
   private units!: Units;
