@@ -152,6 +152,39 @@ describe.runIf(enabled)('the dashboard in Chromium, offline', () => {
     await page.close();
   });
 
+  it('draws a route by clicking waypoints, edits it by dragging one, and falls back to flat offline', async () => {
+    const { page, errors } = await openPage();
+    const box = (await page.getByTestId('map').boundingBox())!;
+    const at = (fx: number, fy: number) => ({ x: box.x + box.width * fx, y: box.y + box.height * fy });
+    const routeLength = () =>
+      page.evaluate(() => {
+        const x = (document.getElementById('plot-elevation') as unknown as { data: { x: number[] }[] }).data[0].x;
+        return x[x.length - 1];
+      });
+    // Away from the top-left corner, where Geoman's toolbar and its Finish/Cancel actions sit.
+    await page.locator('.leaflet-pm-icon-polyline').locator('xpath=..').click();
+    for (const [fx, fy] of [[0.5, 0.6], [0.7, 0.5], [0.8, 0.8], [0.8, 0.8]]) {
+      const p = at(fx, fy);
+      await page.mouse.move(p.x, p.y, { steps: 3 });
+      await page.mouse.down();
+      await page.mouse.up();
+    }
+    await expect.poll(() => page.locator('#route-info').innerText(), { timeout: 20_000 }).toContain('Drawn route');
+    expect(await page.locator('#route-info').innerText()).toMatch(/taken as flat/);
+    expect(await page.getByTestId('route-select').inputValue()).toBe('custom');
+    const drawn = await routeLength();
+    // Edit mode: drag the last waypoint further out; the route gets longer.
+    await page.locator('.leaflet-pm-icon-edit').locator('xpath=..').click();
+    const end = at(0.8, 0.8);
+    await page.mouse.move(end.x, end.y, { steps: 3 });
+    await page.mouse.down();
+    await page.mouse.move(end.x + 40, end.y + 30, { steps: 6 });
+    await page.mouse.up();
+    await expect.poll(routeLength, { timeout: 20_000 }).toBeGreaterThan(drawn * 1.05);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
   it('keeps the settings across a reload', async () => {
     const context = await browser.newContext();
     const page = await context.newPage();
