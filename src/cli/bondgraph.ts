@@ -1,0 +1,74 @@
+/**
+ * npm run bondgraph -- derive FILE [--json]: causality (SCAP, §3.4) and state equations of a bond
+ * graph file. --json prints one object (states, derivativeCausality, algebraicLoops, conflicts, log,
+ * A, B, C, D, inputs, outputs, …) for scripts; without it a readable report. Exit codes: 0 derived,
+ * 1 the graph is well formed but has causal conflicts (no equations exist), 2 a bad file or usage.
+ */
+import { readFileSync } from 'node:fs';
+import { analyseBondGraph, BondGraphError } from '../sim/bondgraph/index.ts';
+
+const USAGE = 'usage: npm run bondgraph -- derive FILE [--json]';
+
+function fail(message: string): never {
+  process.stderr.write(`${message}\n`);
+  process.exit(2);
+}
+
+const args = process.argv.slice(2);
+const json = args.includes('--json');
+const positional = args.filter((a) => a !== '--json');
+const unknown = positional.find((a) => a.startsWith('--'));
+if (unknown) fail(`unknown option ${unknown}\n${USAGE}`);
+if (positional[0] !== 'derive' || positional.length !== 2) fail(USAGE);
+const file = positional[1];
+
+let text: string;
+try {
+  text = readFileSync(file, 'utf8');
+} catch (e) {
+  fail(`${file}: cannot read (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
+}
+
+try {
+  const { graph, causality, stateSpace } = analyseBondGraph(text, file);
+  const out = {
+    file,
+    name: graph.name,
+    states: stateSpace?.states ?? [],
+    stateElements: stateSpace?.stateElements ?? [],
+    derivativeCausality: causality.derivativeCausality,
+    algebraicLoops: causality.algebraicLoops,
+    conflicts: causality.conflicts,
+    log: causality.log,
+    causalStrokes: causality.bonds.map((b) => ({ bond: b.number, strokeAt: b.strokeAt })),
+    inputs: stateSpace?.inputs ?? [],
+    inputElements: stateSpace?.inputElements ?? [],
+    outputs: stateSpace?.outputs ?? [],
+    A: stateSpace?.A ?? null,
+    B: stateSpace?.B ?? null,
+    C: stateSpace?.C ?? null,
+    D: stateSpace?.D ?? null,
+    effectiveInertia: stateSpace?.effectiveInertia ?? null,
+    stateEquations: stateSpace?.stateEquations ?? [],
+    equations: stateSpace?.equations ?? [],
+  };
+  if (json) {
+    process.stdout.write(`${JSON.stringify(out, null, 2)}\n`);
+  } else {
+    const lines = [`${graph.name} (${file})`, '', 'Causality (SCAP, thesis §3.4):'];
+    for (const s of causality.log) lines.push(`  [${s.step}] bond ${s.bond}, ${s.element}: ${s.explanation}`);
+    lines.push('', `States: ${out.states.join(', ') || 'none'}`);
+    lines.push(`Derivative causality: ${out.derivativeCausality.join(', ') || 'none'}`);
+    lines.push(`Algebraic loops: ${out.algebraicLoops.map((l) => l.element).join(', ') || 'none'}`);
+    for (const c of out.conflicts) lines.push(`Conflict at ${c.element}: ${c.explanation}`);
+    if (stateSpace) {
+      lines.push(`Inputs: ${out.inputs.join(', ')}   Outputs: ${out.outputs.join(', ')}`, '', ...stateSpace.stateEquations);
+      lines.push('', 'Equations used:', ...stateSpace.equations.map((e) => `  ${e}`));
+    }
+    process.stdout.write(`${lines.join('\n')}\n`);
+  }
+  process.exit(causality.conflicts.length > 0 ? 1 : 0);
+} catch (e) {
+  if (e instanceof BondGraphError) fail(e.message);
+  throw e;
+}

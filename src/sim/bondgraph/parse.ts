@@ -1,0 +1,173 @@
+/**
+ * parseBondGraph: checks a graph file's structure before anything uses it — element types,
+ * unique ids and bond numbers, bonds that end on known elements, and the number of bonds each
+ * element type allows — so that causality assignment and derivation can assume a well-formed
+ * graph. Every problem is a BondGraphError naming the element or bond; nothing else is thrown.
+ */
+import { BondGraphError } from './errors.ts';
+import {
+  ELEMENT_TYPES,
+  JUNCTIONS,
+  ONE_PORTS,
+  REQUIRED_PARAMETER,
+  TWO_PORTS,
+  type Bond,
+  type BondElement,
+  type BondGraph,
+  type ElementType,
+} from './types.ts';
+
+function isObject(v: unknown): v is Record<string, unknown> {
+  return typeof v === 'object' && v !== null && !Array.isArray(v);
+}
+
+function finite(v: unknown): v is number {
+  return typeof v === 'number' && Number.isFinite(v);
+}
+
+function parseElement(raw: unknown, k: number, where: string): BondElement {
+  if (!isObject(raw)) throw new BondGraphError(`${where}: elements[${k}] must be an object`);
+  const id = raw.id;
+  if (typeof id !== 'string' || id.length === 0) {
+    throw new BondGraphError(`${where}: elements[${k}] needs a non-empty string "id"`);
+  }
+  const type = raw.type;
+  if (typeof type !== 'string' || !ELEMENT_TYPES.includes(type as ElementType)) {
+    throw new BondGraphError(
+      `${where}: element ${id} has unknown type ${JSON.stringify(type)} (known: ${ELEMENT_TYPES.join(', ')})`,
+      id,
+    );
+  }
+  const parameters: Record<string, number> = {};
+  if (raw.parameters !== undefined) {
+    if (!isObject(raw.parameters)) throw new BondGraphError(`${where}: element ${id}: "parameters" must be an object`, id);
+    for (const [key, value] of Object.entries(raw.parameters)) {
+      if (!finite(value)) {
+        throw new BondGraphError(`${where}: element ${id}: parameter "${key}" must be a finite number`, id);
+      }
+      parameters[key] = value;
+    }
+  }
+  const need = REQUIRED_PARAMETER[type as ElementType];
+  if (need !== undefined) {
+    const value = parameters[need];
+    if (value === undefined) throw new BondGraphError(`${where}: element ${id} (${type}) needs parameter "${need}"`, id);
+    // A zero storage or modulus makes the constitutive law degenerate; a negative R or storage
+    // would create energy, which is never a modelling choice here.
+    const twoPort = type === 'TF' || type === 'MTF' || type === 'GY';
+    const bad = twoPort ? value === 0 : type === 'R' ? value < 0 : value <= 0;
+    if (bad) throw new BondGraphError(`${where}: element ${id}: parameter "${need}" = ${value} is out of range`, id);
+  }
+  const pos = raw.position;
+  if (!isObject(pos) || !finite(pos.x) || !finite(pos.y)) {
+    throw new BondGraphError(`${where}: element ${id} needs "position": {"x": number, "y": number}`, id);
+  }
+  const element: BondElement = { id, type: type as ElementType, parameters, position: { x: pos.x, y: pos.y } };
+  if (raw.label !== undefined) {
+    if (typeof raw.label !== 'string') throw new BondGraphError(`${where}: element ${id}: "label" must be a string`, id);
+    element.label = raw.label;
+  }
+  return element;
+}
+
+function parseBond(raw: unknown, k: number, where: string): Bond {
+  if (!isObject(raw)) throw new BondGraphError(`${where}: bonds[${k}] must be an object`);
+  const n = raw.number;
+  if (!Number.isInteger(n) || (n as number) < 1) {
+    throw new BondGraphError(`${where}: bonds[${k}] needs a positive integer "number"`);
+  }
+  const from = raw.from;
+  const to = raw.to;
+  if (typeof from !== 'string' || typeof to !== 'string') {
+    throw new BondGraphError(`${where}: bond ${n} needs string "from" and "to" element ids`, `bond ${n}`);
+  }
+  if (from === to) throw new BondGraphError(`${where}: bond ${n} starts and ends on element ${from}`, `bond ${n}`);
+  return { number: n as number, from, to };
+}
+
+export function parseBondGraph(json: unknown, fileName: string): BondGraph {
+  let doc: unknown = json;
+  if (typeof json === 'string') {
+    try {
+      doc = JSON.parse(json);
+    } catch (e) {
+      throw new BondGraphError(`${fileName}: not valid JSON (${(e as Error).message})`);
+    }
+  }
+  if (!isObject(doc)) throw new BondGraphError(`${fileName}: a bond graph must be a JSON object`);
+  if (doc.format !== undefined && doc.format !== 'ebike-bondgraph/1') {
+    throw new BondGraphError(`${fileName}: unknown format ${JSON.stringify(doc.format)} (expected "ebike-bondgraph/1")`);
+  }
+  if (!Array.isArray(doc.elements)) throw new BondGraphError(`${fileName}: "elements" must be an array`);
+  if (!Array.isArray(doc.bonds)) throw new BondGraphError(`${fileName}: "bonds" must be an array`);
+
+  const elements = doc.elements.map((e, k) => parseElement(e, k, fileName));
+  const byId = new Map<string, BondElement>();
+  for (const e of elements) {
+    if (byId.has(e.id)) throw new BondGraphError(`${fileName}: duplicate element id ${e.id}`, e.id);
+    byId.set(e.id, e);
+  }
+
+  const bonds = doc.bonds.map((b, k) => parseBond(b, k, fileName));
+  const numbers = new Set<number>();
+  const bondsOf = new Map<string, Bond[]>(elements.map((e) => [e.id, []]));
+  for (const b of bonds) {
+    if (numbers.has(b.number)) throw new BondGraphError(`${fileName}: duplicate bond number ${b.number}`, `bond ${b.number}`);
+    numbers.add(b.number);
+    for (const end of [b.from, b.to]) {
+      const list = bondsOf.get(end);
+      if (!list) {
+        throw new BondGraphError(`${fileName}: bond ${b.number} is dangling: no element with id ${end}`, `bond ${b.number}`);
+      }
+      list.push(b);
+    }
+  }
+
+  for (const e of elements) {
+    const list = bondsOf.get(e.id)!;
+    if (ONE_PORTS.includes(e.type) && list.length !== 1) {
+      throw new BondGraphError(`${fileName}: ${e.type} element ${e.id} has ${list.length} bonds; a one-port needs exactly one`, e.id);
+    }
+    if (TWO_PORTS.includes(e.type)) {
+      const ins = list.filter((b) => b.to === e.id).length;
+      if (list.length !== 2 || ins !== 1) {
+        throw new BondGraphError(
+          `${fileName}: ${e.type} element ${e.id} has ${list.length} bonds (${ins} in); a two-port needs one bond in and one out, ` +
+            'because its modulus is defined along the power direction',
+          e.id,
+        );
+      }
+    }
+    if (JUNCTIONS.includes(e.type) && list.length < 2) {
+      throw new BondGraphError(`${fileName}: ${e.type}-junction ${e.id} has ${list.length} bond(s); a junction needs at least two`, e.id);
+    }
+  }
+
+  let outputs: string[] | undefined;
+  if (doc.outputs !== undefined) {
+    if (!Array.isArray(doc.outputs) || !doc.outputs.every((o) => typeof o === 'string')) {
+      throw new BondGraphError(`${fileName}: "outputs" must be an array of names like "f7" or "q16"`);
+    }
+    outputs = doc.outputs as string[];
+    for (const o of outputs) {
+      const m = /^([efpq])(\d+)$/.exec(o);
+      if (!m || !numbers.has(Number(m[2]))) {
+        throw new BondGraphError(`${fileName}: output ${JSON.stringify(o)} does not name a bond's e/f or a storage's p/q`, o);
+      }
+      if (m[1] === 'p' || m[1] === 'q') {
+        const b = bonds.find((x) => x.number === Number(m[2]))!;
+        const storage = [b.from, b.to].map((id) => byId.get(id)!).find((el) => el.type === (m[1] === 'p' ? 'I' : 'C'));
+        if (!storage) throw new BondGraphError(`${fileName}: output ${o}: bond ${m[2]} has no ${m[1] === 'p' ? 'I' : 'C'} element`, o);
+      }
+    }
+  }
+
+  return {
+    fileName,
+    name: typeof doc.name === 'string' ? doc.name : fileName,
+    notes: typeof doc.notes === 'string' ? doc.notes : '',
+    elements,
+    bonds,
+    outputs,
+  };
+}
