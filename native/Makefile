@@ -7,7 +7,10 @@ B := build
 CORE := plant.c
 HDRS := plant.h detmath.h
 
-all: $(B)/plant_host $(B)/test_plant $(B)/bench_plant
+FW := firmware.c actuator.c
+FW_HDRS := firmware.h actuator.h
+
+all: $(B)/plant_host $(B)/test_plant $(B)/bench_plant $(B)/test_firmware
 
 $(B):
 	mkdir -p $(B)
@@ -18,11 +21,16 @@ $(B)/plant_host: host/plant_host.c $(CORE) $(HDRS) | $(B)
 $(B)/test_plant: ../tests/native/test_plant.c $(CORE) $(HDRS) | $(B)
 	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -I. -o $@ ../tests/native/test_plant.c $(CORE) -lm
 
+# The PIC firmware logic and the CVT actuator it positions, closed loop.
+$(B)/test_firmware: ../tests/native/test_firmware.c $(FW) $(FW_HDRS) | $(B)
+	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -I. -o $@ ../tests/native/test_firmware.c $(FW) -lm
+
 $(B)/bench_plant: host/bench_plant.c $(CORE) $(HDRS) | $(B)
 	$(CC) $(CFLAGS) -o $@ host/bench_plant.c $(CORE) -lm
 
-test: $(B)/test_plant $(B)/plant_host
+test: $(B)/test_plant $(B)/plant_host $(B)/test_firmware
 	./$(B)/test_plant
+	./$(B)/test_firmware
 
 bench: $(B)/bench_plant
 
