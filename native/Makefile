@@ -9,8 +9,10 @@ HDRS := plant.h detmath.h
 
 FW := firmware.c actuator.c
 FW_HDRS := firmware.h actuator.h
+LOOP := actuatorLoop.c $(FW)
+LOOP_HDRS := actuatorLoop.h $(FW_HDRS)
 
-all: $(B)/plant_host $(B)/test_plant $(B)/bench_plant $(B)/test_firmware
+all: $(B)/plant_host $(B)/test_plant $(B)/bench_plant $(B)/test_firmware $(B)/test_actuator_loop $(B)/loop_host
 
 $(B):
 	mkdir -p $(B)
@@ -25,12 +27,20 @@ $(B)/test_plant: ../tests/native/test_plant.c $(CORE) $(HDRS) | $(B)
 $(B)/test_firmware: ../tests/native/test_firmware.c $(FW) $(FW_HDRS) | $(B)
 	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -I. -o $@ ../tests/native/test_firmware.c $(FW) -lm
 
+# The same closed loop as a library (actuatorLoop.c), shared with the wasm build.
+$(B)/test_actuator_loop: ../tests/native/test_actuator_loop.c $(LOOP) $(LOOP_HDRS) | $(B)
+	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -I. -o $@ ../tests/native/test_actuator_loop.c $(LOOP) -lm
+
+$(B)/loop_host: host/loop_host.c $(LOOP) $(LOOP_HDRS) | $(B)
+	$(CC) $(CFLAGS) -o $@ host/loop_host.c $(LOOP) -lm
+
 $(B)/bench_plant: host/bench_plant.c $(CORE) $(HDRS) | $(B)
 	$(CC) $(CFLAGS) -o $@ host/bench_plant.c $(CORE) -lm
 
-test: $(B)/test_plant $(B)/plant_host $(B)/test_firmware
+test: $(B)/test_plant $(B)/plant_host $(B)/test_firmware $(B)/test_actuator_loop $(B)/loop_host
 	./$(B)/test_plant
 	./$(B)/test_firmware
+	./$(B)/test_actuator_loop
 
 bench: $(B)/bench_plant
 

@@ -7,7 +7,12 @@ here="$(cd "$(dirname "$0")" && pwd)"
 out="${1:-$here/../public/wasm/ebike.wasm}"
 export NODE_PATH="${NODE_PATH:-/usr/share/nodejs}"
 command -v emcc >/dev/null || { echo "emcc not found: apt-get install -y emscripten node-acorn" >&2; exit 1; }
-exports=$(sed -n 's/^[a-z ]*\*\? *\(plant_[a-z_]*\)(.*/_\1/p' "$here/plant.h" | sort -u | paste -sd, -)
+# Every function a header declares under its prefix is exported: header:prefix pairs.
+# firmware.c and actuator.c are linked for actuatorLoop.c; their own API stays internal.
+export_headers="plant.h:plant_ actuatorLoop.h:loop_"
+exports=$(for hp in $export_headers; do
+  sed -n "s/^[a-z0-9_ ]*\*\? *\(${hp#*:}[a-z0-9_]*\)(.*/_\1/p" "$here/${hp%%:*}"
+done | sort -u | paste -sd, -)
 cd "$here"
 # Speed (wasm fixed-step was 0.7× native): -O3 unrolls dp_step's stage loops, which
 # lets clang drop the stage states the inlined rhs never reads (natively gcc -O2
@@ -17,4 +22,4 @@ cd "$here"
 emcc -O3 -fno-builtin-memcpy -std=c11 -ffp-contract=off -Wall -Wextra -Werror \
   --no-entry -sSTANDALONE_WASM -sALLOW_MEMORY_GROWTH=1 -sINITIAL_MEMORY=1MB -sTOTAL_STACK=64KB \
   -sEXPORTED_FUNCTIONS="[_malloc,_free,${exports}]" \
-  -o "$out" plant.c
+  -o "$out" plant.c actuatorLoop.c firmware.c actuator.c

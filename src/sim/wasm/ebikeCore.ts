@@ -4,7 +4,7 @@
  * the same in Node, a Worker and the page.
  */
 
-/** The C functions the module exports (see native/plant.h). Pointers are numbers. */
+/** The C functions the module exports (see native/plant.h and native/actuatorLoop.h). Pointers are numbers. */
 export interface EbikeExports {
   memory: WebAssembly.Memory;
   _initialize(): void;
@@ -36,6 +36,26 @@ export interface EbikeExports {
   plant_setting_max(id: number): number;
   plant_output_count(): number;
   plant_output_name(id: number): number;
+  loop_check(configPtr: number): number;
+  loop_step_response(configPtr: number, seriesPtr: number, cap: number, resultPtr: number): number;
+  loop_run(
+    kp: number,
+    kiMilli: number,
+    kd: number,
+    sumEMax: number,
+    quirks: number,
+    adcBits: number,
+    fromAdc: number,
+    toAdc: number,
+    duration_s: number,
+    seriesPtr: number,
+    cap: number,
+    resultPtr: number,
+  ): number;
+  loop_rows_for(duration_s: number): number;
+  loop_ncols(): number;
+  loop_col_name(col: number): number;
+  loop_control_period_s(): number;
 }
 
 const decoder = new TextDecoder();
