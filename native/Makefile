@@ -6,6 +6,7 @@ CFLAGS ?= -O2 -std=c11 -Wall -Wextra -Werror -ffp-contract=off
 B := build
 CORE := plant.c
 HDRS := plant.h detmath.h
+CHECK_H := ../tests/native/check.h
 
 FW := firmware.c actuator.c
 FW_HDRS := firmware.h actuator.h
@@ -20,15 +21,15 @@ $(B):
 $(B)/plant_host: host/plant_host.c $(CORE) $(HDRS) | $(B)
 	$(CC) $(CFLAGS) -o $@ host/plant_host.c $(CORE) -lm
 
-$(B)/test_plant: ../tests/native/test_plant.c $(CORE) $(HDRS) | $(B)
+$(B)/test_plant: ../tests/native/test_plant.c $(CORE) $(HDRS) $(CHECK_H) | $(B)
 	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -I. -o $@ ../tests/native/test_plant.c $(CORE) -lm
 
 # The PIC firmware logic and the CVT actuator it positions, closed loop.
-$(B)/test_firmware: ../tests/native/test_firmware.c $(FW) $(FW_HDRS) | $(B)
+$(B)/test_firmware: ../tests/native/test_firmware.c $(FW) $(FW_HDRS) $(CHECK_H) | $(B)
 	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -I. -o $@ ../tests/native/test_firmware.c $(FW) -lm
 
 # The same closed loop as a library (actuatorLoop.c), shared with the wasm build.
-$(B)/test_actuator_loop: ../tests/native/test_actuator_loop.c $(LOOP) $(LOOP_HDRS) | $(B)
+$(B)/test_actuator_loop: ../tests/native/test_actuator_loop.c $(LOOP) $(LOOP_HDRS) $(CHECK_H) | $(B)
 	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -I. -o $@ ../tests/native/test_actuator_loop.c $(LOOP) -lm
 
 $(B)/loop_host: host/loop_host.c $(LOOP) $(LOOP_HDRS) | $(B)

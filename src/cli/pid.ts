@@ -4,7 +4,7 @@
  */
 import { writeFileSync } from 'node:fs';
 import { parsePidArgs, PID_USAGE } from './pidArgs.ts';
-import { UsageError } from './simArgs.ts';
+import { UsageError } from './cliArgs.ts';
 import { ActuatorLoop, loopSeriesToCsv } from '../sim/actuatorLoop.ts';
 import { loadEbikeNode } from '../sim/node/loadWasm.ts';
 

@@ -2,9 +2,8 @@
  * The pid CLI's options, turned into a step-response config. Pure: no I/O, so
  * every refusal message can be tested directly.
  */
-import { parseArgs } from 'node:util';
 import { checkStepConfig, DEFAULT_DURATION_S, LoopInputError, type AdcBits, type StepConfig } from '../sim/actuatorLoop.ts';
-import { UsageError } from './simArgs.ts';
+import { parseNumber, parseStrictArgs, UsageError } from './cliArgs.ts';
 
 export const PID_USAGE = `usage: npm run --silent pid -- [--kp KP] [--ki KI] [--kd KD] [options]
 
@@ -51,30 +50,11 @@ const OPTION_OF: Record<keyof StepConfig, string> = {
   quirks: 'quirks',
 };
 
-function number(option: string, text: string | undefined, fallback: number): number {
-  if (text === undefined) return fallback;
-  const value = text.trim() === '' ? NaN : Number(text);
-  if (!Number.isFinite(value)) throw new UsageError(`--${option}: "${text}" is not a finite number`);
-  return value;
-}
+const number = (option: string, text: string | undefined, fallback: number): number =>
+  text === undefined ? fallback : parseNumber(option, text);
 
 export function parsePidArgs(argv: string[]): PidArgs | 'help' {
-  // "--kd -4" should reach the checks, not read as an option named "-4".
-  const joined: string[] = [];
-  for (let i = 0; i < argv.length; i++) {
-    const next = argv[i + 1];
-    const opt = argv[i].slice(2) as keyof typeof OPTIONS;
-    if (argv[i].startsWith('--') && OPTIONS[opt]?.type === 'string' && next !== undefined && /^-[\d.]|^-Inf/.test(next)) {
-      joined.push(`${argv[i]}=${next}`);
-      i++;
-    } else joined.push(argv[i]);
-  }
-  let parsed;
-  try {
-    parsed = parseArgs({ args: joined, options: OPTIONS, strict: true, allowPositionals: false });
-  } catch (e) {
-    throw new UsageError((e as Error).message);
-  }
+  const parsed = parseStrictArgs(argv, OPTIONS);
   const v = parsed.values;
   if (v.help) return 'help';
   if (v['adc-bits'] !== undefined && v['adc-bits'] !== '8' && v['adc-bits'] !== '10') {

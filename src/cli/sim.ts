@@ -3,7 +3,8 @@
  * Exit codes: 0 done, 2 bad input (the message names the option or field), 1 failure.
  */
 import { writeFileSync } from 'node:fs';
-import { parseSimArgs, USAGE, UsageError } from './simArgs.ts';
+import { UsageError } from './cliArgs.ts';
+import { parseSimArgs, USAGE } from './simArgs.ts';
 import { parseGradeCsv } from '../sim/gradeCsv.ts';
 import { loadEbikeNode } from '../sim/node/loadWasm.ts';
 import { loadLibraryRoute, readRoadFile, readRouteFile } from '../sim/node/routeFiles.ts';

@@ -2,13 +2,10 @@
  * The sim CLI's options, turned into plant settings and run options. Pure: no
  * I/O, so the tests can check every refusal message directly.
  */
-import { parseArgs } from 'node:util';
+import { parseNumber, parseStrictArgs, UsageError } from './cliArgs.ts';
 import { DRIVE_MODES, MODEL_VARIANTS, settingInfo, type SettingName, type Settings } from '../sim/plant.ts';
 import type { Integrator } from '../sim/run.ts';
 
-export class UsageError extends Error {
-  override name = 'UsageError';
-}
 
 export const USAGE = `usage: npm run --silent sim -- --scenario ID [options]
        npm run --silent sim -- --list [--json]
@@ -74,11 +71,7 @@ const OPTIONS = {
   'grade-csv': { type: 'string' },
 } as const;
 
-function number(option: string, text: string): number {
-  const value = text.trim() === '' ? NaN : Number(text);
-  if (!Number.isFinite(value)) throw new UsageError(`--${option}: "${text}" is not a finite number`);
-  return value;
-}
+const number = parseNumber;
 
 /** A value for a plant setting, checked against the range compiled into the plant. */
 function setting(option: string, name: SettingName, value: number): number {
@@ -99,22 +92,7 @@ function choice<T extends string>(option: string, text: string, choices: readonl
 export const GRAVITY_MPS2 = settingInfo('gravity_mps2').default;
 
 export function parseSimArgs(argv: string[]): SimArgs | 'help' {
-  // "--gear -1" should reach the range check, not read as an option named "-1".
-  const joined: string[] = [];
-  for (let i = 0; i < argv.length; i++) {
-    const next = argv[i + 1];
-    const opt = argv[i].slice(2) as keyof typeof OPTIONS;
-    if (argv[i].startsWith('--') && OPTIONS[opt]?.type === 'string' && next !== undefined && /^-[\d.]|^-Inf/.test(next)) {
-      joined.push(`${argv[i]}=${next}`);
-      i++;
-    } else joined.push(argv[i]);
-  }
-  let parsed;
-  try {
-    parsed = parseArgs({ args: joined, options: OPTIONS, strict: true, allowPositionals: false });
-  } catch (e) {
-    throw new UsageError((e as Error).message);
-  }
+  const parsed = parseStrictArgs(argv, OPTIONS);
   const v = parsed.values;
   if (v.help) return 'help';
   const o: Settings = {};

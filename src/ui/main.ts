@@ -29,6 +29,8 @@ const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as 
 
 let state: DashboardState = loadState(location.hash);
 let road: RideRoad | undefined;
+/** road.geometry's distances, once per route: hover handlers search them on every pointer move. */
+let geometryDistance_m = new Float64Array(0);
 let integrator: 'fixed' | 'adaptive' = 'fixed';
 let latest: RunSummary | undefined;
 let kept: { summary: RunSummary; label: string } | undefined;
@@ -46,7 +48,7 @@ const map = new MapView($('map'), $('map-note'), {
 }, new URLSearchParams(location.search).get('tiles') ?? undefined);
 const profile = new ProfileView($('plot-elevation'), units(), (k) => {
   if (!road || k < 0 || road.geometry.length === 0) return map.showHighlight(-1);
-  map.showHighlight(nearestByDistance(road.geometry.map((g) => g.distance_m), road.profile.distance_m[k]));
+  map.showHighlight(nearestByDistance(geometryDistance_m, road.profile.distance_m[k]));
 });
 
 const client = new SimClient({ onSnapshot, onStatus, onError: (e) => setStatus(`${e.field ? `${e.field}: ` : ''}${e.message}`, true) });
@@ -85,6 +87,7 @@ function remember(): void {
 
 async function showRoad(next: RideRoad): Promise<void> {
   road = next;
+  geometryDistance_m = Float64Array.from(next.geometry, (g) => g.distance_m);
   controls.routeInfo.textContent = [next.name, ...next.notes].join(' · ');
   map.setRoute(next.geometry);
   await profile.show(next.profile, units());

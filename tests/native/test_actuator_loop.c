@@ -11,19 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-static int passed, failed;
-
-#define CHECK(cond, ...)                                                                                               \
-  do {                                                                                                                 \
-    if (cond) {                                                                                                        \
-      ++passed;                                                                                                        \
-    } else {                                                                                                           \
-      ++failed;                                                                                                        \
-      printf("FAIL %s:%d: ", __FILE__, __LINE__);                                                                      \
-      printf(__VA_ARGS__);                                                                                             \
-      printf("\n");                                                                                                    \
-    }                                                                                                                  \
-  } while (0)
+#include "check.h"
 
 /* test_firmware.c's step_response, copied verbatim in effect: the reference the
  * library must reproduce exactly (it is static there, so it cannot be linked). */
@@ -113,6 +101,5 @@ static void test_flat_entry_and_refusals(void) {
 int main(void) {
   test_thesis_steps();
   test_flat_entry_and_refusals();
-  printf("native actuator loop: %d passed, %d failed\n", passed, failed);
-  return failed ? 1 : 0;
+  return check_summary("native actuator loop");
 }

@@ -11,19 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-static int passed, failed;
-
-#define CHECK(cond, ...)                                                                                               \
-  do {                                                                                                                 \
-    if (cond) {                                                                                                        \
-      ++passed;                                                                                                        \
-    } else {                                                                                                           \
-      ++failed;                                                                                                        \
-      printf("FAIL %s:%d: ", __FILE__, __LINE__);                                                                      \
-      printf(__VA_ARGS__);                                                                                             \
-      printf("\n");                                                                                                    \
-    }                                                                                                                  \
-  } while (0)
+#include "check.h"
 
 static const fw_gains G_P1 = {1, 0, 0, FW_SUME_MAX_DEFAULT};
 
@@ -437,6 +425,5 @@ int main(void) {
   test_independent();
   test_actuator();
   test_step_responses();
-  printf("native firmware: %d passed, %d failed\n", passed, failed);
-  return failed ? 1 : 0;
+  return check_summary("native firmware");
 }

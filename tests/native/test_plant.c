@@ -9,19 +9,7 @@
 #include <stdio.h>
 #include <string.h>
 
-static int passed, failed;
-
-#define CHECK(cond, ...)                                                                                               \
-  do {                                                                                                                 \
-    if (cond) {                                                                                                        \
-      ++passed;                                                                                                        \
-    } else {                                                                                                           \
-      ++failed;                                                                                                        \
-      printf("FAIL %s:%d: ", __FILE__, __LINE__);                                                                      \
-      printf(__VA_ARGS__);                                                                                             \
-      printf("\n");                                                                                                    \
-    }                                                                                                                  \
-  } while (0)
+#include "check.h"
 
 static double rel(double a, double b) { return fabs(a - b) / fmax(fabs(b), 1e-300); }
 static const double MILE = 1609.344;
@@ -323,6 +311,5 @@ int main(void) {
   test_fixed_matches_adaptive();
   test_many_short_segments();
   test_bad_input();
-  printf("native plant: %d passed, %d failed\n", passed, failed);
-  return failed ? 1 : 0;
+  return check_summary("native plant");
 }

@@ -1,0 +1,36 @@
+/**
+ * What every CLI here shares: strict option parsing (node:util) where a negative
+ * number is a value, not an option, and number parsing whose refusal names the
+ * option. A UsageError means exit code 2.
+ */
+import { parseArgs, type ParseArgsConfig } from 'node:util';
+
+export class UsageError extends Error {
+  override name = 'UsageError';
+}
+
+type Options = NonNullable<ParseArgsConfig['options']>;
+
+export function parseStrictArgs<T extends Options>(argv: string[], options: T) {
+  // "--gear -1" should reach the range check, not read as an option named "-1".
+  const joined: string[] = [];
+  for (let i = 0; i < argv.length; i++) {
+    const next = argv[i + 1];
+    const opt = options[argv[i].slice(2)];
+    if (argv[i].startsWith('--') && opt?.type === 'string' && next !== undefined && /^-[\d.]|^-Inf/.test(next)) {
+      joined.push(`${argv[i]}=${next}`);
+      i++;
+    } else joined.push(argv[i]);
+  }
+  try {
+    return parseArgs({ args: joined, options, strict: true, allowPositionals: false });
+  } catch (e) {
+    throw new UsageError((e as Error).message);
+  }
+}
+
+export function parseNumber(option: string, text: string): number {
+  const value = text.trim() === '' ? NaN : Number(text);
+  if (!Number.isFinite(value)) throw new UsageError(`--${option}: "${text}" is not a finite number`);
+  return value;
+}
