@@ -23,6 +23,8 @@ import { ProfileView } from './profileView.ts';
 import { renderCompare, renderSummary } from './summaryView.ts';
 import { UNITS } from './unitSystem.ts';
 import { geoRoad, geoToStored, libraryRoad, storedToGeo, withElevation, type RideRoad } from './routeSource.ts';
+import { publishSnapshot, publishStatus } from './snapshotBus.ts';
+// panel imports: one line per panel (board, bond graph)
 
 const GRAVITY_MPS2 = 9.81;
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
@@ -231,6 +233,7 @@ function onSnapshot(snap: SnapshotEvent): void {
   flushCharts(x, snap.restart || ended || whole, !whole);
   showReadouts(snap.outputs);
   map.showBike(bikeAt(x));
+  publishSnapshot(snap);
   const now = performance.now();
   if (now - lastSummaryPaint_ms > 250 || ended) {
     lastSummaryPaint_ms = now;
@@ -246,6 +249,7 @@ function onStatus(s: StatusEvent): void {
   else if (s.playing) setStatus(`Riding at ${s.warp}× …`);
   else if (s.time_s > 0) setStatus(`Paused at ${(s.time_s / 60).toFixed(1)} min.`);
   if (latest) renderSummary($('summary'), latest, units());
+  publishStatus(s);
 }
 
 /** A mid-ride input: validated here for the message, by the plant for the truth. */
@@ -404,4 +408,5 @@ profileEdit.addEventListener('change', () => {
 });
 
 renderCompare($('compare'), undefined, undefined, units(), '', '');
+// panel mounts: one line per panel (board, bond graph)
 void selectRoute();
