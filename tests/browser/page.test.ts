@@ -3,47 +3,28 @@
  * request off localhost refused, as on a machine without network. Skipped where
  * Chromium is missing, except under CI, which installs it.
  */
-import { existsSync, readFileSync } from 'node:fs';
-import type { AddressInfo } from 'node:net';
+import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
-import { chromium, type Browser, type Page } from 'playwright-core';
-import { createServer, type ViteDevServer } from 'vite';
+import type { Browser, Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { runScenarioById } from '../helpers.ts';
+import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from './harness.ts';
 
-const CHROMIUM = '/usr/bin/chromium';
-const root = fileURLToPath(new URL('../..', import.meta.url));
-const enabled = existsSync(CHROMIUM) || !!process.env.CI;
-
-describe.runIf(enabled)('the dashboard in Chromium, offline', () => {
-  let server: ViteDevServer;
+describe.runIf(browserTestsEnabled)('the dashboard in Chromium, offline', () => {
+  let harness: BrowserHarness;
   let browser: Browser;
   let base: string;
 
   beforeAll(async () => {
-    server = await createServer({ root, logLevel: 'error', server: { host: '127.0.0.1', port: 0, hmr: false } });
-    await server.listen();
-    base = `http://127.0.0.1:${(server.httpServer!.address() as AddressInfo).port}`;
-    browser = await chromium.launch({
-      executablePath: CHROMIUM,
-      args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
-    });
+    harness = await startBrowserHarness();
+    browser = harness.browser;
+    base = harness.base;
   });
   afterAll(async () => {
-    await browser?.close();
-    await server?.close();
+    await harness?.close();
   });
 
-  /** A fresh page with no network beyond the app's own server. */
-  async function openPage(context = browser): Promise<{ page: Page; errors: string[] }> {
-    const page = await context.newPage({ viewport: { width: 1300, height: 1400 } });
-    const errors: string[] = [];
-    page.on('pageerror', (e) => errors.push(e.message));
-    await page.route('**/*', (route) => (route.request().url().startsWith(base) ? route.continue() : route.abort()));
-    await page.goto(base);
-    await page.getByText('Ready').first().waitFor({ timeout: 20_000 });
-    return { page, errors };
-  }
+  const openPage = async (context: Browser = browser): Promise<{ page: Page; errors: string[] }> => harness.openPage({ context });
 
   const readAmps = async (page: Page) => Number((await page.getByTestId('readout-current').innerText()).split(' ')[0]);
 

@@ -1,0 +1,51 @@
+/**
+ * Shared set-up for the Chromium tests: a Vite dev server on localhost and Debian's
+ * Chromium driven by playwright-core, with every request off localhost refused, as on
+ * a machine without network. Browser test files are skipped where Chromium is missing,
+ * except under CI, which installs it.
+ */
+import { existsSync } from 'node:fs';
+import type { AddressInfo } from 'node:net';
+import { fileURLToPath } from 'node:url';
+import { chromium, type Browser, type BrowserContext, type Page } from 'playwright-core';
+import { createServer, type ViteDevServer } from 'vite';
+
+export const CHROMIUM = '/usr/bin/chromium';
+export const root = fileURLToPath(new URL('../..', import.meta.url));
+export const browserTestsEnabled = existsSync(CHROMIUM) || !!process.env.CI;
+
+export interface BrowserHarness {
+  base: string;
+  browser: Browser;
+  /** A fresh page on the app (path: what follows the origin), offline, with page errors collected. */
+  openPage(options?: { context?: Browser | BrowserContext; path?: string; waitForReady?: boolean; initScript?: string }): Promise<{ page: Page; errors: string[] }>;
+  close(): Promise<void>;
+}
+
+export async function startBrowserHarness(): Promise<BrowserHarness> {
+  const server: ViteDevServer = await createServer({ root, logLevel: 'error', server: { host: '127.0.0.1', port: 0, hmr: false } });
+  await server.listen();
+  const base = `http://127.0.0.1:${(server.httpServer!.address() as AddressInfo).port}`;
+  const browser = await chromium.launch({
+    executablePath: CHROMIUM,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+  });
+  return {
+    base,
+    browser,
+    async openPage({ context = browser, path = '', waitForReady = true, initScript } = {}) {
+      const page = await context.newPage({ viewport: { width: 1300, height: 1400 } });
+      const errors: string[] = [];
+      page.on('pageerror', (e) => errors.push(e.message));
+      await page.route('**/*', (route) => (route.request().url().startsWith(base) ? route.continue() : route.abort()));
+      if (initScript) await page.addInitScript(initScript);
+      await page.goto(base + path);
+      if (waitForReady) await page.getByText('Ready').first().waitFor({ timeout: 20_000 });
+      return { page, errors };
+    },
+    async close() {
+      await browser.close();
+      await server.close();
+    },
+  };
+}
