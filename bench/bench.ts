@@ -8,16 +8,19 @@ import { execFileSync } from 'node:child_process';
 import { fileURLToPath } from 'node:url';
 import { loadEbikeNode } from '../src/sim/node/loadWasm.ts';
 import { loadLibraryRoute } from '../src/sim/node/routeFiles.ts';
+import { Board, Rig } from '../src/sim/board.ts';
 import { Plant } from '../src/sim/plant.ts';
 import { runRide } from '../src/sim/run.ts';
 import { SCENARIOS } from '../src/sim/scenarios.ts';
 
 const BENCH_RTOL = Number(process.env.BENCH_RTOL ?? 1e-7);
 const FIXED_STEPS = 300_000;
+/** Rig steps (the board in the loop, one 50 ms pass per step) per measurement. */
+const RIG_STEPS = 100_000;
 const RUNS = 1000;
 
 const nativeBin = fileURLToPath(new URL('../native/build/bench_plant', import.meta.url));
-const native = JSON.parse(execFileSync(nativeBin, [String(BENCH_RTOL), String(FIXED_STEPS), String(RUNS)], { encoding: 'utf8' }));
+const native = JSON.parse(execFileSync(nativeBin, [String(BENCH_RTOL), String(FIXED_STEPS), String(RUNS), String(RIG_STEPS)], { encoding: 'utf8' }));
 
 const core = loadEbikeNode();
 const plant = new Plant(core);
@@ -61,6 +64,39 @@ const adaptiveDistance = plant.read('distance_m');
 const adaptiveRel = Math.abs(adaptiveDistance - tightDistance) / tightDistance;
 plant.destroy();
 
+// The board in the loop, as bench_plant.c measures it: power mode on the flat with a battery
+// that never runs out, the actuator settled; then shifting gear 3 ↔ 7 every 2 s.
+const rigPlant = new Plant(core, { cb_f: 1e9, stop_below_on: 0 });
+rigPlant.setGradeTable([0], [0]);
+const board = new Board(core);
+const rig = new Rig(core);
+let rigStepsPerS = 0;
+let rigShiftStepsPerS = 0;
+let rigDistance = 0;
+for (let rep = 0; rep < 5; rep++) {
+  rigPlant.reset();
+  board.reset({ adc_bits: 8, start_gear: 3 });
+  rig.reset();
+  rig.pressKey('2');
+  rig.advance(rigPlant, board, 0.05, 20);
+  if (rep === 0) for (let k = 0; k < 100; k++) rig.advance(rigPlant, board, 0.05, 1000); // warm-up (optimizing tier)
+  t0 = performance.now();
+  rig.advance(rigPlant, board, 0.05, RIG_STEPS);
+  rigStepsPerS = Math.max(rigStepsPerS, RIG_STEPS / ((performance.now() - t0) / 1000));
+  rigDistance = rigPlant.read('distance_m');
+  t0 = performance.now();
+  for (let k = 0; k < RIG_STEPS; k += 40) {
+    rig.pressKey('1');
+    rig.pressKey((k / 40) % 2 ? '3' : '7');
+    rig.advance(rigPlant, board, 0.05, 40);
+  }
+  rigShiftStepsPerS = Math.max(rigShiftStepsPerS, RIG_STEPS / ((performance.now() - t0) / 1000));
+  board.takeTx();
+}
+rig.dispose();
+board.dispose();
+rigPlant.destroy();
+
 // The whole suite: every scenario, both variants, from route file to summary.
 t0 = performance.now();
 for (const s of SCENARIOS) {
@@ -78,6 +114,11 @@ const rows: [string, string][] = [
   [`adaptive thesis-s1-battery-70, rtol ${BENCH_RTOL}, native`, `${native.adaptive_run_us.toFixed(1)} µs/run`],
   ['adaptive distance vs rtol 1e-13 (target < 1e-5)', adaptiveRel.toExponential(2)],
   ['adaptive steps / right-hand sides', `${native.adaptive_steps} / ${native.adaptive_rhs_evals}`],
+  ['native rig, board in the loop (dt 0.05 s, settled)', `${(native.rig_steps_per_s / 1e6).toFixed(3)} M steps/s`],
+  ['wasm rig, board in the loop (dt 0.05 s, settled)', `${(rigStepsPerS / 1e6).toFixed(3)} M steps/s`],
+  ['rig distances agree', String(native.rig_distance_m === rigDistance)],
+  ['native rig, shifting gear every 2 s', `${(native.rig_shifting_steps_per_s / 1e3).toFixed(1)} k steps/s`],
+  ['wasm rig, shifting gear every 2 s', `${(rigShiftStepsPerS / 1e3).toFixed(1)} k steps/s`],
   [`scenario suite (${SCENARIOS.length} scenarios × 2 variants, adaptive, wasm)`, `${suiteMs.toFixed(1)} ms`],
 ];
 const width = Math.max(...rows.map(([k]) => k.length));
@@ -91,5 +132,9 @@ console.log(
     adaptive_run_us_native: native.adaptive_run_us,
     adaptive_distance_rel_error: adaptiveRel,
     suite_ms: suiteMs,
+    native_rig_steps_per_s: native.rig_steps_per_s,
+    wasm_rig_steps_per_s: rigStepsPerS,
+    native_rig_shifting_steps_per_s: native.rig_shifting_steps_per_s,
+    wasm_rig_shifting_steps_per_s: rigShiftStepsPerS,
   }),
 );

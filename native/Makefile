@@ -12,8 +12,13 @@ FW := firmware.c actuator.c
 FW_HDRS := firmware.h actuator.h
 LOOP := actuatorLoop.c $(FW)
 LOOP_HDRS := actuatorLoop.h $(FW_HDRS)
+PROTO := protocol.c
+PROTO_HDRS := protocol.h
+# The board (firmware, actuator, EB1) and the rig that steps it with the plant.
+BOARD := board.c rig.c $(PROTO) $(FW) $(CORE)
+BOARD_HDRS := board.h rig.h $(PROTO_HDRS) $(FW_HDRS) $(HDRS)
 
-all: $(B)/plant_host $(B)/test_plant $(B)/bench_plant $(B)/test_firmware $(B)/test_actuator_loop $(B)/loop_host
+all: $(B)/plant_host $(B)/test_plant $(B)/bench_plant $(B)/test_firmware $(B)/test_actuator_loop $(B)/loop_host $(B)/test_protocol
 
 $(B):
 	mkdir -p $(B)
@@ -35,13 +40,38 @@ $(B)/test_actuator_loop: ../tests/native/test_actuator_loop.c $(LOOP) $(LOOP_HDR
 $(B)/loop_host: host/loop_host.c $(LOOP) $(LOOP_HDRS) | $(B)
 	$(CC) $(CFLAGS) -o $@ host/loop_host.c $(LOOP) -lm
 
-$(B)/bench_plant: host/bench_plant.c $(CORE) $(HDRS) | $(B)
-	$(CC) $(CFLAGS) -o $@ host/bench_plant.c $(CORE) -lm
+$(B)/bench_plant: host/bench_plant.c $(BOARD) $(BOARD_HDRS) | $(B)
+	$(CC) $(CFLAGS) -o $@ host/bench_plant.c $(BOARD) -lm
 
-test: $(B)/test_plant $(B)/plant_host $(B)/test_firmware $(B)/test_actuator_loop $(B)/loop_host
+# Serial protocol EB1, board side (docs/serial-protocol.md); the test reads the golden fixture.
+$(B)/test_protocol: ../tests/native/test_protocol.c $(PROTO) $(PROTO_HDRS) $(CHECK_H) ../tests/fixtures/serial/golden.txt | $(B)
+	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -I. -o $@ ../tests/native/test_protocol.c $(PROTO)
+
+test: $(B)/test_plant $(B)/plant_host $(B)/test_firmware $(B)/test_actuator_loop $(B)/loop_host $(B)/test_protocol
 	./$(B)/test_plant
 	./$(B)/test_firmware
 	./$(B)/test_actuator_loop
+	./$(B)/test_protocol ../tests/fixtures/serial/golden.txt
+
+# The board (firmware, actuator, EB1) and the rig that steps it with the plant; vboard puts
+# the two on a serial device. rig_host prints a rig run for the native-vs-wasm golden test.
+
+all: $(B)/test_board $(B)/vboard $(B)/rig_host
+
+$(B)/test_board: ../tests/native/test_board.c $(BOARD) actuatorLoop.c $(BOARD_HDRS) actuatorLoop.h $(CHECK_H) | $(B)
+	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -I. -o $@ ../tests/native/test_board.c $(BOARD) actuatorLoop.c -lm
+
+$(B)/vboard: host/vboard.c $(BOARD) $(BOARD_HDRS) | $(B)
+	$(CC) $(CFLAGS) -o $@ host/vboard.c $(BOARD) -lm
+
+$(B)/rig_host: host/rig_host.c $(BOARD) $(BOARD_HDRS) | $(B)
+	$(CC) $(CFLAGS) -o $@ host/rig_host.c $(BOARD) -lm
+
+test: test-board
+test-board: $(B)/test_board $(B)/vboard $(B)/rig_host
+	./$(B)/test_board
+
+.PHONY: test-board
 
 bench: $(B)/bench_plant
 

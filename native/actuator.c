@@ -2,6 +2,7 @@
 #include "actuator.h"
 
 #include <math.h>
+#include <string.h>
 
 static const double defaults[ACT_NSETTINGS] = {
 #define ACT_X_DEF(id, name, def, lo, hi, unit, desc) def,
@@ -49,33 +50,71 @@ int actuator_set(actuator *a, int id, double value) {
 
 double actuator_get(const actuator *a, int id) { return id >= 0 && id < ACT_NSETTINGS ? a->p[id] : NAN; }
 
-static void substep(actuator *a, double v, double h) {
-  const double *p = a->p;
-  const double R = p[ACT_S_R], L = p[ACT_S_L], K = p[ACT_S_KE], J = p[ACT_S_J];
+/* One substep of length h. The constants c_i = h/L, c_den = 1 + h·R/L and c_w = h/J are
+ * precomputed once per actuator_step by the caller, in the same operation order as the
+ * equations below would evaluate them, so the results are bit for bit those of the
+ * straightforward expressions. */
+typedef struct {
+  double v, h, c_i, c_den, c_w, K, ts, tc, b, n, tmax;
+} substep_k;
+
+static inline void substep(const substep_k *k, double *i_a, double *omega, double *theta) {
   /* Backward Euler in i: L/R may be shorter than the step. */
-  a->i_a = (a->i_a + h / L * (v - K * a->omega_radps)) / (1.0 + h * R / L);
-  const double tm = K * a->i_a;
-  const double w0 = a->omega_radps;
-  if (w0 == 0.0 && fabs(tm) <= p[ACT_S_TS]) return; /* stuck */
+  const double i = (*i_a + k->c_i * (k->v - k->K * *omega)) / k->c_den;
+  *i_a = i;
+  const double tm = k->K * i;
+  const double w0 = *omega;
+  if (w0 == 0.0 && fabs(tm) <= k->ts) return; /* stuck */
   const double dir = w0 != 0.0 ? (w0 > 0 ? 1.0 : -1.0) : (tm > 0 ? 1.0 : -1.0);
-  double w = w0 + h / J * (tm - p[ACT_S_B] * w0 - p[ACT_S_TC] * dir);
+  double w = w0 + k->c_w * (tm - k->b * w0 - k->tc * dir);
   /* Coulomb friction stops the shaft; it cannot drive it backwards. */
   if (w * dir < 0.0) w = 0.0;
-  a->omega_radps = w;
-  const double tmax = p[ACT_S_POT_RANGE];
-  a->theta_rad += h * w / p[ACT_S_N];
-  if (a->theta_rad < 0.0 || a->theta_rad > tmax) {
-    a->theta_rad = a->theta_rad < 0.0 ? 0.0 : tmax;
-    a->omega_radps = 0.0;
+  *omega = w;
+  *theta += k->h * w / k->n;
+  if (*theta < 0.0 || *theta > k->tmax) {
+    *theta = *theta < 0.0 ? 0.0 : k->tmax;
+    *omega = 0.0;
   }
+}
+
+static uint64_t bits_of(double x) {
+  uint64_t u;
+  memcpy(&u, &x, sizeof u);
+  return u;
 }
 
 void actuator_step(actuator *a, uint16_t pwm_duty, int direction, int brake, double dt_s) {
   if (pwm_duty > 1023) pwm_duty = 1023;
-  const double v = brake ? 0.0 : (direction ? 1.0 : -1.0) * a->p[ACT_S_SUPPLY] * pwm_duty / 1023.0;
-  const double hmax = a->p[ACT_S_SUBSTEP];
+  const double *p = a->p;
+  const double v = brake ? 0.0 : (direction ? 1.0 : -1.0) * p[ACT_S_SUPPLY] * pwm_duty / 1023.0;
+  const double hmax = p[ACT_S_SUBSTEP];
   const int n = dt_s > 0 ? (int)ceil(dt_s / hmax - 1e-9) : 0;
-  for (int k = 0; k < n; ++k) substep(a, v, dt_s / n);
+  const double h = n > 0 ? dt_s / n : 0.0;
+  const double R = p[ACT_S_R], L = p[ACT_S_L], J = p[ACT_S_J];
+  const substep_k k = {.v = v,
+                       .h = h,
+                       .c_i = h / L,
+                       .c_den = 1.0 + h * R / L,
+                       .c_w = h / J,
+                       .K = p[ACT_S_KE],
+                       .ts = p[ACT_S_TS],
+                       .tc = p[ACT_S_TC],
+                       .b = p[ACT_S_B],
+                       .n = p[ACT_S_N],
+                       .tmax = p[ACT_S_POT_RANGE]};
+  double i = a->i_a, w = a->omega_radps, th = a->theta_rad;
+  for (int s = 0; s < n; ++s) {
+    const uint64_t i0 = bits_of(i), w0 = bits_of(w), th0 = bits_of(th);
+    substep(&k, &i, &w, &th);
+    /* A substep is a pure function of (i, ω, θ) for fixed inputs: once one leaves the
+     * state bit for bit unchanged (braked and at rest, or stuck with the current
+     * settled), every later one would too, so the rest of the period is skipped.
+     * The result is exactly that of running them all. */
+    if (bits_of(i) == i0 && bits_of(w) == w0 && bits_of(th) == th0) break;
+  }
+  a->i_a = i;
+  a->omega_radps = w;
+  a->theta_rad = th;
   a->time_s += dt_s > 0 ? dt_s : 0.0;
 }
 

@@ -8,8 +8,9 @@ out="${1:-$here/../public/wasm/ebike.wasm}"
 export NODE_PATH="${NODE_PATH:-/usr/share/nodejs}"
 command -v emcc >/dev/null || { echo "emcc not found: apt-get install -y emscripten node-acorn" >&2; exit 1; }
 # Every function a header declares under its prefix is exported: header:prefix pairs.
-# firmware.c and actuator.c are linked for actuatorLoop.c; their own API stays internal.
-export_headers="plant.h:plant_ actuatorLoop.h:loop_"
+# firmware.c, actuator.c and protocol.c are linked for actuatorLoop.c and board.c; their own
+# API stays internal. board.c and rig.c put the board in the loop with the plant.
+export_headers="plant.h:plant_ actuatorLoop.h:loop_ board.h:board_ rig.h:rig_"
 exports=$(for hp in $export_headers; do
   sed -n "s/^[a-z0-9_ ]*\*\? *\(${hp#*:}[a-z0-9_]*\)(.*/_\1/p" "$here/${hp%%:*}"
 done | sort -u | paste -sd, -)
@@ -22,4 +23,4 @@ cd "$here"
 emcc -O3 -fno-builtin-memcpy -std=c11 -ffp-contract=off -Wall -Wextra -Werror \
   --no-entry -sSTANDALONE_WASM -sALLOW_MEMORY_GROWTH=1 -sINITIAL_MEMORY=1MB -sTOTAL_STACK=64KB \
   -sEXPORTED_FUNCTIONS="[_malloc,_free,${exports}]" \
-  -o "$out" plant.c actuatorLoop.c firmware.c actuator.c
+  -o "$out" plant.c actuatorLoop.c firmware.c actuator.c protocol.c board.c rig.c

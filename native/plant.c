@@ -10,7 +10,7 @@
  *   ∫e1·f1, Re loss ∫Re·i², friction ∫Tfr|ω| and ∫Tff|ω|, rolling ∫r·M·crr·cosθ·|ω|,
  *   potential ∫M·sinθ·v.
  *
- * with ω = p3/Jr, V = q16/Cb, i = (V − α·ω)/Re (clamped by mode),
+ * with ω = p3/Jr, V = q16/Cb, i = (V − α·ω)/Re (clamped by mode; 0 in the open-circuit mode),
  *   T_net = e1/g + α·i − r·M·sinθ − s·(Tfr + Tff + r·M·crr·cosθ),  s = sign of motion,
  *   bt = 1 + Mi·r²/Jr + Jf/Jr (Mi = M in N for "thesis", M/g0 in kg for "corrected").
  *
@@ -337,6 +337,8 @@ static inline __attribute__((always_inline)) void rhs(plant *p, const modes *m, 
   p->rhs_evals++;
 }
 
+/* Regeneration never clamps and the open circuit always does (i = 0 whatever the
+ * back-EMF), so neither has a clamp event. */
 static double mode_guard_clamp(const plant *p, const modes *m, const forces *f) {
   const int mode = (int)p->set[PLANT_S_MODE];
   if (mode == PLANT_MODE_BATTERY) return m->clamp ? -f->i_raw : f->i_raw;
@@ -381,7 +383,8 @@ static void classify(plant *p, int dir_hint) {
     m->motion = 0;
     m->clamp = 0;
     eval_forces(p, m, p->x, &f);
-    m->clamp = (mode == PLANT_MODE_BATTERY && f.i_raw < 0.0) || (mode == PLANT_MODE_MANUAL && f.i_raw > 0.0);
+    m->clamp = (mode == PLANT_MODE_BATTERY && f.i_raw < 0.0) || (mode == PLANT_MODE_MANUAL && f.i_raw > 0.0) ||
+               mode == PLANT_MODE_OPEN;
     eval_forces(p, m, p->x, &f);
     if (fabs(f.t_other) > f.t_fric) m->motion = f.t_other > 0.0 ? 1 : -1;
   }
@@ -394,6 +397,7 @@ static void classify(plant *p, int dir_hint) {
   eval_forces(p, m, p->x, &f);
   if (mode == PLANT_MODE_BATTERY) m->clamp = f.i_raw < 0.0;
   if (mode == PLANT_MODE_MANUAL) m->clamp = f.i_raw > 0.0;
+  if (mode == PLANT_MODE_OPEN) m->clamp = 1;
   eval_forces(p, m, p->x, &f);
   m->isign = (mode == PLANT_MODE_MANUAL || (mode == PLANT_MODE_REGEN && f.i < 0.0)) ? -1 : 1;
   m->asign = f.p3dot < 0.0 ? -1 : 1;
@@ -950,6 +954,36 @@ int plant_step_fixed(plant *p, double dt) { return plant_advance_fixed(p, dt, 1)
 int plant_advance_fixed(plant *p, double dt, int n) {
   for (int k = 0; k < n && p->status == PLANT_RUNNING; ++k) fixed_step(p, dt);
   series_close(p);
+  refresh_outputs(p);
+  return p->status;
+}
+
+int plant_hold_stalled(plant *p, double dt_s) {
+  if (p->status != PLANT_STALLED) return p->status;
+  if (!(dt_s > 0.0) || !isfinite(dt_s)) {
+    snprintf(p->err, sizeof p->err, "dt: %g s is not a positive finite step", dt_s);
+    return p->status;
+  }
+  double t1 = p->t + dt_s;
+  if (t1 >= p->set[PLANT_S_MAX_TIME]) {
+    t1 = p->set[PLANT_S_MAX_TIME] > p->t ? p->set[PLANT_S_MAX_TIME] : p->t;
+    p->status = PLANT_STOP_TIME;
+    p->events++;
+  }
+  /* The state is constant, so the rows due are copies of it. */
+  while (p->sinterval > 0.0 && p->snext <= t1) {
+    if (series_append(p, p->snext, p->x) != 0) {
+      p->sinterval = 0.0;
+      snprintf(p->err, sizeof p->err, "series: out of memory after %d rows; recording stopped", p->srows);
+      break;
+    }
+    p->snext_k += 1.0;
+    p->snext = p->snext_k * p->sinterval;
+  }
+  p->t = t1;
+  p->k1_valid = 0;
+  /* Stalled is not an end here: the series closes only when the clock runs out. */
+  if (p->status == PLANT_STOP_TIME) series_close(p);
   refresh_outputs(p);
   return p->status;
 }

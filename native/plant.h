@@ -9,7 +9,8 @@
  *
  * Equations (4.15, 4.16, with the sign of q16 taken from the half-arrows: the
  * battery loses charge while it drives the motor, see docs/model.md):
- *   i    = (V − α·ω)/Re,  clamped to i ≥ 0 (battery) or i ≤ 0 (manual/charging)
+ *   i    = (V − α·ω)/Re,  clamped to i ≥ 0 (battery) or i ≤ 0 (manual/charging),
+ *          or held at exactly 0 (open circuit: the board's relays join the motor to nothing)
  *   ṗ3   = (e1/g + α·i − Tfr − Tff − r·Fh) / bt
  *   q̇16  = −i
  *   Fh   = M·(crr·cosθ + sinθ),  M = total weight in N
@@ -46,7 +47,7 @@ extern "C" {
   X(GRAVITY, gravity_mps2, 9.81, 1.0, 30.0, "m/s²", "Gravity (App. B.2)") \
   X(RIDER_WEIGHT, rider_weight_n, 700.0, 0.0, 5000.0, "N", "Rider weight in newtons (the thesis gives 700 N and 800 N)") \
   X(MODEL, model_variant, 0.0, 0.0, 1.0, "enum", "0 = thesis (weight in N inside bt, App. B.2), 1 = corrected (mass in kg)") \
-  X(MODE, drive_mode, 0.0, 0.0, 2.0, "enum", "0 = battery (i ≥ 0), 1 = regeneration (i free), 2 = manual/charging (i ≤ 0)") \
+  X(MODE, drive_mode, 0.0, 0.0, 3.0, "enum", "0 = battery (i ≥ 0), 1 = regeneration (i free), 2 = manual/charging (i ≤ 0), 3 = open circuit (relays open): i = 0") \
   X(GEAR, gear_ratio, 1.4, 1.2, 4.6, "1", "CVT ratio g = wheel speed / pedal speed (§4.1.4)") \
   X(PEDAL_TORQUE, pedal_torque_nm, 0.0, 0.0, 200.0, "N·m", "Rider's pedal torque e1") \
   X(START_VOLTAGE, start_voltage_v, 50.0, 0.0, 200.0, "V", "Battery voltage at reset") \
@@ -69,7 +70,11 @@ typedef enum {
 } plant_setting_id;
 
 enum { PLANT_MODEL_THESIS = 0, PLANT_MODEL_CORRECTED = 1 };
-enum { PLANT_MODE_BATTERY = 0, PLANT_MODE_REGEN = 1, PLANT_MODE_MANUAL = 2 };
+/* Drive modes. OPEN is the state of the prototype board (board.h) with every relay
+ * open: at power-on, in its OFF mode and during the relay dead time. No current
+ * flows, so the motor neither drives nor brakes and the battery keeps its charge;
+ * the bike coasts on pedals, grade and friction alone. */
+enum { PLANT_MODE_BATTERY = 0, PLANT_MODE_REGEN = 1, PLANT_MODE_MANUAL = 2, PLANT_MODE_OPEN = 3 };
 
 /*
  * Outputs, refreshed after every step. Bond efforts/flows follow figure 4.15's
@@ -142,6 +147,12 @@ void plant_reset(plant *p);
 int plant_step_fixed(plant *p, double dt);
 /* n fixed steps; stops early when the run ends. Returns the status. */
 int plant_advance_fixed(plant *p, double dt, int n);
+/* While PLANT_STALLED (at rest, static friction holding, no current) every state is
+ * constant, so only the clock moves: t += dt_s, recording rows on the way, up to
+ * max_time_s (then PLANT_STOP_TIME). For a loop whose controller may still change an
+ * input (rig.h): its sim time keeps running while the bike stands. Does nothing in
+ * any other status. Returns the status. */
+int plant_hold_stalled(plant *p, double dt_s);
 /* Error-controlled integration up to time t_end_s or until the run ends. */
 int plant_advance_adaptive(plant *p, double t_end_s);
 

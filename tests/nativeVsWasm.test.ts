@@ -7,7 +7,8 @@ import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadLibraryRoute } from '../src/sim/node/routeFiles.ts';
 import { OUTPUTS } from '../src/sim/plantLayout.generated.ts';
-import { Plant, type Settings } from '../src/sim/plant.ts';
+import { Board, eb1Line, Rig, type BoardKey } from '../src/sim/board.ts';
+import { Plant, type SettingName, type Settings } from '../src/sim/plant.ts';
 import { SCENARIOS } from '../src/sim/scenarios.ts';
 import { core } from './helpers.ts';
 
@@ -92,5 +93,130 @@ describe('native (gcc) and wasm (emcc) agree bit for bit', () => {
         }
       }
     }
+  });
+});
+
+/* The board in the loop (native/rig.c, board.c, protocol.c): one ride natively (rig_host)
+ * and in wasm (Board, Rig) with keys pressed on the board and sent over its UART, gear
+ * changes, relay dead times, new gains and noise on the line. Every plant output, the
+ * board's state and every byte it sent agree exactly. */
+const rigHost = `${nativeDir}build/rig_host`;
+
+type Grade = { distance_m: number[]; angle_rad: number[] };
+type RigStep =
+  | ['set', SettingName, number]
+  | ['board', 8 | 10, number]
+  | ['reset']
+  | ['key', BoardKey]
+  | ['rx', string]
+  | ['run', number, number];
+
+function runRigNative(steps: RigStep[], grade: Grade): Map<string, string> {
+  const script = [
+    `grade ${grade.distance_m.length}`,
+    ...grade.distance_m.map((x, i) => `${x} ${grade.angle_rad[i]}`),
+    ...steps.map((s) => s.join(' ')),
+    'print',
+  ].join('\n');
+  const text = execFileSync(rigHost, { input: `${script}\n`, encoding: 'utf8', maxBuffer: 1 << 28 });
+  const out = new Map<string, string>();
+  for (const line of text.split('\n')) {
+    if (!line) continue;
+    const at = line.indexOf(' ');
+    out.set(line.slice(0, at), line.slice(at + 1));
+  }
+  return out;
+}
+
+/** The same script through the wasm module, printed as rig_host prints (numbers compared as doubles below). */
+function runRigWasm(steps: RigStep[], grade: Grade): Map<string, string> {
+  const plant = new Plant(core);
+  const board = new Board(core);
+  const rig = new Rig(core);
+  const tx: number[] = [];
+  const take = () => tx.push(...board.takeTx());
+  try {
+    plant.setGradeTable(grade.distance_m, grade.angle_rad);
+    for (const s of steps) {
+      if (s[0] === 'set') plant.set(s[1], s[2]);
+      else if (s[0] === 'board') board.reset({ adc_bits: s[1], start_gear: s[2] });
+      else if (s[0] === 'reset') {
+        plant.reset();
+        rig.reset();
+      } else if (s[0] === 'key') rig.pressKey(s[1]);
+      else if (s[0] === 'rx') board.rx(eb1Line(s[1]));
+      else {
+        // rig_host's chunks: 16 steps, then the bytes, so the board's queue never overflows.
+        for (let done = 0; done < s[2]; done += 16) {
+          rig.advance(plant, board, s[1], Math.min(16, s[2] - done));
+          take();
+        }
+      }
+    }
+    take();
+    const out = new Map<string, string>(OUTPUTS.map((name) => [name as string, String(plant.read(name))]));
+    out.set('rig_time_s', String(rig.time_s));
+    out.set('rig_passes', String(rig.passes));
+    for (const k of ['mode', 'portb', 'screen', 'gear', 'setpoint_adc', 'position_adc', 'cvt_ratio', 'plant_mode'] as const) {
+      out.set(`board_${k}`, String(board[k]));
+    }
+    out.set('board_rx_bad', String(board.rxBad_lines));
+    const [l0, l1] = board.lcdRows();
+    out.set('lcd0', l0);
+    out.set('lcd1', l1);
+    out.set('tx', tx.map((b) => b.toString(16).padStart(2, '0')).join(''));
+    return out;
+  } finally {
+    rig.dispose();
+    board.dispose();
+    plant.destroy();
+  }
+}
+
+describe('native and wasm agree bit for bit with the board in the loop', () => {
+  beforeAll(() => {
+    execFileSync('make', ['-s', '-C', nativeDir, 'build/rig_host'], { stdio: 'inherit' });
+  });
+
+  const ride = (start: RigStep[]): RigStep[] => [
+    ...start,
+    ['run', 0.05, 100],
+    ['rx', 'EBK,2'],
+    ['run', 0.05, 600],
+    ['key', '1'],
+    ['key', '6'],
+    ['run', 0.05, 400],
+    ['rx', 'EBK,3'],
+    ['rx', 'EBZ,garbage'],
+    ['run', 0.05, 300],
+    ['rx', 'EBP,32,2,4'],
+    ['rx', 'EBK,1'],
+    ['rx', 'EBK,2'],
+    ['run', 0.05, 1200],
+    ['key', '0'],
+    ['run', 0.05, 400],
+    ['rx', 'EBQ'],
+    ['run', 0.01, 100],
+  ];
+  const s3 = loadLibraryRoute(SCENARIOS.find((s) => s.id === 'thesis-s3-regen')!.routeId).grade;
+  const cases: [string, RigStep[], Grade][] = [
+    ['thesis variant, 8-bit board, flat, pedalling', ride([['board', 8, 3], ['set', 'pedal_torque_nm', 8], ['reset']]), { distance_m: [0], angle_rad: [0] }],
+    ['corrected variant, 10-bit board from gear 5, scenario 3 road', ride([['set', 'model_variant', 1], ['board', 10, 5], ['reset']]), s3],
+  ];
+  it.each(cases)('%s', (_name, steps, grade) => {
+    const native = runRigNative(steps, grade);
+    const wasm = runRigWasm(steps, grade);
+    expect([...wasm.keys()].sort()).toEqual([...native.keys()].sort());
+    const text = new Set(['lcd0', 'lcd1', 'tx']);
+    for (const [name, value] of native) {
+      const w = wasm.get(name)!;
+      if (text.has(name)) expect(w, name).toBe(value);
+      else expect(Object.is(Number(w), Number(value)), `${name}: wasm ${w} native ${value}`).toBe(true);
+    }
+    // The ride did what the script says: moved, changed gear, drew and regenerated current.
+    expect(Number(native.get('distance_m'))).toBeGreaterThan(10);
+    expect(native.get('board_gear')).toBe('2'); // '1', '6' on the keypad, then '1', '2' over the UART
+    expect(Number(native.get('battery_out_j'))).toBeGreaterThan(0);
+    expect(native.get('tx')!.length).toBeGreaterThan(10000);
   });
 });

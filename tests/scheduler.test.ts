@@ -459,7 +459,7 @@ describe('inputs mid-ride', () => {
     s.play();
     for (let k = 0; k < 20; k++) s.advance(1 / 60);
     const refusals: [Settings, string, RegExp][] = [
-      [{ drive_mode: 3 }, 'drive_mode', /^drive_mode: 3 is outside the allowed range 0 to 2$/],
+      [{ drive_mode: 4 }, 'drive_mode', /^drive_mode: 4 is outside the allowed range 0 to 3$/],
       [{ gear_ratio: 2, drive_mode: 1.5 }, 'drive_mode', /drive_mode: 1.5 is not one of the whole-number choices/],
       [{ rider_weight_n: NaN }, 'rider_weight_n', /rider_weight_n: .* is not a finite number/],
       [{ pedal_torque_nm: -1 }, 'pedal_torque_nm', /pedal_torque_nm: -1 N·m is outside the allowed range 0 to 200/],

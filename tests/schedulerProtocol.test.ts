@@ -50,9 +50,9 @@ describe('scheduler protocol', () => {
 
   it('refused input becomes an error event naming the field, with the reply id, and the session goes on', () => {
     const session = loaded();
-    const bad = session.handle({ type: 'setInputs', id: 3, inputs: { drive_mode: 3 } });
+    const bad = session.handle({ type: 'setInputs', id: 3, inputs: { drive_mode: 4 } });
     expect(bad.events).toEqual([
-      { type: 'error', command: 'setInputs', replyTo: 3, field: 'drive_mode', message: 'drive_mode: 3 is outside the allowed range 0 to 2' },
+      { type: 'error', command: 'setInputs', replyTo: 3, field: 'drive_mode', message: 'drive_mode: 4 is outside the allowed range 0 to 3' },
     ] satisfies ErrorEvent[]);
     const warp = session.handle({ type: 'setWarp', id: 4, warp: 5000 });
     expect(only(warp, 'error')).toMatchObject([{ field: 'warp', replyTo: 4, message: 'warp: 5000 is outside the allowed range 1 to 1000' }]);

@@ -17,7 +17,7 @@ export const USAGE = `usage: npm run --silent sim -- --scenario ID [options]
   --rider-weight-n N       rider weight in newtons (the thesis's 700 N / 800 N)
   --rider-mass-kg KG       rider mass in kilograms (weight = KG × gravity)
   --gear G                 CVT ratio, 1.2 to 4.6
-  --mode battery|regen|manual
+  --mode battery|regen|manual|open   open: relays open, no current
   --pedal-torque-nm T      pedal torque
   --start-voltage-v V      battery voltage at the start
   --stop-below-v V         end the run below V (turns the lower limit on)

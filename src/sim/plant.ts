@@ -12,7 +12,8 @@ export type OutputName = (typeof OUTPUTS)[number];
 export type SeriesColumn = (typeof SERIES_COLUMNS)[number];
 export type Settings = Partial<Record<SettingName, number>>;
 
-export const DRIVE_MODES = ['battery', 'regen', 'manual'] as const;
+/** drive_mode values in order; 'open' (3) is the board's relays all open: no current (native/plant.h). */
+export const DRIVE_MODES = ['battery', 'regen', 'manual', 'open'] as const;
 export type DriveMode = (typeof DRIVE_MODES)[number];
 export const MODEL_VARIANTS = ['thesis', 'corrected'] as const;
 export type ModelVariant = (typeof MODEL_VARIANTS)[number];
@@ -41,7 +42,8 @@ export interface Series {
 
 export class Plant {
   readonly core: EbikeCore;
-  private readonly ptr: number;
+  /** The C plant in wasm memory, for native functions that take it (rig_advance, board.ts). */
+  readonly ptr: number;
   private outView: Float64Array;
 
   constructor(core: EbikeCore, settings: Settings = {}) {

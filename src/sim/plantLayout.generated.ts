@@ -108,9 +108,9 @@ export const SETTINGS = [
     "name": "drive_mode",
     "default": 0,
     "min": 0,
-    "max": 2,
+    "max": 3,
     "unit": "enum",
-    "description": "0 = battery (i ≥ 0), 1 = regeneration (i free), 2 = manual/charging (i ≤ 0)"
+    "description": "0 = battery (i ≥ 0), 1 = regeneration (i free), 2 = manual/charging (i ≤ 0), 3 = open circuit (relays open): i = 0"
   },
   {
     "name": "gear_ratio",

@@ -12,10 +12,27 @@
  * events itself. Inputs changed mid-ride are queued and written to the plant at the
  * next step boundary, since a step is one plant call and nothing can enter it.
  *
+ * With the firmware attached (setFirmware, or options.firmware), the prototype board runs in
+ * the loop (native/rig.h): fixed steps go through rig_advance, the board's relays set the
+ * plant's drive_mode and its CVT actuator's measured position the gear_ratio (user inputs
+ * for those two are then ignored), and each snapshot carries the board's state and every
+ * protocol byte it sent since the last one. Bytes from the page's transport reach its UART
+ * through boardRx(). "To the end" then runs fixed rig steps, since the board needs every
+ * 50 ms pass; frame slicing still never changes the result.
+ *
  * Pure on purpose: no Worker, no DOM, no timers. The Worker adapter
  * (schedulerProtocol.ts, worker/simWorker.ts) drives it, and a batch explorer can
  * run thousands of them side by side, one plant each.
  */
+import {
+  Board,
+  BOARD_CONTROL_PERIOD_S,
+  BoardInputError,
+  checkBoardOptions,
+  Rig,
+  type BoardAdcBits,
+  type BoardOptions,
+} from './board.ts';
 import { OUTPUTS, SERIES_COLUMNS, SETTINGS } from './plantLayout.generated.ts';
 import { outputId, Plant, PlantInputError, type PlantStatus, type SeriesColumn, type SettingName, type Settings } from './plant.ts';
 import { checkGradeTable, type GradeTable } from './routes.ts';
@@ -35,6 +52,23 @@ export const DEFAULT_TO_END_MAX_ROWS = 2048;
 const STEP_FIT_SLACK = 1e-9;
 /** plant_advance_fixed counts steps in a C int; one huge frame can owe more. */
 const MAX_STEPS_PER_PLANT_CALL = 2 ** 31 - 1;
+/** Settings the board owns while it is attached: its relays and its CVT actuator set them. */
+export const FIRMWARE_OWNED_SETTINGS = ['drive_mode', 'gear_ratio'] as const;
+/** One boardRx command carries at most this many bytes (a UART at 115200 baud moves 11.5 kB/s). */
+export const MAX_BOARD_RX_BYTES = 64 * 1024;
+/** A snapshot carries at most this many bytes of board output; older whole lines beyond it are dropped (and counted). */
+export const MAX_BOARD_TX_BYTES_PER_SNAPSHOT = 1024 * 1024;
+/**
+ * rig_advance calls cover at most this many board passes, and the board's queue (4096 bytes)
+ * is drained after each: a pass sends at most about 150 bytes, so nothing overflows.
+ */
+const TX_PASSES_PER_RIG_CALL = 16;
+/** "To the end" with the board stops once the bike stands stalled and the board has been still this long. */
+const TO_END_QUIET_S = 2;
+const FIRMWARE_NOTE =
+  "firmware in the loop: drive_mode follows the board's relays and gear_ratio its CVT actuator's measured position; " +
+  'inputs for these two are ignored. "To the end" runs fixed rig steps of dt_s (the board needs every 50 ms pass), ' +
+  'not the adaptive integrator.';
 
 export interface SchedulerOptions {
   /** The fixed physics step. */
@@ -51,6 +85,47 @@ export interface SchedulerOptions {
   toEndInterval_s?: number;
   /** ...and thins them to at most this many, evenly, keeping the last. */
   toEndMaxRows?: number;
+  /** The prototype board in the loop from the start (see setFirmware). */
+  firmware?: FirmwareOptions;
+}
+
+/** setFirmware's argument (and the setFirmware command's fields). */
+export interface FirmwareOptions {
+  enabled: boolean;
+  adc_bits?: BoardAdcBits;
+  /** 1..9 */
+  start_gear?: number;
+}
+
+/** The board attached, as the status reports it. */
+export interface FirmwareStatus {
+  enabled: true;
+  adc_bits: BoardAdcBits;
+  start_gear: number;
+  /** Settings the board sets; inputs for them are ignored. */
+  overrides: typeof FIRMWARE_OWNED_SETTINGS;
+  note: string;
+}
+
+/** The board in a snapshot: its state after the last row, and what it sent. */
+export interface BoardSnapshot {
+  lcd: [string, string];
+  /** fw_mode: 0 OFF, 1 POWER, 2 REGEN */
+  mode: number;
+  /** RB7..RB0; a relay is on while its bit is 0 */
+  portb: number;
+  /** fw_screen: 0 MAIN, 1 GEAR */
+  screen: number;
+  gear: number;
+  setpoint_adc: number;
+  position_adc: number;
+  cvt_ratio: number;
+  /** The plant drive_mode the relays make (0 battery, 1 regeneration, 3 open). */
+  plant_mode: number;
+  /** Every protocol byte the board sent since the last snapshot: whole EB1 lines (transferred). */
+  tx: Uint8Array;
+  /** Whole lines lost since the board was attached (its queue or a snapshot's cap overflowed). */
+  tx_dropped_lines: number;
 }
 
 /** A ride: plant settings by name (docs/parameters.md) and the road. */
@@ -75,6 +150,8 @@ export interface RideSnapshot {
   warp: number;
   status: PlantStatus;
   accumulator_s: number;
+  /** Present while the firmware is attached. */
+  board?: BoardSnapshot;
 }
 
 /** A refused command or input; field names what was wrong (a setting, "warp", "grade", …). */
@@ -130,6 +207,43 @@ function settingEntries(settings: unknown): [SettingName, number][] {
   });
 }
 
+/** Values arrive from postMessage untyped. */
+function checkFirmware(o: unknown): { enabled: boolean; options: Required<BoardOptions> } {
+  if (typeof o !== 'object' || o === null || Array.isArray(o)) {
+    throw new SchedulerInputError('firmware', 'firmware must be an object { enabled, adc_bits?, start_gear? }');
+  }
+  const f = o as Partial<FirmwareOptions>;
+  if (typeof f.enabled !== 'boolean') {
+    throw new SchedulerInputError('enabled', `enabled: ${JSON.stringify(f.enabled)} is not true or false`);
+  }
+  try {
+    return { enabled: f.enabled, options: checkBoardOptions({ adc_bits: f.adc_bits, start_gear: f.start_gear }) };
+  } catch (e) {
+    if (e instanceof BoardInputError) throw new SchedulerInputError(e.field, e.message);
+    throw e;
+  }
+}
+
+const owned = new Set<string>(FIRMWARE_OWNED_SETTINGS);
+const NEWLINE = 10;
+
+function countLines(bytes: Uint8Array): number {
+  let n = 0;
+  for (const b of bytes) n += b === NEWLINE ? 1 : 0;
+  return n;
+}
+
+/** The board, its rig, and the bytes it sent that no snapshot has carried yet. */
+interface Attached {
+  board: Board;
+  rig: Rig;
+  options: Required<BoardOptions>;
+  tx: Uint8Array[];
+  txBytes: number;
+  /** Lines dropped from tx for the snapshot cap, plus the board's own drops before its last reset. */
+  dropped: number;
+}
+
 function setOrExplain(plant: Plant, name: SettingName, value: number): void {
   try {
     plant.set(name, value);
@@ -170,6 +284,7 @@ export class RideScheduler {
   private _warp = 1;
   private _accumulator_s = 0;
   private restartPending = true;
+  private fw: Attached | undefined;
 
   constructor(core: EbikeCore, ride: RideSpec, options: SchedulerOptions = {}) {
     this.core = core;
@@ -203,6 +318,14 @@ export class RideScheduler {
       throw e;
     }
     this.rowBuffer = new Float64Array(this.maxRowsPerSnapshot * COLS);
+    if (options.firmware !== undefined) {
+      try {
+        this.attach(options.firmware);
+      } catch (e) {
+        this.destroy();
+        throw e;
+      }
+    }
   }
 
   /** The same construction as runRide, so a ride from here is the CLI's ride. */
@@ -242,6 +365,28 @@ export class RideScheduler {
     return this.plant.status === 'running';
   }
 
+  /** Steps still change something: running, or (board attached) standing stalled while the board may act. */
+  private get live(): boolean {
+    const st = this.plant.status;
+    return st === 'running' || (this.fw !== undefined && st === 'stalled');
+  }
+
+  /** The board attached, or undefined. */
+  get firmware(): FirmwareStatus | undefined {
+    if (!this.fw) return undefined;
+    return { enabled: true, ...this.fw.options, overrides: FIRMWARE_OWNED_SETTINGS, note: FIRMWARE_NOTE };
+  }
+
+  /** The attached board itself (tests and tools; the scheduler owns it). */
+  get board(): Board | undefined {
+    return this.fw?.board;
+  }
+
+  /** Sim time of the rig's clock while the board is attached (it runs on while the bike stands). */
+  get rigTime_s(): number | undefined {
+    return this.fw?.rig.time_s;
+  }
+
   get time_s(): number {
     return this.plant.read('time_s');
   }
@@ -275,7 +420,7 @@ export class RideScheduler {
    * (at rest, nothing changing) plays, since a queued input may set it moving.
    */
   play(): void {
-    this._playing = this.running || this.plant.status === 'stalled';
+    this._playing = this.live || this.plant.status === 'stalled';
   }
 
   pause(): void {
@@ -299,7 +444,51 @@ export class RideScheduler {
   setInputs(inputs: Settings): void {
     const entries = settingEntries(inputs);
     for (const [name, value] of entries) setOrExplain(this.checker, name, value);
-    for (const [name, value] of entries) this.pending.set(name, value);
+    // With the board attached its relays and actuator own these two (the status says so).
+    for (const [name, value] of entries) if (!(this.fw && owned.has(name))) this.pending.set(name, value);
+  }
+
+  /**
+   * Attaches the prototype board (a power-on reset with these options: relays open, the
+   * actuator at the start gear), re-attaches it with new options, or detaches it. The plant
+   * takes the board's drive_mode and gear_ratio at once; once detached it keeps the last ones.
+   * Returns a snapshot without rows carrying the board's power-on lines.
+   */
+  setFirmware(options: FirmwareOptions): RideSnapshot {
+    this.attach(options);
+    return this.snapshot(0, 'fixed');
+  }
+
+  private attach(options: FirmwareOptions): void {
+    const { enabled, options: board } = checkFirmware(options);
+    // Bytes the old board sent that no snapshot carried yet still go out, before the new board's.
+    this.drainTx();
+    const unsent = this.fw ? { tx: this.fw.tx, txBytes: this.fw.txBytes } : { tx: [], txBytes: 0 };
+    if (this.fw) {
+      this.fw.rig.dispose();
+      this.fw.board.dispose();
+      this.fw = undefined;
+    }
+    if (enabled) {
+      const b = new Board(this.core, board);
+      this.fw = { board: b, rig: new Rig(this.core), options: board, ...unsent, dropped: 0 };
+      for (const name of FIRMWARE_OWNED_SETTINGS) this.pending.delete(name);
+      this.boardToPlant();
+      this.drainTx();
+    }
+  }
+
+  /** Bytes from the page's transport to the board's UART (any garbage; the board's receiver never stops). */
+  boardRx(bytes: Uint8Array): void {
+    if (!(bytes instanceof Uint8Array)) {
+      throw new SchedulerInputError('bytes', `bytes: must be a Uint8Array (got ${bytes === null ? 'null' : typeof bytes})`);
+    }
+    if (bytes.length > MAX_BOARD_RX_BYTES) {
+      throw new SchedulerInputError('bytes', `bytes: ${bytes.length} bytes is more than ${MAX_BOARD_RX_BYTES} in one command`);
+    }
+    if (!this.fw) throw new SchedulerInputError('enabled', 'boardRx: no board attached (setFirmware({ enabled: true }) first)');
+    this.fw.board.rx(bytes);
+    this.drainTx();
   }
 
   /** One frame of wall time. Returns the rows of the steps it took (none while paused). */
@@ -325,6 +514,15 @@ export class RideScheduler {
     const plant = this.freshPlant();
     this.plant.destroy();
     this.plant = plant;
+    if (this.fw) {
+      // What the board sent before its reset still goes out; then a power-on reset.
+      this.drainTx();
+      this.fw.dropped += this.fw.board.txDropped_lines;
+      this.fw.board.reset();
+      this.fw.rig.reset();
+      this.boardToPlant();
+      this.drainTx();
+    }
     this.pending.clear();
     this._playing = false;
     this._accumulator_s = 0;
@@ -340,6 +538,7 @@ export class RideScheduler {
     this._playing = false;
     this._accumulator_s = 0;
     this.applyPending();
+    if (this.fw) return this.runToEndWithBoard();
     if (this.toEndInterval_s === 0) {
       this.plant.advanceAdaptive();
       return this.snapshot(1, 'adaptive');
@@ -352,19 +551,131 @@ export class RideScheduler {
     return this.makeSnapshot(thinned.rows, thinned.data, 'adaptive');
   }
 
+  /** A snapshot without rows and without a step: the readouts now and (board attached) what the board sent. */
+  flush(): RideSnapshot {
+    return this.snapshot(0, 'fixed');
+  }
+
   /** The present state as one row, e.g. right after construction. */
   current(): RideSnapshot {
     return this.snapshot(1, 'fixed');
   }
 
   destroy(): void {
+    this.fw?.rig.dispose();
+    this.fw?.board.dispose();
+    this.fw = undefined;
     this.plant.destroy();
     this.checker.destroy();
   }
 
+  /**
+   * Fixed rig steps until the plant's run ends, or the bike stands stalled with nothing left
+   * for the board to do (no key waiting, no dead time, the actuator at its set point, its
+   * state unchanged for TO_END_QUIET_S): then only the clock would move, forever.
+   */
+  private runToEndWithBoard(): RideSnapshot {
+    const fw = this.fw!;
+    if (this.toEndInterval_s > 0) this.plant.record(this.toEndInterval_s);
+    const chunk = this.rigChunkSteps();
+    let quietKey = '';
+    let quietSince_s = -1;
+    while (this.live) {
+      this.rigSteps(chunk);
+      const b = fw.board;
+      const still =
+        this.plant.status === 'stalled' &&
+        b.keysPending === 0 &&
+        fw.rig.keysPending === 0 &&
+        !b.waiting &&
+        b.position_adc === b.setpoint_adc;
+      if (!still) {
+        quietSince_s = -1;
+        continue;
+      }
+      const key = `${b.mode}|${b.portb}|${b.screen}|${b.gear}|${b.position_adc}`;
+      if (key !== quietKey || quietSince_s < 0) {
+        quietKey = key;
+        quietSince_s = fw.rig.time_s;
+      } else if (fw.rig.time_s - quietSince_s >= TO_END_QUIET_S) {
+        break;
+      }
+    }
+    if (this.toEndInterval_s === 0) return this.snapshot(1, 'fixed');
+    const series = this.plant.series();
+    this.plant.record(0);
+    const thinned = thinRows(series.data, series.rows, this.toEndMaxRows);
+    return this.makeSnapshot(thinned.rows, thinned.data, 'fixed');
+  }
+
+  /** Steps per rig_advance call, so the board's queue is drained before it can overflow. */
+  private rigChunkSteps(): number {
+    return Math.max(1, Math.floor((TX_PASSES_PER_RIG_CALL * BOARD_CONTROL_PERIOD_S) / this.dt_s + STEP_FIT_SLACK));
+  }
+
+  /** steps fixed steps through the rig, draining the board's output as they go. */
+  private rigSteps(steps: number): void {
+    const fw = this.fw!;
+    const chunk = this.rigChunkSteps();
+    for (let left = steps; left > 0 && this.live; left -= chunk) {
+      fw.rig.advance(this.plant, fw.board, this.dt_s, Math.min(left, chunk));
+      this.drainTx();
+    }
+  }
+
+  /** The board's relays and actuator into the plant now (attach, reset); as a pass writes them, only when changed. */
+  private boardToPlant(): void {
+    const b = this.fw!.board;
+    if (this.plant.get('drive_mode') !== b.plant_mode) setOrExplain(this.plant, 'drive_mode', b.plant_mode);
+    if (this.plant.get('gear_ratio') !== b.cvt_ratio) setOrExplain(this.plant, 'gear_ratio', b.cvt_ratio);
+  }
+
+  private drainTx(): void {
+    const fw = this.fw;
+    if (!fw) return;
+    const bytes = fw.board.takeTx();
+    if (bytes.length === 0) return;
+    fw.tx.push(bytes);
+    fw.txBytes += bytes.length;
+    // Each piece is whole lines (takeTx drains the board's whole queue), so dropping pieces keeps lines whole.
+    while (fw.txBytes > MAX_BOARD_TX_BYTES_PER_SNAPSHOT && fw.tx.length > 1) {
+      const old = fw.tx.shift()!;
+      fw.txBytes -= old.length;
+      fw.dropped += countLines(old);
+    }
+  }
+
+  private boardSnapshot(): BoardSnapshot | undefined {
+    const fw = this.fw;
+    if (!fw) return undefined;
+    this.drainTx();
+    const tx = new Uint8Array(fw.txBytes);
+    let at = 0;
+    for (const piece of fw.tx) {
+      tx.set(piece, at);
+      at += piece.length;
+    }
+    fw.tx = [];
+    fw.txBytes = 0;
+    const b = fw.board;
+    return {
+      lcd: b.lcdRows(),
+      mode: b.mode,
+      portb: b.portb,
+      screen: b.screen,
+      gear: b.gear,
+      setpoint_adc: b.setpoint_adc,
+      position_adc: b.position_adc,
+      cvt_ratio: b.cvt_ratio,
+      plant_mode: b.plant_mode,
+      tx,
+      tx_dropped_lines: fw.dropped + b.txDropped_lines,
+    };
+  }
+
   private applyPending(): void {
     if (this.pending.size === 0) return;
-    const queued = [...this.pending];
+    const queued = [...this.pending].filter(([name]) => !(this.fw && owned.has(name)));
     this.pending.clear();
     // Any write re-classifies the plant's modes and restarts its step cache, so a control that
     // re-sends an unchanged value is skipped and the ride stays bit-identical to the CLI's.
@@ -378,20 +689,23 @@ export class RideScheduler {
   private takeSteps(steps: number): RideSnapshot {
     if (steps === 0) return this.snapshot(0, 'fixed');
     this.applyPending();
-    if (!this.running) return this.endRide();
+    if (!this.live) return this.endRide();
     const rows = Math.min(steps, this.maxRowsPerSnapshot);
     let done = 0;
     let written = 0;
     for (let r = 1; r <= rows; r++) {
       const target = Math.floor((r * steps) / rows);
-      for (let left = target - done; left > 0 && this.running; left -= MAX_STEPS_PER_PLANT_CALL) {
-        this.plant.advanceFixed(this.dt_s, Math.min(left, MAX_STEPS_PER_PLANT_CALL));
+      if (this.fw) this.rigSteps(target - done);
+      else {
+        for (let left = target - done; left > 0 && this.running; left -= MAX_STEPS_PER_PLANT_CALL) {
+          this.plant.advanceFixed(this.dt_s, Math.min(left, MAX_STEPS_PER_PLANT_CALL));
+        }
       }
       done = target;
       this.writeRow(written++);
-      if (!this.running) break;
+      if (!this.live) break;
     }
-    if (!this.running) {
+    if (!this.live) {
       this._playing = false;
       this._accumulator_s = 0;
     }
@@ -428,6 +742,7 @@ export class RideScheduler {
       warp: this._warp,
       status: this.plant.status,
       accumulator_s: this._accumulator_s,
+      ...(this.fw ? { board: this.boardSnapshot() } : {}),
     };
   }
 }

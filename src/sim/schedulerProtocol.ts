@@ -10,11 +10,23 @@
  *
  * The frame clock is the page's: it sends `tick` once per animation frame with the
  * wall time since the last one (see worker/simClient.ts for why).
+ *
+ * The prototype board (firmware in the loop): `setFirmware` attaches or detaches it, and
+ * stays in force across `load`s; `boardRx` carries bytes from the page's transport to its
+ * UART; every snapshot then carries `board`, with the bytes it sent since the last one.
  */
 import { PlantInputError, type PlantStatus, type SeriesColumn, type SettingName, type Settings } from './plant.ts';
 import { RouteFormatError, type GradeTable } from './routes.ts';
 import type { Integrator } from './run.ts';
-import { RideScheduler, SchedulerInputError, type RideSnapshot, type SchedulerOptions } from './scheduler.ts';
+import {
+  RideScheduler,
+  SchedulerInputError,
+  type BoardSnapshot,
+  type FirmwareOptions,
+  type FirmwareStatus,
+  type RideSnapshot,
+  type SchedulerOptions,
+} from './scheduler.ts';
 import type { EbikeCore } from './wasm/ebikeCore.ts';
 
 interface Tagged {
@@ -33,6 +45,8 @@ export type SimCommand = Tagged &
     | { type: 'setInputs'; inputs: Settings }
     | { type: 'runToEnd' }
     | { type: 'tick'; wallDt_s: number }
+    | ({ type: 'setFirmware' } & FirmwareOptions)
+    | { type: 'boardRx'; bytes: Uint8Array }
   );
 
 export type SimCommandType = SimCommand['type'];
@@ -47,6 +61,8 @@ export const COMMAND_TYPES: readonly SimCommandType[] = [
   'setInputs',
   'runToEnd',
   'tick',
+  'setFirmware',
+  'boardRx',
 ];
 
 export interface SnapshotEvent {
@@ -62,6 +78,8 @@ export interface SnapshotEvent {
   data: Float64Array;
   /** Every output in OUTPUTS order (transferred). */
   outputs: Float64Array;
+  /** While the firmware is attached: the board's state and the bytes it sent (board.tx, transferred). */
+  board?: BoardSnapshot;
 }
 
 export interface StatusEvent {
@@ -76,6 +94,8 @@ export interface StatusEvent {
   /** What the plant uses now, so controls can follow a reset. */
   settings: Partial<Record<SettingName, number>>;
   pendingInputs: Settings;
+  /** Present while the board is attached: which settings it owns (inputs for them are ignored) and why. */
+  firmware?: FirmwareStatus;
 }
 
 export interface ErrorEvent {
@@ -127,6 +147,8 @@ export class SchedulerSession {
   private seq = 0;
   private reportedNumericError = false;
   private lastReported = '';
+  /** The board stays attached across loads (undefined: as the load's own options say). */
+  private firmware: FirmwareOptions | undefined;
 
   constructor(readonly core: EbikeCore) {}
 
@@ -181,12 +203,28 @@ export class SchedulerSession {
       case 'runToEnd':
         this.pushSnapshot(out, s.runToEnd());
         break;
+      case 'setFirmware': {
+        const { type: _type, id: _id, ...options } = cmd;
+        this.pushSnapshot(out, s.setFirmware(options));
+        this.firmware = options;
+        break;
+      }
+      case 'boardRx':
+        s.boardRx(cmd.bytes);
+        // An answer (Q, P) is queued at once: deliver it without waiting for a frame.
+        this.pushSnapshot(out, s.flush());
+        break;
     }
     this.pushStatus(out, cmd.id);
   }
 
   private load(cmd: Extract<SimCommand, { type: 'load' }>, out: Outgoing): void {
-    const next = new RideScheduler(this.core, { settings: cmd.settings, grade: cmd.grade }, cmd.options ?? {});
+    const firmware = cmd.options?.firmware ?? this.firmware;
+    const next = new RideScheduler(this.core, { settings: cmd.settings, grade: cmd.grade }, {
+      ...(cmd.options ?? {}),
+      ...(firmware ? { firmware } : {}),
+    });
+    this.firmware = firmware;
     if (this.scheduler) {
       next.setWarp(this.scheduler.warp);
       this.scheduler.destroy();
@@ -208,8 +246,10 @@ export class SchedulerSession {
       rows: snap.rows,
       data: snap.data,
       outputs: snap.outputs,
+      ...(snap.board ? { board: snap.board } : {}),
     });
     out.transfer.push(snap.data.buffer as ArrayBuffer, snap.outputs.buffer as ArrayBuffer);
+    if (snap.board) out.transfer.push(snap.board.tx.buffer as ArrayBuffer);
     if (snap.status === 'numeric-error' && !this.reportedNumericError) {
       this.reportedNumericError = true;
       out.events.push({ type: 'error', command: 'plant', message: this.scheduler?.plantError ?? 'numeric error' });
@@ -235,6 +275,7 @@ export class SchedulerSession {
       accumulator_s: s.accumulator_s,
       settings: s.settings(),
       pendingInputs: s.pendingInputs(),
+      ...(s.firmware ? { firmware: s.firmware } : {}),
     });
   }
 

@@ -297,6 +297,170 @@ static void test_bad_input(void) {
   plant_destroy(p);
 }
 
+/* ---- open circuit (drive mode 3, the board's relays all open) ---------------- */
+
+/* With the relays open no current flows whatever the battery holds: the full battery
+ * coasts down exactly as the empty one of test_coast_to_rest (t = J·ω0/T, x = r·J·ω0²/2T),
+ * and not one coulomb or joule leaves it. */
+static void test_open_circuit_coast(int adaptive) {
+  plant *p = plant_create();
+  plant_set(p, PLANT_S_MODE, PLANT_MODE_OPEN);
+  plant_set(p, PLANT_S_MODEL, PLANT_MODEL_CORRECTED);
+  plant_set(p, PLANT_S_START_SPEED, 3.0);
+  plant_reset(p);
+  plant_record(p, 0.5);
+  int st;
+  if (adaptive)
+    st = plant_advance_adaptive(p, 1e9);
+  else
+    while ((st = plant_advance_fixed(p, 0.05, 100)) == PLANT_RUNNING) {
+    }
+  const double M = 40.257 * 9.81 + 700.0, r = 0.3345;
+  const double J = 0.1194 + (M / 9.81) * r * r + 0.1012;
+  const double T = 0.2806 + 0.58115 + r * M * 0.0045;
+  const double w0 = 3.0 / r;
+  const char *how = adaptive ? "adaptive" : "fixed";
+  CHECK(st == PLANT_STALLED, "%s: open-circuit coast ends stalled, status %d", how, st);
+  CHECK(rel(out(p, PLANT_O_TIME), J * w0 / T) < 1e-9, "%s: stop time %.12g vs %.12g", how, out(p, PLANT_O_TIME),
+        J * w0 / T);
+  CHECK(rel(out(p, PLANT_O_DISTANCE), r * J * w0 * w0 / (2 * T)) < 1e-9, "%s: stop distance %.12g vs %.12g", how,
+        out(p, PLANT_O_DISTANCE), r * J * w0 * w0 / (2 * T));
+  const double *s = plant_series(p);
+  const int rows = plant_series_rows(p), cols = plant_series_cols();
+  int nonzero = 0;
+  for (int k = 0; k < rows; ++k) nonzero += s[k * cols + PLANT_C_CURRENT] != 0.0;
+  CHECK(rows > 20 && nonzero == 0, "%s: current exactly 0 in all %d rows (%d not)", how, rows, nonzero);
+  CHECK(out(p, PLANT_O_VOLTAGE) == 50.0 && out(p, PLANT_O_CHARGE_OUT) == 0.0, "%s: battery untouched, %.17g V",
+        how, out(p, PLANT_O_VOLTAGE));
+  CHECK(out(p, PLANT_O_BATT_OUT) == 0.0 && out(p, PLANT_O_BATT_IN) == 0.0 && out(p, PLANT_O_RE_LOSS) == 0.0,
+        "%s: no battery exchange and no Re loss: %g %g %g", how, out(p, PLANT_O_BATT_OUT), out(p, PLANT_O_BATT_IN),
+        out(p, PLANT_O_RE_LOSS));
+  CHECK(out(p, PLANT_O_CLAMPED) == 1.0 && out(p, PLANT_O_MODE) == PLANT_MODE_OPEN, "open mode reports the clamp");
+  /* All the kinetic energy went into friction and rolling. */
+  const double lost = out(p, PLANT_O_FRIC_REAR) + out(p, PLANT_O_FRIC_FRONT) + out(p, PLANT_O_ROLLING);
+  CHECK(rel(lost, 0.5 * J * w0 * w0) < 1e-9, "%s: frictions took ½Jω0² = %.12g J, got %.12g", how,
+        0.5 * J * w0 * w0, lost);
+  plant_destroy(p);
+}
+
+/* Into and out of the open circuit mid-ride, from each other mode: while open the
+ * current is 0 at every step and the charge frozen bit for bit; on the flat the wheel
+ * slows linearly, ω(t) = ω1 − T·t/J (thesis variant, the state the ride had); the
+ * mode after it takes over at the next step; the ledger balances throughout. */
+static void test_open_circuit_switching(void) {
+  const double dt = 0.05;
+  const double M = 40.257 * 9.81 + 700.0, r = 0.3345;
+  const double J = 0.1194 * (1.0 + M * r * r / 0.1194 + 0.1012 / 0.1194);
+  const double T = 0.2806 + 0.58115 + r * M * 0.0045;
+  for (int from = 0; from < 3; ++from) {
+    plant *p = plant_create();
+    plant_set(p, PLANT_S_MODE, from);
+    plant_set(p, PLANT_S_START_SPEED, 2.5);
+    if (from == PLANT_MODE_MANUAL) {
+      plant_set(p, PLANT_S_PEDAL_TORQUE, 20.0);
+      plant_set(p, PLANT_S_START_VOLTAGE, 45.0);
+      plant_set(p, PLANT_S_STOP_LOW_ON, 0);
+    }
+    plant_reset(p);
+    plant_advance_fixed(p, dt, 2000);
+    const double i_before = out(p, PLANT_O_CURRENT);
+    CHECK(i_before != 0.0, "mode %d: current before the switch %g", from, i_before);
+    if (from == PLANT_MODE_MANUAL) plant_set(p, PLANT_S_PEDAL_TORQUE, 0.0);
+    const double events0 = out(p, PLANT_O_EVENTS);
+    plant_set(p, PLANT_S_MODE, PLANT_MODE_OPEN);
+    CHECK(out(p, PLANT_O_CURRENT) == 0.0, "mode %d → open: current 0 at once, %g", from, out(p, PLANT_O_CURRENT));
+    const double q = out(p, PLANT_O_CHARGE_OUT), w1 = out(p, PLANT_O_WHEEL_OMEGA), t1 = out(p, PLANT_O_TIME);
+    const double bout = out(p, PLANT_O_BATT_OUT), bin = out(p, PLANT_O_BATT_IN);
+    int bad = 0;
+    for (int k = 0; k < 100; ++k) {
+      plant_step_fixed(p, dt);
+      bad += out(p, PLANT_O_CURRENT) != 0.0 || out(p, PLANT_O_CHARGE_OUT) != q;
+    }
+    CHECK(bad == 0, "mode %d → open: %d of 100 steps had current or a charge change", from, bad);
+    CHECK(out(p, PLANT_O_BATT_OUT) == bout && out(p, PLANT_O_BATT_IN) == bin, "mode %d: ledger's battery side frozen",
+          from);
+    CHECK(out(p, PLANT_O_EVENTS) == events0, "mode %d: no event while coasting open (%g → %g)", from, events0,
+          out(p, PLANT_O_EVENTS));
+    const double w_cf = w1 - T * (out(p, PLANT_O_TIME) - t1) / J;
+    CHECK(rel(out(p, PLANT_O_WHEEL_OMEGA), w_cf) < 1e-12, "mode %d: open coast ω %.15g vs closed form %.15g", from,
+          out(p, PLANT_O_WHEEL_OMEGA), w_cf);
+    CHECK(out(p, PLANT_O_BALANCE) < 1e-9, "mode %d: balance while open %g", from, out(p, PLANT_O_BALANCE));
+    /* Out again into the mode it came from: its current returns at the next step. */
+    if (from == PLANT_MODE_MANUAL) plant_set(p, PLANT_S_PEDAL_TORQUE, 20.0);
+    plant_set(p, PLANT_S_MODE, from);
+    plant_step_fixed(p, dt);
+    const double i_after = out(p, PLANT_O_CURRENT);
+    CHECK(from == PLANT_MODE_MANUAL ? i_after < 0.0 : i_after > 0.0, "open → mode %d: current %g", from, i_after);
+    CHECK(out(p, PLANT_O_CHARGE_OUT) != q, "open → mode %d: the battery is back in the circuit", from);
+    plant_advance_fixed(p, dt, 2000);
+    CHECK(out(p, PLANT_O_BALANCE) < 1e-9, "mode %d: balance after leaving open %g", from, out(p, PLANT_O_BALANCE));
+    plant_destroy(p);
+  }
+}
+
+/* Downhill, regeneration charges; opened, the bike runs free (no motor braking) with
+ * the constant acceleration r·(M·sin|θ| − friction/r…)/J of a 1-DOF slope; back in
+ * regeneration it charges again. */
+static void test_open_circuit_descent(void) {
+  const double x[] = {0.0}, a[] = {-0.03};
+  plant *p = plant_create();
+  plant_set_grade_table(p, x, a, 1);
+  plant_set(p, PLANT_S_MODE, PLANT_MODE_REGEN);
+  plant_set(p, PLANT_S_MODEL, PLANT_MODEL_CORRECTED);
+  plant_set(p, PLANT_S_STOP_LOW_ON, 0);
+  plant_reset(p);
+  plant_advance_adaptive(p, 300.0);
+  CHECK(out(p, PLANT_O_CURRENT) < 0.0, "regeneration on the descent charges: %g A", out(p, PLANT_O_CURRENT));
+  plant_set(p, PLANT_S_MODE, PLANT_MODE_OPEN);
+  const double w1 = out(p, PLANT_O_WHEEL_OMEGA), t1 = out(p, PLANT_O_TIME), bin = out(p, PLANT_O_BATT_IN);
+  plant_advance_adaptive(p, 310.0);
+  const double M = 40.257 * 9.81 + 700.0, r = 0.3345;
+  const double J = 0.1194 + (M / 9.81) * r * r + 0.1012;
+  const double T = 0.2806 + 0.58115 + r * M * 0.0045 * det_cos(-0.03) - r * M * det_sin(0.03);
+  const double w_cf = w1 - T * (out(p, PLANT_O_TIME) - t1) / J;
+  CHECK(out(p, PLANT_O_TIME) == 310.0, "adaptive run reaches 310 s: %.17g", out(p, PLANT_O_TIME));
+  CHECK(rel(out(p, PLANT_O_WHEEL_OMEGA), w_cf) < 1e-9, "free run ω %.15g vs %.15g", out(p, PLANT_O_WHEEL_OMEGA),
+        w_cf);
+  CHECK(out(p, PLANT_O_WHEEL_OMEGA) > w1, "opened on the descent, the bike speeds up");
+  CHECK(out(p, PLANT_O_BATT_IN) == bin && out(p, PLANT_O_CURRENT) == 0.0, "no charge while open");
+  plant_set(p, PLANT_S_MODE, PLANT_MODE_REGEN);
+  plant_advance_adaptive(p, 320.0);
+  CHECK(out(p, PLANT_O_CURRENT) < 0.0 && out(p, PLANT_O_BATT_IN) > bin, "regeneration again: %g A",
+        out(p, PLANT_O_CURRENT));
+  CHECK(out(p, PLANT_O_BALANCE) < 1e-9, "balance %g", out(p, PLANT_O_BALANCE));
+  plant_destroy(p);
+}
+
+/* Stalled, only the clock moves (plant_hold_stalled), up to max_time_s. */
+static void test_hold_stalled(void) {
+  plant *p = plant_create();
+  plant_set(p, PLANT_S_MODE, PLANT_MODE_OPEN);
+  plant_set(p, PLANT_S_MAX_TIME, 1.0);
+  plant_reset(p);
+  CHECK(plant_status_of(p) == PLANT_STALLED, "open at rest on the flat stalls at once, status %d", plant_status_of(p));
+  double before[PLANT_NOUTPUTS];
+  memcpy(before, plant_outputs(p), sizeof before);
+  plant_record(p, 0.25);
+  for (int k = 0; k < 15; ++k) plant_hold_stalled(p, 0.05);
+  CHECK(fabs(out(p, PLANT_O_TIME) - 0.75) < 1e-12, "clock at %.17g after 15 × 0.05 s", out(p, PLANT_O_TIME));
+  int same = 1;
+  for (int k = 0; k < PLANT_NOUTPUTS; ++k)
+    if (k != PLANT_O_TIME) same &= before[k] == plant_outputs(p)[k];
+  CHECK(same, "every other output unchanged while held");
+  CHECK(plant_series_rows(p) == 4, "rows at 0, 0.25, 0.5, 0.75 s: %d", plant_series_rows(p));
+  for (int k = 0; k < 10; ++k) plant_hold_stalled(p, 0.05);
+  CHECK(plant_status_of(p) == PLANT_STOP_TIME && out(p, PLANT_O_TIME) == 1.0, "ends at max_time: status %d t %.17g",
+        plant_status_of(p), out(p, PLANT_O_TIME));
+  plant_destroy(p);
+  plant *q = plant_create();
+  plant_reset(q);
+  plant_hold_stalled(q, 1.0);
+  CHECK(out(q, PLANT_O_TIME) == 0.0, "a running plant is not held");
+  CHECK(plant_set(q, PLANT_S_MODE, 4.0) == -1 && strstr(plant_error(q), "0 to 3"), "mode 4 refused: %s",
+        plant_error(q));
+  plant_destroy(q);
+}
+
 int main(void) {
   test_detmath();
   test_flat_steady_state(PLANT_MODEL_THESIS);
@@ -311,5 +475,10 @@ int main(void) {
   test_fixed_matches_adaptive();
   test_many_short_segments();
   test_bad_input();
+  test_open_circuit_coast(1);
+  test_open_circuit_coast(0);
+  test_open_circuit_switching();
+  test_open_circuit_descent();
+  test_hold_stalled();
   return check_summary("native plant");
 }

@@ -4,7 +4,11 @@
  * the same in Node, a Worker and the page.
  */
 
-/** The C functions the module exports (see native/plant.h and native/actuatorLoop.h). Pointers are numbers. */
+/**
+ * The C functions the module exports (see native/plant.h, native/actuatorLoop.h, native/board.h
+ * and native/rig.h). Pointers are numbers; a C char is passed as its character code; uint32_t
+ * results arrive as signed 32-bit numbers (read them with >>> 0).
+ */
 export interface EbikeExports {
   memory: WebAssembly.Memory;
   _initialize(): void;
@@ -18,6 +22,7 @@ export interface EbikeExports {
   plant_reset(p: number): void;
   plant_step_fixed(p: number, dt: number): number;
   plant_advance_fixed(p: number, dt: number, n: number): number;
+  plant_hold_stalled(p: number, dt: number): number;
   plant_advance_adaptive(p: number, tEnd: number): number;
   plant_record(p: number, interval: number): number;
   plant_series(p: number): number;
@@ -56,6 +61,43 @@ export interface EbikeExports {
   loop_ncols(): number;
   loop_col_name(col: number): number;
   loop_control_period_s(): number;
+  board_create(): number;
+  board_destroy(b: number): void;
+  board_reset(b: number, adcBits: number, startGear: number): number;
+  board_rx(b: number, bytesPtr: number, n: number): void;
+  board_step(b: number, sensorsPtr: number, key: number): void;
+  board_step_values(b: number, battery_v: number, battery_a: number, wheel_speed_mps: number, key: number): void;
+  board_tx_take(b: number, outPtr: number, cap: number): number;
+  board_tx_pending(b: number): number;
+  board_tx_dropped_lines(b: number): number;
+  board_keys_pending(b: number): number;
+  board_lcd_row(b: number, row: number): number;
+  board_mode(b: number): number;
+  board_portb(b: number): number;
+  board_screen(b: number): number;
+  board_gear(b: number): number;
+  board_setpoint_adc(b: number): number;
+  board_position_adc(b: number): number;
+  board_cvt_ratio(b: number): number;
+  board_plant_mode(b: number): number;
+  board_wait(b: number): number;
+  board_adc_bits(b: number): number;
+  board_passes(b: number): number;
+  board_set_gains(b: number, kp: number, kiMilli: number, kd: number): number;
+  board_gain_kp(b: number): number;
+  board_gain_ki_milli(b: number): number;
+  board_gain_kd(b: number): number;
+  board_rx_bad(b: number): number;
+  board_rx_lines_ok(b: number): number;
+  rig_create(): number;
+  rig_destroy(r: number): void;
+  rig_reset(r: number): void;
+  rig_press_key(r: number, key: number): number;
+  rig_keys_pending(r: number): number;
+  rig_advance(r: number, p: number, b: number, dt_s: number, n: number): number;
+  rig_time_s(r: number): number;
+  rig_passes(r: number): number;
+  rig_steps(r: number): number;
 }
 
 const decoder = new TextDecoder();

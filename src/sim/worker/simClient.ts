@@ -12,7 +12,7 @@
  */
 import type { Settings } from '../plant.ts';
 import type { GradeTable } from '../routes.ts';
-import type { SchedulerOptions } from '../scheduler.ts';
+import type { FirmwareOptions, SchedulerOptions } from '../scheduler.ts';
 import type { ErrorEvent, SimCommand, SimEvent, SnapshotEvent, StatusEvent } from '../schedulerProtocol.ts';
 
 export interface SimClientHandlers {
@@ -72,6 +72,14 @@ export class SimClient {
   runToEnd = (): Promise<StatusEvent> => this.command({ type: 'runToEnd' });
   setWarp = (warp: number): Promise<StatusEvent> => this.command({ type: 'setWarp', warp });
   setInputs = (inputs: Settings): Promise<StatusEvent> => this.command({ type: 'setInputs', inputs });
+  /**
+   * Attaches the prototype board to the ride (a power-on reset with these options), or detaches it.
+   * While attached its relays and CVT actuator set drive_mode and gear_ratio, and every snapshot
+   * carries `board` with the bytes it sent; it stays attached across load().
+   */
+  setFirmware = (opts: FirmwareOptions): Promise<StatusEvent> => this.command({ type: 'setFirmware', ...opts });
+  /** Bytes for the board's UART (at most 64 KiB per call); copied, so the caller may reuse its buffer. */
+  boardWrite = (bytes: Uint8Array): Promise<StatusEvent> => this.command({ type: 'boardRx', bytes });
 
   terminate(): void {
     this.stopFrames();

@@ -7,6 +7,8 @@
  * No clock of its own: the page ticks it once per animation frame (why: see
  * simClient.ts), so time stops with the page's frames and snapshots arrive when
  * the page can draw them.
+ *
+ * Transferred, not copied: each snapshot's rows, outputs and (board attached) board.tx.
  */
 import { errorEvent, SchedulerSession, type Outgoing } from '../schedulerProtocol.ts';
 import { loadEbikeBrowser } from '../wasm/loadBrowser.ts';
@@ -15,7 +17,10 @@ const scope = self as unknown as DedicatedWorkerGlobalScope;
 
 const post = ({ events, transfer }: Outgoing): void => {
   for (const event of events) {
-    const own = event.type === 'snapshot' ? [event.data.buffer as ArrayBuffer, event.outputs.buffer as ArrayBuffer] : [];
+    const own =
+      event.type === 'snapshot'
+        ? [event.data.buffer, event.outputs.buffer, ...(event.board ? [event.board.tx.buffer] : [])].map((b) => b as ArrayBuffer)
+        : [];
     scope.postMessage(event, own.filter((b) => transfer.includes(b)));
   }
 };
