@@ -17,7 +17,7 @@ extern "C" {
 /* PR_LINE_MAX: a line, '$' through "\r\n", as sent. On receive the limit is applied to the
  * line without its terminator ("\r\n" or a bare "\n"): at most PR_LINE_MAX − 2 bytes.
  * PR_TEXT_MAX: decoded bytes of any text field (H's board name); PR_LCD_TEXT_MAX: L's row. */
-enum { PR_VERSION = 1, PR_LINE_MAX = 96, PR_TEXT_MAX = 32, PR_MAX_INTS = 8, PR_LCD_TEXT_MAX = 16 };
+enum { PR_VERSION = 1, PR_LINE_MAX = 96, PR_TEXT_MAX = 32, PR_MAX_INTS = 8, PR_LCD_TEXT_MAX = 32 };
 
 /* Why the receiver dropped a line (counted per reason). */
 typedef enum {

@@ -525,9 +525,10 @@ static const rule_case RULES[] = {
     /* L and text */
     OKT("EBL,0,", ""),
     OKT("EBL,1,1234567890123456", "1234567890123456"),
+    OKT("EBL,1,12345678901234567890123456789012", "12345678901234567890123456789012"),
     OKT("EBL,1,%25%2C%2A%24%3C%3E", "%,*$<>"),
     OKT("EBL,1,%C3%A9%7F%01", "\xc3\xa9\x7f\x01"),
-    BAD("EBL,1,12345678901234567", PR_DROP_RANGE),
+    BAD("EBL,1,123456789012345678901234567890123", PR_DROP_RANGE),
     BAD("EBL,1,a%00b", PR_DROP_RANGE),
     BAD("EBL,1,<b>", PR_DROP_SYNTAX),
     BAD("EBL,1,a>", PR_DROP_SYNTAX),
@@ -667,7 +668,7 @@ static void test_format_invalid(void) {
       {mk('G', 3, 3, 1024, 100, 0, NULL), "setpoint 1024"},
       {mk('G', 2, 3, 100, 100, 0, NULL), "G with 2 ints"},
       {mk('L', 1, 2, 0, 0, 0, "x"), "row 2"},
-      {mk('L', 1, 0, 0, 0, 0, "12345678901234567"), "17-byte row"},
+      {mk('L', 1, 0, 0, 0, 0, "%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%%"), "a 32-byte row that needs 96 escaped bytes"},
       {mk('M', 4, 3, 0xFF, 0, 0, NULL), "mode 3"},
       {mk('M', 4, 0, 256, 0, 0, NULL), "portb 256"},
       {mk('M', 4, 0, -1, 0, 0, NULL), "portb -1"},
@@ -783,10 +784,11 @@ static pr_msg random_msg(void) {
   return m;
 }
 
-/* The encoded length of an H, counted independently of pr_format. */
-static int h_wire_len(const pr_msg *m) {
+/* The encoded length of an H or L line, counted independently of pr_format. */
+static int text_wire_len(const pr_msg *m) {
   char digits[64];
-  int n = snprintf(digits, sizeof digits, "$EBH,%d,,%d,%d*CK\r\n", (int)m->ints[0], (int)m->ints[1], (int)m->ints[2]);
+  int n = m->type == 'H' ? snprintf(digits, sizeof digits, "$EBH,%d,,%d,%d*CK\r\n", (int)m->ints[0], (int)m->ints[1], (int)m->ints[2])
+                         : snprintf(digits, sizeof digits, "$EBL,%d,*CK\r\n", (int)m->ints[0]);
   for (const unsigned char *p = (const unsigned char *)m->text; *p; ++p)
     n += (*p < 0x20 || *p > 0x7E || strchr("$*,%<>", *p)) ? 3 : 1;
   return n;
@@ -803,7 +805,7 @@ static void test_roundtrip(void) {
     int len = pr_format(&m, out, sizeof out);
     if (len < 0) {
       ++refused;
-      wrong_refusal += !(m.type == 'H' && h_wire_len(&m) > PR_LINE_MAX);
+      wrong_refusal += !((m.type == 'H' || m.type == 'L') && text_wire_len(&m) > PR_LINE_MAX);
       continue;
     }
     ++by_type[(unsigned char)m.type];
@@ -820,7 +822,7 @@ static void test_roundtrip(void) {
     if (!ok && bad++ < 5) printf("  round trip failed: %s", out);
   }
   CHECK(bad == 0, "%d random valid messages: format → parse gives the same message (%d failed)", N, bad);
-  CHECK(wrong_refusal == 0, "pr_format refuses only H lines longer than 96 bytes (%d refused, %d wrongly)", refused,
+  CHECK(wrong_refusal == 0, "pr_format refuses only H and L lines longer than 96 bytes (%d refused, %d wrongly)", refused,
         wrong_refusal);
   CHECK(nonprint == 0, "formatted lines are printable ASCII up to CR LF (%d bytes not)", nonprint);
   const char *types = "HLKMGTQP";

@@ -1,0 +1,171 @@
+/**
+ * The serial log as CSV (RFC 4180: "\r\n" rows, fields quoted when they hold a comma, quote,
+ * line break or edge space), and back; and a raw capture (one EB1 line per line, as a
+ * terminal program saves it) as log records.
+ *
+ * Columns: time_ms, direction, type, raw, then values decoded from raw for a spreadsheet:
+ * battery_v, battery_a, wheel_speed_mps, pot_adc (telemetry rows) and lcd_row, lcd_text
+ * (LCD rows, decoded plain text). Import reads only time_ms, direction and raw (the
+ * decoded columns are derived, and checked only for type), so a derived lcd_text that
+ * starts with = + - @ may be prefixed with ' to keep spreadsheets from running it as a
+ * formula without losing anything.
+ */
+import { parseLine, telemetryToSample } from './codec.ts';
+import type { BoardMessage } from './messages.ts';
+import type { LogDirection, LogRecord } from './telemetryLog.ts';
+
+export const CSV_COLUMNS = ['time_ms', 'direction', 'type', 'raw', 'battery_v', 'battery_a', 'wheel_speed_mps', 'pot_adc', 'lcd_row', 'lcd_text'] as const;
+
+/** A log file that cannot be read; the message names the line. */
+export class LogFormatError extends Error {
+  override name = 'LogFormatError';
+  constructor(
+    readonly line: number,
+    message: string,
+  ) {
+    super(`line ${line}: ${message}`);
+  }
+}
+
+function csvField(value: string): string {
+  return /[",\r\n]|^\s|\s$/.test(value) ? `"${value.replace(/"/g, '""')}"` : value;
+}
+
+function inertForSpreadsheets(text: string): string {
+  return /^[=+\-@\t\r]/.test(text) ? `'${text}` : text;
+}
+
+const fixed = (x: number, digits: number) => (Number.isFinite(x) ? x.toFixed(digits) : '');
+
+function row(r: LogRecord): string {
+  const parsed = parseLine(r.raw);
+  const m: BoardMessage | undefined = parsed.ok ? parsed.message : undefined;
+  const cells: string[] = [String(r.time_ms), r.direction, m?.type ?? 'invalid', r.raw, '', '', '', '', '', ''];
+  if (m?.type === 'telemetry') {
+    const s = telemetryToSample(m);
+    cells[4] = fixed(s.battery_v, 3);
+    cells[5] = fixed(s.battery_a, 3);
+    cells[6] = fixed(s.wheel_speed_mps, 3);
+    cells[7] = String(s.pot_adc);
+  } else if (m?.type === 'lcd') {
+    cells[8] = String(m.row);
+    cells[9] = inertForSpreadsheets(m.text);
+  }
+  return cells.map(csvField).join(',');
+}
+
+export function toCsv(records: readonly LogRecord[]): string {
+  return [CSV_COLUMNS.join(','), ...records.map(row)].map((l) => l + '\r\n').join('');
+}
+
+/** Splits CSV into rows of fields, each with the line number it starts on. */
+function* csvRows(text: string): Generator<{ line: number; fields: string[] }> {
+  let i = text.charCodeAt(0) === 0xfeff ? 1 : 0; // a BOM from a spreadsheet
+  let line = 1;
+  while (i < text.length) {
+    const start = line;
+    const fields: string[] = [];
+    for (;;) {
+      let value = '';
+      if (text[i] === '"') {
+        ++i;
+        for (;;) {
+          if (i >= text.length) throw new LogFormatError(start, 'a quoted field is never closed');
+          const c = text[i++];
+          if (c === '"') {
+            if (text[i] === '"') {
+              value += '"';
+              ++i;
+            } else break;
+          } else {
+            if (c === '\n') ++line;
+            value += c;
+          }
+        }
+        if (i < text.length && text[i] !== ',' && text[i] !== '\r' && text[i] !== '\n') {
+          throw new LogFormatError(line, `unexpected ${JSON.stringify(text[i])} after a quoted field`);
+        }
+      } else {
+        while (i < text.length && text[i] !== ',' && text[i] !== '\r' && text[i] !== '\n') {
+          if (text[i] === '"') throw new LogFormatError(line, 'a quote inside an unquoted field');
+          value += text[i++];
+        }
+      }
+      fields.push(value);
+      if (text[i] === ',') {
+        ++i;
+        continue;
+      }
+      if (text[i] === '\r') ++i;
+      if (text[i] === '\n') ++i;
+      ++line;
+      break;
+    }
+    if (!(fields.length === 1 && fields[0] === '')) yield { line: start, fields };
+  }
+}
+
+/** Reads toCsv's output (or an edited copy) back into records. Throws LogFormatError. */
+export function fromCsv(text: string): LogRecord[] {
+  const rows = csvRows(text);
+  const head = rows.next();
+  if (head.done) throw new LogFormatError(1, 'the file is empty; expected a header starting time_ms,direction,type,raw');
+  const columns = head.value.fields;
+  const at = (name: string) => columns.indexOf(name);
+  const [iTime, iDir, iType, iRaw] = [at('time_ms'), at('direction'), at('type'), at('raw')];
+  if (iTime < 0 || iDir < 0 || iRaw < 0) {
+    throw new LogFormatError(head.value.line, `the header needs the columns time_ms, direction and raw; found ${columns.join(', ')}`);
+  }
+  const out: LogRecord[] = [];
+  let previous = -Infinity;
+  for (const { line, fields } of rows) {
+    if (fields.length !== columns.length) throw new LogFormatError(line, `${fields.length} fields, the header has ${columns.length}`);
+    const timeText = fields[iTime].trim();
+    const time_ms = Number(timeText);
+    if (timeText === '' || !Number.isFinite(time_ms)) throw new LogFormatError(line, `time_ms ${JSON.stringify(fields[iTime])} is not a number`);
+    if (time_ms < previous) throw new LogFormatError(line, `time_ms ${time_ms} is before the previous row's ${previous}`);
+    previous = time_ms;
+    const direction = fields[iDir];
+    if (direction !== 'in' && direction !== 'out') throw new LogFormatError(line, `direction ${JSON.stringify(direction)} is neither in nor out`);
+    const raw = fields[iRaw];
+    const parsed = parseLine(raw);
+    if (!parsed.ok) throw new LogFormatError(line, `raw line ${JSON.stringify(raw)} is not valid EB1 (${parsed.reason}: ${parsed.detail})`);
+    if (iType >= 0 && fields[iType] !== parsed.message.type) {
+      throw new LogFormatError(line, `type ${JSON.stringify(fields[iType])} does not match the raw line, which is ${parsed.message.type}`);
+    }
+    out.push({ time_ms, direction: direction as LogDirection, raw });
+  }
+  return out;
+}
+
+/** The messages only the page sends. */
+function fromPage(m: BoardMessage): boolean {
+  return m.type === 'query' || m.type === 'pid' || (m.type === 'key' && m.source === undefined);
+}
+
+/**
+ * Reads a raw capture: one EB1 line per text line ("\r\n" or "\n"); blank lines and lines
+ * starting with '#' are skipped. A capture has no page times, so they come from the board's
+ * clock: each telemetry line's t_ms (relative to the first, across 2³² wraps), and every
+ * other line takes the time of the line before; a capture without telemetry is all at 0.
+ * Q, P and K without a source are page → board ('out'), the rest board → page ('in').
+ * Throws LogFormatError naming the first line that is not valid EB1.
+ */
+export function fromLines(text: string): LogRecord[] {
+  const out: LogRecord[] = [];
+  let time_ms = 0;
+  let lastBoard_ms: number | undefined;
+  text.split('\n').forEach((full, index) => {
+    const raw = full.endsWith('\r') ? full.slice(0, -1) : full;
+    if (raw.trim() === '' || raw.startsWith('#')) return;
+    const parsed = parseLine(raw);
+    if (!parsed.ok) throw new LogFormatError(index + 1, `${JSON.stringify(raw.length > 60 ? raw.slice(0, 60) + '…' : raw)} is not valid EB1 (${parsed.reason}: ${parsed.detail})`);
+    const m = parsed.message;
+    if (m.type === 'telemetry') {
+      if (lastBoard_ms !== undefined) time_ms += (m.t_ms - lastBoard_ms + 2 ** 32) % 2 ** 32;
+      lastBoard_ms = m.t_ms;
+    }
+    out.push({ time_ms, direction: fromPage(m) ? 'out' : 'in', raw });
+  });
+  return out;
+}

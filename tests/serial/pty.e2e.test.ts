@@ -1,0 +1,320 @@
+/**
+ * End to end over a PTY pair: socat joins two pseudo-terminals, native/build/vboard (the
+ * board's C core with the bike plant in the loop) talks EB1 on one end, and the page's
+ * Connection, through NodeSerialTransport, on the other. What a USB cable does to the page
+ * is done to the PTYs: the board process is killed (the port stays: only the silence
+ * tells), and socat is killed (the page's device disappears: an unplug).
+ *
+ * No fixed sleeps: every step waits for a condition (with a generous timeout) on the events
+ * the connection emits. Skipped where socat or vboard is missing, except under CI, where
+ * .ci/run installs socat and `npm test` builds vboard first.
+ */
+import { spawn, spawnSync, type ChildProcess } from 'node:child_process';
+import { existsSync, lstatSync, mkdtempSync, rmSync, unlinkSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { Connection, type ConnectionState } from '../../src/serial/connection.ts';
+import type { BoardMessage, GearMessage, KeyMessage, LcdMessage, ModeMessage, TelemetryMessage } from '../../src/serial/messages.ts';
+import { NodeSerialTransport } from '../../src/serial/nodeSerialTransport.ts';
+import { randomBytes } from './helpers.ts';
+
+const root = fileURLToPath(new URL('../..', import.meta.url));
+const VBOARD = join(root, 'native/build/vboard');
+const hasSocat = spawnSync('sh', ['-c', 'command -v socat'], { encoding: 'utf8' }).status === 0;
+if (!existsSync(VBOARD) && existsSync(join(root, 'native/host/vboard.c'))) spawnSync('make', ['-s', '-C', join(root, 'native'), 'build/vboard'], { stdio: 'ignore' });
+const enabled = (hasSocat && existsSync(VBOARD)) || !!process.env.CI;
+
+interface Received {
+  message: BoardMessage;
+  raw: string;
+  at_ms: number;
+}
+
+/** Everything the page saw, and a way to wait for a condition on it. */
+class Observer {
+  readonly lines: Received[] = [];
+  readonly states: { state: ConnectionState; reason: string; at_ms: number }[] = [];
+  private waiters = new Set<() => void>();
+
+  constructor(conn: Connection) {
+    conn.on('message', (m) => {
+      this.lines.push(m);
+      this.poke();
+    });
+    conn.on('state', (s) => {
+      this.states.push({ state: s.state, reason: s.reason, at_ms: performance.now() });
+      this.poke();
+    });
+  }
+
+  private poke(): void {
+    for (const w of [...this.waiters]) w();
+  }
+
+  /** Resolves with the first truthy value of check(), re-evaluated on every event. */
+  until<T>(what: string, check: () => T | undefined | false, timeout_ms = 10_000): Promise<T> {
+    return new Promise<T>((resolve, reject) => {
+      const tryIt = () => {
+        const v = check();
+        if (v !== undefined && v !== false) {
+          this.waiters.delete(tryIt);
+          clearTimeout(timer);
+          resolve(v as T);
+        }
+      };
+      const timer = setTimeout(() => {
+        this.waiters.delete(tryIt);
+        const last = this.lines.slice(-5).map((l) => l.raw);
+        reject(new Error(`timed out after ${timeout_ms} ms waiting for ${what}; state ${this.states.at(-1)?.state}; last lines ${JSON.stringify(last)}`));
+      }, timeout_ms);
+      this.waiters.add(tryIt);
+      tryIt();
+    });
+  }
+
+  since(t_ms: number): Received[] {
+    return this.lines.filter((l) => l.at_ms >= t_ms);
+  }
+
+  stateSince(t_ms: number, state: ConnectionState) {
+    return this.states.find((s) => s.at_ms >= t_ms && s.state === state);
+  }
+}
+
+function onlyType<T extends BoardMessage>(lines: Received[], type: T['type']): (Received & { message: T })[] {
+  return lines.filter((l): l is Received & { message: T } => l.message.type === type);
+}
+
+/** Waits for a process's stderr to contain `text`. */
+function stderrContains(child: ChildProcess, text: string, what: string, timeout_ms = 5000): Promise<string> {
+  return new Promise((resolve, reject) => {
+    let seen = '';
+    const timer = setTimeout(() => reject(new Error(`${what} not ready after ${timeout_ms} ms; stderr: ${seen}`)), timeout_ms);
+    child.stderr!.on('data', (d: Buffer) => {
+      seen += d.toString();
+      if (seen.includes(text)) {
+        clearTimeout(timer);
+        resolve(seen);
+      }
+    });
+    child.once('exit', (code) => {
+      clearTimeout(timer);
+      reject(new Error(`${what} exited with ${code} before it was ready; stderr: ${seen}`));
+    });
+  });
+}
+
+function exited(child: ChildProcess): Promise<number | null> {
+  return child.exitCode !== null || child.signalCode !== null ? Promise.resolve(child.exitCode) : new Promise((resolve) => child.once('exit', (code) => resolve(code)));
+}
+
+describe.runIf(enabled)('EB1 end to end over a PTY pair (socat + vboard)', () => {
+  let dir: string;
+  let boardLink: string;
+  let pageLink: string;
+  let socat: ChildProcess | undefined;
+  let vboard: ChildProcess | undefined;
+  let transport: NodeSerialTransport;
+  let conn: Connection;
+  let seen: Observer;
+  const timings: Record<string, number> = {};
+
+  async function startSocat(): Promise<void> {
+    // Stale links of a killed socat would point at freed (or reused) /dev/pts numbers.
+    for (const l of [boardLink, pageLink]) if (isLink(l)) unlinkSync(l);
+    const child = spawn('socat', ['-d', '-d', `pty,raw,echo=0,link=${boardLink}`, `pty,raw,echo=0,link=${pageLink}`], { stdio: ['ignore', 'ignore', 'pipe'] });
+    socat = child;
+    // With -d -d socat says this once both PTYs and their links exist.
+    await stderrContains(child, 'starting data transfer loop', 'socat');
+  }
+
+  async function startBoard(): Promise<ChildProcess> {
+    const child = spawn(VBOARD, ['--device', boardLink], { stdio: ['ignore', 'ignore', 'pipe'] });
+    vboard = child;
+    await stderrContains(child, `vboard: ${boardLink},`, 'vboard');
+    return child;
+  }
+
+  async function kill(child: ChildProcess | undefined): Promise<void> {
+    if (!child || child.exitCode !== null || child.signalCode !== null) return;
+    child.kill('SIGKILL');
+    await exited(child);
+  }
+
+  /** The board's current screen, as the page last heard it. */
+  function last<T extends BoardMessage>(type: T['type'], filter: (m: T) => boolean = () => true): T | undefined {
+    for (let i = seen.lines.length - 1; i >= 0; --i) {
+      const m = seen.lines[i].message;
+      if (m.type === type && filter(m as T)) return m as T;
+    }
+    return undefined;
+  }
+
+  const lcdRow = (row: 0 | 1) => last<LcdMessage>('lcd', (m) => m.row === row)?.text;
+
+  beforeAll(async () => {
+    if (!hasSocat) throw new Error('socat is missing (CI installs it: .ci/run)');
+    if (!existsSync(VBOARD)) throw new Error(`${VBOARD} is missing: run make -s -C native`);
+    dir = mkdtempSync(join(tmpdir(), 'eb1-pty-'));
+    boardLink = join(dir, 'board');
+    pageLink = join(dir, 'page');
+    await startSocat();
+    await startBoard();
+    transport = new NodeSerialTransport({ path: pageLink, baudRate: 115200 });
+    conn = new Connection(transport);
+    seen = new Observer(conn);
+  });
+
+  afterAll(async () => {
+    await conn?.close();
+    await kill(vboard);
+    await kill(socat);
+    if (dir) rmSync(dir, { recursive: true, force: true });
+    console.log(`EB1 PTY end-to-end timings (ms): ${JSON.stringify(timings)}`);
+  });
+
+  it('connects after the hello that answers Q', async () => {
+    const t0 = performance.now();
+    await conn.connect();
+    await seen.until('connected', () => conn.state === 'connected');
+    timings.connect = Math.round(performance.now() - t0);
+    expect(conn.board).toMatchObject({ version: 1, adc_bits: 8, period_ms: 50 });
+    // Q's answer: both rows, mode and gear.
+    await seen.until('the main screen', () => lcdRow(0) === '1Gear 2Pwr 3Reg ' && lcdRow(1)?.startsWith('OFF'));
+    expect(last<ModeMessage>('mode')).toMatchObject({ mode: 'OFF', screen: 'MAIN' });
+    expect(last<GearMessage>('gear')?.gear).toBe(3);
+  });
+
+  it('acts on keys from the page: the mode and the LCD follow', async () => {
+    let from = performance.now();
+    await conn.sendKey('2');
+    await seen.until("the echo K,2,R", () => seen.since(from).some((l) => l.raw === '$EBK,2,R*2C'));
+    // Relays off → power closes at once; from the other group there would be a WAIT dead time first.
+    await seen.until('POWER on row 1', () => lcdRow(1)?.startsWith('POWER'));
+    // The board sends the echo, then the rows of the same pass: every row 1 from then on
+    // shows the new mode (rows before it may still be OFF with a moving position y).
+    const echo = seen.lines.findIndex((l) => l.at_ms >= from && l.raw === '$EBK,2,R*2C');
+    const rows1 = onlyType<LcdMessage>(seen.lines.slice(echo), 'lcd').filter((l) => l.message.row === 1).map((l) => l.message.text);
+    expect(rows1.length).toBeGreaterThan(0);
+    expect(rows1.every((t) => t.startsWith('POWER') || t.startsWith('WAIT')), JSON.stringify(rows1)).toBe(true);
+    await seen.until('mode POWER', () => last<ModeMessage>('mode')?.mode === 'POWER' && last<ModeMessage>('mode')!.portb === 0xe3);
+
+    from = performance.now();
+    await conn.sendKey('1');
+    await seen.until('the gear screen', () => lcdRow(0) === 'Gear 1-9 *:back ' && lcdRow(1)?.startsWith('Now G3 set'));
+    expect(last<ModeMessage>('mode')?.screen).toBe('GEAR');
+    await conn.sendKey('5');
+    await seen.until('gear 5 on the main screen', () => lcdRow(0) === '1Gear 2Pwr 3Reg ' && lcdRow(1)?.startsWith('POWER G5'));
+    await seen.until('G gear 5', () => last<GearMessage>('gear')?.gear === 5 && last<GearMessage>('gear')!.setpoint_adc === 150);
+    // The actuator moves the CVT toward the new set point (8-bit ADC: 150).
+    await seen.until('the actuator near 150', () => Math.abs((last<TelemetryMessage>('telemetry')?.pot_adc ?? 0) - 150) <= 5, 15_000);
+  });
+
+  it('sends telemetry at about 10 Hz', async () => {
+    const from = performance.now();
+    await new Promise((r) => setTimeout(r, 2000)); // a counting window, not a wait for a condition
+    const ts = onlyType<TelemetryMessage>(seen.since(from), 'telemetry');
+    const elapsed_s = (performance.now() - from) / 1000;
+    const rate_hz = ts.length / elapsed_s;
+    timings.telemetry_hz_x10 = Math.round(rate_hz * 10);
+    expect(rate_hz).toBeGreaterThan(7);
+    expect(rate_hz).toBeLessThan(13);
+  });
+
+  it('keeps running through 1 MB of random bytes to the board; nothing after the noise is lost', async () => {
+    const before = last<TelemetryMessage>('telemetry')!;
+    const noise = randomBytes(1 << 20, 20120);
+    const t0 = performance.now();
+    const CHUNK = 4096;
+    for (let i = 0; i < noise.length; i += CHUNK) await transport.write(noise.subarray(i, i + CHUNK));
+    const written = performance.now();
+    timings.noise_write = Math.round(written - t0);
+    // The page has handed the noise to the PTY; the board has eaten it all when its drop
+    // counter stops rising (two telemetry lines 300 ms apart with the same rx_bad).
+    let settledAt = 0;
+    await seen.until(
+      'rx_bad to stop rising',
+      () => {
+        const ts = onlyType<TelemetryMessage>(seen.since(written), 'telemetry');
+        const lastT = ts.at(-1);
+        if (!lastT || lastT.message.rx_bad <= before.rx_bad) return false;
+        const same = ts.find((t) => t.message.rx_bad === lastT.message.rx_bad);
+        if (!same || lastT.at_ms - same.at_ms < 300) return false;
+        settledAt = same.at_ms;
+        return true;
+      },
+      30_000,
+    );
+    timings.noise_consumed = Math.round(settledAt - t0);
+    expect(conn.state).toBe('connected');
+    const rxBad = last<TelemetryMessage>('telemetry')!.rx_bad;
+    expect(rxBad).toBeGreaterThan(before.rx_bad + 1000); // 1 MB of random bytes holds ~4096 '$'
+
+    // Keys after the noise: each one echoed and acted on.
+    const from = performance.now();
+    for (const key of ['3', '0', '1', '7'] as const) await conn.sendKey(key);
+    await seen.until('echoes of 3 0 1 7', () => {
+      const echoed = onlyType<KeyMessage>(seen.since(from), 'key').map((l) => l.message.key + l.message.source);
+      return echoed.join(' ') === '3R 0R 1R 7R';
+    });
+    await seen.until('mode OFF and gear 7', () => last<ModeMessage>('mode')?.mode === 'OFF' && last<GearMessage>('gear')?.gear === 7 && lcdRow(1)?.startsWith('OFF   G7'));
+
+    // Every telemetry line after the noise arrived: seq contiguous (mod 65536) for 2 s.
+    await seen.until('20 telemetry lines after the noise', () => onlyType<TelemetryMessage>(seen.since(settledAt), 'telemetry').length >= 20);
+    const seqs = onlyType<TelemetryMessage>(seen.since(settledAt), 'telemetry').map((l) => l.message.seq);
+    for (let i = 1; i < seqs.length; ++i) expect((seqs[i] - seqs[i - 1] + 65536) % 65536, `seq ${seqs[i - 1]} → ${seqs[i]}`).toBe(1);
+    // The page dropped nothing either: the noise went page → board only.
+    expect(conn.drops).toEqual({ checksum: 0, 'unknown-type': 0, 'field-count': 0, range: 0, syntax: 0, 'too-long': 0 });
+  });
+
+  it('the board process dies behind an open port: lost on silence; a new board process: connected', async () => {
+    const killedAt = performance.now();
+    await kill(vboard);
+    await seen.until('lost', () => seen.stateSince(killedAt, 'lost'), 5000);
+    const lost = seen.stateSince(killedAt, 'lost')!;
+    timings.kill_board_to_lost = Math.round(lost.at_ms - killedAt);
+    expect(lost.reason).toMatch(/no valid line for 1.5 s/);
+    expect(transport.isOpen).toBe(true);
+    await seen.until('reconnecting', () => seen.stateSince(killedAt, 'reconnecting'));
+
+    const restartedAt = performance.now();
+    await startBoard();
+    await seen.until('connected again', () => seen.stateSince(restartedAt, 'connected'), 10_000);
+    timings.restart_board_to_connected = Math.round(seen.stateSince(restartedAt, 'connected')!.at_ms - restartedAt);
+    await seen.until('telemetry again', () => onlyType<TelemetryMessage>(seen.since(restartedAt), 'telemetry').length >= 3);
+  });
+
+  it('socat dies (the page device vanishes): unplugged; socat and vboard back on the same links: reopened, connected', async () => {
+    const killedAt = performance.now();
+    const board = vboard;
+    await kill(socat);
+    await seen.until('lost', () => seen.stateSince(killedAt, 'lost'), 5000);
+    const lost = seen.stateSince(killedAt, 'lost')!;
+    timings.kill_socat_to_lost = Math.round(lost.at_ms - killedAt);
+    expect(lost.reason).toMatch(/was unplugged/);
+    expect(transport.isOpen).toBe(false);
+    // The board sees its end hang up and exits on its own.
+    if (board) await exited(board);
+
+    const restartedAt = performance.now();
+    await startSocat();
+    await startBoard();
+    await seen.until('connected again', () => seen.stateSince(restartedAt, 'connected'), 10_000);
+    timings.restart_socat_to_connected = Math.round(seen.stateSince(restartedAt, 'connected')!.at_ms - restartedAt);
+    expect(transport.isOpen).toBe(true);
+    await seen.until('telemetry again', () => onlyType<TelemetryMessage>(seen.since(restartedAt), 'telemetry').length >= 3);
+    await conn.sendKey('2');
+    await seen.until('POWER after the replug', () => lcdRow(1)?.startsWith('POWER'));
+  });
+});
+
+/** existsSync follows links; a dangling one must go too. */
+function isLink(path: string): boolean {
+  try {
+    return lstatSync(path).isSymbolicLink();
+  } catch {
+    return false;
+  }
+}

@@ -1,0 +1,95 @@
+/** Replay of a recorded log: original spacing over a speed factor, or as fast as possible. */
+import { describe, expect, it } from 'vitest';
+import { LineDecoder } from '../../src/serial/codec.ts';
+import { ReplayTransport } from '../../src/serial/replayTransport.ts';
+import { fromCsv, toCsv, type LogRecord } from '../../src/serial/telemetryLog.ts';
+import { ManualClock } from './fakes.ts';
+
+const records: LogRecord[] = [
+  { time_ms: 1000, direction: 'out', raw: '$EBQ*56' },
+  { time_ms: 1010, direction: 'in', raw: '$EBH,1,PIC16F877A ebike,8,50*61' },
+  { time_ms: 1010, direction: 'in', raw: '$EBG,3,100,100*5F' },
+  { time_ms: 1110, direction: 'in', raw: '$EBT,17,1700,853,512,0,100,0*46' },
+  { time_ms: 2010, direction: 'out', raw: '$EBK,2*52' },
+  { time_ms: 3010, direction: 'in', raw: '$EBK,2,R*2C' },
+];
+
+function play(speed: number | 'max', clock = new ManualClock()) {
+  const t = new ReplayTransport(fromCsv(toCsv(records)), { clock, speed });
+  const got: { at: number; raws: string[] }[] = [];
+  const decoder = new LineDecoder();
+  const closes: string[] = [];
+  const notices: string[] = [];
+  t.onData = (bytes) => got.push({ at: clock.now(), raws: decoder.pushLines(bytes).map((l) => l.raw) });
+  t.onClose = (reason, detail) => closes.push(`${reason}: ${detail}`);
+  t.onNotice = (text) => notices.push(text);
+  return { t, clock, got, closes, notices };
+}
+
+describe('replay', () => {
+  it('keeps the recorded spacing of the board → page lines at speed 1', async () => {
+    const { t, clock, got, closes } = play(1);
+    await t.open();
+    await clock.advance(5000);
+    expect(got).toEqual([
+      { at: 0, raws: ['$EBH,1,PIC16F877A ebike,8,50*61', '$EBG,3,100,100*5F'] },
+      { at: 100, raws: ['$EBT,17,1700,853,512,0,100,0*46'] },
+      { at: 2000, raws: ['$EBK,2,R*2C'] },
+    ]);
+    expect(closes).toEqual(['closed: end of the recording']);
+    expect(t.isOpen).toBe(false);
+  });
+
+  it('divides the spacing by the speed factor, and can change it midway', async () => {
+    const a = play(4);
+    await a.t.open();
+    await a.clock.advance(1000);
+    expect(a.got.map((g) => g.at)).toEqual([0, 25, 500]);
+
+    const b = play(1);
+    await b.t.open();
+    await b.clock.advance(1000); // log time 1000 ms after the hello
+    b.t.setSpeed(10); // 1000 ms of log left → 100 ms
+    await b.clock.advance(1000);
+    expect(b.got.map((g) => g.at)).toEqual([0, 100, 1100]);
+  });
+
+  it("'max' hands everything over without waiting, in slices", async () => {
+    const clock = new ManualClock();
+    const many: LogRecord[] = Array.from({ length: 1000 }, (_, i) => ({ time_ms: i * 100, direction: 'in', raw: '$EBQ*56' }));
+    const t = new ReplayTransport(many, { clock, speed: 'max', linesPerSlice: 300 });
+    const chunks: number[] = [];
+    t.onData = (b) => chunks.push(b.length / 9);
+    await t.open();
+    await clock.advance(0);
+    expect(chunks).toEqual([300, 300, 300, 100]);
+    expect(clock.now()).toBe(0);
+    expect(t.isOpen).toBe(false);
+  });
+
+  it('accepts writes and ignores them, saying so once', async () => {
+    const { t, notices, clock } = play(1);
+    await t.open();
+    await t.write(new Uint8Array(9));
+    await t.write(new Uint8Array(9));
+    expect(notices).toEqual(['replay of 4 lines: bytes written to a replay are ignored (the recording cannot answer)']);
+    await t.close();
+    expect(notices[1]).toBe('replay of 4 lines: 18 bytes written during the replay were ignored');
+    await expect(t.write(new Uint8Array(1))).rejects.toThrow(/not open/);
+    await clock.advance(10_000);
+  });
+
+  it('close() stops it; open() starts again from the first line', async () => {
+    const { t, clock, got, closes } = play(1);
+    await t.open();
+    await clock.advance(50);
+    await t.close();
+    await clock.advance(5000);
+    expect(got.length).toBe(1);
+    expect(closes).toEqual(['closed: undefined']);
+    await t.open();
+    await clock.advance(5000);
+    expect(got.length).toBe(4);
+    expect(() => t.setSpeed(0)).toThrow(/positive factor/);
+  });
+});
