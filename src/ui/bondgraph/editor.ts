@@ -1,0 +1,150 @@
+/**
+ * A small graph editor: change parameters, labels and positions, add and remove elements and
+ * bonds, reverse a half-arrow, and export or import the graph as JSON. It edits a document
+ * (src/sim/bondgraph/editableGraph.ts) and hands every new version to the panel, which re-runs
+ * causality and derivation and says what is wrong, by name.
+ */
+import {
+  addBond,
+  addElement,
+  nextBondNumber,
+  removeBond,
+  removeElement,
+  reverseBond,
+  setLabel,
+  setParameter,
+  setPosition,
+  type EditableDoc,
+} from '../../sim/bondgraph/editableGraph.ts';
+import { ELEMENT_TYPES, REQUIRED_PARAMETER, type ElementType } from '../../sim/bondgraph/types.ts';
+import { h } from './dom.ts';
+
+export interface EditorHandlers {
+  edit(doc: EditableDoc, what: string): void;
+  /** An edit the document refused (duplicate id…): shown, nothing changes. */
+  refuse(message: string): void;
+  importText(text: string, fileName: string): void;
+  exportJson(): void;
+  revert(): void;
+}
+
+export class GraphEditor {
+  readonly el: HTMLDetailsElement;
+  private readonly body = h('div', { class: 'bg-editor-body' });
+  private doc: EditableDoc | undefined;
+
+  constructor(private readonly on: EditorHandlers) {
+    const importInput = h('input', { type: 'file', accept: '.json,application/json', 'data-testid': 'bg-import' });
+    importInput.addEventListener('change', () => {
+      const file = importInput.files?.[0];
+      importInput.value = '';
+      if (file) void file.text().then((t) => this.on.importText(t, file.name));
+    });
+    const exportButton = h('button', { type: 'button', class: 'secondary', 'data-testid': 'bg-export' }, 'Export JSON');
+    exportButton.addEventListener('click', () => this.on.exportJson());
+    const revertButton = h('button', { type: 'button', class: 'secondary', 'data-testid': 'bg-revert' }, 'Back to the shipped graph');
+    revertButton.addEventListener('click', () => this.on.revert());
+    this.el = h(
+      'details',
+      { class: 'bg-editor', 'data-testid': 'bg-editor' },
+      h('summary', {}, 'Edit the graph (saved in this browser)'),
+      h('div', { class: 'bg-editor-files' }, exportButton, h('label', { class: 'file' }, 'Import JSON', importInput), revertButton),
+      this.body,
+    );
+  }
+
+  render(doc: EditableDoc): void {
+    this.doc = doc;
+    this.body.replaceChildren(this.elementTable(doc), this.addElementForm(), this.bondTable(doc), this.addBondForm(doc));
+  }
+
+  private apply(change: (d: EditableDoc) => EditableDoc, what: string): void {
+    if (!this.doc) return;
+    try {
+      this.on.edit(change(this.doc), what);
+    } catch (e) {
+      this.on.refuse((e as Error).message);
+    }
+  }
+
+  private numberInput(value: number, label: string, onChange: (v: number) => void, testid?: string): HTMLInputElement {
+    const input = h('input', { type: 'number', step: 'any', value: String(value), 'aria-label': label, 'data-testid': testid });
+    input.addEventListener('change', () => onChange(input.value.trim() === '' ? NaN : Number(input.value)));
+    return input;
+  }
+
+  private elementTable(doc: EditableDoc): HTMLElement {
+    const rows = doc.elements.map((e) => {
+      const need = REQUIRED_PARAMETER[e.type];
+      const label = h('input', { type: 'text', value: e.label ?? '', 'aria-label': `label of ${e.id}` });
+      label.addEventListener('change', () => this.apply((d) => setLabel(d, e.id, label.value), `label of ${e.id}`));
+      const remove = h('button', { type: 'button', class: 'secondary', 'data-testid': `bg-remove-element-${e.id}` }, 'Remove');
+      remove.addEventListener('click', () => this.apply((d) => removeElement(d, e.id), `removed element ${e.id} and its bonds`));
+      return h(
+        'tr',
+        { 'data-element-row': e.id },
+        h('td', {}, e.id),
+        h('td', {}, e.type),
+        h('td', {}, need ? this.numberInput(e.parameters[need] ?? NaN, `${need} of ${e.id}`, (v) => this.apply((d) => setParameter(d, e.id, need, v), `${need} of ${e.id}`), `bg-param-${e.id}`) : '—'),
+        h('td', {}, this.numberInput(e.position.x, `x of ${e.id}`, (v) => this.apply((d) => setPosition(d, e.id, v, e.position.y), `position of ${e.id}`))),
+        h('td', {}, this.numberInput(e.position.y, `y of ${e.id}`, (v) => this.apply((d) => setPosition(d, e.id, e.position.x, v), `position of ${e.id}`))),
+        h('td', {}, label),
+        h('td', {}, remove),
+      );
+    });
+    return h(
+      'table',
+      { class: 'bg-editor-table', 'data-testid': 'bg-element-table' },
+      h('caption', {}, 'Elements'),
+      h('tr', {}, ...['id', 'type', 'parameter', 'x', 'y', 'label', ''].map((t) => h('th', {}, t))),
+      ...rows,
+    );
+  }
+
+  private addElementForm(): HTMLElement {
+    const id = h('input', { type: 'text', placeholder: 'id, e.g. R17', 'aria-label': 'new element id', 'data-testid': 'bg-new-id' });
+    const type = h('select', { 'aria-label': 'new element type', 'data-testid': 'bg-new-type' }, ...ELEMENT_TYPES.map((t) => h('option', { value: t }, t)));
+    const param = h('input', { type: 'number', step: 'any', value: '1', 'aria-label': 'new element parameter', 'data-testid': 'bg-new-param' });
+    const x = h('input', { type: 'number', step: 'any', value: '0', 'aria-label': 'new element x', 'data-testid': 'bg-new-x' });
+    const y = h('input', { type: 'number', step: 'any', value: '3', 'aria-label': 'new element y', 'data-testid': 'bg-new-y' });
+    const add = h('button', { type: 'button', 'data-testid': 'bg-add-element' }, 'Add element');
+    add.addEventListener('click', () => {
+      const t = type.value as ElementType;
+      const need = REQUIRED_PARAMETER[t];
+      this.apply(
+        (d) => addElement(d, { id: id.value.trim(), type: t, parameters: need ? { [need]: Number(param.value) } : {}, position: { x: Number(x.value), y: Number(y.value) } }),
+        `added element ${id.value.trim()}`,
+      );
+    });
+    return h('div', { class: 'bg-editor-add' }, h('strong', {}, 'New element: '), id, type, param, x, y, add);
+  }
+
+  private bondTable(doc: EditableDoc): HTMLElement {
+    const rows = [...doc.bonds]
+      .sort((a, b) => a.number - b.number)
+      .map((b) => {
+        const reverse = h('button', { type: 'button', class: 'secondary', 'data-testid': `bg-reverse-bond-${b.number}` }, 'Reverse');
+        reverse.addEventListener('click', () => this.apply((d) => reverseBond(d, b.number), `reversed bond ${b.number}`));
+        const remove = h('button', { type: 'button', class: 'secondary', 'data-testid': `bg-remove-bond-${b.number}` }, 'Remove');
+        remove.addEventListener('click', () => this.apply((d) => removeBond(d, b.number), `removed bond ${b.number}`));
+        return h('tr', { 'data-bond-row': b.number }, h('td', {}, String(b.number)), h('td', {}, `${b.from} → ${b.to}`), h('td', {}, reverse), h('td', {}, remove));
+      });
+    return h(
+      'table',
+      { class: 'bg-editor-table', 'data-testid': 'bg-bond-table' },
+      h('caption', {}, 'Bonds (power positive from → to)'),
+      h('tr', {}, ...['bond', 'from → to', '', ''].map((t) => h('th', {}, t))),
+      ...rows,
+    );
+  }
+
+  private addBondForm(doc: EditableDoc): HTMLElement {
+    const options = () => doc.elements.map((e) => h('option', { value: e.id }, e.id));
+    const number = h('input', { type: 'number', step: '1', min: '1', value: String(nextBondNumber(doc)), 'aria-label': 'new bond number', 'data-testid': 'bg-new-bond-number' });
+    const from = h('select', { 'aria-label': 'new bond from', 'data-testid': 'bg-new-bond-from' }, ...options());
+    const to = h('select', { 'aria-label': 'new bond to', 'data-testid': 'bg-new-bond-to' }, ...options());
+    const add = h('button', { type: 'button', 'data-testid': 'bg-add-bond' }, 'Add bond');
+    add.addEventListener('click', () => this.apply((d) => addBond(d, { number: Number(number.value), from: from.value, to: to.value }), `added bond ${number.value}`));
+    return h('div', { class: 'bg-editor-add' }, h('strong', {}, 'New bond: '), number, from, ' → ', to, add);
+  }
+}

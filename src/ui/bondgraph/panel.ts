@@ -1,0 +1,173 @@
+/**
+ * The bond-graph panel: a graph selector, the drawing with its causality walkthrough, the live
+ * bond values of the running plant, the element inspector, the state equations, the energy
+ * ledger and the editor, mounted into <section id="bondgraph-panel">. It only observes the ride
+ * (snapshotBus); every number shown comes from the bond-graph core or the plant's outputs.
+ */
+import { docFromGraph, docToJson, type EditableDoc } from '../../sim/bondgraph/editableGraph.ts';
+import { parseBondGraph } from '../../sim/bondgraph/parse.ts';
+import type { BondGraph } from '../../sim/bondgraph/types.ts';
+import { analyseForView, type ViewAnalysis } from '../../sim/bondgraph/viewAnalysis.ts';
+import { observeSnapshots } from '../snapshotBus.ts';
+import { h } from './dom.ts';
+import { GraphEditor } from './editor.ts';
+import { renderEquations } from './equationsView.ts';
+import { EDITED, fetchShipped, loadStored, saveStored, SHIPPED_GRAPHS, type StoredGraphs } from './graphStore.ts';
+import { Inspector } from './inspector.ts';
+import { LedgerChart } from './ledgerChart.ts';
+import { LiveOverlay } from './liveOverlay.ts';
+import { BondGraphSvg } from './svgView.ts';
+import { WalkthroughController } from './walkthroughController.ts';
+
+function download(name: string, text: string): void {
+  const a = h('a', { href: URL.createObjectURL(new Blob([text], { type: 'application/json' })), download: name });
+  a.click();
+  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+}
+
+export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
+  const select = h('select', { 'data-testid': 'bg-graph-select', 'aria-label': 'Bond graph' });
+  const notes = h('p', { class: 'hint bg-notes', 'data-testid': 'bg-notes' });
+  const message = h('p', { class: 'bg-message', 'data-testid': 'bg-message', role: 'alert' });
+  const equations = h('div', { class: 'bg-equations', 'data-testid': 'bg-equations' });
+  let selectedElement: string | undefined;
+  let view: ViewAnalysis | undefined;
+
+  const svg = new BondGraphSvg((id) => {
+    selectedElement = id;
+    svg.select(id);
+    if (view) inspector.show(view, id);
+  });
+  const walkthrough = new WalkthroughController((stroked, current, derivative) => svg.showCausality(stroked, current, derivative));
+  const overlay = new LiveOverlay(svg);
+  const inspector = new Inspector();
+  const ledger = new LedgerChart();
+  const editor = new GraphEditor({
+    edit: (doc, what) => applyEdit(doc, what),
+    refuse: (text) => say(text, true),
+    importText: (text, fileName) => importGraph(text, fileName),
+    exportJson: () => current && download(`${current.key === EDITED ? `${stored.edited?.basedOn ?? 'graph'}-edited` : current.key}.json`, docToJson(current.doc)),
+    revert: () => revert(),
+  });
+
+  section.replaceChildren(
+    h('div', { class: 'bg-head' }, h('h2', {}, 'Bond graph'), h('label', { class: 'inline' }, 'Graph ', select)),
+    notes,
+    message,
+    overlay.status,
+    h('div', { class: 'bg-diagram' }, svg.el),
+    h('div', { class: 'bg-grid' }, walkthrough.el, inspector.el, h('div', { class: 'bg-live' }, overlay.table), ledger.el, equations),
+    editor.el,
+  );
+  void ledger.init();
+  // While the panel is scrolled out of view it draws nothing (a ride at 1000× streams snapshots at
+  // frame rate and the page's other views need the main thread); the latest snapshot is drawn as
+  // soon as any of it is visible again.
+  let visible = true;
+  let unseen: Float64Array | undefined;
+  const forward = (outputs: Float64Array) => {
+    overlay.onSnapshot(outputs);
+    ledger.onSnapshot(outputs);
+    inspector.onSnapshot(outputs);
+  };
+  observeSnapshots((snap) => {
+    if (visible) forward(snap.outputs);
+    else unseen = snap.outputs;
+  });
+  new IntersectionObserver((entries) => {
+    visible = entries[entries.length - 1].isIntersecting;
+    if (visible && unseen) {
+      forward(unseen);
+      unseen = undefined;
+    }
+  }).observe(section);
+
+  function say(text: string, error = false): void {
+    message.textContent = text;
+    message.classList.toggle('error', error);
+  }
+
+  const shipped = new Map<string, BondGraph>();
+  try {
+    for (const g of SHIPPED_GRAPHS) shipped.set(g.id, parseBondGraph(await fetchShipped(g.id), `${g.id}.json`));
+  } catch (e) {
+    say(`The bond graphs could not be loaded: ${(e as Error).message}`, true);
+    return;
+  }
+  // The running plant is figure 4.15 with fig4-15.json's bond directions (docs/model.md).
+  const plant = shipped.get('fig4-15');
+  let stored: StoredGraphs = loadStored();
+  let current: { key: string; doc: EditableDoc } | undefined;
+
+  function fillSelect(): void {
+    select.replaceChildren(...SHIPPED_GRAPHS.map((g) => h('option', { value: g.id }, g.label)));
+    if (stored.edited) select.append(h('option', { value: EDITED }, `Edited: ${stored.edited.doc.name}`));
+    select.value = current?.key ?? stored.selected;
+  }
+
+  function show(key: string, doc: EditableDoc): void {
+    current = { key, doc };
+    const fileName = key === EDITED ? `${stored.edited?.basedOn ?? 'graph'} (edited)` : `${key}.json`;
+    view = analyseForView(doc, fileName, plant);
+    const strokes = view.causality ? new Map(view.causality.bonds.map((b) => [b.number, b.strokeAt])) : undefined;
+    svg.render(doc, strokes, doc.name);
+    walkthrough.load(view.steps);
+    notes.textContent = doc.notes;
+    overlay.setMapping(view.mapping, view.problem?.message);
+    renderEquations(equations, view);
+    if (selectedElement && !doc.elements.some((e) => e.id === selectedElement)) selectedElement = undefined;
+    svg.select(selectedElement);
+    inspector.show(view, selectedElement);
+    editor.render(doc);
+    svg.markProblem(view.problem?.subject);
+    select.value = key;
+  }
+
+  function showKey(key: string): void {
+    const doc = key === EDITED && stored.edited ? stored.edited.doc : docFromGraph(shipped.get(key) ?? shipped.get('fig4-15')!);
+    stored = { ...stored, selected: key === EDITED && !stored.edited ? 'fig4-15' : key };
+    saveStored(stored);
+    show(stored.selected, doc);
+    say(view?.problem ? view.problem.message : '', !!view?.problem);
+  }
+
+  function keepEdited(doc: EditableDoc): void {
+    const basedOn = current?.key === EDITED ? (stored.edited?.basedOn ?? 'fig4-15') : (current?.key ?? 'fig4-15');
+    stored = { selected: EDITED, edited: { basedOn, doc } };
+    saveStored(stored);
+    fillSelect();
+    show(EDITED, doc);
+  }
+
+  function applyEdit(doc: EditableDoc, what: string): void {
+    keepEdited(doc);
+    if (view?.problem) say(`${what[0].toUpperCase()}${what.slice(1)}; causality re-run: ${view.problem.message}`, true);
+    else say(`${what[0].toUpperCase()}${what.slice(1)}; causality re-run and equations re-derived.`);
+  }
+
+  function importGraph(text: string, fileName: string): void {
+    let graph: BondGraph;
+    try {
+      graph = parseBondGraph(text, fileName);
+    } catch (e) {
+      // The graph on screen (and in storage) stays as it was.
+      say(`Import failed: ${(e as Error).message}. The graph shown is unchanged.`, true);
+      return;
+    }
+    keepEdited(docFromGraph(graph));
+    say(`Imported ${fileName}.${view?.problem ? ` ${view.problem.message}` : ''}`, !!view?.problem);
+  }
+
+  function revert(): void {
+    const base = stored.edited?.basedOn ?? (current?.key !== EDITED ? current?.key : undefined) ?? 'fig4-15';
+    stored = { selected: base };
+    saveStored(stored);
+    fillSelect();
+    showKey(base);
+    say(`Back to the shipped ${base}.json; the edited graph is discarded.`);
+  }
+
+  select.addEventListener('change', () => showKey(select.value));
+  fillSelect();
+  showKey(stored.selected);
+}
