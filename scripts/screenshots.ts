@@ -52,6 +52,49 @@ await page.screenshot({ path: `${out}imported-gpx-riding.png`, fullPage: true })
 page = await open(390, 2400);
 await page.screenshot({ path: `${out}phone.png`, fullPage: true });
 
+// 4. The bond-graph panel. Idle: no ride yet, the causality walkthrough stopped where I7 is forced
+// into derivative causality, I7 inspected. Live: regenerating on scenario 3's descent, C16 inspected.
+page = await open(1300, 1500);
+const panel = page.getByTestId('bondgraph-panel');
+await panel.locator('[data-testid=bg-svg] g[data-bond]').first().waitFor();
+await page.getByTestId('bg-walk-restart').click();
+for (let k = 0; k < 20 && !(await page.getByTestId('bg-walk-log').innerText()).includes('derivative causality'); k++) {
+  await page.getByTestId('bg-walk-next').click();
+}
+await panel.locator('[data-element=I7]').click();
+await panel.screenshot({ path: `${out}bondgraph-idle.png` });
+await page.getByTestId('bg-walk-end').click();
+await page.getByTestId('route-select').selectOption('thesis-s3');
+await page.getByText('Ready').first().waitFor();
+await page.getByTestId('mode-select').selectOption('1');
+await page.getByTestId('warp').selectOption('1000');
+await page.getByTestId('run').click();
+await page.waitForFunction(() => Number(document.querySelector('[data-testid=readout-distance]')!.textContent!.split(' ')[0]) > 3, undefined, { timeout: 60_000 });
+await page.getByTestId('pause').click();
+await panel.locator('[data-element=C16]').click();
+await page.waitForTimeout(600);
+await panel.screenshot({ path: `${out}bondgraph-live.png` });
+
+// 5. The board panel: the virtual board connected in POWER at gear 5, telemetry streaming, and
+// the PID step response of the thesis's last gain set (Kp 32, Ki 0.002, Kd 4).
+page = await open(1300, 1500);
+const boardPanel = page.getByTestId('board-panel');
+await page.getByTestId('warp').selectOption('10');
+await page.getByTestId('transport-virtual').check();
+await page.getByTestId('board-connect').click();
+await page.waitForFunction(() => document.querySelector('[data-testid=conn-badge]')?.textContent === 'connected', undefined, { timeout: 20_000 });
+await page.getByTestId('run').click();
+for (const key of ['2', '1', '5']) {
+  await page.getByTestId(`key-${key}`).click();
+  await page.waitForTimeout(400);
+}
+await page.getByTestId('pid-preset-p32i2d4').click();
+await page.waitForFunction(() => Number(document.querySelector('[data-testid=board-telemetry-plot]')?.getAttribute('data-samples')) > 40, undefined, { timeout: 30_000 });
+await page.getByTestId('pause').click();
+await page.mouse.move(0, 0);
+await page.waitForTimeout(600);
+await boardPanel.screenshot({ path: `${out}board-panel.png` });
+
 await browser.close();
 await server.close();
 console.log(`screenshots in ${out}`);

@@ -25,6 +25,8 @@ import { UNITS } from './unitSystem.ts';
 import { geoRoad, geoToStored, libraryRoad, storedToGeo, withElevation, type RideRoad } from './routeSource.ts';
 import { publishSnapshot, publishStatus } from './snapshotBus.ts';
 // panel imports: one line per panel (board, bond graph)
+import { mountBoardPanel } from './board/boardPanel.ts';
+import { mountBondGraphPanel } from './bondgraph/panel.ts';
 
 const GRAVITY_MPS2 = 9.81;
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
@@ -409,4 +411,6 @@ profileEdit.addEventListener('change', () => {
 
 renderCompare($('compare'), undefined, undefined, units(), '', '');
 // panel mounts: one line per panel (board, bond graph)
+mountBoardPanel($('board-panel'), { client, charts });
+void mountBondGraphPanel($('bondgraph-panel'));
 void selectRoute();

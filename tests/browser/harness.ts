@@ -40,7 +40,8 @@ export async function startBrowserHarness(): Promise<BrowserHarness> {
       await page.route('**/*', (route) => (route.request().url().startsWith(base) ? route.continue() : route.abort()));
       if (initScript) await page.addInitScript(initScript);
       await page.goto(base + path);
-      if (waitForReady) await page.getByText('Ready').first().waitFor({ timeout: 20_000 });
+      // Generous: on a two-core machine three browser files start servers and Chromium at once.
+      if (waitForReady) await page.getByText('Ready').first().waitFor({ timeout: 60_000 });
       return { page, errors };
     },
     async close() {

@@ -49,11 +49,15 @@ describe.runIf(browserTestsEnabled)('the dashboard in Chromium, offline', () => 
     const { page, errors } = await openPage();
     await page.getByTestId('route-select').selectOption('thesis-s3');
     await page.getByText('Ready').first().waitFor();
-    await page.getByTestId('warp').selectOption('1000');
+    // 100×, not 1000×: the poll below must stop the ride on the descent even on a loaded machine
+    // (at 1000× one slow poll let the bike run past its end at 5 mi).
+    await page.getByTestId('warp').selectOption('100');
     await page.getByTestId('run').click();
     // Scenario 3 descends from 2 mi to 5 mi; battery mode cannot brake, so the current goes to 0.
-    await expect.poll(async () => Number((await page.getByTestId('readout-distance').innerText()).split(' ')[0]), { timeout: 30_000 }).toBeGreaterThan(2.6);
+    const miles = async () => Number((await page.getByTestId('readout-distance').innerText()).split(' ')[0]);
+    await expect.poll(miles, { timeout: 60_000 }).toBeGreaterThan(2.3);
     await page.getByTestId('pause').click();
+    expect(await miles()).toBeLessThan(4.5);
     expect(await readAmps(page)).toBe(0);
     await page.getByTestId('mode-select').selectOption('1');
     await page.getByTestId('run').click();

@@ -1,0 +1,432 @@
+/**
+ * The board panel: a connected board (the virtual one in the ride, a USB board through Web
+ * Serial, or a replayed log) with its LCD and keypad mirrored, its relays, mode and gear,
+ * its telemetry charted and logged; firmware in the loop; the digital twin; and the CVT
+ * PID step response. This file wires the views (one concept each, beside it) to the serial
+ * link (src/serial/connection.ts) and to the ride (SimClient, the snapshot bus). It owns
+ * no physics: the board, the firmware and the loop are C, in wasm.
+ */
+import { telemetryToSample } from '../../serial/codec.ts';
+import { Connection, type ConnectionOptions, type ConnectionState } from '../../serial/connection.ts';
+import type { BoardKey, TelemetrySample } from '../../serial/messages.ts';
+import { ReplayTransport, type ReplaySpeed } from '../../serial/replayTransport.ts';
+import { fromCsv, fromLines, LogFormatError, type LogRecord } from '../../serial/telemetryLog.ts';
+import { errorText, type SerialTransport } from '../../serial/transport.ts';
+import { VirtualTransport } from '../../serial/virtualTransport.ts';
+import { requestWebSerialPort, WebSerialTransport, webSerialSupport, type SupportedBaud } from '../../serial/webSerialTransport.ts';
+import { kiMilli } from '../../sim/actuatorLoop.ts';
+import { outputId } from '../../sim/plant.ts';
+import { loadEbikeBrowser } from '../../sim/wasm/loadBrowser.ts';
+import type { SimClient } from '../../sim/worker/simClient.ts';
+import type { LiveCharts, MeasuredSample } from '../liveCharts.ts';
+import { observeSnapshots, observeStatus } from '../snapshotBus.ts';
+import { BoardLog } from './boardLog.ts';
+import { applyMessage, emptyBoardState, type BoardState } from './boardState.ts';
+import { BoardStatusView } from './boardStatusView.ts';
+import { ConnectionPanel, type TransportChoice } from './connectionPanel.ts';
+import { h } from './dom.ts';
+import { downloadText } from './download.ts';
+import { FirmwareToggle } from './firmwareToggle.ts';
+import { Keypad } from './keypad.ts';
+import { LcdView } from './lcdView.ts';
+import { LogView } from './logView.ts';
+import { describeMessage } from './messageText.ts';
+import { PidPanel } from './pidPanel.ts';
+import { TelemetryChart } from './telemetryChart.ts';
+import { twinInputs, type TwinInputs } from './twinInputs.ts';
+import { TwinToggle } from './twinToggle.ts';
+import { virtualBoardLink } from './virtualBoardLink.ts';
+
+export interface BoardPanelDeps {
+  client: SimClient;
+  /** The dashboard's live charts, for the digital twin's measured overlay. */
+  charts?: LiveCharts;
+}
+
+/**
+ * The virtual board's clock is the ride's: while the ride is paused or over it is silent,
+ * and that is not a loss. Its link has no cable to pull, so the watchdog waits a day.
+ */
+const VIRTUAL_LINE_TIMEOUT_MS = 24 * 3600 * 1000;
+/** The twin sends the plant new inputs at most this often. */
+const TWIN_INPUT_INTERVAL_MS = 100;
+const TWIN_OVERLAY_INTERVAL_MS = 250;
+
+const SOURCE_TEXT: Record<TransportChoice, string> = { virtual: 'virtual board (in this page)', usb: 'USB board (Web Serial)', replay: 'replay' };
+
+export function mountBoardPanel(el: HTMLElement, deps: BoardPanelDeps): BoardPanel {
+  return new BoardPanel(el, deps);
+}
+
+export class BoardPanel {
+  private readonly client: SimClient;
+  private readonly charts: LiveCharts | undefined;
+  private readonly lcd = new LcdView();
+  private readonly keypad: Keypad;
+  private readonly status = new BoardStatusView();
+  private readonly conn: ConnectionPanel;
+  private readonly firmware: FirmwareToggle;
+  private readonly twin: TwinToggle;
+  private readonly chart: TelemetryChart;
+  private readonly logView = new LogView();
+  private readonly boardLog: BoardLog;
+  private readonly pid: PidPanel;
+  private readonly source: HTMLElement;
+  private readonly logNote: HTMLElement;
+  private readonly clockNote: HTMLElement;
+  private playing = false;
+
+  private link: Connection | undefined;
+  private linkKind: TransportChoice | undefined;
+  private replayName = '';
+  private board: BoardState = emptyBoardState();
+  private firmwareAttached = false;
+  private cvtRatio: number | undefined;
+  private ride = { time_s: 0, distance_m: 0 };
+  private twinOn = false;
+  private twinSent: TwinInputs = {};
+  private twinTimer = 0;
+  private overlay: MeasuredSample[] = [];
+  private overlayTimer = 0;
+  private renderFrame = 0;
+
+  constructor(private readonly el: HTMLElement, deps: BoardPanelDeps) {
+    this.client = deps.client;
+    this.charts = deps.charts;
+    // Focusable, so the keyboard reaches the keypad after a click anywhere on the panel.
+    el.tabIndex = -1;
+    this.keypad = new Keypad(el, (key) => this.pressKey(key));
+    const support = webSerialSupport();
+    this.conn = new ConnectionPanel(support.ok ? { ok: true } : support, {
+      onConnect: (choice) => this.connect(choice),
+      onReconnect: () => this.link?.reconnect(),
+      onDisconnect: () => void this.disconnect(),
+    });
+    this.firmware = new FirmwareToggle((on) => void this.setFirmware(on));
+    this.twin = new TwinToggle((on) => this.setTwin(on));
+    const plot = h('div', { class: 'board-telemetry-plot', 'data-testid': 'board-telemetry-plot' });
+    this.chart = new TelemetryChart(plot);
+    this.logNote = h('p', { class: 'hint', 'data-testid': 'log-note', 'aria-live': 'polite' });
+    this.clockNote = h('p', { class: 'hint', 'data-testid': 'board-clock-note', 'aria-live': 'polite' });
+    this.boardLog = new BoardLog((text) => (this.logNote.textContent = text));
+    this.pid = new PidPanel(loadEbikeBrowser());
+    this.pid.setSendGains(undefined);
+    this.source = h('span', { class: 'board-source', 'data-testid': 'board-source', 'data-source': 'none', text: 'no board connected' });
+
+    const button = (testid: string, text: string, onClick: () => void) => {
+      const b = h('button', { type: 'button', class: 'secondary', 'data-testid': testid, text });
+      b.addEventListener('click', onClick);
+      return b;
+    };
+    el.replaceChildren(
+      h('div', { class: 'board-head' }, h('h2', { text: 'Board: the PIC16F877A prototype' }), this.source),
+      h('div', { class: 'board-grid' },
+        this.conn.el,
+        h('div', { class: 'board-face', 'aria-label': 'Board LCD, keypad and relays' },
+          this.lcd.el, this.keypad.el,
+          h('p', { class: 'hint', text: 'Keys: click, or type 0–9 * # while the pointer is over this panel or it has the focus.' }),
+          this.clockNote,
+          this.status.el),
+        h('div', { class: 'board-monitor' },
+          h('h3', { text: 'Telemetry (board clock)' }), plot,
+          this.twin.el,
+          h('h3', { text: 'Serial log (last 200 lines)' }), this.logView.el,
+          h('div', { class: 'log-buttons' },
+            button('log-download', 'Download log as CSV', () => this.downloadLog()),
+            button('log-replay', 'Replay this log', () => void this.replayLog()),
+            button('log-clear', 'Clear log', () => void this.clearLog())),
+          this.logNote)),
+      this.firmware.el,
+      this.pid.el,
+    );
+
+    observeSnapshots((snap) => {
+      this.ride = { time_s: snap.outputs[outputId('time_s')], distance_m: snap.outputs[outputId('distance_m')] };
+      if (snap.board) {
+        this.cvtRatio = snap.board.cvt_ratio;
+        this.scheduleRender();
+      }
+    });
+    observeStatus((s) => {
+      this.playing = s.playing;
+      this.showClockNote();
+      const attached = s.firmware !== undefined;
+      if (attached !== this.firmwareAttached) this.onFirmwareChanged(attached);
+    });
+    this.showSource();
+    this.onLinkState('idle', 'not connected');
+  }
+
+  // ---- connecting ---------------------------------------------------------------------
+
+  private connect(choice: TransportChoice): void {
+    if (this.link && this.link.state !== 'idle' && this.link.state !== 'error') return;
+    this.dropLink();
+    if (choice === 'usb') {
+      // Web Serial opens its port chooser only inside the click, before any await.
+      const baudRate = Number(this.conn.baud.value) as SupportedBaud;
+      const picked = requestWebSerialPort();
+      this.conn.showState('connecting', 'choose the port in the browser’s dialog');
+      picked.then(
+        (port) => this.start(new WebSerialTransport(port, { baudRate }), 'usb'),
+        (e: Error) => this.conn.showState('error', e.message),
+      );
+    } else if (choice === 'virtual') {
+      void this.startVirtual();
+    } else {
+      void this.startReplayFile();
+    }
+  }
+
+  private async startVirtual(): Promise<void> {
+    if (!this.firmwareAttached) {
+      this.conn.showState('connecting', 'powering up the virtual board in the ride');
+      try {
+        await this.client.setFirmware({ enabled: true });
+      } catch (e) {
+        this.conn.showState('error', `the virtual board could not start: ${errorText(e)}`);
+        return;
+      }
+    }
+    const transport = new VirtualTransport(virtualBoardLink(this.client, (text) => this.logView.add('note', text)));
+    this.start(transport, 'virtual', { lineTimeout_ms: VIRTUAL_LINE_TIMEOUT_MS });
+  }
+
+  private async startReplayFile(): Promise<void> {
+    const file = this.conn.replayFile.files?.[0];
+    if (!file) return this.conn.showReplayError('Choose a log file first (a CSV from “Download log as CSV”, or a raw capture).');
+    let records: LogRecord[];
+    try {
+      const text = await file.text();
+      // A CSV export starts with its header; anything else is taken as a raw capture, one line per line.
+      records = /^\uFEFF?time_ms,/.test(text) ? fromCsv(text) : fromLines(text);
+    } catch (e) {
+      return this.conn.showReplayError(`${file.name}, ${e instanceof LogFormatError ? e.message : errorText(e)}`);
+    }
+    if (!records.some((r) => r.direction === 'in')) return this.conn.showReplayError(`${file.name} holds no lines from a board.`);
+    this.conn.showReplayError('');
+    this.startReplay(records, file.name);
+  }
+
+  private startReplay(records: readonly LogRecord[], name: string): void {
+    const v = this.conn.replaySpeed.value;
+    const speed: ReplaySpeed = v === 'max' ? 'max' : Number(v);
+    this.replayName = name;
+    this.start(new ReplayTransport(records, { speed, label: `replay of ${name}` }), 'replay');
+  }
+
+  private start(transport: SerialTransport, kind: TransportChoice, options: ConnectionOptions = {}): void {
+    const link = new Connection(transport, options);
+    this.link = link;
+    this.linkKind = kind;
+    this.board = emptyBoardState();
+    this.lcd.clear();
+    void this.chart.clear();
+    this.showSource();
+    link.on('state', (e) => {
+      if (this.link === link) this.onLinkState(e.state, e.reason);
+    });
+    link.on('message', (e) => {
+      if (this.link !== link) return;
+      const m = e.message;
+      const sample = m.type === 'telemetry' ? telemetryToSample(m) : undefined;
+      this.board = applyMessage(this.board, m, sample);
+      if (m.type === 'lcd') this.lcd.setRow(m.row, m.text);
+      else if (m.type === 'key') this.keypad.flash(m.key);
+      else if (m.type === 'hello') this.showSource();
+      if (sample) this.onTelemetry(sample);
+      if (this.twinOn && (m.type === 'mode' || m.type === 'gear' || m.type === 'telemetry')) this.scheduleTwinInputs();
+      this.logView.add('rx', e.raw, describeMessage(m));
+      if (kind !== 'replay') this.boardLog.record('in', e.at_ms, e.raw);
+      this.scheduleRender();
+    });
+    link.on('sent', (e) => {
+      if (this.link !== link) return;
+      this.logView.add('tx', e.raw, describeMessage(e.message));
+      if (kind !== 'replay') this.boardLog.record('out', e.at_ms, e.raw);
+    });
+    link.on('drop', (e) => {
+      if (this.link === link) this.logView.add('drop', e.drop.raw, `dropped (${e.drop.reason}): ${e.drop.detail}`);
+    });
+    link.on('notice', (e) => {
+      if (this.link === link) this.logView.add('note', e.text);
+    });
+    void link.connect();
+  }
+
+  private async disconnect(): Promise<void> {
+    const link = this.link;
+    if (!link) return;
+    await link.close();
+    // close() from 'idle' or 'error' emits nothing: forget the link here too.
+    if (this.link === link) this.dropLink();
+  }
+
+  /** Forgets the link (closing it if it still runs) and shows no board. */
+  private dropLink(): void {
+    const link = this.link;
+    this.link = undefined;
+    this.linkKind = undefined;
+    if (link && link.state !== 'idle') void link.close();
+    this.board = emptyBoardState();
+    this.lcd.clear();
+    this.showSource();
+    this.onLinkState('idle', 'not connected');
+  }
+
+  private onLinkState(state: ConnectionState, reason: string): void {
+    this.conn.showState(state, reason);
+    const connected = state === 'connected';
+    // A replay cannot hear the page; its keypad only mirrors the recorded presses.
+    const talks = connected && this.linkKind !== 'replay';
+    this.keypad.setEnabled(talks);
+    this.pid.setSendGains(talks ? (g) => this.link!.sendPid(g.kp, kiMilli(g.ki), g.kd) : undefined);
+    this.el.dataset.linkState = state;
+    if (state === 'idle' && this.link) {
+      // Closed (Disconnect, or before a replay of the log): no board any more.
+      this.link = undefined;
+      this.linkKind = undefined;
+      this.board = emptyBoardState();
+      this.lcd.clear();
+      this.showSource();
+      this.scheduleRender();
+    }
+  }
+
+  /** The virtual board runs on the ride's clock, so while the ride is paused it does not act. */
+  private showClockNote(): void {
+    this.clockNote.textContent =
+      this.linkKind === 'virtual' && !this.playing ? "The virtual board runs on the ride's clock: press Play for it to act on keys and send telemetry." : '';
+  }
+
+  private showSource(): void {
+    this.showClockNote();
+    const kind = this.linkKind;
+    this.source.dataset.source = kind ?? 'none';
+    if (!kind) {
+      this.source.textContent = 'no board connected';
+      return;
+    }
+    const name = this.board.hello?.board;
+    const what = kind === 'replay' ? `${SOURCE_TEXT.replay} of ${this.replayName}` : SOURCE_TEXT[kind];
+    this.source.textContent = `source: ${what}${name ? ` · ${name}` : ''}`;
+  }
+
+  private pressKey(key: BoardKey): void {
+    const link = this.link;
+    if (!link) return;
+    link.sendKey(key).catch((e: Error) => this.logView.add('note', `key ${key} not sent: ${e.message}`));
+  }
+
+  // ---- firmware in the loop -------------------------------------------------------------
+
+  private async setFirmware(on: boolean): Promise<void> {
+    try {
+      await this.client.setFirmware({ enabled: on });
+    } catch (e) {
+      this.firmware.show(this.firmwareAttached);
+      this.firmware.showError(`The board could not be ${on ? 'attached' : 'detached'}: ${errorText(e)}`);
+    }
+  }
+
+  private onFirmwareChanged(attached: boolean): void {
+    this.firmwareAttached = attached;
+    this.firmware.show(attached);
+    if (!attached) {
+      this.cvtRatio = undefined;
+      // The virtual board is the one in the ride: detached, it is gone.
+      if (this.linkKind === 'virtual') void this.disconnect();
+    } else if (this.twinOn) {
+      // The board in the loop now owns mode and gear; the twin would fight it.
+      this.setTwin(false);
+      this.twin.say('The digital twin is off: with the firmware in the loop the board already sets the mode and gear.');
+    }
+    this.scheduleRender();
+  }
+
+  // ---- telemetry and the digital twin --------------------------------------------------
+
+  private onTelemetry(s: TelemetrySample): void {
+    this.chart.push(s);
+    if (!this.twinOn || !this.charts) return;
+    this.overlay.push({ time_s: this.ride.time_s, distance_m: this.ride.distance_m, voltage_v: s.battery_v, current_a: s.battery_a });
+    if (!this.overlayTimer) {
+      this.overlayTimer = window.setTimeout(() => {
+        this.overlayTimer = 0;
+        const batch = this.overlay;
+        this.overlay = [];
+        void this.charts?.appendMeasured(batch);
+      }, TWIN_OVERLAY_INTERVAL_MS);
+    }
+  }
+
+  private setTwin(on: boolean): void {
+    if (on && this.firmwareAttached) {
+      this.twin.set(false);
+      this.twin.say("Turn off “Drive the bike from the board's firmware” first: the twin follows a board outside the ride (USB or a replay).");
+      return;
+    }
+    this.twinOn = on;
+    this.twin.set(on);
+    this.twinSent = {};
+    this.overlay = [];
+    void this.charts?.showMeasured(on);
+    this.twin.say(on ? 'On: the ride takes the board’s relays as its drive mode and the pot position as its gear ratio.' : '');
+    if (on) this.scheduleTwinInputs();
+    this.scheduleRender();
+  }
+
+  private scheduleTwinInputs(): void {
+    if (this.twinTimer) return;
+    this.twinTimer = window.setTimeout(() => {
+      this.twinTimer = 0;
+      if (!this.twinOn || !this.link) return;
+      const want = twinInputs(this.board);
+      const changed: TwinInputs = {};
+      if (want.drive_mode !== undefined && want.drive_mode !== this.twinSent.drive_mode) changed.drive_mode = want.drive_mode;
+      if (want.gear_ratio !== undefined && want.gear_ratio !== this.twinSent.gear_ratio) changed.gear_ratio = want.gear_ratio;
+      if (Object.keys(changed).length === 0) return;
+      this.twinSent = { ...this.twinSent, ...changed };
+      this.client.setInputs(changed).catch((e: Error) => this.twin.say(`The ride refused the board's inputs: ${e.message}`));
+    }, TWIN_INPUT_INTERVAL_MS);
+  }
+
+  // ---- the log ---------------------------------------------------------------------------
+
+  private downloadLog(): void {
+    if (this.boardLog.size === 0) {
+      this.logNote.textContent = 'The log is empty: connect a board first.';
+      return;
+    }
+    const stamp = new Date().toISOString().replace(/[:.]/g, '-').slice(0, 19);
+    downloadText(`ebike-serial-log-${stamp}.csv`, 'text/csv', this.boardLog.toCsv());
+  }
+
+  private async replayLog(): Promise<void> {
+    const records = this.boardLog.records.slice();
+    if (!records.some((r) => r.direction === 'in')) {
+      this.logNote.textContent = 'Nothing to replay yet: the log has no lines from a board.';
+      return;
+    }
+    await this.disconnect();
+    this.conn.select('replay');
+    this.startReplay(records, 'this log');
+  }
+
+  private async clearLog(): Promise<void> {
+    await this.boardLog.clear();
+    this.logView.clear();
+    this.logNote.textContent = 'Log cleared (and its copy in browser storage).';
+  }
+
+  // ---- drawing ---------------------------------------------------------------------------
+
+  private scheduleRender(): void {
+    if (this.renderFrame) return;
+    this.renderFrame = requestAnimationFrame(() => {
+      this.renderFrame = 0;
+      const ratio = this.linkKind === 'virtual' ? this.cvtRatio : this.twinOn ? twinInputs(this.board).gear_ratio : undefined;
+      this.status.show(this.board, ratio);
+    });
+  }
+}

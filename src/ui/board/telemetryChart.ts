@@ -1,0 +1,95 @@
+/**
+ * The connected board's telemetry against the board's own clock: battery voltage and
+ * current, wheel speed and the CVT pot reading, four stacked Plotly subplots. Its own
+ * chart because a USB board's clock has nothing to do with the ride's: the board
+ * streams whether or not a ride is playing. Redraws at most CHART_HZ times a second.
+ */
+import Plotly from 'plotly.js-basic-dist-min';
+import type { TelemetrySample } from '../../serial/messages.ts';
+
+const CHANNELS = [
+  { key: 'battery_v', label: 'battery V', color: '#c2410c' },
+  { key: 'battery_a', label: 'current A', color: '#15803d' },
+  { key: 'wheel_speed_mps', label: 'wheel m/s', color: '#0b5cad' },
+  { key: 'pot_adc', label: 'pot ADC', color: '#7c3aed' },
+] as const;
+
+const CONFIG = { responsive: true, displaylogo: false };
+const CHART_HZ = 8;
+/** 10 Hz telemetry: the last 100 s. */
+const MAX_POINTS = 1000;
+/** t_ms wraps at 2³²; a jump back by less than half of that is a board restart, not a wrap. */
+const WRAP_MS = 2 ** 32;
+
+export class TelemetryChart {
+  private pending: TelemetrySample[] = [];
+  private count = 0;
+  private origin_ms: number | undefined;
+  private last_ms = 0;
+  private offset_s = 0;
+  private lastX_s = 0;
+  private timer = 0;
+  private drawn = false;
+  private queue: Promise<void> = Promise.resolve();
+
+  constructor(private readonly el: HTMLElement) {}
+
+  /** The board's clock as seconds since the first sample, across wraps and restarts. */
+  private time_s(t_ms: number): number {
+    if (this.origin_ms === undefined) this.origin_ms = t_ms;
+    else if (t_ms < this.last_ms) {
+      // A wrap goes on by the time it implies; a restart goes on from the last point.
+      const gap_ms = this.last_ms - t_ms > WRAP_MS / 2 ? t_ms + WRAP_MS - this.last_ms : 0;
+      this.offset_s = this.lastX_s + gap_ms / 1000;
+      this.origin_ms = t_ms;
+    }
+    this.last_ms = t_ms;
+    this.lastX_s = this.offset_s + (t_ms - this.origin_ms) / 1000;
+    return this.lastX_s;
+  }
+
+  push(s: TelemetrySample): void {
+    this.pending.push({ ...s, t_ms: this.time_s(s.t_ms) * 1000 });
+    if (!this.timer) this.timer = window.setTimeout(() => this.flush(), 1000 / CHART_HZ);
+  }
+
+  get samples(): number {
+    return this.count;
+  }
+
+  async clear(): Promise<void> {
+    this.pending = [];
+    this.count = 0;
+    this.origin_ms = undefined;
+    this.offset_s = 0;
+    this.lastX_s = 0;
+    this.last_ms = 0;
+    this.queue = this.queue.then(() => this.draw());
+    await this.queue;
+  }
+
+  private async draw(): Promise<void> {
+    this.drawn = true;
+    const data = CHANNELS.map((c, k) => ({
+      x: [] as number[], y: [] as number[], name: c.label, type: 'scatter', mode: 'lines', line: { color: c.color, width: 1.5 },
+      xaxis: 'x', yaxis: k === 0 ? 'y' : `y${k + 1}`, showlegend: false,
+    }));
+    const axes: Record<string, object> = {};
+    CHANNELS.forEach((c, k) => (axes[k === 0 ? 'yaxis' : `yaxis${k + 1}`] = { title: { text: c.label, font: { size: 11 } }, domain: [1 - (k + 1) * 0.25 + 0.04, 1 - k * 0.25] }));
+    await Plotly.react(this.el, data, { margin: { l: 55, r: 10, t: 8, b: 36 }, xaxis: { title: { text: 'board time (s)' }, anchor: 'y4' }, ...axes }, CONFIG);
+  }
+
+  private flush(): void {
+    this.timer = 0;
+    const rows = this.pending;
+    this.pending = [];
+    if (rows.length === 0) return;
+    this.count += rows.length;
+    this.queue = this.queue.then(async () => {
+      if (!this.drawn) await this.draw();
+      const xs = rows.map((r) => r.t_ms / 1000);
+      await Plotly.extendTraces(this.el, { x: CHANNELS.map(() => xs), y: CHANNELS.map((c) => rows.map((r) => r[c.key])) }, [0, 1, 2, 3], MAX_POINTS);
+      this.el.dataset.samples = String(this.count);
+    });
+  }
+}
