@@ -5,6 +5,8 @@
  *     (target: median ≥ 55 fps, no task over 50 ms);
  *   - navigation to interactive, cold (target < 1.5 s);
  *   - the gzipped size of the JavaScript shipped (target < 1.5 MB).
+ *   - the same with the virtual board connected (firmware in the loop, every EB1 line decoded,
+ *     shown and logged to IndexedDB) at 1000× warp, the heaviest stream the page takes;
  * A benchmark, not a test: nothing fails. BENCH_UI_SECONDS shortens the ride.
  */
 import { readdirSync, readFileSync } from 'node:fs';
@@ -61,6 +63,32 @@ const longTasks = await page.evaluate(() => (window as unknown as { __longTasks:
 const distance = await page.getByTestId('readout-distance').innerText();
 await page.getByTestId('pause').click();
 
+const frameTimes = (s: number): Promise<number[]> =>
+  page.evaluate(`new Promise((resolve) => {
+    const times = [];
+    const t0 = performance.now();
+    function tick(t) {
+      times.push(t);
+      if (t - t0 < ${s * 1000}) requestAnimationFrame(tick);
+      else resolve(times);
+    }
+    requestAnimationFrame(tick);
+  })`);
+// The virtual board at 1000×: 10,000 telemetry lines per wall second into the codec, the log view and IndexedDB.
+const boardSeconds = Math.max(5, Math.round(seconds / 2));
+await page.getByTestId('reset').click();
+await page.getByTestId('transport-virtual').check();
+await page.getByTestId('board-connect').click();
+await page.getByTestId('warp').selectOption('1000');
+await page.evaluate(() => ((window as unknown as { __longTasks: number[] }).__longTasks.length = 0));
+await page.getByTestId('run').click();
+await page.getByTestId('key-2').click();
+const boardFrames = await frameTimes(boardSeconds);
+const boardLongTasks = await page.evaluate(() => (window as unknown as { __longTasks: number[] }).__longTasks);
+const boardLogLines = await page.getByTestId('board-log').evaluate((el) => el.children.length);
+await page.getByTestId('pause').click();
+await page.getByTestId('board-disconnect').click();
+
 // A 200,000-point GPX: from choosing the file to the route and profile on screen.
 const pts: string[] = [];
 for (let k = 0; k < 200_000; k++) {
@@ -75,14 +103,19 @@ const import_ms = Number(await page.locator('#route-info').getAttribute('data-im
 await browser.close();
 await server.close();
 
-const dts = frames.slice(1).map((t, k) => t - frames[k]).sort((a, b) => a - b);
-const q = (p: number) => dts[Math.min(dts.length - 1, Math.floor(p * dts.length))];
+const sortedDts = (f: number[]) => f.slice(1).map((t, k) => t - f[k]).sort((a, b) => a - b);
+const dts = sortedDts(frames);
+const q = (p: number, d = dts) => d[Math.min(d.length - 1, Math.floor(p * d.length))];
+const bdts = sortedDts(boardFrames);
 const rows: [string, string][] = [
   [`frames over ${seconds} s at 100× (ride reached ${distance})`, String(dts.length)],
   ['median fps (target ≥ 55)', (1000 / q(0.5)).toFixed(1)],
   ['5th-percentile fps', (1000 / q(0.95)).toFixed(1)],
   ['longest frame', `${dts[dts.length - 1].toFixed(1)} ms`],
   ['long tasks > 50 ms (target 0)', `${longTasks.filter((d) => d > 50).length} (longest ${Math.max(0, ...longTasks).toFixed(0)} ms)`],
+  [`virtual board in the loop at 1000×, ${boardSeconds} s: median fps`, (1000 / q(0.5, bdts)).toFixed(1)],
+  ['  5th-percentile fps / longest frame', `${(1000 / q(0.95, bdts)).toFixed(1)} / ${bdts[bdts.length - 1].toFixed(1)} ms`],
+  ['  long tasks > 50 ms', `${boardLongTasks.filter((d) => d > 50).length} (longest ${Math.max(0, ...boardLongTasks).toFixed(0)} ms; log view holds ${boardLogLines} rows)`],
   ['navigation to interactive, cold (target < 1.5 s)', `${(tti_ms / 1000).toFixed(3)} s`],
   [`JavaScript shipped, gzipped (${jsFiles.length} files, target < 1.5 MB)`, `${(gzBytes / 1024 / 1024).toFixed(3)} MB`],
   ['import of a 200,000-point GPX, in the page (target < 1 s)', `${(import_ms / 1000).toFixed(3)} s (${(importWall_ms / 1000).toFixed(1)} s with the 20 MB file upload)`],

@@ -1,8 +1,10 @@
 /**
  * The page's LogStore: the serial log in IndexedDB, so a long ride survives a reload.
- * One transaction per batch (TelemetryLog batches its records), records under an
- * auto-increment key so their order is the key order, and a bound (200 000 records by
- * default) kept in the same transaction by deleting the oldest keys. Failures become
+ * One transaction and one stored row per batch (TelemetryLog batches its records): a
+ * virtual board at 1000× logs 10,000 lines a second, and a row per line made IndexedDB's
+ * add() a tenth of the page's main thread. Rows sit under an auto-increment key, so their
+ * order is the key order. The bound (200 000 records by default) is kept per record in the
+ * same transaction: whole oldest rows are deleted, and the oldest survivor is cut. Failures become
  * LogStoreErrors with a message for the page: 'unavailable' (no IndexedDB, private mode,
  * blocked by the browser's settings), 'full' (quota), 'failed' (anything else).
  */
@@ -15,14 +17,25 @@ export interface IndexedDbLogStoreOptions {
   indexedDB?: IDBFactory;
 }
 
-const STORE = 'records';
+/** Version 1 kept a row per record in 'records'; version 2 a row per batch in 'batches'. */
+const DB_VERSION = 2;
+const STORE = 'batches';
+const OLD_STORE = 'records';
 
-/** What is kept per record: short keys, since there may be 200 000 of them. */
+/** One batch: times, directions ('i'/'o', one character per record) and raw lines, in order. */
 interface Row {
-  t: number;
-  d: 'i' | 'o';
-  r: string;
+  t: number[];
+  d: string;
+  r: string[];
 }
+
+const rowOf = (records: readonly LogRecord[]): Row => ({
+  t: records.map((r) => r.time_ms),
+  d: records.map((r) => (r.direction === 'in' ? 'i' : 'o')).join(''),
+  r: records.map((r) => r.raw),
+});
+
+const cut = (row: Row, from: number): Row => ({ t: row.t.slice(from), d: row.d.slice(from), r: row.r.slice(from) });
 
 /** A LogStoreError for a failure of IndexedDB, in words for the page. */
 export function storageError(e: unknown, doing: string): LogStoreError {
@@ -56,14 +69,17 @@ function done(tx: IDBTransaction): Promise<void> {
 }
 
 export class IndexedDbLogStore implements LogStore {
+  /** Stored rows, oldest first: their keys and record counts. */
+  private rows: { key: IDBValidKey; n: number }[];
   private count: number;
 
   private constructor(
     private readonly db: IDBDatabase,
     readonly maxRecords: number,
-    count: number,
+    rows: { key: IDBValidKey; n: number }[],
   ) {
-    this.count = count;
+    this.rows = rows;
+    this.count = rows.reduce((sum, r) => sum + r.n, 0);
   }
 
   /** Opens (or creates) the database. Rejects with a LogStoreError ('unavailable' when there is no usable IndexedDB). */
@@ -72,8 +88,12 @@ export class IndexedDbLogStore implements LogStore {
     if (!factory) throw new LogStoreError('unavailable', 'this browser offers no IndexedDB: the serial log is kept in memory only');
     let db: IDBDatabase;
     try {
-      const req = factory.open(options.dbName ?? 'ebike-serial-log', 1);
-      req.onupgradeneeded = () => req.result.createObjectStore(STORE, { autoIncrement: true });
+      const req = factory.open(options.dbName ?? 'ebike-serial-log', DB_VERSION);
+      req.onupgradeneeded = () => {
+        // A version-1 log (a row per record, from before the batch rows) is not carried over.
+        if (req.result.objectStoreNames.contains(OLD_STORE)) req.result.deleteObjectStore(OLD_STORE);
+        if (!req.result.objectStoreNames.contains(STORE)) req.result.createObjectStore(STORE, { autoIncrement: true });
+      };
       db = await new Promise<IDBDatabase>((resolve, reject) => {
         req.onsuccess = () => resolve(req.result);
         req.onerror = () => reject(req.error);
@@ -86,8 +106,9 @@ export class IndexedDbLogStore implements LogStore {
       throw new LogStoreError('unavailable', `browser storage is unavailable (${name}: ${text}), e.g. in a private window or with site data blocked: the serial log is kept in memory only`, e);
     }
     try {
-      const count = await request(db.transaction(STORE, 'readonly').objectStore(STORE).count());
-      return new IndexedDbLogStore(db, options.maxRecords ?? DEFAULT_MAX_RECORDS, count);
+      const store = db.transaction(STORE, 'readonly').objectStore(STORE);
+      const [keys, values] = await Promise.all([request(store.getAllKeys()), request(store.getAll() as IDBRequest<Row[]>)]);
+      return new IndexedDbLogStore(db, options.maxRecords ?? DEFAULT_MAX_RECORDS, keys.map((key, k) => ({ key, n: values[k].r.length })));
     } catch (e) {
       db.close();
       throw storageError(e, 'opening the log database');
@@ -96,29 +117,34 @@ export class IndexedDbLogStore implements LogStore {
 
   async append(records: readonly LogRecord[]): Promise<void> {
     if (records.length === 0) return;
+    // A batch larger than the bound keeps only its newest records.
+    const batch = records.length > this.maxRecords ? records.slice(records.length - this.maxRecords) : records;
     try {
       const tx = this.db.transaction(STORE, 'readwrite');
       const finished = done(tx);
       const store = tx.objectStore(STORE);
-      for (const r of records) store.add({ t: r.time_ms, d: r.direction === 'in' ? 'i' : 'o', r: r.raw } satisfies Row);
-      const excess = this.count + records.length - this.maxRecords;
-      if (excess > 0) {
-        // The oldest `excess` keys: walk to the last of them and delete everything up to it.
-        const cursorReq = store.openKeyCursor();
-        let skipped = false;
-        cursorReq.onsuccess = () => {
-          const cursor = cursorReq.result;
-          if (!cursor) return;
-          if (!skipped && excess > 1) {
-            skipped = true;
-            cursor.advance(excess - 1);
-            return;
-          }
-          store.delete(IDBKeyRange.upperBound(cursor.key));
-        };
+      const added = request(store.add(rowOf(batch)));
+      const rows = this.rows.slice();
+      let excess = this.count + batch.length - this.maxRecords;
+      while (excess > 0 && rows.length > 0) {
+        const oldest = rows[0];
+        if (oldest.n <= excess) {
+          store.delete(oldest.key);
+          excess -= oldest.n;
+          rows.shift();
+        } else {
+          const from = excess;
+          const got = store.get(oldest.key) as IDBRequest<Row>;
+          got.onsuccess = () => store.put(cut(got.result, from), oldest.key);
+          rows[0] = { key: oldest.key, n: oldest.n - from };
+          excess = 0;
+        }
       }
+      const key = await added;
       await finished;
-      this.count = Math.min(this.maxRecords, this.count + records.length);
+      rows.push({ key, n: batch.length });
+      this.rows = rows;
+      this.count = rows.reduce((sum, r) => sum + r.n, 0);
     } catch (e) {
       throw storageError(e, `writing ${records.length} records`);
     }
@@ -127,7 +153,7 @@ export class IndexedDbLogStore implements LogStore {
   async load(): Promise<LogRecord[]> {
     try {
       const rows = await request(this.db.transaction(STORE, 'readonly').objectStore(STORE).getAll() as IDBRequest<Row[]>);
-      return rows.map((row) => ({ time_ms: row.t, direction: row.d === 'i' ? 'in' : 'out', raw: row.r }));
+      return rows.flatMap((row) => row.r.map((raw, k): LogRecord => ({ time_ms: row.t[k], direction: row.d[k] === 'i' ? 'in' : 'out', raw })));
     } catch (e) {
       throw storageError(e, 'reading the stored log');
     }
@@ -139,6 +165,7 @@ export class IndexedDbLogStore implements LogStore {
       const finished = done(tx);
       tx.objectStore(STORE).clear();
       await finished;
+      this.rows = [];
       this.count = 0;
     } catch (e) {
       throw storageError(e, 'clearing the stored log');

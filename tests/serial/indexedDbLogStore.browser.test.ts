@@ -1,6 +1,6 @@
 /**
  * The IndexedDB log store in Chromium (Node has no IndexedDB): batches in order, the bound
- * with the oldest dropped, records surviving a reopen, and the error when there is no IndexedDB.
+ * with the oldest dropped (whole batch rows, and the oldest survivor cut), a batch over the bound, records surviving a reopen, and the error when there is no IndexedDB.
  * Skipped where Chromium is missing, except under CI, which installs it.
  */
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
@@ -38,6 +38,9 @@ describe.runIf(browserTestsEnabled)('IndexedDbLogStore in Chromium', () => {
       const last = (await again.load()).at(-1);
       const count = (await again.load()).length;
       await again.clear();
+      await again.append(Array.from({ length: 30 }, (_, k) => rec(100 + k)));
+      const oversized = (await again.load()).map((r) => r.time_ms);
+      await again.clear();
       again.close();
       let missing = '';
       Object.defineProperty(globalThis, 'indexedDB', { value: undefined, configurable: true });
@@ -46,13 +49,14 @@ describe.runIf(browserTestsEnabled)('IndexedDbLogStore in Chromium', () => {
       } catch (e) {
         missing = e.kind + ': ' + e.message;
       }
-      return { afterBatches, afterOne, restored, last, count, missing };
+      return { afterBatches, afterOne, restored, last, count, oversized, missing };
     })()`)) as {
       afterBatches: number[];
       afterOne: number[];
       restored: unknown[];
       last: unknown;
       count: number;
+      oversized: number[];
       missing: string;
     };
     expect(result.afterBatches).toEqual(Array.from({ length: 25 }, (_, i) => 15 + i));
@@ -63,6 +67,8 @@ describe.runIf(browserTestsEnabled)('IndexedDbLogStore in Chromium', () => {
     ]);
     expect(result.last).toEqual({ time_ms: 99, direction: 'in', raw: '$EBQ*56' });
     expect(result.count).toBe(25);
+    // One batch larger than the bound keeps its newest records.
+    expect(result.oversized).toEqual(Array.from({ length: 25 }, (_, i) => 105 + i));
     expect(result.missing).toBe('unavailable: this browser offers no IndexedDB: the serial log is kept in memory only');
     expect(errors).toEqual([]);
   });

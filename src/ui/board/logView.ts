@@ -6,6 +6,12 @@
 import { h } from './dom.ts';
 
 export const LOG_ROWS = 200;
+/**
+ * The view redraws at most this often: a virtual board at 1000× sends 10,000 lines a
+ * second, and rebuilding 200 rows per frame cost the page most of its frame budget.
+ * Nobody reads a log faster than this; the persisted log keeps every line.
+ */
+const LOG_HZ = 5;
 
 export type LogDirection = 'rx' | 'tx' | 'drop' | 'note';
 const ARROWS: Record<LogDirection, string> = { rx: '←', tx: '→', drop: '✗', note: '·' };
@@ -15,7 +21,7 @@ export class LogView {
   private readonly list: HTMLElement;
   private autoScroll = true;
   private pending: { dir: LogDirection; line: string; meaning: string; at: Date }[] = [];
-  private frame = 0;
+  private timer = 0;
 
   constructor() {
     this.list = h('div', { class: 'board-log-rows', role: 'log', 'aria-live': 'off', 'aria-label': 'Serial log, newest last', 'data-testid': 'board-log' });
@@ -26,32 +32,41 @@ export class LogView {
     this.el = this.list;
   }
 
-  /** Queues a row; rows are drawn once per frame, so a burst (a replay at full speed) costs one layout. */
+  /** Queues a row; rows are drawn at most LOG_HZ times a second, so a burst costs one layout. */
   add(dir: LogDirection, line: string, meaning = '', at = new Date()): void {
     this.pending.push({ dir, line, meaning, at });
-    if (this.pending.length > LOG_ROWS) this.pending.splice(0, this.pending.length - LOG_ROWS);
-    if (!this.frame) this.frame = requestAnimationFrame(() => this.flush());
+    // Trimmed in bulk, not per line: a splice per add is O(LOG_ROWS) at every line.
+    if (this.pending.length > 4 * LOG_ROWS) this.pending = this.pending.slice(-LOG_ROWS);
+    if (!this.timer) this.timer = window.setTimeout(() => this.flush(), 1000 / LOG_HZ);
   }
 
   private flush(): void {
-    this.frame = 0;
-    const rows = this.pending.map(({ dir, line, meaning, at }) => {
-      const time = at.toLocaleTimeString('en-GB', { hour12: false }) + '.' + String(at.getMilliseconds()).padStart(3, '0');
-      return h('div', { class: `log-row log-${dir}`, 'data-dir': dir },
-        h('span', { class: 'log-time', text: time }),
-        h('span', { class: 'log-dir', text: ARROWS[dir] }),
-        h('span', { class: 'log-line', text: line }),
-        h('span', { class: 'log-meaning', text: meaning }));
+    this.timer = 0;
+    const two = (n: number) => (n < 10 ? '0' : '') + n;
+    const rows = this.pending.slice(-LOG_ROWS).map(({ dir, line, meaning, at }) => {
+      // By hand: toLocaleTimeString was the costliest call of a busy log.
+      const time = `${two(at.getHours())}:${two(at.getMinutes())}:${two(at.getSeconds())}.${String(at.getMilliseconds()).padStart(3, '0')}`;
+      // One element per row with its parts as text nodes: a busy log rebuilds 200 rows at a time.
+      const row = h('div', { class: `log-row log-${dir}`, 'data-dir': dir });
+      const timeEl = h('span', { class: 'log-time', text: time });
+      row.append(timeEl, ` ${ARROWS[dir]} `, line);
+      if (meaning) row.append(h('span', { class: 'log-meaning', text: meaning }));
+      return row;
     });
     this.pending = [];
-    this.list.append(...rows);
-    const excess = this.list.childElementCount - LOG_ROWS;
-    for (let k = 0; k < excess; k++) this.list.firstElementChild!.remove();
+    if (rows.length >= LOG_ROWS) this.list.replaceChildren(...rows);
+    else {
+      this.list.append(...rows);
+      const excess = this.list.childElementCount - LOG_ROWS;
+      for (let k = 0; k < excess; k++) this.list.firstElementChild!.remove();
+    }
     if (this.autoScroll) this.list.scrollTop = this.list.scrollHeight;
   }
 
   clear(): void {
     this.pending = [];
+    window.clearTimeout(this.timer);
+    this.timer = 0;
     this.list.replaceChildren();
   }
 }
