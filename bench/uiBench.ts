@@ -45,24 +45,7 @@ await page.goto(base);
 await page.waitForFunction(() => (window as unknown as { __ready?: number }).__ready !== undefined, undefined, { timeout: 30_000 });
 const tti_ms = await page.evaluate(() => (window as unknown as { __ready: number }).__ready);
 
-await page.getByTestId('warp').selectOption('100');
-await page.evaluate(() => ((window as unknown as { __longTasks: number[] }).__longTasks.length = 0));
-await page.getByTestId('run').click();
 // A string, not a function: tsx's name-keeping helpers do not exist inside the page.
-const frames: number[] = await page.evaluate(`new Promise((resolve) => {
-  const times = [];
-  const t0 = performance.now();
-  function tick(t) {
-    times.push(t);
-    if (t - t0 < ${seconds * 1000}) requestAnimationFrame(tick);
-    else resolve(times);
-  }
-  requestAnimationFrame(tick);
-})`);
-const longTasks = await page.evaluate(() => (window as unknown as { __longTasks: number[] }).__longTasks);
-const distance = await page.getByTestId('readout-distance').innerText();
-await page.getByTestId('pause').click();
-
 const frameTimes = (s: number): Promise<number[]> =>
   page.evaluate(`new Promise((resolve) => {
     const times = [];
@@ -74,6 +57,14 @@ const frameTimes = (s: number): Promise<number[]> =>
     }
     requestAnimationFrame(tick);
   })`);
+await page.getByTestId('warp').selectOption('100');
+await page.evaluate(() => ((window as unknown as { __longTasks: number[] }).__longTasks.length = 0));
+await page.getByTestId('run').click();
+const frames = await frameTimes(seconds);
+const longTasks = await page.evaluate(() => (window as unknown as { __longTasks: number[] }).__longTasks);
+const distance = await page.getByTestId('readout-distance').innerText();
+await page.getByTestId('pause').click();
+
 // The virtual board at 1000×: 10,000 telemetry lines per wall second into the codec, the log view and IndexedDB.
 const boardSeconds = Math.max(5, Math.round(seconds / 2));
 await page.getByTestId('reset').click();

@@ -147,6 +147,11 @@ int plant_setting_count(void) { return PLANT_NSETTINGS; }
 int plant_output_count(void) { return PLANT_NOUTPUTS; }
 static int valid_setting(int id) { return id >= 0 && id < PLANT_NSETTINGS; }
 const char *plant_setting_name(int id) { return valid_setting(id) ? setting_names[id] : ""; }
+int plant_setting_by_name(const char *name) {
+  for (int i = 0; name && i < PLANT_NSETTINGS; ++i)
+    if (strcmp(setting_names[i], name) == 0) return i;
+  return -1;
+}
 const char *plant_setting_unit(int id) { return valid_setting(id) ? setting_units[id] : ""; }
 const char *plant_setting_description(int id) { return valid_setting(id) ? setting_descs[id] : ""; }
 double plant_setting_default(int id) { return valid_setting(id) ? setting_defaults[id] : 0.0; }

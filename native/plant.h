@@ -172,6 +172,8 @@ const char *plant_error(const plant *p);
 /* Introspection of the tables above. */
 int plant_setting_count(void);
 const char *plant_setting_name(int id);
+/* The id of the setting with this name, or −1 (for hosts that read settings by name). */
+int plant_setting_by_name(const char *name);
 const char *plant_setting_unit(int id);
 const char *plant_setting_description(int id);
 double plant_setting_default(int id);

@@ -6,12 +6,12 @@
  */
 import { describe, expect, it } from 'vitest';
 import { BOARD_CONTROL_PERIOD_S, Board, BoardInputError, eb1Line, Rig, txText, type BoardKey, type BoardOptions } from '../src/sim/board.ts';
-import { OUTPUTS, SERIES_COLUMNS } from '../src/sim/plantLayout.generated.ts';
+import { SERIES_COLUMNS } from '../src/sim/plantLayout.generated.ts';
 import { DRIVE_MODES, outputId, Plant, type Settings } from '../src/sim/plant.ts';
 import { MAX_BOARD_RX_BYTES, RideScheduler, type RideSnapshot } from '../src/sim/scheduler.ts';
 import { SchedulerSession, type Outgoing, type SimEvent } from '../src/sim/schedulerProtocol.ts';
 import type { GradeTable } from '../src/sim/routes.ts';
-import { core } from './helpers.ts';
+import { core, expectSameBits, seeded } from './helpers.ts';
 
 const FLAT: GradeTable = { distance_m: [0], angle_rad: [0] };
 /** A short battery ride (40.5 V to the 40 V stop) so whole rides stay quick. */
@@ -22,22 +22,6 @@ const GEAR = outputId('gear_ratio');
 const OPEN = DRIVE_MODES.indexOf('open');
 const BATTERY = DRIVE_MODES.indexOf('battery');
 const REGEN = DRIVE_MODES.indexOf('regen');
-
-function expectSameBits(actual: Float64Array, expected: Float64Array): void {
-  const diffs = OUTPUTS.flatMap((name, i) => (Object.is(actual[i], expected[i]) ? [] : [`${name}: ${actual[i]} vs ${expected[i]}`]));
-  expect(diffs).toEqual([]);
-}
-
-function seeded(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
 /**
  * The ride by hand: a plant built as the scheduler builds it, a board at power-on whose relays

@@ -4,7 +4,7 @@
  */
 import { describe, expect, it } from 'vitest';
 import { loadLibraryRoute } from '../src/sim/node/routeFiles.ts';
-import { OUTPUTS, SERIES_COLUMNS } from '../src/sim/plantLayout.generated.ts';
+import { SERIES_COLUMNS } from '../src/sim/plantLayout.generated.ts';
 import { outputId, Plant, type Settings } from '../src/sim/plant.ts';
 import { RouteFormatError, type GradeTable } from '../src/sim/routes.ts';
 import { runRide, runToEnd, type RunOptions } from '../src/sim/run.ts';
@@ -16,7 +16,7 @@ import {
   type RideSnapshot,
   type SchedulerOptions,
 } from '../src/sim/scheduler.ts';
-import { core } from './helpers.ts';
+import { core, expectSameBits, seeded } from './helpers.ts';
 
 const COLS = SERIES_COLUMNS.length;
 const T = SERIES_COLUMNS.indexOf('time_s');
@@ -47,23 +47,6 @@ function referencePlant(r: ReturnType<typeof ride>): Plant {
   plant.reset();
   plant.record(0);
   return plant;
-}
-
-function expectSameBits(actual: Float64Array, expected: Float64Array): void {
-  const diffs = OUTPUTS.flatMap((name, i) => (Object.is(actual[i], expected[i]) ? [] : [`${name}: ${actual[i]} vs ${expected[i]}`]));
-  expect(diffs).toEqual([]);
-}
-
-/** Mulberry32: a small seeded generator, so the "random" frames are the same on every run. */
-function seeded(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
 }
 
 /** A frame clock: each call is one frame, it may change the warp and returns the frame's wall time. */

@@ -18,12 +18,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static int find_setting(const char *name) {
-  for (int i = 0; i < plant_setting_count(); ++i)
-    if (strcmp(plant_setting_name(i), name) == 0) return i;
-  return -1;
-}
-
 int main(void) {
   plant *p = plant_create();
   char line[512], word[64], name[128];
@@ -35,7 +29,7 @@ int main(void) {
     if (strcmp(word, "set") == 0) {
       double v;
       if (sscanf(line, "%*s %127s %lf", name, &v) != 2) goto syntax;
-      const int id = find_setting(name);
+      const int id = plant_setting_by_name(name);
       if (id < 0) {
         fprintf(stderr, "line %d: unknown setting %s\n", lineno, name);
         return 1;

@@ -23,12 +23,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static int find_setting(const char *name) {
-  for (int i = 0; i < plant_setting_count(); ++i)
-    if (strcmp(plant_setting_name(i), name) == 0) return i;
-  return -1;
-}
-
 int main(void) {
   plant *p = plant_create();
   board *b = board_create();
@@ -44,7 +38,7 @@ int main(void) {
     if (strcmp(word, "set") == 0) {
       double v;
       if (sscanf(line, "%*s %127s %lf", name, &v) != 2) goto syntax;
-      const int id = find_setting(name);
+      const int id = plant_setting_by_name(name);
       if (id < 0 || plant_set(p, id, v) != 0) {
         fprintf(stderr, "line %d: %s\n", lineno, id < 0 ? "unknown setting" : plant_error(p));
         return 1;

@@ -2,6 +2,9 @@
 import { readFileSync } from 'node:fs';
 import type { BoardMessage } from '../../src/serial/messages.ts';
 import type { DropReason } from '../../src/serial/codec.ts';
+import { seeded } from '../seeded.ts';
+
+export { seeded };
 
 export interface GoldenOk {
   line: string;
@@ -52,18 +55,6 @@ export function describe(m: BoardMessage): string {
     case 'pid':
       return `pid kp=${m.kp} ki_milli=${m.ki_milli} kd=${m.kd}`;
   }
-}
-
-/** mulberry32: a small seeded generator, so random tests fail the same way every run. */
-export function seeded(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
 }
 
 export function randomBytes(n: number, seed: number): Uint8Array {
