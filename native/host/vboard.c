@@ -14,6 +14,10 @@
  * cannot take waits, and the board's own queue drops its oldest whole lines meanwhile.
  * --seconds S stops after S seconds of simulated time.
  *
+ * SIGUSR1 injects 1 MiB of seeded random bytes into the stream to the page, between two
+ * whole lines (fault injection for the end-to-end test: the page must read every line
+ * after it; the noise never splits a line the board sent).
+ *
  * Exit: 0 on SIGTERM/SIGINT or after --seconds; 2 for a bad option or a device that
  * cannot be opened or set up (the message names it); 1 when the device fails later.
  */
@@ -32,17 +36,34 @@
 #include <time.h>
 #include <unistd.h>
 
-static volatile sig_atomic_t stop_requested;
+static volatile sig_atomic_t stop_requested, noise_requested;
 static void on_signal(int sig) {
-  (void)sig;
-  stop_requested = 1;
+  if (sig == SIGUSR1)
+    noise_requested = 1;
+  else
+    stop_requested = 1;
+}
+
+enum { NOISE_BYTES = 1 << 20 };
+
+/* xorshift32: the same noise every run, so a failure can be replayed. */
+static void fill_noise(uint8_t *buf, int n, uint32_t *state) {
+  for (int i = 0; i < n; ++i) {
+    uint32_t x = *state;
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    *state = x;
+    buf[i] = (uint8_t)(x >> 24);
+  }
 }
 
 static void usage(FILE *f) {
   fprintf(f, "usage: vboard (--device PATH | --stdio) [--baud 115200] [--speed 1] [--adc-bits 8|10]\n"
              "              [--start-gear 1..9] [--seconds S]\n"
              "  a virtual PIC16F877A e-bike board (EB1 protocol, docs/serial-protocol.md) with the bike\n"
-             "  plant in the loop; --speed runs simulated time that many times faster than real time\n");
+             "  plant in the loop; --speed runs simulated time that many times faster than real time;\n"
+             "  SIGUSR1 sends 1 MiB of random bytes to the page between two lines (fault injection)\n");
 }
 
 static int fail_arg(const char *opt, const char *value, const char *why) {
@@ -213,6 +234,7 @@ int main(int argc, char **argv) {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGTERM, &sa, NULL);
   sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGUSR1, &sa, NULL);
   signal(SIGPIPE, SIG_IGN);
 
   plant *p = bike();
@@ -230,6 +252,9 @@ int main(int argc, char **argv) {
   uint8_t inbuf[4096];
   static uint8_t out[BOARD_TX_CAP];
   int out_len = 0, out_at = 0, in_open = 1, rc = 0;
+  static uint8_t noise[4096];
+  int noise_left = 0, noise_len = 0, noise_at = 0;
+  uint32_t noise_state = 20120517u;
   long long restarts = 0;
   struct timespec deadline;
   clock_gettime(CLOCK_MONOTONIC, &deadline);
@@ -258,8 +283,34 @@ int main(int argc, char **argv) {
       ++restarts;
     }
     if (seconds > 0 && rig_time_s(r) >= seconds - 1e-9) stop_requested = 1;
-    /* Bytes to the page, never blocking. */
-    if (out_at == out_len) {
+    /* Injected noise goes out only between whole lines, and before any newer line. */
+    if (noise_requested && out_at == out_len) {
+      noise_requested = 0;
+      noise_left = NOISE_BYTES;
+    }
+    while (noise_left > 0) {
+      if (noise_at == noise_len) {
+        noise_len = noise_left < (int)sizeof noise ? noise_left : (int)sizeof noise;
+        fill_noise(noise, noise_len, &noise_state);
+        noise_at = 0;
+      }
+      const ssize_t n = write(out_fd, noise + noise_at, (size_t)(noise_len - noise_at));
+      if (n > 0) {
+        noise_at += (int)n;
+        noise_left -= (int)n;
+        continue;
+      }
+      if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) break;
+      fprintf(stderr, "vboard: writing noise to %s: %s\n", name, n < 0 ? strerror(errno) : "nothing written");
+      rc = 1;
+      goto done;
+    }
+    if (noise_left == 0 && noise_at == noise_len && noise_len > 0) {
+      fprintf(stderr, "vboard: injected %d bytes of noise\n", NOISE_BYTES);
+      noise_len = noise_at = 0;
+    }
+    /* Bytes to the page, never blocking (held back while noise is still going out). */
+    if (out_at == out_len && noise_left == 0) {
       out_len = board_tx_take(b, out, (int)sizeof out);
       out_at = 0;
     }

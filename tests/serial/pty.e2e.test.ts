@@ -2,7 +2,7 @@
  * End to end over a PTY pair: socat joins two pseudo-terminals, native/build/vboard (the
  * board's C core with the bike plant in the loop) talks EB1 on one end, and the page's
  * Connection, through NodeSerialTransport, on the other. What a USB cable does to the page
- * is done to the PTYs: the board process is killed (the port stays: only the silence
+ * is done to the PTYs: 1 MB of noise each way, the board process is killed (the port stays: only the silence
  * tells), and socat is killed (the page's device disappears: an unplug).
  *
  * No fixed sleeps: every step waits for a condition (with a generous timeout) on the events
@@ -267,6 +267,35 @@ describe.runIf(enabled)('EB1 end to end over a PTY pair (socat + vboard)', () =>
     for (let i = 1; i < seqs.length; ++i) expect((seqs[i] - seqs[i - 1] + 65536) % 65536, `seq ${seqs[i - 1]} → ${seqs[i]}`).toBe(1);
     // The page dropped nothing either: the noise went page → board only.
     expect(conn.drops).toEqual({ checksum: 0, 'unknown-type': 0, 'field-count': 0, range: 0, syntax: 0, 'too-long': 0 });
+  });
+
+  it('keeps reading through 1 MB of random bytes from the board; no valid line after the noise is lost', async () => {
+    const dropTotal = () => Object.values(conn.drops).reduce((a, b) => a + b, 0);
+    const dropsBefore = dropTotal();
+    const before = last<TelemetryMessage>('telemetry')!;
+    const t0 = performance.now();
+    // vboard writes the noise between two whole lines (SIGUSR1) and says when it is all in the PTY.
+    const injected = stderrContains(vboard!, 'injected 1048576 bytes of noise', 'vboard noise', 30_000);
+    vboard!.kill('SIGUSR1');
+    await injected;
+    const injectedAt = performance.now();
+    timings.noise_from_board = Math.round(injectedAt - t0);
+    // Bytes stay in order through the PTYs: a line the board sent after the noise reaches the page after it.
+    await seen.until('20 telemetry lines after the noise', () => onlyType<TelemetryMessage>(seen.since(injectedAt), 'telemetry').length >= 20, 30_000);
+    timings.noise_from_board_read = Math.round(performance.now() - t0);
+    // Seconds of noise are seconds without a valid line: the page may call the link lost
+    // meanwhile (the 1.5 s rule) and must take it back by itself, never give up.
+    const states = seen.states.filter((st) => st.at_ms >= t0).map((st) => st.state);
+    timings.noise_from_board_state_changes = states.length;
+    expect(states.length === 0 || states.at(-1) === 'connected', states.join(' → ')).toBe(true);
+    expect(states).not.toContain('disconnected');
+    expect(conn.state).toBe('connected');
+    expect(dropTotal() - dropsBefore).toBeGreaterThan(1000); // ~4096 '$' in 1 MiB of random bytes
+    // Not one telemetry line lost across the noise: seq contiguous from the last one before it.
+    const seqs = onlyType<TelemetryMessage>(seen.lines, 'telemetry').map((l) => l.message.seq);
+    const run = seqs.slice(seqs.lastIndexOf(before.seq));
+    expect(run.length).toBeGreaterThan(20);
+    for (let i = 1; i < run.length; ++i) expect((run[i] - run[i - 1] + 65536) % 65536, `seq ${run[i - 1]} → ${run[i]}`).toBe(1);
   });
 
   it('the board process dies behind an open port: lost on silence; a new board process: connected', async () => {
