@@ -23,7 +23,7 @@ all: $(B)/plant_host $(B)/test_plant $(B)/bench_plant $(B)/test_firmware $(B)/te
 $(B):
 	mkdir -p $(B)
 
-$(B)/plant_host: host/plant_host.c $(CORE) $(HDRS) | $(B)
+$(B)/plant_host: host/plant_host.c host/plant_commands.h $(CORE) $(HDRS) | $(B)
 	$(CC) $(CFLAGS) -o $@ host/plant_host.c $(CORE) -lm
 
 $(B)/test_plant: ../tests/native/test_plant.c $(CORE) $(HDRS) $(CHECK_H) | $(B)
@@ -64,7 +64,7 @@ $(B)/test_board: ../tests/native/test_board.c $(BOARD) actuatorLoop.c $(BOARD_HD
 $(B)/vboard: host/vboard.c $(BOARD) $(BOARD_HDRS) | $(B)
 	$(CC) $(CFLAGS) -o $@ host/vboard.c $(BOARD) -lm
 
-$(B)/rig_host: host/rig_host.c $(BOARD) $(BOARD_HDRS) | $(B)
+$(B)/rig_host: host/rig_host.c host/plant_commands.h $(BOARD) $(BOARD_HDRS) | $(B)
 	$(CC) $(CFLAGS) -o $@ host/rig_host.c $(BOARD) -lm
 
 test: test-board

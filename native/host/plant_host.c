@@ -13,6 +13,7 @@
  * Errors go to stderr with the line number, and the exit code is 1.
  */
 #include "../plant.h"
+#include "plant_commands.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,34 +21,16 @@
 
 int main(void) {
   plant *p = plant_create();
-  char line[512], word[64], name[128];
+  char line[512], word[64];
   int lineno = 0;
   if (!p) return 1;
   while (fgets(line, sizeof line, stdin)) {
     ++lineno;
     if (sscanf(line, "%63s", word) != 1 || word[0] == '#') continue;
-    if (strcmp(word, "set") == 0) {
-      double v;
-      if (sscanf(line, "%*s %127s %lf", name, &v) != 2) goto syntax;
-      const int id = plant_setting_by_name(name);
-      if (id < 0) {
-        fprintf(stderr, "line %d: unknown setting %s\n", lineno, name);
-        return 1;
-      }
-      if (plant_set(p, id, v) != 0) goto plant_err;
-    } else if (strcmp(word, "grade") == 0) {
-      int n;
-      if (sscanf(line, "%*s %d", &n) != 1 || n < 0) goto syntax;
-      double *x = malloc(sizeof(double) * (size_t)(n + 1)), *a = malloc(sizeof(double) * (size_t)(n + 1));
-      for (int k = 0; k < n; ++k) {
-        if (!fgets(line, sizeof line, stdin) || sscanf(line, "%lf %lf", &x[k], &a[k]) != 2) goto syntax;
-        ++lineno;
-      }
-      const int rc = plant_set_grade_table(p, x, a, n);
-      free(x);
-      free(a);
-      if (rc != 0) goto plant_err;
-    } else if (strcmp(word, "record") == 0) {
+    const int handled = host_plant_command(p, word, line, stdin, &lineno);
+    if (handled < 0) return 1;
+    if (handled > 0) continue;
+    if (strcmp(word, "record") == 0) {
       double dt;
       if (sscanf(line, "%*s %lf", &dt) != 1) goto syntax;
       if (plant_record(p, dt) != 0) goto plant_err;

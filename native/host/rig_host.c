@@ -17,6 +17,7 @@
  */
 #include "../board.h"
 #include "../plant.h"
+#include "plant_commands.h"
 #include "../rig.h"
 
 #include <stdio.h>
@@ -29,37 +30,16 @@ int main(void) {
   rig *r = rig_create();
   static uint8_t tx[1 << 22];
   int ntx = 0;
-  char line[512], word[64], name[128];
+  char line[512], word[64];
   int lineno = 0;
   if (!p || !b || !r) return 1;
   while (fgets(line, sizeof line, stdin)) {
     ++lineno;
     if (sscanf(line, "%63s", word) != 1 || word[0] == '#') continue;
-    if (strcmp(word, "set") == 0) {
-      double v;
-      if (sscanf(line, "%*s %127s %lf", name, &v) != 2) goto syntax;
-      const int id = plant_setting_by_name(name);
-      if (id < 0 || plant_set(p, id, v) != 0) {
-        fprintf(stderr, "line %d: %s\n", lineno, id < 0 ? "unknown setting" : plant_error(p));
-        return 1;
-      }
-    } else if (strcmp(word, "grade") == 0) {
-      int n;
-      if (sscanf(line, "%*s %d", &n) != 1 || n < 0 || n > 100000) goto syntax;
-      double *x = malloc(sizeof(double) * (size_t)(n + 1)), *a = malloc(sizeof(double) * (size_t)(n + 1));
-      if (!x || !a) return 1;
-      for (int k = 0; k < n; ++k) {
-        if (!fgets(line, sizeof line, stdin) || sscanf(line, "%lf %lf", &x[k], &a[k]) != 2) goto syntax;
-        ++lineno;
-      }
-      const int rc = plant_set_grade_table(p, x, a, n);
-      free(x);
-      free(a);
-      if (rc != 0) {
-        fprintf(stderr, "line %d: %s\n", lineno, plant_error(p));
-        return 1;
-      }
-    } else if (strcmp(word, "board") == 0) {
+    const int handled = host_plant_command(p, word, line, stdin, &lineno);
+    if (handled < 0) return 1;
+    if (handled > 0) continue;
+    if (strcmp(word, "board") == 0) {
       int bits, gear;
       if (sscanf(line, "%*s %d %d", &bits, &gear) != 2 || board_reset(b, bits, gear) != 0) goto syntax;
     } else if (strcmp(word, "reset") == 0) {
