@@ -14,7 +14,7 @@ export { CSV_COLUMNS, LogFormatError, fromCsv, fromLines, toCsv } from './logCsv
 export type LogDirection = 'in' | 'out';
 
 export interface LogRecord {
-  /** Page time (ms, monotonic clock), rounded to 1 µs so a CSV round trip is exact. */
+  /** Milliseconds on the recorder's clock (the board panel uses Unix ms), rounded to 1 µs so a CSV round trip is exact. */
   time_ms: number;
   /** in: board → page; out: page → board. */
   direction: LogDirection;

@@ -4,7 +4,7 @@
  * (b) a USB board through a fake navigator.serial carrying lines made by the real codec:
  * connect, LCD, the exact bytes of a key press, telemetry, unplug and replug; (c) serial
  * text with markup stays text; (d) without Web Serial the panel says why and the ride still
- * runs; (e) the PID panel and the replay file errors. Every wait polls for a condition.
+ * runs; (e) the PID panel and the replay file errors; (f) the persisted log across a reload. Every wait polls for a condition.
  */
 import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
@@ -323,6 +323,38 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
     await page.getByTestId('board-connect').click();
     await expect.poll(() => badge(page), { timeout: 20_000 }).toBe('connected');
     await expect.poll(() => lcdRows(page)).toEqual(firmware(8, 3, 100, '')[0].lcd);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('(f) the log survives a reload: the restored lines come first and the whole log stays in time order', async () => {
+    const { page, errors } = await harness.openPage();
+    const csvNow = async () => {
+      const [download] = await Promise.all([page.waitForEvent('download'), page.getByTestId('log-download').click()]);
+      return fromCsv(readFileSync(await download.path(), 'utf8'));
+    };
+    const session = async () => {
+      await page.getByTestId('transport-virtual').check();
+      await page.getByTestId('board-connect').click();
+      await expect.poll(() => badge(page), { timeout: 20_000 }).toBe('connected');
+      await page.getByTestId('run').click();
+      await expect.poll(async () => (await logText(page)).includes('$EBT,'), { timeout: 20_000 }).toBe(true);
+      await page.getByTestId('pause').click();
+    };
+    await session();
+    const first = await csvNow();
+    expect(first.length).toBeGreaterThan(5);
+    await page.reload();
+    await page.getByText('Ready').first().waitFor({ timeout: 60_000 });
+    await expect.poll(() => text(page, 'log-note'), { timeout: 20_000 }).toContain('restored from browser storage');
+    await session();
+    // fromCsv refuses a log whose times go back: this one parses, so it is in order.
+    const both = await csvNow();
+    expect(both.length).toBeGreaterThan(first.length);
+    expect(both.slice(0, first.length)).toEqual(first);
+    expect(both[first.length].time_ms).toBeGreaterThan(first.at(-1)!.time_ms);
+    // Unix milliseconds: the CSV says when each line came.
+    expect(Math.abs(both.at(-1)!.time_ms - Date.now())).toBeLessThan(60_000);
     expect(errors).toEqual([]);
     await page.close();
   });

@@ -1,18 +1,16 @@
 /**
  * The persisted serial log of the board panel: a TelemetryLog (src/serial/telemetryLog.ts)
  * on IndexedDB, restored at start, or in memory when storage is unavailable (then said
- * once). Times are page milliseconds; a log restored from an earlier visit ends at a later
- * time than this page's clock starts, so new records are offset past it and the log stays
- * in time order (fromCsv refuses a log that goes back in time).
+ * once). Connection events carry page milliseconds (performance.now(), which restarts at
+ * every load), so records are stamped in Unix milliseconds (performance.timeOrigin + t):
+ * a log restored from an earlier visit then stays in time order with this visit's lines,
+ * which fromCsv and replay need, and the CSV's time_ms says when a line really came.
  */
 import { IndexedDbLogStore } from '../../serial/indexedDbLogStore.ts';
 import { TelemetryLog, type LogDirection, type LogStoreError } from '../../serial/telemetryLog.ts';
 
-const GAP_AFTER_RESTORED_MS = 1000;
-
 export class BoardLog {
   private log: TelemetryLog = new TelemetryLog();
-  private offset_ms = 0;
   readonly ready: Promise<void>;
 
   constructor(private readonly onStorageNote: (text: string) => void) {
@@ -21,10 +19,7 @@ export class BoardLog {
         const onStorageError = (e: LogStoreError) => this.onStorageNote(e.message);
         const restored = await TelemetryLog.restore({ store, onStorageError });
         // Lines that came while the store opened go after the restored ones.
-        const early = this.log.records;
-        const last = restored.records.at(-1)?.time_ms;
-        if (last !== undefined) this.offset_ms = Math.max(0, last + GAP_AFTER_RESTORED_MS - (early[0]?.time_ms ?? performance.now()));
-        for (const r of early) restored.record(r.direction, r.time_ms + this.offset_ms, r.raw);
+        for (const r of this.log.records) restored.record(r.direction, r.time_ms, r.raw);
         this.log = restored;
         if (restored.size > 0) this.onStorageNote(`${restored.size} lines of earlier sessions restored from browser storage.`);
       },
@@ -32,8 +27,9 @@ export class BoardLog {
     );
   }
 
+  /** at_ms: page milliseconds, as the connection's events carry them. */
   record(direction: LogDirection, at_ms: number, raw: string): void {
-    this.log.record(direction, at_ms + this.offset_ms, raw);
+    this.log.record(direction, performance.timeOrigin + at_ms, raw);
   }
 
   get size(): number {
@@ -50,6 +46,5 @@ export class BoardLog {
 
   async clear(): Promise<void> {
     await this.log.clear();
-    this.offset_ms = 0;
   }
 }
