@@ -273,22 +273,25 @@ int board_wait(const board *b) { return b->f.dead_ticks > 0; }
 int board_adc_bits(const board *b) { return b->f.cfg.adc_bits; }
 uint32_t board_passes(const board *b) { return b->passes; }
 
-double board_cvt_ratio(const board *b) {
-  const int pos = board_position_adc(b);
-  const double pos8 = b->f.cfg.adc_bits == 8 ? (double)pos : pos / 4.0;
+double board_ratio_for_position(int position_adc, int adc_bits) {
+  const double pos8 = adc_bits == 10 ? position_adc / 4.0 : (double)position_adc;
   const double lo = fw_gear_setpoint_adc8(1), hi = fw_gear_setpoint_adc8(FW_NGEARS);
   const double ratio = BOARD_RATIO_LOW + (pos8 - lo) / (hi - lo) * (BOARD_RATIO_HIGH - BOARD_RATIO_LOW);
   return ratio < BOARD_RATIO_LOW ? BOARD_RATIO_LOW : ratio > BOARD_RATIO_HIGH ? BOARD_RATIO_HIGH : ratio;
 }
 
-int board_plant_mode(const board *b) {
-  const unsigned pb = b->out.portb;
+int board_plant_mode_for_portb(int portb) {
+  const unsigned pb = (unsigned)portb;
   const int power = (pb & 0x1Cu) == 0; /* RB2–RB4 all on (low) */
   const int regen = (pb & 0xE0u) == 0; /* RB5–RB7 all on */
   if (power && !regen) return PLANT_MODE_BATTERY;
   if (regen && !power) return PLANT_MODE_REGEN;
   return PLANT_MODE_OPEN;
 }
+
+double board_cvt_ratio(const board *b) { return board_ratio_for_position(board_position_adc(b), b->f.cfg.adc_bits); }
+
+int board_plant_mode(const board *b) { return board_plant_mode_for_portb(b->out.portb); }
 
 int board_set_gains(board *b, int kp, int ki_milli, int kd) {
   const int lo = -32768, hi = 32767;

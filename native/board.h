@@ -108,6 +108,11 @@ int board_adc_bits(const board *b);
 uint32_t board_passes(const board *b); /* passes since reset; the board clock is passes·50 ms */
 /* Appendix C's gains from the next pass (ki as thousandths). Returns 0, or −1 when one is
  * outside int16 (nothing changes). */
+/* The two mappings as functions of what a board reports (EB1's pot_adc and portb), for a
+ * page that mirrors a real board with the plant (the digital twin): board_cvt_ratio and
+ * board_plant_mode are these applied to the board's own state. */
+double board_ratio_for_position(int position_adc, int adc_bits);
+int board_plant_mode_for_portb(int portb);
 int board_set_gains(board *b, int kp, int ki_milli, int kd);
 int board_gain_kp(const board *b);
 int board_gain_ki_milli(const board *b);

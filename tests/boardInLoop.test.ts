@@ -5,7 +5,7 @@
  * own firmware and actuator would; bad payloads are refused by name.
  */
 import { describe, expect, it } from 'vitest';
-import { BOARD_CONTROL_PERIOD_S, Board, BoardInputError, eb1Line, Rig, txText, type BoardKey, type BoardOptions } from '../src/sim/board.ts';
+import { BOARD_CONTROL_PERIOD_S, Board, BoardInputError, boardMapping, eb1Line, Rig, txText, type BoardKey, type BoardOptions } from '../src/sim/board.ts';
 import { SERIES_COLUMNS } from '../src/sim/plantLayout.generated.ts';
 import { DRIVE_MODES, outputId, Plant, type Settings } from '../src/sim/plant.ts';
 import { MAX_BOARD_RX_BYTES, RideScheduler, type RideSnapshot } from '../src/sim/scheduler.ts';
@@ -93,6 +93,38 @@ describe('Board and Rig wrappers', () => {
     for (let k = 0; k < 16; k++) r.pressKey('#');
     expect(() => r.pressKey('#')).toThrow(/queue is full/);
     r.dispose();
+  });
+});
+
+describe('the mapping a mirrored board goes through (the digital twin)', () => {
+  const map = boardMapping(core);
+
+  it('relay levels: RB2–RB4 closed is battery, RB5–RB7 closed is regeneration, anything else open', () => {
+    expect(map.plantModeForPortb(0xe3)).toBe(BATTERY);
+    expect(map.plantModeForPortb(0x1f)).toBe(REGEN);
+    for (const portb of [0xff, 0x03, 0xe7, 0x3f, 0x00]) expect(map.plantModeForPortb(portb), portb.toString(16)).toBe(OPEN);
+  });
+
+  it('pot reading: gear 1 is 1.2, gear 9 is 4.6, linear between and clamped; 10-bit readings are 4× the 8-bit ones', () => {
+    // Gear k's set point is 50 + 25·(k − 1) on the 8-bit scale (native/firmware.h).
+    for (let k = 1; k <= 9; ++k) expect(map.ratioForPosition(50 + 25 * (k - 1), 8)).toBeCloseTo(1.2 + (3.4 * (k - 1)) / 8, 12);
+    expect(map.ratioForPosition(0, 8)).toBe(1.2);
+    expect(map.ratioForPosition(255, 8)).toBe(4.6);
+    expect(map.ratioForPosition(600, 10)).toBe(map.ratioForPosition(150, 8));
+  });
+
+  it('is what the in-page board itself reports at every state of a ride through the gears and modes', () => {
+    const b = new Board(core, { adc_bits: 10 });
+    const sensors = { battery_v: 48, battery_a: 1, wheel_speed_mps: 3 };
+    for (const key of ['2', '1', '9', '3', '1', '1', '0'] as BoardKey[]) {
+      b.step(sensors, key);
+      for (let k = 0; k < 60; ++k) {
+        b.step(sensors);
+        expect(map.ratioForPosition(b.position_adc, 10)).toBe(b.cvt_ratio);
+        expect(map.plantModeForPortb(b.portb)).toBe(b.plant_mode);
+      }
+    }
+    b.dispose();
   });
 });
 

@@ -241,6 +241,26 @@ function keyCode(key: string): number {
 }
 
 /** A line as the board's parser wants it: "$" body "*" XOR checksum "\r\n" (for tests and tools). */
+/**
+ * native/board.h's two mappings as functions of what a board reports over EB1 (its pot
+ * reading and PORTB), for mirroring a real board with the plant (the digital twin): the
+ * very C that the in-page board's cvt_ratio and plant_mode run.
+ */
+export interface BoardMapping {
+  /** The CVT ratio the actuator's pot reading means. */
+  ratioForPosition(position_adc: number, adc_bits: BoardAdcBits): number;
+  /** The plant drive mode (DRIVE_MODES index) the relay levels make. */
+  plantModeForPortb(portb: number): number;
+}
+
+export function boardMapping(core: EbikeCore): BoardMapping {
+  const x = core.exports;
+  return {
+    ratioForPosition: (position_adc, adc_bits) => x.board_ratio_for_position(position_adc | 0, adc_bits),
+    plantModeForPortb: (portb) => x.board_plant_mode_for_portb(portb & 0xff),
+  };
+}
+
 export function eb1Line(body: string): Uint8Array {
   let ck = 0;
   for (let i = 0; i < body.length; i++) ck ^= body.charCodeAt(i);

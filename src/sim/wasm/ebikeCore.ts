@@ -80,6 +80,8 @@ export interface EbikeExports {
   board_position_adc(b: number): number;
   board_cvt_ratio(b: number): number;
   board_plant_mode(b: number): number;
+  board_ratio_for_position(position_adc: number, adc_bits: number): number;
+  board_plant_mode_for_portb(portb: number): number;
   board_wait(b: number): number;
   board_adc_bits(b: number): number;
   board_passes(b: number): number;

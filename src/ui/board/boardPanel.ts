@@ -16,6 +16,7 @@ import { VirtualTransport } from '../../serial/virtualTransport.ts';
 import { requestWebSerialPort, WebSerialTransport, webSerialSupport, type SupportedBaud } from '../../serial/webSerialTransport.ts';
 import { kiMilli } from '../../sim/actuatorLoop.ts';
 import { outputId } from '../../sim/plant.ts';
+import { boardMapping, type BoardMapping } from '../../sim/board.ts';
 import { loadEbikeBrowser } from '../../sim/wasm/loadBrowser.ts';
 import type { SimClient } from '../../sim/worker/simClient.ts';
 import type { LiveCharts, MeasuredSample } from '../liveCharts.ts';
@@ -73,6 +74,7 @@ export class BoardPanel {
   private readonly pid: PidPanel;
   private readonly source: HTMLElement;
   private readonly logNote: HTMLElement;
+  private mapping: BoardMapping | undefined;
   private readonly clockNote: HTMLElement;
   private playing = false;
 
@@ -109,7 +111,10 @@ export class BoardPanel {
     this.logNote = h('p', { class: 'hint', 'data-testid': 'log-note', 'aria-live': 'polite' });
     this.clockNote = h('p', { class: 'hint', 'data-testid': 'board-clock-note', 'aria-live': 'polite' });
     this.boardLog = new BoardLog((text) => (this.logNote.textContent = text));
-    this.pid = new PidPanel(loadEbikeBrowser());
+    const core = loadEbikeBrowser();
+    this.pid = new PidPanel(core);
+    // The twin maps what a board reports with board.h's own C, from the page's wasm.
+    void core.then((c) => (this.mapping = boardMapping(c)), () => undefined);
     this.pid.setSendGains(undefined);
     this.source = h('span', { class: 'board-source', 'data-testid': 'board-source', 'data-source': 'none', text: 'no board connected' });
 
@@ -381,7 +386,8 @@ export class BoardPanel {
     this.twinTimer = window.setTimeout(() => {
       this.twinTimer = 0;
       if (!this.twinOn || !this.link) return;
-      const want = twinInputs(this.board);
+      if (!this.mapping) return;
+      const want = twinInputs(this.board, this.mapping);
       const changed: TwinInputs = {};
       if (want.drive_mode !== undefined && want.drive_mode !== this.twinSent.drive_mode) changed.drive_mode = want.drive_mode;
       if (want.gear_ratio !== undefined && want.gear_ratio !== this.twinSent.gear_ratio) changed.gear_ratio = want.gear_ratio;
@@ -425,7 +431,7 @@ export class BoardPanel {
     if (this.renderFrame) return;
     this.renderFrame = requestAnimationFrame(() => {
       this.renderFrame = 0;
-      const ratio = this.linkKind === 'virtual' ? this.cvtRatio : this.twinOn ? twinInputs(this.board).gear_ratio : undefined;
+      const ratio = this.linkKind === 'virtual' ? this.cvtRatio : this.twinOn && this.mapping ? twinInputs(this.board, this.mapping).gear_ratio : undefined;
       this.status.show(this.board, ratio);
     });
   }
