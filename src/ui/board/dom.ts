@@ -20,3 +20,11 @@ export function h<K extends keyof HTMLElementTagNameMap>(
   for (const c of children) el.append(c);
   return el;
 }
+
+/** A labelled checkbox with a hint line under it (the panel's on/off switches). */
+export function checkboxWithNote(cls: string, label: string, testIds: { box: string; note: string }) {
+  const checkbox = h('input', { type: 'checkbox', 'data-testid': testIds.box });
+  const note = h('p', { class: 'hint', 'data-testid': testIds.note, 'aria-live': 'polite' });
+  const el = h('div', { class: cls }, h('label', { class: 'inline' }, checkbox, label), note);
+  return { el, checkbox, note };
+}

@@ -4,7 +4,7 @@
  * gear ratio the CVT actuator's measured position. The worker's status says whether it is
  * attached; the checkbox follows that, so it cannot drift from the truth.
  */
-import { h } from './dom.ts';
+import { checkboxWithNote } from './dom.ts';
 
 export class FirmwareToggle {
   readonly el: HTMLElement;
@@ -12,11 +12,10 @@ export class FirmwareToggle {
   private readonly note: HTMLElement;
 
   constructor(onChange: (enabled: boolean) => void) {
-    this.checkbox = h('input', { type: 'checkbox', 'data-testid': 'firmware-in-loop' });
-    this.note = h('p', { class: 'hint', 'data-testid': 'firmware-note', 'aria-live': 'polite' });
-    this.el = h('div', { class: 'board-fil' },
-      h('label', { class: 'inline' }, this.checkbox, "Drive the bike from the board's firmware"),
-      this.note);
+    ({ el: this.el, checkbox: this.checkbox, note: this.note } = checkboxWithNote('board-fil', "Drive the bike from the board's firmware", {
+      box: 'firmware-in-loop',
+      note: 'firmware-note',
+    }));
     this.checkbox.addEventListener('change', () => onChange(this.checkbox.checked));
     this.show(false);
   }

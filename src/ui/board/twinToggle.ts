@@ -3,7 +3,7 @@
  * mode and gear as inputs, and its measured battery voltage and current are overlaid on
  * the simulated ones in the live charts.
  */
-import { h } from './dom.ts';
+import { checkboxWithNote } from './dom.ts';
 
 export class TwinToggle {
   readonly el: HTMLElement;
@@ -11,11 +11,10 @@ export class TwinToggle {
   private readonly note: HTMLElement;
 
   constructor(onChange: (on: boolean) => void) {
-    this.checkbox = h('input', { type: 'checkbox', 'data-testid': 'digital-twin' });
-    this.note = h('p', { class: 'hint', 'data-testid': 'twin-note', 'aria-live': 'polite' });
-    this.el = h('div', { class: 'board-twin' },
-      h('label', { class: 'inline' }, this.checkbox, "Digital twin: ride with the board's measured mode and gear"),
-      this.note);
+    ({ el: this.el, checkbox: this.checkbox, note: this.note } = checkboxWithNote('board-twin', "Digital twin: ride with the board's measured mode and gear", {
+      box: 'digital-twin',
+      note: 'twin-note',
+    }));
     this.checkbox.addEventListener('change', () => onChange(this.checkbox.checked));
     this.say('');
   }
