@@ -344,6 +344,17 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
     await session();
     const first = await csvNow();
     expect(first.length).toBeGreaterThan(5);
+    // The log writes to IndexedDB in batches a quarter second apart; a reload before the last
+    // batch lands may lose it (the page also flushes on pagehide, best effort), so wait for it.
+    const stored = () =>
+      page.evaluate(`new Promise((resolve) => {
+        const req = indexedDB.open('ebike-serial-log');
+        req.onsuccess = () => {
+          const all = req.result.transaction('batches', 'readonly').objectStore('batches').getAll();
+          all.onsuccess = () => { resolve(all.result.reduce((n, row) => n + row.r.length, 0)); req.result.close(); };
+        };
+      })`);
+    await expect.poll(stored, { timeout: 10_000 }).toBe(first.length);
     await page.reload();
     await page.getByText('Ready').first().waitFor({ timeout: 60_000 });
     await expect.poll(() => text(page, 'log-note'), { timeout: 20_000 }).toContain('restored from browser storage');

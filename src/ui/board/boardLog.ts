@@ -14,6 +14,9 @@ export class BoardLog {
   readonly ready: Promise<void>;
 
   constructor(private readonly onStorageNote: (text: string) => void) {
+    // The log writes in batches (a quarter second apart): hand the last one to IndexedDB
+    // as the page goes, so a reload keeps the lines of its final moments too.
+    addEventListener('pagehide', () => void this.log.flush());
     this.ready = IndexedDbLogStore.open().then(
       async (store) => {
         const onStorageError = (e: LogStoreError) => this.onStorageNote(e.message);
