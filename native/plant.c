@@ -103,32 +103,42 @@ static inline void copy_n(double *dst, const double *src, int n) {
 /* ---- the settings table ---------------------------------------------------- */
 
 static const char *const setting_names[] = {
-#define X_(id, name, def, lo, hi, unit, desc) #name,
+#define X_(id, name, def, lo, hi, unit, models, group, desc) #name,
     PLANT_SETTINGS(X_)
 #undef X_
 };
 static const char *const setting_units[] = {
-#define X_(id, name, def, lo, hi, unit, desc) unit,
+#define X_(id, name, def, lo, hi, unit, models, group, desc) unit,
     PLANT_SETTINGS(X_)
 #undef X_
 };
 static const char *const setting_descs[] = {
-#define X_(id, name, def, lo, hi, unit, desc) desc,
+#define X_(id, name, def, lo, hi, unit, models, group, desc) desc,
     PLANT_SETTINGS(X_)
 #undef X_
 };
 static const double setting_defaults[] = {
-#define X_(id, name, def, lo, hi, unit, desc) def,
+#define X_(id, name, def, lo, hi, unit, models, group, desc) def,
     PLANT_SETTINGS(X_)
 #undef X_
 };
 static const double setting_mins[] = {
-#define X_(id, name, def, lo, hi, unit, desc) lo,
+#define X_(id, name, def, lo, hi, unit, models, group, desc) lo,
     PLANT_SETTINGS(X_)
 #undef X_
 };
 static const double setting_maxs[] = {
-#define X_(id, name, def, lo, hi, unit, desc) hi,
+#define X_(id, name, def, lo, hi, unit, models, group, desc) hi,
+    PLANT_SETTINGS(X_)
+#undef X_
+};
+static const int setting_models[] = {
+#define X_(id, name, def, lo, hi, unit, models, group, desc) models,
+    PLANT_SETTINGS(X_)
+#undef X_
+};
+static const char *const setting_groups[] = {
+#define X_(id, name, def, lo, hi, unit, models, group, desc) group,
     PLANT_SETTINGS(X_)
 #undef X_
 };
@@ -157,6 +167,8 @@ const char *plant_setting_description(int id) { return valid_setting(id) ? setti
 double plant_setting_default(int id) { return valid_setting(id) ? setting_defaults[id] : 0.0; }
 double plant_setting_min(int id) { return valid_setting(id) ? setting_mins[id] : 0.0; }
 double plant_setting_max(int id) { return valid_setting(id) ? setting_maxs[id] : 0.0; }
+int plant_setting_models(int id) { return valid_setting(id) ? setting_models[id] : 0; }
+const char *plant_setting_group(int id) { return valid_setting(id) ? setting_groups[id] : ""; }
 const char *plant_output_name(int id) { return (id >= 0 && id < PLANT_NOUTPUTS) ? output_names[id] : ""; }
 
 static int is_enum_setting(int id) {
@@ -510,6 +522,8 @@ static int series_append(plant *p, double t, const double *x) {
   row[PLANT_C_GRADE] = f.theta;
   row[PLANT_C_ELEVATION] = x[XH];
   row[PLANT_C_MODE] = p->set[PLANT_S_MODE];
+  row[PLANT_C_GEAR] = p->set[PLANT_S_GEAR];
+  for (int c = PLANT_C_SOC; c < PLANT_NSERIES; ++c) row[c] = 0.0; /* road-model columns */
   p->srows++;
   return 0;
 }
@@ -1029,4 +1043,27 @@ int plant_advance_adaptive(plant *p, double t_end) {
   series_close(p);
   refresh_outputs(p);
   return p->status;
+}
+
+/* ---- road-model tables (stubs until native/road.c lands) ------------------------ */
+
+int plant_set_heading_table(plant *p, const double *x_m, const double *heading_rad, int n) {
+  (void)p; (void)x_m; (void)heading_rad; (void)n;
+  return 0;
+}
+int plant_set_surface_table(plant *p, const double *x_m, const double *crr, int n) {
+  (void)p; (void)x_m; (void)crr; (void)n;
+  return 0;
+}
+int plant_set_stops(plant *p, const double *x_m, int n) {
+  (void)p; (void)x_m; (void)n;
+  return 0;
+}
+double plant_battery_ocv(const plant *p, double soc) {
+  (void)p;
+  return soc;
+}
+void plant_motor_point(const plant *p, double omega_radps, double current_a, double *out4) {
+  (void)p; (void)omega_radps; (void)current_a;
+  for (int k = 0; k < 4; ++k) out4[k] = 0.0;
 }

@@ -18,7 +18,7 @@ export type DriveMode = (typeof DRIVE_MODES)[number];
 export const MODEL_VARIANTS = ['thesis', 'corrected'] as const;
 export type ModelVariant = (typeof MODEL_VARIANTS)[number];
 
-export const STATUS = ['running', 'voltage-low', 'voltage-high', 'distance', 'time', 'stalled', 'numeric-error'] as const;
+export const STATUS = ['running', 'voltage-low', 'voltage-high', 'distance', 'time', 'stalled', 'numeric-error', 'walk'] as const;
 export type PlantStatus = (typeof STATUS)[number];
 
 const settingIndex = new Map<string, number>(SETTINGS.map((s, i) => [s.name, i]));

@@ -6,6 +6,8 @@ export const SETTINGS = [
     "min": 0.01,
     "max": 20,
     "unit": "N·m/A",
+    "models": 3,
+    "group": "thesis",
     "description": "Motor torque constant α (§4.2.1)"
   },
   {
@@ -14,6 +16,8 @@ export const SETTINGS = [
     "min": 0.05,
     "max": 1000,
     "unit": "Ω",
+    "models": 3,
+    "group": "thesis",
     "description": "Equivalent electrical resistance Re (§4.3.2)"
   },
   {
@@ -22,6 +26,8 @@ export const SETTINGS = [
     "min": 1,
     "max": 1000000000,
     "unit": "F",
+    "models": 3,
+    "group": "thesis",
     "description": "Battery capacitance Cb (App. A)"
   },
   {
@@ -30,6 +36,8 @@ export const SETTINGS = [
     "min": 0.1,
     "max": 1,
     "unit": "m",
+    "models": 7,
+    "group": "vehicle",
     "description": "Tire radius r (App. A)"
   },
   {
@@ -38,6 +46,8 @@ export const SETTINGS = [
     "min": 0.01,
     "max": 10,
     "unit": "kg·m²",
+    "models": 7,
+    "group": "vehicle",
     "description": "Rear-wheel inertia Jr (App. B.2)"
   },
   {
@@ -46,6 +56,8 @@ export const SETTINGS = [
     "min": 0,
     "max": 10,
     "unit": "kg·m²",
+    "models": 7,
+    "group": "vehicle",
     "description": "Front-wheel inertia Jf = (0.1014+0.1010)/2 (App. B.2)"
   },
   {
@@ -54,6 +66,8 @@ export const SETTINGS = [
     "min": 0,
     "max": 20,
     "unit": "N·m",
+    "models": 7,
+    "group": "vehicle",
     "description": "Rear-wheel friction torque Tfr (App. B.2)"
   },
   {
@@ -62,6 +76,8 @@ export const SETTINGS = [
     "min": 0,
     "max": 20,
     "unit": "N·m",
+    "models": 7,
+    "group": "vehicle",
     "description": "Front hub friction torque Tff = (0.7383+0.4240)/2 (App. B.2)"
   },
   {
@@ -70,6 +86,8 @@ export const SETTINGS = [
     "min": 0,
     "max": 0.1,
     "unit": "1",
+    "models": 3,
+    "group": "thesis",
     "description": "Rolling resistance coefficient (§4.1.1)"
   },
   {
@@ -78,6 +96,8 @@ export const SETTINGS = [
     "min": 1,
     "max": 500,
     "unit": "kg",
+    "models": 7,
+    "group": "vehicle",
     "description": "Bicycle mass without rider (§4.1.5)"
   },
   {
@@ -86,6 +106,8 @@ export const SETTINGS = [
     "min": 1,
     "max": 30,
     "unit": "m/s²",
+    "models": 7,
+    "group": "vehicle",
     "description": "Gravity (App. B.2)"
   },
   {
@@ -94,15 +116,19 @@ export const SETTINGS = [
     "min": 0,
     "max": 5000,
     "unit": "N",
+    "models": 3,
+    "group": "thesis",
     "description": "Rider weight in newtons (the thesis gives 700 N and 800 N)"
   },
   {
     "name": "model_variant",
     "default": 0,
     "min": 0,
-    "max": 1,
+    "max": 2,
     "unit": "enum",
-    "description": "0 = thesis (weight in N inside bt, App. B.2), 1 = corrected (mass in kg)"
+    "models": 7,
+    "group": "run",
+    "description": "0 = thesis (weight in N inside bt, App. B.2), 1 = corrected (mass in kg), 2 = road (drag, rider, motor, controller, battery: native/road.h)"
   },
   {
     "name": "drive_mode",
@@ -110,7 +136,9 @@ export const SETTINGS = [
     "min": 0,
     "max": 3,
     "unit": "enum",
-    "description": "0 = battery (i ≥ 0), 1 = regeneration (i free), 2 = manual/charging (i ≤ 0), 3 = open circuit (relays open): i = 0"
+    "models": 7,
+    "group": "run",
+    "description": "0 = battery (i ≥ 0), 1 = regeneration (i free; road: regeneration when braking), 2 = manual/charging (i ≤ 0; road: pedal charging through the regeneration path), 3 = open circuit (relays open): i = 0"
   },
   {
     "name": "gear_ratio",
@@ -118,6 +146,8 @@ export const SETTINGS = [
     "min": 1.2,
     "max": 4.6,
     "unit": "1",
+    "models": 7,
+    "group": "vehicle",
     "description": "CVT ratio g = wheel speed / pedal speed (§4.1.4)"
   },
   {
@@ -126,6 +156,8 @@ export const SETTINGS = [
     "min": 0,
     "max": 200,
     "unit": "N·m",
+    "models": 3,
+    "group": "thesis",
     "description": "Rider's pedal torque e1"
   },
   {
@@ -134,6 +166,8 @@ export const SETTINGS = [
     "min": 0,
     "max": 200,
     "unit": "V",
+    "models": 3,
+    "group": "thesis",
     "description": "Battery voltage at reset"
   },
   {
@@ -142,6 +176,8 @@ export const SETTINGS = [
     "min": -50,
     "max": 50,
     "unit": "m/s",
+    "models": 7,
+    "group": "run",
     "description": "Bike speed at reset"
   },
   {
@@ -150,6 +186,8 @@ export const SETTINGS = [
     "min": 0,
     "max": 1,
     "unit": "bool",
+    "models": 7,
+    "group": "run",
     "description": "End the run when the voltage falls below stop_below_v"
   },
   {
@@ -158,6 +196,8 @@ export const SETTINGS = [
     "min": 0,
     "max": 200,
     "unit": "V",
+    "models": 7,
+    "group": "run",
     "description": "Lower voltage limit (chapter V: 40 V)"
   },
   {
@@ -166,6 +206,8 @@ export const SETTINGS = [
     "min": 0,
     "max": 1,
     "unit": "bool",
+    "models": 7,
+    "group": "run",
     "description": "End the run when the voltage rises above stop_above_v"
   },
   {
@@ -174,6 +216,8 @@ export const SETTINGS = [
     "min": 0,
     "max": 200,
     "unit": "V",
+    "models": 7,
+    "group": "run",
     "description": "Upper voltage limit (chapter V: 50 V)"
   },
   {
@@ -182,6 +226,8 @@ export const SETTINGS = [
     "min": 0,
     "max": 1000000000,
     "unit": "m",
+    "models": 7,
+    "group": "run",
     "description": "End the run at this distance (a route's end)"
   },
   {
@@ -190,6 +236,8 @@ export const SETTINGS = [
     "min": 0,
     "max": 1000000000,
     "unit": "s",
+    "models": 7,
+    "group": "run",
     "description": "End the run at this time"
   },
   {
@@ -198,6 +246,8 @@ export const SETTINGS = [
     "min": 1e-14,
     "max": 0.001,
     "unit": "1",
+    "models": 7,
+    "group": "integrator",
     "description": "Adaptive integrator: relative tolerance"
   },
   {
@@ -206,6 +256,8 @@ export const SETTINGS = [
     "min": 1e-16,
     "max": 0.001,
     "unit": "1",
+    "models": 7,
+    "group": "integrator",
     "description": "Adaptive integrator: absolute tolerance as a fraction of each state's nominal size"
   },
   {
@@ -214,7 +266,609 @@ export const SETTINGS = [
     "min": 0.001,
     "max": 100000,
     "unit": "s",
+    "models": 7,
+    "group": "integrator",
     "description": "Adaptive integrator: longest step"
+  },
+  {
+    "name": "rider_mass_kg",
+    "default": 75,
+    "min": 0,
+    "max": 300,
+    "unit": "kg",
+    "models": 4,
+    "group": "vehicle",
+    "description": "Rider mass (assumption: the road tests do not state it; the thesis's riders are 700–800 N)"
+  },
+  {
+    "name": "cargo_mass_kg",
+    "default": 0,
+    "min": 0,
+    "max": 200,
+    "unit": "kg",
+    "models": 4,
+    "group": "vehicle",
+    "description": "Luggage and cargo"
+  },
+  {
+    "name": "cda_m2",
+    "default": 0.55,
+    "min": 0,
+    "max": 3,
+    "unit": "m²",
+    "models": 4,
+    "group": "vehicle",
+    "description": "Drag area Cd·A (upright commuter 0.5–0.6 m², Wilson, Bicycling Science; calibrated on road test 1)"
+  },
+  {
+    "name": "crr",
+    "default": 0.0065,
+    "min": 0,
+    "max": 0.5,
+    "unit": "1",
+    "models": 4,
+    "group": "vehicle",
+    "description": "Rolling coefficient on the default surface (bicycle tyres on asphalt 0.004–0.008; calibrated); a route's surface table overrides it per segment"
+  },
+  {
+    "name": "drivetrain_efficiency",
+    "default": 0.88,
+    "min": 0.01,
+    "max": 1,
+    "unit": "1",
+    "models": 4,
+    "group": "vehicle",
+    "description": "Pedal-to-wheel efficiency of chain and CVT (assumption: CVT hubs 0.85–0.9)"
+  },
+  {
+    "name": "air_density_auto",
+    "default": 1,
+    "min": 0,
+    "max": 1,
+    "unit": "bool",
+    "models": 4,
+    "group": "vehicle",
+    "description": "Air density from altitude and temperature (1) or fixed (0)"
+  },
+  {
+    "name": "air_density_kgm3",
+    "default": 1.204,
+    "min": 0.5,
+    "max": 1.5,
+    "unit": "kg/m³",
+    "models": 4,
+    "group": "vehicle",
+    "description": "Air density when fixed (ISA at 20 °C, sea level)"
+  },
+  {
+    "name": "start_altitude_m",
+    "default": 200,
+    "min": -500,
+    "max": 6000,
+    "unit": "m",
+    "models": 4,
+    "group": "vehicle",
+    "description": "Altitude above sea level at the start (Cleveland ≈ 200 m); the route's elevation gain adds to it"
+  },
+  {
+    "name": "air_temp_c",
+    "default": 20,
+    "min": -40,
+    "max": 50,
+    "unit": "°C",
+    "models": 4,
+    "group": "vehicle",
+    "description": "Air temperature (also the motor's ambient)"
+  },
+  {
+    "name": "headwind_mps",
+    "default": 0,
+    "min": -30,
+    "max": 30,
+    "unit": "m/s",
+    "models": 4,
+    "group": "vehicle",
+    "description": "Plain headwind (negative: tailwind), whatever the heading"
+  },
+  {
+    "name": "wind_speed_mps",
+    "default": 0,
+    "min": 0,
+    "max": 30,
+    "unit": "m/s",
+    "models": 4,
+    "group": "vehicle",
+    "description": "Wind speed over the map, taken against the route's heading where it has geometry"
+  },
+  {
+    "name": "wind_from_deg",
+    "default": 0,
+    "min": 0,
+    "max": 360,
+    "unit": "°",
+    "models": 4,
+    "group": "vehicle",
+    "description": "Direction the wind blows from (compass: 0 north, 90 east)"
+  },
+  {
+    "name": "brake_decel_max_mps2",
+    "default": 3,
+    "min": 0.1,
+    "max": 10,
+    "unit": "m/s²",
+    "models": 4,
+    "group": "vehicle",
+    "description": "Most the friction brakes can decelerate the bike (rim or disc brakes, dry: 3–5 m/s²)"
+  },
+  {
+    "name": "motor_ke_vs_per_rad",
+    "default": 1.295,
+    "min": 0.05,
+    "max": 10,
+    "unit": "V·s/rad",
+    "models": 4,
+    "group": "motor",
+    "description": "Back-EMF and torque constant (§4.3.2 no-load point: (51 V − 0.85 A·R)/39.06 rad/s)"
+  },
+  {
+    "name": "motor_r_ohm",
+    "default": 0.5,
+    "min": 0.01,
+    "max": 20,
+    "unit": "Ω",
+    "models": 4,
+    "group": "motor",
+    "description": "Winding resistance at 20 °C (assumption: 48 V direct-drive hubs 0.3–0.6 Ω)"
+  },
+  {
+    "name": "motor_loss_const_nm",
+    "default": 0.26,
+    "min": 0,
+    "max": 10,
+    "unit": "N·m",
+    "models": 4,
+    "group": "motor",
+    "description": "No-load loss torque, constant part (half of the §4.3.2 no-load loss beyond the hub friction Tff; assumption on the split)"
+  },
+  {
+    "name": "motor_loss_visc_nms",
+    "default": 0.00666,
+    "min": 0,
+    "max": 1,
+    "unit": "N·m·s/rad",
+    "models": 4,
+    "group": "motor",
+    "description": "No-load loss torque, viscous part (the other half at 39.06 rad/s)"
+  },
+  {
+    "name": "motor_rth_kpw",
+    "default": 1.5,
+    "min": 0.01,
+    "max": 50,
+    "unit": "K/W",
+    "models": 4,
+    "group": "motor",
+    "description": "Winding-to-air thermal resistance (assumption: hub motors 1–2 K/W)"
+  },
+  {
+    "name": "motor_cth_jpk",
+    "default": 2500,
+    "min": 10,
+    "max": 1000000,
+    "unit": "J/K",
+    "models": 4,
+    "group": "motor",
+    "description": "Winding thermal capacitance (assumption: about 5 kg of copper and iron)"
+  },
+  {
+    "name": "motor_temp_coeff_per_k",
+    "default": 0.00393,
+    "min": 0,
+    "max": 0.01,
+    "unit": "1/K",
+    "models": 4,
+    "group": "motor",
+    "description": "Resistance temperature coefficient (copper)"
+  },
+  {
+    "name": "motor_start_temp_c",
+    "default": 20,
+    "min": -40,
+    "max": 150,
+    "unit": "°C",
+    "models": 4,
+    "group": "motor",
+    "description": "Winding temperature at reset"
+  },
+  {
+    "name": "ctrl_batt_current_max_a",
+    "default": 20,
+    "min": 0.1,
+    "max": 200,
+    "unit": "A",
+    "models": 4,
+    "group": "controller",
+    "description": "Battery current limit (assumption for the prototype's 48 V controller)"
+  },
+  {
+    "name": "ctrl_phase_current_max_a",
+    "default": 35,
+    "min": 0.1,
+    "max": 400,
+    "unit": "A",
+    "models": 4,
+    "group": "controller",
+    "description": "Motor (phase) current limit (assumption)"
+  },
+  {
+    "name": "ctrl_efficiency",
+    "default": 0.95,
+    "min": 0.01,
+    "max": 1,
+    "unit": "1",
+    "models": 4,
+    "group": "controller",
+    "description": "Controller efficiency, either direction (assumption)"
+  },
+  {
+    "name": "throttle",
+    "default": 1,
+    "min": 0,
+    "max": 1,
+    "unit": "1",
+    "models": 4,
+    "group": "controller",
+    "description": "Throttle 0–1 (PWM duty); the prototype's relays give full voltage"
+  },
+  {
+    "name": "pas_level",
+    "default": 0,
+    "min": 0,
+    "max": 5,
+    "unit": "1",
+    "models": 4,
+    "group": "controller",
+    "description": "Pedal-assist level 0 (off) to 5"
+  },
+  {
+    "name": "pas_assist_per_level",
+    "default": 0.5,
+    "min": 0,
+    "max": 5,
+    "unit": "1",
+    "models": 4,
+    "group": "controller",
+    "description": "Motor power per unit of rider power, per assist level"
+  },
+  {
+    "name": "ctrl_regen_on",
+    "default": 0,
+    "min": 0,
+    "max": 1,
+    "unit": "bool",
+    "models": 4,
+    "group": "controller",
+    "description": "The controller regenerates on the brake (1); the prototype has no such controller (0)"
+  },
+  {
+    "name": "ctrl_regen_current_max_a",
+    "default": 10,
+    "min": 0,
+    "max": 200,
+    "unit": "A",
+    "models": 4,
+    "group": "controller",
+    "description": "Regeneration current limit, battery side"
+  },
+  {
+    "name": "regen_chain_on",
+    "default": 1,
+    "min": 0,
+    "max": 1,
+    "unit": "bool",
+    "models": 4,
+    "group": "regen_chain",
+    "description": "The prototype's passive chain (chapter VI): motor → 3-phase bridge rectifier → boost converter → battery"
+  },
+  {
+    "name": "rectifier_diode_drop_v",
+    "default": 0.8,
+    "min": 0,
+    "max": 3,
+    "unit": "V",
+    "models": 4,
+    "group": "regen_chain",
+    "description": "Forward drop of one bridge diode; two conduct in series (SKD 25, §6.2; assumption at these currents)"
+  },
+  {
+    "name": "boost_vin_min_v",
+    "default": 10,
+    "min": 0,
+    "max": 100,
+    "unit": "V",
+    "models": 4,
+    "group": "regen_chain",
+    "description": "Boost converter's minimum input (§6.5: 10–60 V)"
+  },
+  {
+    "name": "boost_vin_max_v",
+    "default": 60,
+    "min": 1,
+    "max": 200,
+    "unit": "V",
+    "models": 4,
+    "group": "regen_chain",
+    "description": "Boost converter's maximum input (§6.5)"
+  },
+  {
+    "name": "boost_vout_v",
+    "default": 52,
+    "min": 1,
+    "max": 200,
+    "unit": "V",
+    "models": 4,
+    "group": "regen_chain",
+    "description": "Boost output set point (§6.5: 52 V)"
+  },
+  {
+    "name": "boost_power_max_w",
+    "default": 600,
+    "min": 1,
+    "max": 10000,
+    "unit": "W",
+    "models": 4,
+    "group": "regen_chain",
+    "description": "Boost power rating (§6.5: 600 W)"
+  },
+  {
+    "name": "boost_iin_max_a",
+    "default": 10,
+    "min": 0.1,
+    "max": 100,
+    "unit": "A",
+    "models": 4,
+    "group": "regen_chain",
+    "description": "Boost input current limit (assumption: 600 W modules limit near 10 A)"
+  },
+  {
+    "name": "boost_efficiency",
+    "default": 0.88,
+    "min": 0.01,
+    "max": 1,
+    "unit": "1",
+    "models": 4,
+    "group": "regen_chain",
+    "description": "Boost converter efficiency (assumption)"
+  },
+  {
+    "name": "battery_chemistry",
+    "default": 0,
+    "min": 0,
+    "max": 2,
+    "unit": "enum",
+    "models": 4,
+    "group": "battery",
+    "description": "0 = VRLA lead-acid, 1 = Li-ion NMC, 2 = LiFePO4 (open-circuit curve per cell)"
+  },
+  {
+    "name": "battery_series_cells",
+    "default": 24,
+    "min": 1,
+    "max": 1000,
+    "unit": "1",
+    "models": 4,
+    "group": "battery",
+    "description": "Cells in series (prototype: four 12 V blocks of 6 cells, series for 48 V, chapter II)"
+  },
+  {
+    "name": "battery_parallel_strings",
+    "default": 1,
+    "min": 1,
+    "max": 100,
+    "unit": "1",
+    "models": 4,
+    "group": "battery",
+    "description": "Strings in parallel"
+  },
+  {
+    "name": "battery_capacity_ah",
+    "default": 10,
+    "min": 0.01,
+    "max": 1000,
+    "unit": "A·h",
+    "models": 4,
+    "group": "battery",
+    "description": "Capacity of one string at its rated rate (B.B. Battery 12 V 10 Ah, 20 h rate)"
+  },
+  {
+    "name": "battery_rated_hours",
+    "default": 20,
+    "min": 0.1,
+    "max": 100,
+    "unit": "h",
+    "models": 4,
+    "group": "battery",
+    "description": "Discharge time at which the capacity is rated (Peukert's reference)"
+  },
+  {
+    "name": "battery_peukert",
+    "default": 1.15,
+    "min": 1,
+    "max": 1.6,
+    "unit": "1",
+    "models": 4,
+    "group": "battery",
+    "description": "Peukert exponent (VRLA 1.1–1.25; Li-ion ≈ 1.0)"
+  },
+  {
+    "name": "battery_cell_r0_ohm",
+    "default": 0.003,
+    "min": 0,
+    "max": 1,
+    "unit": "Ω",
+    "models": 4,
+    "group": "battery",
+    "description": "Series resistance of one cell (VRLA 12 V 10 Ah: ≈ 18 mΩ a block)"
+  },
+  {
+    "name": "battery_cell_r1_ohm",
+    "default": 0.002,
+    "min": 0,
+    "max": 1,
+    "unit": "Ω",
+    "models": 4,
+    "group": "battery",
+    "description": "RC-pair resistance of one cell (sag and recovery; assumption)"
+  },
+  {
+    "name": "battery_rc_tau_s",
+    "default": 60,
+    "min": 0.1,
+    "max": 100000,
+    "unit": "s",
+    "models": 4,
+    "group": "battery",
+    "description": "RC-pair time constant R1·C1 (assumption)"
+  },
+  {
+    "name": "start_soc",
+    "default": 1,
+    "min": 0,
+    "max": 1,
+    "unit": "1",
+    "models": 4,
+    "group": "battery",
+    "description": "State of charge at reset (road test 1 starts full at 51.5 V)"
+  },
+  {
+    "name": "rider_power_w",
+    "default": 0,
+    "min": 0,
+    "max": 2000,
+    "unit": "W",
+    "models": 4,
+    "group": "rider",
+    "description": "Pedalling effort the rider holds (0: no pedalling, as in road test 1)"
+  },
+  {
+    "name": "rider_torque_max_nm",
+    "default": 60,
+    "min": 1,
+    "max": 300,
+    "unit": "N·m",
+    "models": 4,
+    "group": "rider",
+    "description": "Crank torque at zero cadence (torque falls linearly with cadence)"
+  },
+  {
+    "name": "rider_cadence_max_rpm",
+    "default": 130,
+    "min": 20,
+    "max": 250,
+    "unit": "rpm",
+    "models": 4,
+    "group": "rider",
+    "description": "Cadence at which the rider's torque reaches zero"
+  },
+  {
+    "name": "rider_shifts_cvt",
+    "default": 0,
+    "min": 0,
+    "max": 1,
+    "unit": "bool",
+    "models": 4,
+    "group": "rider",
+    "description": "Shift the CVT (1.2–4.6) to keep the cadence in the band below"
+  },
+  {
+    "name": "rider_cadence_lo_rpm",
+    "default": 60,
+    "min": 10,
+    "max": 200,
+    "unit": "rpm",
+    "models": 4,
+    "group": "rider",
+    "description": "Lower edge of the cadence band"
+  },
+  {
+    "name": "rider_cadence_hi_rpm",
+    "default": 90,
+    "min": 10,
+    "max": 250,
+    "unit": "rpm",
+    "models": 4,
+    "group": "rider",
+    "description": "Upper edge of the cadence band"
+  },
+  {
+    "name": "rider_target_speed_mps",
+    "default": 0,
+    "min": 0,
+    "max": 30,
+    "unit": "m/s",
+    "models": 4,
+    "group": "rider",
+    "description": "Cruising speed the rider holds by easing off throttle and pedals (0: off)"
+  },
+  {
+    "name": "rider_speed_limit_mps",
+    "default": 0,
+    "min": 0,
+    "max": 40,
+    "unit": "m/s",
+    "models": 4,
+    "group": "rider",
+    "description": "Speed the rider brakes to on descents, regeneration first (0: off)"
+  },
+  {
+    "name": "rider_stop_decel_mps2",
+    "default": 1.5,
+    "min": 0.1,
+    "max": 8,
+    "unit": "m/s²",
+    "models": 4,
+    "group": "rider",
+    "description": "Deceleration the rider plans for a stop sign"
+  },
+  {
+    "name": "rider_stop_dwell_s",
+    "default": 10,
+    "min": 0,
+    "max": 600,
+    "unit": "s",
+    "models": 4,
+    "group": "rider",
+    "description": "Time standing at each stop sign"
+  },
+  {
+    "name": "rider_walks",
+    "default": 1,
+    "min": 0,
+    "max": 1,
+    "unit": "bool",
+    "models": 4,
+    "group": "rider",
+    "description": "On a climb too steep to ride, walk (1) or end the ride there (0)"
+  },
+  {
+    "name": "rider_walk_speed_mps",
+    "default": 1.3,
+    "min": 0.1,
+    "max": 3,
+    "unit": "m/s",
+    "models": 4,
+    "group": "rider",
+    "description": "Walking speed pushing the bike"
+  },
+  {
+    "name": "allow_rollback",
+    "default": 0,
+    "min": 0,
+    "max": 1,
+    "unit": "bool",
+    "models": 4,
+    "group": "rider",
+    "description": "Let the bike roll backwards (1); otherwise the rider holds it"
   }
 ] as const;
 
@@ -283,7 +937,45 @@ export const OUTPUTS = [
   "mean_current_a",
   "steps",
   "rhs_evals",
-  "events"
+  "events",
+  "soc",
+  "battery_ocv_v",
+  "battery_rc_v",
+  "energy_left_j",
+  "motor_temp_c",
+  "motor_current_a",
+  "motor_torque_nm",
+  "motor_power_w",
+  "motor_efficiency",
+  "controller_duty",
+  "rider_power_w",
+  "rider_state",
+  "brake_force_n",
+  "regen_current_a",
+  "rectifier_v",
+  "phase_peak_v",
+  "air_speed_mps",
+  "drag_force_n",
+  "air_density_now_kgm3",
+  "crr_now",
+  "stops_made",
+  "walk_time_s",
+  "walk_distance_m",
+  "walk_count",
+  "max_motor_temp_c",
+  "min_voltage_v",
+  "drag_loss_j",
+  "brake_loss_j",
+  "drivetrain_loss_j",
+  "motor_copper_loss_j",
+  "motor_iron_loss_j",
+  "controller_loss_j",
+  "rectifier_loss_j",
+  "converter_loss_j",
+  "battery_internal_loss_j",
+  "walking_work_j",
+  "regen_energy_j",
+  "brake_power_w"
 ] as const;
 
 export const SERIES_COLUMNS = [
@@ -295,5 +987,12 @@ export const SERIES_COLUMNS = [
   "current_a",
   "grade_rad",
   "elevation_m",
-  "drive_mode"
+  "drive_mode",
+  "gear_ratio",
+  "soc",
+  "motor_temp_c",
+  "rider_power_w",
+  "motor_power_w",
+  "brake_power_w",
+  "rider_state"
 ] as const;

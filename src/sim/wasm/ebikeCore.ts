@@ -39,6 +39,13 @@ export interface EbikeExports {
   plant_setting_default(id: number): number;
   plant_setting_min(id: number): number;
   plant_setting_max(id: number): number;
+  plant_setting_models(id: number): number;
+  plant_setting_group(id: number): number;
+  plant_set_heading_table(p: number, xPtr: number, hPtr: number, n: number): number;
+  plant_set_surface_table(p: number, xPtr: number, cPtr: number, n: number): number;
+  plant_set_stops(p: number, xPtr: number, n: number): number;
+  plant_battery_ocv(p: number, soc: number): number;
+  plant_motor_point(p: number, omega_radps: number, current_a: number, outPtr: number): void;
   plant_output_count(): number;
   plant_output_name(id: number): number;
   loop_check(configPtr: number): number;
