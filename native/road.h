@@ -1,0 +1,47 @@
+/*
+ * road.h — the road model (model_variant 2): a bike on a real road.
+ *
+ * Internal interface between plant.c (which owns the settings table, validates every value
+ * against its range and dispatches the public plant_* API by model_variant) and road.c.
+ * The road model reads the plant's settings array live: `set` stays valid for the road's
+ * lifetime, and plant.c calls road_setting_changed after every accepted plant_set.
+ *
+ * Equations, states and units: see road.c and docs/model.md ("The road model").
+ */
+#ifndef EBIKE_ROAD_H
+#define EBIKE_ROAD_H
+
+#include <stddef.h>
+
+typedef struct road road;
+
+road *road_create(const double *set);
+void road_destroy(road *r);
+
+/* Cross-field checks a single range cannot make (e.g. cadence band lo < hi); 0, or −1 with
+ * a message naming the field. Called by plant.c before it accepts a value. */
+int road_check_settings(const double *set, char *err, size_t errlen);
+/* After plant.c has stored set[id] (old value `old`): mid-ride changes take effect here. */
+void road_setting_changed(road *r, int id, double old);
+
+void road_reset(road *r);
+int road_set_grade_table(road *r, const double *x_m, const double *angle_rad, int n);
+int road_set_heading_table(road *r, const double *x_m, const double *heading_rad, int n);
+int road_set_surface_table(road *r, const double *x_m, const double *crr, int n);
+int road_set_stops(road *r, const double *x_m, int n);
+
+int road_advance_fixed(road *r, double dt_s, int n);
+int road_advance_adaptive(road *r, double t_end_s);
+int road_hold_stalled(road *r, double dt_s);
+int road_record(road *r, double interval_s);
+
+const double *road_series(const road *r);
+int road_series_rows(const road *r);
+int road_status(const road *r);
+const double *road_outputs(const road *r); /* PLANT_NOUTPUTS values */
+const char *road_error(const road *r);
+
+double road_battery_ocv(const road *r, double soc);
+void road_motor_point(const road *r, double omega_radps, double current_a, double *out4);
+
+#endif
