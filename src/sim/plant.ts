@@ -15,7 +15,7 @@ export type Settings = Partial<Record<SettingName, number>>;
 /** drive_mode values in order; 'open' (3) is the board's relays all open: no current (native/plant.h). */
 export const DRIVE_MODES = ['battery', 'regen', 'manual', 'open'] as const;
 export type DriveMode = (typeof DRIVE_MODES)[number];
-export const MODEL_VARIANTS = ['thesis', 'corrected'] as const;
+export const MODEL_VARIANTS = ['thesis', 'corrected', 'road'] as const;
 export type ModelVariant = (typeof MODEL_VARIANTS)[number];
 
 export const STATUS = ['running', 'voltage-low', 'voltage-high', 'distance', 'time', 'stalled', 'numeric-error', 'walk'] as const;
@@ -38,6 +38,14 @@ export interface Series {
   rows: number;
   /** Row-major copy: value of column c in row r is data[r * columns.length + c]. */
   data: Float64Array;
+}
+
+/** plant_motor_point's answer: torque after no-load losses, both powers, and the efficiency of whichever way power flows. */
+export interface MotorPoint {
+  torque_nm: number;
+  mech_power_w: number;
+  elec_power_w: number;
+  efficiency: number;
 }
 
 export class Plant {
@@ -72,21 +80,63 @@ export class Plant {
 
   /** Road angle θ (rad) against distance (m), piecewise linear; a repeated distance makes a step. */
   setGradeTable(distance_m: ArrayLike<number>, angle_rad: ArrayLike<number>): void {
-    const n = distance_m.length;
-    if (angle_rad.length !== n) {
-      throw new PlantInputError(`grade table: ${n} distances but ${angle_rad.length} angles`);
-    }
+    this.withTable('grade table', distance_m, angle_rad, 'angles', (xp, yp, n) => this.core.exports.plant_set_grade_table(this.ptr, xp, yp, n));
+  }
+
+  /** Road model: heading of travel (rad, compass: 0 north, π/2 east) against distance, for the map's wind. */
+  setHeadingTable(distance_m: ArrayLike<number>, heading_rad: ArrayLike<number>): void {
+    this.withTable('heading table', distance_m, heading_rad, 'headings', (xp, yp, n) => this.core.exports.plant_set_heading_table(this.ptr, xp, yp, n));
+  }
+
+  /** Road model: rolling coefficient crr[k] from distance_m[k] on; before the first, the setting crr. */
+  setSurfaceTable(distance_m: ArrayLike<number>, crr: ArrayLike<number>): void {
+    this.withTable('surface table', distance_m, crr, 'coefficients', (xp, yp, n) => this.core.exports.plant_set_surface_table(this.ptr, xp, yp, n));
+  }
+
+  /** Road model: stop signs at these distances (m, increasing). */
+  setStops(distance_m: ArrayLike<number>): void {
+    this.withTable('stops', distance_m, distance_m, 'distances', (xp, _yp, n) => this.core.exports.plant_set_stops(this.ptr, xp, n));
+  }
+
+  /** Road model: the pack's open-circuit voltage at a state of charge with the present settings. */
+  batteryOcv(soc: number): number {
+    return this.core.exports.plant_battery_ocv(this.ptr, soc);
+  }
+
+  /** Road model: the motor at a wheel speed and motor current, at its present winding temperature. */
+  motorPoint(omega_radps: number, current_a: number): MotorPoint {
     const x = this.core.exports;
-    const bytes = Math.max(1, n) * 8;
-    const xp = x.malloc(bytes);
-    const ap = x.malloc(bytes);
+    const out = x.malloc(4 * 8);
     try {
-      this.core.f64(xp, n).set(Array.from(distance_m));
-      this.core.f64(ap, n).set(Array.from(angle_rad));
-      if (x.plant_set_grade_table(this.ptr, xp, ap, n) !== 0) throw new PlantInputError(this.error());
+      x.plant_motor_point(this.ptr, omega_radps, current_a, out);
+      const [torque_nm, mech_power_w, elec_power_w, efficiency] = this.core.f64(out, 4);
+      return { torque_nm, mech_power_w, elec_power_w, efficiency };
     } finally {
-      x.free(xp);
-      x.free(ap);
+      x.free(out);
+    }
+  }
+
+  /** Copies two equal-length arrays into wasm memory for one table call; a refusal carries the plant's message. */
+  private withTable(
+    what: string,
+    x: ArrayLike<number>,
+    y: ArrayLike<number>,
+    yName: string,
+    call: (xp: number, yp: number, n: number) => number,
+  ): void {
+    const n = x.length;
+    if (y.length !== n) throw new PlantInputError(`${what}: ${n} distances but ${y.length} ${yName}`);
+    const e = this.core.exports;
+    const bytes = Math.max(1, n) * 8;
+    const xp = e.malloc(bytes);
+    const yp = e.malloc(bytes);
+    try {
+      this.core.f64(xp, n).set(Array.from(x));
+      this.core.f64(yp, n).set(Array.from(y));
+      if (call(xp, yp, n) !== 0) throw new PlantInputError(this.error());
+    } finally {
+      e.free(xp);
+      e.free(yp);
     }
   }
 

@@ -6,11 +6,18 @@
  * Optional "points": [[lat_deg, lon_deg, elevation_m], …], the route's geometry.
  * A file with points and no "grade" gets its grade table from the elevations
  * (docs/elevation.md; window "grade_window_m", default 200 m); a file with both
- * keeps its grade table as written.
+ * keeps its grade table as written, and rides end at the last point.
+ *
+ * Optional, read by the road model only:
+ *   "stops":   { "distance_unit", "distance": [...] }  stop signs, increasing
+ *   "surface": { "distance_unit", "distance": [...], "surface": [names] or "crr": [...] }
+ *              the rolling coefficient from each distance on (names: src/sim/surfaces.ts);
+ *              before the first distance the crr setting holds.
  */
 import { DEFAULT_GRADE_WINDOW_M, gradeFromElevation } from './elevation/gradeFromElevation.ts';
 import type { GeoPoint } from './routeImport/geoRoute.ts';
 import { cumulativeDistance_m } from './routeImport/geodesy.ts';
+import { SURFACES, surfaceById } from './surfaces.ts';
 import { M_PER_FOOT, M_PER_MILE } from './units.ts';
 
 export interface GradeTable {
@@ -28,7 +35,23 @@ export interface Route {
   grade: GradeTable;
   /** The geometry, when the file has "points"; distance_m is the cumulative haversine distance. */
   points?: GeoPoint[];
+  /** Where the route ends (its last point); absent for the thesis's open-ended profiles. */
+  length_m?: number;
+  /** Stop signs (m, increasing). */
+  stops_m?: number[];
+  surface?: SurfaceTable;
 }
+
+/** Rolling coefficient crr[k] from distance_m[k] on (piecewise constant). */
+export interface SurfaceTable {
+  distance_m: number[];
+  crr: number[];
+  /** The surface names, when the file gave names. */
+  names?: string[];
+}
+
+/** The road model's crr range (native/plant.h). */
+export const MAX_CRR = 0.5;
 
 export class RouteFormatError extends Error {
   override name = 'RouteFormatError';
@@ -134,8 +157,77 @@ export function parseRoute(json: unknown, fileName: string): Route {
     notes: typeof obj.notes === 'string' ? obj.notes : '',
     grade: table,
   };
-  if (points) route.points = points;
+  if (points) {
+    route.points = points;
+    route.length_m = points[points.length - 1].distance_m;
+  }
+  if (obj.stops !== undefined) route.stops_m = parseStops(obj.stops, fileName, route.length_m);
+  if (obj.surface !== undefined) route.surface = parseSurface(obj.surface, fileName);
   return route;
+}
+
+function distances(table: unknown, key: string, fileName: string): number[] {
+  if (typeof table !== 'object' || table === null || Array.isArray(table)) {
+    throw new RouteFormatError(`${fileName}: "${key}" must be an object { distance_unit, distance, ... }`);
+  }
+  const t = table as Record<string, unknown>;
+  const unit = field<string>(t, 'distance_unit', 'string', `${fileName}: ${key}`);
+  const scale = DISTANCE_UNITS[unit];
+  if (scale === undefined) {
+    throw new RouteFormatError(`${fileName}: ${key}.distance_unit "${unit}" is not one of ${Object.keys(DISTANCE_UNITS).join(', ')}`);
+  }
+  const x = numberArray(t.distance, `${fileName}: ${key}.distance`).map((d) => d * scale);
+  x.forEach((d, i) => {
+    if (d < 0) throw new RouteFormatError(`${fileName}: ${key}.distance[${i}] is negative (${d} m)`);
+    if (i > 0 && !(d > x[i - 1])) {
+      throw new RouteFormatError(`${fileName}: ${key}.distance must increase (point ${i}: ${d} m after ${x[i - 1]} m)`);
+    }
+  });
+  return x;
+}
+
+/** Stop signs: increasing distances, on the route when it has an end. */
+export function parseStops(stops: unknown, fileName: string, length_m?: number): number[] {
+  const x = distances(stops, 'stops', fileName);
+  if (length_m !== undefined) {
+    const beyond = x.findIndex((d) => d > length_m);
+    if (beyond >= 0) {
+      throw new RouteFormatError(`${fileName}: stops.distance[${beyond}] (${x[beyond]} m) is beyond the route's end (${length_m} m)`);
+    }
+  }
+  return x;
+}
+
+export function parseSurface(surface: unknown, fileName: string): SurfaceTable {
+  const x = distances(surface, 'surface', fileName);
+  const t = surface as Record<string, unknown>;
+  if ((t.surface === undefined) === (t.crr === undefined)) {
+    throw new RouteFormatError(`${fileName}: surface needs one of "surface" (names) or "crr" (coefficients)`);
+  }
+  let crr: number[];
+  let names: string[] | undefined;
+  if (t.crr !== undefined) {
+    crr = numberArray(t.crr, `${fileName}: surface.crr`);
+    crr.forEach((c, i) => {
+      if (c < 0 || c > MAX_CRR) throw new RouteFormatError(`${fileName}: surface.crr[${i}] = ${c} is outside the allowed range 0 to ${MAX_CRR}`);
+    });
+  } else {
+    if (!Array.isArray(t.surface)) throw new RouteFormatError(`${fileName}: surface.surface must be an array of surface names`);
+    names = t.surface.map((name: unknown, i) => {
+      if (typeof name !== 'string' || !surfaceById(name)) {
+        throw new RouteFormatError(
+          `${fileName}: surface.surface[${i}] ${JSON.stringify(name)} is not a known surface (${SURFACES.map((s) => s.id).join(', ')})`,
+        );
+      }
+      return name;
+    });
+    crr = names.map((n) => surfaceById(n)!.crr);
+  }
+  if (crr.length !== x.length) {
+    throw new RouteFormatError(`${fileName}: surface has ${x.length} distances but ${crr.length} ${names ? 'surfaces' : 'coefficients'}`);
+  }
+  if (x.length === 0) throw new RouteFormatError(`${fileName}: surface.distance is empty`);
+  return names ? { distance_m: x, crr, names } : { distance_m: x, crr };
 }
 
 function parseGrade(grade: unknown, fileName: string): GradeTable {

@@ -29,3 +29,20 @@ export function cumulativeDistance_m(lat_deg: ArrayLike<number>, lon_deg: ArrayL
   }
   return d;
 }
+
+/**
+ * Initial great-circle bearing from point 1 to point 2 (rad, compass: 0 north, π/2 east, in [0, 2π)):
+ *
+ *   θ = atan2(sin Δλ · cos φ2, cos φ1 · sin φ2 − sin φ1 · cos φ2 · cos Δλ)
+ *
+ * Over the metres between two track points this is the heading of travel.
+ */
+export function bearing_rad(lat1_deg: number, lon1_deg: number, lat2_deg: number, lon2_deg: number): number {
+  const phi1 = lat1_deg * RAD_PER_DEG;
+  const phi2 = lat2_deg * RAD_PER_DEG;
+  const dl = (lon2_deg - lon1_deg) * RAD_PER_DEG;
+  const y = Math.sin(dl) * Math.cos(phi2);
+  const x = Math.cos(phi1) * Math.sin(phi2) - Math.sin(phi1) * Math.cos(phi2) * Math.cos(dl);
+  const t = Math.atan2(y, x);
+  return t < 0 ? t + 2 * Math.PI : t;
+}
