@@ -18,7 +18,7 @@ PROTO_HDRS := protocol.h
 BOARD := board.c rig.c $(PROTO) $(FW) $(CORE)
 BOARD_HDRS := board.h rig.h $(PROTO_HDRS) $(FW_HDRS) $(HDRS)
 
-all: $(B)/test_hybrid $(B)/plant_host $(B)/test_plant $(B)/bench_plant $(B)/test_firmware $(B)/test_actuator_loop $(B)/loop_host $(B)/test_protocol
+all: $(B)/test_hybrid $(B)/test_grade $(B)/plant_host $(B)/test_plant $(B)/bench_plant $(B)/test_firmware $(B)/test_actuator_loop $(B)/loop_host $(B)/test_protocol
 
 $(B):
 	mkdir -p $(B)
@@ -29,6 +29,10 @@ $(B)/plant_host: host/plant_host.c host/plant_commands.h $(CORE) $(HDRS) | $(B)
 # The shared Dormand–Prince integrator with event location (hybrid.h), against closed forms.
 $(B)/test_hybrid: ../tests/native/test_hybrid.c hybrid.h detmath.h $(CHECK_H) | $(B)
 	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -I. -o $@ ../tests/native/test_hybrid.c -lm
+
+# Distance tables (grade.c): segments, hinted lookups, validation.
+$(B)/test_grade: ../tests/native/test_grade.c grade.c grade.h detmath.h $(CHECK_H) | $(B)
+	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -I. -o $@ ../tests/native/test_grade.c grade.c -lm
 
 $(B)/test_plant: ../tests/native/test_plant.c $(CORE) $(HDRS) $(CHECK_H) | $(B)
 	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -I. -o $@ ../tests/native/test_plant.c $(CORE) -lm
@@ -51,8 +55,9 @@ $(B)/bench_plant: host/bench_plant.c $(BOARD) $(BOARD_HDRS) | $(B)
 $(B)/test_protocol: ../tests/native/test_protocol.c $(PROTO) $(PROTO_HDRS) $(CHECK_H) ../tests/fixtures/serial/golden.txt | $(B)
 	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -I. -o $@ ../tests/native/test_protocol.c $(PROTO)
 
-test: $(B)/test_hybrid $(B)/test_plant $(B)/plant_host $(B)/test_firmware $(B)/test_actuator_loop $(B)/loop_host $(B)/test_protocol
+test: $(B)/test_hybrid $(B)/test_grade $(B)/test_plant $(B)/plant_host $(B)/test_firmware $(B)/test_actuator_loop $(B)/loop_host $(B)/test_protocol
 	./$(B)/test_hybrid
+	./$(B)/test_grade
 	./$(B)/test_plant
 	./$(B)/test_firmware
 	./$(B)/test_actuator_loop
