@@ -95,6 +95,7 @@ extern "C" {
   X(CTRL_REGEN_MAX, ctrl_regen_current_max_a, 10.0, 0.0, 200.0, "A", 4, "controller", "Regeneration current limit, battery side") \
   X(CHAIN_ON, regen_chain_on, 1.0, 0.0, 1.0, "bool", 4, "regen_chain", "The prototype's passive chain (chapter VI): motor → 3-phase bridge rectifier → boost converter → battery") \
   X(DIODE_DROP, rectifier_diode_drop_v, 0.8, 0.0, 3.0, "V", 4, "regen_chain", "Forward drop of one bridge diode; two conduct in series (SKD 25, §6.2; assumption at these currents)") \
+  X(RECT_R, rectifier_source_r_ohm, 2.9, 0.0, 100.0, "Ω", 4, "regen_chain", "Source resistance the generator shows behind the bridge beyond the winding's (commutation overlap, phase reactance at generator speeds), lumped; fitted to figure 6.5: ≈ 65–70 W at 300 rpm into 15 Ω") \
   X(BOOST_VIN_MIN, boost_vin_min_v, 10.0, 0.0, 100.0, "V", 4, "regen_chain", "Boost converter's minimum input (§6.5: 10–60 V)") \
   X(BOOST_VIN_MAX, boost_vin_max_v, 60.0, 1.0, 200.0, "V", 4, "regen_chain", "Boost converter's maximum input (§6.5)") \
   X(BOOST_VOUT, boost_vout_v, 52.0, 1.0, 200.0, "V", 4, "regen_chain", "Boost output set point (§6.5: 52 V)") \
