@@ -64,7 +64,7 @@ export function ledgerBars(outputs: ArrayLike<number>): LedgerBars {
 }
 
 export interface ElementLedger {
-  entries: LedgerOutput[];
+  entries: OutputName[];
   /** What the element's share is, in words. */
   meaning: string;
 }
@@ -86,6 +86,6 @@ export const LEDGER_BY_PLANT_BOND: Readonly<Record<number, ElementLedger>> = {
   16: { entries: ['battery_out_j', 'battery_in_j'], meaning: 'battery energy out while motoring and in while regenerating (∫V·i dt split by the sign of i)' },
 };
 
-export function ledgerValue(outputs: ArrayLike<number>, key: LedgerOutput): number {
+export function ledgerValue(outputs: ArrayLike<number>, key: OutputName): number {
   return outputs[outputId(key)];
 }

@@ -39,14 +39,31 @@ export interface BondSign {
   flow: 1 | -1;
 }
 
+/** Efforts and flows by bond number from a plant output vector, in the reference graph's convention. */
+export type BondSource = (outputs: ArrayLike<number>) => Map<number, { effort: number; flow: number }>;
+
 export type LiveMapping =
-  | { live: true; signs: Map<number, BondSign>; reversed: number[] }
+  | {
+      live: true;
+      signs: Map<number, BondSign>;
+      reversed: number[];
+      /** Where the values come from; without it, the thesis plant's outputs e_k, f_k. */
+      source?: BondSource;
+      /** The energy domain of bond k, for units; without it, PLANT_BOND_DOMAIN. */
+      domainOf?: (k: number) => Domain | undefined;
+    }
   | { live: false; reason: string };
+
+/** The domain of bond k under a mapping (undefined when not live or not known). */
+export function mappingDomain(m: LiveMapping | undefined, k: number): Domain | undefined {
+  if (!m?.live) return undefined;
+  return m.domainOf ? m.domainOf(k) : PLANT_BOND_DOMAIN[k];
+}
 
 const pair = (a: string, b: string) => [a, b].sort().join(' – ');
 
 /** Differences in elements and bond ends; undefined when the graph is the plant's up to directions. */
-function structuralDifference(graph: BondGraph, plant: BondGraph): string | undefined {
+function structuralDifference(graph: BondGraph, plant: BondGraph, known: readonly number[]): string | undefined {
   const plantTypes = new Map(plant.elements.map((e) => [e.id, e.type]));
   const ids = new Set(graph.elements.map((e) => e.id));
   for (const e of graph.elements) {
@@ -65,7 +82,7 @@ function structuralDifference(graph: BondGraph, plant: BondGraph): string | unde
   const numbers = new Set(graph.bonds.map((b) => b.number));
   const lost = plant.bonds.find((b) => !numbers.has(b.number));
   if (lost) return `the plant's bond ${lost.number} is missing`;
-  const unknown = graph.bonds.find((b) => !PLANT_BONDS.includes(b.number));
+  const unknown = graph.bonds.find((b) => !known.includes(b.number));
   if (unknown) return `the plant outputs no e${unknown.number}, f${unknown.number}`;
   return undefined;
 }
@@ -90,8 +107,12 @@ function rowSign(a: number[], b: number[]): 1 | -1 | undefined {
   return undefined;
 }
 
-export function mapToPlant(graph: BondGraph, plant: BondGraph): LiveMapping {
-  const diff = structuralDifference(graph, plant);
+/**
+ * `known`: the bond numbers the plant has values for (the thesis plant's e_k, f_k by default;
+ * a road graph passes its own bonds).
+ */
+export function mapToPlant(graph: BondGraph, plant: BondGraph, known: readonly number[] = PLANT_BONDS): LiveMapping {
+  const diff = structuralDifference(graph, plant, known);
   if (diff) return { live: false, reason: diff };
   const plantDir = new Map(plant.bonds.map((b) => [b.number, b.from]));
   const reversed = graph.bonds.filter((b) => plantDir.get(b.number) !== b.from).map((b) => b.number).sort((a, b) => a - b);
@@ -132,14 +153,23 @@ export interface BondLive {
 }
 
 /** The graph's bond variables from a plant output vector (OUTPUTS order). */
-export function bondValues(outputs: ArrayLike<number>, signs: Map<number, BondSign>): BondLive[] {
+export function bondValues(outputs: ArrayLike<number>, signs: Map<number, BondSign>, source?: BondSource): BondLive[] {
+  const from = source?.(outputs);
   return [...signs.entries()]
     .sort(([a], [b]) => a - b)
     .map(([bond, s]) => {
-      const effort = s.effort * outputs[outputId(`e${bond}` as OutputName)];
-      const flow = s.flow * outputs[outputId(`f${bond}` as OutputName)];
+      const ef = from?.get(bond);
+      const effort = s.effort * (from ? (ef?.effort ?? 0) : outputs[outputId(`e${bond}` as OutputName)]);
+      const flow = s.flow * (from ? (ef?.flow ?? 0) : outputs[outputId(`f${bond}` as OutputName)]);
       const power_w = effort * flow;
       const sign = Math.abs(power_w) < POWER_ZERO_W ? 0 : power_w > 0 ? 1 : -1;
       return { bond, effort, flow, power_w, sign };
     });
+}
+
+/** The live values of a mapping's bonds (empty when not live). */
+export function liveBondValues(m: LiveMapping | undefined, outputs: ArrayLike<number>, only?: (k: number) => boolean): BondLive[] {
+  if (!m?.live) return [];
+  const signs = only ? new Map([...m.signs].filter(([k]) => only(k))) : m.signs;
+  return bondValues(outputs, signs, m.source);
 }

@@ -9,7 +9,7 @@ import { deriveStateSpace, type StateSpace } from './derive.ts';
 import type { EditableDoc } from './editableGraph.ts';
 import { BondGraphError } from './errors.ts';
 import { parseBondGraph } from './parse.ts';
-import { mapToPlant, type LiveMapping } from './plantBonds.ts';
+import { mapToPlant, type BondSource, type Domain, type LiveMapping } from './plantBonds.ts';
 import { parameterSymbols, type MathSymbol } from './symbols.ts';
 import type { BondGraph } from './types.ts';
 import { walkthroughSteps, type WalkStep } from './walkthrough.ts';
@@ -32,7 +32,27 @@ export interface ViewAnalysis {
   problem?: ViewProblem;
 }
 
-export function analyseForView(doc: EditableDoc, fileName: string, plant: BondGraph | undefined): ViewAnalysis {
+/**
+ * What the running plant is, for the live mapping: its graph, the bonds it has values for and
+ * where those come from (the thesis plant's e_k, f_k by default), or why nothing is live.
+ */
+export interface LiveTarget {
+  graph: BondGraph;
+  known?: readonly number[];
+  source?: BondSource;
+  domainOf?: (k: number) => Domain | undefined;
+}
+
+function mappingFor(graph: BondGraph, target: LiveTarget | BondGraph | string | undefined): LiveMapping {
+  if (target === undefined) return { live: false, reason: 'the plant graph is not loaded' };
+  if (typeof target === 'string') return { live: false, reason: target };
+  const t: LiveTarget = 'elements' in target ? { graph: target } : target;
+  const m = mapToPlant(graph, t.graph, t.known);
+  return m.live ? { ...m, ...(t.source ? { source: t.source } : {}), ...(t.domainOf ? { domainOf: t.domainOf } : {}) } : m;
+}
+
+/** target: the running plant's graph, a LiveTarget, or the reason no graph is live. */
+export function analyseForView(doc: EditableDoc, fileName: string, target: LiveTarget | BondGraph | string | undefined): ViewAnalysis {
   const base = { doc, steps: [] as WalkStep[] };
   let graph: BondGraph;
   try {
@@ -44,7 +64,7 @@ export function analyseForView(doc: EditableDoc, fileName: string, plant: BondGr
   const symbols = parameterSymbols(graph);
   const causality = assignCausality(graph);
   const steps = walkthroughSteps(causality);
-  const mapping = plant ? mapToPlant(graph, plant) : { live: false as const, reason: 'the plant graph is not loaded' };
+  const mapping = mappingFor(graph, target);
   const out: ViewAnalysis = { ...base, graph, causality, steps, symbols, mapping };
   if (causality.conflicts.length > 0) {
     const c = causality.conflicts[0];
