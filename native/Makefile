@@ -4,8 +4,10 @@
 CC ?= gcc
 CFLAGS ?= -O2 -std=c11 -Wall -Wextra -Werror -ffp-contract=off
 B := build
-CORE := plant.c
-HDRS := plant.h detmath.h
+# The plant: the dispatcher, the thesis model, the road model (road.c and one road_*.c per
+# element, picked up by the wildcard), and the units both models share.
+CORE := plant.c thesis.c grade.c road.c $(sort $(wildcard road_*.c))
+HDRS := plant.h detmath.h thesis.h grade.h hybrid.h road.h $(sort $(wildcard road_*.h))
 CHECK_H := ../tests/native/check.h
 
 FW := firmware.c actuator.c
@@ -50,6 +52,19 @@ $(B)/loop_host: host/loop_host.c $(LOOP) $(LOOP_HDRS) | $(B)
 
 $(B)/bench_plant: host/bench_plant.c $(BOARD) $(BOARD_HDRS) | $(B)
 	$(CC) $(CFLAGS) -o $@ host/bench_plant.c $(BOARD) -lm
+
+# The road model's own tests (ROAD writes ../tests/native/test_road.c); built only once it exists.
+TEST_ROAD := $(wildcard ../tests/native/test_road.c)
+ifneq ($(TEST_ROAD),)
+$(B)/test_road: $(TEST_ROAD) $(CORE) $(HDRS) $(CHECK_H) | $(B)
+	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -I. -o $@ $(TEST_ROAD) $(CORE) -lm
+
+all: $(B)/test_road
+test: test-road
+test-road: $(B)/test_road
+	./$(B)/test_road
+.PHONY: test-road
+endif
 
 # Serial protocol EB1, board side (docs/serial-protocol.md); the test reads the golden fixture.
 $(B)/test_protocol: ../tests/native/test_protocol.c $(PROTO) $(PROTO_HDRS) $(CHECK_H) ../tests/fixtures/serial/golden.txt | $(B)

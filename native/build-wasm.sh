@@ -9,7 +9,9 @@ export NODE_PATH="${NODE_PATH:-/usr/share/nodejs}"
 command -v emcc >/dev/null || { echo "emcc not found: apt-get install -y emscripten node-acorn" >&2; exit 1; }
 # Every function a header declares under its prefix is exported: header:prefix pairs.
 # firmware.c, actuator.c and protocol.c are linked for actuatorLoop.c and board.c; their own
-# API stays internal. board.c and rig.c put the board in the loop with the plant.
+# API stays internal. board.c and rig.c put the board in the loop with the plant. plant.c
+# dispatches to thesis.c and road.c (with road_*.c, one file per element, in name order so
+# the output stays byte-reproducible); grade.c and hybrid.h serve both models.
 export_headers="plant.h:plant_ actuatorLoop.h:loop_ board.h:board_ rig.h:rig_"
 exports=$(for hp in $export_headers; do
   sed -n "s/^[a-z0-9_ ]*\*\? *\(${hp#*:}[a-z0-9_]*\)(.*/_\1/p" "$here/${hp%%:*}"
@@ -23,4 +25,5 @@ cd "$here"
 emcc -O3 -fno-builtin-memcpy -std=c11 -ffp-contract=off -Wall -Wextra -Werror \
   --no-entry -sSTANDALONE_WASM -sALLOW_MEMORY_GROWTH=1 -sINITIAL_MEMORY=1MB -sTOTAL_STACK=64KB \
   -sEXPORTED_FUNCTIONS="[_malloc,_free,${exports}]" \
-  -o "$out" plant.c actuatorLoop.c firmware.c actuator.c protocol.c board.c rig.c
+  -o "$out" plant.c thesis.c grade.c road.c $(ls road_*.c 2>/dev/null | LC_ALL=C sort) \
+  actuatorLoop.c firmware.c actuator.c protocol.c board.c rig.c
