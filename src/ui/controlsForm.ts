@@ -1,4 +1,4 @@
-/** The settings form: reads the dashboard state from the controls and writes it back. */
+/** The page's fixed controls (route, ride buttons, units); the Bike section builds its own (src/ui/bike). */
 import type { DashboardState } from './dashboardState.ts';
 
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
@@ -7,12 +7,6 @@ export const controls = {
   units: $<HTMLSelectElement>('units'),
   route: $<HTMLSelectElement>('route'),
   importFile: $<HTMLInputElement>('import'),
-  mode: $<HTMLSelectElement>('mode'),
-  mass: $<HTMLInputElement>('mass'),
-  gear: $<HTMLInputElement>('gear'),
-  pedal: $<HTMLInputElement>('pedal'),
-  voltage: $<HTMLInputElement>('voltage'),
-  model: $<HTMLSelectElement>('model'),
   warp: $<HTMLSelectElement>('warp'),
   xAxis: $<HTMLSelectElement>('x-axis'),
   gradeWindow: $<HTMLInputElement>('grade-window'),
@@ -29,18 +23,13 @@ export const controls = {
   defaults: $<HTMLButtonElement>('defaults'),
   status: $<HTMLParagraphElement>('status'),
   inputError: $<HTMLParagraphElement>('input-error'),
+  stateNotes: $<HTMLParagraphElement>('state-notes'),
   routeInfo: $<HTMLParagraphElement>('route-info'),
 };
 
 export function writeControls(s: DashboardState): void {
   controls.units.value = s.units;
   controls.route.value = s.routeId;
-  controls.mode.value = String(s.drive_mode);
-  controls.mass.value = String(s.rider_mass_kg);
-  controls.gear.value = String(s.gear_ratio);
-  controls.pedal.value = String(s.pedal_torque_nm);
-  controls.voltage.value = String(s.start_voltage_v);
-  controls.model.value = String(s.model_variant);
   controls.warp.value = String(s.warp);
   controls.xAxis.value = s.xAxis;
   controls.gradeWindow.value = String(s.grade_window_m);

@@ -1,6 +1,8 @@
 /**
- * Speed, pedal rpm, battery voltage and current against time or distance, four
- * stacked Plotly subplots streamed with extendTraces. A kept run is overlaid dashed
+ * Speed, pedal rpm, battery voltage and current against time or distance (and, for
+ * the road model, state of charge and motor temperature), stacked Plotly subplots
+ * streamed with extendTraces. Vertical marks show changes made mid-ride and the
+ * stops, walks and stalls the rider made. A kept run is overlaid dashed
  * for comparison (as the thesis's figures 5.15–5.19 overlay runs with and without
  * regeneration). A connected board's measured battery voltage and current can be
  * overlaid as markers (showMeasured/appendMeasured: the board panel's digital twin).
@@ -16,6 +18,10 @@ export interface Sample {
   pedal_rpm: number;
   voltage_v: number;
   current_a: number;
+  /** Road model only (0 for the thesis variants). */
+  soc: number;
+  motor_temp_c: number;
+  rider_state: number;
 }
 
 export type XAxis = 'time' | 'distance';
@@ -37,12 +43,37 @@ const MEASURED_CHANNELS = [
   { key: 'current_a', axis: 'y4', label: 'current (A), measured', color: '#14532d' },
 ] as const;
 
-const CHANNELS = [
-  { key: 'speed_mps', label: (u: Units) => `speed (${u.speedLabel})`, conv: (u: Units) => u.speed, color: '#0b5cad' },
-  { key: 'pedal_rpm', label: () => 'pedal (rpm)', conv: () => (x: number) => x, color: '#7c3aed' },
-  { key: 'voltage_v', label: () => 'battery (V)', conv: () => (x: number) => x, color: '#c2410c' },
-  { key: 'current_a', label: () => 'current (A)', conv: () => (x: number) => x, color: '#15803d' },
-] as const;
+interface Channel {
+  key: 'speed_mps' | 'pedal_rpm' | 'voltage_v' | 'current_a' | 'soc' | 'motor_temp_c';
+  label(u: Units): string;
+  conv(u: Units): (x: number) => number;
+  color: string;
+}
+
+const same = () => (x: number) => x;
+const BASE_CHANNELS: Channel[] = [
+  { key: 'speed_mps', label: (u) => `speed (${u.speedLabel})`, conv: (u) => u.speed, color: '#0b5cad' },
+  { key: 'pedal_rpm', label: () => 'pedal (rpm)', conv: same, color: '#7c3aed' },
+  { key: 'voltage_v', label: () => 'battery (V)', conv: same, color: '#c2410c' },
+  { key: 'current_a', label: () => 'current (A)', conv: same, color: '#15803d' },
+];
+const ROAD_CHANNELS: Channel[] = [
+  ...BASE_CHANNELS,
+  { key: 'soc', label: () => 'charge (%)', conv: () => (x) => x * 100, color: '#0e7490' },
+  { key: 'motor_temp_c', label: () => 'motor (°C)', conv: same, color: '#b45309' },
+];
+
+/** A vertical line across the charts, at a ride time and distance. */
+export interface ChartMark {
+  time_s: number;
+  distance_m: number;
+  label: string;
+  kind: 'change' | 'stop' | 'walk' | 'stall';
+}
+
+const MARK_COLOR: Record<ChartMark['kind'], string> = { change: '#475569', stop: '#dc2626', walk: '#a16207', stall: '#7f1d1d' };
+/** Plotly draws every shape on every relayout: beyond this many, the oldest go (the summary still counts them). */
+const MAX_MARKS = 60;
 
 const CONFIG = { responsive: true, displaylogo: false, scrollZoom: true };
 const MAX_POINTS_PER_TRACE = 800;
@@ -56,15 +87,26 @@ export class LiveCharts {
   /** Measured traces are drawn only once a board's readings are overlaid (showMeasured). */
   private measuredOn = false;
   private measured: MeasuredSample[] = [];
+  private channels: Channel[] = BASE_CHANNELS;
+  private marks: ChartMark[] = [];
 
   constructor(private readonly el: HTMLElement) {}
+
+  /** The road model adds state of charge and motor temperature; takes effect at the next reset. */
+  setRoadChannels(on: boolean): void {
+    this.channels = on ? ROAD_CHANNELS : BASE_CHANNELS;
+  }
+
+  get channelKeys(): readonly string[] {
+    return this.channels.map((c) => c.key);
+  }
 
   private x(s: Sample): number {
     return this.xAxis === 'time' ? s.time_s / 60 : this.units.distance(s.distance_m);
   }
 
   private traces(samples: Sample[], kept: boolean): object[] {
-    return CHANNELS.map((c, k) => ({
+    return this.channels.map((c, k) => ({
       x: samples.map((s) => this.x(s)),
       y: samples.map((s) => c.conv(this.units)(s[c.key])),
       name: kept ? `${c.label(this.units)}, ${this.keptLabel}` : c.label(this.units),
@@ -81,16 +123,49 @@ export class LiveCharts {
   private layout(): object {
     const xTitle = this.xAxis === 'time' ? 'time (min)' : `distance (${this.units.distanceLabel})`;
     const axes: Record<string, object> = {};
-    CHANNELS.forEach((c, k) => {
-      axes[k === 0 ? 'yaxis' : `yaxis${k + 1}`] = { title: { text: c.label(this.units) }, domain: [1 - (k + 1) * 0.25 + 0.03, 1 - k * 0.25] };
+    const n = this.channels.length;
+    this.channels.forEach((c, k) => {
+      axes[k === 0 ? 'yaxis' : `yaxis${k + 1}`] = { title: { text: c.label(this.units) }, domain: [1 - (k + 1) / n + 0.03, 1 - k / n] };
     });
     return {
       margin: { l: 60, r: 20, t: 10, b: 40 },
       legend: { orientation: 'h', y: -0.08 },
-      xaxis: { title: { text: xTitle }, anchor: 'y4' },
+      xaxis: { title: { text: xTitle }, anchor: `y${n}` },
       ...axes,
       hovermode: 'x unified',
+      shapes: this.markShapes(),
+      annotations: this.markLabels(),
     };
+  }
+
+  private markX(m: ChartMark): number {
+    return this.xAxis === 'time' ? m.time_s / 60 : this.units.distance(m.distance_m);
+  }
+
+  private markShapes(): object[] {
+    return this.marks.map((m) => ({
+      type: 'line', xref: 'x', yref: 'paper', x0: this.markX(m), x1: this.markX(m), y0: 0, y1: 1,
+      line: { color: MARK_COLOR[m.kind], width: 1, dash: m.kind === 'change' ? 'dot' : 'dash' },
+    }));
+  }
+
+  private markLabels(): object[] {
+    return this.marks.map((m, k) => ({
+      x: this.markX(m), xref: 'x', yref: 'paper', y: 1 - (k % 4) * 0.03, yanchor: 'top', xanchor: 'left',
+      text: m.label, showarrow: false, font: { size: 10, color: MARK_COLOR[m.kind] }, bgcolor: 'rgba(255,255,255,0.7)',
+    }));
+  }
+
+  /** Adds marks (mid-ride changes, stops, walks, stalls) to the present run. */
+  async addMarks(marks: ChartMark[]): Promise<void> {
+    if (marks.length === 0 || !this.units) return;
+    this.marks.push(...marks);
+    if (this.marks.length > MAX_MARKS) this.marks = this.marks.slice(-MAX_MARKS);
+    await Plotly.relayout(this.el, { shapes: this.markShapes(), annotations: this.markLabels() });
+  }
+
+  get chartMarks(): readonly ChartMark[] {
+    return this.marks;
   }
 
   /** Clears the present run (the kept one stays) and redraws in these units. */
@@ -99,6 +174,7 @@ export class LiveCharts {
     this.xAxis = xAxis;
     this.current = [];
     this.measured = [];
+    this.marks = [];
     await this.redraw();
   }
 
@@ -112,7 +188,7 @@ export class LiveCharts {
     return this.xAxis === 'time' ? m.time_s / 60 : this.units.distance(m.distance_m);
   }
 
-  /** After the present and kept runs' eight traces, so their indices stay 0–7. */
+  /** After the present and kept runs' traces (2 × channels), so their indices stay fixed. */
   private measuredTraces(): object[] {
     if (!this.measuredOn) return [];
     return MEASURED_CHANNELS.map((c) => ({
@@ -146,7 +222,8 @@ export class LiveCharts {
       return;
     }
     const xs = samples.map((m) => this.mx(m));
-    await Plotly.extendTraces(this.el, { x: MEASURED_CHANNELS.map(() => xs), y: MEASURED_CHANNELS.map((c) => samples.map((m) => m[c.key])) }, [8, 9]);
+    const first = 2 * this.channels.length;
+    await Plotly.extendTraces(this.el, { x: MEASURED_CHANNELS.map(() => xs), y: MEASURED_CHANNELS.map((c) => samples.map((m) => m[c.key])) }, [first, first + 1]);
   }
 
   get measuredSamples(): readonly MeasuredSample[] {
@@ -167,8 +244,8 @@ export class LiveCharts {
     const xs = samples.map((s) => this.x(s));
     await Plotly.extendTraces(
       this.el,
-      { x: CHANNELS.map(() => xs), y: CHANNELS.map((c) => samples.map((s) => c.conv(this.units)(s[c.key]))) },
-      [0, 1, 2, 3],
+      { x: this.channels.map(() => xs), y: this.channels.map((c) => samples.map((s) => c.conv(this.units)(s[c.key]))) },
+      this.channels.map((_, k) => k),
     );
   }
 

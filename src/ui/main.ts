@@ -4,9 +4,9 @@
  * the plant through snapshots.
  */
 import './style.css';
-import { DRIVE_MODES, outputId, type Settings } from '../sim/plant.ts';
+import { outputId, type SettingName } from '../sim/plant.ts';
 import { LIBRARY_ROUTES } from '../sim/routeLibrary.ts';
-import { summarizeOutputs, type RunSummary } from '../sim/run.ts';
+import { summarizeOutputs } from '../sim/run.ts';
 import { importRoute } from '../sim/routeImport/importRoute.ts';
 import { browserXmlParser } from '../sim/routeImport/xmlParser.ts';
 import { SimClient } from '../sim/worker/simClient.ts';
@@ -14,48 +14,73 @@ import { routeToGeoJson, routeToGpx } from '../sim/routeImport/exportRoute.ts';
 import { SERIES_COLUMNS } from '../sim/plantLayout.generated.ts';
 import { seriesToCsv } from '../sim/seriesCsv.ts';
 import { dragElevation } from '../sim/elevation/dragElevation.ts';
+import { surfaceById } from '../sim/surfaces.ts';
 import type { SnapshotEvent, StatusEvent } from '../sim/schedulerProtocol.ts';
 import { controls, readNumber, setStatus, writeControls } from './controlsForm.ts';
-import { DEFAULT_STATE, encodeShare, loadState, saveState, type DashboardState } from './dashboardState.ts';
-import { LiveCharts, type Sample } from './liveCharts.ts';
+import { defaultState, encodeShare, loadStateWithNotes, saveState, type DashboardState, type RouteFeatures } from './dashboardState.ts';
+import { LiveCharts, type ChartMark, type Sample } from './liveCharts.ts';
 import { MapView } from './mapView.ts';
 import { ProfileView } from './profileView.ts';
-import { renderCompare, renderSummary } from './summaryView.ts';
+import { renderCompare, renderSummary, type RunRecord } from './summaryView.ts';
 import { UNITS } from './unitSystem.ts';
 import { geoRoad, geoToStored, libraryRoad, storedToGeo, withElevation, type RideRoad } from './routeSource.ts';
 import { publishSnapshot, publishStatus } from './snapshotBus.ts';
+import { BikeSection } from './bike/bikeSection.ts';
+import { baseValue, modelById, presetById, type ModelId } from './bike/catalog.ts';
+import { effectiveValues, plantSettings, presetEdits, withPreset } from './bike/rideSettings.ts';
+import { riderEvents } from './bike/riderState.ts';
+import { RouteFeaturesView } from './bike/routeFeaturesView.ts';
+import { simRoadOf } from './bike/simRoad.ts';
+import { showReadouts } from './readouts.ts';
+import { shown } from './bike/settingUnits.ts';
 // panel imports: one line per panel (board, bond graph)
 import { mountBoardPanel } from './board/boardPanel.ts';
 import { mountBondGraphPanel } from './bondgraph/panel.ts';
 
-const GRAVITY_MPS2 = 9.81;
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 
-let state: DashboardState = loadState(location.hash);
+const loaded = loadStateWithNotes(location.hash);
+let state: DashboardState = loaded.state;
 let road: RideRoad | undefined;
 /** road.geometry's distances, once per route: hover handlers search them on every pointer move. */
 let geometryDistance_m = new Float64Array(0);
 let integrator: 'fixed' | 'adaptive' = 'fixed';
-let latest: RunSummary | undefined;
-let kept: { summary: RunSummary; label: string } | undefined;
+let latest: RunRecord | undefined;
+let kept: { record: RunRecord; label: string } | undefined;
 let lastSummaryPaint_ms = 0;
+/** What the present ride was loaded with, and what changed since (for the summary and the chart marks). */
+let rideSettings: Record<string, number> = {};
+let rideChanges: string[] = [];
+let rideRouteName = '';
+let lastRow = { time_s: 0, distance_m: 0 };
+let lastRiderState = 0;
 
 for (const r of LIBRARY_ROUTES) controls.route.add(new Option(r.label, r.id));
 controls.route.add(new Option('Custom (drawn or imported)', 'custom'));
 writeControls(state);
+// Stored or shared values that did not check out: said once, by name, and replaced by their defaults.
+controls.stateNotes.textContent = loaded.notes.length ? `Not restored: ${loaded.notes.join('; ')}.` : '';
 
 const units = () => UNITS[state.units];
 const charts = new LiveCharts($('plot-live'));
+charts.setRoadChannels(state.model === 'road');
 const map = new MapView($('map'), $('map-note'), {
   onHover: (k) => profile.highlight(k < 0 || !road ? -1 : nearestByDistance(road.profile.distance_m, road.geometry[k].distance_m)),
   onRouteChanged: (points) => void useCustom(storedToGeo({ name: 'Drawn route', points: points.map((p) => [p.lat_deg, p.lon_deg, null]) }, 'drawn on the map'), []),
+  onRouteClick: (k) => {
+    if (road && k >= 0) features.placeAt(road.geometry[k].distance_m);
+  },
 }, new URLSearchParams(location.search).get('tiles') ?? undefined);
 const profile = new ProfileView($('plot-elevation'), units(), (k) => {
   if (!road || k < 0 || road.geometry.length === 0) return map.showHighlight(-1);
   map.showHighlight(nearestByDistance(geometryDistance_m, road.profile.distance_m[k]));
 });
+profile.onPick((x_m) => void features.placeAt(x_m));
 
-const client = new SimClient({ onSnapshot, onStatus, onError: (e) => setStatus(`${e.field ? `${e.field}: ` : ''}${e.message}`, true) });
+const bike = new BikeSection($('bike-section'), { model: chooseModel, preset: choosePreset, setting: changeSetting });
+const features = new RouteFeaturesView($('route-features'), { change: changeFeatures, setting: changeSetting });
+
+const client = new SimClient({ onSnapshot, onStatus, onError: (e) => showError(e.field, e.message) });
 
 function nearestByDistance(sorted: ArrayLike<number>, x: number): number {
   let lo = 0, hi = sorted.length - 1;
@@ -67,26 +92,94 @@ function nearestByDistance(sorted: ArrayLike<number>, x: number): number {
   return Math.abs(sorted[hi] - x) < Math.abs(sorted[lo] - x) ? hi : lo;
 }
 
-/** The plant settings the dashboard controls; the stop rules follow the mode, as in chapter V. */
-function plantSettings(s: DashboardState): Settings {
-  const charging = s.drive_mode === 2;
-  return {
-    drive_mode: s.drive_mode,
-    rider_weight_n: s.rider_mass_kg * GRAVITY_MPS2,
-    gear_ratio: s.gear_ratio,
-    pedal_torque_nm: s.pedal_torque_nm,
-    start_voltage_v: s.start_voltage_v,
-    model_variant: s.model_variant,
-    stop_below_on: charging ? 0 : 1,
-    stop_below_v: 40,
-    stop_above_on: charging ? 1 : 0,
-    stop_above_v: 50,
-    max_distance_m: road?.length_m ?? 1e9,
-  };
+/** A message at its field when the field is on the page, else in the status line. */
+function showError(field: string | undefined, message: string): void {
+  if (field && bike.fieldError(field, message, true)) return;
+  setStatus(`${field ? `${field}: ` : ''}${message}`, true);
 }
 
 function remember(): void {
   saveState(state);
+}
+
+const featureKey = () => state.routeId;
+const routeFeatures = (): RouteFeatures | undefined => state.features[featureKey()];
+
+function renderBike(): void {
+  bike.render(state, state.units);
+  renderFeatures();
+}
+
+function renderFeatures(): void {
+  features.render(state, routeFeatures(), { hasGeometry: (road?.geometry.length ?? 0) >= 2, length_m: road?.length_m });
+  const f = routeFeatures() ?? { stops_m: [], surfaces: [] };
+  void profile.showFeatures(f.stops_m, f.surfaces.map((s) => ({ from_m: s.from_m, label: surfaceById(s.surface)?.label ?? s.surface })));
+  map.setMarks(f.stops_m.map((x) => bikeAt(x)).filter((p) => p !== undefined).map((p, k) => ({ ...p, label: `stop sign ${k + 1}` })));
+}
+
+function chooseModel(id: ModelId): void {
+  state = { ...state, model: id };
+  remember();
+  charts.setRoadChannels(id === 'road');
+  renderBike();
+  void loadRide();
+}
+
+function choosePreset(id: string): void {
+  if (!presetById(id)) return;
+  state = { ...state, preset: id, settings: { ...state.settings, road: withPreset(state.settings.road, 'road') } };
+  remember();
+  renderBike();
+  void loadRide();
+}
+
+/** The thesis's charging runs (chapter V) stop at 50 V instead of 40 V: choosing manual mode there sets that rule, visibly. */
+function modeStopRules(mode: number): Partial<Record<SettingName, number>> {
+  if (state.model === 'road') return {};
+  const charging = mode === 2;
+  return { stop_below_on: charging ? 0 : 1, stop_above_on: charging ? 1 : 0 };
+}
+
+/** An edit, checked by its field against the table; the plant has the last word, and a refusal puts the old value back. */
+function changeSetting(name: SettingName, value: number): void {
+  const before = state;
+  const oldValue = effectiveValues(state)[name];
+  const extra = name === 'drive_mode' ? modeStopRules(value) : {};
+  const edits = { ...state.settings[state.model], [name]: value, ...extra };
+  const rows = modelById(state.model).settings;
+  // An edit back to the base value is no edit: the preset reads unmodified again.
+  for (const [n, v] of Object.entries(edits)) {
+    const row = rows.find((r) => r.name === n);
+    if (row && v === baseValue(state.model, state.preset, row)) delete edits[n as SettingName];
+  }
+  const wasModified = presetEdits(state).length > 0;
+  state = { ...state, settings: { ...state.settings, [state.model]: edits } };
+  remember();
+  const inputs = { [name]: value, ...extra };
+  client.setInputs(inputs).then(
+    () => {
+      if (lastRow.time_s > 0) {
+        const text = `${(lastRow.time_s / 60).toFixed(1)} min: ${name} ${shown(oldValue)} → ${shown(value)}`;
+        rideChanges.push(text);
+        void charts.addMarks([{ ...lastRow, label: `${name} → ${shown(value)}`, kind: 'change' }]);
+      }
+      for (const [n, v] of Object.entries(inputs)) rideSettings[n] = v;
+      if (Object.keys(extra).length || wasModified !== presetEdits(state).length > 0) renderBike();
+    },
+    (e: Error & { field?: string }) => {
+      state = before;
+      remember();
+      renderBike();
+      showError(e.field ?? name, `${e.message}; the ride keeps the old value`);
+    },
+  );
+}
+
+function changeFeatures(f: RouteFeatures): void {
+  state = { ...state, features: { ...state.features, [featureKey()]: f } };
+  remember();
+  renderFeatures();
+  void loadRide();
 }
 
 async function showRoad(next: RideRoad): Promise<void> {
@@ -95,6 +188,7 @@ async function showRoad(next: RideRoad): Promise<void> {
   controls.routeInfo.textContent = [next.name, ...next.notes].join(' · ');
   map.setRoute(next.geometry);
   await profile.show(next.profile, units());
+  renderBike();
   await loadRide();
 }
 
@@ -102,13 +196,22 @@ async function loadRide(): Promise<void> {
   if (!road) return;
   await charts.reset(units(), state.xAxis);
   latest = undefined;
+  lastRow = { time_s: 0, distance_m: 0 };
+  lastRiderState = 0;
   renderSummary($('summary'), undefined, units());
+  const settings = plantSettings(state, road.length_m);
   try {
-    await client.load(plantSettings(state), road.grade);
+    // The worker takes the grade today; the stop signs, surfaces and heading go with it once its load command carries a whole road.
+    const ride = simRoadOf(road, routeFeatures());
+    await client.load(settings, ride.grade);
     await client.setWarp(state.warp);
+    rideSettings = { ...(settings as Record<string, number>) };
+    rideChanges = [];
+    rideRouteName = road.name;
     setStatus(`Ready: ${road.name}. Press Play, or To the end.`);
   } catch (e) {
-    setStatus((e as Error).message, true);
+    const err = e as Error & { field?: string };
+    showError(err.field, err.message);
   }
 }
 
@@ -149,27 +252,20 @@ async function importFile(file: File): Promise<void> {
   }
 }
 
+const SAMPLE_KEYS = ['time_s', 'distance_m', 'speed_mps', 'pedal_rpm', 'voltage_v', 'current_a', 'soc', 'motor_temp_c', 'rider_state'] as const;
+
 function samplesOf(snap: SnapshotEvent): Sample[] {
   const n = snap.columns.length;
-  const c = (name: string) => snap.columns.indexOf(name as never);
-  const [ct, cx, cv, cr, cu, ci] = ['time_s', 'distance_m', 'speed_mps', 'pedal_rpm', 'voltage_v', 'current_a'].map(c);
+  // A column the model does not record reads as 0 (the thesis variants have no charge or motor temperature).
+  const idx = SAMPLE_KEYS.map((k) => snap.columns.indexOf(k as never));
   const out: Sample[] = [];
   for (let r = 0; r < snap.rows; r++) {
-    const row = snap.data.subarray(r * n, (r + 1) * n);
-    out.push({ time_s: row[ct], distance_m: row[cx], speed_mps: row[cv], pedal_rpm: row[cr], voltage_v: row[cu], current_a: row[ci] });
+    const base = r * n;
+    const s = {} as Record<(typeof SAMPLE_KEYS)[number], number>;
+    SAMPLE_KEYS.forEach((k, j) => (s[k] = idx[j] >= 0 ? snap.data[base + idx[j]] : 0));
+    out.push(s as Sample);
   }
   return out;
-}
-
-function showReadouts(o: Float64Array): void {
-  const u = units();
-  const get = (name: Parameters<typeof outputId>[0]) => o[outputId(name)];
-  $('readout-speed').textContent = `${u.speed(get('speed_mps')).toFixed(2)} ${u.speedLabel}`;
-  $('readout-rpm').textContent = `${get('pedal_rpm').toFixed(0)} rpm`;
-  $('readout-voltage').textContent = `${get('voltage_v').toFixed(2)} V`;
-  $('readout-current').textContent = `${get('current_a').toFixed(3)} A`;
-  $('readout-distance').textContent = `${u.distance(get('distance_m')).toFixed(3)} ${u.distanceLabel}`;
-  $('readout-time').textContent = `${(get('time_s') / 60).toFixed(1)} min`;
 }
 
 /** Where along the route's geometry the bike is, by distance; undefined without geometry. */
@@ -191,11 +287,11 @@ function bikeAt(x_m: number): { lat_deg: number; lon_deg: number } | undefined {
  * Charts and the profile marker redraw at most CHART_HZ times a second with at most
  * CHART_ROWS_PER_FLUSH new rows: Plotly redraws a whole trace per update, so a
  * frame-rate stream of every row would cost more each second of a long ride.
- * The readouts and the bike marker follow every frame.
  */
 const CHART_HZ = 8;
 const CHART_ROWS_PER_FLUSH = 12;
 let pending: Sample[] = [];
+let pendingMarks: ChartMark[] = [];
 /** The ride so far for the CSV export: a row per simulated second at most. */
 let rideRows: number[][] = [];
 const CSV_ROW_INTERVAL_S = 1;
@@ -207,24 +303,49 @@ function flushCharts(x_m: number, force: boolean, thin: boolean): void {
   if (!force && now - lastFlush_ms < 1000 / CHART_HZ) return;
   lastFlush_ms = now;
   const rows = pending;
+  const marks = pendingMarks;
   pending = [];
+  pendingMarks = [];
   const step = thin ? Math.max(1, Math.ceil(rows.length / CHART_ROWS_PER_FLUSH)) : 1;
   const thinned = rows.filter((_, k) => k % step === step - 1 || k === rows.length - 1);
-  chartQueue = chartQueue.then(() => charts.append(thinned)).then(() => profile.showPosition(x_m));
+  chartQueue = chartQueue.then(() => charts.append(thinned)).then(() => charts.addMarks(marks)).then(() => profile.showPosition(x_m));
+}
+
+function record(outputs: Float64Array): RunRecord {
+  const model = modelById(state.model);
+  const edited = presetEdits(state).length > 0;
+  const preset = state.model === 'road' ? presetById(state.preset) : undefined;
+  return {
+    summary: summarizeOutputs(outputs, model.variant, integrator),
+    outputs: outputs.slice(),
+    model: model.id,
+    preset: preset ? `${preset.label}${edited ? ' (modified)' : ''}` : undefined,
+    route: rideRouteName,
+    settings: rideSettings,
+    changes: rideChanges.slice(),
+    road: model.id === 'road',
+  };
 }
 
 function onSnapshot(snap: SnapshotEvent): void {
   integrator = snap.integrator;
   const samples = samplesOf(snap);
   const x = snap.outputs[outputId('distance_m')];
-  latest = summarizeOutputs(snap.outputs, state.model_variant, integrator);
-  const ended = latest.stop_reason !== 'running';
+  latest = record(snap.outputs);
+  const ended = latest.summary.stop_reason !== 'running';
   if (snap.restart) {
     pending = [];
+    pendingMarks = [];
     rideRows = [];
+    lastRiderState = 0;
     chartQueue = chartQueue.then(() => charts.reset(units(), state.xAxis));
   }
   pending.push(...samples);
+  const found = riderEvents(samples, lastRiderState);
+  lastRiderState = found.last;
+  pendingMarks.push(...found.events);
+  if (ended && latest.summary.stop_reason === 'stalled') pendingMarks.push({ time_s: latest.summary.duration_s, distance_m: x, label: 'stalled', kind: 'stall' });
+  if (samples.length) lastRow = { time_s: samples[samples.length - 1].time_s, distance_m: samples[samples.length - 1].distance_m };
   for (let r = 0; r < snap.rows; r++) {
     const row = Array.from(snap.data.subarray(r * snap.columns.length, (r + 1) * snap.columns.length));
     const last = rideRows[rideRows.length - 1];
@@ -233,14 +354,14 @@ function onSnapshot(snap: SnapshotEvent): void {
   // A "to the end" run arrives in one snapshot, already thinned by the scheduler.
   const whole = snap.integrator === 'adaptive';
   flushCharts(x, snap.restart || ended || whole, !whole);
-  showReadouts(snap.outputs);
+  showReadouts(snap.outputs, units(), state.model === 'road');
   map.showBike(bikeAt(x));
   publishSnapshot(snap);
   const now = performance.now();
   if (now - lastSummaryPaint_ms > 250 || ended) {
     lastSummaryPaint_ms = now;
     renderSummary($('summary'), latest, units());
-    renderCompare($('compare'), kept?.summary, latest, units(), kept?.label ?? '', 'this run');
+    renderCompare($('compare'), kept?.record, latest, units(), kept?.label ?? '', 'this run');
   }
 }
 
@@ -254,31 +375,6 @@ function onStatus(s: StatusEvent): void {
   publishStatus(s);
 }
 
-/** A mid-ride input: validated here for the message, by the plant for the truth. */
-function onInput(): void {
-  const fields: [HTMLInputElement, string, keyof DashboardState][] = [
-    [controls.mass, 'Rider mass', 'rider_mass_kg'],
-    [controls.gear, 'Gear ratio', 'gear_ratio'],
-    [controls.pedal, 'Pedal torque', 'pedal_torque_nm'],
-    [controls.voltage, 'Start voltage', 'start_voltage_v'],
-  ];
-  const next = { ...state, drive_mode: Number(controls.mode.value), model_variant: Number(controls.model.value) };
-  for (const [input, label, key] of fields) {
-    const v = readNumber(input, label);
-    if (typeof v === 'string') {
-      controls.inputError.textContent = v;
-      return;
-    }
-    (next as Record<string, unknown>)[key] = v;
-  }
-  controls.inputError.textContent = '';
-  state = next;
-  remember();
-  const { start_voltage_v: _start, ...live } = plantSettings(state);
-  void client.setInputs(live).catch((e: Error) => (controls.inputError.textContent = e.message));
-}
-
-for (const el of [controls.mode, controls.mass, controls.gear, controls.pedal, controls.voltage, controls.model]) el.addEventListener('change', onInput);
 controls.route.addEventListener('change', () => {
   if (controls.route.value === 'custom' && !state.custom) {
     setStatus('Draw a route on the map (the line tool) or import a file.');
@@ -291,7 +387,8 @@ controls.route.addEventListener('change', () => {
 controls.units.addEventListener('change', () => {
   state = { ...state, units: controls.units.value as DashboardState['units'] };
   remember();
-  if (road) void profile.show(road.profile, units());
+  renderBike();
+  if (road) void profile.show(road.profile, units()).then(renderFeatures);
   void charts.redraw(units(), state.xAxis);
   if (latest) renderSummary($('summary'), latest, units());
 });
@@ -316,10 +413,10 @@ controls.toEnd.addEventListener('click', () => {
 });
 controls.keep.addEventListener('click', () => {
   if (!latest) return;
-  const label = `kept: ${DRIVE_MODES[state.drive_mode]}, ${state.rider_mass_kg} kg, g ${state.gear_ratio}`;
-  kept = { summary: latest, label };
+  const label = `kept: ${latest.model}${latest.preset ? `, ${latest.preset}` : ''}, ${latest.summary.mode}`;
+  kept = { record: latest, label };
   void charts.keep(label);
-  renderCompare($('compare'), kept.summary, latest, units(), label, 'this run');
+  renderCompare($('compare'), kept.record, latest, units(), label, 'this run');
 });
 controls.importFile.addEventListener('change', () => {
   const file = controls.importFile.files?.[0];
@@ -347,7 +444,9 @@ controls.share.addEventListener('click', () => {
   );
 });
 controls.defaults.addEventListener('click', () => {
-  state = { ...DEFAULT_STATE };
+  state = defaultState();
+  controls.stateNotes.textContent = '';
+  charts.setRoadChannels(state.model === 'road');
   history.replaceState(null, '', location.pathname);
   writeControls(state);
   remember();

@@ -23,6 +23,8 @@ export interface MapCallbacks {
   onHover(k: number): void;
   /** The user drew or edited the route. */
   onRouteChanged(points: LatLon[]): void;
+  /** A click on the route, at route point k (placing a stop sign or a surface). */
+  onRouteClick?(k: number): void;
 }
 
 export class MapView {
@@ -32,6 +34,7 @@ export class MapView {
   private readonly bike: L.CircleMarker;
   private readonly highlight: L.CircleMarker;
   private points: LatLon[] = [];
+  private marks: L.Layer[] = [];
   /** Which route points the drawn polyline uses. */
   private drawnIndex: number[] = [];
 
@@ -97,6 +100,7 @@ export class MapView {
     this.route = L.polyline(latlngs, { color: '#0b5cad', weight: 4 }).addTo(this.map);
     this.route.on('mousemove', (e: L.LeafletMouseEvent) => this.cb.onHover(this.nearest(e.latlng)));
     this.route.on('mouseout', () => this.cb.onHover(-1));
+    this.route.on('click', (e: L.LeafletMouseEvent) => this.cb.onRouteClick?.(this.nearest(e.latlng)));
     this.route.on('pm:edit', () => {
       const edited = (this.route!.getLatLngs() as L.LatLng[]).map((p) => ({ lat_deg: p.lat, lon_deg: p.lng }));
       this.cb.onRouteChanged(edited);
@@ -119,6 +123,14 @@ export class MapView {
       }
     }
     return best;
+  }
+
+  /** Stop signs and other placed features, as labelled markers. */
+  setMarks(marks: (LatLon & { label: string })[]): void {
+    this.marks.forEach((m) => m.remove());
+    this.marks = marks.map((m) =>
+      L.circleMarker([m.lat_deg, m.lon_deg], { radius: 6, color: '#7f1d1d', fillColor: '#dc2626', fillOpacity: 1, weight: 2 }).bindTooltip(m.label).addTo(this.map),
+    );
   }
 
   showHighlight(k: number): void {

@@ -1,6 +1,7 @@
 /**
- * Elevation and grade against distance (Plotly), with hover linked to the map and
- * a marker that follows the ride.
+ * Elevation and grade against distance (Plotly), with hover linked to the map, a
+ * marker that follows the ride, and the stop signs and surfaces placed along it (a
+ * click on the plot reports its distance, for placing them).
  */
 import Plotly, { type PlotlyHTMLElement } from 'plotly.js-basic-dist-min';
 import type { Units } from './unitSystem.ts';
@@ -34,7 +35,8 @@ export class ProfileView {
       xaxis: { title: { text: `distance (${u.distanceLabel})` } },
       yaxis: { title: { text: `elevation (${u.elevationLabel})` } },
       yaxis2: { title: { text: 'grade (%)' }, overlaying: 'y', side: 'right', zeroline: false },
-      shapes: [],
+      shapes: this.shapes(),
+      annotations: this.featureLabels(),
       dragmode: this.dragOn ? false : 'zoom',
     };
   }
@@ -54,13 +56,52 @@ export class ProfileView {
     );
   }
 
+  private position_m: number | undefined;
+  private features: { stops_m: number[]; surfaces: { from_m: number; label: string }[] } = { stops_m: [], surfaces: [] };
+
+  private shapes(): object[] {
+    const x = (m: number) => this.units.distance(m);
+    const out: object[] = this.features.stops_m.map((m) => ({ type: 'line', xref: 'x', yref: 'paper', x0: x(m), x1: x(m), y0: 0, y1: 1, line: { color: '#dc2626', width: 1.5, dash: 'dash' } }));
+    for (const s of this.features.surfaces) out.push({ type: 'line', xref: 'x', yref: 'paper', x0: x(s.from_m), x1: x(s.from_m), y0: 0, y1: 0.12, line: { color: '#a16207', width: 3 } });
+    if (this.position_m !== undefined) out.push({ type: 'line', xref: 'x', yref: 'paper', x0: x(this.position_m), x1: x(this.position_m), y0: 0, y1: 1, line: { color: '#c2410c', width: 2 } });
+    return out;
+  }
+
+  private featureLabels(): object[] {
+    const x = (m: number) => this.units.distance(m);
+    return [
+      ...this.features.stops_m.map((m) => ({ x: x(m), xref: 'x', yref: 'paper', y: 1, yanchor: 'bottom', text: 'STOP', showarrow: false, font: { size: 9, color: '#dc2626' } })),
+      ...this.features.surfaces.map((s) => ({ x: x(s.from_m), xref: 'x', yref: 'paper', y: 0.13, xanchor: 'left', yanchor: 'bottom', text: s.label, showarrow: false, font: { size: 9, color: '#a16207' } })),
+    ];
+  }
+
   /** A vertical line where the bike is. */
   async showPosition(distance_m: number | undefined): Promise<void> {
-    const shapes =
-      distance_m === undefined
-        ? []
-        : [{ type: 'line', xref: 'x', yref: 'paper', x0: this.units.distance(distance_m), x1: this.units.distance(distance_m), y0: 0, y1: 1, line: { color: '#c2410c', width: 2 } }];
-    await Plotly.relayout(this.el, { shapes });
+    this.position_m = distance_m;
+    await Plotly.relayout(this.el, { shapes: this.shapes() });
+  }
+
+  /** Stop signs (dashed red lines) and where surfaces start (short brown ticks). */
+  async showFeatures(stops_m: number[], surfaces: { from_m: number; label: string }[]): Promise<void> {
+    this.features = { stops_m, surfaces };
+    await this.ready;
+    await Plotly.relayout(this.el, { shapes: this.shapes(), annotations: this.featureLabels() });
+  }
+
+  /** Reports the distance (m) under a click inside the plot area; not while editing elevations. */
+  onPick(fn: (distance_m: number) => void): void {
+    type Axis = { p2l(px: number): number; _length: number };
+    this.el.addEventListener('click', (e) => {
+      if (this.dragOn) return;
+      const plot = this.el as unknown as { _fullLayout?: { xaxis: Axis; yaxis: Axis; _size: { l: number; t: number } } };
+      const L = plot._fullLayout;
+      if (!L) return;
+      const box = this.el.getBoundingClientRect();
+      const px = e.clientX - box.left - L._size.l;
+      const py = e.clientY - box.top - L._size.t;
+      if (px < 0 || px > L.xaxis._length || py < 0 || py > L.yaxis._length) return;
+      fn(L.xaxis.p2l(px) / this.units.distance(1));
+    });
   }
 
   /**

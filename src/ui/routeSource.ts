@@ -10,7 +10,7 @@ import { gradeProfile, type ProfilePoints } from '../sim/gradeProfile.ts';
 import { buildRoute } from '../sim/routeImport/buildRoute.ts';
 import { UNKNOWN_LICENCE, type GeoRoute } from '../sim/routeImport/geoRoute.ts';
 import { routeGradeTable } from '../sim/routeImport/gradeTable.ts';
-import { parseRouteText, type GradeTable } from '../sim/routes.ts';
+import { parseRouteText, type GradeTable, type SurfaceTable } from '../sim/routes.ts';
 import type { StoredRoute } from './dashboardState.ts';
 
 export interface RideRoad {
@@ -24,6 +24,9 @@ export interface RideRoad {
   notes: string[];
   /** The geometric route, when there is one (for export and re-smoothing). */
   geo?: GeoRoute;
+  /** The route file's own stop signs and surfaces (road model). */
+  stops_m?: number[];
+  surface?: SurfaceTable;
 }
 
 /** How far to draw an open-ended profile (the thesis's "then flat for the rest of the ride"). */
@@ -36,7 +39,7 @@ export async function libraryRoad(id: string): Promise<RideRoad> {
   const route = parseRouteText(await response.text(), `${id}.json`);
   const lastBreak = route.grade.distance_m[route.grade.distance_m.length - 1] ?? 0;
   const geo = (route.points ?? []).map((p) => ({ lat_deg: p.lat_deg, lon_deg: p.lon_deg, distance_m: p.distance_m }));
-  const length_m = geo.length ? geo[geo.length - 1].distance_m : undefined;
+  const length_m = route.length_m ?? (geo.length ? geo[geo.length - 1].distance_m : undefined);
   const shown = length_m ?? Math.max(OPEN_PROFILE_MIN_M, lastBreak * 1.25);
   return {
     name: route.name,
@@ -45,6 +48,8 @@ export async function libraryRoad(id: string): Promise<RideRoad> {
     profile: gradeProfile(route.grade, shown),
     geometry: geo,
     notes: [route.reconstructed ? `Reconstructed route, not a recorded GPS trace. ${route.source}` : route.source],
+    ...(route.stops_m ? { stops_m: route.stops_m } : {}),
+    ...(route.surface ? { surface: route.surface } : {}),
     geo: route.points
       ? { name: route.name, source: route.source, licence: route.licence, format: 'ebike-route', points: route.points, needsElevation: false, warnings: [] }
       : undefined,

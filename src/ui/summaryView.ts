@@ -1,70 +1,144 @@
 /**
- * The ride summary (distance, time, energy out of and back into the battery,
- * Wh per distance, final voltage) and the compare table of a kept run against the
- * present one.
+ * The ride summary and the compare table. Each run records what it used (model,
+ * preset, route, every setting, the changes made mid-ride) beside what it did
+ * (distance, time, energy, and for the road model charge, motor heat, stops, walks
+ * and stalls), so two runs can be told apart from the table alone.
  */
+import { OUTPUTS } from '../sim/plantLayout.generated.ts';
 import type { RunSummary } from '../sim/run.ts';
+import { shown } from './bike/settingUnits.ts';
 import type { Units } from './unitSystem.ts';
+
+export interface RunRecord {
+  summary: RunSummary;
+  /** Every output after the last row (OUTPUTS order). */
+  outputs: Float64Array;
+  model: string;
+  /** The preset's label, "(modified)" when values were changed; absent for the thesis variants. */
+  preset?: string;
+  route: string;
+  /** Every setting the plant was loaded with, by name. */
+  settings: Record<string, number>;
+  /** Mid-ride changes, in order ("3.2 min: drive_mode 0 → 1"). */
+  changes: string[];
+  road: boolean;
+}
 
 interface Line {
   label: string;
-  value: (s: RunSummary, u: Units) => number;
+  value: (r: RunRecord, u: Units) => number | undefined;
   unit: (u: Units) => string;
   digits: number;
+  /** Road model only. */
+  road?: boolean;
 }
 
+const out = (r: RunRecord, name: (typeof OUTPUTS)[number]) => r.outputs[OUTPUTS.indexOf(name)];
 const netWh = (s: RunSummary) => s.energy_wh.battery_out - s.energy_wh.battery_in;
+/** Below this a ride is too short for an energy per distance to mean anything. */
+const MIN_DISTANCE_FOR_RATE_M = 100;
 
 export const SUMMARY_LINES: Line[] = [
-  { label: 'distance', value: (s, u) => u.distance(s.distance_m), unit: (u) => u.distanceLabel, digits: 2 },
-  { label: 'time', value: (s) => s.duration_min, unit: () => 'min', digits: 1 },
-  { label: 'energy out of the battery', value: (s) => s.energy_wh.battery_out, unit: () => 'Wh', digits: 1 },
-  { label: 'energy back into the battery', value: (s) => s.energy_wh.battery_in, unit: () => 'Wh', digits: 1 },
-  { label: 'pedal work', value: (s) => s.energy_wh.pedal_work, unit: () => 'Wh', digits: 1 },
+  { label: 'distance', value: (r, u) => u.distance(r.summary.distance_m), unit: (u) => u.distanceLabel, digits: 2 },
+  { label: 'time', value: (r) => r.summary.duration_min, unit: () => 'min', digits: 1 },
+  { label: 'energy out of the battery', value: (r) => r.summary.energy_wh.battery_out, unit: () => 'Wh', digits: 1 },
+  { label: 'energy back into the battery', value: (r) => r.summary.energy_wh.battery_in, unit: () => 'Wh', digits: 1 },
+  { label: 'pedal work', value: (r) => r.summary.energy_wh.pedal_work, unit: () => 'Wh', digits: 1 },
   {
     label: 'net battery energy per distance',
-    value: (s, u) => (u.distance(s.distance_m) > 0 ? netWh(s) / u.distance(s.distance_m) : 0),
+    value: (r, u) => (r.summary.distance_m >= MIN_DISTANCE_FOR_RATE_M ? netWh(r.summary) / u.distance(r.summary.distance_m) : undefined),
     unit: (u) => `Wh/${u.distanceLabel}`,
     digits: 2,
   },
-  { label: 'mean current', value: (s) => s.mean_current_a, unit: () => 'A', digits: 3 },
-  { label: 'final voltage', value: (s) => s.final_voltage_v, unit: () => 'V', digits: 2 },
-  { label: 'max speed', value: (s, u) => u.speed(s.max_speed_mps), unit: (u) => u.speedLabel, digits: 2 },
+  { label: 'mean current', value: (r) => r.summary.mean_current_a, unit: () => 'A', digits: 3 },
+  { label: 'final voltage', value: (r) => r.summary.final_voltage_v, unit: () => 'V', digits: 2 },
+  { label: 'max speed', value: (r, u) => u.speed(r.summary.max_speed_mps), unit: (u) => u.speedLabel, digits: 2 },
+  { label: 'state of charge at the end', value: (r) => out(r, 'soc') * 100, unit: () => '%', digits: 1, road: true },
+  { label: 'hottest motor winding', value: (r) => out(r, 'max_motor_temp_c'), unit: () => '°C', digits: 1, road: true },
+  { label: 'stop signs stopped at', value: (r) => out(r, 'stops_made'), unit: () => '', digits: 0, road: true },
+  { label: 'walks', value: (r) => out(r, 'walk_count'), unit: () => '', digits: 0, road: true },
+  { label: 'time walking', value: (r) => out(r, 'walk_time_s') / 60, unit: () => 'min', digits: 1, road: true },
+  { label: 'air drag loss', value: (r) => out(r, 'drag_loss_j') / 3600, unit: () => 'Wh', digits: 1, road: true },
+  { label: 'friction brake loss', value: (r) => out(r, 'brake_loss_j') / 3600, unit: () => 'Wh', digits: 1, road: true },
+  { label: 'regenerated into the battery', value: (r) => out(r, 'regen_energy_j') / 3600, unit: () => 'Wh', digits: 1, road: true },
 ];
 
-function row(cells: string[], header = false): HTMLTableRowElement {
+const TOO_SHORT = `— (under ${MIN_DISTANCE_FOR_RATE_M} m)`;
+
+function row(cells: (string | Node)[], header = false): HTMLTableRowElement {
   const tr = document.createElement('tr');
-  cells.forEach((text, k) => {
+  cells.forEach((c, k) => {
     const cell = document.createElement(header || k === 0 ? 'th' : 'td');
-    cell.textContent = text;
+    cell.append(c);
     tr.append(cell);
   });
   return tr;
 }
 
-export function renderSummary(table: HTMLTableElement, s: RunSummary | undefined, u: Units): void {
-  if (!s) {
+const fmt = (v: number | undefined, digits: number) => (v === undefined ? TOO_SHORT : v.toFixed(digits));
+const linesFor = (r: RunRecord) => SUMMARY_LINES.filter((l) => !l.road || r.road);
+const withUnit = (text: string, unit: string) => (unit ? `${text} ${unit}` : text);
+
+/** A run's settings as one collapsed list. */
+function settingsList(settings: Record<string, number>): HTMLElement {
+  const d = document.createElement('details');
+  const s = document.createElement('summary');
+  s.textContent = `${Object.keys(settings).length} settings`;
+  const p = document.createElement('p');
+  p.className = 'settings-used';
+  p.textContent = Object.entries(settings).map(([k, v]) => `${k} = ${shown(v)}`).join(', ');
+  d.append(s, p);
+  return d;
+}
+
+export function renderSummary(table: HTMLTableElement, r: RunRecord | undefined, u: Units): void {
+  if (!r) {
     table.replaceChildren();
     return;
   }
   table.replaceChildren(
-    row(['ended by', s.stop_reason]),
-    row(['model / mode', `${s.model} / ${s.mode}`]),
-    ...SUMMARY_LINES.map((l) => row([l.label, `${l.value(s, u).toFixed(l.digits)} ${l.unit(u)}`])),
+    row(['ended by', r.summary.stop_reason]),
+    row(['model / mode', `${r.model} / ${r.summary.mode}`]),
+    ...(r.preset ? [row(['preset', r.preset])] : []),
+    row(['route', r.route]),
+    ...linesFor(r).map((l) => row([l.label, withUnit(fmt(l.value(r, u), l.digits), l.value(r, u) === undefined ? '' : l.unit(u))])),
+    row(['changed mid-ride', r.changes.length ? r.changes.join('; ') : 'nothing']),
+    row(['settings used', settingsList(r.settings)]),
   );
 }
 
-export function renderCompare(table: HTMLTableElement, kept: RunSummary | undefined, now: RunSummary | undefined, u: Units, keptLabel: string, nowLabel: string): void {
+/**
+ * b against a: the difference, and a percentage only against a baseline of at least
+ * a hundred units of the last digit shown; against a near-zero baseline a percentage
+ * says nothing (issue 12's "−5829.7 %").
+ */
+export function difference(a: number, b: number, digits: number): string {
+  const d = (b - a).toFixed(digits);
+  const unitOfLastDigit = 10 ** -digits;
+  return Math.abs(a) >= 100 * unitOfLastDigit ? `${d} (${(((b - a) / Math.abs(a)) * 100).toFixed(1)} %)` : d;
+}
+
+export function renderCompare(table: HTMLTableElement, kept: RunRecord | undefined, now: RunRecord | undefined, u: Units, keptLabel: string, nowLabel: string): void {
   if (!kept || !now) {
     table.replaceChildren(row(['Keep a run, then ride again to compare.']));
     return;
   }
+  const names = [...new Set([...Object.keys(kept.settings), ...Object.keys(now.settings)])];
+  const differing = names.filter((n) => kept.settings[n] !== now.settings[n]);
+  const v = (x: number | undefined) => (x === undefined ? 'not read' : shown(x));
   table.replaceChildren(
     row(['', keptLabel, nowLabel, 'difference'], true),
-    ...SUMMARY_LINES.map((l) => {
+    row(['model', kept.model, now.model, kept.model === now.model ? 'same' : 'differs']),
+    row(['preset', kept.preset ?? '—', now.preset ?? '—', kept.preset === now.preset ? 'same' : 'differs']),
+    row(['route', kept.route, now.route, kept.route === now.route ? 'same' : 'differs']),
+    row(['ended by', kept.summary.stop_reason, now.summary.stop_reason, kept.summary.stop_reason === now.summary.stop_reason ? 'same' : 'differs']),
+    row(['changed mid-ride', kept.changes.join('; ') || 'nothing', now.changes.join('; ') || 'nothing', '']),
+    ...differing.map((n) => row([`setting ${n}`, v(kept.settings[n]), v(now.settings[n]), ''])),
+    ...SUMMARY_LINES.filter((l) => !l.road || (kept.road && now.road)).map((l) => {
       const a = l.value(kept, u), b = l.value(now, u);
-      const rel = a !== 0 ? ` (${(((b - a) / Math.abs(a)) * 100).toFixed(1)} %)` : '';
-      return row([`${l.label} (${l.unit(u)})`, a.toFixed(l.digits), b.toFixed(l.digits), `${(b - a).toFixed(l.digits)}${rel}`]);
+      const label = l.unit(u) ? `${l.label} (${l.unit(u)})` : l.label;
+      if (a === undefined || b === undefined) return row([label, fmt(a, l.digits), fmt(b, l.digits), '—']);
+      return row([label, a.toFixed(l.digits), b.toFixed(l.digits), difference(a, b, l.digits)]);
     }),
   );
 }

@@ -1,0 +1,50 @@
+/**
+ * What a setting's field holds, checked against the settings table: a value in SI,
+ * or a message that names the field, says what was wrong and gives the range in the
+ * units the field shows.
+ */
+import type { SettingRow } from './catalog.ts';
+import { shown, type FieldUnit } from './settingUnits.ts';
+
+export type FieldResult = { ok: true; value: number } | { ok: false; message: string };
+
+export function fieldLabel(row: SettingRow): string {
+  if (/^\d+ = /.test(row.description)) {
+    const words = row.name.replace(/_(mps2|mps|kg|m|s|v|a|w|c|nm|deg|rpm|pct)$/, '').replace(/_/g, ' ');
+    return words[0].toUpperCase() + words.slice(1);
+  }
+  return row.description.split(/ \(|; | — /)[0];
+}
+
+export function rangeText(row: SettingRow, unit: FieldUnit): string {
+  const lo = shown(unit.toView(row.min)), hi = shown(unit.toView(row.max));
+  return `${lo} to ${hi}${unit.label ? ` ${unit.label}` : ''}`;
+}
+
+/**
+ * text is what the user typed; badInput is the browser's own verdict on a number
+ * field (it reports "70,5" or "abc" as an empty value).
+ */
+export function parseField(row: SettingRow, unit: FieldUnit, text: string, badInput = false): FieldResult {
+  const name = `${fieldLabel(row)} (${row.name})`;
+  const t = text.trim();
+  if (badInput || (t !== '' && !/^[-+]?(\d+\.?\d*|\.\d+)(e[-+]?\d+)?$/i.test(t))) {
+    return { ok: false, message: `${name}: that is not a number${/\d,\d/.test(t) || badInput ? ' (use a point for decimals, e.g. 70.5)' : ''}; the ride keeps the old value` };
+  }
+  if (t === '') return { ok: false, message: `${name}: empty; give a value from ${rangeText(row, unit)}` };
+  const si = unit.fromView(Number(t));
+  // A range end shown in other units comes back with round-off; within it, it is the end.
+  const eps = 1e-6 * Math.max(Math.abs(row.min), Math.abs(row.max), 1e-9);
+  if (si < row.min - eps || si > row.max + eps) {
+    return { ok: false, message: `${name}: ${t} is outside ${rangeText(row, unit)}; the ride keeps the old value` };
+  }
+  return { ok: true, value: Math.min(row.max, Math.max(row.min, si)) };
+}
+
+/** "0 = battery (…), 1 = regeneration (…)" → [[0, 'battery (…)'], …] */
+export function enumChoices(row: SettingRow): [number, string][] {
+  return row.description.split(/,\s*(?=\d+ = )/).map((part) => {
+    const m = /^(\d+) = (.*)$/.exec(part.trim());
+    return m ? ([Number(m[1]), m[2]] as [number, string]) : ([NaN, part] as [number, string]);
+  }).filter(([v]) => Number.isFinite(v));
+}

@@ -1,0 +1,86 @@
+/**
+ * One setting as a form field, built from its row of the settings table: label with
+ * unit, the range as the input's min/max and in a hint, the default and where the
+ * value comes from. A value is committed only once it checks out; otherwise the
+ * message stays beside the field (aria-invalid) and the ride keeps the old value.
+ */
+import type { SettingName } from '../../sim/plant.ts';
+import { h } from '../board/dom.ts';
+import type { SettingRow } from './catalog.ts';
+import { enumChoices, fieldLabel, parseField, rangeText } from './fieldValue.ts';
+import { shown, type FieldUnit } from './settingUnits.ts';
+
+/** The first dashboard's test ids, kept so scripts and tests that drove it still find these fields. */
+const LEGACY_TESTID: Partial<Record<string, string>> = {
+  drive_mode: 'mode-select',
+  gear_ratio: 'gear-input',
+  rider_mass_kg: 'mass-input',
+  rider_weight_n: 'mass-input',
+  pedal_torque_nm: 'pedal-input',
+  start_voltage_v: 'voltage-input',
+};
+
+export interface SettingFieldOptions {
+  row: SettingRow;
+  unit: FieldUnit;
+  value: number;
+  base: number;
+  source: string;
+  onCommit(name: SettingName, value_si: number): void;
+}
+
+export interface SettingField {
+  el: HTMLElement;
+  input: HTMLInputElement | HTMLSelectElement;
+  showError(message: string): void;
+}
+
+export function settingField({ row, unit, value, base, source, onCommit }: SettingFieldOptions): SettingField {
+  const name = row.name as SettingName;
+  const id = `setting-${name}`;
+  const testid = LEGACY_TESTID[name] ?? id;
+  const label = fieldLabel(row);
+  const error = h('p', { class: 'error field-error', id: `${id}-error`, 'data-testid': `error-${name}`, 'aria-live': 'polite' });
+  const isChoice = row.unit === 'enum' || row.unit === 'bool';
+  let input: HTMLInputElement | HTMLSelectElement;
+  let baseText: string;
+  if (isChoice) {
+    const choices = row.unit === 'bool' ? ([[0, 'off'], [1, 'on']] as [number, string][]) : enumChoices(row);
+    const select = h('select', { id, name, 'data-testid': testid, 'data-setting': name, 'aria-describedby': `${id}-hint ${id}-error` });
+    for (const [v, text] of choices) select.add(new Option(text, String(v)));
+    select.value = String(value);
+    input = select;
+    baseText = choices.find(([v]) => v === base)?.[1] ?? String(base);
+  } else {
+    input = h('input', {
+      id, name, type: 'number', step: 'any', inputmode: 'decimal',
+      min: shown(unit.toView(row.min)), max: shown(unit.toView(row.max)),
+      value: shown(unit.toView(value)),
+      'data-testid': testid, 'data-setting': name, 'data-unit': unit.label,
+      'aria-describedby': `${id}-hint ${id}-error`,
+    });
+    baseText = `${shown(unit.toView(base))}${unit.label ? ` ${unit.label}` : ''}`;
+  }
+  const range = isChoice ? '' : `${rangeText(row, unit)} · `;
+  // An enum's description is its list of choices, which the select already shows.
+  const from = row.unit === 'enum' && source === row.description ? '' : ` · ${source}`;
+  const hint = h('p', { class: 'hint', id: `${id}-hint`, 'data-testid': `hint-${name}` }, `${range}default ${baseText}${from}`);
+  const labelText = `${label}${!isChoice && unit.label ? ` (${unit.label})` : ''}`;
+  const el = h('div', { class: 'setting', 'data-setting-field': name },
+    h('label', { for: id }, labelText), input, hint, error);
+
+  const showError = (message: string) => {
+    error.textContent = message;
+    if (message) input.setAttribute('aria-invalid', 'true');
+    else input.removeAttribute('aria-invalid');
+  };
+  input.addEventListener('change', () => {
+    const text = input.value;
+    const bad = input instanceof HTMLInputElement && input.validity.badInput;
+    const r = parseField(row, unit, text, bad);
+    if (!r.ok) return showError(r.message);
+    showError('');
+    onCommit(name, r.value);
+  });
+  return { el, input, showError };
+}

@@ -1,0 +1,25 @@
+/**
+ * The present values above the map. The road model adds state of charge, motor
+ * temperature and what the rider is doing; the thesis variants have none of these,
+ * so their readouts say so instead of showing zeros.
+ */
+import { outputId, type OutputName } from '../sim/plant.ts';
+import { riderStateText } from './bike/riderState.ts';
+import type { Units } from './unitSystem.ts';
+
+const $ = (id: string) => document.getElementById(id)!;
+
+export function showReadouts(o: Float64Array, u: Units, road: boolean): void {
+  const get = (name: OutputName) => o[outputId(name)];
+  $('readout-speed').textContent = `${u.speed(get('speed_mps')).toFixed(2)} ${u.speedLabel}`;
+  $('readout-rpm').textContent = `${get('pedal_rpm').toFixed(0)} rpm`;
+  $('readout-voltage').textContent = `${get('voltage_v').toFixed(2)} V`;
+  $('readout-current').textContent = `${get('current_a').toFixed(3)} A`;
+  $('readout-power').textContent = `${(get('voltage_v') * get('current_a')).toFixed(0)} W`;
+  $('readout-soc').textContent = road ? `${(get('soc') * 100).toFixed(1)} %` : '— (road model)';
+  $('readout-motor-temp').textContent = road ? `${get('motor_temp_c').toFixed(1)} °C` : '— (road model)';
+  const status = get('status');
+  $('readout-rider').textContent = road ? (status === 5 ? 'stalled' : riderStateText(get('rider_state'))) : status === 5 ? 'stalled' : 'riding';
+  $('readout-distance').textContent = `${u.distance(get('distance_m')).toFixed(3)} ${u.distanceLabel}`;
+  $('readout-time').textContent = `${(get('time_s') / 60).toFixed(1)} min`;
+}
