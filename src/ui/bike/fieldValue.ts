@@ -34,7 +34,7 @@ export function parseField(row: SettingRow, unit: FieldUnit, text: string, badIn
   if (t === '') return { ok: false, message: `${name}: empty; give a value from ${rangeText(row, unit)}` };
   const si = unit.fromView(Number(t));
   // A range end shown in other units comes back with round-off; within it, it is the end.
-  const eps = 1e-6 * Math.max(Math.abs(row.min), Math.abs(row.max), 1e-9);
+  const eps = 1e-5 * Math.max(Math.abs(row.min), Math.abs(row.max), 1e-9);
   if (si < row.min - eps || si > row.max + eps) {
     return { ok: false, message: `${name}: ${t} is outside ${rangeText(row, unit)}; the ride keeps the old value` };
   }

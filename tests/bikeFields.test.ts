@@ -1,0 +1,91 @@
+/** The Bike section's pure parts: field parsing against the table, unit round trips, the settings a ride gets, and honest differences. */
+import { describe, expect, it } from 'vitest';
+import { MODELS } from '../src/sim/models.ts';
+import { presetSettings, PRESETS } from '../src/sim/presets.ts';
+import { parseField, enumChoices } from '../src/ui/bike/fieldValue.ts';
+import { fieldUnit, shown } from '../src/ui/bike/settingUnits.ts';
+import { effectiveValues, plantSettings, presetEdits, withPreset } from '../src/ui/bike/rideSettings.ts';
+import { defaultState } from '../src/ui/dashboardState.ts';
+import { difference } from '../src/ui/summaryView.ts';
+
+const road = MODELS.road.settings;
+
+describe('Bike section fields', () => {
+  it('every road setting accepts both ends of its range as shown, in either unit system, and refuses just beyond, naming itself', () => {
+    for (const system of ['imperial', 'si'] as const) {
+      for (const row of road) {
+        if (row.unit === 'enum' || row.unit === 'bool') continue;
+        const u = fieldUnit(row.unit, system, row.max);
+        for (const end of [row.min, row.max]) {
+          const r = parseField(row, u, shown(u.toView(end)));
+          expect(r.ok, `${row.name} ${system} ${end}`).toBe(true);
+          if (r.ok) expect(Math.abs(r.value - end)).toBeLessThanOrEqual(1e-5 * Math.max(1, Math.abs(end)));
+        }
+        const span = row.max - row.min || 1;
+        const beyond = parseField(row, u, String(u.toView(row.max + 0.01 * span)));
+        expect(beyond.ok).toBe(false);
+        if (!beyond.ok) expect(beyond.message).toContain(row.name);
+      }
+    }
+  });
+
+  it('imperial fields convert: 75 kg shows as 165.3 lb, 10 m/s as 22.37 mph, and back', () => {
+    const kg = fieldUnit('kg', 'imperial', 300);
+    expect(kg.label).toBe('lb');
+    expect(kg.toView(75)).toBeCloseTo(75 / 0.45359237, 9);
+    expect(kg.fromView(kg.toView(75))).toBeCloseTo(75, 12);
+    const v = fieldUnit('m/s', 'imperial', 30);
+    expect(v.toView(10)).toBeCloseTo(10 * 3600 / 1609.344, 9);
+    expect(fieldUnit('m/s', 'si', 30).toView(10)).toBeCloseTo(36, 12);
+  });
+
+  it('text that is not a number is refused with the field named; a decimal comma gets a hint', () => {
+    const mass = road.find((r) => r.name === 'rider_mass_kg')!;
+    const u = fieldUnit('kg', 'si', mass.max);
+    const abc = parseField(mass, u, 'abc');
+    expect(abc.ok).toBe(false);
+    if (!abc.ok) expect(abc.message).toMatch(/rider_mass_kg.*not a number/);
+    const comma = parseField(mass, u, '70,5');
+    if (!comma.ok) expect(comma.message).toContain('point for decimals');
+    expect(comma.ok).toBe(false);
+    expect(parseField(mass, u, '').ok).toBe(false);
+  });
+
+  it('enum settings list their choices from the table description', () => {
+    const mode = road.find((r) => r.name === 'drive_mode')!;
+    expect(enumChoices(mode).map(([v]) => v)).toEqual([0, 1, 2, 3]);
+  });
+});
+
+describe('the settings a ride gets', () => {
+  it('road + a preset: the preset values over the table defaults; an edit wins and marks the preset modified', () => {
+    for (const p of PRESETS) {
+      const state = { ...defaultState(), preset: p.id };
+      const values = effectiveValues(state);
+      for (const [name, v] of Object.entries(presetSettings(p.id))) if (name in values) expect(values[name], `${p.id} ${name}`).toBe(v);
+      expect(presetEdits(state)).toEqual([]);
+    }
+    const edited = { ...defaultState(), settings: { road: { cda_m2: 0.3, rider_mass_kg: 90 }, thesis: {}, corrected: {} } };
+    expect(effectiveValues(edited).cda_m2).toBe(0.3);
+    // The rider's mass is not the bike: the preset stays unmodified by it.
+    expect(presetEdits(edited)).toEqual(['cda_m2']);
+    expect(withPreset(edited.settings.road, 'road')).toEqual({ rider_mass_kg: 90 });
+  });
+
+  it('a thesis variant gets only its own settings, at the table defaults, and the route end', () => {
+    const s = plantSettings({ ...defaultState(), model: 'thesis' }, 1234);
+    expect(s.model_variant).toBe(0);
+    expect(s.max_distance_m).toBe(1234);
+    expect(s.rider_weight_n).toBe(700);
+    expect('cda_m2' in s).toBe(false);
+    expect(Object.keys(s).length).toBe(MODELS.thesis.settings.length);
+  });
+});
+
+describe('differences in the compare table', () => {
+  it('a percentage only against a baseline well above the last digit shown', () => {
+    expect(difference(20.1, 6.1, 2)).toBe('-14.00 (-69.7 %)');
+    expect(difference(0.02, 1.19, 2)).toBe('1.17');
+    expect(difference(0, 3, 1)).toBe('3.0');
+  });
+});
