@@ -4,8 +4,9 @@
  * for both model variants, with the relative difference and, above 5 %, why.
  * `--stdout` prints the report instead (the tests compare it with the file).
  */
-import { writeFileSync } from 'node:fs';
+import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
+import { roadSectionOf, withRoadSection } from '../sim/calibration/report.ts';
 import { loadEbikeNode } from '../sim/node/loadWasm.ts';
 import { loadLibraryRoute } from '../sim/node/routeFiles.ts';
 import type { Settings } from '../sim/plant.ts';
@@ -270,10 +271,12 @@ rolling losses, ΔPE and ΔKE computed from the bond powers, to within a relativ
 `;
 }
 
-const text = report();
+// The road section is npm run calibrate's (a fit that takes a while): kept as the file has it.
+const path = fileURLToPath(new URL('../../docs/validation.md', import.meta.url));
+const road = existsSync(path) ? roadSectionOf(readFileSync(path, 'utf8')) : '';
+const text = road ? withRoadSection(report(), road) : report();
 if (process.argv.includes('--stdout')) process.stdout.write(text);
 else {
-  const path = fileURLToPath(new URL('../../docs/validation.md', import.meta.url));
   writeFileSync(path, text);
   console.log(`wrote ${path}`);
 }

@@ -1,0 +1,19 @@
+/**
+ * npm run calibrate — fits the prototype preset to road test 1, predicts road tests 2 and 3 and measures
+ * regeneration (src/sim/calibration), then writes docs/calibration.json, the road section of
+ * docs/validation.md and src/sim/calibratedPrototype.ts. Deterministic: a rerun writes the same bytes.
+ */
+import { readFileSync, writeFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
+import { calibrate } from '../sim/calibration/calibrate.ts';
+import { calibratedPrototypeSource, roadSection, withRoadSection } from '../sim/calibration/report.ts';
+import { loadEbikeNode } from '../sim/node/loadWasm.ts';
+
+const path = (rel: string) => fileURLToPath(new URL(`../../${rel}`, import.meta.url));
+
+const result = calibrate(loadEbikeNode(), (line) => console.log(line));
+writeFileSync(path('docs/calibration.json'), `${JSON.stringify(result, null, 2)}\n`);
+const report = path('docs/validation.md');
+writeFileSync(report, withRoadSection(readFileSync(report, 'utf8'), roadSection(result)));
+writeFileSync(path('src/sim/calibratedPrototype.ts'), calibratedPrototypeSource(result));
+console.log('wrote docs/calibration.json, the road section of docs/validation.md, src/sim/calibratedPrototype.ts');

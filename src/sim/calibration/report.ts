@@ -1,0 +1,182 @@
+/**
+ * The road section of docs/validation.md, written from docs/calibration.json alone (so a test can check that
+ * the committed section is the committed fit's), and the generated src/sim/calibratedPrototype.ts.
+ * validate.ts keeps the section, between the markers, as it is.
+ */
+import type { CalibrationJson, PredictedTest } from './calibrate.ts';
+
+export const ROAD_BEGIN = '<!-- road-calibration:begin (written by npm run calibrate; npm run validate keeps it) -->';
+export const ROAD_END = '<!-- road-calibration:end -->';
+
+const f = (x: number, digits = 3): string => {
+  if (!Number.isFinite(x)) return String(x);
+  const a = Math.abs(x);
+  if (a !== 0 && (a < 1e-3 || a >= 1e5)) return x.toExponential(2);
+  return x.toFixed(digits).replace(/\.?0+$/, '') || '0';
+};
+/** A value with its σ, both to the σ's second significant digit. */
+const pm = (v: number, s: number): string => {
+  if (!(s > 0)) return f(v, 4);
+  const d = Math.max(0, 1 - Math.floor(Math.log10(s)));
+  return `${v.toFixed(d)} ± ${s.toFixed(d)}`;
+};
+
+function predictionTable(t: PredictedTest): string {
+  const variantIds = t.variant_outcomes.map((v) => v.id);
+  const head = `| quantity | measured | predicted ± σ (fit) | diff | ${variantIds.map((v) => `variant ${v}`).join(' | ')} |\n|---|---|---|---|${variantIds.map(() => '---|').join('')}`;
+  const rows = t.predictions.map(
+    (p) =>
+      `| ${p.quantity} | ${f(p.measured)} | ${pm(p.predicted, p.sigma_fit)} | ${f((100 * (p.predicted - p.measured)) / p.measured, 1)} % | ${p.variants.map((v) => f(v.value, 2)).join(' | ')} |`,
+  );
+  return [head, ...rows].join('\n');
+}
+
+export function roadSection(c: CalibrationJson): string {
+  const [t2, t3] = c.predictions;
+  const b = c.before_fit;
+  const a = c.after_fit;
+  const paramRows = c.parameters.map(
+    (p) =>
+      `| \`${p.name}\` (${p.unit}) | ${f(p.initial, 4)} | **${f(p.fitted, 4)}** | ${f(p.sigma_fit, 4)} | ${f(p.sigma_route, 4)} | ${Object.entries(p.route_by_category).map(([k, v]) => `${k} ${f(v, 4)}`).join(', ')} | **${pm(p.fitted, p.sigma_total)}** |`,
+  );
+  const resRows = c.residuals.map((r) => `| ${r.name} | ${f(r.measured)} | ${f(r.sigma)} | ${f(r.model, 3)} | ${f(r.weighted, 3)} |`);
+  const varRows = c.variants.map((v) => `| ${v.id} | ${v.description} | ${v.values.map((x) => f(x, 4)).join(' | ')} | ${f(v.objective, 3)} |`);
+  const corr = c.correlation.map((row, i) => `| \`${c.parameters[i].name}\` | ${row.map((x) => f(x, 3)).join(' | ')} |`);
+  const regenRows = c.regeneration.map(
+    (r) => `| ${r.route} | ${r.behaviour} | ${f(r.battery_mi, 2)} (${r.battery_stop_reason}) | ${f(r.regen_mi, 2)} (${r.regen_stop_reason}) | **${f(r.change_pct, 1)} %** | ${f(r.regen_wh, 1)} |`,
+  );
+  const s3 = t3.outcome;
+  return `${ROAD_BEGIN}
+## Road model: calibration on road test 1, predictions of road tests 2 and 3
+
+Written by \`npm run calibrate\` (numbers in \`docs/calibration.json\`; the fitted values are the prototype preset's,
+in \`src/sim/calibratedPrototype.ts\`). Every route here is a **reconstruction** from the figures the thesis states
+(\`public/routes/reconstructed-test-drive-{1,2,3}.json\`, whose notes say what is stated and what is chosen), ridden
+by the road model (\`model_variant\` 2) in wasm under Node with the adaptive integrator.
+
+### The fit
+
+Fitted by weighted least squares (ml-levenberg-marquardt 5.1.0, central-difference Jacobian, deterministic) to road
+test 1 (§7.2.1, Table 7.1): battery only, no pedalling, from full (51.5 V) until the controller's 43.6 V
+low-voltage signal, on the reconstructed route with its ${c.test1_facts.stops} reconstructed stop signs, standing
+${f(c.test1_facts.dwell_s, 1)} s at each (the ${f(c.test1_facts.stood_still_s / 60, 2)} min that 78 min − 12 mi / 10.1 mph leaves,
+over the stop count). Observables and their weights (σ; residual = (model − measured)/σ):
+
+| observable | measured | σ | why this σ |
+|---|---|---|---|
+| distance to the cut-off (mi) | ${c.observables.distance_mi.value} | ${c.observables.distance_mi.sigma} | ${c.observables.distance_mi.sigma_reason} |
+| moving average speed (mph) | ${c.observables.moving_avg_mph.value} | ${c.observables.moving_avg_mph.sigma} | ${c.observables.moving_avg_mph.sigma_reason} |
+| maximum speed (mph) | ${c.observables.max_mph.value} | ${c.observables.max_mph.sigma} | ${c.observables.max_mph.sigma_reason} |
+
+The duration (78 min) is not a fourth residual: with the dwell taken from it, it repeats the distance and the
+average. Fitted parameters, and why these:
+
+${c.parameters.map((p) => `- \`${p.name}\`: ${p.why}.`).join('\n')}
+
+Before the fit (the prototype preset at the settings table's defaults): ${f(b.distance_mi, 2)} mi to the cut-off
+(stop: ${b.stop_reason}), ${f(b.moving_avg_mph, 2)} mph moving average, ${f(b.max_mph, 2)} mph maximum.
+
+| parameter | start | fitted | σ fit | σ route | largest shift per reconstruction choice | fitted ± σ total |
+|---|---|---|---|---|---|---|
+${paramRows.join('\n')}
+
+σ fit is the measurement σ carried through the Jacobian ((JᵀJ)⁻¹ of the weighted residuals; as many residuals as
+parameters, so nothing is left to rescale it by). σ route is what the reconstruction contributes: the fit is
+repeated on each perturbed reconstruction below, the largest shift within each kind of choice is taken, and the
+kinds are added in quadrature; σ total = √(σ fit² + σ route²). Σr² = ${f(c.objective, 4)} after
+${c.iterations} iterations (${c.evaluations} rides).
+
+Residuals at the fit:
+
+| observable | measured | σ | model | (model − measured)/σ |
+|---|---|---|---|---|
+${resRows.join('\n')}
+
+At the fit the ride lasts ${f(a.duration_min, 1)} min (measured 78 min) and ends at ${f(a.final_voltage_v, 2)} V
+(stop: ${a.stop_reason}); the battery gave ${f(a.battery_out_wh, 1)} Wh; the motor's winding peaked at ${f(a.max_motor_temp_c, 1)} °C.
+
+Correlation of the fitted parameters:
+
+| | ${c.parameters.map((p) => `\`${p.name}\``).join(' | ')} |
+|---|${c.parameters.map(() => '---|').join('')}
+${corr.join('\n')}
+
+Refits on perturbed reconstructions (start: the nominal fit):
+
+| variant | what changes | ${c.parameters.map((p) => `\`${p.name}\``).join(' | ')} | Σr² |
+|---|---|${c.parameters.map(() => '---|').join('')}---|
+${varRows.join('\n')}
+
+### Predictions, without refitting
+
+**Road test 2** (§7.2.2, Table 7.2) on \`${t2.route}\`: the calibrated prototype in regeneration mode, braking
+(regeneration first) at each stop sign and to the assumed descent limit, from full charge, to the route's end.
+
+${predictionTable(t2)}
+
+Variants: ${t2.variant_outcomes.map((v) => `\`${v.id}\`: ${v.description}`).join('; ')}. The measured 2 h 18 min includes
+${f(138 - (14.19 / 8.2) * 60, 1)} min not moving (138 min − 14.19 mi / 8.2 mph), far more than stop signs explain; the
+prediction stands the test-1 dwell at each of the ${t2.outcome.stops_made} stops made, so its duration is expected short.
+Regeneration returned ${f(t2.outcome.regen_energy_wh, 1)} Wh of the ${f(t2.outcome.battery_out_wh, 1)} Wh drawn.
+
+**Road test 3** (§7.2.3) on \`${t3.route}\`: charging mode, pedalling only, from the state of charge whose
+open-circuit voltage is 36.5 V (${f(s3.start_soc, 3)}).
+
+${predictionTable(t3)}
+
+The end voltage is the terminal voltage at the route's end, while charging (open-circuit ${f(s3.final_ocv_v, 2)} V);
+state of charge ${f(s3.start_soc, 3)} → ${f(s3.final_soc, 3)}; ${f(s3.battery_in_wh, 1)} Wh went into the pack from
+${f(s3.rider_work_wh, 1)} Wh of pedalling. The thesis's 36.5 V → 50 V is a voltage read while or just after charging;
+lead-acid's surface charge makes it read far above the open-circuit voltage of the charge actually stored.
+
+### Regeneration, measured fairly
+
+The calibrated prototype from full charge to the 43.6 V cut-off (the road going on flat past the route's end),
+no pedalling; battery mode and regeneration mode with the same rider and the same braking, so the only difference is
+where the braking energy goes (friction, or the passive rectifier–boost chain into the pack):
+
+| route | rider | range, battery mode (mi) | range, regeneration (mi) | change | regenerated (Wh) |
+|---|---|---|---|---|---|
+${regenRows.join('\n')}
+
+The thesis claims regeneration adds "as much as 10 %" and Table 5.3 gives 15 → 17 mi (+13 %) on scenario 2. With the
+passive chain no charge flows while the rectified generator voltage is below the boost converter's 10 V minimum
+input (tests/regenStudy.test.ts).
+
+### Assumptions
+
+| what | value | why |
+|---|---|---|
+${c.assumptions.map((x) => `| ${x.what} | ${x.value} | ${x.why} |`).join('\n')}
+${ROAD_END}
+`;
+}
+
+/** Replaces the road section of a report (or appends it) and returns the new text. */
+export function withRoadSection(report: string, section: string): string {
+  const i = report.indexOf(ROAD_BEGIN);
+  const j = report.indexOf(ROAD_END);
+  if (i >= 0 && j > i) return report.slice(0, i) + section + report.slice(j + ROAD_END.length + 1);
+  return `${report.replace(/\n*$/, '\n')}\n${section}`;
+}
+
+/** The road section of a report, verbatim, or '' when it has none. */
+export function roadSectionOf(report: string): string {
+  const i = report.indexOf(ROAD_BEGIN);
+  const j = report.indexOf(ROAD_END);
+  return i >= 0 && j > i ? report.slice(i, j + ROAD_END.length + 1) : '';
+}
+
+export function calibratedPrototypeSource(c: CalibrationJson): string {
+  const lines = c.parameters.map((p) => `  ${p.name}: ${p.fitted}, // ± ${p.sigma_total.toPrecision(2)} ${p.unit}`);
+  return `/**
+ * The prototype preset's fitted values (road test 1). Generated by \`npm run calibrate\` from
+ * docs/calibration.json; do not edit by hand (docs/validation.md has the fit and its uncertainty).
+ */
+import type { Settings } from './plant.ts';
+
+export const CALIBRATED_PROTOTYPE: Settings = {
+${lines.join('\n')}
+};
+`;
+}
