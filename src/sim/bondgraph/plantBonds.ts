@@ -13,6 +13,7 @@ import { OUTPUTS } from '../plantLayout.generated.ts';
 import { outputId, type OutputName } from '../plant.ts';
 import { assignCausality } from './causality.ts';
 import { deriveStateSpace, type StateSpace } from './derive.ts';
+import type { ElementLedger } from './ledger.ts';
 import type { BondGraph } from './types.ts';
 
 /** Bond numbers k whose effort e_k and flow f_k the plant outputs. */
@@ -51,6 +52,8 @@ export type LiveMapping =
       source?: BondSource;
       /** The energy domain of bond k, for units; without it, PLANT_BOND_DOMAIN. */
       domainOf?: (k: number) => Domain | undefined;
+      /** Ledger entry by bond number; without it, the thesis plant's (ledger.ts). */
+      ledger?: Readonly<Record<number, ElementLedger>>;
     }
   | { live: false; reason: string };
 

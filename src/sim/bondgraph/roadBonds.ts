@@ -19,6 +19,9 @@
 import { outputId, type OutputName } from '../plant.ts';
 import type { Domain } from './plantBonds.ts';
 import { packR0_ohm, packR1_ohm, roadMass_kg, type RoadSettings } from './roadGraph.ts';
+import { LEDGER_BY_ROAD_BOND } from './roadLedger.ts';
+import type { BondGraph } from './types.ts';
+import type { LiveTarget } from './viewAnalysis.ts';
 
 export interface EffortFlow {
   effort: number;
@@ -30,8 +33,6 @@ export function roadBondDomain(k: number): Domain {
   return k <= 17 ? 'electrical' : k <= 27 ? 'rotation' : 'translation';
 }
 
-const sgn = (x: number) => (x > 0 ? 1 : x < 0 ? -1 : 0);
-
 /**
  * Efforts and flows by bond number, for every bond the road graph can have; the view picks the
  * ones its graph has. `outputs` is a plant output vector (OUTPUTS order).
@@ -40,6 +41,8 @@ export function roadBondValues(outputs: ArrayLike<number>, s: RoadSettings): Map
   const o = (k: OutputName) => outputs[outputId(k)];
   const v = o('speed_mps');
   const w = o('wheel_omega_radps');
+  // The plant's direction of motion (+1 also while walking, 0 at rest): frictions act against it.
+  const motion = o('motion');
   const a = o('accel_mps2');
   const r = s.wheel_radius_m;
   const m = roadMass_kg(s);
@@ -58,25 +61,31 @@ export function roadBondValues(outputs: ArrayLike<number>, s: RoadSettings): Map
   const Im = o('motor_current_a');
   const Ke = s.motor_ke_vs_per_rad;
   const E = Ke * w;
-  const Rt = s.motor_r_ohm * (1 + s.motor_temp_coeff_per_k * (o('motor_temp_c') - 20));
+  // Copper's resistance never falls below 5 % of R20, however cold (road_motor.h).
+  const Rt = s.motor_r_ohm * Math.max(1 + s.motor_temp_coeff_per_k * (o('motor_temp_c') - 20), 0.05);
   const Vm = E + Rt * Im;
-  const Tnl = s.motor_loss_const_nm * sgn(w) + s.motor_loss_visc_nms * w;
+  const Tnl = motion * (s.motor_loss_const_nm + s.motor_loss_visc_nms * Math.abs(w));
   const Tshaft = o('motor_torque_nm');
-  const d = o('controller_duty');
 
-  // Which path the motor current takes.
+  // Which path the motor current takes: the chain conducts only in the regeneration and
+  // pedal-charging modes (drive_mode 1, 2); otherwise a generating current is the controller's.
   const chain = s.regen_chain_on >= 0.5;
-  const viaChain = chain && Im < 0;
+  const mode = o('drive_mode');
+  const viaChain = chain && Im < 0 && (mode === 1 || mode === 2);
   const Icm = viaChain ? 0 : Im;
   const Ich = viaChain ? -Im : 0;
   const Vrect = o('rectifier_v');
   const etaB = s.boost_efficiency;
   const Iout = V !== 0 ? (etaB * Vrect * Ich) / V : 0;
+  // The road model reports a duty while motoring; regenerating through the controller it has
+  // none, and the MTF's ratio is then the motor's terminal voltage over the bus voltage.
+  const duty = o('controller_duty');
+  const d = Icm < 0 && V !== 0 ? Vm / V : duty;
 
   // Rider.
   const wc = (o('pedal_rpm') * Math.PI) / 30;
-  const riderP = o('rider_power_w');
-  const Tc = wc !== 0 ? riderP / wc : 0;
+  // The road model puts the crank torque on the thesis's pedal bond e1 (it is e1's meaning there).
+  const Tc = o('e1');
   const etaD = s.drivetrain_efficiency;
   const gear = o('gear_ratio');
   const Twheel_rider = (etaD * Tc) / gear;
@@ -84,10 +93,10 @@ export function roadBondValues(outputs: ArrayLike<number>, s: RoadSettings): Map
   // The bike.
   const Fdrag = o('drag_force_n');
   const vAir = o('air_speed_mps');
-  const Froll = o('crr_now') * m * g * Math.cos(theta) * sgn(v);
+  const Froll = motion * o('crr_now') * m * g * Math.cos(theta);
   const Fgrade = m * g * Math.sin(theta);
   const Fbrake = o('brake_force_n');
-  const Tbear = (s.tfr_nm + s.tff_nm) * sgn(w);
+  const Tbear = motion * (s.tfr_nm + s.tff_nm);
   const Fi = m * a;
   const Tiw = (J * a) / r;
   // The wheel's drive torque: what reaches the wheel from motor and rider, less bearings and
@@ -144,4 +153,15 @@ export function roadBondValues(outputs: ArrayLike<number>, s: RoadSettings): Map
 }
 
 /** rider_state while the rider walks beside the bike (native/road.c's rider states). */
-export const RIDER_STATE_WALKING = 4;
+export const RIDER_STATE_WALKING = 1;
+
+/** The road graph as the running plant, for the view's live mapping (viewAnalysis.ts). */
+export function roadLiveTarget(graph: BondGraph, settings: RoadSettings): LiveTarget {
+  return {
+    graph,
+    known: graph.bonds.map((b) => b.number),
+    source: (outputs) => roadBondValues(outputs, settings),
+    domainOf: roadBondDomain,
+    ledger: LEDGER_BY_ROAD_BOND,
+  };
+}

@@ -8,13 +8,16 @@
  *
  * battery out and in are the cells' energy at the open-circuit voltage, so the losses in R0 and
  * the RC pair are a sink of their own. Each entry goes to the side where it is positive; the bars
- * are equally high to the plant's energy_balance_rel_error. Regenerated energy (what the passive
+ * are equally high to the plant's energy_balance_rel_error once the energy the RC pair's capacitor
+ * holds, ½·C1·v_rc² (the plant's battery_internal_loss_j is the pair's dissipation only, and v_rc
+ * is 0 at reset), is a sink too; that part needs the ride's settings for C1. Regenerated energy (what the passive
  * chain or the controller's regeneration delivered to the battery) is part of battery in; it is
  * shown beside the balance, not in it, so nothing is counted twice.
  */
 import type { OutputName } from '../plant.ts';
 import { outputId } from '../plant.ts';
 import type { ElementLedger, LedgerBars, LedgerPart } from './ledger.ts';
+import { packR1_ohm, type RoadSettings } from './roadGraph.ts';
 
 const SINKS: readonly [OutputName | OutputName[], string, string][] = [
   ['drag_loss_j', 'drag_loss_j', 'air drag'],
@@ -35,7 +38,14 @@ export interface RoadLedgerBars extends LedgerBars {
   regenerated_j: number;
 }
 
-export function roadLedgerBars(outputs: ArrayLike<number>): RoadLedgerBars {
+/** Energy in the RC pair's capacitor, ½·C1·v_rc², J (0 without the pair). */
+export function rcStored_j(outputs: ArrayLike<number>, s: RoadSettings): number {
+  const r1 = packR1_ohm(s);
+  const vrc = outputs[outputId('battery_rc_v')];
+  return r1 > 0 ? (0.5 * (s.battery_rc_tau_s / r1) * vrc * vrc) : 0;
+}
+
+export function roadLedgerBars(outputs: ArrayLike<number>, settings?: RoadSettings): RoadLedgerBars {
   const v = (k: OutputName) => outputs[outputId(k)];
   const dPE = v('potential_change_j');
   const dKE = v('kinetic_change_j');
@@ -48,6 +58,7 @@ export function roadLedgerBars(outputs: ArrayLike<number>): RoadLedgerBars {
   ];
   const sinks: LedgerPart[] = [
     ...SINKS.map(([k, key, label]) => ({ key, label, value_j: Array.isArray(k) ? k.reduce((s, x) => s + v(x), 0) : v(k) })),
+    ...(settings ? [{ key: 'battery_rc_stored_j', label: 'battery RC pair (energy held)', value_j: rcStored_j(outputs, settings) }] : []),
     { key: 'potential_gained_j', label: 'climbing (potential gained)', value_j: Math.max(0, dPE) },
     { key: 'kinetic_gained_j', label: 'speeding up (kinetic gained)', value_j: Math.max(0, dKE) },
     { key: 'battery_in_j', label: 'charged into the battery', value_j: v('battery_in_j') },

@@ -8,6 +8,7 @@ import { assignCausality, type Causality } from './causality.ts';
 import { deriveStateSpace, type StateSpace } from './derive.ts';
 import type { EditableDoc } from './editableGraph.ts';
 import { BondGraphError } from './errors.ts';
+import type { ElementLedger } from './ledger.ts';
 import { parseBondGraph } from './parse.ts';
 import { mapToPlant, type BondSource, type Domain, type LiveMapping } from './plantBonds.ts';
 import { parameterSymbols, type MathSymbol } from './symbols.ts';
@@ -41,6 +42,7 @@ export interface LiveTarget {
   known?: readonly number[];
   source?: BondSource;
   domainOf?: (k: number) => Domain | undefined;
+  ledger?: Readonly<Record<number, ElementLedger>>;
 }
 
 function mappingFor(graph: BondGraph, target: LiveTarget | BondGraph | string | undefined): LiveMapping {
@@ -48,7 +50,8 @@ function mappingFor(graph: BondGraph, target: LiveTarget | BondGraph | string | 
   if (typeof target === 'string') return { live: false, reason: target };
   const t: LiveTarget = 'elements' in target ? { graph: target } : target;
   const m = mapToPlant(graph, t.graph, t.known);
-  return m.live ? { ...m, ...(t.source ? { source: t.source } : {}), ...(t.domainOf ? { domainOf: t.domainOf } : {}) } : m;
+  if (!m.live) return m;
+  return { ...m, ...(t.source ? { source: t.source } : {}), ...(t.domainOf ? { domainOf: t.domainOf } : {}), ...(t.ledger ? { ledger: t.ledger } : {}) };
 }
 
 /** target: the running plant's graph, a LiveTarget, or the reason no graph is live. */

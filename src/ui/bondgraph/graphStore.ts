@@ -12,6 +12,10 @@ export const SHIPPED_GRAPHS = [
   { id: 'fig4-3', label: 'Figure 4.3: wheel on a slope' },
 ] as const;
 
+/** Built from the ride's settings (src/sim/bondgraph/roadGraph.ts), not fetched. */
+export const ROAD = 'road';
+export const ROAD_LABEL = 'Road model (elements on)';
+
 export const EDITED = 'edited';
 const KEY = 'ebike-bondgraph/1';
 
@@ -26,7 +30,7 @@ export async function fetchShipped(id: string): Promise<string> {
   return response.text();
 }
 
-const known = (id: unknown): id is string => typeof id === 'string' && SHIPPED_GRAPHS.some((g) => g.id === id);
+const known = (id: unknown): id is string => typeof id === 'string' && (id === ROAD || SHIPPED_GRAPHS.some((g) => g.id === id));
 
 export function loadStored(storage: Storage = localStorage): StoredGraphs {
   let raw: unknown;

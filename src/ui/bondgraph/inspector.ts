@@ -5,9 +5,10 @@
  * All text from the graph file (ids, labels) goes in through text nodes.
  */
 import { LEDGER_BY_PLANT_BOND, ledgerBars, ledgerValue } from '../../sim/bondgraph/ledger.ts';
+import { roadLedgerBars } from '../../sim/bondgraph/roadLedger.ts';
 import { elementLaw, generalLaw } from '../../sim/bondgraph/laws.ts';
 import { parameterUnit } from '../../sim/bondgraph/parameterUnits.ts';
-import { bondValues, DOMAIN_UNITS, PLANT_BOND_DOMAIN } from '../../sim/bondgraph/plantBonds.ts';
+import { DOMAIN_UNITS, liveBondValues, mappingDomain } from '../../sim/bondgraph/plantBonds.ts';
 import { TYPE_NAMES } from '../../sim/bondgraph/symbols.ts';
 import { REQUIRED_PARAMETER, type BondElement } from '../../sim/bondgraph/types.ts';
 import type { ViewAnalysis } from '../../sim/bondgraph/viewAnalysis.ts';
@@ -84,7 +85,7 @@ export class Inspector {
     const value = el.parameters[name];
     const g = this.view?.graph;
     const live = this.view?.mapping?.live;
-    const unit = g && live ? parameterUnit(g, el, (k) => PLANT_BOND_DOMAIN[k]) : undefined;
+    const unit = g && live ? parameterUnit(g, el, (k) => mappingDomain(this.view?.mapping, k)) : undefined;
     const symbol = this.view?.symbols.get(el.id);
     block.append(
       h(
@@ -134,7 +135,7 @@ export class Inspector {
       return;
     }
     const bonds = view.doc.bonds.filter((b) => b.from === el.id || b.to === el.id);
-    const ledger = bonds.length === 1 ? LEDGER_BY_PLANT_BOND[bonds[0].number] : undefined;
+    const ledger = bonds.length === 1 ? (mapping.ledger ?? LEDGER_BY_PLANT_BOND)[bonds[0].number] : undefined;
     const ledgerP = h('div', { 'data-testid': 'bg-inspector-ledger' });
     if (!ledger) {
       ledgerP.append(h('p', {}, el.type === '0' || el.type === '1' || el.type === 'TF' || el.type === 'MTF' || el.type === 'GY'
@@ -142,7 +143,7 @@ export class Inspector {
         : 'No ledger entry corresponds to this element.'));
     } else {
       ledgerP.append(h('p', {}, `Ledger: ${ledger.meaning}.`));
-      const totals = this.latest ? ledgerBars(this.latest) : undefined;
+      const totals = this.latest ? (mapping.ledger ? roadLedgerBars(this.latest) : ledgerBars(this.latest)) : undefined;
       for (const key of ledger.entries) {
         const v = this.latest ? ledgerValue(this.latest, key) : undefined;
         const share = v !== undefined && totals && totals.sources_j > 0 ? ` (${((100 * Math.abs(v)) / totals.sources_j).toFixed(1)} % of the energy supplied)` : '';
@@ -153,9 +154,9 @@ export class Inspector {
     }
     block.push(ledgerP);
     if (this.latest) {
-      const signs = new Map([...mapping.signs].filter(([k]) => bonds.some((b) => b.number === k)));
-      for (const v of bondValues(this.latest, signs)) {
-        const u = DOMAIN_UNITS[PLANT_BOND_DOMAIN[v.bond]];
+      for (const v of liveBondValues(mapping, this.latest, (k) => bonds.some((b) => b.number === k))) {
+        const d = mappingDomain(mapping, v.bond);
+        const u = d ? DOMAIN_UNITS[d] : { effort: '', flow: '' };
         block.push(h('p', { 'data-bond': v.bond }, `bond ${v.bond}: e = ${minus(fmt(v.effort, 4))} ${u.effort}, f = ${minus(fmt(v.flow, 4))} ${u.flow}, e·f = ${minus(fmt(v.power_w, 4))} W`));
       }
     }

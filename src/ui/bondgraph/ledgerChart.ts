@@ -2,11 +2,15 @@
  * Where the energy went: the plant's ledger as two stacked Plotly bars, sources (battery out,
  * pedal work, energy released by descending or slowing down) and sinks (Re loss, frictions,
  * rolling, climbing, speeding up, regenerated back into the battery). The bars agree in height
- * because the plant's ledger balances (src/sim/bondgraph/ledger.ts). Redrawn at most 4 times a
- * second during a ride.
+ * because the plant's ledger balances (src/sim/bondgraph/ledger.ts). On a road ride the bars are
+ * the road model's terms (roadLedger.ts: drag, brakes, drivetrain, motor copper and iron,
+ * controller, rectifier, converter, battery internal, rider and walking work), with the
+ * regenerated energy as a third bar beside the balance. Redrawn at most 4 times a second.
  */
 import Plotly from 'plotly.js-basic-dist-min';
 import { ledgerBars, type LedgerBars } from '../../sim/bondgraph/ledger.ts';
+import type { RoadSettings } from '../../sim/bondgraph/roadGraph.ts';
+import { roadLedgerBars } from '../../sim/bondgraph/roadLedger.ts';
 import { fmt, h } from './dom.ts';
 import { Throttle } from './throttle.ts';
 
@@ -24,14 +28,29 @@ const COLORS: Record<string, string> = {
   potential_gained_j: '#0891b2',
   kinetic_gained_j: '#84cc16',
   battery_in_j: '#15803d',
+  walking_work_j: '#db2777',
+  drag_loss_j: '#475569',
+  brake_loss_j: '#b91c1c',
+  bearing_loss_j: '#a16207',
+  drivetrain_loss_j: '#9333ea',
+  motor_copper_loss_j: '#ea580c',
+  motor_iron_loss_j: '#92400e',
+  controller_loss_j: '#be123c',
+  rectifier_loss_j: '#4d7c0f',
+  converter_loss_j: '#0f766e',
+  battery_internal_loss_j: '#1e3a8a',
+  battery_rc_stored_j: '#60a5fa',
+  regen_energy_j: '#16a34a',
 };
 const CATEGORIES = ['sources', 'sinks'];
+const ROAD_CATEGORIES = ['sources', 'sinks', 'regenerated'];
 
 export class LedgerChart {
   readonly el: HTMLElement;
   private readonly plot = h('div', { class: 'bg-ledger-plot', 'data-testid': 'bg-ledger-plot' });
   private readonly caption = h('p', { class: 'hint', 'data-testid': 'bg-ledger-caption' }, 'Waiting for the ride.');
   private latest: Float64Array | undefined;
+  private road: RoadSettings | undefined;
   private drawn = false;
   private readonly throttle = new Throttle(REDRAW_INTERVAL_MS, () => void this.draw());
 
@@ -44,18 +63,28 @@ export class LedgerChart {
     this.throttle.request();
   }
 
+  /** Which model's ledger the outputs are (the ride's model_variant, from its status). */
+  setRoad(road: RoadSettings | undefined): void {
+    if (road === undefined && this.road === undefined) return;
+    this.road = road;
+    this.el.dataset.model = road ? 'road' : 'thesis';
+    this.throttle.request();
+  }
+
   /** An empty chart before the first ride, so the panel's layout does not jump. */
   async init(): Promise<void> {
     if (!this.drawn) await this.draw();
   }
 
-  private traces(bars: LedgerBars | undefined): object[] {
+  private traces(bars: LedgerBars | undefined, regenerated_j: number | undefined): object[] {
     const parts = bars ? [...bars.sources.map((p) => ({ p, side: 0 })), ...bars.sinks.map((p) => ({ p, side: 1 }))] : [];
+    if (regenerated_j !== undefined) parts.push({ p: { key: 'regen_energy_j', label: 'regenerated (part of charged in)', value_j: regenerated_j }, side: 2 });
+    const x = regenerated_j !== undefined ? ROAD_CATEGORIES : CATEGORIES;
     return parts.map(({ p, side }) => ({
       type: 'bar',
       name: p.label,
-      x: CATEGORIES,
-      y: side === 0 ? [p.value_j / J_PER_WH, 0] : [0, p.value_j / J_PER_WH],
+      x,
+      y: x.map((_, i) => (i === side ? p.value_j / J_PER_WH : 0)),
       marker: { color: COLORS[p.key] ?? '#888' },
       meta: p.key,
       hovertemplate: `${p.label}: %{y:.3f} Wh<extra></extra>`,
@@ -63,7 +92,8 @@ export class LedgerChart {
   }
 
   private async draw(): Promise<void> {
-    const bars = this.latest ? ledgerBars(this.latest) : undefined;
+    const roadBars = this.latest && this.road ? roadLedgerBars(this.latest, this.road) : undefined;
+    const bars = roadBars ?? (this.latest ? ledgerBars(this.latest) : undefined);
     const layout = {
       barmode: 'stack',
       margin: { l: 56, r: 10, t: 10, b: 10 },
@@ -71,15 +101,17 @@ export class LedgerChart {
       xaxis: { type: 'category' },
       // Below the bars: the panel's column is narrow and eleven entries beside them squeeze the bars.
       legend: { orientation: 'h', y: -0.12, yanchor: 'top', traceorder: 'normal', font: { size: 11 } },
-      height: 460,
+      height: this.road ? 640 : 460,
     };
-    await Plotly.react(this.plot, this.traces(bars), layout, { displaylogo: false, responsive: true });
+    await Plotly.react(this.plot, this.traces(bars, roadBars?.regenerated_j), layout, { displaylogo: false, responsive: true });
     this.drawn = true;
     if (bars) {
       this.el.dataset.sourcesJ = String(bars.sources_j);
       this.el.dataset.sinksJ = String(bars.sinks_j);
+      this.el.dataset.parts = [...bars.sources, ...bars.sinks].map((p) => p.key).join(' ');
       const gap = Math.abs(bars.sources_j - bars.sinks_j) / Math.max(bars.sources_j, 1e-300);
-      this.caption.textContent = `Sources ${fmt(bars.sources_j / J_PER_WH, 4)} Wh, sinks ${fmt(bars.sinks_j / J_PER_WH, 4)} Wh (relative difference ${gap.toExponential(1)}).`;
+      const regen = roadBars ? ` Regenerated into the battery: ${fmt(roadBars.regenerated_j / J_PER_WH, 4)} Wh (part of “charged into the battery”, so outside the balance).` : '';
+      this.caption.textContent = `Sources ${fmt(bars.sources_j / J_PER_WH, 4)} Wh, sinks ${fmt(bars.sinks_j / J_PER_WH, 4)} Wh (relative difference ${gap.toExponential(1)}).${regen}`;
     }
   }
 }

@@ -5,7 +5,7 @@
  * power actually flows, so regeneration visibly turns the battery–motor bonds around. Values are
  * also data attributes (data-effort, data-flow, data-power-w, data-sign) and a table.
  */
-import { bondValues, DOMAIN_UNITS, PLANT_BOND_DOMAIN, type BondLive, type LiveMapping } from '../../sim/bondgraph/plantBonds.ts';
+import { DOMAIN_UNITS, liveBondValues, mappingDomain, type BondLive, type LiveMapping } from '../../sim/bondgraph/plantBonds.ts';
 import { outputId } from '../../sim/plant.ts';
 import { fmt, h, minus } from './dom.ts';
 import type { BondGraphSvg } from './svgView.ts';
@@ -66,7 +66,7 @@ export class LiveOverlay {
     this.frame = 0;
     const m = this.mapping;
     const live = m?.live && this.latest;
-    this.values = live ? bondValues(this.latest!, m.signs) : [];
+    this.values = live ? liveBondValues(m, this.latest!) : [];
     if (live) this.status.dataset.timeS = String(this.latest![outputId('time_s')]);
     const byBond = new Map(this.values.map((v) => [v.bond, v]));
     const full_w = Math.max(MIN_FULL_SCALE_W, ...this.values.map((v) => Math.abs(v.power_w)));
@@ -100,7 +100,10 @@ export class LiveOverlay {
   }
 
   private paintTable(): void {
-    const unit = (k: number) => DOMAIN_UNITS[PLANT_BOND_DOMAIN[k]];
+    const unit = (k: number) => {
+      const d = mappingDomain(this.mapping, k);
+      return d ? DOMAIN_UNITS[d] : undefined;
+    };
     const head = h('tr', {}, h('th', {}, 'bond'), h('th', {}, 'effort e'), h('th', {}, 'flow f'), h('th', {}, 'power e·f'));
     this.table.replaceChildren(
       h('caption', {}, this.values.length ? 'Live bond values' : this.mapping?.live ? 'Live bond values: waiting for the ride' : 'Live bond values: none (not the running plant)'),

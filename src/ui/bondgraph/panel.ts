@@ -7,12 +7,16 @@
 import { docFromGraph, docToJson, type EditableDoc } from '../../sim/bondgraph/editableGraph.ts';
 import { parseBondGraph } from '../../sim/bondgraph/parse.ts';
 import type { BondGraph } from '../../sim/bondgraph/types.ts';
-import { analyseForView, type ViewAnalysis } from '../../sim/bondgraph/viewAnalysis.ts';
-import { observeSnapshots } from '../snapshotBus.ts';
+import { roadLiveTarget } from '../../sim/bondgraph/roadBonds.ts';
+import { buildRoadGraph, roadSettings } from '../../sim/bondgraph/roadGraph.ts';
+import { analyseForView, type LiveTarget, type ViewAnalysis } from '../../sim/bondgraph/viewAnalysis.ts';
+import type { Settings } from '../../sim/plant.ts';
+import type { StatusEvent } from '../../sim/schedulerProtocol.ts';
+import { observeSnapshots, observeStatus } from '../snapshotBus.ts';
 import { h } from './dom.ts';
 import { GraphEditor } from './editor.ts';
 import { renderEquations } from './equationsView.ts';
-import { EDITED, fetchShipped, loadStored, saveStored, SHIPPED_GRAPHS, type StoredGraphs } from './graphStore.ts';
+import { EDITED, fetchShipped, loadStored, ROAD, ROAD_LABEL, saveStored, SHIPPED_GRAPHS, type StoredGraphs } from './graphStore.ts';
 import { Inspector } from './inspector.ts';
 import { LedgerChart } from './ledgerChart.ts';
 import { LiveOverlay } from './liveOverlay.ts';
@@ -82,9 +86,40 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
     }
   }).observe(section);
 
+  // Set once the graphs are loaded; a status that comes earlier is kept and applied then.
+  let ready = false;
+  let early: StatusEvent | undefined;
+  let ride: { settings: Settings; road: boolean } | undefined;
+  let roadGraph = buildRoadGraph();
+  let roadJson = docToJson(docFromGraph(roadGraph));
+
   function say(text: string, error = false): void {
     message.textContent = text;
     message.classList.toggle('error', error);
+  }
+
+  // The ride's model and settings: a road ride makes the road graph the live one (switching from
+  // the thesis plant's graphs, not from one the user is studying or editing), and a change of
+  // which elements are on redraws it.
+  observeStatus((status) => {
+    if (ready) onStatus(status);
+    else early = status;
+  });
+  function onStatus(status: StatusEvent): void {
+    const settings = status.settings as Settings;
+    const road = settings.model_variant === 2;
+    const changedModel = ride?.road !== road;
+    ride = { settings, road };
+    ledger.setRoad(road ? roadSettings(settings) : undefined);
+    roadGraph = buildRoadGraph(settings);
+    const json = docToJson(docFromGraph(roadGraph));
+    const changedGraph = json !== roadJson;
+    roadJson = json;
+    const key = current?.key;
+    if (changedModel && road && (key === 'fig4-15' || key === 'fig4-16')) showKey(ROAD);
+    else if (changedModel && !road && key === ROAD) showKey('fig4-15');
+    else if (key === ROAD && changedGraph) showKey(ROAD);
+    else if (changedModel && current) show(current.key, current.doc);
   }
 
   const shipped = new Map<string, BondGraph>();
@@ -94,21 +129,34 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
     say(`The bond graphs could not be loaded: ${(e as Error).message}`, true);
     return;
   }
-  // The running plant is figure 4.15 with fig4-15.json's bond directions (docs/model.md).
+  // The thesis plant is figure 4.15 with fig4-15.json's bond directions (docs/model.md); the
+  // road model's graph is built from the ride's settings, which its status reports.
   const plant = shipped.get('fig4-15');
   let stored: StoredGraphs = loadStored();
   let current: { key: string; doc: EditableDoc } | undefined;
 
+  const basedOn = (key: string) => (key === EDITED ? (stored.edited?.basedOn ?? 'fig4-15') : key);
+
+  /** What a graph is live against: the ride's model decides which graph is the running plant. */
+  function targetFor(key: string): LiveTarget | BondGraph | string | undefined {
+    if (basedOn(key) === ROAD) {
+      if (ride && !ride.road) return 'the ride uses a thesis model; the road graph is live on a ride with the road model';
+      return roadLiveTarget(roadGraph, roadSettings(ride?.settings));
+    }
+    if (ride?.road) return `the ride uses the road model; choose “${ROAD_LABEL}” for its live graph`;
+    return plant;
+  }
+
   function fillSelect(): void {
-    select.replaceChildren(...SHIPPED_GRAPHS.map((g) => h('option', { value: g.id }, g.label)));
+    select.replaceChildren(...SHIPPED_GRAPHS.map((g) => h('option', { value: g.id }, g.label)), h('option', { value: ROAD }, ROAD_LABEL));
     if (stored.edited) select.append(h('option', { value: EDITED }, `Edited: ${stored.edited.doc.name}`));
     select.value = current?.key ?? stored.selected;
   }
 
   function show(key: string, doc: EditableDoc): void {
     current = { key, doc };
-    const fileName = key === EDITED ? `${stored.edited?.basedOn ?? 'graph'} (edited)` : `${key}.json`;
-    view = analyseForView(doc, fileName, plant);
+    const fileName = key === EDITED ? `${stored.edited?.basedOn ?? 'graph'} (edited)` : key === ROAD ? roadGraph.fileName : `${key}.json`;
+    view = analyseForView(doc, fileName, targetFor(key));
     const strokes = view.causality ? new Map(view.causality.bonds.map((b) => [b.number, b.strokeAt])) : undefined;
     svg.render(doc, strokes, doc.name);
     walkthrough.load(view.steps);
@@ -124,7 +172,8 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
   }
 
   function showKey(key: string): void {
-    const doc = key === EDITED && stored.edited ? stored.edited.doc : docFromGraph(shipped.get(key) ?? shipped.get('fig4-15')!);
+    const doc =
+      key === EDITED && stored.edited ? stored.edited.doc : docFromGraph(key === ROAD ? roadGraph : (shipped.get(key) ?? shipped.get('fig4-15')!));
     stored = { ...stored, selected: key === EDITED && !stored.edited ? 'fig4-15' : key };
     saveStored(stored);
     show(stored.selected, doc);
@@ -170,4 +219,6 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
   select.addEventListener('change', () => showKey(select.value));
   fillSelect();
   showKey(stored.selected);
+  ready = true;
+  if (early) onStatus(early);
 }
