@@ -59,10 +59,20 @@ static inline double det_pow_m1_5(double x) {
 
 
 /* ---- exp and log, for the road model (air density with altitude, Peukert's law) ----
- * Range reduction by powers of two uses frexp/ldexp, which are exact (no rounding) on
- * every IEEE 754 target; the rest is + − × ÷. Accurate to a few ulp (tests/native/test_road.c
- * compares them with libm). */
+ * Range reduction by powers of two reads and writes the exponent bits (exact, and no libm
+ * call); the rest is + − × ÷. Accurate to a few ulp (tests/native/test_road.c compares them
+ * with libm). */
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+/* 2^k for −1022 ≤ k ≤ 1023, exactly. */
+static inline double det_pow2i(int k) {
+  const uint64_t bits = (uint64_t)(k + 1023) << 52;
+  double d;
+  memcpy(&d, &bits, sizeof d);
+  return d;
+}
 
 /* e^x. Below −708 the result is a subnormal or 0 and above 709 it overflows: both clamp. */
 static inline double det_exp(double x) {
@@ -88,7 +98,9 @@ static inline double det_exp(double x) {
   s = s * r + 0.5;
   s = s * r + 1.0;
   s = s * r + 1.0;
-  return ldexp(s, (int)kf);
+  /* 2^k in two factors: k reaches −1022 − 1 near the bottom of the range. */
+  const int k = (int)kf;
+  return k >= -1021 ? s * det_pow2i(k) : s * det_pow2i(k + 60) * det_pow2i(-60);
 }
 
 /* ln x for x > 0 (x ≤ 0 gives −708, so exp(log) stays finite; NaN passes through). */
@@ -97,8 +109,18 @@ static inline double det_log(double x) {
   if (!(x > 0.0)) return -708.0;
   if (x > 1.79e308) x = 1.79e308;
   static const double LN2_HI = 6.93147180369123816490e-01, LN2_LO = 1.90821492927058770002e-10;
-  int e;
-  double m = frexp(x, &e); /* x = m·2^e, m in [0.5, 1) */
+  double scale = 0.0;
+  if (x < 2.2250738585072014e-308) { /* subnormal: make it normal first */
+    x *= 18014398509481984.0; /* 2^54 */
+    scale = -54.0;
+  }
+  uint64_t bits;
+  memcpy(&bits, &x, sizeof bits);
+  int e = (int)((bits >> 52) & 0x7ff) - 1022; /* x = m·2^e, m in [0.5, 1) */
+  bits = (bits & 0x800fffffffffffffULL) | 0x3fe0000000000000ULL;
+  double m;
+  memcpy(&m, &bits, sizeof m);
+  e += (int)scale;
   if (m < 0.70710678118654752440) {
     m *= 2.0;
     e -= 1;

@@ -1,63 +1,1313 @@
 /*
- * road.c — the road model (model_variant 2). STUB: every entry point exists so plant.c
- * can link; the physics arrives in the following commits (road_*.c per element).
+ * road.c — the road model (model_variant 2): a bike on a real road, as a hybrid ODE.
+ *
+ * Continuous states x[] (SI):
+ *   V    speed along the road, m/s (≥ 0 unless allow_rollback)    m_eff·v̇ = ΣF (below)
+ *   X    distance, m                                                ẋ = v
+ *   H    elevation gained, m                                        ḣ = v·sinθ(x)
+ *   SOC  state of charge, 1                                         road_battery.h
+ *   VRC  the battery's RC-pair voltage, V                           road_battery.h
+ *   TW   motor winding temperature, °C                              road_motor.h
+ *   and the energy ledger's quadratures, J (and ∫I_b dt, C), which ride along uncontrolled.
+ *
+ *   m_eff·v̇ = F_motor + F_rider − F_drag − F_roll − F_bearing − F_iron − F_grade − F_regen − F_brake
+ * with the elements' forces from road_vehicle.h, road_motor.h, road_controller.h,
+ * road_regen_chain.h, road_battery.h and road_rider.h.
+ *
+ * Discrete modes, locked during a step and switched only at located events (hybrid.h):
+ * the rider's state (riding, walking, standing at a stop sign, held), the braking plan
+ * (none, to a stop sign, to the speed limit), the direction of motion, the surface segment,
+ * the next stop sign, the regeneration chain conducting or not, and the battery empty or
+ * full. Controller current limits, the rider's torque and power bounds, cadence shifting,
+ * target-speed easing and the brake split (regeneration first, then friction) are
+ * continuous min/max in the right-hand side, left to step-size control. The grade's kinks
+ * (a row every ~10 m) are continuous and get no event; its steps do. docs/model.md lists
+ * every rule and which kind it is.
+ *
+ * Pure C, no I/O, no mutable globals; det_* maths only, so native and wasm agree bit for bit.
  */
 #include "road.h"
+#include "grade.h"
+#include "hybrid.h"
 #include "plant.h"
+#include "road_battery.h"
+#include "road_controller.h"
+#include "road_motor.h"
+#include "road_regen_chain.h"
+#include "road_rider.h"
+#include "road_vehicle.h"
 
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <stdio.h>
+
+enum { XV, XX, XH, XSOC, XVRC, XTW, NXC };
+enum {
+  LBOUT = NXC, LBIN, LPED, LWALK, LDRAG, LROLL, LFR, LFF, LIRON, LCU, LCTRL, LRECT, LCONV, LBINT, LBRAKE, LDT, LPE,
+  LQ, LREGEN, NX
+};
+enum { G_VLOW, G_VHIGH, G_XMAX, G_TMAX, G_SURF, G_GSTEP, G_STOP, G_LIMIT, G_WALK, G_CHAIN, G_MOTION, G_EMPTY, G_FULL, NG };
+enum { RS_RIDE = 0, RS_WALK = 1, RS_STAND = 2, RS_HELD = 3 };
+enum { BR_NONE = 0, BR_STOP = 1, BR_LIMIT = 2 };
+
+#define MAX_EVENTS_PER_STEP 64
+#define MAX_STEPS_PER_CALL 2000000L
+#define MAX_SUBSTEPS 10000
+#define TWO_PI 6.283185307179586
+#define EMPTY_RESUME_SOC 0.01 /* a pack cut off empty serves again once recharged to 1 % */
+#define FULL_RESUME_SOC 0.995 /* a full pack takes charge again once below 99.5 % */
+#define STOP_OVERRUN_M 0.05   /* past a stop sign by this much, the bike has arrived */
+
+typedef struct {
+  int rstate, brake, motion;
+  int surf;      /* surface segment (dist_table_segment), −1 before the table */
+  int stop_k;    /* the next stop sign */
+  int chain;     /* the regeneration chain conducts */
+  int empty, full;
+  double t_go;   /* standing: the dwell ends */
+  double a_brake; /* braking to a stop sign: the planned deceleration, m/s² */
+  double crr;    /* rolling coefficient of the locked surface segment */
+  double surf_next_x, surf_prev_x, step_next_x;
+} road_modes;
+
+typedef struct {
+  rv_params veh;
+  rm_params mot;
+  rc_params ctl;
+  rg_params chn;
+  rb_params bat;
+  rr_params rid;
+  int drive_mode, chain_on, ctrl_regen;
+  double throttle, pas_per_unit; /* pas_level·pas_assist_per_level */
+  double tau_fast_s;             /* the fastest time constant, for fixed-step sub-steps */
+} road_derived;
+
+/* One evaluation of every element at a state. */
+typedef struct {
+  double v, omega, theta, sin_t, cos_t, rho, v_air;
+  double f_drag, f_roll, f_rear, f_front, t_loss, f_iron, f_grade, resist;
+  double ocv, ve, rw, e, gear, w_c, tau_c, p_crank, f_rider;
+  double i_m, i_b, v_bus, v_m, i_in, v_rect, i_chg, duty;
+  double f_motor, f_chain, f_regen, f_brake, accel;
+  double p_cu, p_iron, p_ctrl, p_rect, p_conv, p_bint, p_chem, p_walk, p_regen;
+  int limited;
+} road_eval;
 
 struct road {
   const double *set;
-  double out[PLANT_NOUTPUTS];
+  road_derived d;
+  road_modes m;
+  hy_state y;
   int status;
-  char err[160];
+  double x0[NX];
+  double ke0, ec0; /* kinetic and RC-capacitor energy the ledger counts from, J */
+  dist_table grade, heading, wind, surface;
+  double *gslope; /* the grade table's segment slopes, rad/m (0 across a step) */
+  int hint_grade, hint_wind;
+  double *gsteps; /* grade steps (repeated x), ascending */
+  int ngsteps;
+  double *stops;
+  int nstops;
+  long rhs_evals, events;
+  double stops_made, walk_time, walk_dist, walk_count;
+  double max_speed, min_speed, max_rpm, min_voltage, max_temp;
+  double *series;
+  int srows, scap, sclosed;
+  double sinterval, snext, snext_k;
+  double out[PLANT_NOUTPUTS];
+  char err[200];
 };
 
-static const char *k_not_built = "road model not built yet";
+/* ---- derived constants ------------------------------------------------------------ */
+
+static void derive(road *r) {
+  const double *s = r->set;
+  road_derived *d = &r->d;
+  rv_derive(&d->veh, s);
+  rm_derive(&d->mot, s);
+  rc_derive(&d->ctl, s);
+  rg_derive(&d->chn, s);
+  rb_derive(&d->bat, s);
+  rr_derive(&d->rid, s);
+  d->drive_mode = (int)s[PLANT_S_MODE];
+  d->chain_on = s[PLANT_S_CHAIN_ON] != 0.0;
+  d->ctrl_regen = s[PLANT_S_CTRL_REGEN_ON] != 0.0;
+  d->throttle = s[PLANT_S_THROTTLE];
+  d->pas_per_unit = s[PLANT_S_PAS_LEVEL] * s[PLANT_S_PAS_GAIN];
+  /* Fastest dynamics an explicit fixed step must resolve: the RC pair, the winding's
+   * thermal time, the motor's back-EMF damping of the bike m_eff·r²·R/Ke², the speed-limit
+   * tracking rate and the target-speed band (N per m/s of the drive it scales). */
+  double tf = s[PLANT_S_BATT_TAU];
+  const double tth = s[PLANT_S_MOTOR_RTH] * s[PLANT_S_MOTOR_CTH];
+  if (tth < tf) tf = tth;
+  const double ke = d->mot.ke, rr = d->veh.r;
+  const double tm = d->veh.m_eff_kg * rr * rr * (d->mot.r20 * 0.5 + d->bat.r0) / (ke * ke);
+  if (tm < tf) tf = tm;
+  if (1.0 / RR_LIMIT_RATE_PER_S < tf) tf = 1.0 / RR_LIMIT_RATE_PER_S;
+  if (d->rid.v_target > 0.0) {
+    const double f_span = ke * d->ctl.iph_max / rr + d->rid.tau_max * d->rid.eta_dt / (RR_GEAR_MIN * rr);
+    const double tt = d->veh.m_eff_kg * RR_TARGET_BAND_MPS / f_span;
+    if (tt < tf) tf = tt;
+  }
+  d->tau_fast_s = tf;
+}
+
+/* ---- the elements together ------------------------------------------------------------- */
+
+static inline int chain_usable(const road *r) {
+  return r->d.chain_on && !r->m.full && (r->d.drive_mode == PLANT_MODE_REGEN || r->d.drive_mode == PLANT_MODE_MANUAL);
+}
+
+/* θ(x) from the cached segment, walking from it (the stages of a step stay within a few rows). */
+static inline void road_grade(road *r, double xq, double *th, double *sn, double *cs) {
+  const dist_table *t = &r->grade;
+  const int n = t->n;
+  if (n == 0) {
+    *th = 0.0;
+    *sn = 0.0;
+    *cs = 1.0;
+    return;
+  }
+  int k = r->hint_grade;
+  if (k < -1 || k > n - 1) k = -1;
+  int moves = 0;
+  while (k + 1 < n && t->x[k + 1] <= xq && moves < 16) ++k, ++moves;
+  while (k >= 0 && xq < t->x[k] && moves < 16) --k, ++moves;
+  if (moves == 16) k = dist_table_segment(t, xq, 1);
+  r->hint_grade = k;
+  const double a = k < 0 ? t->v[0] : k >= n - 1 ? t->v[n - 1] : t->v[k] + r->gslope[k] * (xq - t->x[k]);
+  *th = a;
+  *sn = det_sin(a);
+  *cs = det_cos(a);
+}
+
+/* Every element at state x with speed v under modes m. best: full effort and throttle (the
+ * rider asking whether riding is possible), drive on whatever the braking plan. */
+static void eval_at(road *r, const road_modes *m, const double *x, double v, int best, road_eval *e) {
+  const road_derived *d = &r->d;
+  const rv_params *vp = &d->veh;
+  const double *s = r->set;
+  const int motion = m->rstate == RS_WALK ? 1 : m->motion;
+  e->v = v;
+  e->omega = v * vp->inv_r;
+  road_grade(r, x[XX], &e->theta, &e->sin_t, &e->cos_t);
+  e->rho = rv_air_density(vp, x[XH]);
+  double wind = vp->headwind;
+  if (r->wind.n > 0) wind += vp->wind_speed * dist_table_linear(&r->wind, &r->hint_wind, x[XX]);
+  e->v_air = v + wind;
+  e->f_drag = rv_drag_n(vp, e->rho, e->v_air);
+  const double sg = (double)motion;
+  e->f_roll = sg * m->crr * vp->mg * e->cos_t;
+  e->f_rear = sg * vp->f_rear_n;
+  e->f_front = sg * vp->f_front_n;
+  e->t_loss = rm_loss_torque(&d->mot, e->omega, motion);
+  e->f_iron = e->t_loss * vp->inv_r;
+  e->f_grade = vp->mg * e->sin_t;
+  e->resist = e->f_drag + e->f_roll + e->f_rear + e->f_front + e->f_iron + e->f_grade;
+
+  double soc = x[XSOC];
+  e->ocv = rb_ocv(&d->bat, soc);
+  e->ve = e->ocv - x[XVRC];
+  e->rw = rm_resistance(&d->mot, x[XTW]);
+  e->e = d->mot.ke * e->omega;
+  e->gear = rr_gear(&d->rid, e->omega);
+  e->w_c = e->omega > 0.0 ? e->omega / e->gear : 0.0;
+
+  const int riding = m->rstate == RS_RIDE && motion >= 0;
+  const int driving = riding && (best || m->brake == BR_NONE);
+  const double ease = best ? 1.0 : rr_ease(&d->rid, v);
+  e->tau_c = driving && e->omega >= 0.0 ? rr_crank_torque(&d->rid, e->w_c, d->rid.power_w * ease) : 0.0;
+  e->p_crank = e->tau_c * e->w_c;
+  e->f_rider = d->rid.eta_dt * e->tau_c / (e->gear * vp->r);
+
+  e->i_m = e->i_b = e->i_in = e->i_chg = 0.0;
+  e->v_m = e->e;
+  e->v_rect = rg_open_v(&d->chn, e->e);
+  e->duty = 0.0;
+  e->f_motor = e->f_chain = e->f_regen = e->f_brake = 0.0;
+  e->p_cu = e->p_ctrl = e->p_rect = e->p_conv = e->p_regen = 0.0;
+  e->limited = 0;
+  const double r0 = d->bat.r0;
+  const int mode = d->drive_mode;
+  const int electric = riding && (motion > 0 || m->brake == BR_NONE);
+  if (electric && mode == PLANT_MODE_MANUAL && chain_usable(r) && m->chain && motion > 0) {
+    /* Pedal charging: the motor is always on the chain, which takes all it can. */
+    rg_out g;
+    rg_charge(&d->chn, e->e, e->rw, e->ve, r0, 1e300, &g);
+    e->i_in = g.i_in;
+    e->v_rect = g.v_rect;
+    e->i_chg = g.i_chg;
+    e->f_chain = d->mot.ke * g.i_in * vp->inv_r;
+    e->resist += e->f_chain;
+  } else if (driving && !m->empty && (mode == PLANT_MODE_BATTERY || mode == PLANT_MODE_REGEN)) {
+    const double thr = d->throttle * ease;
+    double i_cmd = thr > 0.0 ? rc_duty_current(&d->ctl, thr, e->ve, e->e, e->rw, r0) : 0.0;
+    const double i_pas = d->pas_per_unit * e->tau_c / (e->gear * d->mot.ke);
+    if (i_pas > i_cmd) i_cmd = i_pas;
+    rc_out c;
+    rc_motoring(&d->ctl, e->ve, e->e, e->rw, r0, i_cmd, &c);
+    e->i_m = c.i_m;
+    e->i_b = c.i_b;
+    e->v_m = c.v_m;
+    e->limited = c.limited;
+    e->duty = e->ve > 0.0 && c.i_m > 0.0 ? c.v_m / c.v_bus : 0.0;
+    e->f_motor = d->mot.ke * c.i_m * vp->inv_r;
+  }
+  if (riding && motion > 0 && m->brake != BR_NONE && !best) {
+    /* The rider brakes for the plan: a constant deceleration that stops at the sign (fixed
+     * when the braking starts, so the right-hand side stays smooth), or v̇ = −(v − v_lim)·rate;
+     * regeneration takes what it can, friction the rest. */
+    double a_req;
+    if (m->brake == BR_STOP) {
+      a_req = m->a_brake;
+    } else {
+      a_req = RR_LIMIT_RATE_PER_S * (v - d->rid.v_limit);
+    }
+    double f_b = vp->m_eff_kg * a_req - e->resist;
+    if (f_b < 0.0) f_b = 0.0;
+    const double i_req = f_b * vp->r / d->mot.ke;
+    if (mode == PLANT_MODE_REGEN && chain_usable(r)) {
+      if (m->chain) {
+        rg_out g;
+        rg_charge(&d->chn, e->e, e->rw, e->ve, r0, i_req, &g);
+        e->i_in = g.i_in;
+        e->v_rect = g.v_rect;
+        e->i_chg = g.i_chg;
+        e->f_regen = d->mot.ke * g.i_in * vp->inv_r;
+      }
+    } else if (d->ctrl_regen && !m->full && (mode == PLANT_MODE_REGEN || mode == PLANT_MODE_BATTERY)) {
+      rc_out c;
+      rc_regen(&d->ctl, e->ve, e->e, e->rw, r0, d->bat.v_charge_max, i_req, &c);
+      e->i_m = c.i_m;
+      e->i_b = c.i_b;
+      e->v_m = c.v_m;
+      e->limited = c.limited;
+      e->f_regen = d->mot.ke * c.i_m * vp->inv_r;
+      e->p_ctrl = c.v_m * c.i_m - c.v_bus * (-c.i_b);
+      e->p_regen = c.v_bus * (-c.i_b);
+    }
+    double f_fric = f_b - e->f_regen;
+    if (f_fric > vp->brake_fmax_n) f_fric = vp->brake_fmax_n;
+    e->f_brake = f_fric > 0.0 ? f_fric : 0.0;
+  }
+  /* Chain currents (pedal charging or braking): battery side and losses. */
+  if (e->i_in > 0.0) {
+    e->i_b = -e->i_chg;
+    e->p_cu = e->rw * e->i_in * e->i_in;
+    e->p_rect = (d->chn.vd2 + d->chn.r_rect * e->i_in) * e->i_in;
+    e->v_bus = e->ve + r0 * e->i_chg;
+    e->p_conv = e->v_rect * e->i_in - e->v_bus * e->i_chg;
+    e->p_regen = e->v_bus * e->i_chg;
+  } else {
+    e->v_bus = e->ve - r0 * e->i_b;
+    e->p_cu = e->rw * e->i_m * e->i_m;
+    if (e->i_b > 0.0) e->p_ctrl = e->v_bus * e->i_b - e->v_m * e->i_m;
+  }
+  e->p_iron = e->t_loss * e->omega;
+  e->p_chem = e->ocv * e->i_b;
+  e->p_bint = r0 * e->i_b * e->i_b + x[XVRC] * e->i_b;
+  e->p_walk = 0.0;
+  e->accel = 0.0;
+  if (m->rstate == RS_WALK) {
+    e->p_walk = e->resist * v;
+  } else if (riding && motion != 0) {
+    const double f = e->f_motor + e->f_rider - e->resist - e->f_regen - e->f_brake;
+    e->accel = f * vp->inv_m_eff;
+  }
+  (void)s;
+}
+
+static inline double state_speed(const road *r, const road_modes *m, const double *x) {
+  (void)r;
+  if (m->rstate == RS_STAND || m->rstate == RS_HELD || (m->motion == 0 && m->rstate != RS_WALK)) return 0.0;
+  return x[XV];
+}
+
+static void rhs_cb(void *ctx, const double *x, double *dx) {
+  road *r = (road *)ctx;
+  road_eval e;
+  const double v = state_speed(r, &r->m, x);
+  eval_at(r, &r->m, x, v, 0, &e);
+  const road_derived *d = &r->d;
+  dx[XV] = e.accel;
+  dx[XX] = v;
+  dx[XH] = v * e.sin_t;
+  dx[XSOC] = rb_soc_rate(&d->bat, e.i_b);
+  dx[XVRC] = (d->bat.r1 * e.i_b - x[XVRC]) / d->bat.tau;
+  dx[XTW] = (e.p_cu + e.p_iron - (x[XTW] - d->mot.t_air) * d->mot.rth_inv) * d->mot.cth_inv;
+  dx[LBOUT] = e.p_chem > 0.0 ? e.p_chem : 0.0;
+  dx[LBIN] = e.p_chem < 0.0 ? -e.p_chem : 0.0;
+  dx[LPED] = e.p_crank;
+  dx[LWALK] = e.p_walk;
+  dx[LDRAG] = e.f_drag * v;
+  dx[LROLL] = e.f_roll * v;
+  dx[LFR] = e.f_rear * v;
+  dx[LFF] = e.f_front * v;
+  dx[LIRON] = e.p_iron;
+  dx[LCU] = e.p_cu;
+  dx[LCTRL] = e.p_ctrl;
+  dx[LRECT] = e.p_rect;
+  dx[LCONV] = e.p_conv;
+  dx[LBINT] = e.p_bint;
+  dx[LBRAKE] = e.f_brake * v;
+  dx[LDT] = (1.0 - d->rid.eta_dt) * e.p_crank;
+  dx[LPE] = e.f_grade * v;
+  dx[LQ] = e.i_b;
+  dx[LREGEN] = e.p_regen;
+  r->rhs_evals++;
+}
+
+/* The best forward force minus the resistance at twice the walking speed: riding is
+ * possible while it is > 0 (the walk's hysteresis: a walk starts at the walking speed). */
+static double ride_margin(road *r, const double *x) {
+  road_modes m = r->m;
+  m.rstate = RS_RIDE;
+  m.brake = BR_NONE;
+  m.motion = 1;
+  road_eval e;
+  eval_at(r, &m, x, 2.0 * r->d.rid.v_walk, 1, &e);
+  return e.f_motor + e.f_rider - e.resist;
+}
+
+static void guards_cb(void *ctx, double t, const double *x, double *g) {
+  road *r = (road *)ctx;
+  const road_modes *m = &r->m;
+  const double *s = r->set;
+  road_eval e;
+  const double v = state_speed(r, m, x);
+  eval_at(r, m, x, v, 0, &e);
+  g[G_VLOW] = s[PLANT_S_STOP_LOW_ON] != 0.0 ? e.v_bus - s[PLANT_S_STOP_LOW] : 1.0;
+  g[G_VHIGH] = s[PLANT_S_STOP_HIGH_ON] != 0.0 ? s[PLANT_S_STOP_HIGH] - e.v_bus : 1.0;
+  g[G_XMAX] = s[PLANT_S_MAX_DISTANCE] - x[XX];
+  g[G_TMAX] = s[PLANT_S_MAX_TIME] - t;
+  const int moving = m->rstate == RS_WALK || (m->rstate == RS_RIDE && m->motion != 0);
+  const int fwd = m->rstate == RS_WALK || (m->rstate == RS_RIDE && m->motion > 0);
+  g[G_SURF] = 1.0;
+  if (moving && r->surface.n > 0) {
+    if (fwd && isfinite(m->surf_next_x)) g[G_SURF] = m->surf_next_x - x[XX];
+    if (!fwd && isfinite(m->surf_prev_x)) g[G_SURF] = x[XX] - m->surf_prev_x;
+  }
+  g[G_GSTEP] = fwd && isfinite(m->step_next_x) ? m->step_next_x - x[XX] : 1.0;
+  g[G_STOP] = 1.0;
+  const int stop_ahead = m->stop_k < r->nstops;
+  if (m->rstate == RS_STAND)
+    g[G_STOP] = m->t_go - t;
+  else if (stop_ahead && fwd && m->rstate == RS_WALK)
+    g[G_STOP] = r->stops[m->stop_k] - x[XX];
+  else if (stop_ahead && fwd && m->brake == BR_STOP)
+    /* Braked as planned the bike comes to rest at the sign, where x_s − x would only touch
+     * zero (a double root): the rest event takes that case, and arrival counts a hand's
+     * width past the line, crossed only by a bike that could not stop. */
+    g[G_STOP] = r->stops[m->stop_k] + STOP_OVERRUN_M - x[XX];
+  else if (stop_ahead && fwd)
+    g[G_STOP] = 2.0 * r->d.rid.a_stop * (r->stops[m->stop_k] - x[XX]) - v * v;
+  g[G_LIMIT] = 1.0;
+  if (r->d.rid.v_limit > 0.0 && fwd && m->rstate == RS_RIDE) {
+    if (m->brake == BR_NONE) g[G_LIMIT] = r->d.rid.v_limit - v;
+    if (m->brake == BR_LIMIT) g[G_LIMIT] = v - (r->d.rid.v_limit - RR_LIMIT_HYST_MPS);
+  }
+  g[G_WALK] = 1.0;
+  if (m->rstate == RS_RIDE && fwd && m->brake == BR_NONE) {
+    const double a = v - r->d.rid.v_walk, b = -e.theta;
+    g[G_WALK] = a > b ? a : b;
+  } else if (m->rstate == RS_WALK) {
+    g[G_WALK] = -ride_margin(r, x);
+  }
+  g[G_CHAIN] = 1.0;
+  if (chain_usable(r)) {
+    const double voc = rg_open_v(&r->d.chn, e.e), lo = voc - r->d.chn.vin_min, hi = r->d.chn.vin_max - voc;
+    g[G_CHAIN] = m->chain ? (lo < hi ? lo : hi) : (-lo > -hi ? -lo : -hi);
+  }
+  g[G_MOTION] = 1.0;
+  if (m->rstate == RS_RIDE && m->motion > 0) g[G_MOTION] = x[XV];
+  if (m->rstate == RS_RIDE && m->motion < 0) g[G_MOTION] = -x[XV];
+  g[G_EMPTY] = m->empty ? EMPTY_RESUME_SOC - x[XSOC] : x[XSOC];
+  g[G_FULL] = m->full ? x[XSOC] - FULL_RESUME_SOC : 1.0 - x[XSOC];
+}
+
+static void project_cb(void *ctx, double *x1) {
+  road *r = (road *)ctx;
+  if (r->m.rstate == RS_STAND || r->m.rstate == RS_HELD || (r->m.motion == 0 && r->m.rstate != RS_WALK)) x1[XV] = 0.0;
+}
+
+static int running_cb(void *ctx) { return ((road *)ctx)->status == PLANT_RUNNING; }
+
+/* ---- recording and statistics ------------------------------------------------------------ */
+
+static void fill_row(road *r, double t, const double *x, double *row) {
+  road_eval e;
+  const double v = state_speed(r, &r->m, x);
+  eval_at(r, &r->m, x, v, 0, &e);
+  row[PLANT_C_TIME] = t;
+  row[PLANT_C_DISTANCE] = x[XX];
+  row[PLANT_C_SPEED] = v;
+  row[PLANT_C_PEDAL_RPM] = e.w_c * 60.0 / TWO_PI;
+  row[PLANT_C_VOLTAGE] = e.v_bus;
+  row[PLANT_C_CURRENT] = e.i_b;
+  row[PLANT_C_GRADE] = e.theta;
+  row[PLANT_C_ELEVATION] = x[XH];
+  row[PLANT_C_MODE] = r->set[PLANT_S_MODE];
+  row[PLANT_C_GEAR] = e.gear;
+  row[PLANT_C_SOC] = x[XSOC];
+  row[PLANT_C_MOTOR_TEMP] = x[XTW];
+  row[PLANT_C_RIDER_POWER] = e.p_crank;
+  row[PLANT_C_MOTOR_POWER] = (e.f_motor - e.f_regen - e.f_chain) * v;
+  row[PLANT_C_BRAKE_POWER] = e.f_brake * v;
+  row[PLANT_C_RIDER_STATE] = (double)r->m.rstate;
+}
+
+static int series_append(road *r, double t, const double *x) {
+  if (r->srows == r->scap) {
+    const int cap = r->scap ? r->scap * 2 : 1024;
+    double *buf = (double *)realloc(r->series, sizeof(double) * (size_t)cap * PLANT_NSERIES);
+    if (!buf) return -1;
+    r->series = buf;
+    r->scap = cap;
+  }
+  fill_row(r, t, x, r->series + (size_t)r->srows * PLANT_NSERIES);
+  r->srows++;
+  return 0;
+}
+
+static void sample_stats(road *r, const double *x, double t) {
+  road_eval e;
+  const double v = state_speed(r, &r->m, x);
+  eval_at(r, &r->m, x, v, 0, &e);
+  (void)t;
+  const double av = fabs(v), rpm = e.w_c * 60.0 / TWO_PI;
+  if (av > r->max_speed) r->max_speed = av;
+  if (av < r->min_speed) r->min_speed = av;
+  if (rpm > r->max_rpm) r->max_rpm = rpm;
+  if (e.v_bus < r->min_voltage) r->min_voltage = e.v_bus;
+  if (x[XTW] > r->max_temp) r->max_temp = x[XTW];
+}
+
+/* The speed's extremum inside a step, from the cubic Hermite of v and v̇ at its ends. */
+static void interior_speed_extremum(road *r, double v0, double a0, double v1, double a1, double h) {
+  if (!((a0 > 0.0 && a1 < 0.0) || (a0 < 0.0 && a1 > 0.0))) return;
+  const double A = 6.0 * (v0 - v1) + 3.0 * h * (a0 + a1), B = 6.0 * (v1 - v0) - 4.0 * h * a0 - 2.0 * h * a1,
+               C = h * a0;
+  double roots[2];
+  int nr = 0;
+  if (fabs(A) < 1e-300) {
+    if (B != 0.0) roots[nr++] = -C / B;
+  } else {
+    const double disc = B * B - 4.0 * A * C;
+    if (disc >= 0.0) {
+      const double q = -0.5 * (B + (B >= 0.0 ? sqrt(disc) : -sqrt(disc)));
+      if (q != 0.0) roots[nr++] = C / q;
+      roots[nr++] = q / A;
+    }
+  }
+  for (int k = 0; k < nr; ++k) {
+    const double u = roots[k];
+    if (!(u > 0.0 && u < 1.0)) continue;
+    const double u2 = u * u, u3 = u2 * u;
+    const double v = (2 * u3 - 3 * u2 + 1) * v0 + (u3 - 2 * u2 + u) * h * a0 + (-2 * u3 + 3 * u2) * v1 +
+                     (u3 - u2) * h * a1;
+    if (fabs(v) > r->max_speed) r->max_speed = fabs(v);
+    if (fabs(v) < r->min_speed) r->min_speed = fabs(v);
+  }
+}
+
+static const hy_system ROAD_SYSTEM;
+
+/* After a step from (t0, x0): x1 and h are the full Runge–Kutta step whose stages are in
+ * y->st (its continuous extension serves the whole step); the state now is y->x at y->t ≤
+ * t0 + h (earlier when an event cut the step). Rows due in (t0, y->t] come from the
+ * extension, so recording never changes the run. */
+static void after_step(road *r, const double *x0, double t0, const double *x1, double h) {
+  hy_state *y = &r->y;
+  if (r->m.rstate == RS_WALK) {
+    r->walk_time += y->t - t0;
+    r->walk_dist += y->x[XX] - x0[XX];
+  }
+  if (y->t == t0 + h && r->m.rstate == RS_RIDE && r->m.motion != 0)
+    interior_speed_extremum(r, x0[XV], y->st.k[0][XV], x1[XV], y->st.k[6][XV], h);
+  sample_stats(r, y->x, y->t);
+  if (!(r->sinterval > 0.0)) return;
+  while (r->snext <= y->t) {
+    double xs[HY_MAX_STATES];
+    const double th = (r->snext - t0) / h;
+    if (th <= 0.0)
+      hy_copy(xs, x0, NX);
+    else if (r->snext == y->t)
+      hy_copy(xs, y->x, NX);
+    else
+      hy_dense(&ROAD_SYSTEM, x0, x1, &y->st, h, th, xs);
+    project_cb(r, xs);
+    if (series_append(r, r->snext, xs) != 0) {
+      r->sinterval = 0.0;
+      snprintf(r->err, sizeof r->err, "series: out of memory after %d rows; recording stopped", r->srows);
+      return;
+    }
+    r->snext_k += 1.0;
+    r->snext = r->snext_k * r->sinterval;
+  }
+}
+
+static void series_close(road *r) {
+  if (r->sinterval > 0.0 && r->status != PLANT_RUNNING && !r->sclosed) {
+    const double *last = r->srows ? r->series + (size_t)(r->srows - 1) * PLANT_NSERIES : NULL;
+    if (!last || last[PLANT_C_TIME] != r->y.t) series_append(r, r->y.t, r->y.x);
+    r->sclosed = 1;
+  }
+}
+
+/* ---- mode classification and events ---------------------------------------------------- */
+
+static double kinetic_j(const road *r, double v) { return 0.5 * r->d.veh.m_eff_kg * v * v; }
+
+static void enter_walk(road *r) {
+  double *x = r->y.x;
+  const double v = r->m.motion == 0 ? 0.0 : x[XV], vw = r->d.rid.v_walk;
+  /* The walker brings the bike to walking speed: that kinetic energy is walking work. */
+  x[LWALK] += kinetic_j(r, vw) - kinetic_j(r, v);
+  x[XV] = vw;
+  r->m.rstate = RS_WALK;
+  r->m.motion = 1;
+  r->m.brake = BR_NONE;
+  r->walk_count += 1.0;
+}
+
+static void enter_stand(road *r) {
+  double *x = r->y.x;
+  const double v = (r->m.motion == 0 && r->m.rstate != RS_WALK) ? 0.0 : x[XV];
+  /* Whatever speed is left at the sign the friction brake takes: an exact ledger entry. */
+  x[LBRAKE] += kinetic_j(r, v);
+  x[XV] = 0.0;
+  r->m.motion = 0;
+  r->m.rstate = RS_STAND;
+  r->m.brake = BR_NONE;
+  r->m.t_go = r->y.t + r->d.rid.dwell_s;
+  r->m.stop_k++;
+  r->stops_made += 1.0;
+}
+
+static void set_status(road *r, int st) {
+  if (r->status == PLANT_RUNNING) r->status = st;
+}
+
+/* Choose every discrete mode from the state, so that all guards hold (≥ 0). */
+static void classify(road *r) {
+  road_modes *m = &r->m;
+  double *x = r->y.x;
+  const road_derived *d = &r->d;
+  if (m->rstate == RS_STAND && !(m->t_go > r->y.t)) m->rstate = RS_RIDE;
+  if (m->rstate == RS_HELD) m->rstate = RS_RIDE;
+  if (m->rstate == RS_RIDE) m->motion = x[XV] > 0.0 ? 1 : x[XV] < 0.0 ? (d->rid.rollback ? -1 : 0) : 0;
+  if (m->rstate == RS_RIDE && m->motion == 0) x[XV] = 0.0;
+  const int dir = m->motion < 0 ? -1 : 1;
+  m->surf = dist_table_segment(&r->surface, x[XX], dir);
+  m->crr = (m->surf < 0 || r->surface.n == 0) ? r->set[PLANT_S_CRR_ROAD] : r->surface.v[m->surf];
+  m->surf_next_x = (m->surf + 1 < r->surface.n) ? r->surface.x[m->surf + 1] : INFINITY;
+  m->surf_prev_x = (m->surf >= 0 && r->surface.n > 0) ? r->surface.x[m->surf] : -INFINITY;
+  m->step_next_x = INFINITY;
+  for (int k = 0; k < r->ngsteps; ++k)
+    if (r->gsteps[k] > x[XX]) {
+      m->step_next_x = r->gsteps[k];
+      break;
+    }
+  if (m->rstate != RS_STAND)
+    while (m->stop_k < r->nstops && r->stops[m->stop_k] <= x[XX]) m->stop_k++;
+  const double soc = x[XSOC];
+  if (!m->empty && soc < 0.0) m->empty = 1;
+  if (m->empty && soc > EMPTY_RESUME_SOC) m->empty = 0;
+  if (!m->full && soc > 1.0) m->full = 1;
+  if (m->full && soc < FULL_RESUME_SOC) m->full = 0;
+
+  if (m->rstate == RS_WALK && ride_margin(r, x) > 0.0) m->rstate = RS_RIDE, m->motion = 1;
+  if (m->rstate == RS_RIDE && m->motion == 0 && r->status == PLANT_RUNNING) {
+    /* At rest: can the rider set off? Static friction holds up to F_static. */
+    road_modes h = *m;
+    h.motion = 1;
+    h.brake = BR_NONE;
+    road_eval e;
+    eval_at(r, &h, x, 0.0, 0, &e);
+    const double f_static = e.f_roll + e.f_rear + e.f_front + e.f_iron;
+    const double f_push = e.f_motor + e.f_rider - e.f_grade - e.f_drag;
+    const int climb = e.theta > 0.0;
+    if (f_push > f_static && !(climb && ride_margin(r, x) <= 0.0)) {
+      m->motion = 1;
+    } else if (d->rid.rollback && -f_push > f_static) {
+      m->motion = -1;
+    } else if (climb) {
+      if (d->rid.walk_on)
+        enter_walk(r);
+      else
+        set_status(r, PLANT_STOP_WALK);
+    } else {
+      m->rstate = RS_HELD;
+      set_status(r, PLANT_STALLED);
+    }
+  }
+  /* Braking plans that already apply. */
+  if (m->rstate == RS_RIDE && m->motion > 0) {
+    const double v = x[XV];
+    if (m->brake == BR_LIMIT && !(d->rid.v_limit > 0.0 && v >= d->rid.v_limit - RR_LIMIT_HYST_MPS)) m->brake = BR_NONE;
+    if (m->brake == BR_NONE && d->rid.v_limit > 0.0 && v > d->rid.v_limit) m->brake = BR_LIMIT;
+    if (m->brake == BR_STOP && m->stop_k >= r->nstops) m->brake = BR_NONE;
+    if (m->brake != BR_STOP && m->stop_k < r->nstops &&
+        2.0 * d->rid.a_stop * (r->stops[m->stop_k] - x[XX]) - v * v < 0.0) {
+      /* Already inside the braking distance: the deceleration that stops at the sign. */
+      m->brake = BR_STOP;
+      const double dist = r->stops[m->stop_k] - x[XX];
+      m->a_brake = dist > 0.0 ? v * v / (2.0 * dist) : d->rid.a_stop;
+      if (m->a_brake < d->rid.a_stop) m->a_brake = d->rid.a_stop;
+    }
+  } else if (m->rstate != RS_RIDE) {
+    m->brake = BR_NONE;
+  }
+  /* The chain conducts inside its input window. */
+  m->chain = 0;
+  if (chain_usable(r)) {
+    const double v = state_speed(r, m, x);
+    const double voc = rg_open_v(&d->chn, d->mot.ke * v * d->veh.inv_r);
+    m->chain = voc > d->chn.vin_min && voc <= d->chn.vin_max;
+  }
+  hy_invalidate(&r->y);
+}
+
+/* A stop rule already broken ends the run now: its guard can no longer cross. */
+static void check_status(road *r) {
+  if (r->status != PLANT_RUNNING) return;
+  double g[NG];
+  guards_cb(r, r->y.t, r->y.x, g);
+  if (g[G_VLOW] < 0.0) r->status = PLANT_STOP_VOLTAGE_LOW;
+  else if (g[G_VHIGH] < 0.0) r->status = PLANT_STOP_VOLTAGE_HIGH;
+  else if (g[G_XMAX] < 0.0) r->status = PLANT_STOP_DISTANCE;
+  else if (g[G_TMAX] < 0.0) r->status = PLANT_STOP_TIME;
+}
+
+static void on_events_cb(void *ctx, hy_state *y, const int *crossed) {
+  road *r = (road *)ctx;
+  road_modes *m = &r->m;
+  for (int k = 0; k < NG; ++k)
+    if (crossed[k]) r->events++;
+  if (crossed[G_VLOW]) set_status(r, PLANT_STOP_VOLTAGE_LOW);
+  if (crossed[G_VHIGH]) set_status(r, PLANT_STOP_VOLTAGE_HIGH);
+  if (crossed[G_XMAX]) set_status(r, PLANT_STOP_DISTANCE);
+  if (crossed[G_TMAX]) set_status(r, PLANT_STOP_TIME);
+  if (crossed[G_STOP]) {
+    if (m->rstate == RS_STAND) {
+      m->rstate = RS_RIDE; /* the dwell is over */
+    } else if (m->rstate == RS_WALK || m->brake == BR_STOP) {
+      enter_stand(r);
+    } else {
+      m->brake = BR_STOP;
+      m->a_brake = r->d.rid.a_stop;
+    }
+  }
+  if (crossed[G_MOTION] && m->rstate == RS_RIDE) {
+    if (m->brake == BR_STOP)
+      enter_stand(r); /* stopped short of the sign (a climb braked harder than planned) */
+    else {
+      y->x[XV] = 0.0;
+      m->motion = 0;
+    }
+  }
+  if (crossed[G_LIMIT] && m->rstate == RS_RIDE && m->brake != BR_STOP) m->brake = m->brake == BR_LIMIT ? BR_NONE : BR_LIMIT;
+  if (crossed[G_WALK]) {
+    if (m->rstate == RS_RIDE) {
+      if (r->d.rid.walk_on)
+        enter_walk(r);
+      else
+        set_status(r, PLANT_STOP_WALK);
+    } else if (m->rstate == RS_WALK) {
+      m->rstate = RS_RIDE;
+      m->motion = 1;
+    }
+  }
+  if (crossed[G_EMPTY]) m->empty = !m->empty;
+  if (crossed[G_FULL]) m->full = !m->full;
+  classify(r);
+  check_status(r);
+}
+
+static const hy_system ROAD_SYSTEM = {
+    NX, NG, NXC, rhs_cb, guards_cb, project_cb, NULL, running_cb, on_events_cb,
+};
+
+/* ---- outputs ------------------------------------------------------------------------------- */
+
+static double ec_of(const road *r, double vrc) { return 0.5 * r->d.bat.c1 * vrc * vrc; }
+
+static void refresh_outputs(road *r) {
+  road_eval e;
+  const double *x = r->y.x;
+  const double v = state_speed(r, &r->m, x);
+  eval_at(r, &r->m, x, v, 0, &e);
+  const double *s = r->set;
+  double *o = r->out;
+  for (int k = 0; k < PLANT_NOUTPUTS; ++k) o[k] = 0.0;
+  o[PLANT_O_TIME] = r->y.t;
+  o[PLANT_O_DISTANCE] = x[XX];
+  o[PLANT_O_SPEED] = v;
+  o[PLANT_O_WHEEL_OMEGA] = e.omega;
+  o[PLANT_O_PEDAL_RPM] = e.w_c * 60.0 / TWO_PI;
+  o[PLANT_O_VOLTAGE] = e.v_bus;
+  o[PLANT_O_CURRENT] = e.i_b;
+  o[PLANT_O_GRADE] = e.theta;
+  o[PLANT_O_ELEVATION] = x[XH];
+  o[PLANT_O_MODE] = s[PLANT_S_MODE];
+  o[PLANT_O_GEAR] = e.gear;
+  o[PLANT_O_ACCEL] = e.accel;
+  o[PLANT_O_STATUS] = r->status;
+  o[PLANT_O_MOTION] = r->m.rstate == RS_WALK ? 1 : r->m.motion;
+  o[PLANT_O_CLAMPED] = e.limited;
+  /* Bonds, where the road model has them: crank (1), wheel (2), motor (13–16). */
+  o[PLANT_O_E1] = e.tau_c;
+  o[PLANT_O_F1] = e.w_c;
+  o[PLANT_O_E2] = e.f_rider * r->d.veh.r;
+  o[PLANT_O_F2] = e.omega;
+  o[PLANT_O_E13] = (e.f_motor - e.f_regen - e.f_chain) * r->d.veh.r;
+  o[PLANT_O_F13] = e.omega;
+  o[PLANT_O_E14] = e.e;
+  o[PLANT_O_F14] = e.i_in > 0.0 ? -e.i_in : (e.f_regen > 0.0 ? -e.i_m : e.i_m);
+  o[PLANT_O_E15] = e.rw * o[PLANT_O_F14];
+  o[PLANT_O_F15] = o[PLANT_O_F14];
+  o[PLANT_O_E16] = e.v_bus;
+  o[PLANT_O_F16] = e.i_b;
+
+  const double ke = kinetic_j(r, v);
+  const double dke = ke - r->ke0;
+  const double dec = ec_of(r, x[XVRC]) - r->ec0;
+  o[PLANT_O_BATT_OUT] = x[LBOUT];
+  o[PLANT_O_BATT_IN] = x[LBIN];
+  o[PLANT_O_PEDAL_WORK] = x[LPED];
+  o[PLANT_O_RE_LOSS] = x[LCU];
+  o[PLANT_O_FRIC_REAR] = x[LFR];
+  o[PLANT_O_FRIC_FRONT] = x[LFF];
+  o[PLANT_O_ROLLING] = x[LROLL];
+  o[PLANT_O_DPE] = x[LPE];
+  o[PLANT_O_DKE] = dke;
+  const double supplied = x[LBOUT] - x[LBIN] + x[LPED] + x[LWALK];
+  const double used = x[LDRAG] + x[LROLL] + x[LFR] + x[LFF] + x[LIRON] + x[LCU] + x[LCTRL] + x[LRECT] + x[LCONV] +
+                      x[LBINT] + x[LBRAKE] + x[LDT] + x[LPE] + dke;
+  /* The energies that went through the bike: what was supplied, the kinetic energy it
+   * started with and what a descent released. */
+  const double scale = x[LBOUT] + x[LBIN] + x[LPED] + fabs(x[LWALK]) + r->ke0 + fabs(x[LPE]) + fabs(x[LDRAG]);
+  o[PLANT_O_BALANCE] = scale > 0.0 ? fabs(supplied - used) / scale : 0.0;
+  o[PLANT_O_CHARGE_OUT] = x[LQ];
+  o[PLANT_O_MIN_SPEED] = isfinite(r->min_speed) ? r->min_speed : 0.0;
+  o[PLANT_O_MAX_SPEED] = r->max_speed;
+  o[PLANT_O_MAX_PEDAL_RPM] = r->max_rpm;
+  o[PLANT_O_MEAN_CURRENT] = r->y.t > 0.0 ? x[LQ] / r->y.t : e.i_b;
+  o[PLANT_O_STEPS] = (double)r->y.steps;
+  o[PLANT_O_RHS_EVALS] = (double)r->rhs_evals;
+  o[PLANT_O_EVENTS] = (double)r->events;
+
+  o[PLANT_O_SOC] = x[XSOC];
+  o[PLANT_O_BATT_OCV] = e.ocv;
+  o[PLANT_O_BATT_RC_V] = x[XVRC];
+  o[PLANT_O_ENERGY_LEFT] = rb_energy_left_j(&r->d.bat, x[XSOC]);
+  o[PLANT_O_MOTOR_TEMP] = x[XTW];
+  o[PLANT_O_MOTOR_CURRENT] = o[PLANT_O_F14];
+  o[PLANT_O_MOTOR_TORQUE] = o[PLANT_O_E13] - e.t_loss;
+  o[PLANT_O_MOTOR_POWER] = (e.f_motor - e.f_regen - e.f_chain) * v;
+  {
+    double pt[4];
+    rm_point(&r->d.mot, x[XTW], e.omega, o[PLANT_O_F14], pt);
+    o[PLANT_O_MOTOR_EFF] = pt[3];
+  }
+  o[PLANT_O_DUTY] = e.duty;
+  o[PLANT_O_RIDER_POWER_OUT] = e.p_crank;
+  o[PLANT_O_RIDER_STATE] = (double)r->m.rstate;
+  o[PLANT_O_BRAKE_FORCE] = e.f_brake;
+  o[PLANT_O_REGEN_CURRENT] = e.i_b < 0.0 ? -e.i_b : 0.0;
+  o[PLANT_O_RECT_V] = e.i_in > 0.0 || r->m.chain ? e.v_rect : 0.0;
+  o[PLANT_O_PHASE_PEAK_V] = e.e * (3.141592653589793 / (3.0 * 1.7320508075688772));
+  o[PLANT_O_AIR_SPEED] = e.v_air;
+  o[PLANT_O_DRAG_FORCE] = e.f_drag;
+  o[PLANT_O_AIR_DENSITY_NOW] = e.rho;
+  o[PLANT_O_CRR_NOW] = r->m.crr;
+  o[PLANT_O_STOPS_MADE] = r->stops_made;
+  o[PLANT_O_WALK_TIME] = r->walk_time;
+  o[PLANT_O_WALK_DISTANCE] = r->walk_dist;
+  o[PLANT_O_WALK_COUNT] = r->walk_count;
+  o[PLANT_O_MAX_MOTOR_TEMP] = r->max_temp;
+  o[PLANT_O_MIN_VOLTAGE] = isfinite(r->min_voltage) ? r->min_voltage : e.v_bus;
+  o[PLANT_O_DRAG_LOSS] = x[LDRAG];
+  o[PLANT_O_BRAKE_LOSS] = x[LBRAKE];
+  o[PLANT_O_DRIVETRAIN_LOSS] = x[LDT];
+  o[PLANT_O_COPPER_LOSS] = x[LCU];
+  o[PLANT_O_IRON_LOSS] = x[LIRON];
+  o[PLANT_O_CTRL_LOSS] = x[LCTRL];
+  o[PLANT_O_RECT_LOSS] = x[LRECT];
+  o[PLANT_O_CONV_LOSS] = x[LCONV];
+  /* The RC pair's dissipation: ∫v_rc·I_b less the energy its capacitor holds now. */
+  o[PLANT_O_BATT_LOSS] = x[LBINT] - dec;
+  o[PLANT_O_WALK_WORK] = x[LWALK];
+  o[PLANT_O_REGEN_ENERGY] = x[LREGEN];
+  o[PLANT_O_BRAKE_POWER] = e.f_brake * v;
+}
+
+/* ---- lifecycle ------------------------------------------------------------------------------- */
 
 road *road_create(const double *set) {
-  road *r = calloc(1, sizeof *r);
+  road *r = (road *)calloc(1, sizeof(road));
   if (!r) return NULL;
   r->set = set;
-  snprintf(r->err, sizeof r->err, "%s", k_not_built);
+  r->hint_grade = r->hint_wind = DIST_HINT_START;
+  road_reset(r);
   return r;
 }
 
-void road_destroy(road *r) { free(r); }
-
-int road_check_settings(const double *set, char *err, size_t errlen) {
-  (void)set;
-  if (err && errlen) snprintf(err, errlen, "%s", k_not_built);
-  return -1;
+void road_destroy(road *r) {
+  if (!r) return;
+  dist_table_free(&r->grade);
+  dist_table_free(&r->heading);
+  dist_table_free(&r->wind);
+  dist_table_free(&r->surface);
+  free(r->gsteps);
+  free(r->gslope);
+  free(r->stops);
+  free(r->series);
+  free(r);
 }
 
-void road_setting_changed(road *r, int id, double old) { (void)r; (void)id; (void)old; }
+static void set_tolerances(road *r) {
+  const double *s = r->set;
+  const double nominal[NXC] = {10.0, 1e4, 100.0, 1.0, 1.0, 100.0};
+  r->y.rtol = s[PLANT_S_RTOL];
+  for (int j = 0; j < NXC; ++j) r->y.atol[j] = s[PLANT_S_ATOL_SCALE] * nominal[j];
+}
 
-void road_reset(road *r) { memset(r->out, 0, sizeof r->out); r->status = PLANT_RUNNING; }
+/* The wind's head-on fraction cos(wind_from − heading) at each heading row. */
+static int rebuild_wind(road *r) {
+  const int n = r->heading.n;
+  if (n == 0) {
+    dist_table_free(&r->wind);
+    return 0;
+  }
+  double *c = (double *)malloc(sizeof(double) * (size_t)n);
+  if (!c) return -1;
+  for (int k = 0; k < n; ++k) c[k] = det_cos_any(r->d.veh.wind_from_rad - r->heading.v[k]);
+  static const dist_table_spec spec = {"heading table", "wind fraction", "", -1.0, 1.0};
+  const int rc = dist_table_set(&r->wind, r->heading.x, c, n, &spec, r->err, sizeof r->err);
+  free(c);
+  r->hint_wind = DIST_HINT_START;
+  return rc;
+}
 
-static int not_built(road *r) { snprintf(r->err, sizeof r->err, "%s", k_not_built); return -1; }
+void road_reset(road *r) {
+  const double *s = r->set;
+  derive(r);
+  memset(&r->y, 0, sizeof r->y);
+  set_tolerances(r);
+  double *x = r->y.x;
+  x[XV] = s[PLANT_S_START_SPEED];
+  if (x[XV] < 0.0 && s[PLANT_S_ROLLBACK] == 0.0) x[XV] = 0.0;
+  x[XSOC] = s[PLANT_S_START_SOC];
+  x[XTW] = s[PLANT_S_MOTOR_START_TEMP];
+  memset(&r->m, 0, sizeof r->m);
+  r->m.rstate = RS_RIDE;
+  r->status = PLANT_RUNNING;
+  r->rhs_evals = r->events = 0;
+  r->stops_made = r->walk_time = r->walk_dist = r->walk_count = 0.0;
+  r->max_speed = 0.0;
+  r->min_speed = INFINITY;
+  r->max_rpm = 0.0;
+  r->min_voltage = INFINITY;
+  r->max_temp = -INFINITY;
+  r->err[0] = 0;
+  r->srows = 0;
+  r->sclosed = 0;
+  r->sinterval = 0.0;
+  r->hint_grade = r->hint_wind = DIST_HINT_START;
+  rebuild_wind(r);
+  classify(r);
+  r->ke0 = kinetic_j(r, state_speed(r, &r->m, r->y.x));
+  /* A walk entered at reset: its kinetic energy is the walker's, counted from zero. */
+  if (r->m.rstate == RS_WALK) r->ke0 = kinetic_j(r, 0.0);
+  r->ec0 = ec_of(r, x[XVRC]);
+  memcpy(r->x0, x, sizeof r->x0);
+  sample_stats(r, x, 0.0);
+  check_status(r);
+  refresh_outputs(r);
+}
 
-int road_set_grade_table(road *r, const double *x_m, const double *a, int n) { (void)x_m; (void)a; (void)n; return not_built(r); }
-int road_set_heading_table(road *r, const double *x_m, const double *h, int n) { (void)x_m; (void)h; (void)n; return not_built(r); }
-int road_set_surface_table(road *r, const double *x_m, const double *c, int n) { (void)x_m; (void)c; (void)n; return not_built(r); }
-int road_set_stops(road *r, const double *x_m, int n) { (void)x_m; (void)n; return not_built(r); }
+int road_check_settings(const double *s, char *err, size_t errlen) {
+  if (s[PLANT_S_CADENCE_LO] >= s[PLANT_S_CADENCE_HI]) {
+    snprintf(err, errlen, "rider_cadence_lo_rpm: %g rpm must be below rider_cadence_hi_rpm (%g rpm)",
+             s[PLANT_S_CADENCE_LO], s[PLANT_S_CADENCE_HI]);
+    return -1;
+  }
+  if (s[PLANT_S_BOOST_VIN_MIN] >= s[PLANT_S_BOOST_VIN_MAX]) {
+    snprintf(err, errlen, "boost_vin_min_v: %g V must be below boost_vin_max_v (%g V)", s[PLANT_S_BOOST_VIN_MIN],
+             s[PLANT_S_BOOST_VIN_MAX]);
+    return -1;
+  }
+  if (s[PLANT_S_SPEED_LIMIT] != 0.0 && s[PLANT_S_SPEED_LIMIT] <= RR_LIMIT_HYST_MPS) {
+    snprintf(err, errlen, "rider_speed_limit_mps: %g m/s must be 0 (off) or above %g m/s (the braking hysteresis)",
+             s[PLANT_S_SPEED_LIMIT], RR_LIMIT_HYST_MPS);
+    return -1;
+  }
+  if (s[PLANT_S_STOP_LOW_ON] != 0.0 && s[PLANT_S_STOP_HIGH_ON] != 0.0 && s[PLANT_S_STOP_LOW] >= s[PLANT_S_STOP_HIGH]) {
+    snprintf(err, errlen, "stop_below_v: %g V must be below stop_above_v (%g V) when both limits are on",
+             s[PLANT_S_STOP_LOW], s[PLANT_S_STOP_HIGH]);
+    return -1;
+  }
+  return 0;
+}
 
-int road_advance_fixed(road *r, double dt_s, int n) { (void)dt_s; (void)n; not_built(r); return -1; }
-int road_advance_adaptive(road *r, double t_end_s) { (void)t_end_s; not_built(r); return -1; }
-int road_hold_stalled(road *r, double dt_s) { (void)dt_s; not_built(r); return -1; }
-int road_record(road *r, double interval_s) { (void)interval_s; return not_built(r); }
+void road_setting_changed(road *r, int id, double old) {
+  (void)old;
+  const double m_old = r->d.veh.m_eff_kg, c1_old = r->d.bat.c1;
+  derive(r);
+  set_tolerances(r);
+  const double v = state_speed(r, &r->m, r->y.x);
+  /* A mass change keeps the speed; the kinetic-energy baseline takes the jump, so the
+   * ledger stays a balance of powers (as the thesis plant does). Likewise the RC pair's C1. */
+  r->ke0 += 0.5 * (r->d.veh.m_eff_kg - m_old) * v * v;
+  r->ec0 += 0.5 * (r->d.bat.c1 - c1_old) * r->y.x[XVRC] * r->y.x[XVRC];
+  if (id == PLANT_S_WIND_FROM) rebuild_wind(r);
+  if (r->status == PLANT_STALLED) r->status = PLANT_RUNNING;
+  if (r->m.rstate == RS_HELD) r->m.rstate = RS_RIDE;
+  classify(r);
+  check_status(r);
+  refresh_outputs(r);
+}
 
-const double *road_series(const road *r) { (void)r; return NULL; }
-int road_series_rows(const road *r) { (void)r; return 0; }
+/* ---- tables ----------------------------------------------------------------------------------- */
+
+int road_set_grade_table(road *r, const double *x_m, const double *a, int n) {
+  if (dist_table_set(&r->grade, x_m, a, n, &GRADE_SPEC, r->err, sizeof r->err) != 0) return -1;
+  r->hint_grade = DIST_HINT_START;
+  free(r->gslope);
+  r->gslope = n > 0 ? (double *)malloc(sizeof(double) * (size_t)n) : NULL;
+  if (n > 0 && !r->gslope) {
+    dist_table_free(&r->grade);
+    snprintf(r->err, sizeof r->err, "grade table: out of memory for %d points", n);
+    return -1;
+  }
+  for (int k = 0; k < n; ++k)
+    r->gslope[k] = (k + 1 < n && x_m[k + 1] > x_m[k]) ? (a[k + 1] - a[k]) / (x_m[k + 1] - x_m[k]) : 0.0;
+  int ns = 0;
+  for (int k = 1; k < n; ++k)
+    if (x_m[k] == x_m[k - 1]) ns++;
+  free(r->gsteps);
+  r->gsteps = NULL;
+  r->ngsteps = 0;
+  if (ns > 0) {
+    r->gsteps = (double *)malloc(sizeof(double) * (size_t)ns);
+    if (!r->gsteps) {
+      snprintf(r->err, sizeof r->err, "grade table: out of memory for %d steps", ns);
+      return -1;
+    }
+    for (int k = 1; k < n; ++k)
+      if (x_m[k] == x_m[k - 1]) r->gsteps[r->ngsteps++] = x_m[k];
+  }
+  classify(r);
+  refresh_outputs(r);
+  return 0;
+}
+
+int road_set_heading_table(road *r, const double *x_m, const double *h, int n) {
+  static const dist_table_spec spec = {"heading table", "heading", "rad", -1e3, 1e3};
+  if (dist_table_set(&r->heading, x_m, h, n, &spec, r->err, sizeof r->err) != 0) return -1;
+  if (rebuild_wind(r) != 0) return -1;
+  hy_invalidate(&r->y);
+  refresh_outputs(r);
+  return 0;
+}
+
+int road_set_surface_table(road *r, const double *x_m, const double *crr, int n) {
+  static const dist_table_spec spec = {"surface table", "crr", "", 0.0, 0.5};
+  if (dist_table_set(&r->surface, x_m, crr, n, &spec, r->err, sizeof r->err) != 0) return -1;
+  classify(r);
+  refresh_outputs(r);
+  return 0;
+}
+
+int road_set_stops(road *r, const double *x_m, int n) {
+  if (n < 0 || n > DIST_TABLE_MAX_ROWS) {
+    snprintf(r->err, sizeof r->err, "stops: count %d is out of range", n);
+    return -1;
+  }
+  for (int k = 0; k < n; ++k) {
+    if (!isfinite(x_m[k])) {
+      snprintf(r->err, sizeof r->err, "stops: stop %d is not a finite number", k);
+      return -1;
+    }
+    if (k > 0 && !(x_m[k] > x_m[k - 1])) {
+      snprintf(r->err, sizeof r->err, "stops: distances must increase (stop %d at %g m after %g m)", k, x_m[k],
+               x_m[k - 1]);
+      return -1;
+    }
+  }
+  double *st = NULL;
+  if (n > 0) {
+    st = (double *)malloc(sizeof(double) * (size_t)n);
+    if (!st) {
+      snprintf(r->err, sizeof r->err, "stops: out of memory for %d stops", n);
+      return -1;
+    }
+    for (int k = 0; k < n; ++k) st[k] = x_m[k];
+  }
+  free(r->stops);
+  r->stops = st;
+  r->nstops = n;
+  r->m.stop_k = 0;
+  if (r->m.brake == BR_STOP) r->m.brake = BR_NONE;
+  classify(r);
+  refresh_outputs(r);
+  return 0;
+}
+
+/* ---- stepping -------------------------------------------------------------------------------- */
+
+
+/*
+ * One step of at most h (hybrid.h's hy_attempt, but events are located on the step's
+ * continuous extension instead of by re-stepping: a route has stop signs, walks and chain
+ * switches by the dozen, and each Illinois probe then costs one guard evaluation, not six
+ * stages). The event state is the 4th-order extension at the root, as accurate as the step.
+ * Returns HY_REJECTED, HY_STEP, HY_EVENT (crossed[] set) or HY_NONFINITE.
+ */
+static int road_attempt(road *r, double h, int adaptive, double *h_taken, double *h_suggest, int *crossed) {
+  const hy_system *s = &ROAD_SYSTEM;
+  hy_state *y = &r->y;
+  hy_stages *st = &y->st;
+  double x1[HY_MAX_STATES], g0[NG], g1[NG], err = 0.0;
+  if (!y->k1_valid) {
+    rhs_cb(r, y->x, st->k[0]);
+    y->k1_valid = 1;
+  }
+  hy_dp_step(s, r, y, st, h, x1, 1, adaptive ? &err : NULL);
+  if (adaptive) {
+    double fac;
+    if (!isfinite(err)) err = 1e10;
+    fac = (err <= 1e-30) ? 5.0 : 0.9 * det_pow_m1_5(err);
+    if (fac > 5.0) fac = 5.0;
+    if (fac < 0.2) fac = 0.2;
+    *h_suggest = h * fac;
+    if (err > 1.0 || !hy_all_finite(x1, NX)) return HY_REJECTED;
+  }
+  if (!hy_all_finite(x1, NX)) {
+    *h_taken = 0.0;
+    return HY_NONFINITE;
+  }
+  if (y->k1_valid == 2)
+    hy_copy(g0, y->g_start, NG);
+  else
+    guards_cb(r, y->t, y->x, g0);
+  guards_cb(r, y->t + h, x1, g1);
+  /* The live guards hold at the start; those of them below zero at the end crossed. Only
+   * these enter the root-finding: a guard that stays positive would flatten the minimum and
+   * stall the secant. */
+  int live[NG], hunt[NG], any = 0;
+  double g0min = 1e300, g1min = 1e300;
+  for (int j = 0; j < NG; ++j) {
+    live[j] = g0[j] >= 0.0;
+    hunt[j] = live[j] && g1[j] < 0.0;
+    if (!hunt[j]) continue;
+    any = 1;
+    if (g0[j] < g0min) g0min = g0[j];
+    if (g1[j] < g1min) g1min = g1[j];
+  }
+  double x0[HY_MAX_STATES];
+  const double t0 = y->t;
+  hy_copy(x0, y->x, NX);
+  if (!any) {
+    hy_copy(y->x, x1, NX);
+    y->t += h;
+    *h_taken = h;
+    y->steps++;
+    after_step(r, x0, t0, x1, h);
+    hy_copy(st->k[0], st->k[6], NX); /* first same as last */
+    hy_copy(y->g_start, g1, NG);
+    y->k1_valid = 2;
+    return HY_STEP;
+  }
+  /* Illinois on the step fraction for F = min of the live guards along the extension. */
+  double xs[HY_MAX_STATES], gs[NG];
+  double lo = 0.0, hi = 1.0, glo = g0min, ghi = g1min;
+  int side = 0;
+  const double tol = (4.0 * DBL_EPSILON * fabs(y->t + h) + 1e-12) / h;
+  for (int it = 0; it < 200 && hi - lo > tol; ++it) {
+    double th = hi - ghi * (hi - lo) / (ghi - glo);
+    if (th != th) th = 0.5 * (lo + hi);
+    /* Keep a tolerance's distance from the ends: once the secant has landed on the root
+     * (a linear guard, the dwell's clock, does so at once), the next probe lands across it
+     * and closes the bracket, where a bisection would crawl on for forty halvings. */
+    if (th - lo < 0.5 * tol) th = lo + 0.5 * tol;
+    if (hi - th < 0.5 * tol) th = hi - 0.5 * tol;
+    hy_dense(s, x0, x1, st, h, th, xs);
+    project_cb(r, xs);
+    guards_cb(r, t0 + th * h, xs, gs);
+    double gm = 1e300;
+    for (int j = 0; j < NG; ++j)
+      if (hunt[j] && gs[j] < gm) gm = gs[j];
+    if (gm < 0.0) {
+      hi = th;
+      ghi = gm;
+      if (side == -1) glo *= 0.5;
+      side = -1;
+    } else {
+      lo = th;
+      glo = gm;
+      if (side == 1) ghi *= 0.5;
+      side = 1;
+    }
+  }
+  if (hi >= 1.0) {
+    hy_copy(xs, x1, NX);
+    hy_copy(gs, g1, NG);
+  } else {
+    hy_dense(s, x0, x1, st, h, hi, xs);
+    project_cb(r, xs);
+    guards_cb(r, t0 + hi * h, xs, gs);
+  }
+  for (int j = 0; j < NG; ++j) crossed[j] = live[j] && gs[j] < 0.0;
+  hy_copy(y->x, xs, NX);
+  y->t = hi >= 1.0 ? t0 + h : t0 + hi * h;
+  *h_taken = y->t - t0;
+  y->steps++;
+  after_step(r, x0, t0, x1, h);
+  y->k1_valid = 0;
+  return HY_EVENT;
+}
+
+static void numeric_error(road *r, const char *what) {
+  r->status = PLANT_NUMERIC_ERROR;
+  snprintf(r->err, sizeof r->err, "numeric error at t = %g s: %s", r->y.t, what);
+}
+
+int road_advance_fixed(road *r, double dt_s, int n) {
+  if (!(dt_s > 0.0) || !isfinite(dt_s)) {
+    snprintf(r->err, sizeof r->err, "dt: %g s is not a positive finite step", dt_s);
+    return r->status;
+  }
+  /* An explicit step is stable only for h below about 3× the fastest time constant. */
+  const double tf = r->d.tau_fast_s;
+  int nsub = 1;
+  if (dt_s > tf) nsub = dt_s / tf >= MAX_SUBSTEPS ? MAX_SUBSTEPS : (int)ceil(dt_s / tf);
+  int crossed[NG];
+  for (int k = 0; k < n && r->status == PLANT_RUNNING; ++k) {
+    const double t_start = r->y.t;
+    for (int j = 1; j <= nsub && r->status == PLANT_RUNNING; ++j) {
+      const double t_end = j == nsub ? t_start + dt_s : t_start + dt_s * ((double)j / nsub);
+      for (int ev = 0; ev < MAX_EVENTS_PER_STEP && r->status == PLANT_RUNNING; ++ev) {
+        const double h = t_end - r->y.t;
+        double taken = 0.0, sug = 0.0;
+        if (h <= 4.0 * DBL_EPSILON * fabs(t_end)) break;
+        const int rc = road_attempt(r, h, 0, &taken, &sug, crossed);
+        if (rc == HY_NONFINITE) {
+          numeric_error(r, "the state became non-finite (step too large?)");
+          break;
+        }
+        if (rc == HY_EVENT) on_events_cb(r, &r->y, crossed);
+        if (taken == h) break;
+      }
+    }
+  }
+  series_close(r);
+  refresh_outputs(r);
+  return r->status;
+}
+
+int road_advance_adaptive(road *r, double t_end_s) {
+  hy_state *y = &r->y;
+  int crossed[NG];
+  const double max_step = r->set[PLANT_S_MAX_STEP];
+  long budget = MAX_STEPS_PER_CALL;
+  if (y->h_next <= 0.0) y->h_next = 1e-3;
+  while (r->status == PLANT_RUNNING && y->t < t_end_s) {
+    if (--budget < 0) {
+      numeric_error(r, "adaptive integrator: too many steps (stiff settings?)");
+      break;
+    }
+    const double rest = t_end_s - y->t;
+    const int clipped = y->h_next >= rest;
+    const double h = clipped ? rest : y->h_next;
+    double taken = 0.0, sug = h;
+    const int rc = road_attempt(r, h, 1, &taken, &sug, crossed);
+    if (rc == HY_REJECTED) {
+      y->h_next = sug;
+      if (y->h_next < 1e-12 * fmax(1.0, fabs(y->t))) numeric_error(r, "adaptive integrator: step size underflow");
+      continue;
+    }
+    if (rc == HY_NONFINITE) {
+      numeric_error(r, "the state became non-finite");
+      break;
+    }
+    if (rc == HY_EVENT) on_events_cb(r, y, crossed);
+    /* As hybrid.h: after an event the next step grows from the length taken; a step
+     * clipped to land on t_end does not shrink the next. */
+    if (taken < h) sug = fmin(sug, 5.0 * taken);
+    if (!clipped || sug > y->h_next) y->h_next = sug;
+    if (y->h_next > max_step) y->h_next = max_step;
+    if (clipped && taken == h) y->t = t_end_s;
+  }
+  series_close(r);
+  refresh_outputs(r);
+  return r->status;
+}
+
+int road_hold_stalled(road *r, double dt_s) {
+  if (r->status != PLANT_STALLED) return r->status;
+  if (!(dt_s > 0.0) || !isfinite(dt_s)) {
+    snprintf(r->err, sizeof r->err, "dt: %g s is not a positive finite step", dt_s);
+    return r->status;
+  }
+  double t1 = r->y.t + dt_s;
+  const double tmax = r->set[PLANT_S_MAX_TIME];
+  if (t1 >= tmax) {
+    t1 = tmax > r->y.t ? tmax : r->y.t;
+    r->status = PLANT_STOP_TIME;
+    r->events++;
+  }
+  /* Held, the bike's states stand still (the battery's and winding's slow relaxation is
+   * left out while nothing can move the bike). */
+  while (r->sinterval > 0.0 && r->snext <= t1) {
+    if (series_append(r, r->snext, r->y.x) != 0) {
+      r->sinterval = 0.0;
+      snprintf(r->err, sizeof r->err, "series: out of memory after %d rows; recording stopped", r->srows);
+      break;
+    }
+    r->snext_k += 1.0;
+    r->snext = r->snext_k * r->sinterval;
+  }
+  r->y.t = t1;
+  hy_invalidate(&r->y);
+  if (r->status == PLANT_STOP_TIME) series_close(r);
+  refresh_outputs(r);
+  return r->status;
+}
+
+int road_record(road *r, double interval_s) {
+  if (!(interval_s >= 0.0) || !isfinite(interval_s)) {
+    snprintf(r->err, sizeof r->err, "record interval: %g s is not a finite number ≥ 0", interval_s);
+    return -1;
+  }
+  r->srows = 0;
+  r->sinterval = interval_s;
+  r->snext_k = 0.0;
+  r->snext = 0.0;
+  r->sclosed = 0;
+  if (interval_s > 0.0) {
+    r->snext_k = ceil(r->y.t / interval_s);
+    r->snext = r->snext_k * interval_s;
+    if (r->snext == r->y.t) {
+      series_append(r, r->y.t, r->y.x);
+      r->snext_k += 1.0;
+      r->snext = r->snext_k * interval_s;
+    }
+  }
+  return 0;
+}
+
+const double *road_series(const road *r) { return r->series; }
+int road_series_rows(const road *r) { return r->srows; }
 int road_status(const road *r) { return r->status; }
 const double *road_outputs(const road *r) { return r->out; }
 const char *road_error(const road *r) { return r->err; }
 
-double road_battery_ocv(const road *r, double soc) { (void)r; (void)soc; return 0.0; }
+double road_battery_ocv(const road *r, double soc) { return rb_ocv(&r->d.bat, soc); }
+
 void road_motor_point(const road *r, double omega_radps, double current_a, double *out4) {
-  (void)r; (void)omega_radps; (void)current_a;
-  for (int i = 0; i < 4; i++) out4[i] = 0.0;
+  rm_point(&r->d.mot, r->y.x[XTW], omega_radps, current_a, out4);
 }

@@ -1,0 +1,49 @@
+/*
+ * road_battery.h — equivalent-circuit battery pack (road model).
+ *
+ * Per cell: OCV(soc) (piecewise linear, a table per chemistry), series R0, one RC pair
+ * (R1, τ = R1·C1). Pack of n_s cells in series × n_p strings in parallel:
+ *   R0_pack = n_s·R0/n_p,  R1_pack = n_s·R1/n_p,  C1_pack = τ/R1_pack,  OCV_pack = n_s·OCV
+ *   V_bus   = OCV_pack(soc) − v_rc − R0_pack·I_b          terminal voltage, V (I_b > 0 discharging)
+ *   v̇_rc   = (R1_pack·I_b − v_rc)/τ                       V/s
+ *   soċ    = −I_eff/Q,  Q = capacity_ah·3600·n_p           1/s
+ *   I_eff  = I_b·max(1, I_b/(n_p·I_rated))^(k−1) discharging (Peukert, I_rated = capacity/rated_hours;
+ *            below the rated current the rated capacity holds), I_b charging (coulombic efficiency 1)
+ * Chemical power OCV·I_b = V_bus·I_b + R0·I_b² + v_rc·I_b, and v_rc·I_b = v_rc²/R1 + d(½C1·v_rc²)/dt.
+ */
+#ifndef EBIKE_ROAD_BATTERY_H
+#define EBIKE_ROAD_BATTERY_H
+
+#include "detmath.h"
+
+#define RB_TABLE_N 11 /* OCV points at soc = 0, 0.1, …, 1 */
+
+typedef struct {
+  double ocv[RB_TABLE_N];    /* pack OCV, V */
+  double e_cum[RB_TABLE_N];  /* ∫0^soc OCV·Q dsoc at each point, J */
+  double r0, r1, tau, c1;    /* Ω, Ω, s, F (c1 = 0 when r1 = 0: no RC pair) */
+  double q_c, inv_q, i_rated_pack, peukert_m1; /* C, 1/C, A, k − 1 */
+  double v_charge_max;       /* the chemistry's charge voltage limit for the pack, V */
+} rb_params;
+
+void rb_derive(rb_params *p, const double *set);
+
+static inline double rb_ocv(const rb_params *p, double soc) {
+  double u = soc * (RB_TABLE_N - 1);
+  if (!(u > 0.0)) return p->ocv[0];
+  if (u >= RB_TABLE_N - 1) return p->ocv[RB_TABLE_N - 1];
+  const int k = (int)u;
+  return p->ocv[k] + (u - k) * (p->ocv[k + 1] - p->ocv[k]);
+}
+
+/* d soc/dt at battery current I_b (A). */
+static inline double rb_soc_rate(const rb_params *p, double i_b) {
+  if (i_b > p->i_rated_pack && p->peukert_m1 != 0.0)
+    return -i_b * det_exp(p->peukert_m1 * det_log(i_b / p->i_rated_pack)) * p->inv_q;
+  return -i_b * p->inv_q;
+}
+
+/* Chemical energy left above soc = 0 at the rated rate, J. */
+double rb_energy_left_j(const rb_params *p, double soc);
+
+#endif

@@ -1,0 +1,94 @@
+/*
+ * road_controller.c — the controller's currents (equations in road_controller.h).
+ * Defaults (plant.h): limits and efficiency are assumptions for a 48 V hub controller.
+ */
+#include "road_controller.h"
+#include "plant.h"
+
+#include <math.h>
+
+void rc_derive(rc_params *p, const double *s) {
+  p->iph_max = s[PLANT_S_CTRL_PHASE_MAX];
+  p->ib_max = s[PLANT_S_CTRL_BATT_MAX];
+  p->eta = s[PLANT_S_CTRL_EFF];
+  p->inv_eta = 1.0 / p->eta;
+  p->ireg_max = s[PLANT_S_CTRL_REGEN_MAX];
+}
+
+double rc_duty_current(const rc_params *p, double d, double ve, double e, double rw, double r0) {
+  return (d * ve - e) / (rw + d * d * r0 * p->inv_eta);
+}
+
+void rc_motoring(const rc_params *p, double ve, double e, double rw, double r0, double i_cmd, rc_out *o) {
+  double im = rc_duty_current(p, 1.0, ve, e, rw, r0);
+  o->limited = 0;
+  if (i_cmd < im) im = i_cmd;
+  if (im > p->iph_max) {
+    im = p->iph_max;
+    o->limited = 1;
+  }
+  if (!(im > 0.0)) {
+    o->i_m = 0.0;
+    o->i_b = 0.0;
+    o->v_m = e;
+    o->v_bus = ve;
+    return;
+  }
+  double vm = e + rw * im;
+  double pm = vm * im;
+  double disc = ve * ve - 4.0 * r0 * pm * p->inv_eta;
+  if (disc < 0.0) disc = 0.0;
+  double ib = 2.0 * pm * p->inv_eta / (ve + sqrt(disc));
+  if (ib > p->ib_max) {
+    ib = p->ib_max;
+    o->limited = 1;
+    const double vbus = ve - r0 * ib;
+    pm = p->eta * vbus * ib;
+    if (pm < 0.0) pm = 0.0;
+    im = 2.0 * pm / (e + sqrt(e * e + 4.0 * rw * pm));
+    vm = e + rw * im;
+  }
+  o->i_m = im;
+  o->i_b = ib;
+  o->v_m = vm;
+  o->v_bus = ve - r0 * ib;
+}
+
+void rc_regen(const rc_params *p, double ve, double e, double rw, double r0, double v_charge_max, double i_req,
+              rc_out *o) {
+  o->limited = 0;
+  o->v_bus = ve;
+  o->i_m = 0.0;
+  o->i_b = 0.0;
+  o->v_m = e;
+  if (!(e > 0.0) || !(i_req > 0.0)) return;
+  double ig = i_req;
+  const double i_peak = e / (2.0 * rw);
+  if (ig > i_peak) ig = i_peak;
+  if (ig > p->iph_max) {
+    ig = p->iph_max;
+    o->limited = 1;
+  }
+  double pb = p->eta * (e - rw * ig) * ig;
+  double ich = 2.0 * pb / (ve + sqrt(ve * ve + 4.0 * r0 * pb));
+  double ilim = p->ireg_max;
+  if (r0 > 0.0) {
+    double taper = (v_charge_max - ve) / r0;
+    if (taper < ilim) ilim = taper;
+  } else if (ve >= v_charge_max) {
+    ilim = 0.0;
+  }
+  if (ilim < 0.0) ilim = 0.0;
+  if (ich > ilim) {
+    ich = ilim;
+    o->limited = 1;
+    pb = (ve + r0 * ich) * ich;
+    double disc = e * e - 4.0 * rw * pb * p->inv_eta;
+    if (disc < 0.0) disc = 0.0;
+    ig = 2.0 * pb * p->inv_eta / (e + sqrt(disc));
+  }
+  o->i_m = ig;
+  o->i_b = -ich;
+  o->v_m = e - rw * ig;
+  o->v_bus = ve + r0 * ich;
+}

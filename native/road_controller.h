@@ -1,0 +1,40 @@
+/*
+ * road_controller.h — quasi-static PWM hub-motor controller (road model).
+ *
+ * Motoring, duty d (throttle or pedal assist), battery at V_e = OCV − v_rc behind R0:
+ *   I_nat(d) = (d·V_e − E)/(R_w + d²·R0/η)        the motor current the duty gives, A
+ *   I_m      = max(0, min(I_cmd, I_nat(1), I_phase_max))   (no reverse current while motoring)
+ *   V_m      = E + R_w·I_m,  P_m = V_m·I_m          motor terminal voltage and power
+ *   η·V_bus·I_b = P_m,  V_bus = V_e − R0·I_b  ⇒  I_b = 2(P_m/η)/(V_e + √(V_e² − 4R0·P_m/η))
+ *   if I_b > I_batt_max: I_b = I_batt_max, P_m = η·V_bus·I_b, I_m = 2P_m/(E + √(E² + 4R_w·P_m))
+ * Regeneration (on the brake, ctrl_regen_on), generator current I_g ≥ 0 against the motion:
+ *   I_g ≤ I_req, I_phase_max, E/(2R_w) (beyond it more current gives less power)
+ *   P_b = η·(E − R_w·I_g)·I_g into the battery; I_chg = 2P_b/(V_e + √(V_e² + 4R0·P_b))
+ *   I_chg ≤ ctrl_regen_current_max_a and ≤ (V_charge_max − V_e)/R0 (taper near full)
+ * Every limit is a continuous min/max: kinks the step-size control handles, no events.
+ * Controller loss = battery terminal power − motor terminal power (either direction).
+ */
+#ifndef EBIKE_ROAD_CONTROLLER_H
+#define EBIKE_ROAD_CONTROLLER_H
+
+typedef struct {
+  double iph_max, ib_max, eta, inv_eta, ireg_max;
+} rc_params;
+
+typedef struct {
+  double i_m;   /* motor current, A (≥ 0: motoring; for regen the generator current) */
+  double i_b;   /* battery current, A (> 0 discharging, < 0 charging) */
+  double v_m;   /* motor terminal voltage, V */
+  double v_bus; /* battery terminal voltage, V */
+  int limited;  /* a current limit holds */
+} rc_out;
+
+void rc_derive(rc_params *p, const double *set);
+
+/* I_nat(d): the current duty d drives, before limits. */
+double rc_duty_current(const rc_params *p, double d, double ve, double e, double rw, double r0);
+void rc_motoring(const rc_params *p, double ve, double e, double rw, double r0, double i_cmd, rc_out *o);
+void rc_regen(const rc_params *p, double ve, double e, double rw, double r0, double v_charge_max, double i_req,
+              rc_out *o);
+
+#endif

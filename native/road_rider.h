@@ -1,0 +1,60 @@
+/*
+ * road_rider.h — a rider who pedals like a person (road model).
+ *
+ *   g       = gear ratio, wheel speed / pedal speed (CVT 1.2–4.6); with rider_shifts_cvt
+ *             g = clamp(g_set, ω/ω_hi, ω/ω_lo) within [1.2, 4.6] (continuous in ω)
+ *   ω_c     = ω/g                                     crank speed, rad/s
+ *   τ_c     = τ_max·max(0, 1 − ω_c/ω_cmax)            what the legs can do, N·m
+ *   τ       = min(τ_c, P/ω_c)                         the chosen effort P (W) bounds the power
+ *   F_rider = η_dt·τ/(g·r)                            at the wheel, N;  crank power τ·ω_c
+ * Target speed v_t (optional): throttle and effort are scaled by clamp((v_t − v)/1 m/s, 0, 1).
+ * Braking (road.c): to a stop sign with the deceleration v²/(2·(x_s − x)) that stops exactly at
+ * it, once that reaches rider_stop_decel; to the speed limit with v̇ = −(v − v_lim)/1 s.
+ */
+#ifndef EBIKE_ROAD_RIDER_H
+#define EBIKE_ROAD_RIDER_H
+
+#define RR_GEAR_MIN 1.2
+#define RR_GEAR_MAX 4.6
+#define RR_TARGET_BAND_MPS 1.0
+#define RR_LIMIT_RATE_PER_S 1.0
+#define RR_LIMIT_HYST_MPS 0.5
+
+typedef struct {
+  double tau_max, inv_w_cmax, power_w, g_set, inv_w_lo, inv_w_hi, eta_dt, inv_r;
+  int shifts;
+  double v_target, v_limit, a_stop, dwell_s, v_walk;
+  int walk_on, rollback;
+} rr_params;
+
+void rr_derive(rr_params *p, const double *set);
+
+static inline double rr_gear(const rr_params *p, double omega) {
+  double g = p->g_set;
+  if (p->shifts && omega > 0.0) {
+    const double g_lo = omega * p->inv_w_hi, g_hi = omega * p->inv_w_lo;
+    if (g < g_lo) g = g_lo;
+    if (g > g_hi) g = g_hi;
+    if (g < RR_GEAR_MIN) g = RR_GEAR_MIN;
+    if (g > RR_GEAR_MAX) g = RR_GEAR_MAX;
+  }
+  return g;
+}
+
+/* Crank torque (N·m) at crank speed w_c ≥ 0 with effort power_w. */
+static inline double rr_crank_torque(const rr_params *p, double w_c, double power_w) {
+  if (!(power_w > 0.0)) return 0.0;
+  double tau = p->tau_max * (1.0 - w_c * p->inv_w_cmax);
+  if (tau < 0.0) tau = 0.0;
+  if (tau * w_c > power_w) tau = power_w / w_c;
+  return tau;
+}
+
+/* The target-speed easing factor at speed v (1 when no target is set). */
+static inline double rr_ease(const rr_params *p, double v) {
+  if (!(p->v_target > 0.0)) return 1.0;
+  double f = (p->v_target - v) * (1.0 / RR_TARGET_BAND_MPS);
+  return f < 0.0 ? 0.0 : f > 1.0 ? 1.0 : f;
+}
+
+#endif
