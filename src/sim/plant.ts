@@ -178,8 +178,10 @@ export class Plant {
 
   /** Every output, in OUTPUTS order; the same array object until wasm memory grows. */
   get outputs(): Float64Array {
-    if (this.outView.buffer !== this.core.memory) {
-      this.outView = this.core.f64(this.core.exports.plant_outputs(this.ptr), OUTPUTS.length);
+    // The array moves when wasm memory grows, and when model_variant switches models (each has its own).
+    const ptr = this.core.exports.plant_outputs(this.ptr);
+    if (this.outView.buffer !== this.core.memory || this.outView.byteOffset !== ptr) {
+      this.outView = this.core.f64(ptr, OUTPUTS.length);
     }
     return this.outView;
   }
