@@ -147,7 +147,10 @@ export function buildRoadGraph(given: Settings = {}): BondGraph {
     bond(10, 'J_mt', 'J_me');
     const vin0 = s.motor_ke_vs_per_rad * w0;
     add({ id: 'J_ch', type: '1', x: 4, y: 2.1, label: '1-junction: regeneration-chain current' });
-    add({ id: 'R_rect', type: 'R', x: 4.9, y: 2.9, label: 'R:Rrec bridge rectifier, two diode drops (eq. 6.1)', parameters: { resistance: Math.max(2 * s.rectifier_diode_drop_v, RECTIFIER_FLOOR_V) / i0 } });
+    // Two diode drops and the source resistance behind the bridge (road_regen_chain.h).
+    const sourceR = (s as Record<string, number>).rectifier_source_r_ohm ?? 0;
+    const rect = Math.max(2 * s.rectifier_diode_drop_v, RECTIFIER_FLOOR_V) / i0 + sourceR;
+    add({ id: 'R_rect', type: 'R', x: 4.9, y: 2.9, label: 'R:Rrec bridge rectifier: two diode drops and its source resistance', parameters: { resistance: rect } });
     add({ id: 'MTF_boost', type: 'MTF', x: 3, y: 2.1, label: 'MTF nb: boost converter (10–60 V in, 52 V out)', parameters: { modulus: vin0 / s.boost_vout_v } });
     bond(11, 'J_mt', 'J_ch');
     bond(12, 'J_ch', 'R_rect');
