@@ -6,7 +6,10 @@
  */
 import { describe, expect, it } from 'vitest';
 import { BOARD_CONTROL_PERIOD_S, Board, BoardInputError, boardMapping, eb1Line, Rig, txText, type BoardKey, type BoardOptions } from '../src/sim/board.ts';
-import { SERIES_COLUMNS } from '../src/sim/plantLayout.generated.ts';
+import { MODELS } from '../src/sim/models.ts';
+
+/** These rides are the thesis's: their snapshots carry its nine columns. */
+const SERIES_COLUMNS = MODELS.thesis.seriesColumns;
 import { DRIVE_MODES, outputId, Plant, type Settings } from '../src/sim/plant.ts';
 import { MAX_BOARD_RX_BYTES, RideScheduler, type RideSnapshot } from '../src/sim/scheduler.ts';
 import { SchedulerSession, type Outgoing, type SimEvent } from '../src/sim/schedulerProtocol.ts';

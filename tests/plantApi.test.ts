@@ -93,6 +93,9 @@ describe('stepping allocates nothing', () => {
   });
 });
 
+/** Counts the plant takes as whole numbers only (native/plant.c, is_whole_number_setting). */
+const WHOLE_COUNTS = new Set(['battery_series_cells', 'battery_parallel_strings', 'pas_level']);
+
 describe('no NaN reaches an output', () => {
   // A deterministic pseudo-random sweep over every setting's allowed range.
   let seed = 12345;
@@ -103,7 +106,7 @@ describe('no NaN reaches an output', () => {
       for (const s of SETTINGS) {
         if (rand() < 0.6 || s.name === 'max_time_s') continue;
         let v = s.min + (s.max - s.min) * rand() ** 3;
-        if (s.unit === 'enum' || s.unit === 'bool') v = Math.round(v);
+        if (s.unit === 'enum' || s.unit === 'bool' || WHOLE_COUNTS.has(s.name)) v = Math.round(v);
         p.set(s.name as SettingName, v);
       }
       p.set('max_time_s', 3000);

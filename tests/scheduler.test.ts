@@ -4,7 +4,10 @@
  */
 import { describe, expect, it } from 'vitest';
 import { loadLibraryRoute } from '../src/sim/node/routeFiles.ts';
-import { SERIES_COLUMNS } from '../src/sim/plantLayout.generated.ts';
+import { MODELS } from '../src/sim/models.ts';
+
+/** These rides are the thesis's: their snapshots carry its nine columns. */
+const SERIES_COLUMNS = MODELS.thesis.seriesColumns;
 import { outputId, Plant, type Settings } from '../src/sim/plant.ts';
 import { RouteFormatError, type GradeTable } from '../src/sim/routes.ts';
 import { runRide, runToEnd, type RunOptions } from '../src/sim/run.ts';

@@ -4,7 +4,11 @@
  */
 import { describe, expect, it } from 'vitest';
 import { loadLibraryRoute } from '../src/sim/node/routeFiles.ts';
-import { OUTPUTS, SERIES_COLUMNS } from '../src/sim/plantLayout.generated.ts';
+import { MODELS } from '../src/sim/models.ts';
+import { OUTPUTS } from '../src/sim/plantLayout.generated.ts';
+
+/** These rides are the thesis's: their snapshots carry its nine columns. */
+const SERIES_COLUMNS = MODELS.thesis.seriesColumns;
 import { Plant } from '../src/sim/plant.ts';
 import { runToEnd } from '../src/sim/run.ts';
 import { findScenario } from '../src/sim/scenarios.ts';

@@ -1,9 +1,16 @@
 /**
  * A whole ride from start to stop, fixed-step or adaptive, with its summary.
  * Used by the CLI, the validation report, the tests and the benchmarks alike.
+ *
+ * The summary records everything the run used: the model, the preset, every setting the
+ * model reads (by name), the route, why it stopped, the changes made mid-ride, and the
+ * energy ledger in Wh; for the road model also the battery, motor, stops and walks.
  */
-import { DRIVE_MODES, MODEL_VARIANTS, outputId, Plant, STATUS, type OutputName, type PlantStatus, type Series, type Settings } from './plant.ts';
+import { modelOfVariant, type ModelDescription } from './models.ts';
+import { DRIVE_MODES, outputId, Plant, STATUS, type OutputName, type PlantStatus, type Series, type Settings } from './plant.ts';
+import { applyRoad, type RideRoad } from './rideRoad.ts';
 import type { GradeTable } from './routes.ts';
+import { selectColumns } from './seriesColumns.ts';
 import type { EbikeCore } from './wasm/ebikeCore.ts';
 import { J_PER_WH, mpsToMph, mToMi } from './units.ts';
 
@@ -18,6 +25,54 @@ export interface RunOptions {
 }
 
 export const DEFAULT_DT_S = 0.05;
+
+/** A change made mid-ride (mode, gear, mass, preset, any setting), for the charts and the summary. */
+export interface RideMark {
+  time_s: number;
+  distance_m: number;
+  /** A setting's name, or "preset". */
+  name: string;
+  from: number | string;
+  to: number | string;
+}
+
+/** What a run was told besides its settings. */
+export interface RunContext {
+  preset?: string;
+  route?: RouteInfo;
+  marks?: readonly RideMark[];
+}
+
+export interface RouteInfo {
+  id?: string;
+  name: string;
+  /** Absent for an open-ended profile. */
+  length_m?: number;
+}
+
+/** The road model's ledger terms (Wh), beside the thesis's nine. */
+export interface RoadEnergyWh {
+  drag: number;
+  brakes: number;
+  drivetrain: number;
+  motor_copper: number;
+  motor_iron: number;
+  controller: number;
+  rectifier: number;
+  converter: number;
+  battery_internal: number;
+  walking: number;
+  regenerated: number;
+}
+
+export interface RoadSummary {
+  final_soc: number;
+  energy_left_wh: number;
+  min_voltage_v: number;
+  max_motor_temp_c: number;
+  stops_made: number;
+  walks: { count: number; time_s: number; distance_m: number };
+}
 
 export interface RunSummary {
   model: string;
@@ -46,10 +101,17 @@ export interface RunSummary {
     rolling_loss: number;
     potential_change: number;
     kinetic_change: number;
-  };
+  } & Partial<RoadEnergyWh>;
   steps: number;
   rhs_evals: number;
   events: number;
+  preset?: string;
+  route?: RouteInfo;
+  /** Every setting the model reads, by name (absent when summarised from outputs alone). */
+  settings?: Record<string, number>;
+  marks: RideMark[];
+  /** The road model only. */
+  road?: RoadSummary;
 }
 
 export interface RunResult {
@@ -57,16 +119,28 @@ export interface RunResult {
   series?: Series;
 }
 
-export function summarize(plant: Plant, integrator: Integrator): RunSummary {
-  return summarizeOutputs(plant.outputs, plant.get('model_variant'), integrator);
+/** Every setting the plant's model reads, by name, as the plant holds them now. */
+export function modelSettings(plant: Plant, model: ModelDescription = modelOfVariant(plant.get('model_variant'))): Record<string, number> {
+  return Object.fromEntries(model.settings.map((s) => [s.name, plant.get(s.name)]));
+}
+
+export function summarize(plant: Plant, integrator: Integrator, context: RunContext = {}): RunSummary {
+  const variant = plant.get('model_variant');
+  return summarizeOutputs(plant.outputs, variant, integrator, { ...context, settings: modelSettings(plant, modelOfVariant(variant)) });
 }
 
 /** The summary from a plant's outputs (OUTPUTS order), e.g. a snapshot posted by the ride Worker. */
-export function summarizeOutputs(outputs: ArrayLike<number>, model_variant: number, integrator: Integrator): RunSummary {
+export function summarizeOutputs(
+  outputs: ArrayLike<number>,
+  model_variant: number,
+  integrator: Integrator,
+  context: RunContext & { settings?: Record<string, number> } = {},
+): RunSummary {
   const r = (name: OutputName) => outputs[outputId(name)];
   const wh = (name: OutputName) => r(name) / J_PER_WH;
-  return {
-    model: MODEL_VARIANTS[model_variant],
+  const model = modelOfVariant(model_variant);
+  const summary: RunSummary = {
+    model: model.id,
     mode: DRIVE_MODES[r('drive_mode')],
     integrator,
     stop_reason: STATUS[r('status')],
@@ -96,11 +170,39 @@ export function summarizeOutputs(outputs: ArrayLike<number>, model_variant: numb
     steps: r('steps'),
     rhs_evals: r('rhs_evals'),
     events: r('events'),
+    marks: [...(context.marks ?? [])],
   };
+  if (context.preset !== undefined) summary.preset = context.preset;
+  if (context.route !== undefined) summary.route = context.route;
+  if (context.settings !== undefined) summary.settings = context.settings;
+  if (model.id === 'road') {
+    Object.assign(summary.energy_wh, {
+      drag: wh('drag_loss_j'),
+      brakes: wh('brake_loss_j'),
+      drivetrain: wh('drivetrain_loss_j'),
+      motor_copper: wh('motor_copper_loss_j'),
+      motor_iron: wh('motor_iron_loss_j'),
+      controller: wh('controller_loss_j'),
+      rectifier: wh('rectifier_loss_j'),
+      converter: wh('converter_loss_j'),
+      battery_internal: wh('battery_internal_loss_j'),
+      walking: wh('walking_work_j'),
+      regenerated: wh('regen_energy_j'),
+    } satisfies RoadEnergyWh);
+    summary.road = {
+      final_soc: r('soc'),
+      energy_left_wh: wh('energy_left_j'),
+      min_voltage_v: r('min_voltage_v'),
+      max_motor_temp_c: r('max_motor_temp_c'),
+      stops_made: r('stops_made'),
+      walks: { count: r('walk_count'), time_s: r('walk_time_s'), distance_m: r('walk_distance_m') },
+    };
+  }
+  return summary;
 }
 
 /** Runs an already configured plant from reset to the end of the ride. */
-export function runToEnd(plant: Plant, options: RunOptions = {}): RunResult {
+export function runToEnd(plant: Plant, options: RunOptions = {}, context: RunContext = {}): RunResult {
   const integrator = options.integrator ?? 'adaptive';
   const dt = options.dt_s ?? DEFAULT_DT_S;
   if (!(dt > 0) || !Number.isFinite(dt)) throw new RangeError(`dt_s: ${dt} is not a positive step`);
@@ -113,16 +215,31 @@ export function runToEnd(plant: Plant, options: RunOptions = {}): RunResult {
     while (plant.status === 'running') plant.advanceFixed(dt, 10000);
   }
   if (plant.status === 'numeric-error') throw new Error(plant.error());
-  return { summary: summarize(plant, integrator), series: interval > 0 ? plant.series() : undefined };
+  const model = modelOfVariant(plant.get('model_variant'));
+  return {
+    summary: summarize(plant, integrator, context),
+    series: interval > 0 ? selectColumns(plant.series(), model.seriesColumns) : undefined,
+  };
 }
 
-/** A fresh plant for these settings and this road, run to its end. */
+/** A fresh plant for these settings and this road, run to its end (the thesis scenarios' entry point). */
 export function runRide(core: EbikeCore, settings: Settings, grade: GradeTable, options: RunOptions = {}): RunResult {
-  const plant = new Plant(core);
+  return runModelRide(core, modelOfVariant(settings.model_variant ?? 0), settings, { grade }, options);
+}
+
+/** A fresh plant of this model on this road (grade, heading, surface, stops, end), run to its end. */
+export function runModelRide(
+  core: EbikeCore,
+  model: ModelDescription,
+  settings: Settings,
+  road: RideRoad,
+  options: RunOptions = {},
+  context: RunContext = {},
+): RunResult {
+  const plant = model.create(core, settings);
   try {
-    plant.setMany(settings);
-    plant.setGradeTable(grade.distance_m, grade.angle_rad);
-    return runToEnd(plant, options);
+    applyRoad(plant, road);
+    return runToEnd(plant, options, context);
   } finally {
     plant.destroy();
   }

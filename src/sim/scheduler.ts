@@ -13,31 +13,46 @@
  * next step boundary, since a step is one plant call and nothing can enter it.
  *
  * With the firmware attached (setFirmware, or options.firmware), the prototype board runs in
- * the loop (native/rig.h): fixed steps go through rig_advance, the board's relays set the
- * plant's drive_mode and its CVT actuator's measured position the gear_ratio (user inputs
- * for those two are then ignored), and each snapshot carries the board's state and every
- * protocol byte it sent since the last one. Bytes from the page's transport reach its UART
- * through boardRx(). "To the end" then runs fixed rig steps, since the board needs every
- * 50 ms pass; frame slicing still never changes the result.
+ * the loop (boardCoupling.ts): fixed steps go through rig_advance, and each snapshot carries
+ * the board's state and every protocol byte it sent since the last one.
+ *
+ * A ride is one model (models.ts; by default the one its model_variant setting names): its
+ * series columns are the snapshots' columns, and its road (rideRoad.ts) is applied as the
+ * CLI applies it. Changes made mid-ride are recorded as marks, in snapshots and the summary.
  *
  * Pure on purpose: no Worker, no DOM, no timers. The Worker adapter
  * (schedulerProtocol.ts, worker/simWorker.ts) drives it, and a batch explorer can
  * run thousands of them side by side, one plant each.
  */
 import {
-  Board,
-  BOARD_CONTROL_PERIOD_S,
-  BoardInputError,
-  checkBoardOptions,
-  Rig,
-  type BoardAdcBits,
-  type BoardOptions,
-} from './board.ts';
-import { OUTPUTS, SERIES_COLUMNS, SETTINGS } from './plantLayout.generated.ts';
+  BoardCoupling,
+  checkFirmware,
+  FIRMWARE_OWNED_SETTINGS,
+  isFirmwareOwned,
+  MAX_BOARD_RX_BYTES,
+  type BoardSnapshot,
+  type FirmwareOptions,
+  type FirmwareStatus,
+} from './boardCoupling.ts';
+import { isModelId, MODEL_IDS, modelOfVariant, MODELS, type ModelDescription, type ModelId } from './models.ts';
+import { OUTPUTS, SETTINGS } from './plantLayout.generated.ts';
 import { outputId, Plant, PlantInputError, type PlantStatus, type SeriesColumn, type SettingName, type Settings } from './plant.ts';
+import { applyRoad, type RideRoad } from './rideRoad.ts';
 import { checkGradeTable, type GradeTable } from './routes.ts';
-import { DEFAULT_DT_S, summarize, type Integrator, type RunSummary } from './run.ts';
+import { DEFAULT_DT_S, summarize, type Integrator, type RideMark, type RouteInfo, type RunSummary } from './run.ts';
+import { SchedulerInputError } from './schedulerInputError.ts';
+import { selectColumns } from './seriesColumns.ts';
 import type { EbikeCore } from './wasm/ebikeCore.ts';
+
+export {
+  FIRMWARE_OWNED_SETTINGS,
+  MAX_BOARD_RX_BYTES,
+  MAX_BOARD_TX_BYTES_PER_SNAPSHOT,
+  type BoardSnapshot,
+  type FirmwareOptions,
+  type FirmwareStatus,
+} from './boardCoupling.ts';
+export { SchedulerInputError } from './schedulerInputError.ts';
 
 export const WARP_MIN = 1;
 export const WARP_MAX = 1000;
@@ -52,23 +67,6 @@ export const DEFAULT_TO_END_MAX_ROWS = 2048;
 const STEP_FIT_SLACK = 1e-9;
 /** plant_advance_fixed counts steps in a C int; one huge frame can owe more. */
 const MAX_STEPS_PER_PLANT_CALL = 2 ** 31 - 1;
-/** Settings the board owns while it is attached: its relays and its CVT actuator set them. */
-export const FIRMWARE_OWNED_SETTINGS = ['drive_mode', 'gear_ratio'] as const;
-/** One boardRx command carries at most this many bytes (a UART at 115200 baud moves 11.5 kB/s). */
-export const MAX_BOARD_RX_BYTES = 64 * 1024;
-/** A snapshot carries at most this many bytes of board output; older whole lines beyond it are dropped (and counted). */
-export const MAX_BOARD_TX_BYTES_PER_SNAPSHOT = 1024 * 1024;
-/**
- * rig_advance calls cover at most this many board passes, and the board's queue (4096 bytes)
- * is drained after each: a pass sends at most about 150 bytes, so nothing overflows.
- */
-const TX_PASSES_PER_RIG_CALL = 16;
-/** "To the end" with the board stops once the bike stands stalled and the board has been still this long. */
-const TO_END_QUIET_S = 2;
-const FIRMWARE_NOTE =
-  "firmware in the loop: drive_mode follows the board's relays and gear_ratio its CVT actuator's measured position; " +
-  'inputs for these two are ignored. "To the end" runs fixed rig steps of dt_s (the board needs every 50 ms pass), ' +
-  'not the adaptive integrator.';
 
 export interface SchedulerOptions {
   /** The fixed physics step. */
@@ -89,49 +87,15 @@ export interface SchedulerOptions {
   firmware?: FirmwareOptions;
 }
 
-/** setFirmware's argument (and the setFirmware command's fields). */
-export interface FirmwareOptions {
-  enabled: boolean;
-  adc_bits?: BoardAdcBits;
-  /** 1..9 */
-  start_gear?: number;
-}
-
-/** The board attached, as the status reports it. */
-export interface FirmwareStatus {
-  enabled: true;
-  adc_bits: BoardAdcBits;
-  start_gear: number;
-  /** Settings the board sets; inputs for them are ignored. */
-  overrides: typeof FIRMWARE_OWNED_SETTINGS;
-  note: string;
-}
-
-/** The board in a snapshot: its state after the last row, and what it sent. */
-export interface BoardSnapshot {
-  lcd: [string, string];
-  /** fw_mode: 0 OFF, 1 POWER, 2 REGEN */
-  mode: number;
-  /** RB7..RB0; a relay is on while its bit is 0 */
-  portb: number;
-  /** fw_screen: 0 MAIN, 1 GEAR */
-  screen: number;
-  gear: number;
-  setpoint_adc: number;
-  position_adc: number;
-  cvt_ratio: number;
-  /** The plant drive_mode the relays make (0 battery, 1 regeneration, 3 open). */
-  plant_mode: number;
-  /** Every protocol byte the board sent since the last snapshot: whole EB1 lines (transferred). */
-  tx: Uint8Array;
-  /** Whole lines lost since the board was attached (its queue or a snapshot's cap overflowed). */
-  tx_dropped_lines: number;
-}
-
-/** A ride: plant settings by name (docs/parameters.md) and the road. */
-export interface RideSpec {
+/**
+ * A ride: plant settings by name (docs/parameters.md) and the road. model picks the model
+ * (default: the one settings.model_variant names); preset and route are recorded in the summary.
+ */
+export interface RideSpec extends RideRoad {
   settings: Settings;
-  grade: GradeTable;
+  model?: ModelId;
+  preset?: string;
+  route?: RouteInfo;
 }
 
 /** What the page needs for one frame; flat typed arrays, so a Worker can transfer them. */
@@ -152,21 +116,10 @@ export interface RideSnapshot {
   accumulator_s: number;
   /** Present while the firmware is attached. */
   board?: BoardSnapshot;
+  /** Changes applied since the last snapshot (all of them are in the summary). */
+  marks: RideMark[];
 }
 
-/** A refused command or input; field names what was wrong (a setting, "warp", "grade", …). */
-export class SchedulerInputError extends Error {
-  override name = 'SchedulerInputError';
-  constructor(
-    readonly field: string,
-    message: string,
-  ) {
-    super(message);
-  }
-}
-
-const COLS = SERIES_COLUMNS.length;
-const seriesOutputIds = SERIES_COLUMNS.map((c) => outputId(c));
 const settingNames = new Set<string>(SETTINGS.map((s) => s.name));
 
 function positive(field: string, value: number | undefined, fallback: number, infiniteOk = false): number {
@@ -207,43 +160,6 @@ function settingEntries(settings: unknown): [SettingName, number][] {
   });
 }
 
-/** Values arrive from postMessage untyped. */
-function checkFirmware(o: unknown): { enabled: boolean; options: Required<BoardOptions> } {
-  if (typeof o !== 'object' || o === null || Array.isArray(o)) {
-    throw new SchedulerInputError('firmware', 'firmware must be an object { enabled, adc_bits?, start_gear? }');
-  }
-  const f = o as Partial<FirmwareOptions>;
-  if (typeof f.enabled !== 'boolean') {
-    throw new SchedulerInputError('enabled', `enabled: ${JSON.stringify(f.enabled)} is not true or false`);
-  }
-  try {
-    return { enabled: f.enabled, options: checkBoardOptions({ adc_bits: f.adc_bits, start_gear: f.start_gear }) };
-  } catch (e) {
-    if (e instanceof BoardInputError) throw new SchedulerInputError(e.field, e.message);
-    throw e;
-  }
-}
-
-const owned = new Set<string>(FIRMWARE_OWNED_SETTINGS);
-const NEWLINE = 10;
-
-function countLines(bytes: Uint8Array): number {
-  let n = 0;
-  for (const b of bytes) n += b === NEWLINE ? 1 : 0;
-  return n;
-}
-
-/** The board, its rig, and the bytes it sent that no snapshot has carried yet. */
-interface Attached {
-  board: Board;
-  rig: Rig;
-  options: Required<BoardOptions>;
-  tx: Uint8Array[];
-  txBytes: number;
-  /** Lines dropped from tx for the snapshot cap, plus the board's own drops before its last reset. */
-  dropped: number;
-}
-
 function setOrExplain(plant: Plant, name: SettingName, value: number): void {
   try {
     plant.set(name, value);
@@ -253,15 +169,59 @@ function setOrExplain(plant: Plant, name: SettingName, value: number): void {
   }
 }
 
-/** At most maxRows of the rows, evenly spaced, always keeping the first and the last. */
-function thinRows(data: Float64Array, rows: number, maxRows: number): { rows: number; data: Float64Array } {
-  if (rows <= maxRows) return { rows, data: data.slice(0, rows * COLS) };
-  const out = new Float64Array(maxRows * COLS);
+/** At most maxRows of the rows (cols values each), evenly spaced, always keeping the first and the last. */
+function thinRows(data: Float64Array, rows: number, maxRows: number, cols: number): { rows: number; data: Float64Array } {
+  if (rows <= maxRows) return { rows, data: data.slice(0, rows * cols) };
+  const out = new Float64Array(maxRows * cols);
   for (let k = 0; k < maxRows; k++) {
     const r = maxRows === 1 ? rows - 1 : Math.round((k * (rows - 1)) / (maxRows - 1));
-    out.set(data.subarray(r * COLS, (r + 1) * COLS), k * COLS);
+    out.set(data.subarray(r * cols, (r + 1) * cols), k * cols);
   }
   return { rows: maxRows, data: out };
+}
+
+function optionalArray(field: string, value: unknown): number[] | undefined {
+  return value === undefined ? undefined : finiteArray(field, value).slice();
+}
+
+/** The road beyond the grade, as it may arrive from postMessage. */
+function checkRoad(ride: RideSpec, grade: GradeTable): RideRoad {
+  const road: RideRoad = { grade };
+  if (ride.length_m !== undefined) {
+    if (typeof ride.length_m !== 'number' || !(ride.length_m > 0) || !Number.isFinite(ride.length_m)) {
+      throw new SchedulerInputError('length_m', `length_m: ${JSON.stringify(ride.length_m)} is not a positive finite distance`);
+    }
+    road.length_m = ride.length_m;
+  }
+  for (const key of ['heading', 'surface'] as const) {
+    const t = ride[key] as Record<string, unknown> | undefined;
+    if (t === undefined) continue;
+    if (typeof t !== 'object' || t === null) throw new SchedulerInputError(key, `${key} must be an object of arrays`);
+    const y = key === 'heading' ? 'heading_rad' : 'crr';
+    const x = optionalArray(`${key}.distance_m`, t.distance_m) ?? [];
+    const v = optionalArray(`${key}.${y}`, t[y]) ?? [];
+    if (x.length !== v.length) throw new SchedulerInputError(key, `${key}: ${x.length} distances but ${v.length} values`);
+    if (key === 'heading') road.heading = { distance_m: x, heading_rad: v };
+    else road.surface = { distance_m: x, crr: v };
+  }
+  const stops = optionalArray('stops_m', ride.stops_m);
+  if (stops) road.stops_m = stops;
+  return road;
+}
+
+function resolveModel(ride: RideSpec, settings: [SettingName, number][]): ModelDescription {
+  if (ride.model !== undefined) {
+    if (typeof ride.model !== 'string' || !isModelId(ride.model)) {
+      throw new SchedulerInputError('model', `model: ${JSON.stringify(ride.model)} is not one of ${MODEL_IDS.join(', ')}`);
+    }
+    return MODELS[ride.model];
+  }
+  const variant = settings.find(([name]) => name === 'model_variant')?.[1] ?? 0;
+  try {
+    return modelOfVariant(variant);
+  } catch (e) {
+    throw new SchedulerInputError('model_variant', (e as Error).message);
+  }
 }
 
 export class RideScheduler {
@@ -271,20 +231,32 @@ export class RideScheduler {
   readonly maxWallDt_s: number;
   readonly toEndInterval_s: number;
   readonly toEndMaxRows: number;
+  readonly model: ModelDescription;
+  /** The snapshots' columns: the model's series columns. */
+  readonly columns: readonly SeriesColumn[];
 
   private plant: Plant;
   /** Validates inputs with the plant's own rules without touching the ride. */
   private readonly checker: Plant;
   /** Every setting as loaded, so reset() rebuilds the start exactly as runRide does. */
   private readonly startSettings: Settings;
-  private readonly grade: GradeTable;
+  private readonly road: RideRoad;
+  private readonly route: RouteInfo | undefined;
+  private readonly startPreset: string | undefined;
+  private preset: string | undefined;
   private pending = new Map<SettingName, number>();
+  /** A preset chosen since the last step, and the inputs it queued (marked as one change). */
+  private pendingPreset: { id: string; names: Set<string> } | undefined;
+  private marks: RideMark[] = [];
+  private marksSent = 0;
+  private readonly cols: number;
+  private readonly seriesOutputIds: number[];
   private rowBuffer: Float64Array;
   private _playing = false;
   private _warp = 1;
   private _accumulator_s = 0;
   private restartPending = true;
-  private fw: Attached | undefined;
+  private fw: BoardCoupling | undefined;
 
   constructor(core: EbikeCore, ride: RideSpec, options: SchedulerOptions = {}) {
     this.core = core;
@@ -297,17 +269,27 @@ export class RideScheduler {
     if (typeof ride !== 'object' || ride === null || typeof ride.grade !== 'object' || ride.grade === null) {
       throw new SchedulerInputError('grade', 'a ride needs settings and a grade table { distance_m, angle_rad }');
     }
-    this.grade = {
+    const grade = {
       distance_m: finiteArray('grade.distance_m', ride.grade.distance_m).slice(),
       angle_rad: finiteArray('grade.angle_rad', ride.grade.angle_rad).slice(),
     };
-    checkGradeTable(this.grade, 'grade');
+    checkGradeTable(grade, 'grade');
+    this.road = checkRoad(ride, grade);
     const entries = settingEntries(ride.settings);
-    this.checker = new Plant(core);
+    this.model = resolveModel(ride, entries);
+    this.columns = this.model.seriesColumns;
+    this.cols = this.columns.length;
+    this.seriesOutputIds = this.columns.map((c) => outputId(c));
+    if (ride.preset !== undefined && typeof ride.preset !== 'string') {
+      throw new SchedulerInputError('preset', `preset: ${JSON.stringify(ride.preset)} is not a name`);
+    }
+    this.startPreset = this.preset = ride.preset;
+    this.route = ride.route === undefined ? undefined : { ...ride.route };
+    this.checker = this.model.create(core);
     let plant: Plant | undefined;
     try {
-      plant = new Plant(core);
-      for (const [name, value] of entries) setOrExplain(plant, name, value);
+      plant = this.model.create(core);
+      for (const [name, value] of entries) if (name !== 'model_variant') setOrExplain(plant, name, value);
       this.startSettings = Object.fromEntries(SETTINGS.map((s) => [s.name, plant!.get(s.name)]));
       plant.destroy();
       plant = undefined;
@@ -317,7 +299,7 @@ export class RideScheduler {
       this.checker.destroy();
       throw e;
     }
-    this.rowBuffer = new Float64Array(this.maxRowsPerSnapshot * COLS);
+    this.rowBuffer = new Float64Array(this.maxRowsPerSnapshot * this.cols);
     if (options.firmware !== undefined) {
       try {
         this.attach(options.firmware);
@@ -328,12 +310,11 @@ export class RideScheduler {
     }
   }
 
-  /** The same construction as runRide, so a ride from here is the CLI's ride. */
+  /** The same construction as runModelRide, so a ride from here is the CLI's ride. */
   private freshPlant(): Plant {
-    const plant = new Plant(this.core);
+    const plant = this.model.create(this.core, this.startSettings);
     try {
-      plant.setMany(this.startSettings);
-      plant.setGradeTable(this.grade.distance_m, this.grade.angle_rad);
+      applyRoad(plant, this.road);
       plant.reset();
       plant.record(0);
       return plant;
@@ -371,14 +352,15 @@ export class RideScheduler {
     return st === 'running' || (this.fw !== undefined && st === 'stalled');
   }
 
+  private readonly isLive = (): boolean => this.live;
+
   /** The board attached, or undefined. */
   get firmware(): FirmwareStatus | undefined {
-    if (!this.fw) return undefined;
-    return { enabled: true, ...this.fw.options, overrides: FIRMWARE_OWNED_SETTINGS, note: FIRMWARE_NOTE };
+    return this.fw?.status;
   }
 
   /** The attached board itself (tests and tools; the scheduler owns it). */
-  get board(): Board | undefined {
+  get board() {
     return this.fw?.board;
   }
 
@@ -401,6 +383,11 @@ export class RideScheduler {
     return this.plant.error();
   }
 
+  /** The preset in force (the load's, or the last one chosen mid-ride). */
+  get presetId(): string | undefined {
+    return this.preset;
+  }
+
   /** Settings the plant is using now (queued inputs not yet included). */
   settings(): Record<SettingName, number> {
     return Object.fromEntries(SETTINGS.map((s) => [s.name, this.plant.get(s.name)])) as Record<SettingName, number>;
@@ -411,8 +398,17 @@ export class RideScheduler {
     return Object.fromEntries(this.pending);
   }
 
+  /** Every change made so far in this ride. */
+  rideMarks(): readonly RideMark[] {
+    return this.marks;
+  }
+
   summary(integrator: Integrator = 'fixed'): RunSummary {
-    return summarize(this.plant, integrator);
+    return summarize(this.plant, integrator, {
+      ...(this.preset !== undefined ? { preset: this.preset } : {}),
+      ...(this.route !== undefined ? { route: this.route } : {}),
+      marks: this.marks,
+    });
   }
 
   /**
@@ -440,12 +436,27 @@ export class RideScheduler {
   /**
    * Queues setting changes for the next step. All or nothing: a refused value (the
    * plant's own check, so the message names the field and its range) queues none.
+   * With preset, the inputs are that preset's settings and are marked as one change.
+   * The model is the load's: a different model_variant is refused (load a new ride).
    */
-  setInputs(inputs: Settings): void {
+  setInputs(inputs: Settings, preset?: string): void {
     const entries = settingEntries(inputs);
+    if (preset !== undefined && typeof preset !== 'string') {
+      throw new SchedulerInputError('preset', `preset: ${JSON.stringify(preset)} is not a name`);
+    }
+    for (const [name, value] of entries) {
+      if (name === 'model_variant' && value !== this.model.variant) {
+        throw new SchedulerInputError(
+          'model_variant',
+          `model_variant: this ride is the ${this.model.id} model (${this.model.variant}); load a new ride to change the model`,
+        );
+      }
+    }
     for (const [name, value] of entries) setOrExplain(this.checker, name, value);
     // With the board attached its relays and actuator own these two (the status says so).
-    for (const [name, value] of entries) if (!(this.fw && owned.has(name))) this.pending.set(name, value);
+    const taken = entries.filter(([name]) => !(this.fw && isFirmwareOwned(name)));
+    for (const [name, value] of taken) this.pending.set(name, value);
+    if (preset !== undefined) this.pendingPreset = { id: preset, names: new Set(taken.map(([name]) => name)) };
   }
 
   /**
@@ -462,19 +473,13 @@ export class RideScheduler {
   private attach(options: FirmwareOptions): void {
     const { enabled, options: board } = checkFirmware(options);
     // Bytes the old board sent that no snapshot carried yet still go out, before the new board's.
-    this.drainTx();
-    const unsent = this.fw ? { tx: this.fw.tx, txBytes: this.fw.txBytes } : { tx: [], txBytes: 0 };
-    if (this.fw) {
-      this.fw.rig.dispose();
-      this.fw.board.dispose();
-      this.fw = undefined;
-    }
+    const unsent = this.fw ? this.fw.detach() : { tx: [], txBytes: 0 };
+    this.fw = undefined;
     if (enabled) {
-      const b = new Board(this.core, board);
-      this.fw = { board: b, rig: new Rig(this.core), options: board, ...unsent, dropped: 0 };
+      this.fw = new BoardCoupling(this.core, board, unsent);
       for (const name of FIRMWARE_OWNED_SETTINGS) this.pending.delete(name);
-      this.boardToPlant();
-      this.drainTx();
+      this.fw.toPlant(this.plant);
+      this.fw.drainTx();
     }
   }
 
@@ -487,8 +492,7 @@ export class RideScheduler {
       throw new SchedulerInputError('bytes', `bytes: ${bytes.length} bytes is more than ${MAX_BOARD_RX_BYTES} in one command`);
     }
     if (!this.fw) throw new SchedulerInputError('enabled', 'boardRx: no board attached (setFirmware({ enabled: true }) first)');
-    this.fw.board.rx(bytes);
-    this.drainTx();
+    this.fw.rx(bytes);
   }
 
   /** One frame of wall time. Returns the rows of the steps it took (none while paused). */
@@ -509,21 +513,18 @@ export class RideScheduler {
     return this.takeSteps(1);
   }
 
-  /** Back to t = 0 with the settings as loaded; queued inputs are dropped, the warp kept. */
+  /** Back to t = 0 with the settings (and preset) as loaded; queued inputs and marks are dropped, the warp kept. */
   reset(): RideSnapshot {
     const plant = this.freshPlant();
     this.plant.destroy();
     this.plant = plant;
-    if (this.fw) {
-      // What the board sent before its reset still goes out; then a power-on reset.
-      this.drainTx();
-      this.fw.dropped += this.fw.board.txDropped_lines;
-      this.fw.board.reset();
-      this.fw.rig.reset();
-      this.boardToPlant();
-      this.drainTx();
-    }
+    // What the board sent before its reset still goes out; then a power-on reset.
+    this.fw?.reset(this.plant);
     this.pending.clear();
+    this.pendingPreset = undefined;
+    this.preset = this.startPreset;
+    this.marks = [];
+    this.marksSent = 0;
     this._playing = false;
     this._accumulator_s = 0;
     this.restartPending = true;
@@ -538,17 +539,14 @@ export class RideScheduler {
     this._playing = false;
     this._accumulator_s = 0;
     this.applyPending();
-    if (this.fw) return this.runToEndWithBoard();
-    if (this.toEndInterval_s === 0) {
-      this.plant.advanceAdaptive();
-      return this.snapshot(1, 'adaptive');
+    if (this.fw) {
+      if (this.toEndInterval_s > 0) this.plant.record(this.toEndInterval_s);
+      this.fw.runToEnd(this.plant, this.dt_s, this.isLive);
+      return this.toEndSnapshot('fixed');
     }
-    this.plant.record(this.toEndInterval_s);
+    if (this.toEndInterval_s > 0) this.plant.record(this.toEndInterval_s);
     this.plant.advanceAdaptive();
-    const series = this.plant.series();
-    this.plant.record(0);
-    const thinned = thinRows(series.data, series.rows, this.toEndMaxRows);
-    return this.makeSnapshot(thinned.rows, thinned.data, 'adaptive');
+    return this.toEndSnapshot('adaptive');
   }
 
   /** A snapshot without rows and without a step: the readouts now and (board attached) what the board sent. */
@@ -562,124 +560,41 @@ export class RideScheduler {
   }
 
   destroy(): void {
-    this.fw?.rig.dispose();
-    this.fw?.board.dispose();
+    this.fw?.dispose();
     this.fw = undefined;
     this.plant.destroy();
     this.checker.destroy();
   }
 
-  /**
-   * Fixed rig steps until the plant's run ends, or the bike stands stalled with nothing left
-   * for the board to do (no key waiting, no dead time, the actuator at its set point, its
-   * state unchanged for TO_END_QUIET_S): then only the clock would move, forever.
-   */
-  private runToEndWithBoard(): RideSnapshot {
-    const fw = this.fw!;
-    if (this.toEndInterval_s > 0) this.plant.record(this.toEndInterval_s);
-    const chunk = this.rigChunkSteps();
-    let quietKey = '';
-    let quietSince_s = -1;
-    while (this.live) {
-      this.rigSteps(chunk);
-      const b = fw.board;
-      const still =
-        this.plant.status === 'stalled' &&
-        b.keysPending === 0 &&
-        fw.rig.keysPending === 0 &&
-        !b.waiting &&
-        b.position_adc === b.setpoint_adc;
-      if (!still) {
-        quietSince_s = -1;
-        continue;
-      }
-      const key = `${b.mode}|${b.portb}|${b.screen}|${b.gear}|${b.position_adc}`;
-      if (key !== quietKey || quietSince_s < 0) {
-        quietKey = key;
-        quietSince_s = fw.rig.time_s;
-      } else if (fw.rig.time_s - quietSince_s >= TO_END_QUIET_S) {
-        break;
-      }
-    }
-    if (this.toEndInterval_s === 0) return this.snapshot(1, 'fixed');
-    const series = this.plant.series();
+  /** After "to the end": the recorded rows, thinned, or (no recording) the final state. */
+  private toEndSnapshot(integrator: Integrator): RideSnapshot {
+    if (this.toEndInterval_s === 0) return this.snapshot(1, integrator);
+    const series = selectColumns(this.plant.series(), this.columns);
     this.plant.record(0);
-    const thinned = thinRows(series.data, series.rows, this.toEndMaxRows);
-    return this.makeSnapshot(thinned.rows, thinned.data, 'fixed');
-  }
-
-  /** Steps per rig_advance call, so the board's queue is drained before it can overflow. */
-  private rigChunkSteps(): number {
-    return Math.max(1, Math.floor((TX_PASSES_PER_RIG_CALL * BOARD_CONTROL_PERIOD_S) / this.dt_s + STEP_FIT_SLACK));
-  }
-
-  /** steps fixed steps through the rig, draining the board's output as they go. */
-  private rigSteps(steps: number): void {
-    const fw = this.fw!;
-    const chunk = this.rigChunkSteps();
-    for (let left = steps; left > 0 && this.live; left -= chunk) {
-      fw.rig.advance(this.plant, fw.board, this.dt_s, Math.min(left, chunk));
-      this.drainTx();
-    }
-  }
-
-  /** The board's relays and actuator into the plant now (attach, reset); as a pass writes them, only when changed. */
-  private boardToPlant(): void {
-    const b = this.fw!.board;
-    if (this.plant.get('drive_mode') !== b.plant_mode) setOrExplain(this.plant, 'drive_mode', b.plant_mode);
-    if (this.plant.get('gear_ratio') !== b.cvt_ratio) setOrExplain(this.plant, 'gear_ratio', b.cvt_ratio);
-  }
-
-  private drainTx(): void {
-    const fw = this.fw;
-    if (!fw) return;
-    const bytes = fw.board.takeTx();
-    if (bytes.length === 0) return;
-    fw.tx.push(bytes);
-    fw.txBytes += bytes.length;
-    // Each piece is whole lines (takeTx drains the board's whole queue), so dropping pieces keeps lines whole.
-    while (fw.txBytes > MAX_BOARD_TX_BYTES_PER_SNAPSHOT && fw.tx.length > 1) {
-      const old = fw.tx.shift()!;
-      fw.txBytes -= old.length;
-      fw.dropped += countLines(old);
-    }
-  }
-
-  private boardSnapshot(): BoardSnapshot | undefined {
-    const fw = this.fw;
-    if (!fw) return undefined;
-    this.drainTx();
-    const tx = new Uint8Array(fw.txBytes);
-    let at = 0;
-    for (const piece of fw.tx) {
-      tx.set(piece, at);
-      at += piece.length;
-    }
-    fw.tx = [];
-    fw.txBytes = 0;
-    const b = fw.board;
-    return {
-      lcd: b.lcdRows(),
-      mode: b.mode,
-      portb: b.portb,
-      screen: b.screen,
-      gear: b.gear,
-      setpoint_adc: b.setpoint_adc,
-      position_adc: b.position_adc,
-      cvt_ratio: b.cvt_ratio,
-      plant_mode: b.plant_mode,
-      tx,
-      tx_dropped_lines: fw.dropped + b.txDropped_lines,
-    };
+    const thinned = thinRows(series.data, series.rows, this.toEndMaxRows, this.cols);
+    return this.makeSnapshot(thinned.rows, thinned.data, integrator);
   }
 
   private applyPending(): void {
     if (this.pending.size === 0) return;
-    const queued = [...this.pending].filter(([name]) => !(this.fw && owned.has(name)));
+    const queued = [...this.pending].filter(([name]) => !(this.fw && isFirmwareOwned(name)));
+    const preset = this.pendingPreset;
     this.pending.clear();
+    this.pendingPreset = undefined;
+    const time_s = this.plant.read('time_s');
+    const distance_m = this.plant.read('distance_m');
+    if (preset && preset.id !== this.preset) {
+      this.marks.push({ time_s, distance_m, name: 'preset', from: this.preset ?? '', to: preset.id });
+      this.preset = preset.id;
+    }
     // Any write re-classifies the plant's modes and restarts its step cache, so a control that
     // re-sends an unchanged value is skipped and the ride stays bit-identical to the CLI's.
-    for (const [name, value] of queued) if (!Object.is(this.plant.get(name), value)) setOrExplain(this.plant, name, value);
+    for (const [name, value] of queued) {
+      const from = this.plant.get(name);
+      if (Object.is(from, value)) continue;
+      setOrExplain(this.plant, name, value);
+      if (!preset?.names.has(name)) this.marks.push({ time_s, distance_m, name, from, to: value });
+    }
   }
 
   /**
@@ -695,7 +610,7 @@ export class RideScheduler {
     let written = 0;
     for (let r = 1; r <= rows; r++) {
       const target = Math.floor((r * steps) / rows);
-      if (this.fw) this.rigSteps(target - done);
+      if (this.fw) this.fw.steps(this.plant, this.dt_s, target - done, this.isLive);
       else {
         for (let left = target - done; left > 0 && this.running; left -= MAX_STEPS_PER_PLANT_CALL) {
           this.plant.advanceFixed(this.dt_s, Math.min(left, MAX_STEPS_PER_PLANT_CALL));
@@ -709,7 +624,7 @@ export class RideScheduler {
       this._playing = false;
       this._accumulator_s = 0;
     }
-    return this.makeSnapshot(written, this.rowBuffer.slice(0, written * COLS), 'fixed');
+    return this.makeSnapshot(written, this.rowBuffer.slice(0, written * this.cols), 'fixed');
   }
 
   private endRide(): RideSnapshot {
@@ -720,19 +635,22 @@ export class RideScheduler {
 
   private writeRow(row: number): void {
     const out = this.plant.outputs;
-    for (let c = 0; c < COLS; c++) this.rowBuffer[row * COLS + c] = out[seriesOutputIds[c]];
+    const n = this.cols;
+    for (let c = 0; c < n; c++) this.rowBuffer[row * n + c] = out[this.seriesOutputIds[c]];
   }
 
   private snapshot(rows: 0 | 1, integrator: Integrator): RideSnapshot {
     if (rows === 1) this.writeRow(0);
-    return this.makeSnapshot(rows, this.rowBuffer.slice(0, rows * COLS), integrator);
+    return this.makeSnapshot(rows, this.rowBuffer.slice(0, rows * this.cols), integrator);
   }
 
   private makeSnapshot(rows: number, data: Float64Array, integrator: Integrator): RideSnapshot {
     const restart = this.restartPending;
     this.restartPending = false;
+    const marks = this.marks.slice(this.marksSent);
+    this.marksSent = this.marks.length;
     return {
-      columns: SERIES_COLUMNS,
+      columns: this.columns,
       rows,
       data,
       outputs: this.plant.outputs.slice(0, OUTPUTS.length),
@@ -742,7 +660,8 @@ export class RideScheduler {
       warp: this._warp,
       status: this.plant.status,
       accumulator_s: this._accumulator_s,
-      ...(this.fw ? { board: this.boardSnapshot() } : {}),
+      ...(this.fw ? { board: this.fw.snapshot() } : {}),
+      marks,
     };
   }
 }

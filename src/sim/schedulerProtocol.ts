@@ -16,8 +16,8 @@
  * UART; every snapshot then carries `board`, with the bytes it sent since the last one.
  */
 import { PlantInputError, type PlantStatus, type SeriesColumn, type SettingName, type Settings } from './plant.ts';
-import { RouteFormatError, type GradeTable } from './routes.ts';
-import type { Integrator } from './run.ts';
+import { RouteFormatError } from './routes.ts';
+import type { Integrator, RideMark } from './run.ts';
 import {
   RideScheduler,
   SchedulerInputError,
@@ -25,6 +25,7 @@ import {
   type FirmwareOptions,
   type FirmwareStatus,
   type RideSnapshot,
+  type RideSpec,
   type SchedulerOptions,
 } from './scheduler.ts';
 import type { EbikeCore } from './wasm/ebikeCore.ts';
@@ -36,13 +37,13 @@ interface Tagged {
 
 export type SimCommand = Tagged &
   (
-    | { type: 'load'; settings: Settings; grade: GradeTable; options?: SchedulerOptions }
+    | ({ type: 'load'; options?: SchedulerOptions } & RideSpec)
     | { type: 'play' }
     | { type: 'pause' }
     | { type: 'step' }
     | { type: 'reset' }
     | { type: 'setWarp'; warp: number }
-    | { type: 'setInputs'; inputs: Settings }
+    | { type: 'setInputs'; inputs: Settings; preset?: string }
     | { type: 'runToEnd' }
     | { type: 'tick'; wallDt_s: number }
     | ({ type: 'setFirmware' } & FirmwareOptions)
@@ -80,6 +81,8 @@ export interface SnapshotEvent {
   outputs: Float64Array;
   /** While the firmware is attached: the board's state and the bytes it sent (board.tx, transferred). */
   board?: BoardSnapshot;
+  /** Changes applied mid-ride since the last snapshot, for the charts. */
+  marks: RideMark[];
 }
 
 export interface StatusEvent {
@@ -93,6 +96,9 @@ export interface StatusEvent {
   accumulator_s: number;
   /** What the plant uses now, so controls can follow a reset. */
   settings: Partial<Record<SettingName, number>>;
+  /** The ride's model (models.ts) and the preset in force. */
+  model: string;
+  preset?: string;
   pendingInputs: Settings;
   /** Present while the board is attached: which settings it owns (inputs for them are ignored) and why. */
   firmware?: FirmwareStatus;
@@ -191,7 +197,7 @@ export class SchedulerSession {
         s.setWarp(cmd.warp);
         break;
       case 'setInputs':
-        s.setInputs(cmd.inputs);
+        s.setInputs(cmd.inputs, cmd.preset);
         break;
       case 'step':
         this.pushSnapshot(out, s.step());
@@ -220,7 +226,8 @@ export class SchedulerSession {
 
   private load(cmd: Extract<SimCommand, { type: 'load' }>, out: Outgoing): void {
     const firmware = cmd.options?.firmware ?? this.firmware;
-    const next = new RideScheduler(this.core, { settings: cmd.settings, grade: cmd.grade }, {
+    const { type: _type, id: _id, options: _options, ...ride } = cmd;
+    const next = new RideScheduler(this.core, ride, {
       ...(cmd.options ?? {}),
       ...(firmware ? { firmware } : {}),
     });
@@ -247,6 +254,7 @@ export class SchedulerSession {
       data: snap.data,
       outputs: snap.outputs,
       ...(snap.board ? { board: snap.board } : {}),
+      marks: snap.marks,
     });
     out.transfer.push(snap.data.buffer as ArrayBuffer, snap.outputs.buffer as ArrayBuffer);
     if (snap.board) out.transfer.push(snap.board.tx.buffer as ArrayBuffer);
@@ -274,6 +282,8 @@ export class SchedulerSession {
       plantStatus: s.status,
       accumulator_s: s.accumulator_s,
       settings: s.settings(),
+      model: s.model.id,
+      ...(s.presetId !== undefined ? { preset: s.presetId } : {}),
       pendingInputs: s.pendingInputs(),
       ...(s.firmware ? { firmware: s.firmware } : {}),
     });

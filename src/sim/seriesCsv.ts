@@ -1,4 +1,7 @@
-/** The recorded series as CSV text, SI units, the drive mode by name. */
+/**
+ * The recorded series as CSV text, SI units, the drive mode by name.
+ * The columns are the series' own: a model's (models.ts), so the thesis keeps its nine.
+ */
 import { DRIVE_MODES, type Series } from './plant.ts';
 
 export function seriesToCsv(series: Series): string {

@@ -12,7 +12,7 @@
  */
 import type { Settings } from '../plant.ts';
 import type { GradeTable } from '../routes.ts';
-import type { FirmwareOptions, SchedulerOptions } from '../scheduler.ts';
+import type { FirmwareOptions, RideSpec, SchedulerOptions } from '../scheduler.ts';
 import type { ErrorEvent, SimCommand, SimEvent, SnapshotEvent, StatusEvent } from '../schedulerProtocol.ts';
 
 export interface SimClientHandlers {
@@ -63,7 +63,11 @@ export class SimClient {
   }
 
   load(settings: Settings, grade: GradeTable, options?: SchedulerOptions): Promise<StatusEvent> {
-    return this.command({ type: 'load', settings, grade, ...(options ? { options } : {}) });
+    return this.loadRide({ settings, grade }, options);
+  }
+  /** A ride of a model (models.ts) on a road (rideRoad.ts), with its preset and route recorded in the summary. */
+  loadRide(ride: RideSpec, options?: SchedulerOptions): Promise<StatusEvent> {
+    return this.command({ type: 'load', ...ride, ...(options ? { options } : {}) });
   }
   play = (): Promise<StatusEvent> => this.command({ type: 'play' });
   pause = (): Promise<StatusEvent> => this.command({ type: 'pause' });
@@ -71,7 +75,9 @@ export class SimClient {
   reset = (): Promise<StatusEvent> => this.command({ type: 'reset' });
   runToEnd = (): Promise<StatusEvent> => this.command({ type: 'runToEnd' });
   setWarp = (warp: number): Promise<StatusEvent> => this.command({ type: 'setWarp', warp });
-  setInputs = (inputs: Settings): Promise<StatusEvent> => this.command({ type: 'setInputs', inputs });
+  /** With preset, the inputs are that preset's settings, marked on the charts as one change. */
+  setInputs = (inputs: Settings, preset?: string): Promise<StatusEvent> =>
+    this.command({ type: 'setInputs', inputs, ...(preset !== undefined ? { preset } : {}) });
   /**
    * Attaches the prototype board to the ride (a power-on reset with these options), or detaches it.
    * While attached its relays and CVT actuator set drive_mode and gear_ratio, and every snapshot
