@@ -312,7 +312,7 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   e->accel = 0.0;
   if (m->rstate == RS_WALK) {
     e->p_walk = e->resist * v;
-  } else if (riding && motion != 0) {
+  } else if (m->rstate == RS_RIDE && motion != 0) {
     const double f = e->f_motor + e->f_rider - e->resist - e->f_regen - e->f_brake;
     e->accel = f * vp->inv_m_eff;
   }
@@ -409,7 +409,8 @@ static void guards_cb(void *ctx, double t, const double *x, double *g) {
     if (m->brake == BR_LIMIT) g[G_LIMIT] = v - (r->d.rid.v_limit - RR_LIMIT_HYST_MPS);
   }
   g[G_WALK] = 1.0;
-  if (m->rstate == RS_RIDE && fwd && m->brake == BR_NONE) {
+  if (m->rstate == RS_RIDE && fwd && m->brake == BR_NONE && !r->d.rid.rollback) {
+    /* (A rider who lets the bike roll back does not get off to walk.) */
     const double a = v - r->d.rid.v_walk, b = -e.theta;
     g[G_WALK] = a > b ? a : b;
   } else if (m->rstate == RS_WALK) {
@@ -1153,6 +1154,13 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
       side = 1;
     }
   }
+  /* The event state from a Runge–Kutta step of its own length (5th order, like every other
+   * step end, so the energy ledger keeps its accuracy); the stages the extension needs for
+   * recording are saved first. A guard the extension found crossed counts as crossed even
+   * if the re-step leaves it a rounding above zero. */
+  double x1_full[HY_MAX_STATES];
+  hy_stages st_full = *st;
+  hy_copy(x1_full, x1, NX);
   if (hi >= 1.0) {
     hy_copy(xs, x1, NX);
     hy_copy(gs, g1, NG);
@@ -1160,13 +1168,20 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
     hy_dense(s, x0, x1, st, h, hi, xs);
     project_cb(r, xs);
     guards_cb(r, t0 + hi * h, xs, gs);
+    int hunted_neg[NG];
+    for (int j = 0; j < NG; ++j) hunted_neg[j] = hunt[j] && gs[j] < 0.0;
+    hy_dp_step(s, r, y, st, hi * h, xs, 0, NULL);
+    guards_cb(r, t0 + hi * h, xs, gs);
+    for (int j = 0; j < NG; ++j)
+      if (hunted_neg[j] && !(gs[j] < 0.0)) gs[j] = -0.0 - 1e-300;
   }
   for (int j = 0; j < NG; ++j) crossed[j] = live[j] && gs[j] < 0.0;
   hy_copy(y->x, xs, NX);
   y->t = hi >= 1.0 ? t0 + h : t0 + hi * h;
   *h_taken = y->t - t0;
   y->steps++;
-  after_step(r, x0, t0, x1, h);
+  *st = st_full;
+  after_step(r, x0, t0, x1_full, h);
   y->k1_valid = 0;
   return HY_EVENT;
 }
