@@ -178,13 +178,13 @@ export function buildRoadGraph(given: Settings = {}): BondGraph {
 
   // Rider: crank torque at the cadence, through the drivetrain and the CVT to the wheel.
   if (on.rider) {
-    add({ id: 'Se_rider', type: 'Se', x: 6, y: 3, label: 'Se: Tc rider crank torque (N·m)' });
-    add({ id: 'J_crank', type: '1', x: 7, y: 3, label: '1-junction: crank cadence' });
-    add({ id: 'MTF_g', type: 'MTF', x: 8, y: 3, label: 'MTF g: CVT ratio, wheel speed / pedal speed', parameters: { modulus: s.gear_ratio } });
+    add({ id: 'Se_rider', type: 'Se', x: 8.0, y: -0.9, label: 'Se: Tc rider crank torque (N·m)' });
+    add({ id: 'J_crank', type: '1', x: 8.9, y: -0.7, label: '1-junction: crank cadence' });
+    add({ id: 'MTF_g', type: 'MTF', x: 8.9, y: 0.25, label: 'MTF g: CVT ratio, wheel speed / pedal speed', parameters: { modulus: s.gear_ratio } });
     bond(21, 'Se_rider', 'J_crank');
     if (on.drivetrain) {
       const tc0 = NOMINAL.rider_power_w / wc0;
-      add({ id: 'R_dt', type: 'R', x: 7, y: 4, label: 'R:Rdt drivetrain loss (1 − η)·Tc', parameters: { resistance: ((1 - s.drivetrain_efficiency) * tc0) / wc0 } });
+      add({ id: 'R_dt', type: 'R', x: 9.7, y: -0.7, label: 'R:Rdt drivetrain loss (1 − η)·Tc', parameters: { resistance: ((1 - s.drivetrain_efficiency) * tc0) / wc0 } });
       bond(22, 'J_crank', 'R_dt');
     }
     bond(23, 'J_crank', 'MTF_g');
@@ -195,45 +195,45 @@ export function buildRoadGraph(given: Settings = {}): BondGraph {
     bond(25, 'J_w', 'I_w');
   }
   if (on.bearings) {
-    add({ id: 'R_bear', type: 'R', x: 8.9, y: 2, label: 'R:Rbr hub bearings Tfr + Tff', parameters: { resistance: (s.tfr_nm + s.tff_nm) / w0 } });
+    add({ id: 'R_bear', type: 'R', x: 7.2, y: 2.1, label: 'R:Rbr hub bearings Tfr + Tff', parameters: { resistance: (s.tfr_nm + s.tff_nm) / w0 } });
     bond(26, 'J_w', 'R_bear');
   }
-  add({ id: 'TF_r', type: 'TF', x: 9, y: 1, label: 'TF r: wheel radius (m), v = r·ω', parameters: { modulus: r } });
+  add({ id: 'TF_r', type: 'TF', x: 8, y: 2.2, label: 'TF r: wheel radius (m), v = r·ω', parameters: { modulus: r } });
   bond(27, 'J_w', 'TF_r');
 
   // The bike on the road: lumped mass, air, tyres, grade, brakes, walking.
-  add({ id: 'J_v', type: '1', x: 10, y: 1, label: '1-junction: bike velocity v' });
+  add({ id: 'J_v', type: '1', x: 8, y: 3.4, label: '1-junction: bike velocity v' });
   bond(28, 'TF_r', 'J_v');
-  add({ id: 'I_m', type: 'I', x: 10, y: 0, label: 'I:m bike, rider and cargo (kg)', parameters: { inertance: m } });
+  add({ id: 'I_m', type: 'I', x: 8.9, y: 3.4, label: 'I:m bike, rider and cargo (kg)', parameters: { inertance: m } });
   bond(29, 'J_v', 'I_m');
   if (on.drag) {
     const drag = { resistance: 0.5 * rho * s.cda_m2 * v0 };
     const dragLabel = 'R:Rd aerodynamic drag ½·ρ·CdA·v_air·|v_air|';
     if (on.wind) {
-      add({ id: 'J_air', type: '0', x: 11, y: 0, label: '0-junction: drag force; air speed = v + headwind' });
-      add({ id: 'R_drag', type: 'R', x: 12, y: 0, label: dragLabel, parameters: drag });
-      add({ id: 'Sf_wind', type: 'Sf', x: 11, y: -0.9, label: 'Sf: wind tailwind speed v − v_air (m/s)' });
+      add({ id: 'J_air', type: '0', x: 7, y: 3.4, label: '0-junction: drag force; air speed = v + headwind' });
+      add({ id: 'R_drag', type: 'R', x: 6, y: 3.4, label: dragLabel, parameters: drag });
+      add({ id: 'Sf_wind', type: 'Sf', x: 6.4, y: 2.5, label: 'Sf: wind tailwind speed v − v_air (m/s)' });
       bond(30, 'J_v', 'J_air');
       bond(31, 'J_air', 'R_drag');
       bond(32, 'J_air', 'Sf_wind');
     } else {
-      add({ id: 'R_drag', type: 'R', x: 11, y: 0, label: dragLabel, parameters: drag });
+      add({ id: 'R_drag', type: 'R', x: 7, y: 3.4, label: dragLabel, parameters: drag });
       bond(30, 'J_v', 'R_drag');
     }
   }
   if (on.rolling) {
-    add({ id: 'R_roll', type: 'R', x: 11, y: 1, label: 'R:Rr rolling resistance Crr·m·g·cos θ', parameters: { resistance: (s.crr * m * s.gravity_mps2) / v0 } });
+    add({ id: 'R_roll', type: 'R', x: 7.1, y: 4.7, label: 'R:Rr rolling resistance Crr·m·g·cos θ', parameters: { resistance: (s.crr * m * s.gravity_mps2) / v0 } });
     bond(33, 'J_v', 'R_roll');
   }
-  add({ id: 'Se_grade', type: 'Se', x: 11, y: 2, label: 'Se: Fg grade force m·g·sin θ (N)' });
+  add({ id: 'Se_grade', type: 'Se', x: 8, y: 5, label: 'Se: Fg grade force m·g·sin θ (N)' });
   bond(34, 'J_v', 'Se_grade');
   if (on.brakes) {
     // Nominally released: the rider's brake force is a decision, its secant at rest is 0.
-    add({ id: 'R_brake', type: 'R', x: 10, y: 2, label: 'R:Rbk friction brakes (released: 0)', parameters: { resistance: 0 } });
+    add({ id: 'R_brake', type: 'R', x: 8.9, y: 4.7, label: 'R:Rbk friction brakes (released: 0)', parameters: { resistance: 0 } });
     bond(35, 'J_v', 'R_brake');
   }
   if (on.walking) {
-    add({ id: 'Se_walk', type: 'Se', x: 9.7, y: 2.9, label: 'Se: Fw walking push (N)' });
+    add({ id: 'Se_walk', type: 'Se', x: 8.9, y: 2.4, label: 'Se: Fw walking push (N)' });
     bond(36, 'Se_walk', 'J_v');
   }
 
