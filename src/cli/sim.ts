@@ -1,18 +1,69 @@
 /**
- * npm run --silent sim -- --scenario ID [--json] [--csv FILE] [overrides]
+ * npm run --silent sim -- --scenario ID | --route FILE [--model M] [--preset P] [--json] [--csv FILE] [settings]
  * Exit codes: 0 done, 2 bad input (the message names the option or field), 1 failure.
  */
 import { writeFileSync } from 'node:fs';
 import { UsageError } from './cliArgs.ts';
-import { parseSimArgs, USAGE } from './simArgs.ts';
+import { parseSimArgs, USAGE, type SimArgs } from './simArgs.ts';
 import { parseGradeCsv } from '../sim/gradeCsv.ts';
+import { MODELS } from '../sim/models.ts';
+import { loadRoadFile } from '../sim/node/loadRoad.ts';
 import { loadEbikeNode } from '../sim/node/loadWasm.ts';
-import { loadLibraryRoute, readRoadFile, readRouteFile } from '../sim/node/routeFiles.ts';
-import { PlantInputError } from '../sim/plant.ts';
+import { loadLibraryRoute, readRoadFile } from '../sim/node/routeFiles.ts';
+import { PlantInputError, type Settings } from '../sim/plant.ts';
+import { PRESETS, presetSettings } from '../sim/presets.ts';
+import { roadOfRoute, withStops, type RideRoad } from '../sim/rideRoad.ts';
 import { RouteFormatError } from '../sim/routes.ts';
-import { runRide } from '../sim/run.ts';
-import { findScenario, SCENARIOS } from '../sim/scenarios.ts';
+import { runModelRide, type RouteInfo } from '../sim/run.ts';
+import { findScenario, SCENARIOS, type Scenario } from '../sim/scenarios.ts';
 import { seriesToCsv } from '../sim/seriesCsv.ts';
+import { miToM, mToMi } from '../sim/units.ts';
+
+/** What each stop reason means to a rider. */
+const STOP_REASON_TEXT: Record<string, string> = {
+  running: 'still running (time limit of the call)',
+  'voltage-low': 'battery voltage below the cut-off',
+  'voltage-high': 'battery voltage above the upper limit',
+  distance: 'route end (or the distance limit)',
+  time: 'time limit',
+  stalled: 'stalled: at rest with nothing to move the bike',
+  'numeric-error': 'numeric error',
+  walk: 'a climb too steep to ride, and the rider does not walk',
+};
+
+/** With the road model, a thesis scenario gives its road and the rider's mode and gear; the bike is the preset's. */
+const SCENARIO_SETTINGS_FOR_ROAD = ['drive_mode', 'gear_ratio'] as const;
+
+function rideSettings(args: SimArgs, scenario: Scenario | undefined): Settings {
+  if (args.model !== 'road') return { ...(scenario?.settings ?? {}), model_variant: MODELS[args.model].variant, ...args.overrides };
+  const fromScenario = Object.fromEntries(
+    SCENARIO_SETTINGS_FOR_ROAD.flatMap((k) => (scenario?.settings[k] !== undefined ? [[k, scenario.settings[k]]] : [])),
+  );
+  return { ...presetSettings(args.preset!), ...fromScenario, ...args.overrides };
+}
+
+function rideRoad(args: SimArgs, scenario: Scenario | undefined): { road: RideRoad; route?: RouteInfo; notes: string[] } {
+  if (args.routeFile) return loadRoadFile(args.routeFile);
+  if (args.gradeCsvFile) {
+    return { road: { grade: parseGradeCsv(readRoadFile(args.gradeCsvFile), args.gradeCsvFile) }, route: { name: args.gradeCsvFile }, notes: [] };
+  }
+  const route = loadLibraryRoute(scenario!.routeId);
+  return {
+    road: roadOfRoute(route),
+    route: { id: route.id, name: route.name, ...(route.length_m !== undefined ? { length_m: route.length_m } : {}) },
+    notes: [],
+  };
+}
+
+function list(json: boolean): void {
+  if (json) {
+    console.log(JSON.stringify(SCENARIOS.map(({ id, title, thesis }) => ({ id, title, thesis })), null, 2));
+    return;
+  }
+  for (const s of SCENARIOS) console.log(`${s.id.padEnd(24)} ${s.title} (${s.thesis})`);
+  console.log('\npresets (--model road --preset NAME):');
+  for (const p of PRESETS) console.log(`${p.id.padEnd(24)} ${p.label}`);
+}
 
 function main(argv: string[]): number {
   const args = parseSimArgs(argv);
@@ -21,34 +72,53 @@ function main(argv: string[]): number {
     return 0;
   }
   if (args.list) {
-    if (args.json) console.log(JSON.stringify(SCENARIOS.map(({ id, title, thesis }) => ({ id, title, thesis })), null, 2));
-    else for (const s of SCENARIOS) console.log(`${s.id.padEnd(24)} ${s.title} (${s.thesis})`);
+    list(args.json);
     return 0;
   }
-  const scenario = findScenario(args.scenario!);
-  if (!scenario) throw new UsageError(`--scenario: "${args.scenario}" is not a known scenario (see --list)`);
-  const grade = args.routeFile
-    ? readRouteFile(args.routeFile).grade
-    : args.gradeCsvFile
-      ? parseGradeCsv(readRoadFile(args.gradeCsvFile), args.gradeCsvFile)
-      : loadLibraryRoute(scenario.routeId).grade;
-  const result = runRide(loadEbikeNode(), { ...scenario.settings, ...args.overrides }, grade, {
-    integrator: args.integrator,
-    dt_s: args.dt_s,
-    record_interval_s: args.csv ? args.csvInterval_s : 0,
-  });
+  const scenario = args.scenario === undefined ? undefined : findScenario(args.scenario);
+  if (args.scenario !== undefined && !scenario) {
+    throw new UsageError(`--scenario: "${args.scenario}" is not a known scenario (see --list)`);
+  }
+  const loaded = rideRoad(args, scenario);
+  let road = loaded.road;
+  if (args.stops_mi) {
+    const stops_m = args.stops_mi.map(miToM);
+    const beyond = road.length_m === undefined ? -1 : stops_m.findIndex((x) => x > road.length_m!);
+    if (beyond >= 0) {
+      throw new UsageError(`--stops-mi: ${args.stops_mi[beyond]} mi is beyond the route's end (${mToMi(road.length_m!).toFixed(3)} mi)`);
+    }
+    road = withStops(road, stops_m);
+  }
+  for (const note of loaded.notes) process.stderr.write(`sim: note: ${note}\n`);
+  const result = runModelRide(
+    loadEbikeNode(),
+    MODELS[args.model],
+    rideSettings(args, scenario),
+    road,
+    { integrator: args.integrator, dt_s: args.dt_s, record_interval_s: args.csv ? args.csvInterval_s : 0 },
+    { ...(args.preset ? { preset: args.preset } : {}), ...(loaded.route ? { route: loaded.route } : {}) },
+  );
   if (args.csv && result.series) writeFileSync(args.csv, seriesToCsv(result.series));
-  const summary = { scenario: scenario.id, ...result.summary };
+  const summary = {
+    ...(scenario ? { scenario: scenario.id } : {}),
+    ...result.summary,
+    stop_reason_text: STOP_REASON_TEXT[result.summary.stop_reason] ?? result.summary.stop_reason,
+  };
   if (args.json) {
     console.log(JSON.stringify(summary, null, 2));
   } else {
-    for (const [key, value] of Object.entries(summary)) {
-      if (typeof value === 'object') {
-        for (const [k, x] of Object.entries(value)) console.log(`${`${key}.${k}`.padEnd(28)} ${x}`);
-      } else console.log(`${key.padEnd(28)} ${value}`);
-    }
+    for (const [key, value] of Object.entries(summary)) printEntry(key, value);
   }
   return 0;
+}
+
+function printEntry(key: string, value: unknown): void {
+  if (Array.isArray(value)) {
+    if (value.length === 0) console.log(`${key.padEnd(36)} (none)`);
+    value.forEach((x, i) => console.log(`${`${key}[${i}]`.padEnd(36)} ${JSON.stringify(x)}`));
+  } else if (typeof value === 'object' && value !== null) {
+    for (const [k, x] of Object.entries(value)) printEntry(`${key}.${k}`, x);
+  } else console.log(`${key.padEnd(36)} ${value}`);
 }
 
 try {
