@@ -28,6 +28,7 @@ import { publishSnapshot, publishStatus } from './snapshotBus.ts';
 import { BikeSection } from './bike/bikeSection.ts';
 import { baseValue, modelById, presetById, type ModelId } from './bike/catalog.ts';
 import { effectiveValues, plantSettings, presetEdits, withPreset } from './bike/rideSettings.ts';
+import { PRESET_SETTING_NAMES } from '../sim/presets.ts';
 import { riderEvents } from './bike/riderState.ts';
 import { RouteFeaturesView } from './bike/routeFeaturesView.ts';
 import { simRoadOf } from './bike/simRoad.ts';
@@ -130,7 +131,17 @@ function choosePreset(id: string): void {
   state = { ...state, preset: id, settings: { ...state.settings, road: withPreset(state.settings.road, 'road') } };
   remember();
   renderBike();
-  void loadRide();
+  if (lastRow.time_s === 0) {
+    void loadRide();
+    return;
+  }
+  // Mid-ride: the new bike's values at once, marked on the charts as one change.
+  const values = effectiveValues(state);
+  const inputs = Object.fromEntries(PRESET_SETTING_NAMES.filter((n) => n in values).map((n) => [n, values[n]]));
+  void client.setInputs(inputs, id).then(
+    () => Object.assign(rideSettings, inputs),
+    (e: Error & { field?: string }) => showError(e.field, e.message),
+  );
 }
 
 /** The thesis's charging runs (chapter V) stop at 50 V instead of 40 V: choosing manual mode there sets that rule, visibly. */
@@ -143,7 +154,6 @@ function modeStopRules(mode: number): Partial<Record<SettingName, number>> {
 /** An edit, checked by its field against the table; the plant has the last word, and a refusal puts the old value back. */
 function changeSetting(name: SettingName, value: number): void {
   const before = state;
-  const oldValue = effectiveValues(state)[name];
   const extra = name === 'drive_mode' ? modeStopRules(value) : {};
   const edits = { ...state.settings[state.model], [name]: value, ...extra };
   const rows = modelById(state.model).settings;
@@ -158,11 +168,7 @@ function changeSetting(name: SettingName, value: number): void {
   const inputs = { [name]: value, ...extra };
   client.setInputs(inputs).then(
     () => {
-      if (lastRow.time_s > 0) {
-        const text = `${(lastRow.time_s / 60).toFixed(1)} min: ${name} ${shown(oldValue)} → ${shown(value)}`;
-        rideChanges.push(text);
-        void charts.addMarks([{ ...lastRow, label: `${name} → ${shown(value)}`, kind: 'change' }]);
-      }
+      // The worker marks the change at the ride time it took effect (snapshot.marks).
       for (const [n, v] of Object.entries(inputs)) rideSettings[n] = v;
       if (Object.keys(extra).length || wasModified !== presetEdits(state).length > 0) renderBike();
     },
@@ -192,7 +198,20 @@ async function showRoad(next: RideRoad): Promise<void> {
   await loadRide();
 }
 
-async function loadRide(): Promise<void> {
+/*
+ * Loads run one after another, and one superseded before it starts is skipped: a model
+ * chosen while the first route is still loading must end up as the ride the worker holds.
+ */
+let loadChain: Promise<void> = Promise.resolve();
+let loadGeneration = 0;
+
+function loadRide(): Promise<void> {
+  const generation = ++loadGeneration;
+  loadChain = loadChain.then(() => (generation === loadGeneration ? loadNow(generation) : undefined));
+  return loadChain;
+}
+
+async function loadNow(generation: number): Promise<void> {
   if (!road) return;
   await charts.reset(units(), state.xAxis);
   latest = undefined;
@@ -201,17 +220,21 @@ async function loadRide(): Promise<void> {
   renderSummary($('summary'), undefined, units());
   const settings = plantSettings(state, road.length_m);
   try {
-    // The worker takes the grade today; the stop signs, surfaces and heading go with it once its load command carries a whole road.
     const ride = simRoadOf(road, routeFeatures());
-    await client.load(settings, ride.grade);
+    await client.loadRide({
+      ...ride,
+      settings,
+      model: state.model,
+      ...(state.model === 'road' ? { preset: state.preset } : {}),
+      route: { id: state.routeId, name: road.name, ...(road.length_m !== undefined ? { length_m: road.length_m } : {}) },
+    });
     await client.setWarp(state.warp);
     rideSettings = { ...(settings as Record<string, number>) };
-    rideChanges = [];
     rideRouteName = road.name;
-    setStatus(`Ready: ${road.name}. Press Play, or To the end.`);
+    if (generation === loadGeneration) setStatus(`Ready: ${road.name}. Press Play, or To the end.`);
   } catch (e) {
     const err = e as Error & { field?: string };
-    showError(err.field, err.message);
+    if (generation === loadGeneration) showError(err.field, err.message);
   }
 }
 
@@ -331,6 +354,12 @@ function onSnapshot(snap: SnapshotEvent): void {
   integrator = snap.integrator;
   const samples = samplesOf(snap);
   const x = snap.outputs[outputId('distance_m')];
+  if (snap.restart) rideChanges = [];
+  const changes: ChartMark[] = (snap.marks ?? []).map((m) => {
+    const v = (x: number | string) => (typeof x === 'number' ? shown(x) : x);
+    rideChanges.push(`${(m.time_s / 60).toFixed(1)} min: ${m.name} ${v(m.from)} → ${v(m.to)}`);
+    return { time_s: m.time_s, distance_m: m.distance_m, label: `${m.name} → ${v(m.to)}`, kind: 'change' };
+  });
   latest = record(snap.outputs);
   const ended = latest.summary.stop_reason !== 'running';
   if (snap.restart) {
@@ -343,7 +372,7 @@ function onSnapshot(snap: SnapshotEvent): void {
   pending.push(...samples);
   const found = riderEvents(samples, lastRiderState);
   lastRiderState = found.last;
-  pendingMarks.push(...found.events);
+  pendingMarks.push(...found.events, ...changes);
   if (ended && latest.summary.stop_reason === 'stalled') pendingMarks.push({ time_s: latest.summary.duration_s, distance_m: x, label: 'stalled', kind: 'stall' });
   if (samples.length) lastRow = { time_s: samples[samples.length - 1].time_s, distance_m: samples[samples.length - 1].distance_m };
   for (let r = 0; r < snap.rows; r++) {

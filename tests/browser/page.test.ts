@@ -24,12 +24,24 @@ describe.runIf(browserTestsEnabled)('the dashboard in Chromium, offline', () => 
     await harness?.close();
   });
 
-  const openPage = async (context: Browser = browser): Promise<{ page: Page; errors: string[] }> => harness.openPage({ context });
+  /** These tests check the thesis plant, one choice away from the road model (the default). */
+  const openThesisPage = async (): Promise<{ page: Page; errors: string[] }> => {
+    const opened = await harness.openPage({ waitForReady: false });
+    await chooseThesis(opened.page);
+    await opened.page.getByText('Ready').first().waitFor({ timeout: 60_000 });
+    return opened;
+  };
 
   const readAmps = async (page: Page) => Number((await page.getByTestId('readout-current').innerText()).split(' ')[0]);
 
+  /** The thesis plant is one choice away from the road model, the default. */
+  const chooseThesis = async (page: Page) => {
+    await page.getByTestId('model-select').selectOption('thesis', { timeout: 60_000 });
+    await expect.poll(() => page.getByTestId('model-caveat').innerText()).toContain('no air drag');
+  };
+
   it('runs thesis scenario 1 to the end and shows the CLI summary', async () => {
-    const { page, errors } = await openPage();
+    const { page, errors } = await openThesisPage();
     await page.getByTestId('route-select').selectOption('thesis-s1-flat');
     await page.getByText('Ready').first().waitFor();
     await page.getByTestId('to-end').click();
@@ -45,8 +57,8 @@ describe.runIf(browserTestsEnabled)('the dashboard in Chromium, offline', () => 
     await page.close();
   });
 
-  it('switching to regeneration mid-ride on a descent reverses the current', async () => {
-    const { page, errors } = await openPage();
+  it('switching to regeneration mid-ride on a descent reverses the current, and the change is marked and listed', async () => {
+    const { page, errors } = await openThesisPage();
     await page.getByTestId('route-select').selectOption('thesis-s3');
     await page.getByText('Ready').first().waitFor();
     // 100×, not 1000×: the poll below must stop the ride on the descent even on a loaded machine
@@ -62,12 +74,16 @@ describe.runIf(browserTestsEnabled)('the dashboard in Chromium, offline', () => 
     await page.getByTestId('mode-select').selectOption('1');
     await page.getByTestId('run').click();
     await expect.poll(() => readAmps(page), { timeout: 10_000 }).toBeLessThan(-0.3);
+    // The change is a mark on the charts and a line of the summary.
+    await expect.poll(() => page.getByTestId('summary').innerText()).toMatch(/drive_mode 0 → 1/);
+    const marks = await page.evaluate(() => ((document.getElementById('plot-live') as unknown as { layout: { shapes?: { x0: number }[] } }).layout.shapes ?? []).length);
+    expect(marks).toBeGreaterThanOrEqual(1);
     expect(errors).toEqual([]);
     await page.close();
   });
 
   it('imports a GPX file and shows its profile and route', async () => {
-    const { page, errors } = await openPage();
+    const { page, errors } = await openThesisPage();
     await page.getByTestId('route-import').setInputFiles(fileURLToPath(new URL('../fixtures/routes/hill-loop.gpx', import.meta.url)));
     await expect.poll(() => page.locator('#route-info').innerText()).toContain('Imported from hill-loop.gpx');
     const points = await page.evaluate(() => {
@@ -120,7 +136,7 @@ describe.runIf(browserTestsEnabled)('the dashboard in Chromium, offline', () => 
   });
 
   it('imports 200,000 GPX points without freezing the page', async () => {
-    const { page, errors } = await openPage();
+    const { page, errors } = await openThesisPage();
     const pts: string[] = [];
     for (let k = 0; k < 200_000; k++) {
       pts.push(`<trkpt lat="${(41.5 + k * 1e-6).toFixed(7)}" lon="${(-81.6 + k * 1e-6).toFixed(7)}"><ele>${(200 + 10 * Math.sin(k / 5000)).toFixed(2)}</ele></trkpt>`);
@@ -138,7 +154,7 @@ describe.runIf(browserTestsEnabled)('the dashboard in Chromium, offline', () => 
   });
 
   it('draws a route by clicking waypoints, edits it by dragging one, and falls back to flat offline', async () => {
-    const { page, errors } = await openPage();
+    const { page, errors } = await openThesisPage();
     const box = (await page.getByTestId('map').boundingBox())!;
     const at = (fx: number, fy: number) => ({ x: box.x + box.width * fx, y: box.y + box.height * fy });
     const routeLength = () =>
@@ -175,19 +191,22 @@ describe.runIf(browserTestsEnabled)('the dashboard in Chromium, offline', () => 
     const page = await context.newPage();
     await page.route('**/*', (route) => (route.request().url().startsWith(base) ? route.continue() : route.abort()));
     await page.goto(base);
-    await page.getByText('Ready').first().waitFor({ timeout: 20_000 });
+    await chooseThesis(page);
+    await page.getByText('Ready').first().waitFor({ timeout: 60_000 });
     await page.getByTestId('route-select').selectOption('thesis-s2');
     await page.getByTestId('mode-select').selectOption('1');
     await page.getByTestId('gear-input').fill('2.2');
     await page.getByTestId('gear-input').dispatchEvent('change');
-    await page.getByTestId('mass-input').fill('80');
+    // The thesis plant's rider is a weight in newtons (its 80 kg rider is 800 N).
+    await page.getByTestId('mass-input').fill('800');
     await page.getByTestId('mass-input').dispatchEvent('change');
     await page.reload();
     await page.getByText('Ready').first().waitFor({ timeout: 20_000 });
     expect(await page.getByTestId('route-select').inputValue()).toBe('thesis-s2');
+    expect(await page.getByTestId('model-select').inputValue()).toBe('thesis');
     expect(await page.getByTestId('mode-select').inputValue()).toBe('1');
     expect(await page.getByTestId('gear-input').inputValue()).toBe('2.2');
-    expect(await page.getByTestId('mass-input').inputValue()).toBe('80');
+    expect(await page.getByTestId('mass-input').inputValue()).toBe('800');
     await context.close();
   });
 });

@@ -3,6 +3,7 @@
  * stops, walks and stalls the charts mark and the summary counts. The numbering is
  * road.c's (native/road.h documents it); the thesis variants always report 0.
  */
+// road.c: RS_RIDE, RS_WALK, RS_STAND (at a stop sign), RS_HELD (the rider holds a stalled bike from rolling back).
 export const RIDER_STATES = ['riding', 'walking', 'at a stop sign', 'stalled'] as const;
 
 export const riderStateText = (v: number): string => RIDER_STATES[v] ?? `state ${v}`;
