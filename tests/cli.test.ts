@@ -5,6 +5,11 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { afterAll, describe, expect, it } from 'vitest';
+import { MODELS } from '../src/sim/models.ts';
+import { loadEbikeNode } from '../src/sim/node/loadWasm.ts';
+import { loadLibraryRoute, ROUTES_DIR } from '../src/sim/node/routeFiles.ts';
+import { SETTINGS } from '../src/sim/plantLayout.generated.ts';
+import { haversine_m } from '../src/sim/routeImport/geodesy.ts';
 import { SCENARIOS } from '../src/sim/scenarios.ts';
 
 const root = fileURLToPath(new URL('..', import.meta.url));
@@ -128,5 +133,152 @@ describe.concurrent('sim CLI', () => {
     const r = await sim('--scenario', 'thesis-s1-battery-70', '--json', '--grade-csv', file);
     expect(r.code).toBe(0);
     expect(JSON.parse(r.out).distance_mi).toBeLessThan(flat.distance_mi);
+  });
+
+  it('--help lists every setting as an option, with its range and meaning, by group', async () => {
+    const r = await sim('--help');
+    expect(r.code).toBe(0);
+    for (const name of ['cda_m2', 'motor_ke_vs_per_rad', 'battery_series_cells', 'rider_power_w', 'boost_vin_min_v']) {
+      const info = SETTINGS.find((x) => x.name === name)!;
+      const line = r.out.split('\n').findIndex((l) => l.includes(`--${name.replace(/_/g, '-')} `));
+      expect(line, name).toBeGreaterThan(0);
+      expect(r.out.split('\n')[line]).toContain(`${info.min}–${info.max}`);
+      expect(r.out.split('\n')[line + 1]).toContain(info.description);
+    }
+    for (const title of ['Motor:', 'Battery:', 'Rider:', "The prototype's passive regeneration chain:"]) expect(r.out).toContain(title);
+  });
+
+  const shaker = `${ROUTES_DIR}reconstructed-shaker-to-downtown.json`;
+  const roadRefusals: [string, string[], RegExp][] = [
+    ['a negative CdA', ['--cda-m2', '-0.1'], /--cda-m2: -0.1 is outside the allowed range 0 to 3 \(cda_m2\)/],
+    ['a pack of 0 cells', ['--battery-series-cells', '0'], /--battery-series-cells: 0 is outside the allowed range 1 to 1000/],
+    ['an efficiency above 1', ['--ctrl-efficiency', '1.2'], /--ctrl-efficiency: 1.2 is outside the allowed range 0.01 to 1/],
+    ['a capacity of 0', ['--battery-capacity-ah', '0'], /--battery-capacity-ah: 0 is outside the allowed range/],
+    ['half an assist level', ['--pas-level', '2.5'], /--pas-level: 2.5 is not a whole number \(pas_level\)/],
+    ['an unknown chemistry', ['--battery-chemistry', 'plutonium'], /--battery-chemistry: "plutonium" is not one of vrla, nmc, lifepo4/],
+    ['an unknown preset', ['--preset', 'moped'], /--preset: "moped" is not one of prototype, geared-250w-36v/],
+    ['a thesis-only setting', ['--pedal-torque-nm', '10'], /--pedal-torque-nm: pedal_torque_nm is not read by the road model/],
+    ['a bad stop list', ['--stops-mi', '1,x'], /--stops-mi: item 2 \("x"\) is not a distance/],
+    ['a stop past the end', ['--stops-mi', '1,40'], /--stops-mi: 40 mi is beyond the route's end \(9\.0\d* mi\)/],
+  ];
+  it.each(roadRefusals)('road: refuses %s, naming the option and its range', async (_, extra, message) => {
+    const r = await sim('--route', shaker, '--json', ...extra);
+    expect(r.code).toBe(2);
+    expect(r.err).toMatch(message);
+    expect(r.out).toBe('');
+  });
+
+  it.each([
+    ['a road setting for the thesis model', ['--scenario', 'thesis-s1-battery-70', '--cda-m2', '0.5'], /--cda-m2: cda_m2 is not read by the thesis model \(read by: road\)/],
+    ['a preset for the thesis model', ['--scenario', 'thesis-s1-battery-70', '--preset', 'prototype'], /--preset: presets are bikes for the road model, not thesis/],
+    ['neither scenario nor route', ['--json'], /--scenario ID or --route FILE is required/],
+  ])('refuses %s', async (_, args, message) => {
+    const r = await sim(...args);
+    expect(r.code).toBe(2);
+    expect(r.err).toMatch(message);
+  });
+
+  /** The route's length from its own points, summed here independently of the route loader. */
+  const lengthOf = (id: string): number => {
+    const pts = loadLibraryRoute(id).points!;
+    let d = 0;
+    for (let k = 1; k < pts.length; k++) d += haversine_m(pts[k - 1].lat_deg, pts[k - 1].lon_deg, pts[k].lat_deg, pts[k].lon_deg);
+    return d;
+  };
+
+  it('--route stops at the route end: the thesis on the 9.0 mi Shaker route no longer rides on to 35.7 mi', async () => {
+    const r = await sim('--scenario', 'thesis-s1-battery-70', '--route', shaker, '--json');
+    expect(r.code).toBe(0);
+    const j = JSON.parse(r.out);
+    expect(j.stop_reason).toBe('distance');
+    expect(j.stop_reason_text).toMatch(/route end/);
+    expect(j.distance_m).toBeCloseTo(lengthOf('reconstructed-shaker-to-downtown'), 6);
+    expect(j.route).toMatchObject({ id: 'reconstructed-shaker-to-downtown' });
+    expect(Object.keys(j.settings).sort()).toEqual(MODELS.thesis.settings.map((x) => x.name).sort());
+  });
+
+  /** A straight 2 km line due north (0.018 ° of latitude), climbing 10 m, in three formats. */
+  const lat = [41.5, 41.509, 41.518];
+  const lon = -81.6;
+  const ele = [200, 205, 210];
+  const length_m = haversine_m(lat[0], lon, lat[2], lon);
+  const files: [string, string][] = [
+    ['line.gpx', `<?xml version="1.0"?><gpx version="1.1" creator="t" xmlns="http://www.topografix.com/GPX/1/1"><trk><name>line</name><trkseg>${lat.map((la, i) => `<trkpt lat="${la}" lon="${lon}"><ele>${ele[i]}</ele></trkpt>`).join('')}</trkseg></trk></gpx>`],
+    ['line.geojson', JSON.stringify({ type: 'Feature', properties: { name: 'line' }, geometry: { type: 'LineString', coordinates: lat.map((la, i) => [lon, la, ele[i]]) } })],
+    ['line.kml', `<?xml version="1.0"?><kml xmlns="http://www.opengis.net/kml/2.2"><Document><Placemark><name>line</name><LineString><coordinates>${lat.map((la, i) => `${lon},${la},${ele[i]}`).join(' ')}</coordinates></LineString></Placemark></Document></kml>`],
+  ];
+  it.each(files)('--route reads %s and the ride ends at its end', async (name, text) => {
+    const file = join(dir, name);
+    writeFileSync(file, text);
+    const r = await sim('--model', 'thesis', '--route', file, '--json');
+    expect(r.code, r.err).toBe(0);
+    const j = JSON.parse(r.out);
+    expect(j.stop_reason).toBe('distance');
+    expect(j.distance_m).toBeCloseTo(length_m, 6);
+    expect(j.route.name).toBe('line');
+    expect(j.energy_wh.potential_change).toBeGreaterThan(0);
+  });
+});
+
+/** The road model end to end, once the wasm carries it (model_variant 2 answers errors before). */
+function roadModelBuilt(): boolean {
+  const core = loadEbikeNode();
+  try {
+    const p = MODELS.road.create(core);
+    try {
+      p.setGradeTable([0], [0]);
+      p.set('max_time_s', 1);
+      return p.advanceFixed(0.05, 40) !== 'numeric-error' && p.read('time_s') > 0;
+    } finally {
+      p.destroy();
+    }
+  } catch {
+    return false;
+  }
+}
+
+describe.concurrent.skipIf(!roadModelBuilt())('sim CLI, road model (skipped while the committed wasm has no road model)', () => {
+  const shaker = `${ROUTES_DIR}reconstructed-shaker-to-downtown.json`;
+
+  it('--route alone rides the road model with the prototype preset to the route end, recording every setting', async () => {
+    const r = await sim('--route', shaker, '--json');
+    expect(r.code, r.err).toBe(0);
+    const j = JSON.parse(r.out);
+    expect([j.model, j.preset, j.stop_reason]).toEqual(['road', 'prototype', 'distance']);
+    expect(j.distance_mi).toBeCloseTo(9.0, 0);
+    expect(Object.keys(j.settings).sort()).toEqual(MODELS.road.settings.map((x) => x.name).sort());
+    expect(j.settings.stop_below_v).toBe(43.6);
+    for (const k of ['drag', 'brakes', 'motor_copper', 'motor_iron', 'controller', 'battery_internal', 'walking', 'regenerated']) {
+      expect(j.energy_wh, k).toHaveProperty(k);
+    }
+    expect(j.energy_wh.drag).toBeGreaterThan(0);
+    expect(Math.abs(j.energy_balance_rel_error)).toBeLessThan(1e-9);
+    expect(j.road.final_soc).toBeLessThan(1);
+    expect(j.road.min_voltage_v).toBeLessThanOrEqual(j.final_voltage_v);
+  });
+
+  it('options set the road settings by name; --rider-mass-kg sets rider_mass_kg; a higher CdA costs time', async () => {
+    const base = JSON.parse((await sim('--route', shaker, '--json')).out);
+    const r = await sim('--route', shaker, '--json', '--cda-m2', '0.8', '--rider-mass-kg', '90', '--battery-chemistry', 'nmc', '--preset', 'dd-500w-48v-regen');
+    expect(r.code, r.err).toBe(0);
+    const j = JSON.parse(r.out);
+    expect([j.settings.cda_m2, j.settings.rider_mass_kg, j.settings.battery_chemistry, j.preset]).toEqual([0.8, 90, 1, 'dd-500w-48v-regen']);
+    expect(j.settings.ctrl_regen_on).toBe(1);
+    const slow = JSON.parse((await sim('--route', shaker, '--json', '--cda-m2', '1.2')).out);
+    expect(slow.duration_s).toBeGreaterThan(base.duration_s);
+  });
+
+  it('--stops-mi adds stop signs the rider stops at', async () => {
+    const r = await sim('--route', shaker, '--json', '--stops-mi', '1,2.5,4');
+    expect(r.code, r.err).toBe(0);
+    expect(JSON.parse(r.out).road.stops_made).toBe(3);
+  });
+
+  it('--csv writes all the road columns', async () => {
+    const file = join(dir, 'road.csv');
+    const r = await sim('--route', shaker, '--csv', file, '--csv-interval-s', '60');
+    expect(r.code, r.err).toBe(0);
+    const header = readFileSync(file, 'utf8').split('\n')[0];
+    expect(header).toBe(MODELS.road.seriesColumns.map((c) => (c === 'drive_mode' ? 'mode' : c)).join(','));
   });
 });
