@@ -69,6 +69,8 @@ export interface RegenRow {
   regen_mi: number;
   change_pct: number;
   regen_wh: number;
+  /** Net battery energy of the battery-mode ride. */
+  battery_mode_wh: number;
   battery_stop_reason: string;
   regen_stop_reason: string;
 }
@@ -248,11 +250,15 @@ export function calibrate(core: EbikeCore, log: (line: string) => void = () => {
 /** Range to the cut-off in battery and regeneration mode, the same rider and braking in both. */
 export function regenerationStudy(core: EbikeCore, settings: Settings, dwell_s: number): RegenRow[] {
   const limit = 15 * MPS_PER_MPH;
+  const cruise = settings.rider_target_speed_mps ?? 0;
+  const holds = `brakes to the cruising speed (${(cruise / MPS_PER_MPH).toFixed(1)} mph) on descents`;
   const cases: { route: string; behaviour: string; extra: Settings }[] = [
-    { route: 'thesis-s3', behaviour: 'no braking (no stop signs; descents unbraked)', extra: { rider_speed_limit_mps: 0 } },
-    { route: 'thesis-s3', behaviour: 'brakes to 15 mph on the descent', extra: { rider_speed_limit_mps: limit } },
-    { route: 'reconstructed-test-drive-1', behaviour: 'stops at the 20 stop signs, descents unbraked (as ridden in test 1)', extra: { rider_speed_limit_mps: 0 } },
-    { route: 'reconstructed-test-drive-1', behaviour: 'stops at the stop signs and brakes to 15 mph on descents', extra: { rider_speed_limit_mps: limit } },
+    { route: 'thesis-s3', behaviour: 'descents unbraked (no stop signs on this profile)', extra: { rider_speed_limit_mps: 0 } },
+    { route: 'thesis-s3', behaviour: 'brakes to 15 mph on descents', extra: { rider_speed_limit_mps: limit } },
+    { route: 'thesis-s3', behaviour: holds, extra: { rider_speed_limit_mps: cruise } },
+    { route: 'reconstructed-test-drive-1', behaviour: 'stops at the stop signs, descents unbraked (as ridden in test 1)', extra: { rider_speed_limit_mps: 0 } },
+    { route: 'reconstructed-test-drive-1', behaviour: 'stops at the stop signs, brakes to 15 mph on descents', extra: { rider_speed_limit_mps: limit } },
+    { route: 'reconstructed-test-drive-1', behaviour: `stops at the stop signs, ${holds}`, extra: { rider_speed_limit_mps: cruise } },
   ];
   return cases.map((c) => {
     const route = loadLibraryRoute(c.route);
@@ -267,6 +273,7 @@ export function regenerationStudy(core: EbikeCore, settings: Settings, dwell_s: 
       regen_mi: reg.distance_mi,
       change_pct: (100 * (reg.distance_mi - bat.distance_mi)) / bat.distance_mi,
       regen_wh: reg.regen_energy_wh,
+      battery_mode_wh: bat.battery_out_wh - bat.battery_in_wh,
       battery_stop_reason: bat.stop_reason,
       regen_stop_reason: reg.stop_reason,
     };

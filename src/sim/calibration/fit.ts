@@ -92,7 +92,7 @@ export function fitRoadTest<O>(
       centralDifference: true,
       damping: 1e-2,
       maxIterations: 60,
-      errorTolerance: 1e-10,
+      errorTolerance: 1e-8, // Σr² well below any σ: a tenth of a thousandth of a σ on each residual
       improvementThreshold: 1e-6,
     },
   );

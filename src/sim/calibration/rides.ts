@@ -8,11 +8,16 @@ import type { Settings } from '../plant.ts';
 import { presetSettings } from '../presets.ts';
 import type { RideRoad } from '../rideRoad.ts';
 import type { Route } from '../routes.ts';
+import { SETTINGS } from '../plantLayout.generated.ts';
 import { MPS_PER_MPH } from '../units.ts';
 import type { FitParameter } from './fit.ts';
 import { ROAD_TEST_1_FACTS } from './roadTests.ts';
 
-/** The fitted parameters, and why these three. */
+/**
+ * The fitted parameters, and why these three. Not crr: with three observables it is degenerate with the
+ * capacity (both only move the energy per mile, hence the distance) and with the drag area (both set the
+ * descent speed), so it stays at the bicycle-tyre value of the settings table (0.0065).
+ */
 export const FIT_PARAMETERS: readonly FitParameter[] = [
   {
     name: 'cda_m2',
@@ -20,15 +25,21 @@ export const FIT_PARAMETERS: readonly FitParameter[] = [
     min: 0.1,
     max: 3,
     unit: 'm²',
-    why: 'drag grows with v², so it decides the maximum speed (21.7 mph) far more than the 10 mph average',
+    why:
+      'the maximum (21.7 mph) is reached coasting down the steepest descent above the rider\'s cruising speed, where ' +
+      'gravity is balanced by drag (∝ v²) and rolling; drag decides it',
   },
   {
-    name: 'crr',
-    initial: 0.0065,
-    min: 0.001,
-    max: 0.1,
-    unit: '1',
-    why: 'rolling resistance is speed-independent, so with drag it splits the average from the maximum',
+    name: 'rider_target_speed_mps',
+    initial: 4.5,
+    min: 2,
+    max: 12,
+    unit: 'm/s',
+    why:
+      'the cruising speed the rider held by easing off the throttle. At full throttle the preset\'s motor (Ke 1.295 V·s/rad, ' +
+      '20 A) rides test drive 1 at about 18 mph on average, and slowing it to 10.1 mph by drag or rolling alone would take ' +
+      'a drag area or rolling coefficient many times any bicycle\'s; the 10.1 mph average is the rider\'s choice in city ' +
+      'traffic, which the average then measures',
   },
   {
     name: 'battery_capacity_ah',
@@ -37,17 +48,17 @@ export const FIT_PARAMETERS: readonly FitParameter[] = [
     max: 30,
     unit: 'A·h',
     why:
-      'the one loss-and-store term: the distance to the cut-off is the charge the pack gives before 43.6 V under load, ' +
-      'and nothing in the thesis measures it (10 A·h is the blocks\' 20 h rating; the rate, Peukert\'s exponent and the ' +
-      'pack\'s age are unknown), whereas the motor\'s no-load loss is measured (§4.3.2) and drivetrain and controller ' +
-      'efficiencies would only rescale the same energy',
+      'the one loss-and-store term: the distance is the charge the pack gives before it gives out, and nothing in the ' +
+      'thesis measures it (10 A·h is the blocks\' 20 h rating; the rate, Peukert\'s exponent and the pack\'s age are ' +
+      'unknown), whereas the motor\'s no-load loss is measured (§4.3.2) and drivetrain and controller efficiencies would ' +
+      'only rescale the same energy per mile',
   },
 ];
 
 /** The prototype preset before calibration: its fitted keys back at the settings table's defaults. */
 export function uncalibratedPrototype(): Settings {
   const s = presetSettings('prototype');
-  for (const p of FIT_PARAMETERS) s[p.name] = p.initial;
+  for (const p of FIT_PARAMETERS) s[p.name] = SETTINGS.find((x) => x.name === p.name)!.default;
   return s;
 }
 
@@ -121,7 +132,17 @@ export const ASSUMPTIONS: readonly Assumption[] = [
     value: 'the road goes on flat past the reconstructed route\'s end',
     why: 'so that the distance at 43.6 V is a smooth function of the parameters even when it passes 12.1 mi',
   },
-  { what: 'test 1 rider', value: 'no pedalling, no descent braking, full throttle (relays)', why: '§7.2.1: "only battery power", the prototype switches the motor by relays' },
+  {
+    what: 'test 1 rider',
+    value: 'no pedalling, no descent braking, throttle eased to hold the fitted cruising speed',
+    why: '§7.2.1: "only battery power", "no manual power or regenerative braking"',
+  },
+  {
+    what: 'the end of test 1',
+    value: 'the first of the 43.6 V cut-off and the pack running empty (state of charge 0)',
+    why: 'the road model\'s VRLA curve ends at 1.95 V a cell (46.8 V) with no end-of-discharge knee, so at a few amperes the 43.6 V signal never comes; the pack running out stands for it',
+  },
+  { what: 'the same rider in tests 2 and 3', value: 'test 1\'s fitted cruising speed', why: 'the thesis names one rider for the prototype' },
   {
     what: 'test 2 regeneration',
     value: `drive mode regeneration; brakes (regeneration first) at every stop sign and to ${TEST2_DESCENT_LIMIT_MPH} mph on descents; no pedalling`,
