@@ -107,7 +107,14 @@ describe('no NaN reaches an output', () => {
         if (rand() < 0.6 || s.name === 'max_time_s') continue;
         let v = s.min + (s.max - s.min) * rand() ** 3;
         if (s.unit === 'enum' || s.unit === 'bool' || WHOLE_COUNTS.has(s.name)) v = Math.round(v);
-        p.set(s.name as SettingName, v);
+        // In range, but the road model also checks fields against each other (boost_vin_min_v
+        // below boost_vin_max_v, …): such a refusal names the field and keeps the old value.
+        try {
+          p.set(s.name as SettingName, v);
+        } catch (e) {
+          expect((e as Error).message, s.name).toContain(s.name);
+          expect(p.get(s.name as SettingName)).not.toBe(v);
+        }
       }
       p.set('max_time_s', 3000);
       p.setGradeTable([0, 200, 200, 900], [0, 0.3 * (rand() - 0.5), -0.2, 0.5 * (rand() - 0.5)]);
