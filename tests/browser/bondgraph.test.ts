@@ -11,7 +11,24 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { buildRoadGraph, roadSettings } from '../../src/sim/bondgraph/roadGraph.ts';
+import { MODELS } from '../../src/sim/models.ts';
+import { loadEbikeNode } from '../../src/sim/node/loadWasm.ts';
+import type { Settings } from '../../src/sim/plant.ts';
 import { browserTestsEnabled, root, startBrowserHarness, type BrowserHarness } from './harness.ts';
+
+/** Why the committed wasm cannot run the road model yet, or undefined when it can. */
+function roadNotBuilt(): string | undefined {
+  try {
+    const p = MODELS.road.create(loadEbikeNode(), {});
+    p.advanceFixed(0.01, 1);
+    p.destroy();
+    return undefined;
+  } catch (e) {
+    return (e as Error).message;
+  }
+}
+const roadMissing = roadNotBuilt();
 
 interface CliDerive {
   log: { step: string; bond: number; element: string; explanation: string }[];
@@ -59,9 +76,13 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel in Chromium, offline',
     rmSync(dir, { recursive: true, force: true });
   });
 
+  /** These tests are about the thesis plant's graphs: the thesis model, one choice away from the road model. */
   async function open(): Promise<{ page: Page; errors: string[] }> {
-    const opened = await harness.openPage();
+    const opened = await harness.openPage({ waitForReady: false });
+    await opened.page.getByTestId('model-select').selectOption('thesis', { timeout: 60_000 });
+    await opened.page.getByText('Ready').first().waitFor({ timeout: 60_000 });
     await bonds(opened.page).first().waitFor({ timeout: 20_000 });
+    await expect.poll(() => opened.page.getByTestId('bg-graph-select').inputValue()).toBe('fig4-15');
     return opened;
   }
 
@@ -273,6 +294,7 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel in Chromium, offline',
     expect(await page.getByTestId('bg-graph-select').inputValue()).toBe('edited');
 
     await page.reload();
+    await page.getByTestId('model-select').selectOption('thesis', { timeout: 60_000 });
     await page.getByText('Ready').first().waitFor({ timeout: 20_000 });
     await expect.poll(() => bonds(page).count()).toBe(fileGraph.bonds.length - 1);
     expect(await page.getByTestId('bg-graph-select').inputValue()).toBe('edited');
@@ -337,6 +359,81 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel in Chromium, offline',
     expect(await page.getByTestId('bondgraph-panel').locator('img').count()).toBe(0);
     expect(await page.locator('[onerror]').count()).toBe(0);
     expect(dialogs).toEqual([]);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it.skipIf(roadMissing !== undefined)(`a road ride: the road graph with exactly the elements that are on, live bonds, drag and brakes in the ledger${roadMissing ? ` (skipped: ${roadMissing})` : ''}`, async () => {
+    const { page, errors } = await harness.openPage();
+    // The road model is the dashboard's default: its graph is the live one.
+    expect(await page.getByTestId('model-select').inputValue()).toBe('road');
+    await expect.poll(() => page.getByTestId('bg-graph-select').inputValue()).toBe('road');
+    await page.getByTestId('units-select').selectOption('si');
+    // Test drive 2 has stop signs (its first at 0.434 mi): the rider brakes for them.
+    await page.getByTestId('route-select').selectOption('reconstructed-test-drive-2');
+    await page.getByText('Ready').first().waitFor({ timeout: 30_000 });
+    const field = async (name: string, value: string) => {
+      const f = page.locator(`[data-setting="${name}"]`).first();
+      const group = f.locator('xpath=ancestor::details[1]');
+      if ((await group.count()) && !(await group.evaluate((d) => (d as HTMLDetailsElement).open))) await group.locator('summary').first().click();
+      if ((await f.evaluate((e) => e.tagName)) === 'SELECT') await f.selectOption(value);
+      else {
+        await f.fill(value);
+        await f.dispatchEvent('change');
+      }
+    };
+    // A pedalling rider, so the rider's elements are on.
+    await field('rider_power_w', '120');
+    /** The ride's settings as the Bike section shows them (SI, so in the settings' own units). */
+    const shown = async (): Promise<Settings> =>
+      Object.fromEntries(
+        await page.locator('[data-setting]').evaluateAll((els) => els.map((e) => [e.getAttribute('data-setting')!, Number((e as HTMLInputElement).value)])),
+      ) as Settings;
+    const drawn = async () => (await page.locator('[data-testid=bg-svg] [data-element]').evaluateAll((els) => els.map((e) => e.getAttribute('data-element')!))).sort();
+    const expected = async () => buildRoadGraph(roadSettings({ ...(await shown()), model_variant: 2 })).elements.map((e) => e.id).sort();
+    await expect.poll(drawn, { timeout: 10_000 }).toContain('Se_rider');
+    expect(await drawn()).toEqual(await expected());
+
+    await page.getByTestId('warp').selectOption('100');
+    await page.getByTestId('run').click();
+    // Past the first stop sign (0.434 mi = 0.70 km; the readout is in km).
+    await expect.poll(() => readout(page, 'readout-distance'), { timeout: 60_000 }).toBeGreaterThan(0.8);
+    await page.getByTestId('bg-svg').scrollIntoViewIfNeeded();
+    expect(await page.getByTestId('bg-live-status').getAttribute('data-live')).toBe('true');
+    // Live bonds update: the drag bond carries power, and the drawn values change as the ride goes on.
+    const snapshot = async () => ({ t: Number(await page.getByTestId('bg-live-status').getAttribute('data-time-s')), drag: Number(await bond(page, 30).getAttribute('data-power-w')) });
+    await expect.poll(async () => (await snapshot()).drag, { timeout: 10_000 }).toBeGreaterThan(0);
+    const first = await snapshot();
+    await expect.poll(async () => (await snapshot()).t, { timeout: 10_000 }).toBeGreaterThan(first.t);
+    expect(await bonds(page).count()).toBe((await page.locator('[data-testid=bg-svg] g[data-bond][data-power-w]').count()));
+    await page.getByTestId('pause').click();
+
+    // The ledger has the road terms, drag and brakes among them, and its bars balance.
+    await page.getByTestId('bg-ledger').scrollIntoViewIfNeeded();
+    await expect
+      .poll(async () =>
+        page.getByTestId('bg-ledger-plot').evaluate((el) => {
+          const data = (el as unknown as { data: { y: number[]; meta: string }[] }).data;
+          const part = (k: string) => data.find((t) => t.meta === k)?.y[1] ?? 0;
+          const sources = data.reduce((s, t) => s + t.y[0], 0);
+          const sinks = data.reduce((s, t) => s + t.y[1], 0);
+          return part('drag_loss_j') > 0 && part('brake_loss_j') > 0 && Math.abs(sources - sinks) < 1e-6 * sources;
+        }),
+      { timeout: 10_000 })
+      .toBe(true);
+    expect(await page.getByTestId('bg-ledger').getAttribute('data-model')).toBe('road');
+
+    // An element switched off is no longer drawn.
+    await field('rider_power_w', '0');
+    await expect.poll(drawn, { timeout: 10_000 }).not.toContain('Se_rider');
+    expect(await drawn()).toEqual(await expected());
+    // The thesis plant's graphs are not live on a road ride; back on the thesis model figure 4.15 is.
+    await page.getByTestId('bg-graph-select').selectOption('fig4-15');
+    expect(await page.getByTestId('bg-live-status').innerText()).toContain('road model');
+    await page.getByTestId('bg-graph-select').selectOption('road');
+    await page.getByTestId('model-select').selectOption('thesis');
+    await expect.poll(() => page.getByTestId('bg-graph-select').inputValue(), { timeout: 20_000 }).toBe('fig4-15');
+    expect(await page.getByTestId('bg-live-status').getAttribute('data-live')).toBe('true');
     expect(errors).toEqual([]);
     await page.close();
   });

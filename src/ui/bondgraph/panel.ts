@@ -106,7 +106,8 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
     else early = status;
   });
   function onStatus(status: StatusEvent): void {
-    const settings = status.settings as Settings;
+    // What the plant will use from its next step: an input waits there until then.
+    const settings = { ...status.settings, ...status.pendingInputs } as Settings;
     const road = settings.model_variant === 2;
     const changedModel = ride?.road !== road;
     ride = { settings, road };
