@@ -213,12 +213,13 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   e->rw = rm_resistance(&d->mot, x[XTW]);
   e->e = d->mot.ke * e->omega;
   e->gear = rr_gear(&d->rid, e->omega);
-  e->w_c = e->omega > 0.0 ? e->omega / e->gear : 0.0;
+  /* Signed, so the right-hand side stays continuous where a stage probes below v = 0. */
+  e->w_c = e->omega / e->gear;
 
   const int riding = m->rstate == RS_RIDE && motion >= 0;
   const int driving = riding && (best || m->brake == BR_NONE);
   const double ease = best ? 1.0 : rr_ease(&d->rid, v);
-  e->tau_c = driving && e->omega >= 0.0 ? rr_crank_torque(&d->rid, e->w_c, d->rid.power_w * ease) : 0.0;
+  e->tau_c = driving ? rr_crank_torque(&d->rid, e->w_c > 0.0 ? e->w_c : 0.0, d->rid.power_w * ease) : 0.0;
   e->p_crank = e->tau_c * e->w_c;
   e->f_rider = d->rid.eta_dt * e->tau_c / (e->gear * vp->r);
 
@@ -444,7 +445,7 @@ static void fill_row(road *r, double t, const double *x, double *row) {
   row[PLANT_C_TIME] = t;
   row[PLANT_C_DISTANCE] = x[XX];
   row[PLANT_C_SPEED] = v;
-  row[PLANT_C_PEDAL_RPM] = e.w_c * 60.0 / TWO_PI;
+  row[PLANT_C_PEDAL_RPM] = fabs(e.w_c) * 60.0 / TWO_PI;
   row[PLANT_C_VOLTAGE] = e.v_bus;
   row[PLANT_C_CURRENT] = e.i_b;
   row[PLANT_C_GRADE] = e.theta;
@@ -477,7 +478,7 @@ static void sample_stats(road *r, const double *x, double t) {
   const double v = state_speed(r, &r->m, x);
   eval_at(r, &r->m, x, v, 0, &e);
   (void)t;
-  const double av = fabs(v), rpm = e.w_c * 60.0 / TWO_PI;
+  const double av = fabs(v), rpm = fabs(e.w_c) * 60.0 / TWO_PI;
   if (av > r->max_speed) r->max_speed = av;
   if (av < r->min_speed) r->min_speed = av;
   if (rpm > r->max_rpm) r->max_rpm = rpm;
@@ -747,7 +748,7 @@ static void refresh_outputs(road *r) {
   o[PLANT_O_DISTANCE] = x[XX];
   o[PLANT_O_SPEED] = v;
   o[PLANT_O_WHEEL_OMEGA] = e.omega;
-  o[PLANT_O_PEDAL_RPM] = e.w_c * 60.0 / TWO_PI;
+  o[PLANT_O_PEDAL_RPM] = fabs(e.w_c) * 60.0 / TWO_PI;
   o[PLANT_O_VOLTAGE] = e.v_bus;
   o[PLANT_O_CURRENT] = e.i_b;
   o[PLANT_O_GRADE] = e.theta;

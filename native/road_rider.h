@@ -29,10 +29,13 @@ typedef struct {
 
 void rr_derive(rr_params *p, const double *set);
 
+/* Continuous in ω, through ω = 0 too (a step's stages may probe a hair below zero): at rest
+ * the shifting rider sits in the lowest gear. */
 static inline double rr_gear(const rr_params *p, double omega) {
   double g = p->g_set;
-  if (p->shifts && omega > 0.0) {
-    const double g_lo = omega * p->inv_w_hi, g_hi = omega * p->inv_w_lo;
+  if (p->shifts) {
+    const double w = omega > 0.0 ? omega : 0.0;
+    const double g_lo = w * p->inv_w_hi, g_hi = w * p->inv_w_lo;
     if (g < g_lo) g = g_lo;
     if (g > g_hi) g = g_hi;
     if (g < RR_GEAR_MIN) g = RR_GEAR_MIN;

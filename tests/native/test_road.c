@@ -1,0 +1,597 @@
+/*
+ * C unit tests of the road model (model_variant 2: native/road.c and native/road_*.c)
+ * through the public plant API, against closed forms, conservation of energy, the thesis's
+ * generator curves and physical sanity. Run from native/ (reads ../tests/fixtures/road/).
+ * Prints "N passed, N failed" and exits non-zero on any failure.
+ */
+#include "detmath.h"
+#include "plant.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check.h"
+
+static const double MPH = 0.44704; /* m/s */
+static const double TWO_PI = 6.283185307179586;
+
+static double rel(double a, double b) { return fabs(a - b) / fmax(fabs(b), 1e-300); }
+static double out(const plant *p, int id) { return plant_outputs(p)[id]; }
+
+static int set(plant *p, const char *name, double v) {
+  const int id = plant_setting_by_name(name);
+  if (id < 0 || plant_set(p, id, v) != 0) {
+    printf("setup: %s = %g refused: %s\n", name, v, plant_error(p));
+    return -1;
+  }
+  return 0;
+}
+
+static plant *road_plant(void) {
+  plant *p = plant_create();
+  set(p, "model_variant", 2);
+  return p;
+}
+
+/* ---- the route fixture ---------------------------------------------------------------- */
+
+typedef struct {
+  double *gx, *ga, *st;
+  int gn, ns;
+  double length;
+} fixture;
+
+static int load_fixture(const char *path, fixture *f) {
+  FILE *fp = fopen(path, "r");
+  memset(f, 0, sizeof *f);
+  if (!fp) return -1;
+  char line[256];
+  int ok = 1;
+  while (ok && fgets(line, sizeof line, fp)) {
+    int n;
+    if (line[0] == '#') continue;
+    if (sscanf(line, "grade %d", &n) == 1) {
+      f->gn = n;
+      f->gx = malloc(sizeof(double) * (size_t)(n ? n : 1));
+      f->ga = malloc(sizeof(double) * (size_t)(n ? n : 1));
+      for (int k = 0; k < n && ok; ++k) ok = fgets(line, sizeof line, fp) && sscanf(line, "%lf %lf", &f->gx[k], &f->ga[k]) == 2;
+    } else if (sscanf(line, "stops %d", &n) == 1) {
+      f->ns = n;
+      f->st = malloc(sizeof(double) * (size_t)(n ? n : 1));
+      for (int k = 0; k < n && ok; ++k) ok = fgets(line, sizeof line, fp) && sscanf(line, "%lf", &f->st[k]) == 1;
+    } else {
+      sscanf(line, "length %lf", &f->length);
+    }
+  }
+  fclose(fp);
+  return ok && f->gn > 0 ? 0 : -1;
+}
+
+static void free_fixture(fixture *f) {
+  free(f->gx);
+  free(f->ga);
+  free(f->st);
+}
+
+/* ---- deterministic maths ------------------------------------------------------------------ */
+
+static void test_detmath(void) {
+  double we = 0, wl = 0, wc = 0;
+  for (double x = -700.0; x < 700.0; x += 0.0731) we = fmax(we, rel(det_exp(x), exp(x)));
+  for (double x = 1e-300; x < 1e300; x *= 1.37) wl = fmax(wl, fabs(det_log(x) - log(x)) / fmax(1.0, fabs(log(x))));
+  for (double x = -40.0; x < 40.0; x += 0.0123) wc = fmax(wc, fabs(det_cos_any(x) - cos(x)));
+  CHECK(we < 1e-15, "det_exp off libm by %g relative", we);
+  CHECK(wl < 1e-15, "det_log off libm by %g (relative, absolute below 1)", wl);
+  CHECK(wc < 1e-14, "det_cos_any off libm by %g", wc);
+  CHECK(det_exp(-800.0) == 0.0 && isfinite(det_exp(800.0)) && isfinite(det_log(0.0)), "det_exp/det_log clamp");
+}
+
+/* ---- closed forms --------------------------------------------------------------------------- */
+
+/* Motor open, flat, no bearings, no iron loss, still air of fixed density:
+ * m_eff·v̇ = −crr·m·g − ½ρCdA·v², so v(t) = √(a/b)·tan(atan(v0·√(b/a)) − √(ab)·t). */
+static void test_coast_down(void) {
+  plant *p = road_plant();
+  set(p, "drive_mode", PLANT_MODE_OPEN);
+  set(p, "tfr_nm", 0);
+  set(p, "tff_nm", 0);
+  set(p, "motor_loss_const_nm", 0);
+  set(p, "motor_loss_visc_nms", 0);
+  set(p, "air_density_auto", 0);
+  set(p, "start_speed_mps", 10.0);
+  set(p, "rtol", 1e-12);
+  set(p, "atol_scale", 1e-14);
+  plant_reset(p);
+  const double r = 0.3345, m = 40.257 + 75.0, m_eff = m + (0.1194 + 0.1012) / (r * r);
+  const double a = 0.0065 * m * 9.81 / m_eff, b = 0.5 * 1.204 * 0.55 / m_eff;
+  const double k = sqrt(a / b), w = sqrt(a * b), phi = atan(10.0 * sqrt(b / a));
+  const double t_stop = phi / w;
+  double worst = 0.0;
+  for (int j = 1; j <= 20; ++j) {
+    const double t = t_stop * j / 21.0;
+    plant_advance_adaptive(p, t);
+    const double v_cf = k * tan(phi - w * t);
+    worst = fmax(worst, rel(out(p, PLANT_O_SPEED), v_cf));
+  }
+  CHECK(worst < 1e-8, "coast-down speed off the tan closed form by %g relative", worst);
+  plant_advance_adaptive(p, 2.0 * t_stop);
+  CHECK(plant_status_of(p) == PLANT_STALLED, "coast-down ends stalled (status %d)", plant_status_of(p));
+  CHECK(rel(out(p, PLANT_O_TIME), t_stop) < 1e-8, "comes to rest at %.10g s, closed form %.10g s", out(p, PLANT_O_TIME),
+        t_stop);
+  CHECK(out(p, PLANT_O_BALANCE) < 1e-9, "coast-down ledger closes (%g)", out(p, PLANT_O_BALANCE));
+  CHECK(out(p, PLANT_O_BATT_OUT) == 0.0 && out(p, PLANT_O_BATT_IN) == 0.0, "open circuit: no battery energy");
+  plant_destroy(p);
+}
+
+/* Motor open on a steady descent: m·g·sinθ = crr·m·g·cosθ + (Tfr + Tff + T0 + Kv·v/r)/r + ½ρCdA·v². */
+static void test_terminal_descent(void) {
+  plant *p = road_plant();
+  const double theta = -0.06;
+  const double gx[] = {0.0}, ga[] = {theta};
+  plant_set_grade_table(p, gx, ga, 1);
+  set(p, "drive_mode", PLANT_MODE_OPEN);
+  set(p, "air_density_auto", 0);
+  plant_reset(p);
+  plant_advance_adaptive(p, 3000.0);
+  const double r = 0.3345, m = 40.257 + 75.0, g = 9.81;
+  const double qa = 0.5 * 1.204 * 0.55, qb = 0.00666 / (r * r);
+  const double qc = 0.0065 * m * g * cos(theta) + (0.2806 + 0.58115 + 0.26) / r - m * g * sin(-theta);
+  const double v_cf = (-qb + sqrt(qb * qb - 4.0 * qa * qc)) / (2.0 * qa);
+  CHECK(rel(out(p, PLANT_O_SPEED), v_cf) < 1e-9, "terminal descent speed %.12g vs closed form %.12g",
+        out(p, PLANT_O_SPEED), v_cf);
+  CHECK(rel(out(p, PLANT_O_ELEVATION), out(p, PLANT_O_DISTANCE) * sin(theta)) < 1e-9, "elevation = x·sinθ");
+  CHECK(out(p, PLANT_O_BALANCE) < 1e-9, "descent ledger closes (%g)", out(p, PLANT_O_BALANCE));
+  plant_destroy(p);
+}
+
+/* Fixed throttle on the flat with a pack too big to drain: the speed settles where the motor
+ * force balances the resistances, with I_m = (d·V_e − E)/(R_w + d²·R0/η), I_b = d·I_m/η. */
+static void test_cruise_current(void) {
+  plant *p = road_plant();
+  const double d = 0.6;
+  set(p, "throttle", d);
+  set(p, "battery_capacity_ah", 1000.0);
+  set(p, "battery_parallel_strings", 100.0);
+  set(p, "motor_temp_coeff_per_k", 0.0);
+  set(p, "air_density_auto", 0);
+  set(p, "rtol", 1e-12);
+  plant_reset(p);
+  plant_advance_adaptive(p, 1500.0);
+  const double r = 0.3345, m = 40.257 + 75.0, ke = 1.295, rw = 0.5, eta = 0.95;
+  const double r0 = 24.0 * 0.003 / 100.0, r1 = 24.0 * 0.002 / 100.0;
+  const double ocv = out(p, PLANT_O_BATT_OCV);
+  /* Steady: v_rc = R1·I_b. Bisection on v for the force balance, independent of the model code. */
+  double lo = 0.1, hi = 30.0, ib = 0.0;
+  for (int it = 0; it < 200; ++it) {
+    const double v = 0.5 * (lo + hi), w = v / r;
+    /* I_b depends on v_rc = R1·I_b: iterate the fixed point (contracting: R1 is tiny). */
+    double im = 0.0;
+    ib = 0.0;
+    for (int j = 0; j < 50; ++j) {
+      const double ve = ocv - r1 * ib;
+      im = (d * ve - ke * w) / (rw + d * d * r0 / eta);
+      ib = d * im / eta;
+    }
+    const double f = ke * im / r - 0.5 * 1.204 * 0.55 * v * v - 0.0065 * m * 9.81 - (0.2806 + 0.58115 + 0.26 + 0.00666 * w) / r;
+    if (f > 0.0) lo = v;
+    else hi = v;
+  }
+  CHECK(rel(out(p, PLANT_O_SPEED), lo) < 1e-7, "cruise speed %.10g vs force balance %.10g", out(p, PLANT_O_SPEED), lo);
+  CHECK(rel(out(p, PLANT_O_CURRENT), ib) < 1e-6, "cruise current %.10g A vs force balance %.10g A",
+        out(p, PLANT_O_CURRENT), ib);
+  CHECK(out(p, PLANT_O_CLAMPED) == 0.0, "no controller limit at throttle %.1f", d);
+  plant_destroy(p);
+}
+
+/* ---- the ledger with every element on --------------------------------------------------------- */
+
+static void every_element(plant *p, const fixture *f) {
+  plant_set_grade_table(p, f->gx, f->ga, f->gn);
+  plant_set_stops(p, f->st, f->ns);
+  /* A heading that turns through the compass, and two surfaces. */
+  double hx[64], hh[64];
+  for (int k = 0; k < 64; ++k) {
+    hx[k] = f->length * k / 63.0;
+    hh[k] = 0.37 * k;
+  }
+  plant_set_heading_table(p, hx, hh, 64);
+  const double sx[] = {3000.0, 9000.0, 12000.0}, sc[] = {0.009, 0.005, 0.012};
+  plant_set_surface_table(p, sx, sc, 3);
+  set(p, "max_distance_m", f->length);
+  set(p, "drive_mode", PLANT_MODE_REGEN);
+  set(p, "headwind_mps", 1.0);
+  set(p, "wind_speed_mps", 3.0);
+  set(p, "wind_from_deg", 250.0);
+  set(p, "rider_power_w", 100.0);
+  set(p, "pas_level", 1.0);
+  set(p, "rider_shifts_cvt", 1.0);
+  set(p, "rider_speed_limit_mps", 8.0);
+  set(p, "rider_target_speed_mps", 8.5);
+  set(p, "battery_capacity_ah", 4.0); /* runs low on the way: the rider then pedals and walks the climbs */
+  set(p, "stop_below_on", 0.0);
+  set(p, "rider_walk_speed_mps", 1.6);
+}
+
+static void test_ledger_every_element(const fixture *f) {
+  for (int fixed = 0; fixed <= 1; ++fixed) {
+    plant *p = road_plant();
+    every_element(p, f);
+    plant_reset(p);
+    if (fixed)
+      plant_advance_fixed(p, 0.05, 400000);
+    else
+      plant_advance_adaptive(p, 1e6);
+    const char *how = fixed ? "fixed 0.05 s" : "adaptive";
+    CHECK(plant_status_of(p) == PLANT_STOP_DISTANCE, "%s: rides to the route end (status %d, x = %g m: %s)", how,
+          plant_status_of(p), out(p, PLANT_O_DISTANCE), plant_error(p));
+    CHECK(out(p, PLANT_O_BALANCE) < 1e-9, "%s: ledger closes with every element on (%g)", how, out(p, PLANT_O_BALANCE));
+    static const int on[] = {PLANT_O_DRAG_LOSS,   PLANT_O_ROLLING,   PLANT_O_FRIC_REAR, PLANT_O_FRIC_FRONT,
+                             PLANT_O_IRON_LOSS,   PLANT_O_COPPER_LOSS, PLANT_O_CTRL_LOSS, PLANT_O_RECT_LOSS,
+                             PLANT_O_CONV_LOSS,   PLANT_O_BATT_LOSS, PLANT_O_BRAKE_LOSS, PLANT_O_DRIVETRAIN_LOSS,
+                             PLANT_O_PEDAL_WORK,  PLANT_O_BATT_OUT,  PLANT_O_BATT_IN,   PLANT_O_WALK_WORK,
+                             PLANT_O_REGEN_ENERGY};
+    for (size_t k = 0; k < sizeof on / sizeof on[0]; ++k)
+      CHECK(out(p, on[k]) > 0.0, "%s: ledger term %s is in play (%g J)", how, plant_output_name(on[k]), out(p, on[k]));
+    CHECK(out(p, PLANT_O_STOPS_MADE) == f->ns, "%s: made all %d stops (%g)", how, f->ns, out(p, PLANT_O_STOPS_MADE));
+    CHECK(out(p, PLANT_O_WALK_COUNT) >= 1.0 && out(p, PLANT_O_WALK_DISTANCE) > 0.0, "%s: walked (%g times, %g m)", how,
+          out(p, PLANT_O_WALK_COUNT), out(p, PLANT_O_WALK_DISTANCE));
+    CHECK(out(p, PLANT_O_MIN_SPEED) >= 0.0, "%s: never backwards", how);
+    CHECK(out(p, PLANT_O_MAX_SPEED) <= 8.0 * (1.0 + 1e-6) || out(p, PLANT_O_BRAKE_LOSS) > 0.0, "%s: speed limit", how);
+    printf("  ledger %s: balance %.2e, %g steps, %g events, %.0f s, walked %g m, max %.2f m/s\n", how,
+           out(p, PLANT_O_BALANCE), out(p, PLANT_O_STEPS), out(p, PLANT_O_EVENTS), out(p, PLANT_O_TIME),
+           out(p, PLANT_O_WALK_DISTANCE), out(p, PLANT_O_MAX_SPEED));
+    plant_destroy(p);
+  }
+}
+
+/* ---- the prototype's regeneration chain against figures 6.4/6.5 ------------------------------ */
+
+static void test_chain_figures(void) {
+  plant *p = road_plant();
+  /* Figures 6.4/6.5, digitised from their axes only (no data table in the thesis): the
+   * fastest curve, 23.05 mph (≈ 294 rpm), reaches the top of the 0–40 V axis open-circuit;
+   * the power axis ends at 70 W with 15 Ω the top curve at 300 rpm; the current axis at
+   * 2.5 A. §6.5 and the conclusion: 10 V of generator output at 6–7 mph. Tolerances are
+   * what reading an axis allows: ±10 % on voltage and power, within the current axis. */
+  const double ke = plant_get(p, plant_setting_by_name("motor_ke_vs_per_rad"));
+  const double vd2 = 2.0 * plant_get(p, plant_setting_by_name("rectifier_diode_drop_v"));
+  const double rs = plant_get(p, plant_setting_by_name("motor_r_ohm")) + plant_get(p, plant_setting_by_name("rectifier_source_r_ohm"));
+  const double r = 0.3345;
+  const double voc_23 = ke * 23.05 * MPH / r - vd2;
+  CHECK(fabs(voc_23 - 40.0) < 4.0, "open-circuit rectified voltage at 23.05 mph %.2f V (figure 6.4: ≈ 40 V)", voc_23);
+  const double w300 = 300.0 * TWO_PI / 60.0, voc300 = ke * w300 - vd2;
+  const double i15 = voc300 / (rs + 15.0), p15 = i15 * i15 * 15.0;
+  CHECK(i15 <= 2.5 && i15 > 1.5, "current into 15 Ω at 300 rpm %.2f A (figure 6.4's axis: ≤ 2.5 A)", i15);
+  CHECK(p15 > 0.9 * 65.0 && p15 < 1.1 * 70.0, "power into 15 Ω at 300 rpm %.1f W (figure 6.5: 65–70 W)", p15);
+  const double p95 = pow(voc300 / (rs + 95.0), 2) * 95.0;
+  CHECK(p95 < p15, "less power into 95 Ω (%.1f W) than 15 Ω at 300 rpm", p95);
+  const double v10 = (10.0 + vd2) / ke * r / MPH; /* the speed where the rectifier gives 10 V */
+  CHECK(v10 > 5.5 && v10 < 7.5, "10 V of rectified output at %.2f mph (§6.5: 6–7 mph)", v10);
+  printf("  chain: %.1f V open circuit at 23.05 mph, %.2f A / %.1f W into 15 Ω at 300 rpm, 10 V at %.2f mph\n", voc_23,
+         i15, p15, v10);
+  /* The chain in the plant: pedal charging at a steady speed under the 10 V threshold gives
+   * no charge, above it does. */
+  set(p, "drive_mode", PLANT_MODE_MANUAL);
+  set(p, "rider_power_w", 60.0);
+  set(p, "start_soc", 0.5);
+  set(p, "rider_target_speed_mps", 0.95 * v10 * MPH);
+  plant_reset(p);
+  plant_advance_adaptive(p, 600.0);
+  CHECK(out(p, PLANT_O_BATT_IN) == 0.0 && out(p, PLANT_O_REGEN_ENERGY) == 0.0,
+        "below the boost's minimum input no charge flows (%g J)", out(p, PLANT_O_BATT_IN));
+  set(p, "rider_target_speed_mps", 1.6 * v10 * MPH);
+  set(p, "rider_power_w", 400.0);
+  plant_reset(p);
+  plant_advance_adaptive(p, 600.0);
+  CHECK(out(p, PLANT_O_BATT_IN) > 0.0 && out(p, PLANT_O_SOC) > 0.5, "above it the pedals charge the pack (%g J, soc %g)",
+        out(p, PLANT_O_BATT_IN), out(p, PLANT_O_SOC));
+  CHECK(out(p, PLANT_O_BALANCE) < 1e-9, "pedal charging ledger closes (%g)", out(p, PLANT_O_BALANCE));
+  /* Near full the boost's 52 V caps the charge current: I ≤ (52 − OCV + v_rc... )/R0. */
+  set(p, "start_soc", 0.999);
+  plant_reset(p);
+  plant_advance_adaptive(p, 30.0);
+  const double r0 = 24.0 * 0.003;
+  const double i_cap = (52.0 - (out(p, PLANT_O_BATT_OCV) - out(p, PLANT_O_BATT_RC_V))) / r0;
+  CHECK(-out(p, PLANT_O_CURRENT) <= i_cap * (1.0 + 1e-9) && out(p, PLANT_O_VOLTAGE) <= 52.0 + 1e-9,
+        "near full the charge current %.3f A stays under the taper %.3f A (terminal %.4f V)", -out(p, PLANT_O_CURRENT),
+        i_cap, out(p, PLANT_O_VOLTAGE));
+  plant_destroy(p);
+}
+
+/* ---- stops, walking, rollback, stalls ---------------------------------------------------------- */
+
+static void test_stops(void) {
+  plant *p = road_plant();
+  const double st[] = {400.0, 900.0, 905.0};
+  plant_set_stops(p, st, 3);
+  set(p, "max_distance_m", 1500.0);
+  set(p, "rider_stop_dwell_s", 7.0);
+  plant_reset(p);
+  plant_record(p, 0.25);
+  plant_advance_adaptive(p, 1e5);
+  CHECK(plant_status_of(p) == PLANT_STOP_DISTANCE, "rides to the end (status %d)", plant_status_of(p));
+  CHECK(out(p, PLANT_O_STOPS_MADE) == 3.0, "three stops (%g)", out(p, PLANT_O_STOPS_MADE));
+  /* The series shows the bike standing still at each sign for the dwell. */
+  const double *s = plant_series(p);
+  const int n = plant_series_rows(p), nc = plant_series_cols();
+  double stood = 0.0, x_stand = -1.0;
+  int bad = 0;
+  for (int k = 1; k < n; ++k) {
+    const double *row = s + (size_t)k * nc;
+    if (row[PLANT_C_RIDER_STATE] == 2.0) {
+      stood += 0.25;
+      if (row[PLANT_C_SPEED] != 0.0) bad++;
+      x_stand = row[PLANT_C_DISTANCE];
+      int near = 0;
+      for (int j = 0; j < 3; ++j) near |= fabs(x_stand - st[j]) < 0.06 || (x_stand < st[j] && x_stand > st[j] - 2.0);
+      if (!near) bad++;
+    }
+  }
+  CHECK(bad == 0, "standing rows are at rest, at a sign (%d bad)", bad);
+  CHECK(fabs(stood - 21.0) <= 0.75, "stood %.2f s at three 7 s stops", stood);
+  CHECK(out(p, PLANT_O_BALANCE) < 1e-9, "stops ledger closes (%g)", out(p, PLANT_O_BALANCE));
+  /* Series columns equal the outputs of the same name at the run's last instant. */
+  const double *last = s + (size_t)(n - 1) * nc;
+  CHECK(last[PLANT_C_TIME] == out(p, PLANT_O_TIME) && last[PLANT_C_SPEED] == out(p, PLANT_O_SPEED) &&
+            last[PLANT_C_VOLTAGE] == out(p, PLANT_O_VOLTAGE) && last[PLANT_C_SOC] == out(p, PLANT_O_SOC) &&
+            last[PLANT_C_MOTOR_TEMP] == out(p, PLANT_O_MOTOR_TEMP) && last[PLANT_C_GEAR] == out(p, PLANT_O_GEAR) &&
+            last[PLANT_C_RIDER_POWER] == out(p, PLANT_O_RIDER_POWER_OUT) &&
+            last[PLANT_C_MOTOR_POWER] == out(p, PLANT_O_MOTOR_POWER) &&
+            last[PLANT_C_BRAKE_POWER] == out(p, PLANT_O_BRAKE_POWER) &&
+            last[PLANT_C_RIDER_STATE] == out(p, PLANT_O_RIDER_STATE),
+        "last series row equals the outputs");
+  plant_destroy(p);
+}
+
+static void test_walk_and_rollback(void) {
+  /* A 15 % wall after 200 m of flat: the motor alone cannot climb it at walking pace. */
+  const double gx[] = {0.0, 200.0, 200.0, 600.0, 600.0}, ga[] = {0.0, 0.0, 0.149, 0.149, 0.0};
+  for (int walks = 0; walks <= 1; ++walks) {
+    plant *p = road_plant();
+    plant_set_grade_table(p, gx, ga, 5);
+    set(p, "ctrl_phase_current_max_a", 8.0);
+    set(p, "rider_walks", walks);
+    set(p, "max_distance_m", 800.0);
+    plant_reset(p);
+    plant_advance_adaptive(p, 1e5);
+    if (walks) {
+      CHECK(plant_status_of(p) == PLANT_STOP_DISTANCE, "walks up and rides on (status %d)", plant_status_of(p));
+      CHECK(out(p, PLANT_O_WALK_COUNT) >= 1.0 && out(p, PLANT_O_WALK_DISTANCE) > 300.0,
+            "walked the wall (%g m)", out(p, PLANT_O_WALK_DISTANCE));
+      CHECK(out(p, PLANT_O_WALK_WORK) > 0.0 && out(p, PLANT_O_BALANCE) < 1e-9, "walking work %g J, ledger %g",
+            out(p, PLANT_O_WALK_WORK), out(p, PLANT_O_BALANCE));
+      CHECK(rel(out(p, PLANT_O_WALK_TIME), out(p, PLANT_O_WALK_DISTANCE) / 1.3) < 1e-6, "walk time = distance / 1.3 m/s");
+    } else {
+      CHECK(plant_status_of(p) == PLANT_STOP_WALK, "without walking the ride ends at the wall (status %d)",
+            plant_status_of(p));
+      CHECK(out(p, PLANT_O_DISTANCE) > 200.0 && out(p, PLANT_O_DISTANCE) < 600.0, "on the wall (%g m)",
+            out(p, PLANT_O_DISTANCE));
+    }
+    CHECK(out(p, PLANT_O_MIN_SPEED) >= 0.0, "never backwards");
+    plant_destroy(p);
+  }
+  /* Motor open, no rider, on a climb, rollback allowed: it rolls back, and the ledger holds. */
+  plant *p = road_plant();
+  const double cx[] = {0.0}, ca[] = {0.05};
+  plant_set_grade_table(p, cx, ca, 1);
+  set(p, "drive_mode", PLANT_MODE_OPEN);
+  set(p, "allow_rollback", 1);
+  set(p, "start_speed_mps", 3.0);
+  set(p, "max_time_s", 60.0);
+  plant_reset(p);
+  plant_advance_adaptive(p, 1e5);
+  CHECK(out(p, PLANT_O_SPEED) < 0.0 && out(p, PLANT_O_DISTANCE) < 0.0, "rolls back (v %g, x %g)", out(p, PLANT_O_SPEED),
+        out(p, PLANT_O_DISTANCE));
+  CHECK(out(p, PLANT_O_BALANCE) < 1e-9, "rollback ledger closes (%g)", out(p, PLANT_O_BALANCE));
+  set(p, "allow_rollback", 0);
+  plant_reset(p);
+  plant_advance_adaptive(p, 1e5);
+  CHECK(out(p, PLANT_O_MIN_SPEED) >= 0.0 && out(p, PLANT_O_DISTANCE) > 0.0, "held instead (x %g)",
+        out(p, PLANT_O_DISTANCE));
+  plant_destroy(p);
+  /* Nothing can move it: rider 0, motor open, at rest on the flat. */
+  p = road_plant();
+  set(p, "drive_mode", PLANT_MODE_OPEN);
+  plant_reset(p);
+  CHECK(plant_status_of(p) == PLANT_STALLED && out(p, PLANT_O_RIDER_STATE) == 3.0, "stalled at rest (status %d)",
+        plant_status_of(p));
+  plant_destroy(p);
+}
+
+/* ---- battery, motor and controller pieces -------------------------------------------------------- */
+
+static void test_elements(void) {
+  plant *p = road_plant();
+  CHECK(fabs(plant_battery_ocv(p, 1.0) - 51.5) < 0.01, "VRLA pack full at rest %.3f V (road tests: 51.5 V)",
+        plant_battery_ocv(p, 1.0));
+  int mono = 1;
+  for (int chem = 0; chem <= 2; ++chem) {
+    set(p, "battery_chemistry", chem);
+    for (double s = 0.0; s < 1.0; s += 0.01) mono &= plant_battery_ocv(p, s + 0.01) >= plant_battery_ocv(p, s);
+  }
+  CHECK(mono, "open-circuit voltage rises with the state of charge, every chemistry");
+  set(p, "battery_chemistry", 2);
+  CHECK(fabs(plant_battery_ocv(p, 0.5) / 24.0 - 3.30) < 0.02, "LFP plateau ≈ 3.3 V a cell");
+  set(p, "battery_chemistry", 0);
+  double pt[4];
+  plant_motor_point(p, 30.0, 10.0, pt);
+  CHECK(pt[3] > 0.5 && pt[3] < 1.0 && pt[1] < pt[2], "motoring efficiency %.3f in (0.5, 1), mechanical < electrical",
+        pt[3]);
+  plant_motor_point(p, 30.0, -5.0, pt);
+  CHECK(pt[3] > 0.0 && pt[3] < 1.0 && pt[2] < 0.0, "generating efficiency %.3f", pt[3]);
+  /* Peukert: at 20 A a 10 Ah VRLA pack gives less than 10 Ah; at its 20 h rate all of it. */
+  set(p, "drive_mode", PLANT_MODE_BATTERY);
+  set(p, "ctrl_batt_current_max_a", 20.0);
+  set(p, "stop_below_on", 0.0);
+  plant_reset(p);
+  plant_advance_adaptive(p, 1e5);
+  const double ah = out(p, PLANT_O_CHARGE_OUT) / 3600.0;
+  CHECK(ah < 10.0 && ah > 4.0 && out(p, PLANT_O_SOC) <= 1e-9, "the pack empties after %.2f Ah at ~%g A", ah,
+        out(p, PLANT_O_MEAN_CURRENT));
+  /* The winding heats on a long ride and its resistance with it. */
+  CHECK(out(p, PLANT_O_MAX_MOTOR_TEMP) > 30.0, "the motor warms (max %.1f °C)", out(p, PLANT_O_MAX_MOTOR_TEMP));
+  plant_destroy(p);
+}
+
+/* ---- settings refused ------------------------------------------------------------------------------ */
+
+static void expect_refused(plant *p, const char *name, double v, const char *field) {
+  const int id = plant_setting_by_name(name);
+  const double before = plant_get(p, id);
+  const int rc = plant_set(p, id, v);
+  CHECK(rc != 0 && strstr(plant_error(p), field) != NULL && plant_get(p, id) == before,
+        "%s = %g refused naming %s (rc %d: \"%s\")", name, v, field, rc, plant_error(p));
+}
+
+static void test_refusals(void) {
+  plant *p = road_plant();
+  expect_refused(p, "cda_m2", -0.1, "cda_m2");
+  expect_refused(p, "battery_capacity_ah", 0.0, "battery_capacity_ah");
+  expect_refused(p, "ctrl_efficiency", 1.1, "ctrl_efficiency");
+  expect_refused(p, "battery_series_cells", 0.0, "battery_series_cells");
+  expect_refused(p, "rider_cadence_lo_rpm", 95.0, "rider_cadence_lo_rpm");
+  expect_refused(p, "rider_cadence_hi_rpm", 50.0, "rider_cadence_lo_rpm");
+  expect_refused(p, "boost_vin_min_v", 70.0, "boost_vin_min_v");
+  expect_refused(p, "boost_vin_max_v", 5.0, "boost_vin_min_v");
+  expect_refused(p, "rider_speed_limit_mps", 0.3, "rider_speed_limit_mps");
+  const double bad_x[] = {0.0, 10.0, 5.0}, any[] = {0.0, 0.0, 0.0};
+  CHECK(plant_set_stops(p, bad_x, 3) != 0 && strstr(plant_error(p), "stops") != NULL, "decreasing stops refused: %s",
+        plant_error(p));
+  const double crr_bad[] = {0.01, 0.7, 0.01};
+  CHECK(plant_set_surface_table(p, any, crr_bad, 1) == 0, "a one-row surface table is fine");
+  const double sx[] = {0.0, 10.0, 20.0};
+  CHECK(plant_set_surface_table(p, sx, crr_bad, 3) != 0 && strstr(plant_error(p), "surface") != NULL,
+        "crr 0.7 refused: %s", plant_error(p));
+  plant_destroy(p);
+}
+
+/* ---- regeneration adds range, never cuts it ---------------------------------------------------------- */
+
+static void test_regen_fair(const fixture *f) {
+  double x_end[2], soc_end[2], regen[2];
+  for (int mode = 0; mode <= 1; ++mode) {
+    plant *p = road_plant();
+    plant_set_grade_table(p, f->gx, f->ga, f->gn);
+    plant_set_stops(p, f->st, f->ns);
+    set(p, "drive_mode", mode == 0 ? PLANT_MODE_BATTERY : PLANT_MODE_REGEN);
+    set(p, "max_distance_m", f->length);
+    set(p, "rider_speed_limit_mps", 7.0);
+    set(p, "battery_capacity_ah", 20.0);
+    plant_reset(p);
+    plant_advance_adaptive(p, 1e6);
+    x_end[mode] = out(p, PLANT_O_DISTANCE);
+    soc_end[mode] = out(p, PLANT_O_SOC);
+    regen[mode] = out(p, PLANT_O_REGEN_ENERGY);
+    plant_destroy(p);
+  }
+  CHECK(x_end[1] >= x_end[0] - 1e-6 && soc_end[1] >= soc_end[0], "regeneration keeps the range (%.0f m, soc %.4f) vs battery (%.0f m, soc %.4f)",
+        x_end[1], soc_end[1], x_end[0], soc_end[0]);
+  CHECK(regen[0] == 0.0 && regen[1] > 0.0, "the chain charged %.0f J on the stops and descents", regen[1]);
+  printf("  regen on test drive 1 (20 Ah, 7 m/s limit): soc %.4f → %.4f at the end, %.0f J recovered\n", soc_end[0],
+         soc_end[1], regen[1]);
+}
+
+/* ---- random parameter sets --------------------------------------------------------------------------- */
+
+static uint64_t rng_state = 0x9e3779b97f4a7c15ULL;
+static double urand(void) {
+  rng_state ^= rng_state << 13;
+  rng_state ^= rng_state >> 7;
+  rng_state ^= rng_state << 17;
+  return (double)(rng_state >> 11) / 9007199254740992.0;
+}
+
+static void test_random_sets(int n_sets) {
+  int nonfinite = 0, open_ledger = 0, backwards = 0, errors = 0, refused = 0;
+  double worst = 0.0;
+  const double gx[] = {0.0, 50.0, 120.0, 120.0, 300.0}, st[] = {80.0};
+  for (int k = 0; k < n_sets; ++k) {
+    plant *p = road_plant();
+    for (int id = 0; id < plant_setting_count(); ++id) {
+      if (!(plant_setting_models(id) & PLANT_MODELS_ROAD)) continue;
+      const char *nm = plant_setting_name(id);
+      if (!strcmp(nm, "model_variant") || !strcmp(nm, "rtol") || !strcmp(nm, "atol_scale") || !strcmp(nm, "max_step_s") ||
+          !strcmp(nm, "max_time_s") || !strcmp(nm, "max_distance_m"))
+        continue;
+      const double lo = plant_setting_min(id), hi = plant_setting_max(id);
+      double v = lo + (hi - lo) * urand();
+      if (hi / fmax(lo, 1e-300) > 1e3 && lo > 0.0) v = lo * pow(hi / lo, urand()); /* log-uniform over wide ranges */
+      const char *u = plant_setting_unit(id);
+      if (!strcmp(u, "enum") || !strcmp(u, "bool") || !strcmp(nm, "battery_series_cells") ||
+          !strcmp(nm, "battery_parallel_strings") || !strcmp(nm, "pas_level"))
+        v = floor(lo + (hi - lo + 1.0) * urand());
+      if (v > hi) v = hi;
+      if (plant_set(p, id, v) != 0) refused++;
+    }
+    set(p, "model_variant", 2);
+    const double ga[] = {0.3 * (urand() - 0.5), 0.3 * (urand() - 0.5), 0.3 * (urand() - 0.5), 0.2 * (urand() - 0.5), 0.0};
+    plant_set_grade_table(p, gx, ga, 5);
+    plant_set_stops(p, st, 1);
+    set(p, "max_time_s", 40.0);
+    /* Random sets reach corners (a 0.1 s RC pair on a 30 kg·m² wheel, a 0.01 Ω winding) where
+     * the default 1e-10 leaves the balance at ~2e-9; a tighter tolerance is the fair test. */
+    set(p, "rtol", 1e-11);
+    set(p, "atol_scale", 1e-12);
+    plant_reset(p);
+    plant_advance_adaptive(p, 1e3);
+    const double *o = plant_outputs(p);
+    if (plant_status_of(p) == PLANT_NUMERIC_ERROR && getenv("ROAD_DEBUG")) ((double *)o)[PLANT_O_BALANCE] += 1.0;
+    for (int j = 0; j < plant_output_count(); ++j)
+      if (!isfinite(o[j])) {
+        nonfinite++;
+        break;
+      }
+    if (plant_status_of(p) == PLANT_NUMERIC_ERROR) {
+      if (errors < 3) printf("  random set %d: %s\n", k, plant_error(p));
+      errors++;
+      o = plant_outputs(p);
+    }
+    worst = fmax(worst, o[PLANT_O_BALANCE]);
+    if (!(o[PLANT_O_BALANCE] < 1e-9)) {
+      if ((o[PLANT_O_BALANCE] > 1e-8 || plant_status_of(p) == PLANT_NUMERIC_ERROR) && getenv("ROAD_DEBUG")) {
+        printf("  grade %.17g,%.17g,%.17g,%.17g\n", ga[0], ga[1], ga[2], ga[3]);
+        printf("  open ledger, set %d: balance %g, status %d, t %g, x %g, v %g, rs %g, steps %g\n", k, o[PLANT_O_BALANCE],
+               plant_status_of(p), o[PLANT_O_TIME], o[PLANT_O_DISTANCE], o[PLANT_O_SPEED], o[PLANT_O_RIDER_STATE], o[PLANT_O_STEPS]);
+        for (int id = 0; id < plant_setting_count(); ++id)
+          if (plant_setting_models(id) & PLANT_MODELS_ROAD) printf(" %s=%g", plant_setting_name(id), plant_get(p, id));
+        printf("\n");
+        for (int j = PLANT_O_BATT_OUT; j < plant_output_count(); ++j) printf(" %s=%g", plant_output_name(j), o[j]);
+        printf("\n");
+      }
+      open_ledger++;
+    }
+    if (plant_get(p, plant_setting_by_name("allow_rollback")) == 0.0 && (o[PLANT_O_MIN_SPEED] < 0.0 || o[PLANT_O_SPEED] < 0.0))
+      backwards++;
+    plant_destroy(p);
+  }
+  CHECK(nonfinite == 0, "%d of %d random sets gave a non-finite output", nonfinite, n_sets);
+  CHECK(errors == 0, "%d of %d random sets ended in a numeric error", errors, n_sets);
+  CHECK(open_ledger == 0, "%d of %d random sets left the ledger open (worst %g)", open_ledger, n_sets, worst);
+  CHECK(backwards == 0, "%d of %d random sets went backwards without allow_rollback", backwards, n_sets);
+  printf("  %d random sets: worst ledger %.2e, %d cross-field refusals\n", n_sets, worst, refused);
+}
+
+int main(int argc, char **argv) {
+  fixture f;
+  const int have_route = load_fixture("../tests/fixtures/road/test-drive-1.txt", &f) == 0;
+  CHECK(have_route, "fixture tests/fixtures/road/test-drive-1.txt loads (run from native/)");
+  test_detmath();
+  test_coast_down();
+  test_terminal_descent();
+  test_cruise_current();
+  test_chain_figures();
+  test_stops();
+  test_walk_and_rollback();
+  test_elements();
+  test_refusals();
+  if (have_route) {
+    test_ledger_every_element(&f);
+    test_regen_fair(&f);
+  }
+  test_random_sets(argc > 1 ? atoi(argv[1]) : 10000);
+  free_fixture(&f);
+  return check_summary("road model");
+}
