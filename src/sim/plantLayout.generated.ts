@@ -581,6 +581,16 @@ export const SETTINGS = [
     "description": "Forward drop of one bridge diode; two conduct in series (SKD 25, §6.2; assumption at these currents)"
   },
   {
+    "name": "rectifier_source_r_ohm",
+    "default": 2.9,
+    "min": 0,
+    "max": 100,
+    "unit": "Ω",
+    "models": 4,
+    "group": "regen_chain",
+    "description": "Source resistance the generator shows behind the bridge beyond the winding's (commutation overlap, phase reactance at generator speeds), lumped; fitted to figure 6.5: ≈ 65–70 W at 300 rpm into 15 Ω"
+  },
+  {
     "name": "boost_vin_min_v",
     "default": 10,
     "min": 0,
