@@ -13,7 +13,8 @@ import { docFromGraph, docToJson } from '../src/sim/bondgraph/editableGraph.ts';
 import { junctionChecks } from '../src/sim/bondgraph/junctionLaws.ts';
 import { mapToPlant, liveBondValues } from '../src/sim/bondgraph/plantBonds.ts';
 import { RIDER_STATE_WALKING, roadBondValues, roadLiveTarget, type EffortFlow } from '../src/sim/bondgraph/roadBonds.ts';
-import { buildRoadGraph, packR0_ohm, packR1_ohm, roadElementsOn, roadMass_kg, roadSettings, type RoadSettings } from '../src/sim/bondgraph/roadGraph.ts';
+import { readFileSync } from 'node:fs';
+import { ALL_ON, buildRoadGraph, packR0_ohm, packR1_ohm, roadElementsOn, roadMass_kg, roadSettings, type RoadSettings } from '../src/sim/bondgraph/roadGraph.ts';
 import { LEDGER_BY_ROAD_BOND, rcStored_j, roadLedgerBars } from '../src/sim/bondgraph/roadLedger.ts';
 import { analyseForView } from '../src/sim/bondgraph/viewAnalysis.ts';
 import { MODELS } from '../src/sim/models.ts';
@@ -58,6 +59,15 @@ describe('the road graph follows the settings', () => {
     ['massless wheels', { jr_kgm2: 0, jf_kgm2: 0 }, [], ['I_w']],
     ['a lossless motor', { motor_loss_const_nm: 0, motor_loss_visc_nms: 0 }, [], ['R_iron']],
   ];
+  it('public/bondgraphs/road-all-on.json is the builder\'s graph with every element on (npx tsx scripts/gen-road-bondgraph.ts)', () => {
+    const file = parseBondGraph(readFileSync(new URL('../public/bondgraphs/road-all-on.json', import.meta.url), 'utf8'), 'road-all-on.json');
+    const built = buildRoadGraph(ALL_ON);
+    expect(Object.values(roadElementsOn(roadSettings(ALL_ON))).every(Boolean)).toBe(true);
+    // Structure, labels and layout; the parameters follow the settings' defaults, which calibration may move.
+    const shape = (g: BondGraph) => ({ elements: g.elements.map((e) => [e.id, e.type, e.position.x, e.position.y, e.label]), bonds: g.bonds });
+    expect(shape(file)).toEqual(shape(built));
+  });
+
   it.each(cases)('%s', (_name, settings, present, absent) => {
     const g = reparse(buildRoadGraph(settings));
     const have = ids(g);
@@ -276,6 +286,13 @@ describe('junction laws and ledger rates with a reference operating point of the
     }
   });
 
+  it('the RC pair held energy uses C1 = τ/R1 of the pack', () => {
+    const s = roadSettings();
+    const out = new Float64Array(OUTPUTS.length);
+    out[outputId('battery_rc_v')] = 0.5;
+    expect(rcStored_j(out, s)).toBeCloseTo(0.5 * (s.battery_rc_tau_s / packR1_ohm(s)) * 0.25, 12);
+  });
+
   it('every ledger entry the road graph names is a term of the road ledger bars', () => {
     const bars = roadLedgerBars(new Float64Array(OUTPUTS.length), roadSettings());
     const keys = new Set([...bars.sources, ...bars.sinks].map((p) => p.key));
@@ -334,8 +351,7 @@ describe.skipIf(notBuilt !== undefined)(`with the road model's own outputs${notB
     p.setGradeTable(x, angle);
     const s = roadSettings({ ...settings, model_variant: 2 });
     const g = buildRoadGraph(s);
-    // The plant's output buffer moves with the model (plant_outputs dispatches), so read it afresh.
-    const view = () => core.f64(core.exports.plant_outputs(p.ptr), OUTPUTS.length);
+    const view = () => p.outputs;
     let moving = 0;
     let walked = 0;
     for (let k = 0; k < 60; k++) {
@@ -375,10 +391,4 @@ describe.skipIf(notBuilt !== undefined)(`with the road model's own outputs${notB
     p.destroy();
   });
 
-  it('the RC pair held energy uses C1 = τ/R1 of the pack', () => {
-    const s = roadSettings();
-    const out = new Float64Array(OUTPUTS.length);
-    out[outputId('battery_rc_v')] = 0.5;
-    expect(rcStored_j(out, s)).toBeCloseTo(0.5 * (s.battery_rc_tau_s / packR1_ohm(s)) * 0.25, 12);
-  });
 });

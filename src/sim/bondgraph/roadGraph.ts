@@ -26,6 +26,9 @@ export function roadSettings(given: Settings = {}): RoadSettings {
   return Object.fromEntries(SETTINGS.map((s) => [s.name, given[s.name as SettingName] ?? s.default])) as RoadSettings;
 }
 
+/** Settings that switch every element on (the defaults do, but for wind and the rider). */
+export const ALL_ON: Settings = { headwind_mps: 3, rider_power_w: 100 };
+
 /** The operating point the linear parameters are secants at: 5 m/s (11 mph), 5 A. */
 export const NOMINAL = { speed_mps: 5, current_a: 5, rider_power_w: 100 } as const;
 
