@@ -96,6 +96,122 @@ describe('native (gcc) and wasm (emcc) agree bit for bit', () => {
   });
 });
 
+/* The road model (model_variant 2) on reconstructed test drive 1 with its stop signs, a
+ * heading that turns through the compass, two surfaces and wind: every element on, in each
+ * drive mode, adaptive and fixed. */
+interface RoadTables {
+  grade: Grade;
+  stops: number[];
+  heading: { distance_m: number[]; heading_rad: number[] };
+  surface: { distance_m: number[]; crr: number[] };
+}
+
+function roadTables(): RoadTables {
+  const route = loadLibraryRoute('reconstructed-test-drive-1');
+  const length = route.length_m ?? 19000;
+  const hx = Array.from({ length: 32 }, (_, k) => (length * k) / 31);
+  return {
+    grade: route.grade,
+    stops: route.stops_m ?? [],
+    heading: { distance_m: hx, heading_rad: hx.map((_, k) => 0.37 * k) },
+    surface: { distance_m: [3000, 9000, 12000], crr: [0.009, 0.005, 0.012] },
+  };
+}
+
+function runRoadNative(settings: Settings, t: RoadTables, run: string): Golden {
+  const rows = (name: string, xs: number[], ys?: number[]) => [
+    `${name} ${xs.length}`,
+    ...xs.map((x, i) => (ys ? `${x} ${ys[i]}` : `${x}`)),
+  ];
+  const script = [
+    ...Object.entries(settings).map(([k, v]) => `set ${k} ${v}`),
+    ...rows('grade', t.grade.distance_m, t.grade.angle_rad),
+    ...rows('stops', t.stops),
+    ...rows('heading', t.heading.distance_m, t.heading.heading_rad),
+    ...rows('surface', t.surface.distance_m, t.surface.crr),
+    'reset',
+    'record 60',
+    run,
+    'print',
+  ].join('\n');
+  const text = execFileSync(host, { input: script, encoding: 'utf8', maxBuffer: 1 << 26 });
+  const outputs = new Map<string, number>();
+  const series: number[][] = [];
+  let inSeries = false;
+  for (const line of text.trim().split('\n')) {
+    if (line.startsWith('series ')) inSeries = true;
+    else if (line === 'error' || line.startsWith('error ')) inSeries = false;
+    else if (inSeries) series.push(line.split(' ').map(Number));
+    else {
+      const [name, value] = line.split(' ');
+      outputs.set(name, Number(value));
+    }
+  }
+  return { outputs, series };
+}
+
+function runRoadWasm(settings: Settings, t: RoadTables, run: string): Golden {
+  const plant = new Plant(core, settings);
+  plant.setGradeTable(t.grade.distance_m, t.grade.angle_rad);
+  plant.setStops(t.stops);
+  plant.setHeadingTable(t.heading.distance_m, t.heading.heading_rad);
+  plant.setSurfaceTable(t.surface.distance_m, t.surface.crr);
+  plant.reset();
+  plant.record(60);
+  if (run === 'adaptive') plant.advanceAdaptive();
+  else while (plant.status === 'running') plant.advanceFixed(Number(run.split(' ')[1]), 1000);
+  const outputs = new Map(OUTPUTS.map((name) => [name as string, plant.read(name)]));
+  const s = plant.series();
+  const series = Array.from({ length: s.rows }, (_, r) =>
+    Array.from(s.data.subarray(r * s.columns.length, (r + 1) * s.columns.length)),
+  );
+  plant.destroy();
+  return { outputs, series };
+}
+
+const roadCases = [0, 1, 2, 3].flatMap((mode) => ['adaptive', 'fixed 0.05'].map((run) => [mode, run] as const));
+
+describe('road model: native (gcc) and wasm (emcc) agree bit for bit', () => {
+  it.each(roadCases)('test drive 1, drive mode %d, %s', (mode, run) => {
+    const t = roadTables();
+    const settings = {
+      model_variant: 2,
+      drive_mode: mode,
+      max_distance_m: loadLibraryRoute('reconstructed-test-drive-1').length_m ?? 19000,
+      headwind_mps: 1,
+      wind_speed_mps: 3,
+      wind_from_deg: 250,
+      rider_power_w: 100,
+      pas_level: 1,
+      rider_shifts_cvt: 1,
+      rider_speed_limit_mps: 8,
+      rider_target_speed_mps: 8.5,
+      battery_capacity_ah: 4,
+      stop_below_on: 0,
+      ctrl_regen_on: mode === 0 ? 1 : 0,
+      rtol: 1e-8,
+    } as Settings;
+    const native = runRoadNative(settings, t, run);
+    const wasm = runRoadWasm(settings, t, run);
+    expect(native.outputs.size).toBe(OUTPUTS.length);
+    for (const [name, value] of native.outputs) {
+      expect(Object.is(wasm.outputs.get(name), value), `${name}: wasm ${wasm.outputs.get(name)} native ${value}`).toBe(
+        true,
+      );
+    }
+    expect(native.outputs.get('stops_made')).toBeGreaterThan(0);
+    expect(wasm.series.length).toBe(native.series.length);
+    expect(wasm.series.length).toBeGreaterThan(10);
+    for (let r = 0; r < native.series.length; r++) {
+      for (let c = 0; c < native.series[r].length; c++) {
+        if (!Object.is(wasm.series[r][c], native.series[r][c])) {
+          expect.fail(`series row ${r} column ${c}: wasm ${wasm.series[r][c]} native ${native.series[r][c]}`);
+        }
+      }
+    }
+  });
+});
+
 /* The board in the loop (native/rig.c, board.c, protocol.c): one ride natively (rig_host)
  * and in wasm (Board, Rig) with keys pressed on the board and sent over its UART, gear
  * changes, relay dead times, new gains and noise on the line. Every plant output, the

@@ -3,6 +3,9 @@
  * rig_host.c), so the golden tests drive a plant the same way through either:
  *   set NAME VALUE          a setting by its name in PLANT_SETTINGS
  *   grade N, then N lines   "distance_m angle_rad": the grade table
+ *   heading N, then N lines "distance_m heading_rad" (road model)
+ *   surface N, then N lines "distance_m crr" (road model)
+ *   stops N, then N lines   "distance_m" (road model)
  * Host-only (stdio); the library in native/ has no I/O.
  */
 #ifndef EBIKE_HOST_PLANT_COMMANDS_H
@@ -33,7 +36,9 @@ static int host_plant_command(plant *p, const char *word, const char *line, FILE
     }
     return 1;
   }
-  if (strcmp(word, "grade") != 0) return 0;
+  const int table = strcmp(word, "grade") == 0 ? 0 : strcmp(word, "heading") == 0 ? 1 : strcmp(word, "surface") == 0 ? 2
+                    : strcmp(word, "stops") == 0 ? 3 : -1;
+  if (table < 0) return 0;
   int n;
   if (sscanf(line, "%*s %d", &n) != 1 || n < 0 || n > HOST_GRADE_MAX) {
     fprintf(stderr, "line %d: cannot parse: %s", *lineno, line);
@@ -43,12 +48,20 @@ static int host_plant_command(plant *p, const char *word, const char *line, FILE
   int rc = x && a ? 0 : -1;
   for (int k = 0; rc == 0 && k < n; ++k) {
     ++*lineno;
-    if (!fgets(row, sizeof row, in) || sscanf(row, "%lf %lf", &x[k], &a[k]) != 2) {
-      fprintf(stderr, "line %d: cannot parse a grade row\n", *lineno);
+    if (!fgets(row, sizeof row, in) || sscanf(row, "%lf %lf", &x[k], &a[k]) != (table == 3 ? 1 : 2)) {
+      fprintf(stderr, "line %d: cannot parse a %s row\n", *lineno, word);
       rc = -1;
     }
   }
-  if (rc == 0 && plant_set_grade_table(p, x, a, n) != 0) {
+  if (rc == 0 && table > 0) {
+    const int r = table == 1 ? plant_set_heading_table(p, x, a, n)
+                  : table == 2 ? plant_set_surface_table(p, x, a, n)
+                               : plant_set_stops(p, x, n);
+    if (r != 0) {
+      fprintf(stderr, "line %d: %s\n", *lineno, plant_error(p));
+      rc = -1;
+    }
+  } else if (rc == 0 && plant_set_grade_table(p, x, a, n) != 0) {
     fprintf(stderr, "line %d: %s\n", *lineno, plant_error(p));
     rc = -1;
   }
