@@ -237,7 +237,7 @@ function roadModelBuilt(): boolean {
   }
 }
 
-describe.concurrent.skipIf(!roadModelBuilt())('sim CLI, road model (skipped while the committed wasm has no road model)', () => {
+describe.skipIf(!roadModelBuilt()).concurrent('sim CLI, road model (skipped while the committed wasm has no road model)', () => {
   const shaker = `${ROUTES_DIR}reconstructed-shaker-to-downtown.json`;
 
   it('--route alone rides the road model with the prototype preset to the route end, recording every setting', async () => {
@@ -280,5 +280,16 @@ describe.concurrent.skipIf(!roadModelBuilt())('sim CLI, road model (skipped whil
     expect(r.code, r.err).toBe(0);
     const header = readFileSync(file, 'utf8').split('\n')[0];
     expect(header).toBe(MODELS.road.seriesColumns.map((c) => (c === 'drive_mode' ? 'mode' : c)).join(','));
+  });
+
+  it('--start-voltage-v on the road is a rest voltage: start_soc from the pack curve, refused outside it', async () => {
+    const r = await sim('--route', shaker, '--json', '--start-voltage-v', '50');
+    expect(r.code, r.err).toBe(0);
+    const soc = JSON.parse(r.out).settings.start_soc;
+    expect(soc).toBeGreaterThan(0);
+    expect(soc).toBeLessThan(1);
+    const bad = await sim('--route', shaker, '--json', '--start-voltage-v', '60');
+    expect(bad.code).toBe(2);
+    expect(bad.err).toMatch(/--start-voltage-v: start voltage 60 V is outside this pack's open-circuit range/);
   });
 });

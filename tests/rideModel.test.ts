@@ -4,6 +4,7 @@
  * applies it, and the summary recording what the run used.
  */
 import { describe, expect, it } from 'vitest';
+import { socForRestVoltage } from '../src/sim/battery.ts';
 import { MODELS } from '../src/sim/models.ts';
 import { loadLibraryRoute } from '../src/sim/node/routeFiles.ts';
 import { SERIES_COLUMNS } from '../src/sim/plantLayout.generated.ts';
@@ -185,6 +186,17 @@ describe.skipIf(!roadModelBuilt())('road model through the model description (sk
       expect(s.settings().battery_series_cells).toBe(14);
     } finally {
       s.destroy();
+    }
+  });
+
+  it('a rest voltage maps to the state of charge whose open-circuit voltage it is', () => {
+    const p = MODELS.road.create(core, proto);
+    try {
+      for (const v of [47, 49, 50.5, 51.4]) expect(p.batteryOcv(socForRestVoltage(p, v))).toBeCloseTo(v, 9);
+      expect(socForRestVoltage(p, p.batteryOcv(1))).toBeCloseTo(1, 9);
+      expect(() => socForRestVoltage(p, 60)).toThrow(/60 V is outside this pack's open-circuit range/);
+    } finally {
+      p.destroy();
     }
   });
 

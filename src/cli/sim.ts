@@ -5,6 +5,7 @@
 import { writeFileSync } from 'node:fs';
 import { UsageError } from './cliArgs.ts';
 import { parseSimArgs, USAGE, type SimArgs } from './simArgs.ts';
+import { socForRestVoltage } from '../sim/battery.ts';
 import { parseGradeCsv } from '../sim/gradeCsv.ts';
 import { MODELS } from '../sim/models.ts';
 import { loadRoadFile } from '../sim/node/loadRoad.ts';
@@ -18,6 +19,7 @@ import { runModelRide, type RouteInfo } from '../sim/run.ts';
 import { findScenario, SCENARIOS, type Scenario } from '../sim/scenarios.ts';
 import { seriesToCsv } from '../sim/seriesCsv.ts';
 import { miToM, mToMi } from '../sim/units.ts';
+import type { EbikeCore } from '../sim/wasm/ebikeCore.ts';
 
 /** What each stop reason means to a rider. */
 const STOP_REASON_TEXT: Record<string, string> = {
@@ -55,6 +57,18 @@ function rideRoad(args: SimArgs, scenario: Scenario | undefined): { road: RideRo
   };
 }
 
+/** The state of charge whose open-circuit voltage is this rest voltage, for the pack these settings describe. */
+function startSoc(core: EbikeCore, settings: Settings, voltage_v: number): number {
+  const plant = MODELS.road.create(core, settings);
+  try {
+    return socForRestVoltage(plant, voltage_v);
+  } catch (e) {
+    throw new UsageError(`--start-voltage-v: ${(e as Error).message}`);
+  } finally {
+    plant.destroy();
+  }
+}
+
 function list(json: boolean): void {
   if (json) {
     console.log(JSON.stringify(SCENARIOS.map(({ id, title, thesis }) => ({ id, title, thesis })), null, 2));
@@ -90,10 +104,13 @@ function main(argv: string[]): number {
     road = withStops(road, stops_m);
   }
   for (const note of loaded.notes) process.stderr.write(`sim: note: ${note}\n`);
+  const core = loadEbikeNode();
+  const settings = rideSettings(args, scenario);
+  if (args.startRestVoltage_v !== undefined) settings.start_soc = startSoc(core, settings, args.startRestVoltage_v);
   const result = runModelRide(
-    loadEbikeNode(),
+    core,
     MODELS[args.model],
-    rideSettings(args, scenario),
+    settings,
     road,
     { integrator: args.integrator, dt_s: args.dt_s, record_interval_s: args.csv ? args.csvInterval_s : 0 },
     { ...(args.preset ? { preset: args.preset } : {}), ...(loaded.route ? { route: loaded.route } : {}) },

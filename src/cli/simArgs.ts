@@ -77,6 +77,8 @@ export const USAGE = `usage: npm run --silent sim -- --scenario ID [options]
   --rider-mass-kg KG       rider mass; thesis: weight = KG × gravity; road: rider_mass_kg
   --gear G                 CVT ratio, 1.2 to 4.6
   --mode battery|regen|manual|open   open: relays open, no current
+  --start-voltage-v V      thesis: the capacitor's voltage at reset; road: a rest voltage, turned into
+                           start_soc on the pack's open-circuit curve
   --stop-below-v V         end the run below V (turns the lower limit on)
   --stop-above-v V         end the run above V (turns the upper limit on)
   --integrator fixed|adaptive   (default adaptive)
@@ -100,6 +102,8 @@ export interface SimArgs {
   routeFile?: string;
   gradeCsvFile?: string;
   stops_mi?: number[];
+  /** Road model: a rest voltage to start from, turned into start_soc on the pack's open-circuit curve. */
+  startRestVoltage_v?: number;
   /** Applied over the scenario's (or preset's) settings, in this order. */
   overrides: Settings;
 }
@@ -200,9 +204,16 @@ export function parseSimArgs(argv: string[]): SimArgs | 'help' {
   if (gear !== undefined) o.gear_ratio = setting('gear', 'gear_ratio', gear);
   if (str('mode') !== undefined) o.drive_mode = DRIVE_MODES.indexOf(choice('mode', str('mode')!, DRIVE_MODES));
 
+  let startRestVoltage_v: number | undefined;
+  if (model.id === 'road' && v['start-voltage-v'] !== undefined) {
+    if (v['start-soc'] !== undefined) throw new UsageError('--start-voltage-v and --start-soc: give one or the other');
+    startRestVoltage_v = setting('start-voltage-v', 'start_voltage_v', parseNumber('start-voltage-v', str('start-voltage-v')!));
+  }
+
   // Every other setting, from the table, in table order.
   for (const [option, name] of settingOfOption) {
     if (HAND_WRITTEN[name] || v[option] === undefined) continue;
+    if (name === 'start_voltage_v' && startRestVoltage_v !== undefined) continue;
     needsModel(option, name, model);
     o[name] = settingValue(option, name, v[option] as string);
   }
@@ -232,6 +243,7 @@ export function parseSimArgs(argv: string[]): SimArgs | 'help' {
     routeFile: str('route'),
     gradeCsvFile: str('grade-csv'),
     ...(stops ? { stops_mi: stops } : {}),
+    ...(startRestVoltage_v !== undefined ? { startRestVoltage_v } : {}),
     overrides: o,
   };
   if (!args.list && args.scenario === undefined && args.routeFile === undefined && args.gradeCsvFile === undefined) {
