@@ -461,6 +461,82 @@ static void test_hold_stalled(void) {
   plant_destroy(q);
 }
 
+/* ---- the dispatcher (plant.c): checks before any model, and model switching ---------- */
+
+/* Choices and counts take whole numbers only, with the field named and the old value kept. */
+static void test_whole_numbers(void) {
+  plant *p = plant_create();
+  const int ids[] = {PLANT_S_BATT_SERIES, PLANT_S_BATT_PARALLEL, PLANT_S_PAS_LEVEL, PLANT_S_STOP_LOW_ON,
+                     PLANT_S_MODEL, PLANT_S_BATT_CHEM, PLANT_S_CHAIN_ON};
+  for (unsigned k = 0; k < sizeof ids / sizeof ids[0]; ++k) {
+    const int id = ids[k];
+    const double before = plant_get(p, id);
+    const double v = plant_setting_min(id) + 0.5;
+    CHECK(plant_set(p, id, v) == -1 && strstr(plant_error(p), plant_setting_name(id)),
+          "%s = %g is refused with its name: %s", plant_setting_name(id), v, plant_error(p));
+    CHECK(plant_get(p, id) == before, "%s keeps its old value", plant_setting_name(id));
+  }
+  CHECK(plant_set(p, PLANT_S_BATT_SERIES, 2.5) == -1 && strstr(plant_error(p), "whole number"),
+        "2.5 cells: %s", plant_error(p));
+  CHECK(plant_set(p, PLANT_S_BATT_SERIES, 12.0) == 0, "12 cells accepted");
+  CHECK(plant_set(p, PLANT_S_GEAR, 2.5) == 0, "a ratio is not a count: 2.5 accepted");
+  plant_destroy(p);
+}
+
+static void ride_s3(plant *p, int fixed) {
+  set_s3(p);
+  plant_reset(p);
+  if (fixed)
+    plant_advance_fixed(p, 0.1, 1000000);
+  else
+    plant_advance_adaptive(p, 1e9);
+}
+
+/* A plant that has run the road model and come back gives the thesis bit for bit, and the
+ * road tables it was given in between leave the thesis alone. */
+static void test_switch_models(void) {
+  for (int fixed = 0; fixed < 2; ++fixed) {
+    plant *ref = plant_create();
+    ride_s3(ref, fixed);
+    plant *p = plant_create();
+    CHECK(plant_set(p, PLANT_S_MODEL, PLANT_MODEL_ROAD) == 0, "road model accepted: %s", plant_error(p));
+    const double hx[] = {0.0, 1000.0}, hv[] = {0.0, 1.0}, cx[] = {0.0}, cv[] = {0.02}, stops[] = {500.0};
+    plant_set_heading_table(p, hx, hv, 2);
+    plant_set_surface_table(p, cx, cv, 1);
+    plant_set_stops(p, stops, 1);
+    ride_s3(p, fixed);
+    CHECK(plant_outputs(p)[PLANT_O_MODE] == plant_get(p, PLANT_S_MODE), "road outputs are the road's");
+    CHECK(plant_set(p, PLANT_S_MODEL, PLANT_MODEL_THESIS) == 0, "back to the thesis");
+    CHECK(plant_outputs(p)[PLANT_O_TIME] == 0.0 && plant_status_of(p) == PLANT_RUNNING,
+          "switching family restarts the thesis at t = 0 (t = %g)", plant_outputs(p)[PLANT_O_TIME]);
+    ride_s3(p, fixed);
+    int same = 1;
+    for (int k = 0; k < PLANT_NOUTPUTS; ++k) same &= plant_outputs(p)[k] == plant_outputs(ref)[k] ||
+                                                     (isnan(plant_outputs(p)[k]) && isnan(plant_outputs(ref)[k]));
+    CHECK(same, "%s: the thesis after a road ride equals a fresh plant bit for bit (distance %.17g vs %.17g)",
+          fixed ? "fixed" : "adaptive", out(p, PLANT_O_DISTANCE), out(ref, PLANT_O_DISTANCE));
+    CHECK(plant_set_heading_table(p, hx, hv, 2) == 0, "the thesis accepts and ignores a heading table");
+    plant_destroy(p);
+    plant_destroy(ref);
+  }
+}
+
+/* The grade table goes to both models: the road model sees the grade the thesis does. */
+static void test_grade_to_both(void) {
+  plant *p = plant_create();
+  const double x[] = {0.0, 100.0}, a[] = {0.03, 0.03};
+  CHECK(plant_set_grade_table(p, x, a, 2) == 0, "grade table accepted");
+  CHECK(plant_set(p, PLANT_S_MODEL, PLANT_MODEL_ROAD) == 0, "road: %s", plant_error(p));
+  plant_reset(p);
+  CHECK(out(p, PLANT_O_GRADE) == 0.03, "road grade at the start %g, table 0.03", out(p, PLANT_O_GRADE));
+  /* A road cross-field rule refuses the value that breaks it, naming the field; the old value stays. */
+  const double hi = plant_get(p, PLANT_S_CADENCE_HI);
+  CHECK(plant_set(p, PLANT_S_CADENCE_LO, hi + 5.0) == -1 && strstr(plant_error(p), "rider_cadence_lo_rpm"),
+        "cadence band inverted: %s", plant_error(p));
+  CHECK(plant_get(p, PLANT_S_CADENCE_LO) < hi, "the refused value left the old one");
+  plant_destroy(p);
+}
+
 int main(void) {
   test_detmath();
   test_flat_steady_state(PLANT_MODEL_THESIS);
@@ -480,5 +556,8 @@ int main(void) {
   test_open_circuit_switching();
   test_open_circuit_descent();
   test_hold_stalled();
+  test_whole_numbers();
+  test_switch_models();
+  test_grade_to_both();
   return check_summary("native plant");
 }
