@@ -238,6 +238,13 @@ function reference(p: Point): { outputs: Float64Array; s: RoadSettings; rates: R
 
 const power = (values: Map<number, EffortFlow>, k: number) => values.get(k)!.effort * values.get(k)!.flow;
 
+/** The two-ports whose moduli are the plant's own kinematics: v = r·ω (TF r) and ω = g·ω_crank (MTF g). */
+function expectKinematics(g: BondGraph, values: Map<number, EffortFlow>, s: RoadSettings, gear: number): void {
+  const f = (k: number) => values.get(k)!.flow;
+  expect(Math.abs(f(28) - s.wheel_radius_m * f(27))).toBeLessThan(1e-9 * Math.max(1, Math.abs(f(28))));
+  if (g.bonds.some((b) => b.number === 24)) expect(Math.abs(f(24) - gear * f(23))).toBeLessThan(1e-9 * Math.max(1, Math.abs(f(24))));
+}
+
 /** Ledger rate ↔ bond powers of the road graph (its half-arrows point into the sinks). */
 const RATE_BONDS: Record<string, number[]> = {
   motor_copper_loss_j: [16],
@@ -268,6 +275,7 @@ describe('junction laws and ledger rates with a reference operating point of the
     const g = buildRoadGraph(point.settings);
     const values = roadBondValues(outputs, s);
     for (const j of junctionChecks(g, values)) expect(j.relative, `${j.element}: Σ = ${j.sum}, spread ${j.spread}`).toBeLessThan(1e-9);
+    expectKinematics(g, values, s, s.gear_ratio);
     // Conservation over the whole graph: the power into every one-port sums to zero.
     let total = 0;
     let scale = 0;
@@ -365,6 +373,7 @@ describe.skipIf(notBuilt !== undefined)(`with the road model's own outputs${notB
       if (o[outputId('rider_state')] === RIDER_STATE_WALKING) walked++;
       const values = roadBondValues(o, s);
       for (const j of junctionChecks(g, values)) expect(j.relative, `t = ${o[outputId('time_s')]}: ${j.element}`).toBeLessThan(1e-9);
+      if (o[outputId('rider_state')] !== RIDER_STATE_WALKING) expectKinematics(g, values, s, o[outputId('gear_ratio')]);
       // Over one 1 ms step a ledger term grows by its rate (the mean of the two ends' bond powers).
       const v2 = roadBondValues(after, s);
       const present = new Set(g.bonds.map((b) => b.number));
