@@ -17,9 +17,9 @@ exports=$(for hp in $export_headers; do
   sed -n "s/^[a-z0-9_ ]*\*\? *\(${hp#*:}[a-z0-9_]*\)(.*/_\1/p" "$here/${hp%%:*}"
 done | sort -u | paste -sd, -)
 cd "$here"
-# Speed (wasm fixed-step was 0.7× native): -O3 unrolls dp_step's stage loops, which
+# Speed (wasm fixed-step was 0.7× native): -O3 unrolls hy_dp_step's stage loops, which
 # lets clang drop the stage states the inlined rhs never reads (natively gcc -O2
-# vectorizes those loops instead); -fno-builtin-memcpy keeps copy_n a loop, since
+# vectorizes those loops instead); -fno-builtin-memcpy keeps hy_copy a loop, since
 # clang made it a call to musl's memcpy, about 15 % of the time. Neither flag
 # changes floating-point results (the native-vs-wasm test checks every bit).
 emcc -O3 -fno-builtin-memcpy -std=c11 -ffp-contract=off -Wall -Wextra -Werror \
