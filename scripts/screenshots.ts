@@ -23,11 +23,11 @@ async function open(width: number, height: number): Promise<Page> {
 
 async function toEnd(page: Page): Promise<void> {
   await page.getByTestId('to-end').click();
-  await page.getByText('Ride ended').waitFor({ timeout: 20_000 });
+  await page.getByText('Ride ended').waitFor({ timeout: 60_000 });
   await page.waitForTimeout(400);
 }
 
-// 1. Scenario 3, battery mode kept, then regeneration: the thesis's with/without comparison.
+// 1. Scenario 3 on the road model with the prototype preset: battery only kept, then regeneration.
 let page = await open(1300, 1500);
 await page.getByTestId('route-select').selectOption('thesis-s3');
 await page.getByText('Ready').first().waitFor();
@@ -35,6 +35,7 @@ await toEnd(page);
 await page.getByTestId('keep').click();
 await page.getByTestId('mode-select').selectOption('1');
 await page.getByTestId('reset').click();
+await page.getByText('Ready').first().waitFor();
 await toEnd(page);
 await page.screenshot({ path: `${out}compare-regen-s3.png`, fullPage: true });
 
@@ -52,6 +53,29 @@ await page.screenshot({ path: `${out}imported-gpx-riding.png`, fullPage: true })
 page = await open(390, 2400);
 await page.screenshot({ path: `${out}phone.png`, fullPage: true });
 
+// 3b. Test drive 1 with two stop signs placed on the profile, ridden to the end against distance,
+// the Vehicle group of the Bike section open.
+page = await open(1300, 1500);
+await page.getByTestId('route-select').selectOption('reconstructed-test-drive-1');
+await page.getByText('Ready').first().waitFor();
+await page.getByTestId('place-tool').selectOption('stop');
+for (const x_mi of [2, 6.5]) {
+  const p = await page.evaluate((x) => {
+    const el = document.getElementById('plot-elevation') as unknown as HTMLElement & {
+      _fullLayout: { xaxis: { l2p(v: number): number }; yaxis: { _length: number }; _size: { l: number; t: number } };
+    };
+    const box = el.getBoundingClientRect();
+    const L = el._fullLayout;
+    return { x: box.left + L._size.l + L.xaxis.l2p(x), y: box.top + L._size.t + L.yaxis._length / 2 };
+  }, x_mi);
+  await page.mouse.click(p.x, p.y);
+  await page.getByText('Ready').first().waitFor();
+}
+await page.locator('#x-axis').selectOption('distance');
+await page.locator('[data-group=vehicle] summary').click();
+await toEnd(page);
+await page.screenshot({ path: `${out}road-stop-signs.png`, fullPage: true });
+
 // 4. The bond-graph panel. Idle: no ride yet, the causality walkthrough stopped where I7 is forced
 // into derivative causality, I7 inspected. Live: regenerating on scenario 3's descent, C16 inspected.
 page = await open(1300, 1500);
@@ -64,6 +88,9 @@ for (let k = 0; k < 20 && !(await page.getByTestId('bg-walk-log').innerText()).i
 await panel.locator('[data-element=I7]').click();
 await panel.screenshot({ path: `${out}bondgraph-idle.png` });
 await page.getByTestId('bg-walk-end').click();
+// The thesis plant's graph, figure 4.16 with C16 the battery.
+await page.getByTestId('model-select').selectOption('thesis');
+await page.getByText('Ready').first().waitFor();
 await page.getByTestId('route-select').selectOption('thesis-s3');
 await page.getByText('Ready').first().waitFor();
 await page.getByTestId('mode-select').selectOption('1');
