@@ -1,5 +1,6 @@
 /** Model descriptions, presets, surfaces, route-file stops and surfaces, headings and applying a road. */
 import { describe, expect, it } from 'vitest';
+import { CALIBRATED_PROTOTYPE } from '../src/sim/calibratedPrototype.ts';
 import { MODEL_IDS, MODELS, modelById, modelOfVariant } from '../src/sim/models.ts';
 import { OUTPUTS, SERIES_COLUMNS, SETTINGS } from '../src/sim/plantLayout.generated.ts';
 import { PRESETS, PRESET_SETTING_NAMES, presetSettings, presetSource } from '../src/sim/presets.ts';
@@ -67,11 +68,16 @@ describe('presets', () => {
     }
   });
 
-  it('the prototype is the table with road test 1 cut-off', () => {
+  it('the prototype is the table, with road test 1 cut-off and the calibrated values over it', () => {
     const s = presetSettings('prototype');
     expect(s.stop_below_v).toBe(43.6);
     expect(s.start_soc).toBe(1);
-    expect(s.motor_ke_vs_per_rad).toBe(SETTINGS.find((x) => x.name === 'motor_ke_vs_per_rad')!.default);
+    for (const name of PRESET_SETTING_NAMES) {
+      if (name === 'stop_below_v' || name === 'stop_below_on' || name === 'start_soc') continue;
+      const fitted = (CALIBRATED_PROTOTYPE as Record<string, number>)[name];
+      expect(s[name], name).toBe(fitted ?? SETTINGS.find((x) => x.name === name)!.default);
+      if (fitted !== undefined) expect(presetSource('prototype', name)).toMatch(/fitted to road test 1/);
+    }
   });
 
   it('the commercial packs have the nominal voltages their names say (3.6–3.7 V a NMC cell)', () => {
