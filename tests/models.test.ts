@@ -1,4 +1,6 @@
 /** Model descriptions, presets, surfaces, route-file stops and surfaces, headings and applying a road. */
+import { readFileSync } from 'node:fs';
+import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { CALIBRATED_PROTOTYPE } from '../src/sim/calibratedPrototype.ts';
 import { MODEL_IDS, MODELS, modelById, modelOfVariant } from '../src/sim/models.ts';
@@ -102,6 +104,11 @@ describe('surfaces', () => {
     expect(byId['car-field'].range).toEqual([0.1, 0.35]);
     expect(byId['road-slick'].crr).toBeLessThan(byId['car-asphalt'].crr);
     for (const s of SURFACES) expect(s.source.length).toBeGreaterThan(0);
+  });
+
+  it('docs/route-format.md lists every surface with its coefficient', () => {
+    const doc = readFileSync(fileURLToPath(new URL('../docs/route-format.md', import.meta.url)), 'utf8');
+    for (const s of SURFACES) expect(doc, s.id).toMatch(new RegExp(`\\| \`${s.id}\` \\| [^|]+ \\| ${s.crr}[ |]`));
   });
 });
 
