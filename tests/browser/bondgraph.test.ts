@@ -422,6 +422,14 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel in Chromium, offline',
       { timeout: 10_000 })
       .toBe(true);
     expect(await page.getByTestId('bg-ledger').getAttribute('data-model')).toBe('road');
+    // The inspector knows the road elements' units and ledger entries.
+    await page.locator('[data-testid=bg-svg] [data-element=R_drag]').click();
+    const ins = page.getByTestId('bg-inspector');
+    expect(await ins.getByTestId('bg-parameter-unit').innerText()).toBe('N·s/m');
+    await expect.poll(() => ins.getByTestId('bg-inspector-ledger').innerText()).toMatch(/drag_loss_j: [\d.]+ kJ/);
+    await page.locator('[data-testid=bg-svg] [data-element=GY_ke]').click();
+    expect(await ins.getByTestId('bg-parameter-unit').innerText()).toBe('N·m/A');
+    expect(await ins.getByTestId('bg-inspector-ledger').innerText()).toContain('Conserves power');
 
     // An element switched off is no longer drawn.
     await field('rider_power_w', '0');

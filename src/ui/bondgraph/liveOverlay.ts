@@ -55,7 +55,7 @@ export class LiveOverlay {
         ? ` Half-arrows drawn against the plant's on bond${m.reversed.length > 1 ? 's' : ''} ${m.reversed.join(', ')}: their values are shown in this graph's direction.`
         : '';
       text =
-        `Live: bond k shows the plant's e_k, f_k and power e_k·f_k — blue along the half-arrow, orange against it; the chevron points the way power flows.${reversed}` +
+        `Live: ${m.source ? "each bond shows the road model's effort, flow and power e·f" : "bond k shows the plant's e_k, f_k and power e_k·f_k"} — blue along the half-arrow, orange against it; the chevron points the way power flows.${reversed}` +
         (this.latest ? '' : ' Waiting for the ride (Play or Step).');
     }
     // Rewritten only on change: the paragraph is aria-live and paint() runs every frame.
