@@ -11,7 +11,7 @@ import { SERIES_COLUMNS } from '../src/sim/plantLayout.generated.ts';
 import { presetSettings } from '../src/sim/presets.ts';
 import { roadOfPoints, type RideRoad } from '../src/sim/rideRoad.ts';
 import { cumulativeDistance_m } from '../src/sim/routeImport/geodesy.ts';
-import { runModelRide, runRide, summarizeOutputs } from '../src/sim/run.ts';
+import { runModelRide, runRide, stopReasonText, summarizeOutputs } from '../src/sim/run.ts';
 import { findScenario } from '../src/sim/scenarios.ts';
 import { RideScheduler, SchedulerInputError } from '../src/sim/scheduler.ts';
 import { SchedulerSession } from '../src/sim/schedulerProtocol.ts';
@@ -187,6 +187,14 @@ describe.skipIf(!roadModelBuilt())('road model through the model description (sk
     } finally {
       s.destroy();
     }
+  });
+
+  it('a ride that empties the pack says so: stalled on an empty battery, not just stalled', () => {
+    const r = runModelRide(core, MODELS.road, { ...proto, battery_capacity_ah: 0.05, stop_below_on: 0 }, line(1)).summary;
+    expect(r.stop_reason).toBe('stalled');
+    expect(r.road!.final_soc).toBeLessThan(1e-6);
+    expect(stopReasonText(r)).toBe('battery empty: the bike stalled');
+    expect(stopReasonText({ stop_reason: 'distance' })).toMatch(/route end/);
   });
 
   it('a rest voltage maps to the state of charge whose open-circuit voltage it is', () => {

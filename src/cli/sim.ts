@@ -15,23 +15,11 @@ import { PlantInputError, type Settings } from '../sim/plant.ts';
 import { PRESETS, presetSettings } from '../sim/presets.ts';
 import { roadOfRoute, withStops, type RideRoad } from '../sim/rideRoad.ts';
 import { RouteFormatError } from '../sim/routes.ts';
-import { runModelRide, type RouteInfo } from '../sim/run.ts';
+import { runModelRide, stopReasonText, type RouteInfo } from '../sim/run.ts';
 import { findScenario, SCENARIOS, type Scenario } from '../sim/scenarios.ts';
 import { seriesToCsv } from '../sim/seriesCsv.ts';
 import { miToM, mToMi } from '../sim/units.ts';
 import type { EbikeCore } from '../sim/wasm/ebikeCore.ts';
-
-/** What each stop reason means to a rider. */
-const STOP_REASON_TEXT: Record<string, string> = {
-  running: 'still running (time limit of the call)',
-  'voltage-low': 'battery voltage below the cut-off',
-  'voltage-high': 'battery voltage above the upper limit',
-  distance: 'route end (or the distance limit)',
-  time: 'time limit',
-  stalled: 'stalled: at rest with nothing to move the bike',
-  'numeric-error': 'numeric error',
-  walk: 'a climb too steep to ride, and the rider does not walk',
-};
 
 /** With the road model, a thesis scenario gives its road and the rider's mode and gear; the bike is the preset's. */
 const SCENARIO_SETTINGS_FOR_ROAD = ['drive_mode', 'gear_ratio'] as const;
@@ -119,7 +107,7 @@ function main(argv: string[]): number {
   const summary = {
     ...(scenario ? { scenario: scenario.id } : {}),
     ...result.summary,
-    stop_reason_text: STOP_REASON_TEXT[result.summary.stop_reason] ?? result.summary.stop_reason,
+    stop_reason_text: stopReasonText(result.summary),
   };
   if (args.json) {
     console.log(JSON.stringify(summary, null, 2));

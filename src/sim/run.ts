@@ -201,6 +201,28 @@ export function summarizeOutputs(
   return summary;
 }
 
+/** What each stop reason means to a rider. */
+const STOP_REASON_TEXT: Record<PlantStatus, string> = {
+  running: 'still running (the call\'s time limit)',
+  'voltage-low': 'battery voltage below the cut-off',
+  'voltage-high': 'battery voltage above the upper limit',
+  distance: 'route end (or the distance limit)',
+  time: 'time limit',
+  stalled: 'stalled: at rest with nothing to move the bike',
+  'numeric-error': 'numeric error',
+  walk: 'a climb too steep to ride, and the rider does not walk',
+};
+/** Below this the pack counts as empty (the road model's soc stops at 0). */
+const EMPTY_SOC = 1e-6;
+
+/** Why the ride stopped, in words; a road ride stalled on an empty pack says so. */
+export function stopReasonText(summary: Pick<RunSummary, 'stop_reason' | 'road'>): string {
+  if (summary.stop_reason === 'stalled' && summary.road && summary.road.final_soc < EMPTY_SOC) {
+    return 'battery empty: the bike stalled';
+  }
+  return STOP_REASON_TEXT[summary.stop_reason];
+}
+
 /** Runs an already configured plant from reset to the end of the ride. */
 export function runToEnd(plant: Plant, options: RunOptions = {}, context: RunContext = {}): RunResult {
   const integrator = options.integrator ?? 'adaptive';
