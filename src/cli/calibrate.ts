@@ -11,8 +11,10 @@ import { loadEbikeNode } from '../sim/node/loadWasm.ts';
 
 const path = (rel: string) => fileURLToPath(new URL(`../../${rel}`, import.meta.url));
 
-const result = calibrate(loadEbikeNode(), (line) => console.log(line));
-writeFileSync(path('docs/calibration.json'), `${JSON.stringify(result, null, 2)}\n`);
+const json = `${JSON.stringify(calibrate(loadEbikeNode(), (line) => console.log(line)), null, 2)}\n`;
+// Everything below is written from the JSON as committed (what tests/calibration.test.ts reads back).
+const result = JSON.parse(json);
+writeFileSync(path('docs/calibration.json'), json);
 const report = path('docs/validation.md');
 writeFileSync(report, withRoadSection(readFileSync(report, 'utf8'), roadSection(result)));
 writeFileSync(path('src/sim/calibratedPrototype.ts'), calibratedPrototypeSource(result));

@@ -55,6 +55,8 @@ export interface Prediction {
 
 export interface PredictedTest {
   id: string;
+  /** What it would take: the rider power (W) held throughout with which the pack lasts the route (test 2). */
+  rider_w_to_finish?: number | null;
   route: string;
   settings: Settings;
   outcome: RideOutcome;
@@ -201,6 +203,7 @@ export function calibrate(core: EbikeCore, log: (line: string) => void = () => {
       p2('duration (min)', ROAD_TEST_2.duration_min, (o) => o.duration_min),
     ],
     variant_outcomes: v2,
+    rider_w_to_finish: riderPowerToFinish((w) => ride2(fit.values, road2, w), route2.length_m!),
   };
   log(`test 2: ${out2.distance_mi.toFixed(2)} mi, ${out2.final_voltage_v.toFixed(2)} V, ${out2.moving_avg_mph.toFixed(2)} mph, max ${out2.max_mph.toFixed(2)}, ${out2.stop_reason}`);
 
@@ -209,7 +212,14 @@ export function calibrate(core: EbikeCore, log: (line: string) => void = () => {
   const soc3 = (values: number[]) => socAtOcv(core, settingsOf(values), ROAD_TEST_3.start_voltage_v);
   const ride3 = (values: number[], power = TEST3_RIDER_POWER_W) =>
     rideOutcome(core, { ...settingsOf(values), ...test3Settings(route3, soc3(values), power) }, road3);
-  const v3 = [75, 150].map((w) => ({ id: `rider-${w}w`, description: `${w} W held`, outcome: ride3(fit.values, w) }));
+  const v3 = [
+    ...[75, 150].map((w) => ({ id: `rider-${w}w`, description: `${w} W held`, outcome: ride3(fit.values, w) })),
+    {
+      id: 'no-cruising-speed',
+      description: 'the rider does not ease off at test 1\'s cruising speed',
+      outcome: rideOutcome(core, { ...settingsOf(fit.values), ...test3Settings(route3, soc3(fit.values)), rider_target_speed_mps: 0 }, road3),
+    },
+  ];
   const out3 = ride3(fit.values);
   const p3 = (q: string, m: number, of: (o: RideOutcome) => number) => predict(fit, (v) => ride3(v), q, m, of, v3);
   const test3: PredictedTest = {
@@ -245,6 +255,21 @@ export function calibrate(core: EbikeCore, log: (line: string) => void = () => {
     regeneration: regenerationStudy(core, settingsOf(fit.values), dwell_s),
     assumptions: ASSUMPTIONS,
   };
+}
+
+/** The least rider power (W, to 1 W) with which the pack lasts to the route's end; null above 400 W. */
+function riderPowerToFinish(ride: (w: number) => RideOutcome, length_m: number): number | null {
+  const finishes = (w: number) => ride(w).distance_mi * 1609.344 >= length_m - 1;
+  if (finishes(0)) return 0;
+  if (!finishes(400)) return null;
+  let lo = 0;
+  let hi = 400;
+  while (hi - lo > 1) {
+    const mid = Math.round((lo + hi) / 2);
+    if (finishes(mid)) hi = mid;
+    else lo = mid;
+  }
+  return hi;
 }
 
 /** Range to the cut-off in battery and regeneration mode, the same rider and braking in both. */

@@ -3,6 +3,8 @@
  * the committed section is the committed fit's), and the generated src/sim/calibratedPrototype.ts.
  * validate.ts keeps the section, between the markers, as it is.
  */
+import { SETTINGS } from '../plantLayout.generated.ts';
+import { MPS_PER_MPH } from '../units.ts';
 import type { CalibrationJson, PredictedTest } from './calibrate.ts';
 
 export const ROAD_BEGIN = '<!-- road-calibration:begin (written by npm run calibrate; npm run validate keeps it) -->';
@@ -18,6 +20,8 @@ const f = (x: number, digits = 3): string => {
 const pm = (v: number, s: number): string => {
   if (!(s > 0)) return f(v, 4);
   const d = Math.max(0, 1 - Math.floor(Math.log10(s)));
+  // a σ far below the value's last shown digit: the quantity is set by an assumption, not by the fit
+  if (d > 4) return `${f(v, 4)} ± ${s.toExponential(1)}`;
   return `${v.toFixed(d)} ± ${s.toFixed(d)}`;
 };
 
@@ -43,9 +47,14 @@ export function roadSection(c: CalibrationJson): string {
   const varRows = c.variants.map((v) => `| ${v.id} | ${v.description} | ${v.values.map((x) => f(x, 4)).join(' | ')} | ${f(v.objective, 3)} |`);
   const corr = c.correlation.map((row, i) => `| \`${c.parameters[i].name}\` | ${row.map((x) => f(x, 3)).join(' | ')} |`);
   const regenRows = c.regeneration.map(
-    (r) => `| ${r.route} | ${r.behaviour} | ${f(r.battery_mi, 2)} (${r.battery_stop_reason}) | ${f(r.regen_mi, 2)} (${r.regen_stop_reason}) | **${f(r.change_pct, 1)} %** | ${f(r.regen_wh, 1)} |`,
+    (r) => `| ${r.route} | ${r.behaviour} | ${f(r.battery_mi, 2)} (${r.battery_stop_reason}) | ${f(r.regen_mi, 2)} (${r.regen_stop_reason}) | **${f(r.change_pct, 2)} %** | ${f(r.regen_wh, 1)} |`,
   );
   const s3 = t3.outcome;
+  const setting = (name: string) => (t2.settings as Record<string, number>)[name] ?? SETTINGS.find((x) => x.name === name)!.default;
+  const m2 = setting('bike_mass_kg') + setting('rider_mass_kg') + setting('cargo_mass_kg');
+  const vth_mph =
+    (setting('wheel_radius_m') * (setting('boost_vin_min_v') + 2 * setting('rectifier_diode_drop_v'))) / setting('motor_ke_vs_per_rad') / MPS_PER_MPH;
+  const cruise_mph = setting('rider_target_speed_mps') / MPS_PER_MPH;
   return `${ROAD_BEGIN}
 ## Road model: calibration on road test 1, predictions of road tests 2 and 3
 
@@ -57,8 +66,8 @@ by the road model (\`model_variant\` 2) in wasm under Node with the adaptive int
 ### The fit
 
 Fitted by weighted least squares (ml-levenberg-marquardt 5.1.0, central-difference Jacobian, deterministic) to road
-test 1 (§7.2.1, Table 7.1): battery only, no pedalling, from full (51.5 V) until the controller's 43.6 V
-low-voltage signal, on the reconstructed route with its ${c.test1_facts.stops} reconstructed stop signs, standing
+test 1 (§7.2.1, Table 7.1): battery only, no pedalling, from full (51.5 V) until the pack gives out (the thesis:
+the controller's 43.6 V low-voltage signal; the model: the pack empty, see the assumptions), on the reconstructed route with its ${c.test1_facts.stops} reconstructed stop signs, standing
 ${f(c.test1_facts.dwell_s, 1)} s at each (the ${f(c.test1_facts.stood_still_s / 60, 2)} min that 78 min − 12 mi / 10.1 mph leaves,
 over the stop count). Observables and their weights (σ; residual = (model − measured)/σ):
 
@@ -117,10 +126,15 @@ ${predictionTable(t2)}
 Variants: ${t2.variant_outcomes.map((v) => `\`${v.id}\`: ${v.description}`).join('; ')}. The measured 2 h 18 min includes
 ${f(138 - (14.19 / 8.2) * 60, 1)} min not moving (138 min − 14.19 mi / 8.2 mph), far more than stop signs explain; the
 prediction stands the test-1 dwell at each of the ${t2.outcome.stops_made} stops made, so its duration is expected short.
-Regeneration returned ${f(t2.outcome.regen_energy_wh, 1)} Wh of the ${f(t2.outcome.battery_out_wh, 1)} Wh drawn.
+Regeneration returned ${f(t2.outcome.regen_energy_wh, 1)} Wh of the ${f(t2.outcome.battery_out_wh, 1)} Wh drawn. What it would
+take to finish the route on this pack: ${t2.rider_w_to_finish == null ? 'more than 400 W' : `${t2.rider_w_to_finish} W`} of
+pedalling held throughout (bisection to 1 W). Lifting the bike and rider (${f(m2, 1)} kg) up Table 7.2's 1232 ft takes
+${f(m2, 1)} kg × 9.81 m/s² × 375.5 m = ${f((m2 * 9.81 * 1232 * 0.3048) / 3600, 1)} Wh, about what the fitted pack holds (test 1 drew ${f(a.battery_out_wh, 1)} Wh
+from it); test 2 as stated needed much pedalling, or its climbing is mostly GPS noise (the \`ripple-as-noise\`
+variant), or a pack in better health than test 1's.
 
 **Road test 3** (§7.2.3) on \`${t3.route}\`: charging mode, pedalling only, from the state of charge whose
-open-circuit voltage is 36.5 V (${f(s3.start_soc, 3)}).
+open-circuit voltage is 36.5 V: ${s3.start_soc === 0 ? 'none, since 36.5 V is below the model\'s empty pack (1.95 V a cell, 46.8 V), so the ride starts empty (state of charge 0); a lead-acid pack reads 36.5 V only under load or when deeply discharged, which the one-RC model does not represent' : f(s3.start_soc, 3)}.
 
 ${predictionTable(t3)}
 
@@ -131,7 +145,8 @@ lead-acid's surface charge makes it read far above the open-circuit voltage of t
 
 ### Regeneration, measured fairly
 
-The calibrated prototype from full charge to the 43.6 V cut-off (the road going on flat past the route's end),
+The calibrated prototype from full charge until the pack gives out (cut-off or empty; the road going on flat past the
+route's end),
 no pedalling; battery mode and regeneration mode with the same rider and the same braking, so the only difference is
 where the braking energy goes (friction, or the passive rectifier–boost chain into the pack):
 
@@ -139,7 +154,10 @@ where the braking energy goes (friction, or the passive rectifier–boost chain 
 |---|---|---|---|---|---|
 ${regenRows.join('\n')}
 
-The thesis claims regeneration adds "as much as 10 %" and Table 5.3 gives 15 → 17 mi (+13 %) on scenario 2. With the
+The largest gain here is ${f(Math.max(...c.regeneration.map((r) => r.change_pct)), 2)} %; the thesis claims regeneration adds "as much as 10 %"
+and Table 5.3 gives 15 → 17 mi (+13 %) on scenario 2. The passive chain recovers little because it conducts only
+above ${f(vth_mph, 1)} mph (eq. 6.1 with two diode drops) and the rider brakes rarely and briefly from a ${f(cruise_mph, 1)} mph cruise; regeneration never shortens the
+range (tests/regenStudy.test.ts checks each row, and that the extra miles are paid by the energy regenerated). With the
 passive chain no charge flows while the rectified generator voltage is below the boost converter's 10 V minimum
 input (tests/regenStudy.test.ts).
 
