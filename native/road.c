@@ -48,9 +48,9 @@ enum {
   LBOUT = NXC, LBIN, LPED, LWALK, LDRAG, LROLL, LFR, LFF, LIRON, LCU, LCTRL, LRECT, LCONV, LBINT, LBRAKE, LDT, LPE,
   LQ, LREGEN, NX
 };
-enum { G_VLOW, G_VHIGH, G_XMAX, G_TMAX, G_SURF, G_GSTEP, G_STOP, G_LIMIT, G_WALK, G_CHAIN, G_MOTION, G_EMPTY, G_FULL, NG };
+enum { G_VLOW, G_VHIGH, G_XMAX, G_TMAX, G_SURF, G_GSTEP, G_STOP, G_WALK, G_CHAIN, G_MOTION, G_EMPTY, G_FULL, NG };
 enum { RS_RIDE = 0, RS_WALK = 1, RS_STAND = 2, RS_HELD = 3 };
-enum { BR_NONE = 0, BR_STOP = 1, BR_LIMIT = 2 };
+enum { BR_NONE = 0, BR_STOP = 1 };
 
 #define MAX_EVENTS_PER_STEP 64
 #define MAX_STEPS_PER_CALL 2000000L
@@ -138,19 +138,14 @@ static void derive(road *r) {
   d->pas_per_unit = s[PLANT_S_PAS_LEVEL] * s[PLANT_S_PAS_GAIN];
   /* Fastest dynamics an explicit fixed step must resolve: the RC pair, the winding's
    * thermal time, the motor's back-EMF damping of the bike m_eff·r²·R/Ke², the speed-limit
-   * tracking rate and the target-speed band (N per m/s of the drive it scales). */
+   * and target-speed tracking rate. */
   double tf = s[PLANT_S_BATT_TAU];
   const double tth = s[PLANT_S_MOTOR_RTH] * s[PLANT_S_MOTOR_CTH];
   if (tth < tf) tf = tth;
   const double ke = d->mot.ke, rr = d->veh.r;
   const double tm = d->veh.m_eff_kg * rr * rr * (d->mot.r20 * 0.5 + d->bat.r0) / (ke * ke);
   if (tm < tf) tf = tm;
-  if (1.0 / RR_LIMIT_RATE_PER_S < tf) tf = 1.0 / RR_LIMIT_RATE_PER_S;
-  if (d->rid.v_target > 0.0) {
-    const double f_span = ke * d->ctl.iph_max / rr + d->rid.tau_max * d->rid.eta_dt / (RR_GEAR_MIN * rr);
-    const double tt = d->veh.m_eff_kg * RR_TARGET_BAND_MPS / f_span;
-    if (tt < tf) tf = tt;
-  }
+  if ((d->rid.v_target > 0.0 || d->rid.v_limit > 0.0) && 1.0 / RR_TRACK_RATE_PER_S < tf) tf = 1.0 / RR_TRACK_RATE_PER_S;
   d->tau_fast_s = tf;
 }
 
@@ -218,9 +213,7 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
 
   const int riding = m->rstate == RS_RIDE && motion >= 0;
   const int driving = riding && (best || m->brake == BR_NONE);
-  const double ease = best ? 1.0 : rr_ease(&d->rid, v);
-  e->tau_c = driving ? rr_crank_torque(&d->rid, e->w_c > 0.0 ? e->w_c : 0.0, d->rid.power_w * ease) : 0.0;
-  e->p_crank = e->tau_c * e->w_c;
+  e->tau_c = driving ? rr_crank_torque(&d->rid, e->w_c > 0.0 ? e->w_c : 0.0, d->rid.power_w) : 0.0;
   e->f_rider = d->rid.eta_dt * e->tau_c / (e->gear * vp->r);
 
   e->i_m = e->i_b = e->i_in = e->i_chg = 0.0;
@@ -233,6 +226,8 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   const double r0 = d->bat.r0;
   const int mode = d->drive_mode;
   const int electric = riding && (motion > 0 || m->brake == BR_NONE);
+  const int motoring = driving && !m->empty && (mode == PLANT_MODE_BATTERY || mode == PLANT_MODE_REGEN);
+  double i_full = 0.0;
   if (electric && mode == PLANT_MODE_MANUAL && chain_usable(r) && m->chain && motion > 0) {
     /* Pedal charging: the motor is always on the chain, which takes all it can. */
     rg_out g;
@@ -242,13 +237,46 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
     e->i_chg = g.i_chg;
     e->f_chain = d->mot.ke * g.i_in * vp->inv_r;
     e->resist += e->f_chain;
-  } else if (driving && !m->empty && (mode == PLANT_MODE_BATTERY || mode == PLANT_MODE_REGEN)) {
-    const double thr = d->throttle * ease;
-    double i_cmd = thr > 0.0 ? rc_duty_current(&d->ctl, thr, e->ve, e->e, e->rw, r0) : 0.0;
+  } else if (motoring) {
+    /* The motor current throttle and pedal assist ask for; the controller's limits follow. */
+    double i_cmd = d->throttle > 0.0 ? rc_duty_current(&d->ctl, d->throttle, e->ve, e->e, e->rw, r0) : 0.0;
     const double i_pas = d->pas_per_unit * e->tau_c / (e->gear * d->mot.ke);
     if (i_pas > i_cmd) i_cmd = i_pas;
     rc_out c;
     rc_motoring(&d->ctl, e->ve, e->e, e->rw, r0, i_cmd, &c);
+    i_full = c.i_m;
+  }
+  /* The rider's speed rules, continuous in v (no events): toward the target speed the drive
+   * eases to what holds v̇ = −k·(v − v_t); at the speed limit the drive, then the brakes,
+   * hold v̇ = −k·(v − v_lim). Both start from the resistance, so on the target or limit the
+   * speed is held exactly. */
+  const double f_full = d->mot.ke * i_full * vp->inv_r + e->f_rider;
+  double f_want = f_full, f_b = 0.0;
+  if (driving && !best && motion > 0) {
+    const double mk = vp->m_eff_kg * RR_TRACK_RATE_PER_S;
+    if (d->rid.v_target > 0.0) {
+      double ft = e->resist - mk * (v - d->rid.v_target);
+      if (ft < 0.0) ft = 0.0;
+      if (ft < f_want) f_want = ft;
+    }
+    if (d->rid.v_limit > 0.0) {
+      const double fl = e->resist - mk * (v - d->rid.v_limit);
+      if (fl < f_want) f_want = fl;
+    }
+    if (f_want < 0.0) {
+      f_b = -f_want;
+      f_want = 0.0;
+    }
+  }
+  const double scale = f_full > 0.0 ? (f_want < f_full ? f_want / f_full : 1.0) : 0.0;
+  if (scale < 1.0) {
+    e->tau_c *= scale;
+    e->f_rider *= scale;
+  }
+  e->p_crank = e->tau_c * e->w_c;
+  if (motoring && i_full > 0.0) {
+    rc_out c;
+    rc_motoring(&d->ctl, e->ve, e->e, e->rw, r0, scale < 1.0 ? i_full * scale : i_full, &c);
     e->i_m = c.i_m;
     e->i_b = c.i_b;
     e->v_m = c.v_m;
@@ -256,18 +284,14 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
     e->duty = e->ve > 0.0 && c.i_m > 0.0 ? c.v_m / c.v_bus : 0.0;
     e->f_motor = d->mot.ke * c.i_m * vp->inv_r;
   }
-  if (riding && motion > 0 && m->brake != BR_NONE && !best) {
-    /* The rider brakes for the plan: a constant deceleration that stops at the sign (fixed
-     * when the braking starts, so the right-hand side stays smooth), or v̇ = −(v − v_lim)·rate;
-     * regeneration takes what it can, friction the rest. */
-    double a_req;
-    if (m->brake == BR_STOP) {
-      a_req = m->a_brake;
-    } else {
-      a_req = RR_LIMIT_RATE_PER_S * (v - d->rid.v_limit);
-    }
-    double f_b = vp->m_eff_kg * a_req - e->resist;
+  if (riding && motion > 0 && m->brake == BR_STOP && !best) {
+    /* Braking to a stop sign: a constant deceleration that stops at it (fixed when the
+     * braking starts, so the right-hand side stays smooth). */
+    f_b = vp->m_eff_kg * m->a_brake - e->resist;
     if (f_b < 0.0) f_b = 0.0;
+  }
+  if (f_b > 0.0) {
+    /* Regeneration takes what it can, friction the rest. */
     const double i_req = f_b * vp->r / d->mot.ke;
     if (mode == PLANT_MODE_REGEN && chain_usable(r)) {
       if (m->chain) {
@@ -404,16 +428,17 @@ static void guards_cb(void *ctx, double t, const double *x, double *g) {
     g[G_STOP] = r->stops[m->stop_k] + STOP_OVERRUN_M - x[XX];
   else if (stop_ahead && fwd)
     g[G_STOP] = 2.0 * r->d.rid.a_stop * (r->stops[m->stop_k] - x[XX]) - v * v;
-  g[G_LIMIT] = 1.0;
-  if (r->d.rid.v_limit > 0.0 && fwd && m->rstate == RS_RIDE) {
-    if (m->brake == BR_NONE) g[G_LIMIT] = r->d.rid.v_limit - v;
-    if (m->brake == BR_LIMIT) g[G_LIMIT] = v - (r->d.rid.v_limit - RR_LIMIT_HYST_MPS);
-  }
   g[G_WALK] = 1.0;
   if (m->rstate == RS_RIDE && fwd && m->brake == BR_NONE && !r->d.rid.rollback) {
     /* (A rider who lets the bike roll back does not get off to walk.) */
     const double a = v - r->d.rid.v_walk, b = -e.theta;
     g[G_WALK] = a > b ? a : b;
+    /* Slower than walking on a climb by choice (a speed limit or target below walking pace)
+     * is no reason to walk: the walk starts only where riding is not possible. */
+    if (g[G_WALK] < 0.0) {
+      const double margin = ride_margin(r, x);
+      if (margin > g[G_WALK]) g[G_WALK] = margin;
+    }
   } else if (m->rstate == RS_WALK) {
     g[G_WALK] = -ride_margin(r, x);
   }
@@ -648,8 +673,6 @@ static void classify(road *r) {
   /* Braking plans that already apply. */
   if (m->rstate == RS_RIDE && m->motion > 0) {
     const double v = x[XV];
-    if (m->brake == BR_LIMIT && !(d->rid.v_limit > 0.0 && v >= d->rid.v_limit - RR_LIMIT_HYST_MPS)) m->brake = BR_NONE;
-    if (m->brake == BR_NONE && d->rid.v_limit > 0.0 && v > d->rid.v_limit) m->brake = BR_LIMIT;
     if (m->brake == BR_STOP && m->stop_k >= r->nstops) m->brake = BR_NONE;
     if (m->brake != BR_STOP && m->stop_k < r->nstops &&
         2.0 * d->rid.a_stop * (r->stops[m->stop_k] - x[XX]) - v * v < 0.0) {
@@ -710,7 +733,6 @@ static void on_events_cb(void *ctx, hy_state *y, const int *crossed) {
       m->motion = 0;
     }
   }
-  if (crossed[G_LIMIT] && m->rstate == RS_RIDE && m->brake != BR_STOP) m->brake = m->brake == BR_LIMIT ? BR_NONE : BR_LIMIT;
   if (crossed[G_WALK]) {
     if (m->rstate == RS_RIDE) {
       if (r->d.rid.walk_on)
@@ -940,11 +962,6 @@ int road_check_settings(const double *s, char *err, size_t errlen) {
   if (s[PLANT_S_BOOST_VIN_MIN] >= s[PLANT_S_BOOST_VIN_MAX]) {
     snprintf(err, errlen, "boost_vin_min_v: %g V must be below boost_vin_max_v (%g V)", s[PLANT_S_BOOST_VIN_MIN],
              s[PLANT_S_BOOST_VIN_MAX]);
-    return -1;
-  }
-  if (s[PLANT_S_SPEED_LIMIT] != 0.0 && s[PLANT_S_SPEED_LIMIT] <= RR_LIMIT_HYST_MPS) {
-    snprintf(err, errlen, "rider_speed_limit_mps: %g m/s must be 0 (off) or above %g m/s (the braking hysteresis)",
-             s[PLANT_S_SPEED_LIMIT], RR_LIMIT_HYST_MPS);
     return -1;
   }
   if (s[PLANT_S_STOP_LOW_ON] != 0.0 && s[PLANT_S_STOP_HIGH_ON] != 0.0 && s[PLANT_S_STOP_LOW] >= s[PLANT_S_STOP_HIGH]) {

@@ -7,18 +7,21 @@
  *   τ_c     = τ_max·max(0, 1 − ω_c/ω_cmax)            what the legs can do, N·m
  *   τ       = min(τ_c, P/ω_c)                         the chosen effort P (W) bounds the power
  *   F_rider = η_dt·τ/(g·r)                            at the wheel, N;  crank power τ·ω_c
- * Target speed v_t (optional): throttle and effort are scaled by clamp((v_t − v)/1 m/s, 0, 1).
- * Braking (road.c): to a stop sign with the deceleration v²/(2·(x_s − x)) that stops exactly at
- * it, once that reaches rider_stop_decel; to the speed limit with v̇ = −(v − v_lim)/1 s.
+ * Target speed v_t (optional): motor current and crank torque scale by one factor s ∈ [0, 1]
+ *   so that the drive is min(F_full, max(0, F_res − m_eff·k·(v − v_t))), k = RR_TRACK_RATE_PER_S.
+ * Speed limit v_lim (optional): the drive is capped at F_res − m_eff·k·(v − v_lim); below zero
+ *   the cap is a brake demand (regeneration first, then friction). On target or limit v̇ = 0.
+ * Stop signs (road.c): once v² ≥ 2·a_stop·(x_s − x) the rider stops driving and brakes at a
+ *   constant deceleration that stops at the sign.
  */
 #ifndef EBIKE_ROAD_RIDER_H
 #define EBIKE_ROAD_RIDER_H
 
 #define RR_GEAR_MIN 1.2
 #define RR_GEAR_MAX 4.6
-#define RR_TARGET_BAND_MPS 1.0
-#define RR_LIMIT_RATE_PER_S 1.0
-#define RR_LIMIT_HYST_MPS 0.5
+/* How fast the rider brings the speed to the target or the limit, 1/s: a 3 s time constant,
+ * slow enough that an explicit step of 10 s stays stable. */
+#define RR_TRACK_RATE_PER_S 0.3
 
 typedef struct {
   double tau_max, inv_w_cmax, power_w, g_set, inv_w_lo, inv_w_hi, eta_dt, inv_r;
@@ -51,13 +54,6 @@ static inline double rr_crank_torque(const rr_params *p, double w_c, double powe
   if (tau < 0.0) tau = 0.0;
   if (tau * w_c > power_w) tau = power_w / w_c;
   return tau;
-}
-
-/* The target-speed easing factor at speed v (1 when no target is set). */
-static inline double rr_ease(const rr_params *p, double v) {
-  if (!(p->v_target > 0.0)) return 1.0;
-  double f = (p->v_target - v) * (1.0 / RR_TARGET_BAND_MPS);
-  return f < 0.0 ? 0.0 : f > 1.0 ? 1.0 : f;
 }
 
 #endif

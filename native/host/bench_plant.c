@@ -5,6 +5,10 @@
  *   adaptive: thesis-s1-battery-70 start to stop at the given rtol, µs per run
  *   rig:      the board in the loop (rig.h), dt = 0.05 s (one board pass per step), steps per
  *             second: in power mode with the actuator at rest, and shifting gear every 2 s
+ *   road:     the road model over reconstructed test drive 1 (argv[5], the fixture written by
+ *             scripts/export-road-fixture.ts) with every element on (bench_road_setup, which
+ *             bench/bench.ts mirrors), adaptive at rtol argv[6] for road_t_end_s of riding: µs
+ *             per run, and the distance against an rtol 1e-13 run
  */
 #define _POSIX_C_SOURCE 199309L
 #include "../plant.h"
@@ -13,6 +17,59 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
+
+/* Every element on: regeneration through the chain at stops and on descents (speed limit),
+ * a rider at 100 W with pedal assist, shifting and a target speed, wind with a heading that
+ * turns through the compass, two surfaces, the route's 20 stop signs. */
+static void bench_road_setup(plant *p, const double *gx, const double *ga, int gn, const double *st, int ns,
+                             double length_m) {
+  double hx[32], hh[32];
+  for (int k = 0; k < 32; ++k) {
+    hx[k] = length_m * k / 31.0;
+    hh[k] = 0.37 * k;
+  }
+  const double sx[] = {3000.0, 9000.0, 12000.0}, sc[] = {0.009, 0.005, 0.012};
+  static const struct {
+    const char *name;
+    double v;
+  } s[] = {{"model_variant", 2}, {"drive_mode", 1}, {"headwind_mps", 1}, {"wind_speed_mps", 3},
+           {"wind_from_deg", 250}, {"rider_power_w", 100}, {"pas_level", 1}, {"rider_shifts_cvt", 1},
+           {"rider_speed_limit_mps", 8}, {"rider_target_speed_mps", 8.5}};
+  for (size_t k = 0; k < sizeof s / sizeof s[0]; ++k) plant_set(p, plant_setting_by_name(s[k].name), s[k].v);
+  plant_set(p, PLANT_S_MAX_DISTANCE, length_m);
+  plant_set_grade_table(p, gx, ga, gn);
+  plant_set_stops(p, st, ns);
+  plant_set_heading_table(p, hx, hh, 32);
+  plant_set_surface_table(p, sx, sc, 3);
+}
+
+/* The fixture: "grade N" + N rows, "stops N" + N rows, "length L". 0 or −1. */
+static int read_road_fixture(const char *path, double **gx, double **ga, int *gn, double **st, int *ns, double *len) {
+  FILE *f = fopen(path, "r");
+  if (!f) return -1;
+  char line[256];
+  int n, ok = 1;
+  *gn = *ns = 0;
+  *gx = *ga = *st = NULL;
+  *len = 0.0;
+  while (ok && fgets(line, sizeof line, f)) {
+    if (line[0] == '#') continue;
+    if (sscanf(line, "grade %d", &n) == 1 && n > 0) {
+      *gx = malloc(sizeof(double) * (size_t)n);
+      *ga = malloc(sizeof(double) * (size_t)n);
+      for (int k = 0; ok && k < n; ++k) ok = fgets(line, sizeof line, f) && sscanf(line, "%lf %lf", &(*gx)[k], &(*ga)[k]) == 2;
+      *gn = n;
+    } else if (sscanf(line, "stops %d", &n) == 1 && n > 0) {
+      *st = malloc(sizeof(double) * (size_t)n);
+      for (int k = 0; ok && k < n; ++k) ok = fgets(line, sizeof line, f) && sscanf(line, "%lf", &(*st)[k]) == 1;
+      *ns = n;
+    } else {
+      sscanf(line, "length %lf", len);
+    }
+  }
+  fclose(f);
+  return ok && *gn > 0 ? 0 : -1;
+}
 
 static double now_s(void) {
   struct timespec ts;
@@ -25,6 +82,9 @@ int main(int argc, char **argv) {
   const int fixed_steps = argc > 2 ? atoi(argv[2]) : 300000;
   const int runs = argc > 3 ? atoi(argv[3]) : 2000;
   const int rig_steps = argc > 4 ? atoi(argv[4]) : 100000;
+  const char *road_fixture = argc > 5 ? argv[5] : "tests/fixtures/road/test-drive-1.txt";
+  const double road_rtol = argc > 6 ? atof(argv[6]) : 1e-6;
+  const double road_t_end = argc > 7 ? atof(argv[7]) : 3000.0;
   plant *p = plant_create();
   const double x[] = {0.0}, a[] = {0.0};
   plant_set_grade_table(p, x, a, 1);
@@ -82,11 +142,48 @@ int main(int argc, char **argv) {
     while (board_tx_take(b, sink, (int)sizeof sink) > 0) {
     }
   }
+  const double adaptive_steps = plant_outputs(p)[PLANT_O_STEPS], adaptive_evals = plant_outputs(p)[PLANT_O_RHS_EVALS];
+  /* The road model. */
+  double *gx, *ga, *st, len;
+  int gn, ns;
+  double road_s = 1e300, road_x = 0.0, road_tight = 0.0, road_steps = 0.0, road_evals = 0.0, road_events = 0.0;
+  if (read_road_fixture(road_fixture, &gx, &ga, &gn, &st, &ns, &len) == 0) {
+    plant *q = plant_create();
+    bench_road_setup(q, gx, ga, gn, st, ns, len);
+    plant_set(q, PLANT_S_RTOL, 1e-13);
+    plant_set(q, PLANT_S_ATOL_SCALE, 1e-13);
+    plant_reset(q);
+    plant_advance_adaptive(q, road_t_end);
+    road_tight = plant_outputs(q)[PLANT_O_DISTANCE];
+    plant_set(q, PLANT_S_RTOL, road_rtol);
+    plant_set(q, PLANT_S_ATOL_SCALE, road_rtol);
+    const int road_runs = runs / 4 > 10 ? runs / 4 : 10;
+    for (int rep = 0; rep < 5; ++rep) {
+      const double t0 = now_s();
+      for (int k = 0; k < road_runs; ++k) {
+        plant_reset(q);
+        plant_advance_adaptive(q, road_t_end);
+      }
+      const double per_run = (now_s() - t0) / road_runs;
+      if (per_run < road_s) road_s = per_run;
+    }
+    road_x = plant_outputs(q)[PLANT_O_DISTANCE];
+    road_steps = plant_outputs(q)[PLANT_O_STEPS];
+    road_evals = plant_outputs(q)[PLANT_O_RHS_EVALS];
+    road_events = plant_outputs(q)[PLANT_O_EVENTS];
+    plant_destroy(q);
+    free(gx);
+    free(ga);
+    free(st);
+  }
   printf("{\"fixed_steps_per_s\": %.6g, \"fixed_distance_m\": %.17g, \"adaptive_run_us\": %.6g, "
          "\"adaptive_distance_m\": %.17g, \"adaptive_steps\": %g, \"adaptive_rhs_evals\": %g, "
-         "\"rig_steps_per_s\": %.6g, \"rig_distance_m\": %.17g, \"rig_shifting_steps_per_s\": %.6g}\n",
-         fixed_steps / fixed_s, fixed_distance, adaptive_s * 1e6, distance, plant_outputs(p)[PLANT_O_STEPS],
-         plant_outputs(p)[PLANT_O_RHS_EVALS], rig_steps / rig_s, rig_distance, rig_steps / shift_s);
+         "\"rig_steps_per_s\": %.6g, \"rig_distance_m\": %.17g, \"rig_shifting_steps_per_s\": %.6g, "
+         "\"road_run_us\": %.6g, \"road_distance_m\": %.17g, \"road_tight_distance_m\": %.17g, "
+         "\"road_steps\": %g, \"road_rhs_evals\": %g, \"road_events\": %g}\n",
+         fixed_steps / fixed_s, fixed_distance, adaptive_s * 1e6, distance, adaptive_steps, adaptive_evals,
+         rig_steps / rig_s, rig_distance, rig_steps / shift_s, road_s * 1e6, road_x, road_tight, road_steps,
+         road_evals, road_events);
   rig_destroy(r);
   board_destroy(b);
   plant_destroy(p);

@@ -456,7 +456,6 @@ static void test_refusals(void) {
   expect_refused(p, "rider_cadence_hi_rpm", 50.0, "rider_cadence_lo_rpm");
   expect_refused(p, "boost_vin_min_v", 70.0, "boost_vin_min_v");
   expect_refused(p, "boost_vin_max_v", 5.0, "boost_vin_min_v");
-  expect_refused(p, "rider_speed_limit_mps", 0.3, "rider_speed_limit_mps");
   const double bad_x[] = {0.0, 10.0, 5.0}, any[] = {0.0, 0.0, 0.0};
   CHECK(plant_set_stops(p, bad_x, 3) != 0 && strstr(plant_error(p), "stops") != NULL, "decreasing stops refused: %s",
         plant_error(p));
