@@ -75,7 +75,9 @@ function row(cells: (string | Node)[], header = false): HTMLTableRowElement {
   return tr;
 }
 
-const fmt = (v: number | undefined, digits: number) => (v === undefined ? TOO_SHORT : v.toFixed(digits));
+/** "-0.0" is a rounding artefact, not a sign. */
+const fixed = (v: number, digits: number) => (Math.abs(v) < 0.5 * 10 ** -digits ? (0).toFixed(digits) : v.toFixed(digits));
+const fmt = (v: number | undefined, digits: number) => (v === undefined ? TOO_SHORT : fixed(v, digits));
 const linesFor = (r: RunRecord) => SUMMARY_LINES.filter((l) => !l.road || r.road);
 const withUnit = (text: string, unit: string) => (unit ? `${text} ${unit}` : text);
 
@@ -138,7 +140,7 @@ export function renderCompare(table: HTMLTableElement, kept: RunRecord | undefin
       const a = l.value(kept, u), b = l.value(now, u);
       const label = l.unit(u) ? `${l.label} (${l.unit(u)})` : l.label;
       if (a === undefined || b === undefined) return row([label, fmt(a, l.digits), fmt(b, l.digits), '—']);
-      return row([label, a.toFixed(l.digits), b.toFixed(l.digits), difference(a, b, l.digits)]);
+      return row([label, fixed(a, l.digits), fixed(b, l.digits), difference(a, b, l.digits)]);
     }),
   );
 }

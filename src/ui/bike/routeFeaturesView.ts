@@ -74,7 +74,8 @@ export class RouteFeaturesView {
     });
 
     const wind = h('div', { class: 'wind' });
-    for (const name of opts.hasGeometry ? ['wind_speed_mps', 'wind_from_deg'] : ['headwind_mps']) {
+    // A plain headwind applies whatever the heading; a compass wind needs a route with a heading.
+    for (const name of opts.hasGeometry ? ['wind_speed_mps', 'wind_from_deg', 'headwind_mps'] : ['headwind_mps']) {
       const f = buildField({ state, units: state.units as UnitSystem, name, onCommit: (n, v) => this.on.setting(n, v) });
       if (f) wind.append(f.el);
     }
