@@ -189,6 +189,15 @@ describe.skipIf(!roadModelBuilt())('road model through the model description (sk
     }
   });
 
+  it('a bad road table is refused naming it', () => {
+    const base = { settings: proto, ...line(1), model: 'road' as const };
+    expect(() => new RideScheduler(core, { ...base, surface: { distance_m: [0], crr: [0.9] } })).toThrow(
+      expect.objectContaining({ field: 'surface', message: expect.stringMatching(/surface table: point 0 has crr 0.9/) }),
+    );
+    expect(() => new RideScheduler(core, { ...base, stops_m: [5, 1] })).toThrow(expect.objectContaining({ field: 'stops_m' }));
+    expect(() => new RideScheduler(core, { ...base, stops_m: [1, 'x' as never] })).toThrow(expect.objectContaining({ field: 'stops_m' }));
+  });
+
   it('a ride that empties the pack says so: stalled on an empty battery, not just stalled', () => {
     const r = runModelRide(core, MODELS.road, { ...proto, battery_capacity_ah: 0.05, stop_below_on: 0 }, line(1)).summary;
     expect(r.stop_reason).toBe('stalled');

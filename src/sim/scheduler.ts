@@ -209,6 +209,14 @@ function checkRoad(ride: RideSpec, grade: GradeTable): RideRoad {
   return road;
 }
 
+/** Which of the road's tables a plant refusal is about (its message starts with the table's name). */
+function roadField(message: string): string {
+  if (message.startsWith('surface')) return 'surface';
+  if (message.startsWith('heading')) return 'heading';
+  if (message.startsWith('stops')) return 'stops_m';
+  return 'grade';
+}
+
 function resolveModel(ride: RideSpec, settings: [SettingName, number][]): ModelDescription {
   if (ride.model !== undefined) {
     if (typeof ride.model !== 'string' || !isModelId(ride.model)) {
@@ -320,7 +328,7 @@ export class RideScheduler {
       return plant;
     } catch (e) {
       plant.destroy();
-      if (e instanceof PlantInputError) throw new SchedulerInputError('grade', e.message);
+      if (e instanceof PlantInputError) throw new SchedulerInputError(roadField(e.message), e.message);
       throw e;
     }
   }
