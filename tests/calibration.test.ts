@@ -46,7 +46,8 @@ describe('the committed calibration', () => {
     const again = fitRoadTest(FIT_PARAMETERS, OBSERVABLES, ride, values);
     expect(again.objective).toBeGreaterThanOrEqual(committed.objective * (1 - 1e-6) - 1e-12);
     committed.parameters.forEach((p, i) => expect(Math.abs(again.values[i] - p.fitted)).toBeLessThan(p.sigma_fit / 100));
-    again.sigma.forEach((s, i) => expect(s).toBeCloseTo(committed.parameters[i].sigma_fit, 6));
+    // the Jacobian is re-taken about values that round-trip through p/p_scale, a few ulps away: 1e-4 relative
+    again.sigma.forEach((s, i) => expect(Math.abs(s / committed.parameters[i].sigma_fit - 1)).toBeLessThan(1e-4));
   });
   it('the residuals are within their σ, and σ total combines fit and reconstruction in quadrature', () => {
     for (const r of committed.residuals) expect(Math.abs(r.weighted)).toBeLessThan(1);

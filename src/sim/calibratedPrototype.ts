@@ -5,7 +5,7 @@
 import type { Settings } from './plant.ts';
 
 export const CALIBRATED_PROTOTYPE: Settings = {
-  cda_m2: 0.4754669677397112, // ± 0.098 m²
-  rider_target_speed_mps: 4.7969753492000535, // ± 0.25 m/s
-  battery_capacity_ah: 3.9622152758714044, // ± 0.44 A·h
+  cda_m2: 0.47521762830587544, // ± 0.10 m²
+  rider_target_speed_mps: 4.438704228819355, // ± 0.22 m/s
+  battery_capacity_ah: 3.7352768136005716, // ± 0.44 A·h
 };

@@ -104,6 +104,8 @@ export interface CalibrationJson {
   variants: VariantFit[];
   predictions: PredictedTest[];
   regeneration: RegenRow[];
+  /** With the blocks' rated capacity kept, the value of each loss term alone that brings test 1 to 12 mi. */
+  loss_term_alternatives: { name: string; preset: number; needed: number; capacity_ah: number }[];
   assumptions: readonly Assumption[];
 }
 
@@ -253,8 +255,33 @@ export function calibrate(core: EbikeCore, log: (line: string) => void = () => {
     variants: variantFits,
     predictions: [test2, test3],
     regeneration: regenerationStudy(core, settingsOf(fit.values), dwell_s),
+    loss_term_alternatives: lossTermAlternatives(core, route1, nominal, fit.values),
     assumptions: ASSUMPTIONS,
   };
+}
+
+/**
+ * Why the capacity and not a loss term: keep the rated 10 A·h and the fitted drag and cruising speed, and find
+ * (bisection, distance falling as the loss grows) the value of each loss term alone that ends test 1 at 12 mi.
+ */
+function lossTermAlternatives(core: EbikeCore, route: Route, nominal: RouteVariant, values: number[]) {
+  const capacity_ah = 10;
+  const s = { ...base(), ...test1Settings(route, nominal.road), ...fitted(values), battery_capacity_ah: capacity_ah };
+  const road = withoutEnd(nominal.road);
+  const terms: { name: 'motor_loss_const_nm' | 'ctrl_efficiency'; lossy: number; lossless: number }[] = [
+    { name: 'motor_loss_const_nm', lossy: 10, lossless: s.motor_loss_const_nm ?? 0 },
+    { name: 'ctrl_efficiency', lossy: 0.05, lossless: s.ctrl_efficiency ?? 1 },
+  ];
+  return terms.map((t) => {
+    let good = t.lossless; // distance > 12 mi
+    let bad = t.lossy; // distance < 12 mi
+    for (let k = 0; k < 30; k++) {
+      const mid = (good + bad) / 2;
+      if (rideOutcome(core, { ...s, [t.name]: mid }, road).distance_mi > ROAD_TEST_1.distance_mi.value) good = mid;
+      else bad = mid;
+    }
+    return { name: t.name, preset: t.lossless, needed: (good + bad) / 2, capacity_ah };
+  });
 }
 
 /** The least rider power (W, to 1 W) with which the pack lasts to the route's end; null above 400 W. */

@@ -82,6 +82,11 @@ average. Fitted parameters, and why these:
 
 ${c.parameters.map((p) => `- \`${p.name}\`: ${p.why}.`).join('\n')}
 
+Why not a loss term instead of the capacity: with the blocks' rated ${c.loss_term_alternatives[0]?.capacity_ah ?? 10} A·h kept (and the fitted drag and
+cruising speed), test 1 ends at 12 mi only with ${c.loss_term_alternatives.map((a) => `\`${a.name}\` = ${f(a.needed, 3)} (preset ${f(a.preset, 3)})`).join(' or ')}:
+a no-load loss torque many times what the §4.3.2 no-load point measures, or a controller wasting most of its power. The
+model is more efficient than the thesis's energy use allows, and the pack's usable charge is the unknown that takes it up.
+
 Before the fit (the prototype preset at the settings table's defaults): ${f(b.distance_mi, 2)} mi to the cut-off
 (stop: ${b.stop_reason}), ${f(b.moving_avg_mph, 2)} mph moving average, ${f(b.max_mph, 2)} mph maximum.
 
