@@ -14,13 +14,23 @@ import { runRide } from '../src/sim/run.ts';
 import { SCENARIOS } from '../src/sim/scenarios.ts';
 
 const BENCH_RTOL = Number(process.env.BENCH_RTOL ?? 1e-7);
+/** The road model's run (issue 9): tolerance (rtol = atol_scale) and the riding time compared. */
+const ROAD_RTOL = Number(process.env.ROAD_RTOL ?? 1e-6);
+const ROAD_T_END_S = 2400;
+const ROAD_FIXTURE = fileURLToPath(new URL('../tests/fixtures/road/test-drive-1.txt', import.meta.url));
 const FIXED_STEPS = 300_000;
 /** Rig steps (the board in the loop, one 50 ms pass per step) per measurement. */
 const RIG_STEPS = 100_000;
 const RUNS = 1000;
 
 const nativeBin = fileURLToPath(new URL('../native/build/bench_plant', import.meta.url));
-const native = JSON.parse(execFileSync(nativeBin, [String(BENCH_RTOL), String(FIXED_STEPS), String(RUNS), String(RIG_STEPS)], { encoding: 'utf8' }));
+const native = JSON.parse(
+  execFileSync(
+    nativeBin,
+    [String(BENCH_RTOL), String(FIXED_STEPS), String(RUNS), String(RIG_STEPS), ROAD_FIXTURE, String(ROAD_RTOL), String(ROAD_T_END_S)],
+    { encoding: 'utf8' },
+  ),
+);
 
 const core = loadEbikeNode();
 const plant = new Plant(core);
@@ -97,6 +107,61 @@ rig.dispose();
 board.dispose();
 rigPlant.destroy();
 
+// The road model over reconstructed test drive 1 with every element on, as bench_plant.c's
+// bench_road_setup: regeneration through the chain at the 20 stop signs and on descents
+// (speed limit 8 m/s), a 100 W rider with pedal assist, CVT shifting and a target speed, wind
+// against a heading that turns through the compass, two surfaces. Timed for ROAD_T_END_S of
+// riding (before the route's end, so the distance can be compared with a tight run).
+const road = loadLibraryRoute('reconstructed-test-drive-1');
+const roadLength = road.length_m ?? 19479.867290654223;
+const roadPlant = new Plant(core, {
+  model_variant: 2,
+  drive_mode: 1,
+  headwind_mps: 1,
+  wind_speed_mps: 3,
+  wind_from_deg: 250,
+  rider_power_w: 100,
+  pas_level: 1,
+  rider_shifts_cvt: 1,
+  rider_speed_limit_mps: 8,
+  rider_target_speed_mps: 8.5,
+  max_distance_m: roadLength,
+});
+{
+  const hx = Array.from({ length: 32 }, (_, k) => (roadLength * k) / 31);
+  roadPlant.setGradeTable(road.grade.distance_m, road.grade.angle_rad);
+  roadPlant.setStops(road.stops_m ?? []);
+  roadPlant.setHeadingTable(hx, hx.map((_, k) => 0.37 * k));
+  roadPlant.setSurfaceTable([3000, 9000, 12000], [0.009, 0.005, 0.012]);
+}
+roadPlant.set('rtol', 1e-13);
+roadPlant.set('atol_scale', 1e-13);
+roadPlant.reset();
+roadPlant.advanceAdaptive(ROAD_T_END_S);
+const roadTight = roadPlant.read('distance_m');
+roadPlant.set('rtol', ROAD_RTOL);
+roadPlant.set('atol_scale', ROAD_RTOL);
+for (let k = 0; k < 200; k++) {
+  roadPlant.reset();
+  roadPlant.advanceAdaptive(ROAD_T_END_S);
+}
+let roadUs = Infinity;
+const ROAD_RUNS = 100;
+for (let rep = 0; rep < 5; rep++) {
+  t0 = performance.now();
+  for (let k = 0; k < ROAD_RUNS; k++) {
+    roadPlant.reset();
+    roadPlant.advanceAdaptive(ROAD_T_END_S);
+  }
+  roadUs = Math.min(roadUs, ((performance.now() - t0) / ROAD_RUNS) * 1000);
+}
+const roadDistance = roadPlant.read('distance_m');
+const roadRel = Math.abs(roadDistance - roadTight) / roadTight;
+const roadSteps = roadPlant.read('steps');
+const roadEvals = roadPlant.read('rhs_evals');
+const roadEvents = roadPlant.read('events');
+roadPlant.destroy();
+
 // The whole suite: every scenario, both variants, from route file to summary.
 t0 = performance.now();
 for (const s of SCENARIOS) {
@@ -120,6 +185,10 @@ const rows: [string, string][] = [
   ['native rig, shifting gear every 2 s', `${(native.rig_shifting_steps_per_s / 1e3).toFixed(1)} k steps/s`],
   ['wasm rig, shifting gear every 2 s', `${(rigShiftStepsPerS / 1e3).toFixed(1)} k steps/s`],
   [`scenario suite (${SCENARIOS.length} scenarios × 2 variants, adaptive, wasm)`, `${suiteMs.toFixed(1)} ms`],
+  [`road model, test drive 1, every element on, ${ROAD_T_END_S} s, rtol ${ROAD_RTOL}, wasm`, `${roadUs.toFixed(1)} µs/run (target ≤ 300)`],
+  [`road model, same run, native`, `${native.road_run_us.toFixed(1)} µs/run`],
+  ['road distance vs rtol 1e-13 (target ≤ 1e-6)', roadRel.toExponential(2)],
+  ['road steps / right-hand sides / events', `${roadSteps} / ${roadEvals} / ${roadEvents}`],
 ];
 const width = Math.max(...rows.map(([k]) => k.length));
 for (const [k, v] of rows) console.log(`${k.padEnd(width)}  ${v}`);
@@ -136,5 +205,10 @@ console.log(
     wasm_rig_steps_per_s: rigStepsPerS,
     native_rig_shifting_steps_per_s: native.rig_shifting_steps_per_s,
     wasm_rig_shifting_steps_per_s: rigShiftStepsPerS,
+    road_run_us_wasm: roadUs,
+    road_run_us_native: native.road_run_us,
+    road_distance_rel_error: roadRel,
+    road_steps: roadSteps,
+    road_rhs_evals: roadEvals,
   }),
 );
