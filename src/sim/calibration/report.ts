@@ -47,7 +47,7 @@ export function roadSection(c: CalibrationJson): string {
   const varRows = c.variants.map((v) => `| ${v.id} | ${v.description} | ${v.values.map((x) => f(x, 4)).join(' | ')} | ${f(v.objective, 3)} |`);
   const corr = c.correlation.map((row, i) => `| \`${c.parameters[i].name}\` | ${row.map((x) => f(x, 3)).join(' | ')} |`);
   const regenRows = c.regeneration.map(
-    (r) => `| ${r.route} | ${r.behaviour} | ${f(r.battery_mi, 2)} (${r.battery_stop_reason}) | ${f(r.regen_mi, 2)} (${r.regen_stop_reason}) | **${f(r.change_pct, 2)} %** | ${f(r.regen_wh, 1)} |`,
+    (r) => `| ${r.route} | ${r.behaviour} | ${f(r.battery_mi, 2)} (${r.battery_stop_reason}) | ${f(r.regen_mi, 2)} (${r.regen_stop_reason}) | **${(Math.abs(r.change_pct) < 0.005 ? 0 : r.change_pct).toFixed(2)} %** | ${f(r.regen_wh, 1)} |`,
   );
   const s3 = t3.outcome;
   const setting = (name: string) => (t2.settings as Record<string, number>)[name] ?? SETTINGS.find((x) => x.name === name)!.default;
@@ -128,7 +128,7 @@ ${varRows.join('\n')}
 
 ${predictionTable(t2)}
 
-Variants: ${t2.variant_outcomes.map((v) => `\`${v.id}\`: ${v.description}`).join('; ')}. The measured 2 h 18 min includes
+${t2.outcome.stop_reason === 'empty' ? `The prediction's figures are those of the ride until the pack gave out, at ${f(t2.outcome.distance_mi, 2)} mi (state of charge 0; the rider then walks): the end voltage there, not at 14.19 mi. ` : ''}Variants: ${t2.variant_outcomes.map((v) => `\`${v.id}\`: ${v.description}`).join('; ')}. The measured 2 h 18 min includes
 ${f(138 - (14.19 / 8.2) * 60, 1)} min not moving (138 min − 14.19 mi / 8.2 mph), far more than stop signs explain; the
 prediction stands the test-1 dwell at each of the ${t2.outcome.stops_made} stops made, so its duration is expected short.
 Regeneration returned ${f(t2.outcome.regen_energy_wh, 1)} Wh of the ${f(t2.outcome.battery_out_wh, 1)} Wh drawn. What it would
