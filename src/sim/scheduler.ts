@@ -34,11 +34,11 @@ import {
   type FirmwareOptions,
   type FirmwareStatus,
 } from './boardCoupling.ts';
-import { isModelId, MODEL_IDS, modelOfVariant, MODELS, type ModelDescription, type ModelId } from './models.ts';
+import type { ModelDescription } from './models.ts';
 import { OUTPUTS, SETTINGS } from './plantLayout.generated.ts';
 import { outputId, Plant, PlantInputError, type PlantStatus, type SeriesColumn, type SettingName, type Settings } from './plant.ts';
 import { applyRoad, type RideRoad } from './rideRoad.ts';
-import { checkGradeTable, type GradeTable } from './routes.ts';
+import { checkRideSpec, roadField, settingEntries, type RideSpec } from './rideSpec.ts';
 import { DEFAULT_DT_S, summarize, type Integrator, type RideMark, type RouteInfo, type RunSummary } from './run.ts';
 import { SchedulerInputError } from './schedulerInputError.ts';
 import { selectColumns } from './seriesColumns.ts';
@@ -53,6 +53,7 @@ export {
   type FirmwareStatus,
 } from './boardCoupling.ts';
 export { SchedulerInputError } from './schedulerInputError.ts';
+export type { RideSpec } from './rideSpec.ts';
 
 export const WARP_MIN = 1;
 export const WARP_MAX = 1000;
@@ -87,17 +88,6 @@ export interface SchedulerOptions {
   firmware?: FirmwareOptions;
 }
 
-/**
- * A ride: plant settings by name (docs/parameters.md) and the road. model picks the model
- * (default: the one settings.model_variant names); preset and route are recorded in the summary.
- */
-export interface RideSpec extends RideRoad {
-  settings: Settings;
-  model?: ModelId;
-  preset?: string;
-  route?: RouteInfo;
-}
-
 /** What the page needs for one frame; flat typed arrays, so a Worker can transfer them. */
 export interface RideSnapshot {
   columns: readonly SeriesColumn[];
@@ -120,8 +110,6 @@ export interface RideSnapshot {
   marks: RideMark[];
 }
 
-const settingNames = new Set<string>(SETTINGS.map((s) => s.name));
-
 function positive(field: string, value: number | undefined, fallback: number, infiniteOk = false): number {
   const v = value ?? fallback;
   if (typeof v !== 'number' || !(v > 0) || (v === Infinity && !infiniteOk)) {
@@ -134,30 +122,6 @@ function wholeCount(field: string, value: number | undefined, fallback: number):
   const v = positive(field, value, fallback);
   if (!Number.isInteger(v)) throw new SchedulerInputError(field, `${field}: ${v} is not a whole number`);
   return v;
-}
-
-function finiteArray(field: string, value: unknown): number[] {
-  if (!Array.isArray(value)) throw new SchedulerInputError(field, `${field} must be an array of numbers`);
-  value.forEach((v, i) => {
-    if (typeof v !== 'number' || !Number.isFinite(v)) {
-      throw new SchedulerInputError(field, `${field}[${i}] is not a finite number (${JSON.stringify(v)})`);
-    }
-  });
-  return value as number[];
-}
-
-/** Values arrive from postMessage untyped; the plant would coerce a string, so refuse it here. */
-function settingEntries(settings: unknown): [SettingName, number][] {
-  if (typeof settings !== 'object' || settings === null || Array.isArray(settings)) {
-    throw new SchedulerInputError('settings', 'settings must be an object of setting names and numbers');
-  }
-  return Object.entries(settings).map(([name, value]) => {
-    if (!settingNames.has(name)) throw new SchedulerInputError(name, `unknown setting "${name}"`);
-    if (typeof value !== 'number') {
-      throw new SchedulerInputError(name, `${name}: ${JSON.stringify(value)} is not a number`);
-    }
-    return [name as SettingName, value];
-  });
 }
 
 function setOrExplain(plant: Plant, name: SettingName, value: number): void {
@@ -178,58 +142,6 @@ function thinRows(data: Float64Array, rows: number, maxRows: number, cols: numbe
     out.set(data.subarray(r * cols, (r + 1) * cols), k * cols);
   }
   return { rows: maxRows, data: out };
-}
-
-function optionalArray(field: string, value: unknown): number[] | undefined {
-  return value === undefined ? undefined : finiteArray(field, value).slice();
-}
-
-/** The road beyond the grade, as it may arrive from postMessage. */
-function checkRoad(ride: RideSpec, grade: GradeTable): RideRoad {
-  const road: RideRoad = { grade };
-  if (ride.length_m !== undefined) {
-    if (typeof ride.length_m !== 'number' || !(ride.length_m > 0) || !Number.isFinite(ride.length_m)) {
-      throw new SchedulerInputError('length_m', `length_m: ${JSON.stringify(ride.length_m)} is not a positive finite distance`);
-    }
-    road.length_m = ride.length_m;
-  }
-  for (const key of ['heading', 'surface'] as const) {
-    const t = ride[key] as Record<string, unknown> | undefined;
-    if (t === undefined) continue;
-    if (typeof t !== 'object' || t === null) throw new SchedulerInputError(key, `${key} must be an object of arrays`);
-    const y = key === 'heading' ? 'heading_rad' : 'crr';
-    const x = optionalArray(`${key}.distance_m`, t.distance_m) ?? [];
-    const v = optionalArray(`${key}.${y}`, t[y]) ?? [];
-    if (x.length !== v.length) throw new SchedulerInputError(key, `${key}: ${x.length} distances but ${v.length} values`);
-    if (key === 'heading') road.heading = { distance_m: x, heading_rad: v };
-    else road.surface = { distance_m: x, crr: v };
-  }
-  const stops = optionalArray('stops_m', ride.stops_m);
-  if (stops) road.stops_m = stops;
-  return road;
-}
-
-/** Which of the road's tables a plant refusal is about (its message starts with the table's name). */
-function roadField(message: string): string {
-  if (message.startsWith('surface')) return 'surface';
-  if (message.startsWith('heading')) return 'heading';
-  if (message.startsWith('stops')) return 'stops_m';
-  return 'grade';
-}
-
-function resolveModel(ride: RideSpec, settings: [SettingName, number][]): ModelDescription {
-  if (ride.model !== undefined) {
-    if (typeof ride.model !== 'string' || !isModelId(ride.model)) {
-      throw new SchedulerInputError('model', `model: ${JSON.stringify(ride.model)} is not one of ${MODEL_IDS.join(', ')}`);
-    }
-    return MODELS[ride.model];
-  }
-  const variant = settings.find(([name]) => name === 'model_variant')?.[1] ?? 0;
-  try {
-    return modelOfVariant(variant);
-  } catch (e) {
-    throw new SchedulerInputError('model_variant', (e as Error).message);
-  }
 }
 
 export class RideScheduler {
@@ -274,25 +186,15 @@ export class RideScheduler {
     this.toEndInterval_s =
       options.toEndInterval_s === 0 ? 0 : positive('toEndInterval_s', options.toEndInterval_s, DEFAULT_TO_END_INTERVAL_S);
     this.toEndMaxRows = wholeCount('toEndMaxRows', options.toEndMaxRows, DEFAULT_TO_END_MAX_ROWS);
-    if (typeof ride !== 'object' || ride === null || typeof ride.grade !== 'object' || ride.grade === null) {
-      throw new SchedulerInputError('grade', 'a ride needs settings and a grade table { distance_m, angle_rad }');
-    }
-    const grade = {
-      distance_m: finiteArray('grade.distance_m', ride.grade.distance_m).slice(),
-      angle_rad: finiteArray('grade.angle_rad', ride.grade.angle_rad).slice(),
-    };
-    checkGradeTable(grade, 'grade');
-    this.road = checkRoad(ride, grade);
-    const entries = settingEntries(ride.settings);
-    this.model = resolveModel(ride, entries);
+    const checked = checkRideSpec(ride);
+    this.road = checked.road;
+    const entries = checked.settings;
+    this.model = checked.model;
     this.columns = this.model.seriesColumns;
     this.cols = this.columns.length;
     this.seriesOutputIds = this.columns.map((c) => outputId(c));
-    if (ride.preset !== undefined && typeof ride.preset !== 'string') {
-      throw new SchedulerInputError('preset', `preset: ${JSON.stringify(ride.preset)} is not a name`);
-    }
-    this.startPreset = this.preset = ride.preset;
-    this.route = ride.route === undefined ? undefined : { ...ride.route };
+    this.startPreset = this.preset = checked.preset;
+    this.route = checked.route;
     this.checker = this.model.create(core);
     let plant: Plant | undefined;
     try {
