@@ -179,6 +179,19 @@ static void test_reject(void) {
   CHECK(sug > 0.0 && sug <= 0.2 + 1e-15, "the suggestion shrinks the step at most fivefold: %g", sug);
 }
 
+/* The adaptive driver's limits: a step budget, and the ceiling on the step. */
+static void test_driver_limits(void) {
+  decay_ctx d = {0.7, -1.0, 0, 0, 0};
+  hy_state y;
+  init(&y, 1.0, 1e-12);
+  CHECK(hy_advance_adaptive(&DECAY, &d, &y, 1000.0, 1.0, 50) == HY_BUDGET, "50 attempts cannot reach 1000 s");
+  CHECK(y.t > 0.0 && y.t < 1000.0, "the budget stops the ride part way, t = %g", y.t);
+  init(&y, 1.0, 1e-3);
+  hy_advance_adaptive(&DECAY, &d, &y, 100.0, 0.25, 100000);
+  CHECK(y.steps >= 400, "max_step 0.25 s: at least 400 steps over 100 s, got %ld", y.steps);
+  CHECK(y.h_next <= 0.25, "the next step respects the ceiling: %g", y.h_next);
+}
+
 int main(void) {
   test_decay_adaptive();
   test_decay_fixed_order();
@@ -187,5 +200,6 @@ int main(void) {
   test_oscillator();
   test_dense();
   test_reject();
+  test_driver_limits();
   return check_summary("test_hybrid");
 }
