@@ -91,7 +91,7 @@ export const MODELS: Record<ModelId, ModelDescription> = {
     'road',
     2,
     'Road (drag, rider, motor, controller, battery)',
-    'a DC-machine hub motor and one RC pair; parameters from the preset',
+    'no tyre slip, cornering or traffic; the hub motor is a DC machine and the battery one RC pair',
     OUTPUTS,
     SERIES_COLUMNS,
   ),
