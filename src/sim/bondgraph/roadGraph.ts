@@ -181,20 +181,20 @@ export function buildRoadGraph(given: Settings = {}): BondGraph {
 
   // Rider: crank torque at the cadence, through the drivetrain and the CVT to the wheel.
   if (on.rider) {
-    add({ id: 'Se_rider', type: 'Se', x: 8.0, y: -0.9, label: 'Se: Tc rider crank torque (N·m)' });
-    add({ id: 'J_crank', type: '1', x: 8.9, y: -0.7, label: '1-junction: crank cadence' });
-    add({ id: 'MTF_g', type: 'MTF', x: 8.9, y: 0.25, label: 'MTF g: CVT ratio, wheel speed / pedal speed', parameters: { modulus: s.gear_ratio } });
+    add({ id: 'Se_rider', type: 'Se', x: 6.2, y: -0.9, label: 'Se: Tc rider crank torque (N·m)' });
+    add({ id: 'J_crank', type: '1', x: 7.2, y: -0.9, label: '1-junction: crank cadence' });
+    add({ id: 'MTF_g', type: 'MTF', x: 8, y: -0.1, label: 'MTF g: CVT ratio, wheel speed / pedal speed', parameters: { modulus: s.gear_ratio } });
     bond(21, 'Se_rider', 'J_crank');
     if (on.drivetrain) {
       const tc0 = NOMINAL.rider_power_w / wc0;
-      add({ id: 'R_dt', type: 'R', x: 9.7, y: -0.7, label: 'R:Rdt drivetrain loss (1 − η)·Tc', parameters: { resistance: ((1 - s.drivetrain_efficiency) * tc0) / wc0 } });
+      add({ id: 'R_dt', type: 'R', x: 8.2, y: -1.1, label: 'R:Rdt drivetrain loss (1 − η)·Tc', parameters: { resistance: ((1 - s.drivetrain_efficiency) * tc0) / wc0 } });
       bond(22, 'J_crank', 'R_dt');
     }
     bond(23, 'J_crank', 'MTF_g');
     bond(24, 'MTF_g', 'J_w');
   }
   if (on.wheelInertia) {
-    add({ id: 'I_w', type: 'I', x: 8, y: 0, label: 'I:Jw wheels Jr + Jf (kg·m²)', parameters: { inertance: s.jr_kgm2 + s.jf_kgm2 } });
+    add({ id: 'I_w', type: 'I', x: 8.9, y: 0.4, label: 'I:Jw wheels Jr + Jf (kg·m²)', parameters: { inertance: s.jr_kgm2 + s.jf_kgm2 } });
     bond(25, 'J_w', 'I_w');
   }
   if (on.bearings) {
