@@ -9,6 +9,9 @@ B := build
 CORE := plant.c thesis.c grade.c road.c $(sort $(wildcard road_*.c))
 HDRS := plant.h detmath.h thesis.h grade.h hybrid.h road.h $(sort $(wildcard road_*.h))
 CHECK_H := ../tests/native/check.h
+# The road model's own tests (ROAD writes ../tests/native/test_road.c); built and run once it exists.
+TEST_ROAD := $(wildcard ../tests/native/test_road.c)
+TEST_ROAD_BIN := $(if $(TEST_ROAD),$(B)/test_road)
 
 FW := firmware.c actuator.c
 FW_HDRS := firmware.h actuator.h
@@ -53,30 +56,25 @@ $(B)/loop_host: host/loop_host.c $(LOOP) $(LOOP_HDRS) | $(B)
 $(B)/bench_plant: host/bench_plant.c $(BOARD) $(BOARD_HDRS) | $(B)
 	$(CC) $(CFLAGS) -o $@ host/bench_plant.c $(BOARD) -lm
 
-# The road model's own tests (ROAD writes ../tests/native/test_road.c); built only once it exists.
-TEST_ROAD := $(wildcard ../tests/native/test_road.c)
 ifneq ($(TEST_ROAD),)
 $(B)/test_road: $(TEST_ROAD) $(CORE) $(HDRS) $(CHECK_H) | $(B)
 	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -I. -o $@ $(TEST_ROAD) $(CORE) -lm
 
 all: $(B)/test_road
-test: test-road
-test-road: $(B)/test_road
-	./$(B)/test_road
-.PHONY: test-road
 endif
 
 # Serial protocol EB1, board side (docs/serial-protocol.md); the test reads the golden fixture.
 $(B)/test_protocol: ../tests/native/test_protocol.c $(PROTO) $(PROTO_HDRS) $(CHECK_H) ../tests/fixtures/serial/golden.txt | $(B)
 	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -I. -o $@ ../tests/native/test_protocol.c $(PROTO)
 
-test: $(B)/test_hybrid $(B)/test_grade $(B)/test_plant $(B)/plant_host $(B)/test_firmware $(B)/test_actuator_loop $(B)/loop_host $(B)/test_protocol
+test: $(B)/test_hybrid $(B)/test_grade $(B)/test_plant $(B)/plant_host $(B)/test_firmware $(B)/test_actuator_loop $(B)/loop_host $(B)/test_protocol $(TEST_ROAD_BIN)
 	./$(B)/test_hybrid
 	./$(B)/test_grade
 	./$(B)/test_plant
 	./$(B)/test_firmware
 	./$(B)/test_actuator_loop
 	./$(B)/test_protocol ../tests/fixtures/serial/golden.txt
+	$(if $(TEST_ROAD),./$(B)/test_road)
 
 # The board (firmware, actuator, EB1) and the rig that steps it with the plant; vboard puts
 # the two on a serial device. rig_host prints a rig run for the native-vs-wasm golden test.
