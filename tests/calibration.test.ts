@@ -49,6 +49,13 @@ describe('the committed calibration', () => {
     // the Jacobian is re-taken about values that round-trip through p/p_scale, a few ulps away: 1e-4 relative
     again.sigma.forEach((s, i) => expect(Math.abs(s / committed.parameters[i].sigma_fit - 1)).toBeLessThan(1e-4));
   });
+  it('a reduced rerun: the refit on one perturbed reconstruction (400 m smoothing) gives the committed values', () => {
+    const v = routeVariants(route).find((x) => x.id === 'window-400')!;
+    const settings = { ...uncalibratedPrototype(), ...test1Settings(route, v.road) };
+    const refit = fitRoadTest(FIT_PARAMETERS, OBSERVABLES, (x) => rideOutcome(core, { ...settings, ...fitted(x) }, withoutEnd(v.road)), values);
+    const committedVariant = committed.variants.find((x) => x.id === 'window-400')!;
+    refit.values.forEach((x, i) => expect(Math.abs(x / committedVariant.values[i] - 1)).toBeLessThan(1e-9));
+  });
   it('the residuals are within their σ, and σ total combines fit and reconstruction in quadrature', () => {
     for (const r of committed.residuals) expect(Math.abs(r.weighted)).toBeLessThan(1);
     for (const p of committed.parameters) {
