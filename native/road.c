@@ -214,7 +214,8 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   const int riding = m->rstate == RS_RIDE && motion >= 0;
   const int driving = riding && (best || m->brake == BR_NONE);
   e->tau_c = driving ? rr_crank_torque(&d->rid, e->w_c > 0.0 ? e->w_c : 0.0, d->rid.power_w) : 0.0;
-  e->f_rider = d->rid.eta_dt * e->tau_c / (e->gear * vp->r);
+  const double inv_gear = 1.0 / e->gear;
+  e->f_rider = d->rid.eta_dt * e->tau_c * inv_gear * vp->inv_r;
 
   e->i_m = e->i_b = e->i_in = e->i_chg = 0.0;
   e->v_m = e->e;
@@ -228,6 +229,7 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   const int electric = riding && (motion > 0 || m->brake == BR_NONE);
   const int motoring = driving && !m->empty && (mode == PLANT_MODE_BATTERY || mode == PLANT_MODE_REGEN);
   double i_full = 0.0;
+  rc_out c_full;
   if (electric && mode == PLANT_MODE_MANUAL && chain_usable(r) && m->chain && motion > 0) {
     /* Pedal charging: the motor is always on the chain, which takes all it can. */
     rg_out g;
@@ -240,11 +242,10 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   } else if (motoring) {
     /* The motor current throttle and pedal assist ask for; the controller's limits follow. */
     double i_cmd = d->throttle > 0.0 ? rc_duty_current(&d->ctl, d->throttle, e->ve, e->e, e->rw, r0) : 0.0;
-    const double i_pas = d->pas_per_unit * e->tau_c / (e->gear * d->mot.ke);
+    const double i_pas = d->pas_per_unit * e->tau_c * inv_gear / d->mot.ke;
     if (i_pas > i_cmd) i_cmd = i_pas;
-    rc_out c;
-    rc_motoring(&d->ctl, e->ve, e->e, e->rw, r0, i_cmd, &c);
-    i_full = c.i_m;
+    rc_motoring(&d->ctl, e->ve, e->e, e->rw, r0, i_cmd, &c_full);
+    i_full = c_full.i_m;
   }
   /* The rider's speed rules, continuous in v (no events): toward the target speed the drive
    * eases to what holds v̇ = −k·(v − v_t); at the speed limit the drive, then the brakes,
@@ -275,8 +276,8 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   }
   e->p_crank = e->tau_c * e->w_c;
   if (motoring && i_full > 0.0) {
-    rc_out c;
-    rc_motoring(&d->ctl, e->ve, e->e, e->rw, r0, scale < 1.0 ? i_full * scale : i_full, &c);
+    rc_out c = c_full;
+    if (scale < 1.0) rc_motoring(&d->ctl, e->ve, e->e, e->rw, r0, i_full * scale, &c);
     e->i_m = c.i_m;
     e->i_b = c.i_b;
     e->v_m = c.v_m;
@@ -360,7 +361,7 @@ static void rhs_cb(void *ctx, const double *x, double *dx) {
   dx[XX] = v;
   dx[XH] = v * e.sin_t;
   dx[XSOC] = rb_soc_rate(&d->bat, e.i_b);
-  dx[XVRC] = (d->bat.r1 * e.i_b - x[XVRC]) / d->bat.tau;
+  dx[XVRC] = (d->bat.r1 * e.i_b - x[XVRC]) * d->bat.inv_tau;
   dx[XTW] = (e.p_cu + e.p_iron - (x[XTW] - d->mot.t_air) * d->mot.rth_inv) * d->mot.cth_inv;
   dx[LBOUT] = e.p_chem > 0.0 ? e.p_chem : 0.0;
   dx[LBIN] = e.p_chem < 0.0 ? -e.p_chem : 0.0;

@@ -34,6 +34,7 @@ void rb_derive(rb_params *p, const double *s) {
   p->r0 = ns * s[PLANT_S_BATT_R0] / np;
   p->r1 = ns * s[PLANT_S_BATT_R1] / np;
   p->tau = s[PLANT_S_BATT_TAU];
+  p->inv_tau = 1.0 / p->tau;
   p->c1 = p->r1 > 0.0 ? p->tau / p->r1 : 0.0;
   p->i_rated_pack = np * s[PLANT_S_BATT_CAP] / s[PLANT_S_BATT_RATED_H];
   p->peukert_m1 = s[PLANT_S_PEUKERT] - 1.0;

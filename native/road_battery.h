@@ -21,7 +21,7 @@
 typedef struct {
   double ocv[RB_TABLE_N];    /* pack OCV, V */
   double e_cum[RB_TABLE_N];  /* ∫0^soc OCV·Q dsoc at each point, J */
-  double r0, r1, tau, c1;    /* Ω, Ω, s, F (c1 = 0 when r1 = 0: no RC pair) */
+  double r0, r1, tau, inv_tau, c1; /* Ω, Ω, s, 1/s, F (c1 = 0 when r1 = 0: no RC pair) */
   double q_c, inv_q, i_rated_pack, peukert_m1; /* C, 1/C, A, k − 1 */
   double v_charge_max;       /* the chemistry's charge voltage limit for the pack, V */
 } rb_params;

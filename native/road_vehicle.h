@@ -30,7 +30,21 @@ typedef struct {
 void rv_derive(rv_params *p, const double *set);
 
 static inline double rv_air_density(const rv_params *p, double h_m) {
-  return p->auto_rho ? p->rho0 * det_exp(-h_m * p->inv_h_scale) : p->rho_fixed;
+  if (!p->auto_rho) return p->rho_fixed;
+  const double u = -h_m * p->inv_h_scale;
+  if (u > 0.05 || u < -0.05) return p->rho0 * det_exp(u);
+  /* A ride's few hundred metres: e^u to u^9/9! (the first omitted term < 2e-18). */
+  double s = 1.0 / 362880.0;
+  s = s * u + 1.0 / 40320.0;
+  s = s * u + 1.0 / 5040.0;
+  s = s * u + 1.0 / 720.0;
+  s = s * u + 1.0 / 120.0;
+  s = s * u + 1.0 / 24.0;
+  s = s * u + 1.0 / 6.0;
+  s = s * u + 0.5;
+  s = s * u + 1.0;
+  s = s * u + 1.0;
+  return p->rho0 * s;
 }
 
 static inline double rv_drag_n(const rv_params *p, double rho, double v_air) {
