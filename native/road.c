@@ -111,6 +111,10 @@ struct road {
   double *stops;
   int nstops;
   long rhs_evals, events;
+  /* The right-hand side's last evaluation: the guards at a step's end reuse f(x1)'s. */
+  road_eval cache_e;
+  double cache_x[NXC], cache_v;
+  unsigned cache_gen, mode_gen;
   double stops_made, walk_time, walk_dist, walk_count;
   double max_speed, min_speed, max_rpm, min_voltage, max_temp;
   double *series;
@@ -356,6 +360,10 @@ static void rhs_cb(void *ctx, const double *x, double *dx) {
   road_eval e;
   const double v = state_speed(r, &r->m, x);
   eval_at(r, &r->m, x, v, 0, &e);
+  r->cache_e = e;
+  r->cache_v = v;
+  for (int j = 0; j < NXC; ++j) r->cache_x[j] = x[j];
+  r->cache_gen = r->mode_gen;
   const road_derived *d = &r->d;
   dx[XV] = e.accel;
   dx[XX] = v;
@@ -403,7 +411,12 @@ static void guards_cb(void *ctx, double t, const double *x, double *g) {
   const double *s = r->set;
   road_eval e;
   const double v = state_speed(r, m, x);
-  eval_at(r, m, x, v, 0, &e);
+  int hit = r->cache_gen == r->mode_gen && r->cache_v == v;
+  for (int j = 0; hit && j < NXC; ++j) hit = r->cache_x[j] == x[j];
+  if (hit)
+    e = r->cache_e;
+  else
+    eval_at(r, m, x, v, 0, &e);
   g[G_VLOW] = s[PLANT_S_STOP_LOW_ON] != 0.0 ? e.v_bus - s[PLANT_S_STOP_LOW] : 1.0;
   g[G_VHIGH] = s[PLANT_S_STOP_HIGH_ON] != 0.0 ? s[PLANT_S_STOP_HIGH] - e.v_bus : 1.0;
   g[G_XMAX] = s[PLANT_S_MAX_DISTANCE] - x[XX];
@@ -620,6 +633,7 @@ static void set_status(road *r, int st) {
 
 /* Choose every discrete mode from the state, so that all guards hold (≥ 0). */
 static void classify(road *r) {
+  r->mode_gen++;
   road_modes *m = &r->m;
   double *x = r->y.x;
   const road_derived *d = &r->d;
@@ -977,6 +991,7 @@ void road_setting_changed(road *r, int id, double old) {
   (void)old;
   const double m_old = r->d.veh.m_eff_kg, c1_old = r->d.bat.c1;
   derive(r);
+  r->mode_gen++;
   set_tolerances(r);
   const double v = state_speed(r, &r->m, r->y.x);
   /* A mass change keeps the speed; the kinetic-energy baseline takes the jump, so the
@@ -1029,6 +1044,7 @@ int road_set_heading_table(road *r, const double *x_m, const double *h, int n) {
   static const dist_table_spec spec = {"heading table", "heading", "rad", -1e3, 1e3};
   if (dist_table_set(&r->heading, x_m, h, n, &spec, r->err, sizeof r->err) != 0) return -1;
   if (rebuild_wind(r) != 0) return -1;
+  r->mode_gen++;
   hy_invalidate(&r->y);
   refresh_outputs(r);
   return 0;
