@@ -353,10 +353,14 @@ describe.skipIf(notBuilt !== undefined)(`with the road model's own outputs${notB
     ['regenerating through the chain to a speed limit on a descent', { drive_mode: 1, rider_speed_limit_mps: 6 }, [[0, 500, 4000, 1e6], [0, -0.06, 0, 0]]],
     ['regenerating through the controller', { drive_mode: 1, regen_chain_on: 0, ctrl_regen_on: 1, rider_speed_limit_mps: 6 }, [[0, 500, 4000, 1e6], [0, -0.06, 0, 0]]],
     ['walking up a wall', { rider_power_w: 60, throttle: 0.3 }, [[0, 200, 600, 1e6], [0, 0.25, 0, 0]]],
+    ['charging by pedalling through the chain (test drive 3)', { drive_mode: 2, rider_power_w: 150, start_soc: 0.5 }, [[0, 1e6], [0, 0]]],
+    ['braking for stop signs on the flat', { rider_power_w: 80 }, [[0, 1e6], [0, 0]]],
   ];
+  const STOPS_M = [250, 700, 1200, 2500];
   it.each(RIDES)('%s: junction laws to 1e-9 while moving, bond powers = ledger rates, bars balance', (_name, settings, [x, angle]) => {
     const p = MODELS.road.create(core, settings);
     p.setGradeTable(x, angle);
+    if (_name.startsWith('braking')) p.setStops(STOPS_M);
     const s = roadSettings({ ...settings, model_variant: 2 });
     const g = buildRoadGraph(s);
     const view = () => p.outputs;
@@ -392,6 +396,11 @@ describe.skipIf(notBuilt !== undefined)(`with the road model's own outputs${notB
     }
     expect(moving).toBeGreaterThan(20);
     if (settings.throttle === 0.3) expect(walked).toBeGreaterThan(0);
+    // Each ride exercised what it is about.
+    const final = p.outputs;
+    if (settings.drive_mode === 2) expect(final[outputId('battery_in_j')]).toBeGreaterThan(0);
+    if (_name.startsWith('braking')) expect(final[outputId('brake_loss_j')]).toBeGreaterThan(0);
+    if (settings.drive_mode === 1) expect(final[outputId('regen_energy_j')]).toBeGreaterThan(0);
     // The values the view shows are these, through the mapping.
     const target = roadLiveTarget(g, s);
     const m = mapToPlant(g, g, target.known);
