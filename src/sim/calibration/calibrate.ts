@@ -27,6 +27,7 @@ import { ROAD_TEST_1, ROAD_TEST_1_FACTS, ROAD_TEST_2, ROAD_TEST_3 } from './road
 import { routeVariants, type RouteVariant } from './routeVariants.ts';
 import { gradeFromElevation } from '../elevation/gradeFromElevation.ts';
 import { MAX_ANGLE_RAD } from '../routes.ts';
+import { SETTINGS } from '../plantLayout.generated.ts';
 
 export const OBSERVABLES: readonly Observable<RideOutcome>[] = [
   { name: 'distance to the cut-off (mi)', measured: ROAD_TEST_1.distance_mi.value, sigma: ROAD_TEST_1.distance_mi.sigma, of: (o) => o.distance_mi },
@@ -57,6 +58,8 @@ export interface PredictedTest {
   id: string;
   /** What it would take: the rider power (W) held throughout with which the pack lasts the route (test 2). */
   rider_w_to_finish?: number | null;
+  /** The rider model's peak power (torque falling linearly with cadence: T_max·ω_max/4) and the ride with it. */
+  at_rider_peak?: { rider_w: number; distance_mi: number; rider_work_wh: number };
   route: string;
   settings: Settings;
   outcome: RideOutcome;
@@ -205,7 +208,12 @@ export function calibrate(core: EbikeCore, log: (line: string) => void = () => {
       p2('duration (min)', ROAD_TEST_2.duration_min, (o) => o.duration_min),
     ],
     variant_outcomes: v2,
-    rider_w_to_finish: riderPowerToFinish((w) => ride2(fit.values, road2, w), route2.length_m!),
+    rider_w_to_finish: riderPowerToFinish((w) => ride2(fit.values, road2, w), route2.length_m!, riderPeak_w(settingsOf(fit.values))),
+    at_rider_peak: (() => {
+      const w = riderPeak_w(settingsOf(fit.values));
+      const o = ride2(fit.values, road2, w);
+      return { rider_w: w, distance_mi: o.distance_mi, rider_work_wh: o.rider_work_wh };
+    })(),
   };
   log(`test 2: ${out2.distance_mi.toFixed(2)} mi, ${out2.final_voltage_v.toFixed(2)} V, ${out2.moving_avg_mph.toFixed(2)} mph, max ${out2.max_mph.toFixed(2)}, ${out2.stop_reason}`);
 
@@ -284,13 +292,19 @@ function lossTermAlternatives(core: EbikeCore, route: Route, nominal: RouteVaria
   });
 }
 
-/** The least rider power (W, to 1 W) with which the pack lasts to the route's end; null above 400 W. */
-function riderPowerToFinish(ride: (w: number) => RideOutcome, length_m: number): number | null {
+/** Peak of the rider model's power: torque falling linearly from T_max at rest to 0 at the top cadence. */
+function riderPeak_w(s: Settings): number {
+  const def = (name: 'rider_torque_max_nm' | 'rider_cadence_max_rpm') => s[name] ?? SETTINGS.find((x) => x.name === name)!.default;
+  return (def('rider_torque_max_nm') * ((def('rider_cadence_max_rpm') * Math.PI) / 30)) / 4;
+}
+
+/** The least rider power (W, to 1 W) with which the pack lasts to the route's end; null if not at `max_w`. */
+function riderPowerToFinish(ride: (w: number) => RideOutcome, length_m: number, max_w: number): number | null {
   const finishes = (w: number) => ride(w).distance_mi * 1609.344 >= length_m - 1;
   if (finishes(0)) return 0;
-  if (!finishes(400)) return null;
+  if (!finishes(max_w)) return null;
   let lo = 0;
-  let hi = 400;
+  let hi = max_w;
   while (hi - lo > 1) {
     const mid = Math.round((lo + hi) / 2);
     if (finishes(mid)) hi = mid;

@@ -14,7 +14,8 @@ const f = (x: number, digits = 3): string => {
   if (!Number.isFinite(x)) return String(x);
   const a = Math.abs(x);
   if (a !== 0 && (a < 1e-3 || a >= 1e5)) return x.toExponential(2);
-  return x.toFixed(digits).replace(/\.?0+$/, '') || '0';
+  const t = x.toFixed(digits);
+  return t.includes('.') ? t.replace(/\.?0+$/, '') : t;
 };
 /** A value with its σ, both to the σ's second significant digit. */
 const pm = (v: number, s: number): string => {
@@ -132,8 +133,7 @@ ${t2.outcome.stop_reason === 'empty' ? `The prediction's figures are those of th
 ${f(138 - (14.19 / 8.2) * 60, 1)} min not moving (138 min − 14.19 mi / 8.2 mph), far more than stop signs explain; the
 prediction stands the test-1 dwell at each of the ${t2.outcome.stops_made} stops made, so its duration is expected short.
 Regeneration returned ${f(t2.outcome.regen_energy_wh, 1)} Wh of the ${f(t2.outcome.battery_out_wh, 1)} Wh drawn. What it would
-take to finish the route on this pack: ${t2.rider_w_to_finish == null ? 'more than 400 W' : `${t2.rider_w_to_finish} W`} of
-pedalling held throughout (bisection to 1 W). Lifting the bike and rider (${f(m2, 1)} kg) up Table 7.2's 1232 ft takes
+take to finish the route on this pack: ${t2.rider_w_to_finish == null ? `more than the rider model can give: at its peak (${f(t2.at_rider_peak?.rider_w ?? NaN, 0)} W, the crank torque falling from its maximum at rest to zero at the top cadence), asked for throughout, the rider put in ${f(t2.at_rider_peak?.rider_work_wh ?? NaN, 0)} Wh and the pack still gave out at ${f(t2.at_rider_peak?.distance_mi ?? NaN, 2)} mi, since below the cruising speed the throttle stays open on every climb` : `${t2.rider_w_to_finish} W of pedalling held throughout (bisection to 1 W)`}. Lifting the bike and rider (${f(m2, 1)} kg) up Table 7.2's 1232 ft takes
 ${f(m2, 1)} kg × 9.81 m/s² × 375.5 m = ${f((m2 * 9.81 * 1232 * 0.3048) / 3600, 1)} Wh, about what the fitted pack holds (test 1 drew ${f(a.battery_out_wh, 1)} Wh
 from it); test 2 as stated needed much pedalling, or its climbing is mostly GPS noise (the \`ripple-as-noise\`
 variant), or a pack in better health than test 1's.
