@@ -207,7 +207,10 @@ let loadGeneration = 0;
 
 function loadRide(): Promise<void> {
   const generation = ++loadGeneration;
-  loadChain = loadChain.then(() => (generation === loadGeneration ? loadNow(generation) : undefined));
+  // Until this load is in, the page must not read "Ready" from the last one.
+  setStatus('Loading the ride…');
+  // A load that fails says so in its own catch; the chain itself never rejects, or every later load would be skipped.
+  loadChain = loadChain.then(() => (generation === loadGeneration ? loadNow(generation) : undefined)).catch((e: Error) => setStatus(e.message, true));
   return loadChain;
 }
 
@@ -241,7 +244,7 @@ async function loadNow(generation: number): Promise<void> {
 async function selectRoute(): Promise<void> {
   try {
     if (state.routeId === 'custom' && state.custom) {
-      await useCustom(storedToGeo(state.custom, 'saved custom route'), []);
+      await useCustom(storedToGeo(state.custom, 'saved custom route'), [], true);
     } else {
       setStatus('Loading the route…');
       await showRoad(await libraryRoad(state.routeId));
@@ -251,10 +254,12 @@ async function selectRoute(): Promise<void> {
   }
 }
 
-async function useCustom(route: Parameters<typeof geoRoad>[0], notes: string[]): Promise<void> {
+/** A drawn or imported route; a new one starts without the stop signs and surfaces placed on the last. */
+async function useCustom(route: Parameters<typeof geoRoad>[0], notes: string[], keepFeatures = false): Promise<void> {
   const filled = await withElevation(route, (t) => setStatus(t));
   const next = geoRoad(filled.route, [...notes, ...filled.notes], state.grade_window_m);
-  state = { ...state, routeId: 'custom', custom: geoToStored(filled.route) };
+  const { custom: _old, ...others } = state.features;
+  state = { ...state, routeId: 'custom', custom: geoToStored(filled.route), features: keepFeatures ? state.features : others };
   controls.route.value = 'custom';
   remember();
   await showRoad(next);

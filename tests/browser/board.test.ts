@@ -231,12 +231,14 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
     await page.getByTestId('run').click();
     const measured = () =>
       page.getByTestId('plot-live').evaluate((el) => {
+        // By name: the road model charts more channels than the thesis plant, so the indices move.
         const data = (el as unknown as { data: { name: string; y: number[] }[] }).data;
-        return { traces: data.length, v: data[8]?.y ?? [], a: data[9]?.y ?? [] };
+        const named = data.filter((t) => t.name.endsWith(', measured'));
+        return { traces: named.length, v: data.find((t) => t.name === 'battery (V), measured')?.y ?? [], a: data.find((t) => t.name === 'current (A), measured')?.y ?? [] };
       });
     await expect.poll(async () => (await measured()).v.length, { timeout: 20_000 }).toBeGreaterThan(0);
     const m = await measured();
-    expect(m.traces).toBe(10);
+    expect(m.traces).toBe(2);
     expect(m.v.every((v) => v === s.battery_v) && m.a.every((a) => a === s.battery_a)).toBe(true);
     await page.getByTestId('pause').click();
 
