@@ -30,7 +30,7 @@ import { MAX_ANGLE_RAD } from '../routes.ts';
 import { SETTINGS } from '../plantLayout.generated.ts';
 
 export const OBSERVABLES: readonly Observable<RideOutcome>[] = [
-  { name: 'distance to the cut-off (mi)', measured: ROAD_TEST_1.distance_mi.value, sigma: ROAD_TEST_1.distance_mi.sigma, of: (o) => o.distance_mi },
+  { name: 'distance until the pack gives out (mi)', measured: ROAD_TEST_1.distance_mi.value, sigma: ROAD_TEST_1.distance_mi.sigma, of: (o) => o.distance_mi },
   { name: 'moving average speed (mph)', measured: ROAD_TEST_1.moving_avg_mph.value, sigma: ROAD_TEST_1.moving_avg_mph.sigma, of: (o) => o.moving_avg_mph },
   { name: 'maximum speed (mph)', measured: ROAD_TEST_1.max_mph.value, sigma: ROAD_TEST_1.max_mph.sigma, of: (o) => o.max_mph },
 ];

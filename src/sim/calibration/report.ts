@@ -74,7 +74,7 @@ over the stop count). Observables and their weights (σ; residual = (model − m
 
 | observable | measured | σ | why this σ |
 |---|---|---|---|
-| distance to the cut-off (mi) | ${c.observables.distance_mi.value} | ${c.observables.distance_mi.sigma} | ${c.observables.distance_mi.sigma_reason} |
+| distance until the pack gives out (mi) | ${c.observables.distance_mi.value} | ${c.observables.distance_mi.sigma} | ${c.observables.distance_mi.sigma_reason} |
 | moving average speed (mph) | ${c.observables.moving_avg_mph.value} | ${c.observables.moving_avg_mph.sigma} | ${c.observables.moving_avg_mph.sigma_reason} |
 | maximum speed (mph) | ${c.observables.max_mph.value} | ${c.observables.max_mph.sigma} | ${c.observables.max_mph.sigma_reason} |
 
@@ -88,8 +88,8 @@ cruising speed), test 1 ends at 12 mi only with ${c.loss_term_alternatives.map((
 a no-load loss torque many times what the §4.3.2 no-load point measures, or a controller wasting most of its power. The
 model is more efficient than the thesis's energy use allows, and the pack's usable charge is the unknown that takes it up.
 
-Before the fit (the prototype preset at the settings table's defaults): ${f(b.distance_mi, 2)} mi to the cut-off
-(stop: ${b.stop_reason}), ${f(b.moving_avg_mph, 2)} mph moving average, ${f(b.max_mph, 2)} mph maximum.
+Before the fit (the prototype preset at the settings table's defaults, full throttle): ${f(b.distance_mi, 2)} mi until the
+pack gave out (stop: ${b.stop_reason}), ${f(b.moving_avg_mph, 2)} mph moving average, ${f(b.max_mph, 2)} mph maximum.
 
 | parameter | start | fitted | σ fit | σ route | largest shift per reconstruction choice | fitted ± σ total |
 |---|---|---|---|---|---|---|

@@ -36,9 +36,9 @@ export const FIT_PARAMETERS: readonly FitParameter[] = [
     max: 12,
     unit: 'm/s',
     why:
-      'the cruising speed the rider held by easing off the throttle. At full throttle the preset\'s motor (Ke 1.295 V·s/rad, ' +
-      '20 A) rides test drive 1 at about 18 mph on average, and slowing it to 10.1 mph by drag or rolling alone would take ' +
-      'a drag area or rolling coefficient many times any bicycle\'s; the 10.1 mph average is the rider\'s choice in city ' +
+      'the cruising speed the rider held by easing off the throttle. At full throttle the preset rides test drive 1 at about ' +
+      'twice the measured average (before the fit, below), and slowing it to 10.1 mph by drag or rolling alone would take a ' +
+      'drag area or rolling coefficient many times any bicycle\'s; the 10.1 mph average is the rider\'s choice in city ' +
       'traffic, which the average then measures',
   },
   {
@@ -128,9 +128,9 @@ export const ASSUMPTIONS: readonly Assumption[] = [
     why: 'Table 7.1: 78 min − 12 mi / 10.1 mph; the apps average over moving time',
   },
   {
-    what: 'distance to the cut-off (test 1)',
+    what: 'distance until the pack gives out (test 1)',
     value: 'the road goes on flat past the reconstructed route\'s end',
-    why: 'so that the distance at 43.6 V is a smooth function of the parameters even when it passes 12.1 mi',
+    why: 'so that the distance is a smooth function of the parameters even when it passes the route\'s 12.1 mi',
   },
   {
     what: 'test 1 rider',
