@@ -1,7 +1,7 @@
 /**
  * npm run bench:ui — the dashboard in headless Chromium, from a production build
  * served on localhost. Prints:
- *   - frame times over a 60 s ride at 100× warp with every chart streaming
+ *   - frame times over a 60 s ride at 100× warp with every chart streaming (road model, six channels)
  *     (target: median ≥ 55 fps, no task over 50 ms);
  *   - navigation to interactive, cold (target < 1.5 s);
  *   - the gzipped size of the JavaScript shipped (target < 1.5 MB).
@@ -57,13 +57,19 @@ const frameTimes = (s: number): Promise<number[]> =>
     }
     requestAnimationFrame(tick);
   })`);
+// The road model (the default) with the 250 W preset: its ride on the flat lasts about 270 min,
+// so it is still riding when the window ends (the prototype's pack is empty after about 90 min,
+// and frames of a finished ride would flatter the result).
+await page.getByTestId('preset-select').selectOption('geared-250w-36v');
+await page.getByText('Ready').first().waitFor({ timeout: 30_000 });
 await page.getByTestId('warp').selectOption('100');
 await page.evaluate(() => ((window as unknown as { __longTasks: number[] }).__longTasks.length = 0));
 await page.getByTestId('run').click();
 const frames = await frameTimes(seconds);
 const longTasks = await page.evaluate(() => (window as unknown as { __longTasks: number[] }).__longTasks);
 const distance = await page.getByTestId('readout-distance').innerText();
-await page.getByTestId('pause').click();
+const stillRiding = await page.getByTestId('pause').isEnabled();
+if (stillRiding) await page.getByTestId('pause').click();
 
 // The virtual board at 1000×: 10,000 telemetry lines per wall second into the codec, the log view and IndexedDB.
 const boardSeconds = Math.max(5, Math.round(seconds / 2));
@@ -99,7 +105,7 @@ const dts = sortedDts(frames);
 const q = (p: number, d = dts) => d[Math.min(d.length - 1, Math.floor(p * d.length))];
 const bdts = sortedDts(boardFrames);
 const rows: [string, string][] = [
-  [`frames over ${seconds} s at 100× (ride reached ${distance})`, String(dts.length)],
+  [`frames over ${seconds} s at 100×, road model (ride reached ${distance}${stillRiding ? ', still riding' : ', ENDED inside the window'})`, String(dts.length)],
   ['median fps (target ≥ 55)', (1000 / q(0.5)).toFixed(1)],
   ['5th-percentile fps', (1000 / q(0.95)).toFixed(1)],
   ['longest frame', `${dts[dts.length - 1].toFixed(1)} ms`],

@@ -224,6 +224,9 @@ async function loadNow(generation: number): Promise<void> {
   const settings = plantSettings(state, road.length_m);
   try {
     const ride = simRoadOf(road, routeFeatures());
+    // Before the load: its first snapshot already belongs to this ride.
+    rideSettings = { ...(settings as Record<string, number>) };
+    rideRouteName = road.name;
     await client.loadRide({
       ...ride,
       settings,
@@ -232,8 +235,6 @@ async function loadNow(generation: number): Promise<void> {
       route: { id: state.routeId, name: road.name, ...(road.length_m !== undefined ? { length_m: road.length_m } : {}) },
     });
     await client.setWarp(state.warp);
-    rideSettings = { ...(settings as Record<string, number>) };
-    rideRouteName = road.name;
     if (generation === loadGeneration) setStatus(`Ready: ${road.name}. Press Play, or To the end.`);
   } catch (e) {
     const err = e as Error & { field?: string };
@@ -349,7 +350,8 @@ function record(outputs: Float64Array): RunRecord {
     model: model.id,
     preset: preset ? `${preset.label}${edited ? ' (modified)' : ''}` : undefined,
     route: rideRouteName,
-    settings: rideSettings,
+    // A copy: mid-ride changes update rideSettings, and a kept run must keep what it used.
+    settings: { ...rideSettings },
     changes: rideChanges.slice(),
     road: model.id === 'road',
   };
