@@ -83,7 +83,8 @@ await page.getByTestId('key-2').click();
 const boardFrames = await frameTimes(boardSeconds);
 const boardLongTasks = await page.evaluate(() => (window as unknown as { __longTasks: number[] }).__longTasks);
 const boardLogLines = await page.getByTestId('board-log').evaluate((el) => el.children.length);
-await page.getByTestId('pause').click();
+const boardStillRiding = await page.getByTestId('pause').isEnabled();
+if (boardStillRiding) await page.getByTestId('pause').click();
 await page.getByTestId('board-disconnect').click();
 
 // A 200,000-point GPX: from choosing the file to the route and profile on screen.
@@ -110,7 +111,7 @@ const rows: [string, string][] = [
   ['5th-percentile fps', (1000 / q(0.95)).toFixed(1)],
   ['longest frame', `${dts[dts.length - 1].toFixed(1)} ms`],
   ['long tasks > 50 ms (target 0)', `${longTasks.filter((d) => d > 50).length} (longest ${Math.max(0, ...longTasks).toFixed(0)} ms)`],
-  [`virtual board in the loop at 1000×, ${boardSeconds} s: median fps`, (1000 / q(0.5, bdts)).toFixed(1)],
+  [`virtual board in the loop at 1000×, ${boardSeconds} s${boardStillRiding ? '' : ' (the ride ENDED inside the window)'}: median fps`, (1000 / q(0.5, bdts)).toFixed(1)],
   ['  5th-percentile fps / longest frame', `${(1000 / q(0.95, bdts)).toFixed(1)} / ${bdts[bdts.length - 1].toFixed(1)} ms`],
   ['  long tasks > 50 ms', `${boardLongTasks.filter((d) => d > 50).length} (longest ${Math.max(0, ...boardLongTasks).toFixed(0)} ms; log view holds ${boardLogLines} rows)`],
   ['navigation to interactive, cold (target < 1.5 s)', `${(tti_ms / 1000).toFixed(3)} s`],

@@ -317,8 +317,10 @@ function bikeAt(x_m: number): { lat_deg: number; lon_deg: number } | undefined {
  * CHART_ROWS_PER_FLUSH new rows: Plotly redraws a whole trace per update, so a
  * frame-rate stream of every row would cost more each second of a long ride.
  */
-const CHART_HZ = 8;
-const CHART_ROWS_PER_FLUSH = 12;
+// Each update redraws every subplot (about 55 ms for the road model's six in the profile of
+// bench:ui), so 4 Hz, with as many rows a second as 8 Hz gave, halves the frames it blocks.
+const CHART_HZ = 4;
+const CHART_ROWS_PER_FLUSH = 24;
 let pending: Sample[] = [];
 let pendingMarks: ChartMark[] = [];
 /** The ride so far for the CSV export: a row per simulated second at most. */
