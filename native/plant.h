@@ -124,7 +124,8 @@ extern "C" {
   X(STOP_DWELL, rider_stop_dwell_s, 10.0, 0.0, 600.0, "s", 4, "rider", "Time standing at each stop sign") \
   X(WALK_ON, rider_walks, 1.0, 0.0, 1.0, "bool", 4, "rider", "On a climb too steep to ride, walk (1) or end the ride there (0)") \
   X(WALK_SPEED, rider_walk_speed_mps, 1.3, 0.1, 3.0, "m/s", 4, "rider", "Walking speed pushing the bike") \
-  X(ROLLBACK, allow_rollback, 0.0, 0.0, 1.0, "bool", 4, "rider", "Let the bike roll backwards (1); otherwise the rider holds it")
+  X(ROLLBACK, allow_rollback, 0.0, 0.0, 1.0, "bool", 4, "rider", "Let the bike roll backwards (1); otherwise the rider holds it") \
+  X(BATT_RPOL, battery_cell_rpol_ohm, 0.001875, 0.0, 1.0, "Ω", 4, "battery", "Polarization resistance K of one cell at full charge, K/soc as the pack empties (Shepherd; Tremblay & Dessaint 2009): the end-of-discharge knee. Default an assumption: a 12 V 10 Ah VRLA block at C/2 (5 A) reaches 10.5 V, the datasheets' 1.75 V a cell end of discharge, at 5 % charge; 0 turns it off")
 
 typedef enum {
 #define PLANT_X_ENUM(id, name, def, lo, hi, unit, models, group, desc) PLANT_S_##id,

@@ -228,7 +228,9 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   e->f_motor = e->f_chain = e->f_regen = e->f_brake = 0.0;
   e->p_cu = e->p_ctrl = e->p_rect = e->p_conv = e->p_regen = 0.0;
   e->limited = 0;
-  const double r0 = d->bat.r0;
+  /* The pack's series resistance with the end-of-discharge knee (road_battery.h): one value
+   * discharging, one charging, each used by the closed-form currents, V_bus and the loss. */
+  const double r_dis = rb_r_discharge(&d->bat, soc), r_chg = rb_r_charge(&d->bat, soc);
   const int mode = d->drive_mode;
   const int electric = riding && (motion > 0 || m->brake == BR_NONE);
   const int motoring = driving && !m->empty && (mode == PLANT_MODE_BATTERY || mode == PLANT_MODE_REGEN);
@@ -237,7 +239,7 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   if (electric && mode == PLANT_MODE_MANUAL && chain_usable(r) && m->chain && motion > 0) {
     /* Pedal charging: the motor is always on the chain, which takes all it can. */
     rg_out g;
-    rg_charge(&d->chn, e->e, e->rw, e->ve, r0, 1e300, &g);
+    rg_charge(&d->chn, e->e, e->rw, e->ve, r_chg, 1e300, &g);
     e->i_in = g.i_in;
     e->v_rect = g.v_rect;
     e->i_chg = g.i_chg;
@@ -245,10 +247,10 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
     e->resist += e->f_chain;
   } else if (motoring) {
     /* The motor current throttle and pedal assist ask for; the controller's limits follow. */
-    double i_cmd = d->throttle > 0.0 ? rc_duty_current(&d->ctl, d->throttle, e->ve, e->e, e->rw, r0) : 0.0;
+    double i_cmd = d->throttle > 0.0 ? rc_duty_current(&d->ctl, d->throttle, e->ve, e->e, e->rw, r_dis) : 0.0;
     const double i_pas = d->pas_per_unit * e->tau_c * inv_gear / d->mot.ke;
     if (i_pas > i_cmd) i_cmd = i_pas;
-    rc_motoring(&d->ctl, e->ve, e->e, e->rw, r0, i_cmd, &c_full);
+    rc_motoring(&d->ctl, e->ve, e->e, e->rw, r_dis, i_cmd, &c_full);
     i_full = c_full.i_m;
   }
   /* The rider's speed rules, continuous in v (no events): toward the target speed the drive
@@ -281,7 +283,7 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   e->p_crank = e->tau_c * e->w_c;
   if (motoring && i_full > 0.0) {
     rc_out c = c_full;
-    if (scale < 1.0) rc_motoring(&d->ctl, e->ve, e->e, e->rw, r0, i_full * scale, &c);
+    if (scale < 1.0) rc_motoring(&d->ctl, e->ve, e->e, e->rw, r_dis, i_full * scale, &c);
     e->i_m = c.i_m;
     e->i_b = c.i_b;
     e->v_m = c.v_m;
@@ -301,7 +303,7 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
     if (mode == PLANT_MODE_REGEN && chain_usable(r)) {
       if (m->chain) {
         rg_out g;
-        rg_charge(&d->chn, e->e, e->rw, e->ve, r0, i_req, &g);
+        rg_charge(&d->chn, e->e, e->rw, e->ve, r_chg, i_req, &g);
         e->i_in = g.i_in;
         e->v_rect = g.v_rect;
         e->i_chg = g.i_chg;
@@ -309,7 +311,7 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
       }
     } else if (d->ctrl_regen && !m->full && (mode == PLANT_MODE_REGEN || mode == PLANT_MODE_BATTERY)) {
       rc_out c;
-      rc_regen(&d->ctl, e->ve, e->e, e->rw, r0, d->bat.v_charge_max, i_req, &c);
+      rc_regen(&d->ctl, e->ve, e->e, e->rw, r_chg, d->bat.v_charge_max, i_req, &c);
       e->i_m = c.i_m;
       e->i_b = c.i_b;
       e->v_m = c.v_m;
@@ -327,17 +329,17 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
     e->i_b = -e->i_chg;
     e->p_cu = e->rw * e->i_in * e->i_in;
     e->p_rect = (d->chn.vd2 + d->chn.r_rect * e->i_in) * e->i_in;
-    e->v_bus = e->ve + r0 * e->i_chg;
+    e->v_bus = e->ve + r_chg * e->i_chg;
     e->p_conv = e->v_rect * e->i_in - e->v_bus * e->i_chg;
     e->p_regen = e->v_bus * e->i_chg;
   } else {
-    e->v_bus = e->ve - r0 * e->i_b;
+    e->v_bus = e->ve - (e->i_b < 0.0 ? r_chg : r_dis) * e->i_b;
     e->p_cu = e->rw * e->i_m * e->i_m;
     if (e->i_b > 0.0) e->p_ctrl = e->v_bus * e->i_b - e->v_m * e->i_m;
   }
   e->p_iron = e->t_loss * e->omega;
   e->p_chem = e->ocv * e->i_b;
-  e->p_bint = r0 * e->i_b * e->i_b + x[XVRC] * e->i_b;
+  e->p_bint = (e->i_b < 0.0 ? r_chg : r_dis) * e->i_b * e->i_b + x[XVRC] * e->i_b;
   e->p_walk = 0.0;
   e->accel = 0.0;
   if (m->rstate == RS_WALK) {

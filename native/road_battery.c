@@ -33,6 +33,7 @@ void rb_derive(rb_params *p, const double *s) {
   }
   p->r0 = ns * s[PLANT_S_BATT_R0] / np;
   p->r1 = ns * s[PLANT_S_BATT_R1] / np;
+  p->kpol = ns * s[PLANT_S_BATT_RPOL] / np;
   p->tau = s[PLANT_S_BATT_TAU];
   p->inv_tau = 1.0 / p->tau;
   p->c1 = p->r1 > 0.0 ? p->tau / p->r1 : 0.0;

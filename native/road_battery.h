@@ -9,7 +9,13 @@
  *   soċ    = −I_eff/Q,  Q = capacity_ah·3600·n_p           1/s
  *   I_eff  = I_b·max(1, I_b/(n_p·I_rated))^(k−1) discharging (Peukert, I_rated = capacity/rated_hours;
  *            below the rated current the rated capacity holds), I_b charging (coulombic efficiency 1)
- * Chemical power OCV·I_b = V_bus·I_b + R0·I_b² + v_rc·I_b, and v_rc·I_b = v_rc²/R1 + d(½C1·v_rc²)/dt.
+ * End-of-discharge knee (Shepherd's polarization resistance, as in Tremblay & Dessaint 2009's generic
+ * battery model): the series resistance is R = R0_pack + K_pack/max(soc, RB_SOC_FLOOR) discharging and
+ * R0_pack + K_pack/(1.1 − min(soc, 1)) charging (Tremblay's charge form, rising near full), with
+ * K_pack = n_s·K/n_p; it replaces R0_pack above. The direction is known before the current (the controller
+ * motoring, or the chain or controller charging), so each closed-form current uses one R; at I_b = 0 both give
+ * V_bus = OCV − v_rc, so V_bus stays continuous. K = 0 gives R0 alone.
+ * Chemical power OCV·I_b = V_bus·I_b + R·I_b² + v_rc·I_b, and v_rc·I_b = v_rc²/R1 + d(½C1·v_rc²)/dt.
  */
 #ifndef EBIKE_ROAD_BATTERY_H
 #define EBIKE_ROAD_BATTERY_H
@@ -17,11 +23,13 @@
 #include "detmath.h"
 
 #define RB_TABLE_N 11 /* OCV points at soc = 0, 0.1, …, 1 */
+#define RB_SOC_FLOOR 0.01 /* the polarization resistance K/soc stops rising below 1 % charge */
 
 typedef struct {
   double ocv[RB_TABLE_N];    /* pack OCV, V */
   double e_cum[RB_TABLE_N];  /* ∫0^soc OCV·Q dsoc at each point, J */
   double r0, r1, tau, inv_tau, c1; /* Ω, Ω, s, 1/s, F (c1 = 0 when r1 = 0: no RC pair) */
+  double kpol;               /* pack polarization resistance at full charge K_pack, Ω */
   double q_c, inv_q, i_rated_pack, peukert_m1; /* C, 1/C, A, k − 1 */
   double v_charge_max;       /* the chemistry's charge voltage limit for the pack, V */
 } rb_params;
@@ -34,6 +42,16 @@ static inline double rb_ocv(const rb_params *p, double soc) {
   if (u >= RB_TABLE_N - 1) return p->ocv[RB_TABLE_N - 1];
   const int k = (int)u;
   return p->ocv[k] + (u - k) * (p->ocv[k + 1] - p->ocv[k]);
+}
+
+/* Series resistance discharging (R0 + K/soc, floored) and charging (R0 + K/(1.1 − soc)), Ω. */
+static inline double rb_r_discharge(const rb_params *p, double soc) {
+  if (p->kpol == 0.0) return p->r0;
+  return p->r0 + p->kpol / (soc > RB_SOC_FLOOR ? soc : RB_SOC_FLOOR);
+}
+static inline double rb_r_charge(const rb_params *p, double soc) {
+  if (p->kpol == 0.0) return p->r0;
+  return p->r0 + p->kpol / (1.1 - (soc < 1.0 ? soc : 1.0));
 }
 
 /* d soc/dt at battery current I_b (A). */

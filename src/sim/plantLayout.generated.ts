@@ -879,6 +879,16 @@ export const SETTINGS = [
     "models": 4,
     "group": "rider",
     "description": "Let the bike roll backwards (1); otherwise the rider holds it"
+  },
+  {
+    "name": "battery_cell_rpol_ohm",
+    "default": 0.001875,
+    "min": 0,
+    "max": 1,
+    "unit": "Ω",
+    "models": 4,
+    "group": "battery",
+    "description": "Polarization resistance K of one cell at full charge, K/soc as the pack empties (Shepherd; Tremblay & Dessaint 2009): the end-of-discharge knee. Default an assumption: a 12 V 10 Ah VRLA block at C/2 (5 A) reaches 10.5 V, the datasheets' 1.75 V a cell end of discharge, at 5 % charge; 0 turns it off"
   }
 ] as const;
 

@@ -161,8 +161,9 @@ static void test_cruise_current(void) {
   plant_reset(p);
   plant_advance_adaptive(p, 1500.0);
   const double r = 0.3345, m = 40.257 + 75.0, ke = 1.295, rw = 0.5, eta = 0.95;
-  const double r0 = 24.0 * 0.003 / 100.0, r1 = 24.0 * 0.002 / 100.0;
-  const double ocv = out(p, PLANT_O_BATT_OCV);
+  const double ocv = out(p, PLANT_O_BATT_OCV), soc = out(p, PLANT_O_SOC);
+  /* R0 with the knee's polarization resistance K/soc (soc stays near 1 on this pack). */
+  const double r0 = 24.0 * (0.003 + 0.001875 / soc) / 100.0, r1 = 24.0 * 0.002 / 100.0;
   /* Steady: v_rc = R1·I_b. Bisection on v for the force balance, independent of the model code. */
   double lo = 0.1, hi = 30.0, ib = 0.0;
   for (int it = 0; it < 200; ++it) {
@@ -184,6 +185,67 @@ static void test_cruise_current(void) {
         out(p, PLANT_O_CURRENT), ib);
   CHECK(out(p, PLANT_O_CLAMPED) == 0.0, "no controller limit at throttle %.1f", d);
   plant_destroy(p);
+}
+
+/* The end-of-discharge knee (road_battery.h): a nearly empty pack cruising at a fixed throttle on the
+ * flat carries a steady current I_b; its terminal voltage is E(soc) − (R0 + K/soc)·I_b − v_rc with
+ * v_rc = R1·I_b, from the table's OCV (VRLA: 1.950 V a cell at soc 0, 1.975 V at 0.1, linear between). */
+static void test_knee_voltage(void) {
+  const double ks[2] = {0.001875, 0.0};
+  double v_bus[2];
+  for (int c = 0; c < 2; ++c) {
+    plant *p = road_plant();
+    set(p, "throttle", 0.5);
+    set(p, "battery_capacity_ah", 1e3);
+    set(p, "battery_cell_rpol_ohm", ks[c]);
+    set(p, "start_soc", 0.05);
+    set(p, "stop_below_on", 0);
+    set(p, "air_density_auto", 0);
+    set(p, "rtol", 1e-12);
+    plant_reset(p);
+    plant_advance_adaptive(p, 1500.0); /* 25 RC time constants: v_rc = R1·I_b to e^−25 */
+    const double soc = out(p, PLANT_O_SOC), ib = out(p, PLANT_O_CURRENT);
+    const double e_cf = 24.0 * (1.950 + (1.975 - 1.950) * soc / 0.1);
+    const double vrc = out(p, PLANT_O_BATT_RC_V);
+    const double v_cf = e_cf - 24.0 * (0.003 + ks[c] / soc) * ib - vrc;
+    /* v_rc follows R1·I_b but lags the slow fall of the current by about τ·dI/dt: 1e-3 relative */
+    CHECK(rel(vrc, 24.0 * 0.002 * ib) < 1e-3, "knee: v_rc %.6g V ≈ R1·I_b %.6g V", vrc, 24.0 * 0.002 * ib);
+    v_bus[c] = out(p, PLANT_O_VOLTAGE);
+    CHECK(rel(out(p, PLANT_O_BATT_OCV), e_cf) < 1e-12, "knee: OCV %.12g vs table %.12g", out(p, PLANT_O_BATT_OCV), e_cf);
+    CHECK(rel(v_bus[c], v_cf) < 1e-9, "knee K = %g: V_bus %.12g vs E − (R0 + K/soc)·I − R1·I = %.12g (I %.4g A, soc %.5f)",
+          ks[c], v_bus[c], v_cf, ib, soc);
+    CHECK(out(p, PLANT_O_BALANCE) < 1e-9, "knee ledger closes (%g)", out(p, PLANT_O_BALANCE));
+    plant_destroy(p);
+  }
+  CHECK(v_bus[0] < v_bus[1] - 1.0, "the knee sags the loaded pack near empty: %.4g V vs %.4g V without", v_bus[0], v_bus[1]);
+}
+
+/* The cut-off ends a ride on the knee: a 12 V-block pack (10 A·h) driven at C/2 on the flat falls to
+ * 43.6 V (1.817 V a cell) before it runs empty; without the knee (K = 0) it runs empty first. The
+ * pack's rated charge bounds the soc spent: ∫I dt ≤ Q at rates above the rated (Peukert k > 1). */
+static void test_knee_cutoff(void) {
+  const double ks[2] = {0.001875, 0.0};
+  for (int c = 0; c < 2; ++c) {
+    plant *p = road_plant();
+    set(p, "throttle", 0.5);
+    set(p, "battery_cell_rpol_ohm", ks[c]);
+    set(p, "stop_below_v", 43.6);
+    set(p, "air_density_auto", 0);
+    plant_reset(p);
+    plant_advance_adaptive(p, 6.0 * 3600.0);
+    const double soc = out(p, PLANT_O_SOC), q = out(p, PLANT_O_CHARGE_OUT);
+    if (c == 0) {
+      CHECK(out(p, PLANT_O_STATUS) == PLANT_STOP_VOLTAGE_LOW && soc > 0.0, "knee: the 43.6 V cut-off ends the ride at soc %.4f (status %g)",
+            soc, out(p, PLANT_O_STATUS));
+      CHECK(fabs(out(p, PLANT_O_VOLTAGE) - 43.6) < 1e-6, "knee: ends at the cut-off (%.9g V)", out(p, PLANT_O_VOLTAGE));
+    } else {
+      CHECK(out(p, PLANT_O_STATUS) != PLANT_STOP_VOLTAGE_LOW, "no knee: no cut-off at a few amperes (status %g, soc %.4f, min %.4g V)",
+            out(p, PLANT_O_STATUS), soc, out(p, PLANT_O_MIN_VOLTAGE));
+    }
+    CHECK(q <= 10.0 * 3600.0 * (1.0 + 1e-12), "charge out %.6g C within the rated 36000 C", q);
+    CHECK(out(p, PLANT_O_BALANCE) < 1e-9, "knee cut-off ledger closes (%g)", out(p, PLANT_O_BALANCE));
+    plant_destroy(p);
+  }
 }
 
 /* ---- the ledger with every element on --------------------------------------------------------- */
@@ -581,6 +643,8 @@ int main(int argc, char **argv) {
   test_coast_down();
   test_terminal_descent();
   test_cruise_current();
+  test_knee_voltage();
+  test_knee_cutoff();
   test_chain_figures();
   test_stops();
   test_walk_and_rollback();
