@@ -49,6 +49,7 @@ const CELL_18650: Settings = {
   battery_cell_r0_ohm: 0.035,
   battery_cell_r1_ohm: 0.015,
   battery_rc_tau_s: 30,
+  battery_cell_rpol_ohm: 0,
   start_soc: 1,
 };
 const CELL_18650_SOURCES: Partial<Record<SettingName, string>> = {
@@ -59,6 +60,7 @@ const CELL_18650_SOURCES: Partial<Record<SettingName, string>> = {
   battery_cell_r0_ohm: 'INR18650-35E datasheet: AC impedance ≤ 35 mΩ',
   battery_cell_r1_ohm: 'assumption: polarisation resistance about half the ohmic one',
   battery_rc_tau_s: 'assumption: Li-ion polarisation time constants are tens of seconds',
+  battery_cell_rpol_ohm: 'off: the lead-acid knee (the default\'s 1.875 mΩ is fitted to a VRLA block); the NMC curve already falls steeply below 10 % charge',
   start_soc: 'assumption: a fully charged pack',
 };
 /** Li-ion controllers cut at about 3.0 V a cell. */
@@ -71,12 +73,13 @@ const PROTOTYPE: Preset = {
   description:
     'The thesis bike (40.3 kg, 48 V hub, four 12 V 10 Ah VRLA blocks, the passive rectifier and boost chain of chapter VI), ' +
     'motor constants from the §4.3.2 no-load point and figures 6.4/6.5, stopping at the controller\'s low-voltage signal of road test 1.',
-  settings: { stop_below_on: 1, stop_below_v: 43.6, start_soc: 1, ...CALIBRATED_PROTOTYPE },
+  settings: { stop_below_on: 1, stop_below_v: 43.6, start_soc: 1, battery_capacity_ah: 10, ...CALIBRATED_PROTOTYPE },
   sources: {
     ...tableSources(),
     stop_below_on: 'road test 1 ended at the controller\'s low-voltage signal (chapter VII)',
     stop_below_v: 'road test 1: 51.5 V → 43.6 V under load, at the low-voltage signal (chapter VII)',
     start_soc: 'road test 1 starts full at 51.5 V (chapter VII)',
+    battery_capacity_ah: 'four B.B. Battery 12 V 10 Ah blocks in series (chapter II), rated at the 20 h rate; kept, not fitted',
     ...Object.fromEntries(Object.keys(CALIBRATED_PROTOTYPE).map((k) => [k, 'fitted to road test 1 by npm run calibrate (docs/validation.md)'])),
   },
 };
