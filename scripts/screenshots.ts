@@ -31,6 +31,11 @@ async function toEnd(page: Page): Promise<void> {
 let page = await open(1300, 1500);
 await page.getByTestId('route-select').selectOption('thesis-s3');
 await page.getByText('Ready').first().waitFor();
+// The rider brakes to 15 mph on the descent, in both runs: braking is where regeneration happens.
+await page.locator('[data-group=rider] summary').click();
+await page.getByTestId('setting-rider_speed_limit_mps').fill('15');
+await page.getByTestId('setting-rider_speed_limit_mps').dispatchEvent('change');
+await page.locator('[data-group=rider] summary').click();
 await toEnd(page);
 await page.getByTestId('keep').click();
 await page.getByTestId('mode-select').selectOption('1');
@@ -43,18 +48,19 @@ await page.screenshot({ path: `${out}compare-regen-s3.png`, fullPage: true });
 page = await open(1300, 1500);
 await page.getByTestId('route-import').setInputFiles(`${root}tests/fixtures/routes/hill-loop.gpx`);
 await page.getByText('Imported from').waitFor();
-await page.getByTestId('warp').selectOption('1000');
+await page.getByText('Ready').first().waitFor();
+await page.getByTestId('warp').selectOption('100');
 await page.getByTestId('run').click();
-await page.waitForTimeout(2500);
-await page.getByTestId('pause').click();
+await page.waitForTimeout(4000);
+// A short loop may already be over.
+if (await page.getByTestId('pause').isEnabled()) await page.getByTestId('pause').click();
 await page.screenshot({ path: `${out}imported-gpx-riding.png`, fullPage: true });
 
 // 3. Phone width.
 page = await open(390, 2400);
 await page.screenshot({ path: `${out}phone.png`, fullPage: true });
 
-// 3b. Test drive 1 with two stop signs placed on the profile, ridden to the end against distance,
-// the Vehicle group of the Bike section open.
+// 3b. Test drive 1 with two stop signs placed on the profile, ridden to the end against distance.
 page = await open(1300, 1500);
 await page.getByTestId('route-select').selectOption('reconstructed-test-drive-1');
 await page.getByText('Ready').first().waitFor();
@@ -72,13 +78,17 @@ for (const x_mi of [2, 6.5]) {
   await page.getByText('Ready').first().waitFor();
 }
 await page.locator('#x-axis').selectOption('distance');
-await page.locator('[data-group=vehicle] summary').click();
 await toEnd(page);
-await page.screenshot({ path: `${out}road-stop-signs.png`, fullPage: true });
+await page.evaluate(() => window.scrollTo(0, 0));
+// The top of the page: readouts, map, profile, charts and summary beside the Bike section.
+await page.screenshot({ path: `${out}road-stop-signs.png` });
 
 // 4. The bond-graph panel. Idle: no ride yet, the causality walkthrough stopped where I7 is forced
 // into derivative causality, I7 inspected. Live: regenerating on scenario 3's descent, C16 inspected.
 page = await open(1300, 1500);
+// The thesis plant's graph, figure 4.15/4.16 with C16 the battery.
+await page.getByTestId('model-select').selectOption('thesis');
+await page.getByText('Ready').first().waitFor();
 const panel = page.getByTestId('bondgraph-panel');
 await panel.locator('[data-testid=bg-svg] g[data-bond]').first().waitFor();
 await page.getByTestId('bg-walk-restart').click();
@@ -88,16 +98,13 @@ for (let k = 0; k < 20 && !(await page.getByTestId('bg-walk-log').innerText()).i
 await panel.locator('[data-element=I7]').click();
 await panel.screenshot({ path: `${out}bondgraph-idle.png` });
 await page.getByTestId('bg-walk-end').click();
-// The thesis plant's graph, figure 4.16 with C16 the battery.
-await page.getByTestId('model-select').selectOption('thesis');
-await page.getByText('Ready').first().waitFor();
 await page.getByTestId('route-select').selectOption('thesis-s3');
 await page.getByText('Ready').first().waitFor();
 await page.getByTestId('mode-select').selectOption('1');
 await page.getByTestId('warp').selectOption('1000');
 await page.getByTestId('run').click();
 await page.waitForFunction(() => Number(document.querySelector('[data-testid=readout-distance]')!.textContent!.split(' ')[0]) > 3, undefined, { timeout: 60_000 });
-await page.getByTestId('pause').click();
+if (await page.getByTestId('pause').isEnabled()) await page.getByTestId('pause').click();
 await panel.locator('[data-element=C16]').click();
 await page.waitForTimeout(600);
 await panel.screenshot({ path: `${out}bondgraph-live.png` });
@@ -117,7 +124,7 @@ for (const key of ['2', '1', '5']) {
 }
 await page.getByTestId('pid-preset-p32i2d4').click();
 await page.waitForFunction(() => Number(document.querySelector('[data-testid=board-telemetry-plot]')?.getAttribute('data-samples')) > 40, undefined, { timeout: 30_000 });
-await page.getByTestId('pause').click();
+if (await page.getByTestId('pause').isEnabled()) await page.getByTestId('pause').click();
 await page.mouse.move(0, 0);
 await page.waitForTimeout(600);
 await boardPanel.screenshot({ path: `${out}board-panel.png` });

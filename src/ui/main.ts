@@ -114,8 +114,10 @@ function renderBike(): void {
 function renderFeatures(): void {
   features.render(state, routeFeatures(), { hasGeometry: (road?.geometry.length ?? 0) >= 2, length_m: road?.length_m });
   const f = routeFeatures() ?? { stops_m: [], surfaces: [] };
-  void profile.showFeatures(f.stops_m, f.surfaces.map((s) => ({ from_m: s.from_m, label: surfaceById(s.surface)?.label ?? s.surface })));
-  map.setMarks(f.stops_m.map((x) => bikeAt(x)).filter((p) => p !== undefined).map((p, k) => ({ ...p, label: `stop sign ${k + 1}` })));
+  // The route file's own stop signs too: the rider stops at those as well.
+  const stops_m = [...(road?.stops_m ?? []), ...f.stops_m];
+  void profile.showFeatures(stops_m, f.surfaces.map((s) => ({ from_m: s.from_m, label: surfaceById(s.surface)?.label ?? s.surface })));
+  map.setMarks(stops_m.map((x) => bikeAt(x)).filter((p) => p !== undefined).map((p, k) => ({ ...p, label: `stop sign ${k + 1}` })));
 }
 
 function chooseModel(id: ModelId): void {
