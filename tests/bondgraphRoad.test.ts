@@ -14,7 +14,7 @@ import { junctionChecks } from '../src/sim/bondgraph/junctionLaws.ts';
 import { mapToPlant, liveBondValues } from '../src/sim/bondgraph/plantBonds.ts';
 import { RIDER_STATE_WALKING, roadBondValues, roadLiveTarget, type EffortFlow } from '../src/sim/bondgraph/roadBonds.ts';
 import { readFileSync } from 'node:fs';
-import { ALL_ON, buildRoadGraph, packR0_ohm, packR1_ohm, roadElementsOn, roadMass_kg, roadSettings, type RoadSettings } from '../src/sim/bondgraph/roadGraph.ts';
+import { ALL_ON, buildRoadGraph, packR1_ohm, roadElementsOn, roadMass_kg, roadSettings, type RoadSettings } from '../src/sim/bondgraph/roadGraph.ts';
 import { LEDGER_BY_ROAD_BOND, rcStored_j, roadLedgerBars } from '../src/sim/bondgraph/roadLedger.ts';
 import { analyseForView } from '../src/sim/bondgraph/viewAnalysis.ts';
 import { MODELS } from '../src/sim/models.ts';
@@ -53,7 +53,8 @@ describe('the road graph follows the settings', () => {
     ['no passive chain', { regen_chain_on: 0 }, [], ['J_mt', 'J_ch', 'R_rect', 'R_conv', 'MTF_boost']],
     ['an ideal boost', { boost_efficiency: 1 }, ['R_rect', 'MTF_boost'], ['R_conv']],
     ['an ideal controller', { ctrl_efficiency: 1 }, ['MTF_ctrl'], ['R_ctrl']],
-    ['no series resistance', { battery_cell_r0_ohm: 0 }, [], ['R_0']],
+    ['no series resistance', { battery_cell_r0_ohm: 0, battery_cell_rpol_ohm: 0 }, [], ['R_0']],
+    ['polarization alone', { battery_cell_r0_ohm: 0 }, ['R_0'], []],
     ['no RC pair', { battery_cell_r1_ohm: 0 }, [], ['J_rc', 'R_1', 'C_1']],
     ['a rider who will not walk', { rider_walks: 0 }, [], ['Se_walk']],
     ['massless wheels', { jr_kgm2: 0, jf_kgm2: 0 }, [], ['I_w']],
@@ -126,6 +127,7 @@ interface Point {
   v: number;
   theta: number;
   ocv: number;
+  soc: number;
   vrc: number;
   tw: number;
   /** Motoring: the duty; regenerating: the generator current (A) through controller or chain. */
@@ -146,7 +148,11 @@ function reference(p: Point): { outputs: Float64Array; s: RoadSettings; rates: R
   const w = p.v / r;
   const E = s.motor_ke_vs_per_rad * w;
   const rw = s.motor_r_ohm * (1 + s.motor_temp_coeff_per_k * (p.tw - 20));
-  const r0 = packR0_ohm(s);
+  // Series resistance with Shepherd's polarization term: R0 + K/soc discharging, R0 + K/(1.1 − soc) charging.
+  const cells = s.battery_series_cells / s.battery_parallel_strings;
+  const rDis = cells * (s.battery_cell_r0_ohm + s.battery_cell_rpol_ohm / p.soc);
+  const rChg = cells * (s.battery_cell_r0_ohm + s.battery_cell_rpol_ohm / (1.1 - p.soc));
+  const r0 = p.duty !== undefined ? rDis : rChg;
   const ve = p.ocv - p.vrc;
   const eta = s.ctrl_efficiency;
   const tLoss = s.motor_loss_const_nm + s.motor_loss_visc_nms * w;
@@ -205,6 +211,7 @@ function reference(p: Point): { outputs: Float64Array; s: RoadSettings; rates: R
   set('voltage_v', vbus);
   set('current_a', ib);
   set('battery_ocv_v', p.ocv);
+  set('soc', p.soc);
   set('battery_rc_v', p.vrc);
   set('motor_temp_c', p.tw);
   set('motor_current_a', im);
@@ -263,10 +270,10 @@ const RATE_BONDS: Record<string, number[]> = {
 };
 
 const SYNTHETIC: [string, Point][] = [
-  ['motoring up a 3 % grade into a headwind, the rider pedalling 120 W', { settings: { rider_power_w: 120, headwind_mps: 3, gear_ratio: 2.5 }, v: 6.5, theta: 0.03, ocv: 50.4, vrc: 0.31, tw: 48, duty: 0.7 }],
-  ['regenerating through the passive chain on a descent, friction brakes helping', { settings: { drive_mode: 1 }, v: 7.5, theta: -0.05, ocv: 49.8, vrc: -0.12, tw: 35, generator_a: 4.2, brake_n: 30 }],
-  ['regenerating through the controller (chain off)', { settings: { drive_mode: 1, regen_chain_on: 0, ctrl_regen_on: 1 }, v: 8, theta: -0.04, ocv: 51, vrc: -0.2, tw: 30, generator_a: 6 }],
-  ['walking up a 20 % climb', { settings: { rider_power_w: 100 }, v: 1.3, theta: 0.2, ocv: 48, vrc: 0.05, tw: 60, walking: true }],
+  ['motoring up a 3 % grade into a headwind, the rider pedalling 120 W', { settings: { rider_power_w: 120, headwind_mps: 3, gear_ratio: 2.5 }, v: 6.5, theta: 0.03, ocv: 50.4, soc: 0.8, vrc: 0.31, tw: 48, duty: 0.7 }],
+  ['regenerating through the passive chain on a descent, friction brakes helping', { settings: { drive_mode: 1 }, v: 7.5, theta: -0.05, ocv: 49.8, soc: 0.6, vrc: -0.12, tw: 35, generator_a: 4.2, brake_n: 30 }],
+  ['regenerating through the controller (chain off)', { settings: { drive_mode: 1, regen_chain_on: 0, ctrl_regen_on: 1 }, v: 8, theta: -0.04, ocv: 51, soc: 0.9, vrc: -0.2, tw: 30, generator_a: 6 }],
+  ['walking up a 20 % climb', { settings: { rider_power_w: 100 }, v: 1.3, theta: 0.2, ocv: 48, soc: 0.3, vrc: 0.05, tw: 60, walking: true }],
 ];
 
 describe('junction laws and ledger rates with a reference operating point of the road equations', () => {

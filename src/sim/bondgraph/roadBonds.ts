@@ -7,7 +7,7 @@
  * junction: the controller's loss current at the bus, the force the wheel passes to the bike
  * (from the wheel's torques), the walking push while walking, and the rectifier's and boost's
  * efforts on the chain's loop. So the junction sums the tests evaluate are the plant's
- * equations, not identities, everywhere else: at the battery (OCV − R0·I − V_rc = V), the
+ * equations, not identities, everywhere else: at the battery (OCV − R(soc)·I − V_rc = V), the
  * motor's electrical loop (d·V = Ke·ω + R(T)·I while the controller conducts), the motor shaft
  * (T = Ke·I − T0 − Kv·ω) and the bike's momentum (m·a + Jw·a/r² = F_wheel − drag − rolling −
  * grade − brake), and the CVT's speeds (ω = g·ω_crank).
@@ -18,7 +18,7 @@
  */
 import { outputId, type OutputName } from '../plant.ts';
 import type { Domain } from './plantBonds.ts';
-import { packR0_ohm, packR1_ohm, roadMass_kg, type RoadSettings } from './roadGraph.ts';
+import { packR1_ohm, packRseries_ohm, roadMass_kg, type RoadSettings } from './roadGraph.ts';
 import { LEDGER_BY_ROAD_BOND } from './roadLedger.ts';
 import type { BondGraph } from './types.ts';
 import type { LiveTarget } from './viewAnalysis.ts';
@@ -111,7 +111,7 @@ export function roadBondValues(outputs: ArrayLike<number>, s: RoadSettings): Map
   const ctrlLoss = Ib + (chain ? Iout : 0) - d * Icm;
   const out = new Map<number, EffortFlow>([
     [1, { effort: o('battery_ocv_v'), flow: Ib }],
-    [2, { effort: packR0_ohm(s) * Ib, flow: Ib }],
+    [2, { effort: packRseries_ohm(s, o('soc'), Ib) * Ib, flow: Ib }],
     [3, { effort: Vrc, flow: Ib }],
     [4, { effort: Vrc, flow: iR1 }],
     [5, { effort: Vrc, flow: Ib - iR1 }],

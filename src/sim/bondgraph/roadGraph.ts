@@ -74,7 +74,7 @@ export function roadElementsOn(s: RoadSettings): RoadElementsOn {
     controllerLoss: s.ctrl_efficiency < 1,
     chain,
     converterLoss: chain && s.boost_efficiency < 1,
-    batteryR0: s.battery_cell_r0_ohm > 0,
+    batteryR0: s.battery_cell_r0_ohm + s.battery_cell_rpol_ohm > 0,
     rcPair: s.battery_cell_r1_ohm > 0,
     walking: s.rider_walks >= 0.5,
   };
@@ -85,6 +85,19 @@ export const roadMass_kg = (s: RoadSettings) => s.bike_mass_kg + s.rider_mass_kg
 /** Pack series resistance and RC-pair resistance, Ω: cells in series add, strings in parallel divide. */
 export const packR0_ohm = (s: RoadSettings) => (s.battery_cell_r0_ohm * s.battery_series_cells) / s.battery_parallel_strings;
 export const packR1_ohm = (s: RoadSettings) => (s.battery_cell_r1_ohm * s.battery_series_cells) / s.battery_parallel_strings;
+/** Pack polarization resistance at full charge K, Ω (Shepherd's end-of-discharge knee, road_battery.h). */
+export const packKpol_ohm = (s: RoadSettings) => (s.battery_cell_rpol_ohm * s.battery_series_cells) / s.battery_parallel_strings;
+/** Charge below which K/soc stops rising (road_battery.h's RB_SOC_FLOOR). */
+const SOC_FLOOR = 0.01;
+/**
+ * The pack's series resistance at state of charge `soc` for a current `current_a` (> 0
+ * discharging): R0 + K/soc discharging, R0 + K/(1.1 − soc) charging (road_battery.h).
+ */
+export function packRseries_ohm(s: RoadSettings, soc: number, current_a: number): number {
+  const k = packKpol_ohm(s);
+  if (k === 0) return packR0_ohm(s);
+  return packR0_ohm(s) + (current_a >= 0 ? k / Math.max(soc, SOC_FLOOR) : k / (1.1 - Math.min(soc, 1)));
+}
 
 interface ElementSpec {
   id: string;
@@ -118,7 +131,7 @@ export function buildRoadGraph(given: Settings = {}): BondGraph {
   add({ id: 'J_batt', type: '1', x: 1, y: 1, label: '1-junction: battery current' });
   bond(1, 'Se_ocv', 'J_batt');
   if (on.batteryR0) {
-    add({ id: 'R_0', type: 'R', x: 1, y: 0, label: 'R:R0 battery series resistance (Ω)', parameters: { resistance: packR0_ohm(s) } });
+    add({ id: 'R_0', type: 'R', x: 1, y: 0, label: 'R:R0 battery series resistance R0 + K/soc (Ω)', parameters: { resistance: packRseries_ohm(s, s.start_soc, 1) } });
     bond(2, 'J_batt', 'R_0');
   }
   if (on.rcPair) {
