@@ -71,7 +71,7 @@ const KINETIC: ElementLedger = {
   entries: ['kinetic_change_j'],
   meaning: 'kinetic energy of the bike and its wheels, one entry for the rigidly coupled I_m and I_w',
 };
-const INTERNAL: ElementLedger = { entries: ['battery_internal_loss_j'], meaning: 'the battery\'s internal loss, R0·I² and V_rc²/R1 together' };
+const INTERNAL: ElementLedger = { entries: ['battery_internal_loss_j'], meaning: 'the battery\'s internal loss, R(soc)·I² and V_rc²/R1 together' };
 
 /** Ledger entries by road-graph bond number (roadGraph.ts); two-ports and junctions conserve power. */
 export const LEDGER_BY_ROAD_BOND: Readonly<Record<number, ElementLedger>> = {
