@@ -5,11 +5,10 @@
  */
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { OBSERVABLES, type CalibrationJson } from '../src/sim/calibration/calibrate.ts';
+import { OBSERVABLES, test1Ride, type CalibrationJson } from '../src/sim/calibration/calibrate.ts';
 import { fitRoadTest } from '../src/sim/calibration/fit.ts';
 import { calibratedPrototypeSource, roadSection, roadSectionOf } from '../src/sim/calibration/report.ts';
-import { rideOutcome, withoutEnd } from '../src/sim/calibration/rideOutcome.ts';
-import { FIT_PARAMETERS, fitted, test1Settings, uncalibratedPrototype } from '../src/sim/calibration/rides.ts';
+import { FIT_PARAMETERS, fitted } from '../src/sim/calibration/rides.ts';
 import { routeVariants } from '../src/sim/calibration/routeVariants.ts';
 import { CALIBRATED_PROTOTYPE } from '../src/sim/calibratedPrototype.ts';
 import { loadLibraryRoute } from '../src/sim/node/routeFiles.ts';
@@ -19,8 +18,7 @@ const root = new URL('../', import.meta.url);
 const committed: CalibrationJson = JSON.parse(readFileSync(new URL('docs/calibration.json', root), 'utf8'));
 const route = loadLibraryRoute(committed.route);
 const nominal = routeVariants(route)[0];
-const ride = (values: number[]) =>
-  rideOutcome(core, { ...uncalibratedPrototype(), ...test1Settings(route, nominal.road), ...fitted(values) }, withoutEnd(nominal.road));
+const ride = test1Ride(core, route, nominal);
 const values = committed.parameters.map((p) => p.fitted);
 
 describe('the committed calibration', () => {
@@ -51,8 +49,7 @@ describe('the committed calibration', () => {
   });
   it('a reduced rerun: the refit on one perturbed reconstruction (400 m smoothing) gives the committed values', () => {
     const v = routeVariants(route).find((x) => x.id === 'window-400')!;
-    const settings = { ...uncalibratedPrototype(), ...test1Settings(route, v.road) };
-    const refit = fitRoadTest(FIT_PARAMETERS, OBSERVABLES, (x) => rideOutcome(core, { ...settings, ...fitted(x) }, withoutEnd(v.road)), values);
+    const refit = fitRoadTest(FIT_PARAMETERS, OBSERVABLES, test1Ride(core, route, v), values);
     const committedVariant = committed.variants.find((x) => x.id === 'window-400')!;
     refit.values.forEach((x, i) => expect(Math.abs(x / committedVariant.values[i] - 1)).toBeLessThan(1e-9));
   });

@@ -68,15 +68,13 @@ describe('range with and without regeneration, the same rider and braking', () =
   const stops = loadLibraryRoute('reconstructed-test-drive-1').stops_m!.length;
   const rows = regenerationStudy(core, calibratedPrototype(), dwellOfTest1(stops));
   it.each(rows.map((r) => [`${r.route}: ${r.behaviour}`, r] as const))('%s', (_name, r) => {
-    // the pack gives out (the cut-off, or empty: src/sim/calibration/rideOutcome.ts), not the road
-    expect(['voltage-low', 'empty']).toContain(r.battery_stop_reason);
-    expect(['voltage-low', 'empty']).toContain(r.regen_stop_reason);
-    // Regeneration never shortens the range: the braking energy goes to the pack instead of the brakes.
+    // both rides cover the whole route
+    expect(r.battery_stop_reason).toBe('distance');
+    expect(r.regen_stop_reason).toBe('distance');
     // (where nothing is regenerated the two rides differ only by the integrator's tolerance)
     expect(r.change_pct).toBeGreaterThanOrEqual(-1e-6);
-    // Energy bound: each extra mile costs about the battery-mode Wh per mile and is paid from what was
-    // regenerated; 1.5× allows for the cut-off being a voltage under load, not a fixed energy.
-    const whPerMi = r.battery_mode_wh / r.battery_mi;
-    expect(r.regen_mi - r.battery_mi).toBeLessThanOrEqual((1.5 * r.regen_wh) / whPerMi + 0.05);
+    // Energy bound: the battery saves at most what the chain put back (1 % for the pack's losses on the way).
+    expect(r.battery_mode_wh - r.regen_mode_wh).toBeLessThanOrEqual(r.regen_wh * 1.01 + 1e-6);
+    if (r.regen_wh === 0) expect(Math.abs(r.change_pct)).toBeLessThan(1e-6);
   });
 });

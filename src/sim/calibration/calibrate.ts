@@ -7,7 +7,7 @@ import { loadLibraryRoute } from '../node/routeFiles.ts';
 import type { Settings } from '../plant.ts';
 import { roadOfRoute, type RideRoad } from '../rideRoad.ts';
 import type { Route } from '../routes.ts';
-import { MPS_PER_MPH } from '../units.ts';
+import { M_PER_MILE, MPS_PER_MPH } from '../units.ts';
 import type { EbikeCore } from '../wasm/ebikeCore.ts';
 import { fitRoadTest, gradient, propagate, type FitResult, type Observable } from './fit.ts';
 import { rideOutcome, socAtOcv, withoutEnd, type RideOutcome } from './rideOutcome.ts';
@@ -30,7 +30,9 @@ import { MAX_ANGLE_RAD } from '../routes.ts';
 import { SETTINGS } from '../plantLayout.generated.ts';
 
 export const OBSERVABLES: readonly Observable<RideOutcome>[] = [
-  { name: 'distance until the pack gives out (mi)', measured: ROAD_TEST_1.distance_mi.value, sigma: ROAD_TEST_1.distance_mi.sigma, of: (o) => o.distance_mi },
+  // The cut-off came at 12 mi: over the first 12 mi the loaded voltage's lowest point is the 43.6 V signal. (The
+  // distance to the cut-off itself moves in steps: the signal comes on a pull-away from a stop sign.)
+  { name: 'lowest loaded voltage over the 12 mi (V)', measured: ROAD_TEST_1.cutoff_v.value, sigma: ROAD_TEST_1.cutoff_v.sigma, of: (o) => o.min_voltage_v },
   { name: 'moving average speed (mph)', measured: ROAD_TEST_1.moving_avg_mph.value, sigma: ROAD_TEST_1.moving_avg_mph.sigma, of: (o) => o.moving_avg_mph },
   { name: 'maximum speed (mph)', measured: ROAD_TEST_1.max_mph.value, sigma: ROAD_TEST_1.max_mph.sigma, of: (o) => o.max_mph },
 ];
@@ -76,6 +78,8 @@ export interface RegenRow {
   regen_wh: number;
   /** Net battery energy of the battery-mode ride. */
   battery_mode_wh: number;
+  /** Net battery energy of the regeneration-mode ride. */
+  regen_mode_wh: number;
   battery_stop_reason: string;
   regen_stop_reason: string;
 }
@@ -103,21 +107,29 @@ export interface CalibrationJson {
   observables: typeof ROAD_TEST_1;
   before_fit: RideOutcome;
   after_fit: RideOutcome;
+  /** The fitted pack ridden with the cut-off on and the road going on: where the 43.6 V signal comes. */
+  after_fit_to_cutoff: RideOutcome;
   test1_facts: typeof ROAD_TEST_1_FACTS & { stops: number; dwell_s: number };
   variants: VariantFit[];
   predictions: PredictedTest[];
   regeneration: RegenRow[];
-  /** With the blocks' rated capacity kept, the value of each loss term alone that brings test 1 to 12 mi. */
-  loss_term_alternatives: { name: string; preset: number; needed: number; capacity_ah: number }[];
+  /** With the knee off (K = 0), the value of each other term alone that brings test 1 to 12 mi (the others at the
+   * rated 10 A·h and the preset), and the distance with the knee off and the rated capacity. */
+  loss_term_alternatives: { name: string; preset: number; needed: number; capacity_ah: number; knee_off_mi: number }[];
   assumptions: readonly Assumption[];
 }
 
 const base = (): Settings => uncalibratedPrototype();
 
+/** Test 1 as fitted: the first 12 mi with the cut-off off, so that its lowest loaded voltage can be read. */
+export function test1Ride(core: EbikeCore, route: Route, variant: RouteVariant): (values: number[]) => RideOutcome {
+  const settings = { ...base(), ...test1Settings(route, variant.road), stop_below_on: 0 };
+  const road = { ...variant.road, length_m: ROAD_TEST_1.distance_mi.value * M_PER_MILE };
+  return (values) => rideOutcome(core, { ...settings, ...fitted(values) }, road);
+}
+
 function fitOn(core: EbikeCore, route: Route, variant: RouteVariant, start?: number[]) {
-  const settings = { ...base(), ...test1Settings(route, variant.road) };
-  const road = withoutEnd(variant.road);
-  return fitRoadTest(FIT_PARAMETERS, OBSERVABLES, (values) => rideOutcome(core, { ...settings, ...fitted(values) }, road), start);
+  return fitRoadTest(FIT_PARAMETERS, OBSERVABLES, test1Ride(core, route, variant), start);
 }
 
 /** A quantity of a ride, predicted with the fitted values and with the fit's σ carried to it. */
@@ -259,6 +271,7 @@ export function calibrate(core: EbikeCore, log: (line: string) => void = () => {
     observables: ROAD_TEST_1,
     before_fit: before,
     after_fit: fit.outcome,
+    after_fit_to_cutoff: rideOutcome(core, { ...base(), ...test1Settings(route1, nominal.road), ...fitted(fit.values) }, withoutEnd(nominal.road)),
     test1_facts: { ...ROAD_TEST_1_FACTS, stops: nominal.stops, dwell_s },
     variants: variantFits,
     predictions: [test2, test3],
@@ -269,26 +282,30 @@ export function calibrate(core: EbikeCore, log: (line: string) => void = () => {
 }
 
 /**
- * Why the capacity and not a loss term: keep the rated 10 A·h and the fitted drag and cruising speed, and find
- * (bisection, distance falling as the loss grows) the value of each loss term alone that ends test 1 at 12 mi.
+ * Why the knee: with it off (K = 0) and the fitted drag and cruising speed, find (bisection, distance falling as
+ * the loss grows) the value of each other term alone that ends test 1 at 12 mi: the capacity (the previous
+ * calibration's choice), the motor's no-load loss, the controller's efficiency.
  */
 function lossTermAlternatives(core: EbikeCore, route: Route, nominal: RouteVariant, values: number[]) {
   const capacity_ah = 10;
-  const s = { ...base(), ...test1Settings(route, nominal.road), ...fitted(values), battery_capacity_ah: capacity_ah };
+  const s = { ...base(), ...test1Settings(route, nominal.road), ...fitted(values), battery_capacity_ah: capacity_ah, battery_cell_rpol_ohm: 0 };
   const road = withoutEnd(nominal.road);
-  const terms: { name: 'motor_loss_const_nm' | 'ctrl_efficiency'; lossy: number; lossless: number }[] = [
+  const terms: { name: 'battery_capacity_ah' | 'motor_loss_const_nm' | 'ctrl_efficiency'; lossy: number; lossless: number }[] = [
+    { name: 'battery_capacity_ah', lossy: 0.5, lossless: capacity_ah },
     { name: 'motor_loss_const_nm', lossy: 10, lossless: s.motor_loss_const_nm ?? 0 },
     { name: 'ctrl_efficiency', lossy: 0.05, lossless: s.ctrl_efficiency ?? 1 },
   ];
+  const lossless = rideOutcome(core, s, road).distance_mi;
   return terms.map((t) => {
     let good = t.lossless; // distance > 12 mi
     let bad = t.lossy; // distance < 12 mi
+    if (lossless <= ROAD_TEST_1.distance_mi.value) return { name: t.name, preset: t.lossless, needed: t.lossless, capacity_ah, knee_off_mi: lossless };
     for (let k = 0; k < 30; k++) {
       const mid = (good + bad) / 2;
       if (rideOutcome(core, { ...s, [t.name]: mid }, road).distance_mi > ROAD_TEST_1.distance_mi.value) good = mid;
       else bad = mid;
     }
-    return { name: t.name, preset: t.lossless, needed: (good + bad) / 2, capacity_ah };
+    return { name: t.name, preset: t.lossless, needed: (good + bad) / 2, capacity_ah, knee_off_mi: lossless };
   });
 }
 
@@ -328,18 +345,24 @@ export function regenerationStudy(core: EbikeCore, settings: Settings, dwell_s: 
   ];
   return cases.map((c) => {
     const route = loadLibraryRoute(c.route);
-    const road = withoutEnd(roadOfRoute(route));
-    const s = { ...settings, start_altitude_m: route.points?.[0]?.elevation_m ?? 200, rider_power_w: 0, rider_stop_dwell_s: dwell_s, ...c.extra };
+    // The whole route (scenario 3: its first 8 mi, past the +2 % climb), the cut-off off so that both rides
+    // cover it: the range at a given usable energy goes as 1 / (net battery energy per mile). Not the distance
+    // to the cut-off: that comes on a pull-away at the current limit, a knife edge that one Wh moves by miles.
+    const road = { ...roadOfRoute(route), length_m: route.length_m ?? 8 * M_PER_MILE };
+    const s = { ...settings, start_altitude_m: route.points?.[0]?.elevation_m ?? 200, rider_power_w: 0, rider_stop_dwell_s: dwell_s, stop_below_on: 0, ...c.extra };
     const bat = rideOutcome(core, { ...s, drive_mode: 0 }, road);
     const reg = rideOutcome(core, { ...s, drive_mode: 1 }, road);
+    const netBat = bat.battery_out_wh - bat.battery_in_wh;
+    const netReg = reg.battery_out_wh - reg.battery_in_wh;
     return {
       route: c.route,
       behaviour: c.behaviour,
       battery_mi: bat.distance_mi,
       regen_mi: reg.distance_mi,
-      change_pct: (100 * (reg.distance_mi - bat.distance_mi)) / bat.distance_mi,
+      change_pct: 100 * (netBat / netReg - 1),
       regen_wh: reg.regen_energy_wh,
-      battery_mode_wh: bat.battery_out_wh - bat.battery_in_wh,
+      battery_mode_wh: netBat,
+      regen_mode_wh: netReg,
       battery_stop_reason: bat.stop_reason,
       regen_stop_reason: reg.stop_reason,
     };

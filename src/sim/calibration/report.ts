@@ -48,7 +48,7 @@ export function roadSection(c: CalibrationJson): string {
   const varRows = c.variants.map((v) => `| ${v.id} | ${v.description} | ${v.values.map((x) => f(x, 4)).join(' | ')} | ${f(v.objective, 3)} |`);
   const corr = c.correlation.map((row, i) => `| \`${c.parameters[i].name}\` | ${row.map((x) => f(x, 3)).join(' | ')} |`);
   const regenRows = c.regeneration.map(
-    (r) => `| ${r.route} | ${r.behaviour} | ${f(r.battery_mi, 2)} (${r.battery_stop_reason}) | ${f(r.regen_mi, 2)} (${r.regen_stop_reason}) | **${(Math.abs(r.change_pct) < 0.005 ? 0 : r.change_pct).toFixed(2)} %** | ${f(r.regen_wh, 1)} |`,
+    (r) => `| ${r.route} | ${r.behaviour} | ${f(r.battery_mi, 2)} | ${f(r.battery_mode_wh, 1)} | ${f(r.regen_mode_wh, 1)} | ${f(r.regen_wh, 1)} | **${(Math.abs(r.change_pct) < 0.005 ? 0 : r.change_pct).toFixed(2)} %** |`,
   );
   const s3 = t3.outcome;
   const setting = (name: string) => (t2.settings as Record<string, number>)[name] ?? SETTINGS.find((x) => x.name === name)!.default;
@@ -67,26 +67,34 @@ by the road model (\`model_variant\` 2) in wasm under Node with the adaptive int
 ### The fit
 
 Fitted by weighted least squares (ml-levenberg-marquardt 5.1.0, central-difference Jacobian, deterministic) to road
-test 1 (§7.2.1, Table 7.1): battery only, no pedalling, from full (51.5 V) until the pack gives out (the thesis:
-the controller's 43.6 V low-voltage signal; the model: the pack empty, see the assumptions), on the reconstructed route with its ${c.test1_facts.stops} reconstructed stop signs, standing
+test 1 (§7.2.1, Table 7.1): battery only, no pedalling, from full (51.5 V) until the controller's 43.6 V low-voltage
+signal at 12 mi (the fitted ride is those 12 mi with the cut-off off: their lowest loaded voltage must be 43.6 V), on the reconstructed route with its ${c.test1_facts.stops} reconstructed stop signs, standing
 ${f(c.test1_facts.dwell_s, 1)} s at each (the ${f(c.test1_facts.stood_still_s / 60, 2)} min that 78 min − 12 mi / 10.1 mph leaves,
 over the stop count). Observables and their weights (σ; residual = (model − measured)/σ):
 
 | observable | measured | σ | why this σ |
 |---|---|---|---|
-| distance until the pack gives out (mi) | ${c.observables.distance_mi.value} | ${c.observables.distance_mi.sigma} | ${c.observables.distance_mi.sigma_reason} |
+| lowest loaded voltage over the first 12 mi (V) | ${c.observables.cutoff_v.value} | ${c.observables.cutoff_v.sigma} | ${c.observables.cutoff_v.sigma_reason} |
 | moving average speed (mph) | ${c.observables.moving_avg_mph.value} | ${c.observables.moving_avg_mph.sigma} | ${c.observables.moving_avg_mph.sigma_reason} |
 | maximum speed (mph) | ${c.observables.max_mph.value} | ${c.observables.max_mph.sigma} | ${c.observables.max_mph.sigma_reason} |
 
-The duration (78 min) is not a fourth residual: with the dwell taken from it, it repeats the distance and the
-average. Fitted parameters, and why these:
+The distance enters as where the voltage is read. The distance to the cut-off itself is not a usable residual: the
+signal comes on a pull-away from a stop sign or a climb, at the current limit, so it moves in steps from one to the next
+as the parameters change. The duration (78 min) is not a residual either: with the dwell taken from it, it repeats the
+distance and the average. Fitted parameters, and why these:
 
 ${c.parameters.map((p) => `- \`${p.name}\`: ${p.why}.`).join('\n')}
 
-Why not a loss term instead of the capacity: with the blocks' rated ${c.loss_term_alternatives[0]?.capacity_ah ?? 10} A·h kept (and the fitted drag and
-cruising speed), test 1 ends at 12 mi only with ${c.loss_term_alternatives.map((a) => `\`${a.name}\` = ${f(a.needed, 3)} (preset ${f(a.preset, 3)})`).join(' or ')}:
-a no-load loss torque many times what the §4.3.2 no-load point measures, or a controller wasting most of its power. The
-model is more efficient than the thesis's energy use allows, and the pack's usable charge is the unknown that takes it up.
+The capacity is not fitted: the pack is four B.B. Battery 12 V 10 Ah blocks, kept at their rated 10 A·h. The
+battery's loss term is fitted instead: the polarization resistance K of the end-of-discharge knee (R = R0 + K/soc,
+Shepherd; Tremblay & Dessaint 2009), which sets at what state of charge the loaded pack reaches the cut-off. With the
+knee off (K = 0) and the fitted drag and cruising speed, the rated pack carries test 1 to
+${f(c.loss_term_alternatives[0]?.knee_off_mi ?? NaN, 1)} mi (to empty); ending it at 12 mi with one other term alone would take
+${c.loss_term_alternatives.map((a) => `\`${a.name}\` = ${f(a.needed, 3)} (preset ${f(a.preset, 3)})`).join(' or ')}:
+the capacity the previous calibration fitted, a no-load loss torque many times what the §4.3.2 no-load point measures,
+or a controller wasting most of its power. A fitted K several times a fresh block's (the settings table's default
+1.875 mΩ a cell) says the same as the small capacity did: the prototype used about three times the energy per mile
+the model does, or its pack gave a third of its rating before the 43.6 V signal (old or cold blocks).
 
 Before the fit (the prototype preset at the settings table's defaults, full throttle): ${f(b.distance_mi, 2)} mi until the
 pack gave out (stop: ${b.stop_reason}), ${f(b.moving_avg_mph, 2)} mph moving average, ${f(b.max_mph, 2)} mph maximum.
@@ -107,8 +115,8 @@ Residuals at the fit:
 |---|---|---|---|---|
 ${resRows.join('\n')}
 
-At the fit the ride lasts ${f(a.duration_min, 1)} min (measured 78 min) and ends at ${f(a.final_voltage_v, 2)} V
-(stop: ${a.stop_reason}); the battery gave ${f(a.battery_out_wh, 1)} Wh; the motor's winding peaked at ${f(a.max_motor_temp_c, 1)} °C.
+At the fit the 12 mi last ${f(a.duration_min, 1)} min (measured 78 min); ridden on with the cut-off on, the signal comes
+at ${f(c.after_fit_to_cutoff.distance_mi, 2)} mi (stop: ${c.after_fit_to_cutoff.stop_reason}; measured 12 mi, given to the whole mile); the battery gave ${f(a.battery_out_wh, 1)} Wh; the motor's winding peaked at ${f(a.max_motor_temp_c, 1)} °C.
 
 Correlation of the fitted parameters:
 
@@ -129,12 +137,12 @@ ${varRows.join('\n')}
 
 ${predictionTable(t2)}
 
-${t2.outcome.stop_reason === 'empty' ? `The prediction's figures are those of the ride until the pack gave out, at ${f(t2.outcome.distance_mi, 2)} mi (state of charge 0; the rider then walks): the end voltage there, not at 14.19 mi. ` : ''}Variants: ${t2.variant_outcomes.map((v) => `\`${v.id}\`: ${v.description}`).join('; ')}. The measured 2 h 18 min includes
+${t2.outcome.stop_reason === 'empty' || t2.outcome.stop_reason === 'voltage-low' ? `The prediction's figures are those of the ride until the pack gave out, at ${f(t2.outcome.distance_mi, 2)} mi (state of charge ${f(t2.outcome.final_soc, 3)}, ${t2.outcome.stop_reason === 'empty' ? 'empty' : 'where the loaded voltage at the current limit reaches 43.6 V'}): the end voltage there (the terminal voltage at that moment's load), not at 14.19 mi. ` : ''}Variants: ${t2.variant_outcomes.map((v) => `\`${v.id}\`: ${v.description}`).join('; ')}. The measured 2 h 18 min includes
 ${f(138 - (14.19 / 8.2) * 60, 1)} min not moving (138 min − 14.19 mi / 8.2 mph), far more than stop signs explain; the
 prediction stands the test-1 dwell at each of the ${t2.outcome.stops_made} stops made, so its duration is expected short.
 Regeneration returned ${f(t2.outcome.regen_energy_wh, 1)} Wh of the ${f(t2.outcome.battery_out_wh, 1)} Wh drawn. What it would
 take to finish the route on this pack: ${t2.rider_w_to_finish == null ? `more than the rider model can give: at its peak (${f(t2.at_rider_peak?.rider_w ?? NaN, 0)} W, the crank torque falling from its maximum at rest to zero at the top cadence), asked for throughout, the rider put in ${f(t2.at_rider_peak?.rider_work_wh ?? NaN, 0)} Wh and the pack still gave out at ${f(t2.at_rider_peak?.distance_mi ?? NaN, 2)} mi, since below the cruising speed the throttle stays open on every climb` : `${t2.rider_w_to_finish} W of pedalling held throughout (bisection to 1 W)`}. Lifting the bike and rider (${f(m2, 1)} kg) up Table 7.2's 1232 ft takes
-${f(m2, 1)} kg × 9.81 m/s² × 375.5 m = ${f((m2 * 9.81 * 1232 * 0.3048) / 3600, 1)} Wh, about what the fitted pack holds (test 1 drew ${f(a.battery_out_wh, 1)} Wh
+${f(m2, 1)} kg × 9.81 m/s² × 375.5 m = ${f((m2 * 9.81 * 1232 * 0.3048) / 3600, 1)} Wh, more than the pack gives before its knee reaches the cut-off (test 1 drew ${f(a.battery_out_wh, 1)} Wh
 from it); test 2 as stated needed much pedalling, or its climbing is mostly GPS noise (the \`ripple-as-noise\`
 variant), or a pack in better health than test 1's.
 
@@ -150,13 +158,15 @@ lead-acid's surface charge makes it read far above the open-circuit voltage of t
 
 ### Regeneration, measured fairly
 
-The calibrated prototype from full charge until the pack gives out (cut-off or empty; the road going on flat past the
-route's end),
-no pedalling; battery mode and regeneration mode with the same rider and the same braking, so the only difference is
-where the braking energy goes (friction, or the passive rectifier–boost chain into the pack):
+The calibrated prototype over each whole route (scenario 3: its first 8 mi, past the +2 % climb) from full charge,
+no pedalling, the cut-off off so that both rides cover it; battery mode and regeneration mode with the same rider and
+the same braking, so the only difference is where the braking energy goes (friction, or the passive rectifier–boost
+chain into the pack). At a given usable energy the range goes as 1 / (net battery energy per mile), so the range
+changes by E_battery / E_regeneration − 1. (Not the distance to the cut-off: with the knee, the 43.6 V signal comes on
+a pull-away at the current limit, a knife edge that a Wh put back late moves by a whole stop-sign spacing or more.)
 
-| route | rider | range, battery mode (mi) | range, regeneration (mi) | change | regenerated (Wh) |
-|---|---|---|---|---|---|
+| route | rider | distance (mi) | net battery energy, battery mode (Wh) | net, regeneration mode (Wh) | regenerated (Wh) | range change |
+|---|---|---|---|---|---|---|
 ${regenRows.join('\n')}
 
 The largest gain here is ${f(Math.max(...c.regeneration.map((r) => r.change_pct)), 2)} %; the thesis claims regeneration adds "as much as 10 %"

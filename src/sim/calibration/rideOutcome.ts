@@ -4,9 +4,9 @@
  *
  * The battery's ride ends at the first of: the controller's low-voltage cut-off (the plant stops there), the
  * route's end, or the pack running empty (state of charge 0), found on a 1 s series and interpolated in the
- * state of charge so that it moves smoothly with the parameters. The empty pack is needed because the road
- * model's VRLA curve (1.95 V a cell empty) has no end-of-discharge knee: at the prototype's few amperes the
- * terminal voltage stays above 43.6 V to the last coulomb, and after it the motor stops and the rider walks.
+ * state of charge so that it moves smoothly with the parameters. With the end-of-discharge knee
+ * (battery_cell_rpol_ohm, road_battery.h) the loaded voltage reaches a lead-acid pack's cut-off before it is
+ * empty; the empty pack remains for a knee set to 0 (then the motor stops and the rider walks).
  * The apps' "average speed" excludes time stood still, so the moving time is the time less the dwell at
  * each stop sign passed.
  */

@@ -15,8 +15,9 @@ import { ROAD_TEST_1_FACTS } from './roadTests.ts';
 
 /**
  * The fitted parameters, and why these three. Not crr: with three observables it is degenerate with the
- * capacity (both only move the energy per mile, hence the distance) and with the drag area (both set the
- * descent speed), so it stays at the bicycle-tyre value of the settings table (0.0065).
+ * pack's loss (both only move the energy per mile, hence the distance) and with the drag area (both set the
+ * descent speed), so it stays at the bicycle-tyre value of the settings table (0.0065). Not the capacity: the
+ * pack is four B.B. Battery 12 V 10 Ah blocks, so it stays at their rated 10 A·h (20 h rate, Peukert 1.15).
  */
 export const FIT_PARAMETERS: readonly FitParameter[] = [
   {
@@ -42,16 +43,17 @@ export const FIT_PARAMETERS: readonly FitParameter[] = [
       'traffic, which the average then measures',
   },
   {
-    name: 'battery_capacity_ah',
-    initial: 10,
-    min: 1,
-    max: 30,
-    unit: 'A·h',
+    name: 'battery_cell_rpol_ohm',
+    initial: 0.001875,
+    min: 0,
+    max: 0.012,
+    unit: 'Ω',
     why:
-      'the one loss-and-store term: the distance is the charge the pack gives before it gives out, and nothing in the ' +
-      'thesis measures it (10 A·h is the blocks\' 20 h rating; the rate, Peukert\'s exponent and the pack\'s age are ' +
-      'unknown), whereas the motor\'s no-load loss is measured (§4.3.2) and drivetrain and controller efficiencies would ' +
-      'only rescale the same energy per mile',
+      'the one loss term, the pack\'s: test 1 ends at the controller\'s 43.6 V cut-off on the loaded terminal voltage, ' +
+      'which the end-of-discharge knee (polarization resistance K/soc) brings down; K sets how far before empty that is, ' +
+      'hence the distance. Nothing in the thesis measures it (the default is a fresh block\'s datasheet knee; the pack\'s ' +
+      'age and rate are unknown), whereas the capacity is the blocks\' rating, the motor\'s no-load loss is measured ' +
+      '(§4.3.2), and drivetrain and controller efficiencies would only rescale the energy per mile, not where the voltage gives out',
   },
 ];
 
@@ -139,8 +141,13 @@ export const ASSUMPTIONS: readonly Assumption[] = [
   },
   {
     what: 'the end of test 1',
-    value: 'the first of the 43.6 V cut-off and the pack running empty (state of charge 0)',
-    why: 'the road model\'s VRLA curve ends at 1.95 V a cell (46.8 V) with no end-of-discharge knee, so at a few amperes the 43.6 V signal never comes; the pack running out stands for it',
+    value: 'the 43.6 V cut-off on the terminal voltage under load (or the pack running empty, state of charge 0, if that came first)',
+    why: '§7.2.1: the controller\'s low-voltage signal ended the ride; with the end-of-discharge knee the loaded voltage reaches it before empty',
+  },
+  {
+    what: 'pack capacity',
+    value: '10 A·h a string (B.B. Battery 12 V 10 Ah, 20 h rate), Peukert 1.15',
+    why: 'the blocks\' rating; kept rather than fitted, so the fit puts the pack\'s unknown state (age, knee) into its loss term',
   },
   { what: 'the same rider in tests 2 and 3', value: 'test 1\'s fitted cruising speed', why: 'the thesis names one rider for the prototype' },
   {

@@ -15,6 +15,13 @@ export interface Measured {
 
 /** Road test 1 (§7.2.1, Table 7.1): battery only, to the controller's low-voltage signal. */
 export const ROAD_TEST_1 = {
+  cutoff_v: {
+    value: 43.6,
+    sigma: 0.3,
+    unit: 'V',
+    source: '§7.2.1: the ride stopped at the controller\'s low-voltage signal at 43.6 V, after 12 miles',
+    sigma_reason: 'the tolerance of a controller\'s low-voltage threshold and of reading it (assumption: ±0.3 V)',
+  },
   distance_mi: {
     value: 12,
     sigma: 0.3,
