@@ -31,9 +31,9 @@ async function toEnd(page: Page): Promise<void> {
 let page = await open(1300, 1500);
 await page.getByTestId('route-select').selectOption('thesis-s3');
 await page.getByText('Ready').first().waitFor();
-// The rider brakes to 15 mph on the descent, in both runs: braking is where regeneration happens.
+// The rider brakes to 12 mph on the descent (it reaches about 14 mph), in both runs: braking is where regeneration happens.
 await page.locator('[data-group=rider] summary').click();
-await page.getByTestId('setting-rider_speed_limit_mps').fill('15');
+await page.getByTestId('setting-rider_speed_limit_mps').fill('12');
 await page.getByTestId('setting-rider_speed_limit_mps').dispatchEvent('change');
 await page.locator('[data-group=rider] summary').click();
 await toEnd(page);

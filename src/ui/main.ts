@@ -366,7 +366,8 @@ function onSnapshot(snap: SnapshotEvent): void {
   const samples = samplesOf(snap);
   const x = snap.outputs[outputId('distance_m')];
   if (snap.restart) rideChanges = [];
-  const changes: ChartMark[] = (snap.marks ?? []).map((m) => {
+  // A change before the ride has started is the ride's setting, not a change made mid-ride.
+  const changes: ChartMark[] = (snap.marks ?? []).filter((m) => m.time_s > 0).map((m) => {
     const v = (x: number | string) => (typeof x === 'number' ? shown(x) : x);
     rideChanges.push(`${(m.time_s / 60).toFixed(1)} min: ${m.name} ${v(m.from)} → ${v(m.to)}`);
     return { time_s: m.time_s, distance_m: m.distance_m, label: `${m.name} → ${v(m.to)}`, kind: 'change' };
