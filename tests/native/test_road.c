@@ -220,8 +220,9 @@ static void test_knee_voltage(void) {
   CHECK(v_bus[0] < v_bus[1] - 1.0, "the knee sags the loaded pack near empty: %.4g V vs %.4g V without", v_bus[0], v_bus[1]);
 }
 
-/* The cut-off ends a ride on the knee: a 12 V-block pack (10 A·h) driven at C/2 on the flat falls to
- * 43.6 V (1.817 V a cell) before it runs empty; without the knee (K = 0) it runs empty first. The
+/* The cut-off ends a ride on the knee: the prototype's pack (10 A·h) at half throttle on the flat (about
+ * 2.9 A, C/3.5) falls to 43.6 V (1.817 V a cell) before it runs empty (at soc ≈ 0.04 after ≈ 7.4 A·h);
+ * without the knee (K = 0) it runs empty first, still at 46.7 V. The
  * pack's rated charge bounds the soc spent: ∫I dt ≤ Q at rates above the rated (Peukert k > 1). */
 static void test_knee_cutoff(void) {
   const double ks[2] = {0.001875, 0.0};
