@@ -15,7 +15,7 @@ import { SCENARIOS } from '../src/sim/scenarios.ts';
 
 const BENCH_RTOL = Number(process.env.BENCH_RTOL ?? 1e-7);
 /** The road model's run (issue 9): tolerance (rtol = atol_scale) and the riding time compared. */
-const ROAD_RTOL = Number(process.env.ROAD_RTOL ?? 1e-6);
+const ROAD_RTOL = Number(process.env.ROAD_RTOL ?? 3e-5);
 const ROAD_T_END_S = 2400;
 const ROAD_FIXTURE = fileURLToPath(new URL('../tests/fixtures/road/test-drive-1.txt', import.meta.url));
 const FIXED_STEPS = 300_000;

@@ -20,7 +20,10 @@
  * the next stop sign, the regeneration chain conducting or not, and the battery empty or
  * full. Controller current limits, the rider's torque and power bounds, cadence shifting,
  * target-speed easing and the brake split (regeneration first, then friction) are
- * continuous min/max in the right-hand side, left to step-size control. The grade's kinks
+ * continuous min/max in the right-hand side; where those of the drive change branch (a kink
+ * in v̇, which a step straddling it integrates badly, its error estimate blind to it) is an
+ * event guard (road_eval.sw, K_*), so steps end on them; the rest are left to step-size
+ * control. The grade's kinks
  * (a row every ~10 m) are continuous and get no event; its steps do. docs/model.md lists
  * every rule and which kind it is.
  *
@@ -48,7 +51,11 @@ enum {
   LBOUT = NXC, LBIN, LPED, LWALK, LDRAG, LROLL, LFR, LFF, LIRON, LCU, LCTRL, LRECT, LCONV, LBINT, LBRAKE, LDT, LPE,
   LQ, LREGEN, NX
 };
-enum { G_VLOW, G_VHIGH, G_XMAX, G_TMAX, G_SURF, G_GSTEP, G_STOP, G_WALK, G_CHAIN, G_MOTION, G_EMPTY, G_FULL, NG };
+/* The drive's kinks (road_eval.sw): each a continuous switching function of the state whose
+ * zero is where a min/max of the drive changes branch. */
+enum { K_GLO, K_GHI, K_GMIN, K_GMAX, K_TAUP, K_TAU0, K_PAS, K_CMD, K_POS, K_PH, K_IB, K_T0, K_TMIN, K_LMIN, K_BRK, NK };
+enum { G_VLOW, G_VHIGH, G_XMAX, G_TMAX, G_SURF, G_GSTEP, G_STOP, G_WALK, G_CHAIN, G_MOTION, G_EMPTY, G_FULL, G_K0,
+       NG = G_K0 + NK };
 enum { RS_RIDE = 0, RS_WALK = 1, RS_STAND = 2, RS_HELD = 3 };
 enum { BR_NONE = 0, BR_STOP = 1 };
 
@@ -70,6 +77,7 @@ typedef struct {
   double a_brake; /* braking to a stop sign: the planned deceleration, m/s² */
   double crr;    /* rolling coefficient of the locked surface segment */
   double surf_next_x, surf_prev_x, step_next_x;
+  double kside[NK]; /* the side (+1/−1) of each drive kink the state is on */
 } road_modes;
 
 typedef struct {
@@ -92,6 +100,7 @@ typedef struct {
   double i_m, i_b, v_bus, v_m, i_in, v_rect, i_chg, duty;
   double f_motor, f_chain, f_regen, f_brake, accel;
   double p_cu, p_iron, p_ctrl, p_rect, p_conv, p_bint, p_chem, p_walk, p_regen;
+  double sw[NK]; /* the drive's switching functions (1 where not in play) */
   int limited;
 } road_eval;
 
@@ -212,12 +221,32 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   e->rw = rm_resistance(&d->mot, x[XTW]);
   e->e = d->mot.ke * e->omega;
   e->gear = rr_gear(&d->rid, e->omega);
+  for (int k = 0; k < NK; ++k) e->sw[k] = 1.0;
   /* Signed, so the right-hand side stays continuous where a stage probes below v = 0. */
   e->w_c = e->omega / e->gear;
 
   const int riding = m->rstate == RS_RIDE && motion >= 0;
   const int driving = riding && (best || m->brake == BR_NONE);
   e->tau_c = driving ? rr_crank_torque(&d->rid, e->w_c > 0.0 ? e->w_c : 0.0, d->rid.power_w) : 0.0;
+  const int kinks = driving && !best && motion > 0;
+  if (kinks) {
+    /* Where rr_gear's clamps and rr_crank_torque's bounds change branch. */
+    if (d->rid.shifts) {
+      const double w = e->omega > 0.0 ? e->omega : 0.0, g_lo = w * d->rid.inv_w_hi, g_hi = w * d->rid.inv_w_lo;
+      const double g1 = d->rid.g_set > g_lo ? d->rid.g_set : g_lo, g2 = g1 < g_hi ? g1 : g_hi;
+      const double g3 = g2 > RR_GEAR_MIN ? g2 : RR_GEAR_MIN;
+      e->sw[K_GLO] = g_lo - d->rid.g_set;
+      e->sw[K_GHI] = g_hi - g1;
+      e->sw[K_GMIN] = g2 - RR_GEAR_MIN;
+      e->sw[K_GMAX] = RR_GEAR_MAX - g3;
+    }
+    if (d->rid.power_w > 0.0) {
+      const double wc = e->w_c > 0.0 ? e->w_c : 0.0;
+      const double tl = d->rid.tau_max * (1.0 - wc * d->rid.inv_w_cmax);
+      e->sw[K_TAU0] = tl;
+      e->sw[K_TAUP] = tl * wc - d->rid.power_w;
+    }
+  }
   const double inv_gear = 1.0 / e->gear;
   e->f_rider = d->rid.eta_dt * e->tau_c * inv_gear * vp->inv_r;
 
@@ -249,9 +278,16 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
     /* The motor current throttle and pedal assist ask for; the controller's limits follow. */
     double i_cmd = d->throttle > 0.0 ? rc_duty_current(&d->ctl, d->throttle, e->ve, e->e, e->rw, r_dis) : 0.0;
     const double i_pas = d->pas_per_unit * e->tau_c * inv_gear / d->mot.ke;
+    if (kinks && d->throttle > 0.0 && d->pas_per_unit > 0.0) e->sw[K_PAS] = i_pas - i_cmd;
     if (i_pas > i_cmd) i_cmd = i_pas;
     rc_motoring(&d->ctl, e->ve, e->e, e->rw, r_dis, i_cmd, &c_full);
     i_full = c_full.i_m;
+    if (kinks) {
+      e->sw[K_CMD] = c_full.sw_cmd;
+      e->sw[K_POS] = c_full.sw_pos;
+      e->sw[K_PH] = c_full.sw_ph;
+      e->sw[K_IB] = c_full.sw_ib;
+    }
   }
   /* The rider's speed rules, continuous in v (no events): toward the target speed the drive
    * eases to what holds v̇ = −k·(v − v_t); at the speed limit the drive, then the brakes,
@@ -263,13 +299,17 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
     const double mk = vp->m_eff_kg * RR_TRACK_RATE_PER_S;
     if (d->rid.v_target > 0.0) {
       double ft = e->resist - mk * (v - d->rid.v_target);
+      e->sw[K_T0] = ft;
       if (ft < 0.0) ft = 0.0;
+      e->sw[K_TMIN] = f_want - ft;
       if (ft < f_want) f_want = ft;
     }
     if (d->rid.v_limit > 0.0) {
       const double fl = e->resist - mk * (v - d->rid.v_limit);
+      e->sw[K_LMIN] = f_want - fl;
       if (fl < f_want) f_want = fl;
     }
+    e->sw[K_BRK] = f_want;
     if (f_want < 0.0) {
       f_b = -f_want;
       f_want = 0.0;
@@ -468,6 +508,8 @@ static void guards_cb(void *ctx, double t, const double *x, double *g) {
   if (m->rstate == RS_RIDE && m->motion < 0) g[G_MOTION] = -x[XV];
   g[G_EMPTY] = m->empty ? EMPTY_RESUME_SOC - x[XSOC] : x[XSOC];
   g[G_FULL] = m->full ? x[XSOC] - FULL_RESUME_SOC : 1.0 - x[XSOC];
+  /* The drive's kinks: a step ends on each, so no step straddles a change of branch. */
+  for (int k = 0; k < NK; ++k) g[G_K0 + k] = m->kside[k] * e.sw[k];
 }
 
 static void project_cb(void *ctx, double *x1) {
@@ -709,6 +751,12 @@ static void classify(road *r) {
     const double voc = rg_open_v(&d->chn, d->mot.ke * v * d->veh.inv_r);
     m->chain = voc > d->chn.vin_min && voc <= d->chn.vin_max;
   }
+  /* The side of each drive kink the state is on (a kink just crossed: on_events_cb). */
+  {
+    road_eval e;
+    eval_at(r, m, x, state_speed(r, m, x), 0, &e);
+    for (int k = 0; k < NK; ++k) m->kside[k] = e.sw[k] >= 0.0 ? 1.0 : -1.0;
+  }
   hy_invalidate(&r->y);
 }
 
@@ -763,7 +811,12 @@ static void on_events_cb(void *ctx, hy_state *y, const int *crossed) {
   }
   if (crossed[G_EMPTY]) m->empty = !m->empty;
   if (crossed[G_FULL]) m->full = !m->full;
+  double kold[NK];
+  for (int k = 0; k < NK; ++k) kold[k] = m->kside[k];
   classify(r);
+  /* A kink located on its near side (the located state a hair short of it) is passed. */
+  for (int k = 0; k < NK; ++k)
+    if (crossed[G_K0 + k] && m->kside[k] == kold[k]) m->kside[k] = -kold[k];
   check_status(r);
 }
 

@@ -22,7 +22,11 @@ double rc_duty_current(const rc_params *p, double d, double ve, double e, double
 void rc_motoring(const rc_params *p, double ve, double e, double rw, double r0, double i_cmd, rc_out *o) {
   double im = rc_duty_current(p, 1.0, ve, e, rw, r0);
   o->limited = 0;
+  o->sw_cmd = i_cmd - im;
   if (i_cmd < im) im = i_cmd;
+  o->sw_pos = im;
+  o->sw_ph = im - p->iph_max;
+  o->sw_ib = -1.0;
   if (im > p->iph_max) {
     im = p->iph_max;
     o->limited = 1;
@@ -39,6 +43,7 @@ void rc_motoring(const rc_params *p, double ve, double e, double rw, double r0, 
   double disc = ve * ve - 4.0 * r0 * pm * p->inv_eta;
   if (disc < 0.0) disc = 0.0;
   double ib = 2.0 * pm * p->inv_eta / (ve + sqrt(disc));
+  o->sw_ib = ib - p->ib_max;
   if (ib > p->ib_max) {
     ib = p->ib_max;
     o->limited = 1;

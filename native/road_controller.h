@@ -11,7 +11,7 @@
  *   I_g ≤ I_req, I_phase_max, E/(2R_w) (beyond it more current gives less power)
  *   P_b = η·(E − R_w·I_g)·I_g into the battery; I_chg = 2P_b/(V_e + √(V_e² + 4R0·P_b))
  *   I_chg ≤ ctrl_regen_current_max_a and ≤ (V_charge_max − V_e)/R0 (taper near full)
- * Every limit is a continuous min/max: kinks the step-size control handles, no events.
+ * Every limit is a continuous min/max; road.c locates motoring's kinks (rc_out.sw_*) as events.
  * Controller loss = battery terminal power − motor terminal power (either direction).
  */
 #ifndef EBIKE_ROAD_CONTROLLER_H
@@ -27,6 +27,9 @@ typedef struct {
   double v_m;   /* motor terminal voltage, V */
   double v_bus; /* battery terminal voltage, V */
   int limited;  /* a current limit holds */
+  /* Motoring's switching functions, each zero where a min/max changes branch (a kink the
+   * road model locates as an event): I_cmd − I_nat(1), I_m − I_phase_max, I_b − I_batt_max, and min(I_cmd, I_nat(1)) (the max(0, ·)). */
+  double sw_cmd, sw_ph, sw_ib, sw_pos;
 } rc_out;
 
 void rc_derive(rc_params *p, const double *set);

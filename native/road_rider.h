@@ -11,6 +11,8 @@
  *   so that the drive is min(F_full, max(0, F_res − m_eff·k·(v − v_t))), k = RR_TRACK_RATE_PER_S.
  * Speed limit v_lim (optional): the drive is capped at F_res − m_eff·k·(v − v_lim); below zero
  *   the cap is a brake demand (regeneration first, then friction). On target or limit v̇ = 0.
+ *   Every branch change of these mins/maxes, the gear clamps and the torque bounds is an event
+ *   in road.c (K_*), so no step straddles a kink.
  * Stop signs (road.c): once v² ≥ 2·a_stop·(x_s − x) the rider stops driving and brakes at a
  *   constant deceleration that stops at the sign.
  */

@@ -83,7 +83,7 @@ int main(int argc, char **argv) {
   const int runs = argc > 3 ? atoi(argv[3]) : 2000;
   const int rig_steps = argc > 4 ? atoi(argv[4]) : 100000;
   const char *road_fixture = argc > 5 ? argv[5] : "tests/fixtures/road/test-drive-1.txt";
-  const double road_rtol = argc > 6 ? atof(argv[6]) : 1e-6;
+  const double road_rtol = argc > 6 ? atof(argv[6]) : 3e-5;
   const double road_t_end = argc > 7 ? atof(argv[7]) : 2400.0;
   plant *p = plant_create();
   const double x[] = {0.0}, a[] = {0.0};
