@@ -211,6 +211,24 @@ static inline void hy_ensure_k7(const hy_system *s, void *ctx, hy_state *y) {
 
 /* ---- one step with event location ---------------------------------------------- */
 
+/* One Illinois bracket update after probing p (its guard minimum gm): the side that keeps
+ * its end twice in a row has its value halved, so the secant cannot stall on one end.
+ * Shared by hy_attempt and the road model's search on the dense output. */
+HY_INLINE void hy_illinois_update(double p, double gm, double *lo, double *hi, double *glo, double *ghi,
+                                  int *side) {
+  if (gm < 0.0) {
+    *hi = p;
+    *ghi = gm;
+    if (*side == -1) *glo *= 0.5;
+    *side = -1;
+  } else {
+    *lo = p;
+    *glo = gm;
+    if (*side == 1) *ghi *= 0.5;
+    *side = 1;
+  }
+}
+
 HY_INLINE int hy_attempt(const hy_system *s, void *ctx, hy_state *y, double h, int adaptive, double *h_taken,
                          double *h_suggest, int *crossed) {
   double x1[HY_MAX_STATES], g0[HY_MAX_GUARDS], g1[HY_MAX_GUARDS], err = 0.0;
@@ -288,17 +306,7 @@ HY_INLINE int hy_attempt(const hy_system *s, void *ctx, hy_state *y, double h, i
     double gm = 1e300;
     for (int j = 0; j < ng; ++j)
       if (live[j] && gs[j] < gm) gm = gs[j];
-    if (gm < 0.0) {
-      hi = hm;
-      ghi = gm;
-      if (side == -1) glo *= 0.5;
-      side = -1;
-    } else {
-      lo = hm;
-      glo = gm;
-      if (side == 1) ghi *= 0.5;
-      side = 1;
-    }
+    hy_illinois_update(hm, gm, &lo, &hi, &glo, &ghi, &side);
   }
   hy_dp_step(s, ctx, y, st, hi, xs, 0, 0);
   s->guards(ctx, y->t + hi, xs, gs);

@@ -1232,17 +1232,7 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
     double gm = 1e300;
     for (int j = 0; j < NG; ++j)
       if (hunt[j] && gs[j] < gm) gm = gs[j];
-    if (gm < 0.0) {
-      hi = th;
-      ghi = gm;
-      if (side == -1) glo *= 0.5;
-      side = -1;
-    } else {
-      lo = th;
-      glo = gm;
-      if (side == 1) ghi *= 0.5;
-      side = 1;
-    }
+    hy_illinois_update(th, gm, &lo, &hi, &glo, &ghi, &side);
   }
   /* The event state from a Runge–Kutta step of its own length (5th order, like every other
    * step end, so the energy ledger keeps its accuracy); the stages the extension needs for
