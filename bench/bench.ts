@@ -2,7 +2,9 @@
  * npm run bench — speed of the plant, native (gcc) and wasm (Node) in one run.
  * Targets (issue 2): wasm fixed-step ≥ 0.8× native; one adaptive
  * thesis-s1-battery-70 run under 50 µs with its distance within 1e-5 of a
- * tight-tolerance run. Prints a table and one JSON line. Not a test: nothing fails.
+ * tight-tolerance run. Issue 9: one road-model run over reconstructed test drive 1, every
+ * element on, the whole ride, ≤ 300 µs wasm at ≤ 1e-6 relative distance error against an
+ * rtol 1e-13 run. Prints a table and one JSON line. Not a test: nothing fails.
  */
 import { execFileSync } from 'node:child_process';
 import { fileURLToPath } from 'node:url';
@@ -14,9 +16,12 @@ import { runRide } from '../src/sim/run.ts';
 import { SCENARIOS } from '../src/sim/scenarios.ts';
 
 const BENCH_RTOL = Number(process.env.BENCH_RTOL ?? 1e-7);
-/** The road model's run (issue 9): tolerance (rtol = atol_scale) and the riding time compared. */
+/** The road model's run (issue 9): tolerance (rtol = atol_scale); the ride goes to its end (the
+ * route's end or a stop rule: this one trips the low-voltage cut-off at the last stop sign). */
 const ROAD_RTOL = Number(process.env.ROAD_RTOL ?? 3e-5);
-const ROAD_T_END_S = 2400;
+/** Two more tolerances whose end-of-ride errors are shown, and the mid-ride check time. */
+const ROAD_SWEEP_RTOLS = [1e-4, 1e-5];
+const ROAD_MID_S = 2400;
 const ROAD_FIXTURE = fileURLToPath(new URL('../tests/fixtures/road/test-drive-1.txt', import.meta.url));
 const FIXED_STEPS = 300_000;
 /** Rig steps (the board in the loop, one 50 ms pass per step) per measurement. */
@@ -27,7 +32,7 @@ const nativeBin = fileURLToPath(new URL('../native/build/bench_plant', import.me
 const native = JSON.parse(
   execFileSync(
     nativeBin,
-    [String(BENCH_RTOL), String(FIXED_STEPS), String(RUNS), String(RIG_STEPS), ROAD_FIXTURE, String(ROAD_RTOL), String(ROAD_T_END_S)],
+    [String(BENCH_RTOL), String(FIXED_STEPS), String(RUNS), String(RIG_STEPS), ROAD_FIXTURE, String(ROAD_RTOL)],
     { encoding: 'utf8' },
   ),
 );
@@ -110,8 +115,9 @@ rigPlant.destroy();
 // The road model over reconstructed test drive 1 with every element on, as bench_plant.c's
 // bench_road_setup: regeneration through the chain at the 20 stop signs and on descents
 // (speed limit 8 m/s), a 100 W rider with pedal assist, CVT shifting and a target speed, wind
-// against a heading that turns through the compass, two surfaces. Timed for ROAD_T_END_S of
-// riding (before the route's end, so the distance can be compared with a tight run).
+// against a heading that turns through the compass, two surfaces. One run is the whole ride, to
+// where it ends (the route's end or a stop rule); its distance and time there are compared with
+// an rtol 1e-13 run, and so is the distance ROAD_MID_S into the ride, where a time lag shows.
 const road = loadLibraryRoute('reconstructed-test-drive-1');
 const roadLength = road.length_m ?? 19479.867290654223;
 const roadPlant = new Plant(core, {
@@ -134,16 +140,35 @@ const roadPlant = new Plant(core, {
   roadPlant.setHeadingTable(hx, hx.map((_, k) => 0.37 * k));
   roadPlant.setSurfaceTable([3000, 9000, 12000], [0.009, 0.005, 0.012]);
 }
-roadPlant.set('rtol', 1e-13);
-roadPlant.set('atol_scale', 1e-13);
+const setRoadTol = (rtol: number) => {
+  roadPlant.set('rtol', rtol);
+  roadPlant.set('atol_scale', rtol);
+};
+setRoadTol(1e-13);
 roadPlant.reset();
-roadPlant.advanceAdaptive(ROAD_T_END_S);
+roadPlant.advanceAdaptive(ROAD_MID_S);
+const roadTightMid = roadPlant.read('distance_m');
+roadPlant.advanceAdaptive();
 const roadTight = roadPlant.read('distance_m');
-roadPlant.set('rtol', ROAD_RTOL);
-roadPlant.set('atol_scale', ROAD_RTOL);
+const roadTightTime = roadPlant.read('time_s');
+const roadSweep = ROAD_SWEEP_RTOLS.map((rtol) => {
+  setRoadTol(rtol);
+  roadPlant.reset();
+  roadPlant.advanceAdaptive();
+  return {
+    rtol,
+    distance_rel_error: Math.abs(roadPlant.read('distance_m') - roadTight) / roadTight,
+    time_rel_error: Math.abs(roadPlant.read('time_s') - roadTightTime) / roadTightTime,
+    rhs_evals: roadPlant.read('rhs_evals'),
+  };
+});
+setRoadTol(ROAD_RTOL);
+roadPlant.reset();
+roadPlant.advanceAdaptive(ROAD_MID_S);
+const roadMidRel = Math.abs(roadPlant.read('distance_m') - roadTightMid) / roadTightMid;
 for (let k = 0; k < 200; k++) {
   roadPlant.reset();
-  roadPlant.advanceAdaptive(ROAD_T_END_S);
+  roadPlant.advanceAdaptive();
 }
 let roadUs = Infinity;
 const ROAD_RUNS = 100;
@@ -151,16 +176,20 @@ for (let rep = 0; rep < 5; rep++) {
   t0 = performance.now();
   for (let k = 0; k < ROAD_RUNS; k++) {
     roadPlant.reset();
-    roadPlant.advanceAdaptive(ROAD_T_END_S);
+    roadPlant.advanceAdaptive();
   }
   roadUs = Math.min(roadUs, ((performance.now() - t0) / ROAD_RUNS) * 1000);
 }
 const roadDistance = roadPlant.read('distance_m');
+const roadTime = roadPlant.read('time_s');
+const roadStatus = roadPlant.status;
 const roadRel = Math.abs(roadDistance - roadTight) / roadTight;
+const roadTimeRel = Math.abs(roadTime - roadTightTime) / roadTightTime;
 const roadSteps = roadPlant.read('steps');
 const roadEvals = roadPlant.read('rhs_evals');
 const roadEvents = roadPlant.read('events');
 roadPlant.destroy();
+const prof = native.road_profile ?? {};
 
 // The whole suite: every scenario, both variants, from route file to summary.
 t0 = performance.now();
@@ -185,10 +214,22 @@ const rows: [string, string][] = [
   ['native rig, shifting gear every 2 s', `${(native.rig_shifting_steps_per_s / 1e3).toFixed(1)} k steps/s`],
   ['wasm rig, shifting gear every 2 s', `${(rigShiftStepsPerS / 1e3).toFixed(1)} k steps/s`],
   [`scenario suite (${SCENARIOS.length} scenarios × 2 variants, adaptive, wasm)`, `${suiteMs.toFixed(1)} ms`],
-  [`road model, test drive 1, every element on, ${ROAD_T_END_S} s, rtol ${ROAD_RTOL}, wasm`, `${roadUs.toFixed(1)} µs/run (target ≤ 300)`],
+  [`road model, test drive 1, every element on, whole ride, rtol ${ROAD_RTOL}, wasm`, `${roadUs.toFixed(1)} µs/run (target ≤ 300)`],
   [`road model, same run, native`, `${native.road_run_us.toFixed(1)} µs/run`],
-  ['road distance vs rtol 1e-13 (target ≤ 1e-6)', roadRel.toExponential(2)],
+  ['road ride end (wasm)', `${(roadDistance / 1000).toFixed(3)} km at ${(roadTime / 60).toFixed(1)} min, ${roadStatus}`],
+  ['road end distance vs rtol 1e-13 (target ≤ 1e-6)', roadRel.toExponential(2)],
+  ['road end time vs rtol 1e-13', roadTimeRel.toExponential(2)],
+  [`road distance ${ROAD_MID_S} s in vs rtol 1e-13 (mid-ride check)`, roadMidRel.toExponential(2)],
+  ...roadSweep.map((r): [string, string] => [
+    `road at rtol ${r.rtol}: end distance / end time error, evaluations`,
+    `${r.distance_rel_error.toExponential(2)} / ${r.time_rel_error.toExponential(2)}, ${r.rhs_evals}`,
+  ]),
   ['road steps / right-hand sides / events', `${roadSteps} / ${roadEvals} / ${roadEvents}`],
+  [
+    'road (native) attempts / rejected / event steps / element evals / probes',
+    `${prof.attempts} / ${prof.rejected} / ${prof.event_steps} / ${prof.element_evals} / ${prof.probes}`,
+  ],
+  ['road (native) events by guard', Object.entries(prof.events ?? {}).map(([k, v]) => `${k} ${v}`).join(', ')],
 ];
 const width = Math.max(...rows.map(([k]) => k.length));
 for (const [k, v] of rows) console.log(`${k.padEnd(width)}  ${v}`);
@@ -208,7 +249,12 @@ console.log(
     road_run_us_wasm: roadUs,
     road_run_us_native: native.road_run_us,
     road_distance_rel_error: roadRel,
+    road_time_rel_error: roadTimeRel,
+    road_mid_distance_rel_error: roadMidRel,
+    road_sweep: roadSweep,
     road_steps: roadSteps,
     road_rhs_evals: roadEvals,
+    road_events: roadEvents,
+    road_profile_native: prof,
   }),
 );

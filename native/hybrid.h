@@ -29,6 +29,9 @@
  *   running(ctx)             drivers only: nonzero while the run goes on;
  *   on_events(ctx, y, crossed)  drivers only: after an event-cut step; switch modes (and may
  *                            edit y->x, e.g. zero a momentum); the driver invalidates after.
+ *   nread                    0 (all), or how many leading states rhs and guards read: the
+ *                            trailing ones (quadratures) get no stage values, only x1;
+ *                            rhs must not read them (their stage slots hold garbage).
  * hy_state (per run): t, x; st the last step's stages; k1_valid (0 stale, 1 st.k[0] = f(x),
  *   2 also g_start = g(t, x)); rtol and atol[j] (absolute tolerance of controlled state j, in
  *   its unit) for the adaptive error norm; h_next the adaptive driver's next step (≤ 0: pick
@@ -95,6 +98,9 @@ typedef struct hy_system {
   void (*on_step)(void *ctx, hy_state *y, const double *x0, double t0, double h);
   int (*running)(void *ctx);
   void (*on_events)(void *ctx, hy_state *y, const int *crossed);
+  /* 0, or the number of leading states the right-hand side reads (nread ≥ ncontrolled):
+   * the rest are quadratures whose stage values nobody reads, so the stages skip them. */
+  int nread;
 } hy_system;
 
 /* A loop, not memcpy: wasm has no inline memcpy for these small fixed sizes, and
@@ -149,8 +155,9 @@ HY_INLINE void hy_dp_step(const hy_system *s, void *ctx, const hy_state *y, hy_s
   double t[HY_MAX_STATES];
   double(*k)[HY_MAX_STATES] = st->k;
   const double *x0 = y->x;
-  const int n = s->nx;
+  const int n = s->nread > 0 ? s->nread : s->nx, nx = s->nx;
   int j;
+  for (j = n; j < nx; ++j) t[j] = 0.0;
   for (j = 0; j < n; ++j) t[j] = x0[j] + h * HY_A21 * k[0][j];
   s->rhs(ctx, t, k[1]);
   for (j = 0; j < n; ++j) t[j] = x0[j] + h * (HY_A31 * k[0][j] + HY_A32 * k[1][j]);
@@ -164,7 +171,7 @@ HY_INLINE void hy_dp_step(const hy_system *s, void *ctx, const hy_state *y, hy_s
     t[j] = x0[j] + h * (HY_A61 * k[0][j] + HY_A62 * k[1][j] + HY_A63 * k[2][j] + HY_A64 * k[3][j] +
                         HY_A65 * k[4][j]);
   s->rhs(ctx, t, k[5]);
-  for (j = 0; j < n; ++j)
+  for (j = 0; j < nx; ++j)
     x1[j] = x0[j] + h * (HY_B1 * k[0][j] + HY_B3 * k[2][j] + HY_B4 * k[3][j] + HY_B5 * k[4][j] + HY_B6 * k[5][j]);
   if (s->project) s->project(ctx, x1);
   st->has_k7 = 0;
@@ -185,20 +192,26 @@ HY_INLINE void hy_dp_step(const hy_system *s, void *ctx, const hy_state *y, hy_s
 }
 
 /* Dormand–Prince's 4th-order continuous extension (Hairer & Wanner's dopri5). */
-static inline void hy_dense(const hy_system *s, const double *x0, const double *x1, const hy_stages *st, double h,
-                            double th, double *out) {
+static inline void hy_dense_n(const double *x0, const double *x1, const hy_stages *st, double h, double th,
+                              double *out, int n) {
   static const double D1 = -12715105075.0 / 11282082432.0, D3 = 87487479700.0 / 32700410799.0,
                       D4 = -10690763975.0 / 1880347072.0, D5 = 701980252875.0 / 199316789632.0,
                       D6 = -1453857185.0 / 822651844.0, D7 = 69997945.0 / 29380423.0;
   const double(*k)[HY_MAX_STATES] = st->k;
   const double th1 = 1.0 - th;
-  for (int j = 0; j < s->nx; ++j) {
+  for (int j = 0; j < n; ++j) {
     const double ydiff = x1[j] - x0[j];
     const double bspl = h * k[0][j] - ydiff;
     const double c4 = ydiff - h * k[6][j] - bspl;
     const double c5 = h * (D1 * k[0][j] + D3 * k[2][j] + D4 * k[3][j] + D5 * k[4][j] + D6 * k[5][j] + D7 * k[6][j]);
     out[j] = x0[j] + th * (ydiff + th1 * (bspl + th * (c4 + th1 * c5)));
   }
+}
+
+/* The extension of every state (hy_dense_n: of the first n only, e.g. the states guards read). */
+static inline void hy_dense(const hy_system *s, const double *x0, const double *x1, const hy_stages *st, double h,
+                            double th, double *out) {
+  hy_dense_n(x0, x1, st, h, th, out, s->nx);
 }
 
 /* f at the step's end state, for hy_dense after a step that did not need it. */

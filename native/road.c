@@ -41,6 +41,7 @@
 #include "road_vehicle.h"
 
 #include <float.h>
+#include <stddef.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -56,6 +57,7 @@ enum {
 enum { K_GLO, K_GHI, K_GMIN, K_GMAX, K_TAUP, K_TAU0, K_PAS, K_CMD, K_POS, K_PH, K_IB, K_T0, K_TMIN, K_LMIN, K_BRK, NK };
 enum { G_VLOW, G_VHIGH, G_XMAX, G_TMAX, G_SURF, G_GSTEP, G_STOP, G_WALK, G_CHAIN, G_MOTION, G_EMPTY, G_FULL, G_K0,
        NG = G_K0 + NK };
+_Static_assert(NG <= ROAD_PROFILE_GUARDS, "road_profile counts every guard");
 enum { RS_RIDE = 0, RS_WALK = 1, RS_STAND = 2, RS_HELD = 3 };
 enum { BR_NONE = 0, BR_STOP = 1 };
 
@@ -120,6 +122,7 @@ struct road {
   double *stops;
   int nstops;
   long rhs_evals, events;
+  road_profile prof;
   /* The right-hand side's last evaluation: the guards at a step's end reuse f(x1)'s. */
   road_eval cache_e;
   double cache_x[NXC], cache_v;
@@ -194,6 +197,7 @@ static inline void road_grade(road *r, double xq, double *th, double *sn, double
 /* Every element at state x with speed v under modes m. best: full effort and throttle (the
  * rider asking whether riding is possible), drive on whatever the braking plan. */
 static void eval_at(road *r, const road_modes *m, const double *x, double v, int best, road_eval *e) {
+  r->prof.evals_all++;
   const road_derived *d = &r->d;
   const rv_params *vp = &d->veh;
   const double *s = r->set;
@@ -397,43 +401,54 @@ static inline double state_speed(const road *r, const road_modes *m, const doubl
   return x[XV];
 }
 
+/* Every element at x under the current modes, from the right-hand side's last evaluation
+ * when that was at the same state (a step's end: f(x1) was just evaluated). */
+static const road_eval *eval_cached(road *r, const double *x, double v) {
+  int hit = r->cache_gen == r->mode_gen && r->cache_v == v;
+  for (int j = 0; hit && j < NXC; ++j) hit = r->cache_x[j] == x[j];
+  if (!hit) {
+    eval_at(r, &r->m, x, v, 0, &r->cache_e);
+    r->cache_v = v;
+    for (int j = 0; j < NXC; ++j) r->cache_x[j] = x[j];
+    r->cache_gen = r->mode_gen;
+  }
+  return &r->cache_e;
+}
+
 static void rhs_cb(void *ctx, const double *x, double *dx) {
   road *r = (road *)ctx;
-  road_eval e;
   const double v = state_speed(r, &r->m, x);
-  eval_at(r, &r->m, x, v, 0, &e);
-  r->cache_e = e;
-  r->cache_v = v;
-  for (int j = 0; j < NXC; ++j) r->cache_x[j] = x[j];
-  r->cache_gen = r->mode_gen;
+  const long before = r->prof.evals_all;
+  const road_eval *e = eval_cached(r, x, v);
+  if (r->prof.evals_all != before) r->rhs_evals++; /* a fresh evaluation, not the cache's */
   const road_derived *d = &r->d;
-  dx[XV] = e.accel;
+  dx[XV] = e->accel;
   dx[XX] = v;
-  dx[XH] = v * e.sin_t;
-  dx[XSOC] = rb_soc_rate(&d->bat, e.i_b);
-  dx[XVRC] = (d->bat.r1 * e.i_b - x[XVRC]) * d->bat.inv_tau;
-  dx[XTW] = (e.p_cu + e.p_iron - (x[XTW] - d->mot.t_air) * d->mot.rth_inv) * d->mot.cth_inv;
-  dx[LBOUT] = e.p_chem > 0.0 ? e.p_chem : 0.0;
-  dx[LBIN] = e.p_chem < 0.0 ? -e.p_chem : 0.0;
-  dx[LPED] = e.p_crank;
-  dx[LWALK] = e.p_walk;
-  dx[LDRAG] = e.f_drag * v;
-  dx[LROLL] = e.f_roll * v;
-  dx[LFR] = e.f_rear * v;
-  dx[LFF] = e.f_front * v;
-  dx[LIRON] = e.p_iron;
-  dx[LCU] = e.p_cu;
-  dx[LCTRL] = e.p_ctrl;
-  dx[LRECT] = e.p_rect;
-  dx[LCONV] = e.p_conv;
-  dx[LBINT] = e.p_bint;
-  dx[LBRAKE] = e.f_brake * v;
-  dx[LDT] = (1.0 - d->rid.eta_dt) * e.p_crank;
-  dx[LPE] = e.f_grade * v;
-  dx[LQ] = e.i_b;
-  dx[LREGEN] = e.p_regen;
-  r->rhs_evals++;
+  dx[XH] = v * e->sin_t;
+  dx[XSOC] = rb_soc_rate(&d->bat, e->i_b);
+  dx[XVRC] = (d->bat.r1 * e->i_b - x[XVRC]) * d->bat.inv_tau;
+  dx[XTW] = (e->p_cu + e->p_iron - (x[XTW] - d->mot.t_air) * d->mot.rth_inv) * d->mot.cth_inv;
+  dx[LBOUT] = e->p_chem > 0.0 ? e->p_chem : 0.0;
+  dx[LBIN] = e->p_chem < 0.0 ? -e->p_chem : 0.0;
+  dx[LPED] = e->p_crank;
+  dx[LWALK] = e->p_walk;
+  dx[LDRAG] = e->f_drag * v;
+  dx[LROLL] = e->f_roll * v;
+  dx[LFR] = e->f_rear * v;
+  dx[LFF] = e->f_front * v;
+  dx[LIRON] = e->p_iron;
+  dx[LCU] = e->p_cu;
+  dx[LCTRL] = e->p_ctrl;
+  dx[LRECT] = e->p_rect;
+  dx[LCONV] = e->p_conv;
+  dx[LBINT] = e->p_bint;
+  dx[LBRAKE] = e->f_brake * v;
+  dx[LDT] = (1.0 - d->rid.eta_dt) * e->p_crank;
+  dx[LPE] = e->f_grade * v;
+  dx[LQ] = e->i_b;
+  dx[LREGEN] = e->p_regen;
 }
+
 
 /* The best forward force minus the resistance at twice the walking speed: riding is
  * possible while it is > 0 (the walk's hysteresis: a walk starts at the walking speed). */
@@ -447,20 +462,15 @@ static double ride_margin(road *r, const double *x) {
   return e.f_motor + e.f_rider - e.resist;
 }
 
-static void guards_cb(void *ctx, double t, const double *x, double *g) {
-  road *r = (road *)ctx;
+/* The guards that are plain functions of t, x and v (no element evaluation): all but the
+ * terminal voltage, walking and the drive's kinks. Event location probes only these when
+ * only these crossed. */
+static int guard_needs_eval(int k) { return k == G_VLOW || k == G_VHIGH || k == G_WALK || k >= G_K0; }
+
+static void guards_of(road *r, double t, const double *x, double *g, int with_eval) {
   const road_modes *m = &r->m;
   const double *s = r->set;
-  road_eval e;
   const double v = state_speed(r, m, x);
-  int hit = r->cache_gen == r->mode_gen && r->cache_v == v;
-  for (int j = 0; hit && j < NXC; ++j) hit = r->cache_x[j] == x[j];
-  if (hit)
-    e = r->cache_e;
-  else
-    eval_at(r, m, x, v, 0, &e);
-  g[G_VLOW] = s[PLANT_S_STOP_LOW_ON] != 0.0 ? e.v_bus - s[PLANT_S_STOP_LOW] : 1.0;
-  g[G_VHIGH] = s[PLANT_S_STOP_HIGH_ON] != 0.0 ? s[PLANT_S_STOP_HIGH] - e.v_bus : 1.0;
   g[G_XMAX] = s[PLANT_S_MAX_DISTANCE] - x[XX];
   g[G_TMAX] = s[PLANT_S_MAX_TIME] - t;
   const int moving = m->rstate == RS_WALK || (m->rstate == RS_RIDE && m->motion != 0);
@@ -484,10 +494,30 @@ static void guards_cb(void *ctx, double t, const double *x, double *g) {
     g[G_STOP] = r->stops[m->stop_k] + STOP_OVERRUN_M - x[XX];
   else if (stop_ahead && fwd)
     g[G_STOP] = 2.0 * r->d.rid.a_stop * (r->stops[m->stop_k] - x[XX]) - v * v;
+  g[G_CHAIN] = 1.0;
+  /* Regenerating, the chain's window matters only while something brakes (a stop-sign plan,
+   * or the speed rules' demand below zero, itself an event: K_BRK): classify sets m->chain
+   * afresh whenever either begins, so outside them its crossings need no event. */
+  const int chain_matters = r->d.drive_mode == PLANT_MODE_MANUAL || m->brake == BR_STOP || m->kside[K_BRK] < 0.0;
+  if (chain_usable(r) && chain_matters) {
+    /* The back EMF as eval_at computes it, ke·(v/r). */
+    const double emf = r->d.mot.ke * (v * r->d.veh.inv_r);
+    const double voc = rg_open_v(&r->d.chn, emf), lo = voc - r->d.chn.vin_min, hi = r->d.chn.vin_max - voc;
+    g[G_CHAIN] = m->chain ? (lo < hi ? lo : hi) : (-lo > -hi ? -lo : -hi);
+  }
+  g[G_MOTION] = 1.0;
+  if (m->rstate == RS_RIDE && m->motion > 0) g[G_MOTION] = x[XV];
+  if (m->rstate == RS_RIDE && m->motion < 0) g[G_MOTION] = -x[XV];
+  g[G_EMPTY] = m->empty ? EMPTY_RESUME_SOC - x[XSOC] : x[XSOC];
+  g[G_FULL] = m->full ? x[XSOC] - FULL_RESUME_SOC : 1.0 - x[XSOC];
+  if (!with_eval) return;
+  const road_eval *e = eval_cached(r, x, v);
+  g[G_VLOW] = s[PLANT_S_STOP_LOW_ON] != 0.0 ? e->v_bus - s[PLANT_S_STOP_LOW] : 1.0;
+  g[G_VHIGH] = s[PLANT_S_STOP_HIGH_ON] != 0.0 ? s[PLANT_S_STOP_HIGH] - e->v_bus : 1.0;
   g[G_WALK] = 1.0;
   if (m->rstate == RS_RIDE && fwd && m->brake == BR_NONE && !r->d.rid.rollback) {
     /* (A rider who lets the bike roll back does not get off to walk.) */
-    const double a = v - r->d.rid.v_walk, b = -e.theta;
+    const double a = v - r->d.rid.v_walk, b = -e->theta;
     g[G_WALK] = a > b ? a : b;
     /* Slower than walking on a climb by choice (a speed limit or target below walking pace)
      * is no reason to walk: the walk starts only where riding is not possible. */
@@ -498,19 +528,11 @@ static void guards_cb(void *ctx, double t, const double *x, double *g) {
   } else if (m->rstate == RS_WALK) {
     g[G_WALK] = -ride_margin(r, x);
   }
-  g[G_CHAIN] = 1.0;
-  if (chain_usable(r)) {
-    const double voc = rg_open_v(&r->d.chn, e.e), lo = voc - r->d.chn.vin_min, hi = r->d.chn.vin_max - voc;
-    g[G_CHAIN] = m->chain ? (lo < hi ? lo : hi) : (-lo > -hi ? -lo : -hi);
-  }
-  g[G_MOTION] = 1.0;
-  if (m->rstate == RS_RIDE && m->motion > 0) g[G_MOTION] = x[XV];
-  if (m->rstate == RS_RIDE && m->motion < 0) g[G_MOTION] = -x[XV];
-  g[G_EMPTY] = m->empty ? EMPTY_RESUME_SOC - x[XSOC] : x[XSOC];
-  g[G_FULL] = m->full ? x[XSOC] - FULL_RESUME_SOC : 1.0 - x[XSOC];
   /* The drive's kinks: a step ends on each, so no step straddles a change of branch. */
-  for (int k = 0; k < NK; ++k) g[G_K0 + k] = m->kside[k] * e.sw[k];
+  for (int k = 0; k < NK; ++k) g[G_K0 + k] = m->kside[k] * e->sw[k];
 }
+
+static void guards_cb(void *ctx, double t, const double *x, double *g) { guards_of((road *)ctx, t, x, g, 1); }
 
 static void project_cb(void *ctx, double *x1) {
   road *r = (road *)ctx;
@@ -557,15 +579,14 @@ static int series_append(road *r, double t, const double *x) {
 }
 
 static void sample_stats(road *r, const double *x, double t) {
-  road_eval e;
   const double v = state_speed(r, &r->m, x);
-  eval_at(r, &r->m, x, v, 0, &e);
+  const road_eval *e = eval_cached(r, x, v);
   (void)t;
-  const double av = fabs(v), rpm = fabs(e.w_c) * 60.0 / TWO_PI;
+  const double av = fabs(v), rpm = fabs(e->w_c) * 60.0 / TWO_PI;
   if (av > r->max_speed) r->max_speed = av;
   if (av < r->min_speed) r->min_speed = av;
   if (rpm > r->max_rpm) r->max_rpm = rpm;
-  if (e.v_bus < r->min_voltage) r->min_voltage = e.v_bus;
+  if (e->v_bus < r->min_voltage) r->min_voltage = e->v_bus;
   if (x[XTW] > r->max_temp) r->max_temp = x[XTW];
 }
 
@@ -675,9 +696,26 @@ static void set_status(road *r, int st) {
   if (r->status == PLANT_RUNNING) r->status = st;
 }
 
+/* Lock surface segment seg: its crr and the boundaries either side. */
+static void set_surface(road *r, int seg) {
+  road_modes *m = &r->m;
+  if (seg < -1) seg = -1;
+  if (r->surface.n > 0 && seg > r->surface.n - 1) seg = r->surface.n - 1;
+  m->surf = seg;
+  m->crr = (m->surf < 0 || r->surface.n == 0) ? r->set[PLANT_S_CRR_ROAD] : r->surface.v[m->surf];
+  m->surf_next_x = (m->surf + 1 < r->surface.n) ? r->surface.x[m->surf + 1] : INFINITY;
+  m->surf_prev_x = (m->surf >= 0 && r->surface.n > 0) ? r->surface.x[m->surf] : -INFINITY;
+}
+
+/* The first grade step (repeated x) strictly beyond x, +inf when none. */
+static double next_grade_step(const road *r, double x) {
+  for (int k = 0; k < r->ngsteps; ++k)
+    if (r->gsteps[k] > x) return r->gsteps[k];
+  return INFINITY;
+}
+
 /* Choose every discrete mode from the state, so that all guards hold (≥ 0). */
-static void classify(road *r) {
-  r->mode_gen++;
+static void classify_modes(road *r) {
   road_modes *m = &r->m;
   double *x = r->y.x;
   const road_derived *d = &r->d;
@@ -686,16 +724,8 @@ static void classify(road *r) {
   if (m->rstate == RS_RIDE) m->motion = x[XV] > 0.0 ? 1 : x[XV] < 0.0 ? (d->rid.rollback ? -1 : 0) : 0;
   if (m->rstate == RS_RIDE && m->motion == 0) x[XV] = 0.0;
   const int dir = m->motion < 0 ? -1 : 1;
-  m->surf = dist_table_segment(&r->surface, x[XX], dir);
-  m->crr = (m->surf < 0 || r->surface.n == 0) ? r->set[PLANT_S_CRR_ROAD] : r->surface.v[m->surf];
-  m->surf_next_x = (m->surf + 1 < r->surface.n) ? r->surface.x[m->surf + 1] : INFINITY;
-  m->surf_prev_x = (m->surf >= 0 && r->surface.n > 0) ? r->surface.x[m->surf] : -INFINITY;
-  m->step_next_x = INFINITY;
-  for (int k = 0; k < r->ngsteps; ++k)
-    if (r->gsteps[k] > x[XX]) {
-      m->step_next_x = r->gsteps[k];
-      break;
-    }
+  set_surface(r, dist_table_segment(&r->surface, x[XX], dir));
+  m->step_next_x = next_grade_step(r, x[XX]);
   if (m->rstate != RS_STAND)
     while (m->stop_k < r->nstops && r->stops[m->stop_k] <= x[XX]) m->stop_k++;
   const double soc = x[XSOC];
@@ -751,13 +781,27 @@ static void classify(road *r) {
     const double voc = rg_open_v(&d->chn, d->mot.ke * v * d->veh.inv_r);
     m->chain = voc > d->chn.vin_min && voc <= d->chn.vin_max;
   }
-  /* The side of each drive kink the state is on (a kink just crossed: on_events_cb). */
-  {
-    road_eval e;
-    eval_at(r, m, x, state_speed(r, m, x), 0, &e);
-    for (int k = 0; k < NK; ++k) m->kside[k] = e.sw[k] >= 0.0 ? 1.0 : -1.0;
-  }
+}
+
+/* The side of each drive kink the state is on (a kink just crossed: on_events_cb). */
+static void set_ksides(road *r) {
+  road_modes *m = &r->m;
+  const road_eval *e = eval_cached(r, r->y.x, state_speed(r, m, r->y.x));
+  for (int k = 0; k < NK; ++k) m->kside[k] = e->sw[k] >= 0.0 ? 1.0 : -1.0;
   hy_invalidate(&r->y);
+}
+
+/* The modes the right-hand side depends on (all but the kink sides, which only guards use):
+ * while they stay the same, a cached evaluation at the same state still holds. */
+static int modes_differ(const road_modes *a, const road_modes *b) {
+  return memcmp(a, b, offsetof(road_modes, kside)) != 0;
+}
+
+/* After a table or setting changed: nothing cached holds. */
+static void classify(road *r) {
+  r->mode_gen++;
+  classify_modes(r);
+  set_ksides(r);
 }
 
 /* A stop rule already broken ends the run now: its guard can no longer cross. */
@@ -774,8 +818,10 @@ static void check_status(road *r) {
 static void on_events_cb(void *ctx, hy_state *y, const int *crossed) {
   road *r = (road *)ctx;
   road_modes *m = &r->m;
+  const road_modes before = *m;
+  r->prof.event_steps++;
   for (int k = 0; k < NG; ++k)
-    if (crossed[k]) r->events++;
+    if (crossed[k]) r->events++, r->prof.events_by_guard[k < ROAD_PROFILE_GUARDS ? k : ROAD_PROFILE_GUARDS - 1]++;
   if (crossed[G_VLOW]) set_status(r, PLANT_STOP_VOLTAGE_LOW);
   if (crossed[G_VHIGH]) set_status(r, PLANT_STOP_VOLTAGE_HIGH);
   if (crossed[G_XMAX]) set_status(r, PLANT_STOP_DISTANCE);
@@ -786,8 +832,13 @@ static void on_events_cb(void *ctx, hy_state *y, const int *crossed) {
     } else if (m->rstate == RS_WALK || m->brake == BR_STOP) {
       enter_stand(r);
     } else {
+      /* The deceleration that stops at the sign from the located state: a_stop at the exact
+       * root (v² = 2·a_stop·(x_s − x)), and a hair more from just past it, so the bike comes to
+       * rest on the sign whatever the location's tolerance. */
       m->brake = BR_STOP;
-      m->a_brake = r->d.rid.a_stop;
+      const double dist = r->stops[m->stop_k] - y->x[XX], v = y->x[XV];
+      m->a_brake = dist > 0.0 ? v * v / (2.0 * dist) : r->d.rid.a_stop;
+      if (m->a_brake < r->d.rid.a_stop) m->a_brake = r->d.rid.a_stop;
     }
   }
   if (crossed[G_MOTION] && m->rstate == RS_RIDE) {
@@ -813,15 +864,24 @@ static void on_events_cb(void *ctx, hy_state *y, const int *crossed) {
   if (crossed[G_FULL]) m->full = !m->full;
   double kold[NK];
   for (int k = 0; k < NK; ++k) kold[k] = m->kside[k];
-  classify(r);
-  /* A kink located on its near side (the located state a hair short of it) is passed. */
+  const int chain_old = m->chain, surf_old = m->surf, fwd_old = m->rstate == RS_WALK || m->motion >= 0;
+  const double step_old = m->step_next_x;
+  classify_modes(r);
+  /* A boundary located on its near side (the located state a hair short of it) is passed
+   * all the same, or it would be found again a hair on: the chain's window, a surface
+   * boundary, a grade step, a kink. */
+  if (crossed[G_CHAIN] && m->chain == chain_old) m->chain = !chain_old;
+  if (crossed[G_SURF] && m->surf == surf_old) set_surface(r, surf_old + (fwd_old ? 1 : -1));
+  if (crossed[G_GSTEP] && m->step_next_x == step_old) m->step_next_x = next_grade_step(r, step_old);
+  if (modes_differ(&before, m)) r->mode_gen++;
+  set_ksides(r);
   for (int k = 0; k < NK; ++k)
     if (crossed[G_K0 + k] && m->kside[k] == kold[k]) m->kside[k] = -kold[k];
   check_status(r);
 }
 
 static const hy_system ROAD_SYSTEM = {
-    NX, NG, NXC, rhs_cb, guards_cb, project_cb, NULL, running_cb, on_events_cb,
+    NX, NG, NXC, rhs_cb, guards_cb, project_cb, NULL, running_cb, on_events_cb, NXC,
 };
 
 /* ---- outputs ------------------------------------------------------------------------------- */
@@ -1000,6 +1060,7 @@ void road_reset(road *r) {
   r->m.rstate = RS_RIDE;
   r->status = PLANT_RUNNING;
   r->rhs_evals = r->events = 0;
+  memset(&r->prof, 0, sizeof r->prof);
   r->stops_made = r->walk_time = r->walk_dist = r->walk_count = 0.0;
   r->max_speed = 0.0;
   r->min_speed = INFINITY;
@@ -1163,7 +1224,9 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
   hy_state *y = &r->y;
   hy_stages *st = &y->st;
   double x1[HY_MAX_STATES], g0[NG], g1[NG], err = 0.0;
+  r->prof.attempts++;
   if (!y->k1_valid) {
+    r->prof.restarts++;
     rhs_cb(r, y->x, st->k[0]);
     y->k1_valid = 1;
   }
@@ -1175,7 +1238,10 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
     if (fac > 5.0) fac = 5.0;
     if (fac < 0.2) fac = 0.2;
     *h_suggest = h * fac;
-    if (err > 1.0 || !hy_all_finite(x1, NX)) return HY_REJECTED;
+    if (err > 1.0 || !hy_all_finite(x1, NX)) {
+      r->prof.rejected++;
+      return HY_REJECTED;
+    }
   }
   if (!hy_all_finite(x1, NX)) {
     *h_taken = 0.0;
@@ -1214,10 +1280,19 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
     return HY_STEP;
   }
   /* Illinois on the step fraction for F = min of the live guards along the extension. */
-  double xs[HY_MAX_STATES], gs[NG];
+  double xs[HY_MAX_STATES], gs[NG], xh[HY_MAX_STATES], gh[NG];
+  hy_copy(xh, x1, NX);
+  hy_copy(gh, g1, NG);
   double lo = 0.0, hi = 1.0, glo = g0min, ghi = g1min;
-  int side = 0;
-  const double tol = (4.0 * DBL_EPSILON * fabs(y->t + h) + 1e-12) / h;
+  int side = 0, probe_eval = 0;
+  for (int j = 0; j < NG; ++j) {
+    gs[j] = 1.0;
+    if (hunt[j] && guard_needs_eval(j)) probe_eval = 1;
+  }
+  /* Located to 0.1 s × rtol (3 µs at the bench's 3e-5, 10 ps at the default 1e-10): the state
+   * is taken at the located time whatever it is, so this only moves the switch a little, and
+   * a kink moved by δt changes the state by O(δt²). */
+  const double tol = (4.0 * DBL_EPSILON * fabs(y->t + h) + 1e-12 + 0.1 * y->rtol) / h;
   for (int it = 0; it < 200 && hi - lo > tol; ++it) {
     double th = hi - ghi * (hi - lo) / (ghi - glo);
     if (th != th) th = 0.5 * (lo + hi);
@@ -1226,42 +1301,40 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
      * and closes the bracket, where a bisection would crawl on for forty halvings. */
     if (th - lo < 0.5 * tol) th = lo + 0.5 * tol;
     if (hi - th < 0.5 * tol) th = hi - 0.5 * tol;
-    hy_dense(s, x0, x1, st, h, th, xs);
+    hy_dense_n(x0, x1, st, h, th, xs, NXC); /* the guards read only the controlled states */
     project_cb(r, xs);
-    guards_cb(r, t0 + th * h, xs, gs);
+    guards_of(r, t0 + th * h, xs, gs, probe_eval);
+    r->prof.probes++;
     double gm = 1e300;
     for (int j = 0; j < NG; ++j)
       if (hunt[j] && gs[j] < gm) gm = gs[j];
     hy_illinois_update(th, gm, &lo, &hi, &glo, &ghi, &side);
+    if (gm < 0.0) {
+      hy_copy(xh, xs, NXC); /* the rest comes from the re-step below */
+      hy_copy(gh, gs, NG);
+    }
   }
   /* The event state from a Runge–Kutta step of its own length (5th order, like every other
-   * step end, so the energy ledger keeps its accuracy); the stages the extension needs for
-   * recording are saved first. A guard the extension found crossed counts as crossed even
-   * if the re-step leaves it a rounding above zero. */
-  double x1_full[HY_MAX_STATES];
-  hy_stages st_full = *st;
-  hy_copy(x1_full, x1, NX);
-  if (hi >= 1.0) {
-    hy_copy(xs, x1, NX);
-    hy_copy(gs, g1, NG);
-  } else {
-    hy_dense(s, x0, x1, st, h, hi, xs);
-    project_cb(r, xs);
-    guards_cb(r, t0 + hi * h, xs, gs);
+   * step end, so the energy ledger keeps its accuracy; the extension between step ends is
+   * not error-controlled and can be far off where the solution is rough). A guard the
+   * extension found crossed counts as crossed even if the re-step leaves it a rounding
+   * above zero: on_events_cb then switches its mode explicitly, not by classification. */
+  if (hi < 1.0) {
     int hunted_neg[NG];
-    for (int j = 0; j < NG; ++j) hunted_neg[j] = hunt[j] && gs[j] < 0.0;
-    hy_dp_step(s, r, y, st, hi * h, xs, 0, NULL);
-    guards_cb(r, t0 + hi * h, xs, gs);
+    for (int j = 0; j < NG; ++j) hunted_neg[j] = hunt[j] && gh[j] < 0.0;
+    hy_stages st_full;
+    hy_copy(st_full.k[0], st->k[0], NX);
+    hy_dp_step(s, r, y, &st_full, hi * h, xh, 0, NULL);
+    guards_cb(r, t0 + hi * h, xh, gh);
     for (int j = 0; j < NG; ++j)
-      if (hunted_neg[j] && !(gs[j] < 0.0)) gs[j] = -0.0 - 1e-300;
+      if (hunted_neg[j] && !(gh[j] < 0.0)) gh[j] = -0.0 - 1e-300;
   }
-  for (int j = 0; j < NG; ++j) crossed[j] = live[j] && gs[j] < 0.0;
-  hy_copy(y->x, xs, NX);
+  for (int j = 0; j < NG; ++j) crossed[j] = live[j] && gh[j] < 0.0;
+  hy_copy(y->x, xh, NX);
   y->t = hi >= 1.0 ? t0 + h : t0 + hi * h;
   *h_taken = y->t - t0;
   y->steps++;
-  *st = st_full;
-  after_step(r, x0, t0, x1_full, h);
+  after_step(r, x0, t0, x1, h);
   y->k1_valid = 0;
   return HY_EVENT;
 }
@@ -1330,8 +1403,11 @@ int road_advance_adaptive(road *r, double t_end_s) {
       break;
     }
     if (rc == HY_EVENT) on_events_cb(r, y, crossed);
-    /* As hybrid.h: after an event the next step grows from the length taken; a step
-     * clipped to land on t_end does not shrink the next. */
+    /* As hybrid.h: after an event the next step grows from the length taken (letting it
+     * keep the attempted length saves a few steps but, on the bench's ride, costs an order
+     * of magnitude in distance error: the step after the stop-sign plan and the pull-away's
+     * kinks are where the lag builds up); a step clipped to land on t_end does not shrink
+     * the next. */
     if (taken < h) sug = fmin(sug, 5.0 * taken);
     if (!clipped || sug > y->h_next) y->h_next = sug;
     if (y->h_next > max_step) y->h_next = max_step;
@@ -1393,6 +1469,17 @@ int road_record(road *r, double interval_s) {
     }
   }
   return 0;
+}
+
+const road_profile *road_get_profile(const road *r) { return &r->prof; }
+
+const char *road_guard_name(int k) {
+  static const char *const names[NG] = {"v_low", "v_high", "x_max", "t_max", "surface", "grade_step", "stop",
+                                        "walk", "chain", "motion", "empty", "full", "k_gear_lo", "k_gear_hi",
+                                        "k_gear_min", "k_gear_max", "k_tau_power", "k_tau_zero", "k_pas", "k_cmd",
+                                        "k_pos", "k_phase", "k_batt", "k_target0", "k_target_min", "k_limit_min",
+                                        "k_brake"};
+  return k >= 0 && k < NG ? names[k] : "";
 }
 
 const double *road_series(const road *r) { return r->series; }

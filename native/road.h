@@ -41,6 +41,17 @@ int road_status(const road *r);
 const double *road_outputs(const road *r); /* PLANT_NOUTPUTS values */
 const char *road_error(const road *r);
 
+/* Where a run's work went (bench_plant prints it): step attempts, rejections, event-cut steps,
+ * events by guard (road.c's G_* order), element evaluations of any kind (right-hand sides,
+ * guards, classification, outputs) and guard evaluations in event location. */
+#define ROAD_PROFILE_GUARDS 32
+typedef struct {
+  long attempts, rejected, event_steps, evals_all, probes, restarts;
+  long events_by_guard[ROAD_PROFILE_GUARDS];
+} road_profile;
+const road_profile *road_get_profile(const road *r);
+const char *road_guard_name(int k);
+
 double road_battery_ocv(const road *r, double soc);
 void road_motor_point(const road *r, double omega_radps, double current_a, double *out4);
 

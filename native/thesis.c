@@ -277,7 +277,7 @@ static void sys_on_events(void *ctx, hy_state *y, const int *crossed);
 /* The error is controlled on the physical states; the ledger quadratures are smooth
  * functions of them and ride along (the energy-balance check confirms). */
 static const hy_system SYS = {NX, NG, NX_CONTROLLED, sys_rhs, sys_guards, sys_project, sys_on_step, sys_running,
-                              sys_on_events};
+                              sys_on_events, 0};
 
 static double current_omega(const thesis *p) {
   return (p->m.motion == 0) ? 0.0 : p->y.x[XP3] / p->set[PLANT_S_JR];

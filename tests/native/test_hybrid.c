@@ -38,7 +38,7 @@ static void decay_events(void *c, hy_state *y, const int *crossed) {
     d->stop = 1;
   }
 }
-static const hy_system DECAY = {1, 1, 1, decay_rhs, decay_guards, NULL, NULL, decay_running, decay_events};
+static const hy_system DECAY = {1, 1, 1, decay_rhs, decay_guards, NULL, NULL, decay_running, decay_events, 0};
 
 static void init(hy_state *y, double x0, double tol) {
   memset(y, 0, sizeof *y);
@@ -117,7 +117,7 @@ static void osc_events(void *c, hy_state *y, const int *crossed) {
   (void)y;
   (void)crossed;
 }
-static const hy_system OSC = {2, 1, 2, osc_rhs, osc_guards, NULL, NULL, osc_running, osc_events};
+static const hy_system OSC = {2, 1, 2, osc_rhs, osc_guards, NULL, NULL, osc_running, osc_events, 0};
 
 /* Dense output is read in on_step, while the stages are the step's (FSAL reuses k[0] after). */
 typedef struct {
@@ -127,7 +127,7 @@ typedef struct {
 } dense_ctx;
 static void dense_rhs(void *c, const double *x, double *dx) { osc_rhs(&((dense_ctx *)c)->osc, x, dx); }
 static void dense_on_step(void *c, hy_state *y, const double *x0, double t0, double h);
-static const hy_system DENSE = {2, 1, 2, dense_rhs, osc_guards, NULL, dense_on_step, osc_running, osc_events};
+static const hy_system DENSE = {2, 1, 2, dense_rhs, osc_guards, NULL, dense_on_step, osc_running, osc_events, 0};
 static void dense_on_step(void *c, hy_state *y, const double *x0, double t0, double h) {
   dense_ctx *d = (dense_ctx *)c;
   hy_ensure_k7(&DENSE, c, y);
