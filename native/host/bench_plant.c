@@ -117,6 +117,8 @@ int main(int argc, char **argv) {
     if (per_run < adaptive_s) adaptive_s = per_run;
     distance = plant_outputs(p)[PLANT_O_DISTANCE];
   }
+  /* Read before the rig rides on with the same plant (it used to report the rig's steps). */
+  const double adaptive_steps = plant_outputs(p)[PLANT_O_STEPS], adaptive_evals = plant_outputs(p)[PLANT_O_RHS_EVALS];
   /* The rig: a big battery so the ride never ends, best of five like the rest. */
   double rig_s = 1e300, shift_s = 1e300, rig_distance = 0.0;
   board *b = board_create();
@@ -147,7 +149,6 @@ int main(int argc, char **argv) {
     while (board_tx_take(b, sink, (int)sizeof sink) > 0) {
     }
   }
-  const double adaptive_steps = plant_outputs(p)[PLANT_O_STEPS], adaptive_evals = plant_outputs(p)[PLANT_O_RHS_EVALS];
   /* The road model. */
   double *gx, *ga, *st, len;
   int gn, ns;
