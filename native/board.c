@@ -27,6 +27,7 @@ struct board {
   uint32_t tx_dropped;
   uint32_t passes;
   uint16_t telemetry_seq;
+  int framing; /* PR_FRAME_EB1 or PR_FRAME_EB2: what the board sends, set by the last Q */
 };
 
 /* ---- TX ------------------------------------------------------------------ */
@@ -39,7 +40,7 @@ static int line_end(const board *b, int from) {
 
 static void tx_push(board *b, const pr_msg *m) {
   char line[PR_LINE_MAX + 1];
-  const int len = pr_format(m, line, (int)sizeof line);
+  const int len = pr_format_frame(m, b->framing, line, (int)sizeof line);
   if (len <= 0) return; /* a message the board builds is always valid; nothing half-sent if not */
   while (BOARD_TX_CAP - b->tx_len < len) {
     /* Drop the oldest whole line, keeping one that is partly on the wire already. */
@@ -78,8 +79,14 @@ static pr_msg msg(char type, int nints) {
 }
 
 static void send_hello(board *b) {
+  if (b->framing == PR_FRAME_EB1) {
+    /* The offer: an EB2 host answers with a Q in EB2 framing; an EB1 host drops V unread. */
+    pr_msg v = msg('V', 1);
+    v.ints[0] = PR_VERSION_MAX;
+    tx_push(b, &v);
+  }
   pr_msg m = msg('H', 3);
-  m.ints[0] = PR_VERSION;
+  m.ints[0] = b->framing == PR_FRAME_EB2 ? PR_VERSION_EB2 : PR_VERSION;
   m.ints[1] = b->f.cfg.adc_bits;
   m.ints[2] = (int32_t)(FW_CONTROL_PERIOD_S * 1000.0 + 0.5);
   strcpy(m.text, BOARD_NAME);
@@ -125,7 +132,7 @@ static void send_key(board *b, char key, char source) {
   tx_push(b, &m);
 }
 
-/* H, both rows, M and G: the whole present state (reset, Q). */
+/* (V in EB1,) H, both rows, M and G: the whole present state (reset, Q). */
 static void send_all(board *b) {
   send_hello(b);
   send_lcd(b, 0);
@@ -181,6 +188,7 @@ int board_reset(board *b, int adc_bits, int start_gear) {
   actuator_set(&b->a, ACT_S_START, (b->f.setpoint + 0.5) / (adc_bits == 8 ? 256.0 : 1024.0));
   actuator_reset(&b->a);
   pr_rx_init(&b->rx);
+  b->framing = PR_FRAME_EB1;
   b->key_head = b->key_count = 0;
   b->keys_refused = 0;
   b->tx_len = b->tx_partial = 0;
@@ -198,7 +206,15 @@ int board_reset(board *b, int adc_bits, int start_gear) {
 
 /* ---- receive ---------------------------------------------------------------------- */
 
-static void on_message(board *b, const pr_msg *m) {
+/* Negotiation (docs/serial-protocol.md): a Q sets the framing of everything the board sends
+ * to the framing the Q came in, so a host that speaks EB1 (or restarts) always gets EB1.
+ * While the board speaks EB2 it takes no other EB1 line: a key or gains need the CRC. */
+static void on_message(board *b, const pr_msg *m, int framing) {
+  if (m->type == 'Q') b->framing = framing;
+  if (b->framing == PR_FRAME_EB2 && framing != PR_FRAME_EB2) {
+    pr_rx_refuse(&b->rx, PR_DROP_CHECKSUM);
+    return;
+  }
   switch (m->type) {
   case 'K':
     if (m->ints[1] != 0) return; /* a board's own K (with a source) looped back */
@@ -213,14 +229,14 @@ static void on_message(board *b, const pr_msg *m) {
     board_set_gains(b, m->ints[0], m->ints[1], m->ints[2]);
     send_gear(b, actuator_adc(&b->a, b->f.cfg.adc_bits));
     return;
-  default: return; /* H, L, M, G, T are board → page; nothing to do */
+  default: return; /* H, L, M, G, T, V are board → page; nothing to do */
   }
 }
 
 void board_rx(board *b, const uint8_t *bytes, int n) {
   pr_msg m;
   for (int k = 0; k < n; ++k)
-    if (pr_rx_byte(&b->rx, bytes[k], &m)) on_message(b, &m);
+    if (pr_rx_byte(&b->rx, bytes[k], &m)) on_message(b, &m, b->rx.framing);
 }
 
 int board_keys_pending(const board *b) { return b->key_count; }
@@ -271,6 +287,7 @@ int board_setpoint_adc(const board *b) { return b->f.setpoint; }
 int board_position_adc(const board *b) { return actuator_adc(&b->a, b->f.cfg.adc_bits); }
 int board_wait(const board *b) { return b->f.dead_ticks > 0; }
 int board_adc_bits(const board *b) { return b->f.cfg.adc_bits; }
+int board_protocol_version(const board *b) { return b->framing == PR_FRAME_EB2 ? PR_VERSION_EB2 : PR_VERSION; }
 uint32_t board_passes(const board *b) { return b->passes; }
 
 double board_ratio_for_position(int position_adc, int adc_bits) {

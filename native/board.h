@@ -1,7 +1,7 @@
 /*
  * board.h — the prototype board as one object: the firmware core (firmware.h), the CVT
  * actuator it positions (actuator.h), the board's sensor ADCs, and the board side of
- * the serial protocol EB1 (protocol.h, docs/serial-protocol.md).
+ * the serial protocols EB1/EB2 (protocol.h, docs/serial-protocol.md).
  *
  * One board_step() is one pass of figure 6.17's loop (FW_CONTROL_PERIOD_S = 50 ms):
  *   key   = next remote key from the UART, else the local key given to this pass
@@ -29,7 +29,10 @@
  *
  * Protocol lines the board queues (each a whole line; BOARD_TX_CAP bytes at most, the oldest
  * whole lines dropped first, and never the rest of a line already partly taken):
- *   reset, and Q received: H, L row 0, L row 1, M, G   (the present state)
+ *   reset, and Q received: (V,) H, L row 0, L row 1, M, G   (the present state)
+ * Framing: EB1 from reset (V,2 before H offers EB2); a Q sets it to the framing the Q came in
+ * (an EB2 Q: EB2, H says version 2, no V; an EB1 Q: back to EB1). While in EB2 every received
+ * EB1 line but Q is refused and counted in rx_bad. EB2 lines are taken in either framing.
  *   each pass: K,<key>,L|R for the key the firmware read (every key it was given, including
  *              one its menu ignores, so the page can tell an ignored key from a lost one);
  *              L for each changed row; M on a change of mode, portb, screen or wait;
@@ -105,6 +108,7 @@ double board_cvt_ratio(const board *b);
 int board_plant_mode(const board *b);
 int board_wait(const board *b);     /* 1 while the relay dead time runs */
 int board_adc_bits(const board *b);
+int board_protocol_version(const board *b); /* 1 (EB1) or 2 (EB2): the framing it sends */
 uint32_t board_passes(const board *b); /* passes since reset; the board clock is passes·50 ms */
 /* Appendix C's gains from the next pass (ki as thousandths). Returns 0, or −1 when one is
  * outside int16 (nothing changes). */

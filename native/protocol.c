@@ -1,5 +1,5 @@
 /*
- * protocol.c — serial protocol EB1, board side (docs/serial-protocol.md, protocol.h).
+ * protocol.c — serial protocols EB1 and EB2, board side (docs/serial-protocol.md, protocol.h).
  * One table describes every message's fields; the parser, the range checks and the
  * formatter all read it, so they cannot disagree. No I/O, no allocation, no mutable globals.
  */
@@ -58,6 +58,7 @@ static const tspec TYPES[] = {
       {F_INT, 0, 65535}}},
     {'Q', 0, 0, 0, {{F_INT, 0, 0}}},
     {'P', 3, 3, 3, {{F_INT, I16_LO, I16_HI}, {F_INT, I16_LO, I16_HI}, {F_INT, I16_LO, I16_HI}}},
+    {'V', 1, 1, 1, {{F_INT, 1, INT32_MAX}}},
 };
 enum { NTYPES = (int)(sizeof TYPES / sizeof TYPES[0]) };
 
@@ -93,6 +94,22 @@ static int token_index(const char *s, int n, const char *const *names, int count
     if (len == n && memcmp(s, names[i], (size_t)n) == 0) return i;
   }
   return -1;
+}
+
+/* CRC-16/CCITT-FALSE, bit by bit (what a PIC computes without a table). */
+uint16_t pr_crc16(const uint8_t *bytes, int n) {
+  unsigned crc = 0xFFFFu;
+  for (int i = 0; i < n; ++i) {
+    crc ^= (unsigned)bytes[i] << 8;
+    for (int k = 0; k < 8; ++k) crc = (crc & 0x8000u) ? ((crc << 1) ^ 0x1021u) & 0xFFFFu : (crc << 1) & 0xFFFFu;
+  }
+  return (uint16_t)crc;
+}
+
+static unsigned xor8(const char *p, int n) {
+  unsigned ck = 0;
+  for (int i = 0; i < n; ++i) ck ^= (unsigned char)p[i];
+  return ck;
 }
 
 /* ---- Parsing one field ----------------------------------------------------- */
@@ -189,7 +206,7 @@ static int parse_field(const fspec *f, const char *s, int n, pr_msg *m) {
 
 /* ---- Parsing one line ------------------------------------------------------ */
 
-static int parse(const char *line, int len, pr_msg *m) {
+static int parse(const char *line, int len, int accept, pr_msg *m, int *framing) {
   if (!line || len < 1) return PR_DROP_SYNTAX;
   if (len > PR_LINE_MAX - 2) return PR_DROP_TOO_LONG;
   /* Frame: '$', printable body, the first '*', exactly two checksum bytes. */
@@ -203,10 +220,18 @@ static int parse(const char *line, int len, pr_msg *m) {
     }
     if (c < 0x20 || c > 0x7E) return PR_DROP_SYNTAX;
   }
-  if (star < 0 || len - star != 3) return PR_DROP_SYNTAX;
-  unsigned ck = 0;
-  for (int i = 1; i < star; ++i) ck ^= (unsigned char)line[i];
+  if (star < 0) return PR_DROP_SYNTAX;
+  const int frame = len - star == 3 ? PR_FRAME_EB1 : len - star == 7 ? PR_FRAME_EB2 : 0;
+  /* An EB1-only receiver sees an EB2 check as the wrong length, as EB1 always did. */
+  if (!frame || (frame == PR_FRAME_EB2 && !(accept & PR_FRAME_EB2))) return PR_DROP_SYNTAX;
+  if (!(accept & frame)) return PR_DROP_CHECKSUM; /* the XOR alone where the CRC is required */
+  const unsigned ck = xor8(line + 1, star - 1);
   if (line[star + 1] != HEX[ck >> 4] || line[star + 2] != HEX[ck & 15]) return PR_DROP_CHECKSUM;
+  if (frame == PR_FRAME_EB2) {
+    const unsigned crc = pr_crc16((const uint8_t *)line + 1, star - 1);
+    for (int k = 0; k < 4; ++k)
+      if (line[star + 3 + k] != HEX[(crc >> (12 - 4 * k)) & 15]) return PR_DROP_CHECKSUM;
+  }
   /* Header: "EB", the type letter, then ',' or the '*'. */
   if (star < 4 || line[1] != 'E' || line[2] != 'B' || line[3] < 'A' || line[3] > 'Z') return PR_DROP_SYNTAX;
   if (star > 4 && line[4] != ',') return PR_DROP_SYNTAX;
@@ -226,18 +251,25 @@ static int parse(const char *line, int len, pr_msg *m) {
     pos = end + 1;
   }
   if (t->type == 'K' && m->nints == 1) m->ints[m->nints++] = 0; /* no source */
+  *framing = frame;
   return PASS;
 }
 
-int pr_parse_line(const char *line, int len, pr_msg *m, pr_drop *why) {
+int pr_parse_frame(const char *line, int len, int accept, pr_msg *m, pr_drop *why, int *framing) {
   pr_msg tmp;
-  int r = parse(line, len, &tmp);
+  int frame = 0;
+  int r = parse(line, len, accept, &tmp, &frame);
   if (r != PASS) {
     if (why) *why = (pr_drop)r;
     return 0;
   }
   if (m) memcpy(m, &tmp, sizeof tmp);
+  if (framing) *framing = frame;
   return 1;
+}
+
+int pr_parse_line(const char *line, int len, pr_msg *m, pr_drop *why) {
+  return pr_parse_frame(line, len, PR_FRAME_ANY, m, why, NULL);
 }
 
 /* ---- Receiver ---------------------------------------------------------------- */
@@ -246,7 +278,14 @@ static void bump(uint32_t *c) {
   if (*c < UINT32_MAX) ++*c;
 }
 
-void pr_rx_init(pr_rx *rx) { memset(rx, 0, sizeof *rx); }
+void pr_rx_init(pr_rx *rx) {
+  memset(rx, 0, sizeof *rx);
+  rx->accept = PR_FRAME_ANY;
+}
+
+void pr_rx_refuse(pr_rx *rx, pr_drop why) {
+  if ((int)why >= 0 && why < PR_NDROP) bump(&rx->drops[why]);
+}
 
 int pr_rx_byte(pr_rx *rx, uint8_t byte, pr_msg *m) {
   if (byte == '$') {
@@ -270,10 +309,12 @@ int pr_rx_byte(pr_rx *rx, uint8_t byte, pr_msg *m) {
     if (n > 0 && rx->buf[n - 1] == '\r') --n;
     pr_msg tmp;
     pr_drop why = PR_DROP_SYNTAX;
-    if (!pr_parse_line((const char *)rx->buf, n, &tmp, &why)) {
+    int frame = 0;
+    if (!pr_parse_frame((const char *)rx->buf, n, rx->accept, &tmp, &why, &frame)) {
       bump(&rx->drops[why]);
       return 0;
     }
+    rx->framing = frame;
     bump(&rx->lines_ok);
     if (m) memcpy(m, &tmp, sizeof tmp);
     return 1;
@@ -345,8 +386,10 @@ static int text_len(const pr_msg *m) {
   return -1;
 }
 
-int pr_format(const pr_msg *m, char *out, int cap) {
-  if (!m || !out || cap < 1) return -1;
+int pr_format(const pr_msg *m, char *out, int cap) { return pr_format_frame(m, PR_FRAME_EB1, out, cap); }
+
+int pr_format_frame(const pr_msg *m, int framing, char *out, int cap) {
+  if (!m || !out || cap < 1 || (framing != PR_FRAME_EB1 && framing != PR_FRAME_EB2)) return -1;
   const tspec *t = find_type(m->type);
   if (!t) return -1;
   int nf = t->nmax;
@@ -402,11 +445,14 @@ int pr_format(const pr_msg *m, char *out, int cap) {
       break;
     }
   }
-  unsigned ck = 0;
-  for (int i = 1; i < s.n; ++i) ck ^= (unsigned char)s.b[i];
+  const int body = s.n > PR_LINE_MAX ? PR_LINE_MAX : s.n;
+  const unsigned ck = xor8(s.b + 1, body - 1);
+  const unsigned crc = pr_crc16((const uint8_t *)s.b + 1, body - 1);
   put(&s, '*');
   put(&s, HEX[ck >> 4]);
   put(&s, HEX[ck & 15]);
+  if (framing == PR_FRAME_EB2)
+    for (int k = 0; k < 4; ++k) put(&s, HEX[(crc >> (12 - 4 * k)) & 15]);
   put(&s, '\r');
   put(&s, '\n');
   if (s.over || s.n + 1 > cap) return -1;

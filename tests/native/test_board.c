@@ -44,6 +44,15 @@ static void send_body(board *b, const char *body) {
   board_rx(b, (const uint8_t *)line, n);
 }
 
+/* The same line in EB2 framing: the XOR, then the CRC-16 of the same bytes. */
+static void send_body_eb2(board *b, const char *body) {
+  char line[128];
+  unsigned ck = 0;
+  for (const char *p = body; *p; ++p) ck ^= (unsigned char)*p;
+  const int n = sprintf(line, "$%s*%02X%04X\r\n", body, ck, (unsigned)pr_crc16((const uint8_t *)body, (int)strlen(body)));
+  board_rx(b, (const uint8_t *)line, n);
+}
+
 static void send_key(board *b, char key) {
   char body[16];
   if (key == '*')
@@ -57,8 +66,9 @@ enum { MAX_LINES = 4096 };
 typedef struct {
   int n;
   pr_msg m[MAX_LINES];
-  int bad;     /* lines that did not parse */
-  int partial; /* bytes after the last '\n' */
+  int framing[MAX_LINES]; /* PR_FRAME_EB1 / PR_FRAME_EB2 of each line */
+  int bad;                /* lines that did not parse */
+  int partial;            /* bytes after the last '\n' */
 } lines;
 
 /* Everything queued, split at '\n' and parsed by the protocol's own parser. */
@@ -74,13 +84,25 @@ static void take_lines(board *b, lines *L) {
     if (crlf) --len;
     pr_msg m;
     pr_drop why;
-    if (crlf && len <= PR_LINE_MAX - 2 && pr_parse_line((const char *)buf + start, len, &m, &why) && L->n < MAX_LINES)
+    int framing = 0;
+    if (crlf && len <= PR_LINE_MAX - 2 && pr_parse_frame((const char *)buf + start, len, PR_FRAME_ANY, &m, &why, &framing) &&
+        L->n < MAX_LINES) {
+      L->framing[L->n] = framing;
       L->m[L->n++] = m;
-    else
+    } else
       ++L->bad;
     start = k + 1;
   }
   L->partial = n - start;
+}
+
+/* An EB1 board's state answer starts with the offer V,2: checks it and removes it from L. */
+static int take_offer(lines *L) {
+  if (L->n < 1 || L->m[0].type != 'V' || L->m[0].ints[0] != PR_VERSION_MAX || L->framing[0] != PR_FRAME_EB1) return 0;
+  memmove(L->m, L->m + 1, sizeof L->m[0] * (size_t)(L->n - 1));
+  memmove(L->framing, L->framing + 1, sizeof L->framing[0] * (size_t)(L->n - 1));
+  --L->n;
+  return 1;
 }
 
 static int count_type(const lines *L, char t) {
@@ -97,6 +119,58 @@ static const pr_msg *last_of(const lines *L, char t) {
 
 static const board_sensors STILL = {50.0, 0.0, 0.0};
 
+/* ---- negotiation (docs/serial-protocol.md, "Versions and negotiation") --------------- */
+
+static int all_framed(const lines *L, int framing) {
+  for (int k = 0; k < L->n; ++k)
+    if (L->framing[k] != framing) return 0;
+  return 1;
+}
+
+static void test_negotiation(void) {
+  board *b = board_create();
+  board_reset(b, 8, 3);
+  lines L;
+  take_lines(b, &L);
+  CHECK(board_protocol_version(b) == 1 && all_framed(&L, PR_FRAME_EB1), "power-on: EB1");
+  /* An EB2 Q: the state again, now EB2-framed, H version 2, no offer. */
+  send_body_eb2(b, "EBQ");
+  take_lines(b, &L);
+  CHECK(L.n == 5 && L.bad == 0 && all_framed(&L, PR_FRAME_EB2) && L.m[0].type == 'H' && L.m[0].ints[0] == 2,
+        "EB2 Q answered by 5 EB2 lines, H version 2 (%d lines, first %c)", L.n, L.n ? L.m[0].type : '-');
+  CHECK(board_protocol_version(b) == 2, "board speaks EB2");
+  board_step(b, &STILL, 0);
+  board_step(b, &STILL, 0);
+  take_lines(b, &L);
+  CHECK(count_type(&L, 'T') == 1 && all_framed(&L, PR_FRAME_EB2), "telemetry in EB2 after the switch");
+  /* EB1 lines other than Q are refused and counted; the EB2 key is taken. */
+  const uint32_t bad0 = board_rx_bad(b);
+  send_key(b, '2');
+  send_body(b, "EBP,1,2,3");
+  CHECK(board_keys_pending(b) == 0 && board_gain_kp(b) != 1 && board_rx_bad(b) == bad0 + 2,
+        "EB1 K and P refused while in EB2: keys %d, rx_bad +%u", board_keys_pending(b), board_rx_bad(b) - bad0);
+  send_body_eb2(b, "EBK,2");
+  CHECK(board_keys_pending(b) == 1 && board_rx_bad(b) == bad0 + 2, "EB2 K taken");
+  board_step(b, &STILL, 0);
+  take_lines(b, &L);
+  CHECK(count_type(&L, 'K') == 1 && last_of(&L, 'K')->ints[1] == 'R' && all_framed(&L, PR_FRAME_EB2), "K,2,R echoed in EB2");
+  /* An EB1 Q (an EB1 host, or a host starting over): back to EB1, with the offer. */
+  send_body(b, "EBQ");
+  take_lines(b, &L);
+  CHECK(L.n == 6 && all_framed(&L, PR_FRAME_EB1) && take_offer(&L) && L.m[0].type == 'H' && L.m[0].ints[0] == 1,
+        "EB1 Q: back to EB1, V,2 then H version 1");
+  CHECK(board_protocol_version(b) == 1, "board speaks EB1 again");
+  /* In EB1 the board takes EB2 lines too (only a host that read the offer sends them). */
+  send_body_eb2(b, "EBP,1,2,3");
+  CHECK(board_gain_kp(b) == 1 && board_protocol_version(b) == 1, "EB2 P taken in EB1, no switch without a Q");
+  /* A reset forgets the framing. */
+  send_body_eb2(b, "EBQ");
+  board_reset(b, 8, 3);
+  take_lines(b, &L);
+  CHECK(board_protocol_version(b) == 1 && L.n == 6 && take_offer(&L), "reset: EB1 and the offer");
+  board_destroy(b);
+}
+
 /* ---- reset ------------------------------------------------------------------------ */
 
 /* Power-on: H, L0, L1, M, G in that order, each a valid line, describing a firmware that
@@ -111,7 +185,8 @@ static void test_reset_lines(void) {
     CHECK(board_reset(b, bits, gear) == 0, "reset %d bits gear %d", bits, gear);
     lines L;
     take_lines(b, &L);
-    CHECK(L.bad == 0 && L.partial == 0 && L.n == 5, "%d-bit reset: %d lines, %d bad", bits, L.n, L.bad);
+    CHECK(L.bad == 0 && L.partial == 0 && L.n == 6, "%d-bit reset: %d lines, %d bad", bits, L.n, L.bad);
+    CHECK(take_offer(&L), "%d-bit reset: the offer V,2 comes first, EB1-framed", bits);
     if (L.n != 5) {
       board_destroy(b);
       continue;
@@ -156,7 +231,7 @@ static void test_query_and_gains(void) {
   take_lines(b, &L);
   send_body(b, "EBQ");
   take_lines(b, &L);
-  CHECK(L.n == 5 && L.m[0].type == 'H' && L.m[4].type == 'G', "Q answered with %d lines", L.n);
+  CHECK(L.n == 6 && take_offer(&L) && L.m[0].type == 'H' && L.m[4].type == 'G', "Q answered with %d lines", L.n);
   send_body(b, "EBP,32,2,4");
   take_lines(b, &L);
   CHECK(L.n == 1 && L.m[0].type == 'G', "P answered with G (%d lines)", L.n);
@@ -664,6 +739,7 @@ static void test_rig_end(void) {
 }
 
 int main(void) {
+  test_negotiation();
   test_reset_lines();
   test_query_and_gains();
   test_remote_keys();
