@@ -63,8 +63,8 @@ $(B)/test_road: $(TEST_ROAD) $(CORE) $(HDRS) $(CHECK_H) | $(B)
 all: $(B)/test_road
 endif
 
-# Serial protocol EB1, board side (docs/serial-protocol.md); the test reads the golden fixture.
-$(B)/test_protocol: ../tests/native/test_protocol.c $(PROTO) $(PROTO_HDRS) $(CHECK_H) ../tests/fixtures/serial/golden.txt | $(B)
+# Serial protocols EB1/EB2, board side (docs/serial-protocol.md); the test reads both golden fixtures.
+$(B)/test_protocol: ../tests/native/test_protocol.c $(PROTO) $(PROTO_HDRS) $(CHECK_H) ../tests/fixtures/serial/golden.txt ../tests/fixtures/serial/eb2-golden.txt | $(B)
 	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -I. -o $@ ../tests/native/test_protocol.c $(PROTO)
 
 test: $(B)/test_hybrid $(B)/test_grade $(B)/test_plant $(B)/plant_host $(B)/test_firmware $(B)/test_actuator_loop $(B)/loop_host $(B)/test_protocol $(TEST_ROAD_BIN)
@@ -73,7 +73,7 @@ test: $(B)/test_hybrid $(B)/test_grade $(B)/test_plant $(B)/plant_host $(B)/test
 	./$(B)/test_plant
 	./$(B)/test_firmware
 	./$(B)/test_actuator_loop
-	./$(B)/test_protocol ../tests/fixtures/serial/golden.txt
+	./$(B)/test_protocol ../tests/fixtures/serial/golden.txt ../tests/fixtures/serial/eb2-golden.txt
 	$(if $(TEST_ROAD),./$(B)/test_road)
 
 # The board (firmware, actuator, EB1) and the rig that steps it with the plant; vboard puts

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Bounded libFuzzer run of the EB1 parser (tests/fuzz/fuzz_protocol.c on native/protocol.c).
+# Bounded libFuzzer run of the EB1/EB2 parser (tests/fuzz/fuzz_protocol.c on native/protocol.c).
 #   bash tests/fuzz/run-fuzz.sh [SECONDS]     (default 60)
 # Builds native/build/fuzz_protocol with clang-14 (libFuzzer + ASan + UBSan), fuzzes a temporary
 # copy of tests/fuzz/corpus (the repo's corpus is never written) with tests/fuzz/eb1.dict, and
@@ -41,8 +41,8 @@ if [ "$rc" -ne 0 ] || [ -n "$artifacts" ] || [ -z "$execs" ]; then
     cp "$work/artifacts/"* native/build/fuzz-artifacts/
     echo "fuzz: crash inputs kept in native/build/fuzz-artifacts/: $(echo "$artifacts" | tr '\n' ' ')" >&2
   fi
-  [ "$rc" -eq 124 ] && echo "fuzz: protocol parser: hung, killed after $((secs + 60)) s" >&2
-  echo "fuzz: protocol parser: FAILED (exit $rc) after ${execs:-?} execs in $elapsed s" >&2
+  [ "$rc" -eq 124 ] && echo "fuzz: protocol parser (EB1+EB2): hung, killed after $((secs + 60)) s" >&2
+  echo "fuzz: protocol parser (EB1+EB2): FAILED (exit $rc) after ${execs:-?} execs in $elapsed s" >&2
   exit 1
 fi
-echo "fuzz: protocol parser: $execs execs in $elapsed s, no crash"
+echo "fuzz: protocol parser (EB1+EB2): $execs execs in $elapsed s, no crash"

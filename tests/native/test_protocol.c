@@ -80,6 +80,9 @@ static void render(const pr_msg *m, char *out, size_t cap) {
   case 'P':
     snprintf(out, cap, "pid kp=%d ki_milli=%d kd=%d", (int)v[0], (int)v[1], (int)v[2]);
     break;
+  case 'V':
+    snprintf(out, cap, "versions max_version=%d", (int)v[0]);
+    break;
   default:
     snprintf(out, cap, "type %c?", m->type);
   }
@@ -738,10 +741,10 @@ static void random_text(char *t, int max) {
 }
 
 static pr_msg random_msg(void) {
-  static const char types[] = "HLKMGTQP";
+  static const char types[] = "HLKMGTQPV";
   pr_msg m;
   memset(&m, 0, sizeof m);
-  m.type = types[rnd() % 8];
+  m.type = types[rnd() % 9];
   int32_t *v = m.ints;
   switch (m.type) {
   case 'H':
@@ -780,6 +783,10 @@ static pr_msg random_msg(void) {
     m.nints = 3;
     for (int i = 0; i < 3; ++i) v[i] = (int32_t)rnd_in(-32768, 32767);
     break;
+  case 'V':
+    m.nints = 1;
+    v[0] = (int32_t)rnd_in(1, INT32_MAX);
+    break;
   }
   return m;
 }
@@ -797,7 +804,7 @@ static int text_wire_len(const pr_msg *m) {
 static void test_roundtrip(void) {
   rng_state = 12345;
   enum { N = 200000 };
-  int bad = 0, refused = 0, wrong_refusal = 0, nonprint = 0;
+  int bad = 0, refused = 0, wrong_refusal = 0, nonprint = 0, eb2_ok = 0, eb2_bad = 0, eb2_wrong_refusal = 0;
   int by_type[256] = {0};
   for (int i = 0; i < N; ++i) {
     pr_msg m = random_msg(), back;
@@ -820,14 +827,226 @@ static void test_roundtrip(void) {
       ok = feed(&rx, out, (size_t)len, got, 2) == 1 && msg_equal(&got[0], &m);
     }
     if (!ok && bad++ < 5) printf("  round trip failed: %s", out);
+    /* EB2: four check bytes more; parsed by a receiver that takes EB2 only. */
+    len = pr_format_frame(&m, PR_FRAME_EB2, out, sizeof out);
+    if (len < 0) {
+      eb2_wrong_refusal += !((m.type == 'H' || m.type == 'L') && text_wire_len(&m) + 4 > PR_LINE_MAX);
+      continue;
+    }
+    int framing = 0;
+    ++eb2_ok;
+    eb2_bad += !(len <= PR_LINE_MAX && out[len - 9] == '*' && pr_parse_frame(out, len - 2, PR_FRAME_EB2, &back, &why, &framing) &&
+                 framing == PR_FRAME_EB2 && msg_equal(&back, &m));
   }
+  CHECK(eb2_bad == 0 && eb2_wrong_refusal == 0 && eb2_ok > N * 9 / 10,
+        "EB2 round trip: %d formatted, %d failed, %d refused wrongly", eb2_ok, eb2_bad, eb2_wrong_refusal);
   CHECK(bad == 0, "%d random valid messages: format → parse gives the same message (%d failed)", N, bad);
   CHECK(wrong_refusal == 0, "pr_format refuses only H and L lines longer than 96 bytes (%d refused, %d wrongly)", refused,
         wrong_refusal);
   CHECK(nonprint == 0, "formatted lines are printable ASCII up to CR LF (%d bytes not)", nonprint);
-  const char *types = "HLKMGTQP";
+  const char *types = "HLKMGTQPV";
   for (const char *t = types; *t; ++t)
     CHECK(by_type[(unsigned char)*t] > N / 16, "round trip covered %c: %d", *t, by_type[(unsigned char)*t]);
+}
+
+/* ---- EB2 (tests/fixtures/serial/eb2-golden.txt) --------------------------------------- */
+
+enum { MAX_EB2 = 64 };
+typedef struct {
+  char line[GLEN];
+  char decoded[GLEN];
+  int reason; /* −1 ok */
+  int framing;
+} eb2_line;
+static eb2_line E[MAX_EB2];
+static int neb2, ncrc, crc_bad;
+
+static int load_eb2(const char *path) {
+  FILE *f = fopen(path, "r");
+  if (!f) return 0;
+  char buf[1024];
+  while (fgets(buf, sizeof buf, f)) {
+    size_t n = strlen(buf);
+    while (n && (buf[n - 1] == '\n' || buf[n - 1] == '\r')) buf[--n] = 0;
+    if (!n || buf[0] == '#') continue;
+    if (strncmp(buf, "crc ", 4) == 0) {
+      char text[256];
+      unsigned want;
+      CHECK(sscanf(buf + 4, "%255s %x", text, &want) == 2, "crc line: %s", buf);
+      const unsigned got = pr_crc16((const uint8_t *)text, (int)strlen(text));
+      crc_bad += got != want;
+      CHECK(got == want, "CRC-16/CCITT-FALSE of '%s': %04X, want %04X", text, got, want);
+      ++ncrc;
+      continue;
+    }
+    if (neb2 == MAX_EB2) break;
+    eb2_line *e = &E[neb2];
+    memset(e, 0, sizeof *e);
+    if (strncmp(buf, "ok ", 3) == 0) {
+      const char *line = buf + 3, *bar = strstr(line, " | ");
+      CHECK(bar != NULL, "eb2 fixture ok line without ' | ': %s", buf);
+      if (!bar) continue;
+      e->reason = -1;
+      snprintf(e->line, GLEN, "%.*s", (int)(bar - line), line);
+      snprintf(e->decoded, GLEN, "%s", bar + 3);
+      const char *star = strchr(e->line, '*');
+      e->framing = star && strlen(star) == 7 ? PR_FRAME_EB2 : PR_FRAME_EB1;
+    } else if (strncmp(buf, "bad ", 4) == 0) {
+      const char *reason = buf + 4, *sp = strchr(reason, ' ');
+      if (!sp) continue;
+      char name[32];
+      snprintf(name, sizeof name, "%.*s", (int)(sp - reason), reason);
+      e->reason = reason_by_name(name);
+      CHECK(e->reason >= 0, "eb2 fixture names an unknown reason '%s'", name);
+      snprintf(e->line, GLEN, "%s", sp + 1);
+    } else {
+      CHECK(0, "eb2 fixture line neither crc, ok nor bad: %s", buf);
+      continue;
+    }
+    ++neb2;
+  }
+  fclose(f);
+  return 1;
+}
+
+static void test_eb2_golden(void) {
+  CHECK(ncrc >= 1 && crc_bad == 0, "%d CRC check values (123456789 → 29B1 among them)", ncrc);
+  int nok = 0, nbad = 0;
+  for (int i = 0; i < neb2; ++i) {
+    const eb2_line *e = &E[i];
+    const int len = (int)strlen(e->line);
+    pr_msg m;
+    pr_drop why = PR_NDROP;
+    int framing = 0;
+    if (e->reason < 0) {
+      ++nok;
+      int ok = pr_parse_frame(e->line, len, PR_FRAME_ANY, &m, &why, &framing);
+      CHECK(ok && framing == e->framing, "EB2 fixture ok line parses in framing %d: %s (%s)", e->framing, e->line,
+            ok ? "" : pr_drop_name((int)why));
+      if (!ok) continue;
+      char r[GLEN];
+      render(&m, r, sizeof r);
+      CHECK(strcmp(r, e->decoded) == 0, "decoded form of %s\n  got  %s\n  want %s", e->line, r, e->decoded);
+      char out[PR_LINE_MAX + 1], want[GLEN + 4];
+      snprintf(want, sizeof want, "%s\r\n", e->line);
+      const int fl = pr_format_frame(&m, e->framing, out, sizeof out);
+      CHECK(fl == (int)strlen(want) && strcmp(out, want) == 0, "pr_format_frame reproduces %s: '%s'", e->line, fl > 0 ? out : "");
+      /* The receiver that takes only this framing reads it; an EB1-only one drops an EB2 line as syntax. */
+      pr_rx rx;
+      pr_rx_init(&rx);
+      rx.accept = e->framing;
+      pr_msg got[2];
+      CHECK(feed_str(&rx, want, got, 2) == 1 && msg_equal(&got[0], &m) && rx.framing == e->framing,
+            "receiver (framing %d only) reads %s", e->framing, e->line);
+      if (e->framing == PR_FRAME_EB2) {
+        pr_rx_init(&rx);
+        rx.accept = PR_FRAME_EB1;
+        CHECK(feed_str(&rx, want, got, 2) == 0 && rx.drops[PR_DROP_SYNTAX] == 1, "an EB1-only receiver drops %s as syntax", e->line);
+        CHECK(!pr_parse_frame(e->line, len, PR_FRAME_EB1, NULL, &why, NULL) && why == PR_DROP_SYNTAX, "EB1 parse of %s: syntax", e->line);
+      }
+    } else {
+      ++nbad;
+      const int ok = pr_parse_frame(e->line, len, PR_FRAME_EB2, &m, &why, &framing);
+      CHECK(!ok && why == (pr_drop)e->reason, "EB2 bad line %s dropped as %s, got %s", e->line, pr_drop_name(e->reason),
+            ok ? "accepted" : pr_drop_name((int)why));
+      char wire[GLEN + 4];
+      snprintf(wire, sizeof wire, "%s\r\n", e->line);
+      pr_rx rx;
+      pr_rx_init(&rx);
+      rx.accept = PR_FRAME_EB2;
+      pr_msg got[2];
+      CHECK(feed_str(&rx, wire, got, 2) == 0 && rx.drops[e->reason] == 1 && pr_rx_bad(&rx) == 1, "EB2 receiver drops %s as %s",
+            e->line, pr_drop_name(e->reason));
+    }
+  }
+  CHECK(nok >= 20 && nbad >= 10, "EB2 fixture read: %d ok, %d bad", nok, nbad);
+  /* pr_format_frame refuses an unknown framing. */
+  char out[PR_LINE_MAX + 1];
+  pr_msg q;
+  memset(&q, 0, sizeof q);
+  q.type = 'Q';
+  CHECK(pr_format_frame(&q, 0, out, sizeof out) == -1 && pr_format_frame(&q, 3, out, sizeof out) == -1, "framing 0 and 3 refused");
+}
+
+/* Mutants of valid lines: adjacent swaps, and 1–3 bytes replaced (10 % by any byte, 20 % by
+ * printable ones, 70 % by a byte of the same class — digit for digit, upper-case letter for
+ * letter — which keeps the fields plausible and is the hard case for a checksum). The EB1 versions of the same lines
+ * get the same treatment, so the test shows the mutants are ones a weak check lets through. */
+static void mutate(char *s, int len, int kind) {
+  if (kind == 0) { /* adjacent swap of two different bytes */
+    for (int tries = 0; tries < 64; ++tries) {
+      const int i = (int)(rnd() % (uint64_t)(len - 1));
+      if (s[i] == s[i + 1]) continue;
+      const char c = s[i];
+      s[i] = s[i + 1], s[i + 1] = c;
+      return;
+    }
+    return;
+  }
+  const int k = 1 + (int)(rnd() % 3);
+  const uint64_t r = rnd() % 10;
+  const int style = r == 0 ? 0 : r < 3 ? 1 : 2; /* 10 % any byte, 20 % printable, 70 % same class */
+  for (int j = 0; j < k; ++j) {
+    const int i = (int)(rnd() % (uint64_t)len);
+    char c;
+    if (style == 0)
+      c = (char)(rnd() % 256);
+    else if (style == 1 || !((s[i] >= '0' && s[i] <= '9') || (s[i] >= 'A' && s[i] <= 'Z')))
+      c = (char)(0x20 + rnd() % 95);
+    else if (s[i] <= '9')
+      c = (char)('0' + rnd() % 10);
+    else
+      c = (char)('A' + rnd() % 26);
+    if (c == s[i]) c = (char)(s[i] == '9' ? '0' : s[i] == 'Z' ? 'A' : s[i] + 1); /* always a change */
+    s[i] = c;
+  }
+}
+
+static void test_eb2_mutants(void) {
+  enum { N = 100000 };
+  const char *base[MAX_EB2], *eb1base[MAX_EB2];
+  static char eb1lines[MAX_EB2][GLEN];
+  int nb = 0;
+  for (int i = 0; i < neb2; ++i) {
+    if (E[i].reason >= 0 || E[i].framing != PR_FRAME_EB2) continue;
+    base[nb] = E[i].line;
+    /* The same message in EB1 framing. */
+    pr_msg m;
+    pr_parse_line(E[i].line, (int)strlen(E[i].line), &m, NULL);
+    int n = pr_format(&m, eb1lines[nb], GLEN);
+    eb1lines[nb][n - 2] = 0;
+    eb1base[nb] = eb1lines[nb];
+    ++nb;
+  }
+  CHECK(nb >= 20, "%d EB2 lines to mutate", nb);
+  for (int kind = 0; kind < 2; ++kind) {
+    rng_state = 777 + (uint64_t)kind;
+    int accepted2 = 0, accepted1 = 0, changed = 0;
+    for (int t = 0; t < N; ++t) {
+      const int b = (int)(rnd() % (uint64_t)nb);
+      const uint64_t seed = rng_state;
+      for (int framing = 2; framing >= 1; --framing) {
+        const char *src = framing == 2 ? base[b] : eb1base[b];
+        char s[GLEN];
+        const int len = (int)strlen(src);
+        memcpy(s, src, (size_t)len + 1);
+        rng_state = seed; /* the same positions and bytes for both framings */
+        mutate(s, len, kind);
+        if (memcmp(s, src, (size_t)len) == 0) continue;
+        if (framing == 2) ++changed;
+        const int ok = pr_parse_frame(s, len, framing == 2 ? PR_FRAME_EB2 : PR_FRAME_EB1, NULL, NULL, NULL);
+        if (framing == 2) accepted2 += ok;
+        else accepted1 += ok;
+        if (framing == 2 && ok) printf("  EB2 accepted a mutant of %s: %s\n", src, s);
+      }
+    }
+    const char *what = kind == 0 ? "adjacent swaps" : "1-3-byte replacements";
+    printf("  EB2 mutants, %s: %d of %d changed lines accepted (EB1 framing of the same lines: %d, %.1f %%)\n", what,
+           accepted2, changed, accepted1, 100.0 * accepted1 / N);
+    CHECK(changed >= N * 99 / 100 && accepted2 == 0, "EB2: 0 of %d %s accepted (got %d)", changed, what, accepted2);
+    CHECK(accepted1 > (kind == 0 ? N / 5 : N / 1000), "the same %s get through EB1's XOR (%d): the mutants are hard ones", what,
+          accepted1);
+  }
 }
 
 int main(int argc, char **argv) {
@@ -835,6 +1054,12 @@ int main(int argc, char **argv) {
   int loaded = load_golden(path);
   if (!loaded && argc <= 1) loaded = load_golden(path = "tests/fixtures/serial/golden.txt");
   CHECK(loaded, "golden fixture read from %s", path);
+  const char *path2 = argc > 2 ? argv[2] : "../tests/fixtures/serial/eb2-golden.txt";
+  int loaded2 = load_eb2(path2);
+  if (!loaded2 && argc <= 2) loaded2 = load_eb2(path2 = "tests/fixtures/serial/eb2-golden.txt");
+  CHECK(loaded2, "EB2 fixture read from %s", path2);
+  test_eb2_golden();
+  test_eb2_mutants();
   test_golden();
   test_split_everywhere();
   test_garbage();
