@@ -1,6 +1,8 @@
 /**
- * The page side of serial protocol EB1 (docs/serial-protocol.md): one line of text ⇄ one
- * typed message, and a streaming receiver that takes any byte stream and never stops.
+ * The page side of serial protocols EB1 and EB2 (docs/serial-protocol.md): one line of text ⇄
+ * one typed message, and a streaming receiver that takes any byte stream and never stops.
+ * The two differ only in the check after '*': EB1 sends the XOR of the bytes between '$' and
+ * '*' (2 hex digits); EB2 the same XOR and then their CRC-16/CCITT-FALSE (4 more).
  * Pure: no transports, no timers, no DOM. The checks run in the order native/protocol.h
  * lists, so the C board and this codec drop the same lines for the same reason.
  *
@@ -9,8 +11,9 @@
  * exact inverse of decode. A view must show decoded text with textContent, never as HTML.
  */
 import {
-  PROTOCOL_VERSION,
+  PROTOCOL_VERSION_MAX,
   type BoardKey,
+  type Framing,
   type BoardMessage,
   type BoardModeName,
   type BoardScreenName,
@@ -31,8 +34,11 @@ export const DROP_REASONS = ['checksum', 'unknown-type', 'field-count', 'range',
 export type DropReason = (typeof DROP_REASONS)[number];
 export type DropCounts = Record<DropReason, number>;
 
+/** Which framings a receiver takes: 1 (EB1), 2 (EB2) or both. */
+export type Accept = Framing | 'any';
+
 export type ParseResult =
-  | { ok: true; message: BoardMessage }
+  | { ok: true; message: BoardMessage; framing: Framing }
   | {
       ok: false;
       reason: DropReason;
@@ -44,6 +50,11 @@ export type ParseResult =
        * "unsupported protocol version N" instead of silently dropping hellos.
        */
       helloVersion?: number;
+      /**
+       * Set when a receiver that takes EB2 only refused an intact EB1 line for its framing alone:
+       * the message it would have been (a board that restarted sends an EB1 hello).
+       */
+      refusedEb1?: BoardMessage;
     };
 
 export function emptyDropCounts(): DropCounts {
@@ -62,6 +73,29 @@ export function checksumHex(body: string): string {
   let ck = 0;
   for (let i = 0; i < body.length; ++i) ck ^= body.charCodeAt(i) & 0xff;
   return HEX[ck >> 4] + HEX[ck & 15];
+}
+
+/** CRC-16/CCITT-FALSE (poly 0x1021, init 0xFFFF, not reflected, xorout 0; "123456789" → 0x29B1) of the characters' bytes. */
+export function crc16(body: string): number {
+  let crc = 0xffff;
+  for (let i = 0; i < body.length; ++i) {
+    crc ^= (body.charCodeAt(i) & 0xff) << 8;
+    for (let k = 0; k < 8; ++k) crc = crc & 0x8000 ? ((crc << 1) ^ 0x1021) & 0xffff : (crc << 1) & 0xffff;
+  }
+  return crc;
+}
+
+function hex4(v: number): string {
+  return HEX[(v >> 12) & 15] + HEX[(v >> 8) & 15] + HEX[(v >> 4) & 15] + HEX[v & 15];
+}
+
+/** The check after '*' in a framing: the XOR (EB1), or the XOR and the CRC-16 (EB2). */
+export function checkHex(body: string, framing: Framing): string {
+  return framing === 2 ? checksumHex(body) + hex4(crc16(body)) : checksumHex(body);
+}
+
+function accepts(accept: Accept, framing: Framing): boolean {
+  return accept === 'any' || accept === framing;
 }
 
 function needsEscape(code: number): boolean {
@@ -249,6 +283,7 @@ const TYPES: Record<string, TypeSpec> = {
     }),
   },
   Q: { name: 'query', fields: [], minFields: 0, decode: () => ({ type: 'query' }) },
+  V: { name: 'versions', fields: ['max_version'], minFields: 1, decode: (f) => ({ type: 'versions', max_version: f.int(1, INT32_MAX) }) },
   P: {
     name: 'pid',
     fields: ['kp', 'ki_milli', 'kd'],
@@ -262,19 +297,20 @@ function fail(reason: DropReason, detail: string, helloVersion?: number): ParseR
 }
 
 /**
- * Decodes one line. `text` runs from '$' to the checksum; one trailing "\n" and then one
+ * Decodes one line. `text` runs from '$' to the check; one trailing "\n" and then one
  * "\r" are stripped first, so a line as received may be passed whole. Each character is
- * one byte (as LineDecoder builds it). Never throws.
+ * one byte (as LineDecoder builds it). `accept` names the framings taken (both by default).
+ * Never throws.
  */
-export function parseLine(text: string): ParseResult {
+export function parseLine(text: string, accept: Accept = 'any'): ParseResult {
   let s = text;
   if (s.endsWith('\n')) s = s.slice(0, -1);
   if (s.endsWith('\r')) s = s.slice(0, -1);
-  return parseContent(s);
+  return parseContent(s, accept);
 }
 
 /** parseLine on a line already without its terminator. */
-function parseContent(s: string): ParseResult {
+function parseContent(s: string, accept: Accept): ParseResult {
   if (s.length > LINE_CONTENT_MAX_BYTES) {
     return fail('too-long', `line is ${s.length} bytes without its terminator; at most ${LINE_CONTENT_MAX_BYTES} (${LINE_MAX_BYTES} with \\r\\n)`);
   }
@@ -289,18 +325,32 @@ function parseContent(s: string): ParseResult {
     if (c < 0x20 || c > 0x7e) return fail('syntax', `byte ${show(s[i])} at column ${i + 1} is not printable ASCII`);
   }
   if (star < 0) return fail('syntax', "no '*' before the checksum");
-  if (s.length - star !== 3) return fail('syntax', `'*' must be followed by exactly two checksum characters, found ${s.length - star - 1}`);
+  const checkLength = s.length - star - 1;
+  const framing: Framing | undefined = checkLength === 2 ? 1 : checkLength === 6 ? 2 : undefined;
+  // An EB1-only receiver sees an EB2 check as the wrong length, as EB1 always did.
+  if (framing === undefined || (framing === 2 && !accepts(accept, 2))) {
+    return fail('syntax', `'*' must be followed by ${accept === 1 ? 'exactly two checksum characters' : accept === 2 ? 'six check characters (XOR and CRC-16)' : 'two (EB1) or six (EB2) check characters'}, found ${checkLength}`);
+  }
   const body = s.slice(1, star);
-  const expected = checksumHex(body);
+  if (!accepts(accept, framing)) {
+    const asEb1 = parseContent(s, 1);
+    const refused = fail('checksum', 'the line has only the EB1 XOR; EB2 needs the CRC-16 after it');
+    return asEb1.ok && !refused.ok ? { ...refused, refusedEb1: asEb1.message } : refused;
+  }
   const given = s.slice(star + 1);
-  if (given !== expected) return fail('checksum', `checksum ${show(given)} does not match the line's ${expected}`);
+  const xor = checksumHex(body);
+  if (given.slice(0, 2) !== xor) return fail('checksum', `checksum ${show(given.slice(0, 2))} does not match the line's ${xor}`);
+  if (framing === 2) {
+    const crc = hex4(crc16(body));
+    if (given.slice(2) !== crc) return fail('checksum', `CRC-16 ${show(given.slice(2))} does not match the line's ${crc}`);
+  }
   if (!/^EB[A-Z](,|$)/.test(body)) return fail('syntax', "line must begin '$EB', one upper-case type letter, then ',' or '*'");
   const letter = body[2];
   const spec = TYPES[letter];
   const values = body.length > 3 ? body.slice(4).split(',') : [];
   // An intact H of another version is reported even if its fields do not fit version 1.
   let helloVersion: number | undefined;
-  if (letter === 'H' && values.length > 0 && /^[0-9]{1,10}$/.test(values[0]) && Number(values[0]) !== PROTOCOL_VERSION && Number(values[0]) >= 1) {
+  if (letter === 'H' && values.length > 0 && /^[0-9]{1,10}$/.test(values[0]) && Number(values[0]) > PROTOCOL_VERSION_MAX) {
     helloVersion = Number(values[0]);
   }
   if (!spec) return fail('unknown-type', `unknown message type '${letter}'`);
@@ -310,7 +360,7 @@ function parseContent(s: string): ParseResult {
     return fail('field-count', `${letter} takes ${want} field${want === '1' ? '' : 's'}${names}, got ${values.length}`, helloVersion);
   }
   try {
-    return { ok: true, message: spec.decode(new Fields(values, spec.fields)) };
+    return { ok: true, message: spec.decode(new Fields(values, spec.fields)), framing };
   } catch (e) {
     if (e instanceof FieldFault) return fail(e.reason, `${letter} ${e.detail}`, helloVersion);
     throw e;
@@ -366,25 +416,28 @@ function fieldsOf(m: BoardMessage): [string, string[]] {
       return ['Q', []];
     case 'pid':
       return ['P', [int(m.kp, -32768, 32767, 'pid.kp'), int(m.ki_milli, -32768, 32767, 'pid.ki_milli'), int(m.kd, -32768, 32767, 'pid.kd')]];
+    case 'versions':
+      return ['V', [int(m.max_version, 1, INT32_MAX, 'versions.max_version')]];
   }
 }
 
 /**
- * The canonical line of a message, '$' through "\r\n". Throws RangeError naming the field
- * when a value is out of range, or when the line would exceed 96 bytes (an H whose board
- * name needs many escapes). parseLine(encodeMessage(m)) gives m back.
+ * The canonical line of a message in a framing (EB1 by default), '$' through "\r\n". Throws
+ * RangeError naming the field when a value is out of range, or when the line would exceed
+ * 96 bytes (an H whose board name needs many escapes). parseLine(encodeMessage(m, f)) gives
+ * m back, in framing f.
  */
-export function encodeMessage(msg: BoardMessage): string {
+export function encodeMessage(msg: BoardMessage, framing: Framing = 1): string {
   const [letter, fields] = fieldsOf(msg);
   const body = `EB${letter}${fields.map((f) => ',' + f).join('')}`;
-  const line = `$${body}*${checksumHex(body)}\r\n`;
+  const line = `$${body}*${checkHex(body, framing)}\r\n`;
   if (line.length > LINE_MAX_BYTES) throw new RangeError(`${msg.type}: the line would be ${line.length} bytes, at most ${LINE_MAX_BYTES}`);
   return line;
 }
 
 /** encodeMessage as the bytes to write (every character of a line is ASCII). */
-export function encodeMessageBytes(msg: BoardMessage): Uint8Array {
-  return asciiBytes(encodeMessage(msg));
+export function encodeMessageBytes(msg: BoardMessage, framing: Framing = 1): Uint8Array {
+  return asciiBytes(encodeMessage(msg, framing));
 }
 
 export function asciiBytes(text: string): Uint8Array {
@@ -412,9 +465,10 @@ export function telemetryToSample(t: TelemetryMessage): TelemetrySample {
 
 // ---- streaming receiver ------------------------------------------------------------
 
-/** One valid line: the message and its text as received ('$' to the checksum, no terminator). */
+/** One valid line: the message, its framing, and its text as received ('$' to the check, no terminator). */
 export interface DecodedLine {
   message: BoardMessage;
+  framing: Framing;
   raw: string;
 }
 
@@ -424,6 +478,8 @@ export interface DroppedLine {
   detail: string;
   raw: string;
   helloVersion?: number;
+  /** An intact EB1 line refused only for its framing (see ParseResult). */
+  refusedEb1?: BoardMessage;
 }
 
 export interface LineDecoderHandlers {
@@ -445,6 +501,8 @@ export class LineDecoder {
   private overflow = false;
   private readonly counts = emptyDropCounts();
   private ok = 0;
+  /** The framings taken; the connection narrows it to 2 once the board speaks EB2. */
+  accept: Accept = 'any';
 
   constructor(private readonly handlers: LineDecoderHandlers = {}) {}
 
@@ -508,22 +566,25 @@ export class LineDecoder {
     }
     if (n > 0 && this.buf[n - 1] === 0x0d) --n;
     const text = String.fromCharCode(...this.buf.subarray(0, n));
-    const r = parseContent(text);
+    const r = parseContent(text, this.accept);
     if (r.ok) {
       ++this.ok;
-      const line = { message: r.message, raw: text };
+      const line = { message: r.message, framing: r.framing, raw: text };
       out.push(line);
       this.handlers.onLine?.(line);
     } else {
-      this.drop(r.reason, r.detail, text, r.helloVersion);
+      this.drop(r.reason, r.detail, text, r.helloVersion, r.refusedEb1);
     }
   }
 
-  private drop(reason: DropReason, detail: string, text?: string, helloVersion?: number): void {
+  private drop(reason: DropReason, detail: string, text?: string, helloVersion?: number, refusedEb1?: BoardMessage): void {
     ++this.counts[reason];
     if (!this.handlers.onDrop) return;
     const raw = printable(text ?? String.fromCharCode(...this.buf.subarray(0, this.n)));
-    this.handlers.onDrop(helloVersion === undefined ? { reason, detail, raw } : { reason, detail, raw, helloVersion });
+    const d: DroppedLine = { reason, detail, raw };
+    if (helloVersion !== undefined) d.helloVersion = helloVersion;
+    if (refusedEb1 !== undefined) d.refusedEb1 = refusedEb1;
+    this.handlers.onDrop(d);
   }
 }
 

@@ -1,9 +1,14 @@
 /**
- * The messages of serial protocol EB1 (docs/serial-protocol.md) as typed values.
+ * The messages of serial protocols EB1 and EB2 (docs/serial-protocol.md) as typed values.
  * The codec (codec.ts) turns bytes into these and back; views read only these.
  * Text fields hold decoded plain text: a view must show them as text, never as markup.
  */
+/** EB1: the version an EB1 board's hello says; EB2 (CRC-16 framing) is 2, the highest this page speaks. */
 export const PROTOCOL_VERSION = 1;
+export const PROTOCOL_VERSION_EB2 = 2;
+export const PROTOCOL_VERSION_MAX = 2;
+/** A line's framing, which is also the protocol version it belongs to: 1 = XOR only, 2 = XOR and CRC-16. */
+export type Framing = 1 | 2;
 
 export type BoardKey = '0' | '1' | '2' | '3' | '4' | '5' | '6' | '7' | '8' | '9' | '*' | '#';
 export type BoardModeName = 'OFF' | 'POWER' | 'REGEN';
@@ -26,8 +31,10 @@ export interface TelemetryMessage {
 }
 export interface QueryMessage { type: 'query' }
 export interface PidMessage { type: 'pid'; kp: number; ki_milli: number; kd: number }
+/** An EB2 board's offer (V), sent in EB1 framing just before its hello. */
+export interface VersionsMessage { type: 'versions'; max_version: number }
 
-export type BoardMessage = HelloMessage | LcdMessage | KeyMessage | ModeMessage | GearMessage | TelemetryMessage | QueryMessage | PidMessage;
+export type BoardMessage = HelloMessage | LcdMessage | KeyMessage | ModeMessage | GearMessage | TelemetryMessage | QueryMessage | PidMessage | VersionsMessage;
 
 /** Telemetry in SI units, by the scaling of docs/serial-protocol.md. */
 export interface TelemetrySample {

@@ -153,8 +153,10 @@ suite('parse details', () => {
   });
 
   it('reports the version of a hello it does not know, whatever its fields', () => {
-    expect(parseLine(frame('EBH,2,future,8,50'))).toMatchObject({ ok: true, message: { type: 'hello', version: 2 } });
-    expect(parseLine(frame('EBH,2,future,8,50,new'))).toMatchObject({ ok: false, reason: 'field-count', helloVersion: 2 });
+    expect(parseLine(frame('EBH,3,future,8,50'))).toMatchObject({ ok: true, message: { type: 'hello', version: 3 } });
+    expect(parseLine(frame('EBH,3,future,8,50,new'))).toMatchObject({ ok: false, reason: 'field-count', helloVersion: 3 });
+    // Versions 1 and 2 (EB2) are known: a malformed one is an ordinary drop.
+    expect(parseLine(frame('EBH,2,future,8,50,new'))).toEqual({ ok: false, reason: 'field-count', detail: expect.any(String) });
     expect(parseLine(frame('EBH,7,x,12,50'))).toMatchObject({ ok: false, reason: 'range', helloVersion: 7 });
     const versions: (number | undefined)[] = [];
     new LineDecoder({ onDrop: (d) => versions.push(d.helloVersion) }).push(ascii(frame('EBH,3') + '\r\n' + '$EBG,1*00\r\n'));
@@ -189,7 +191,7 @@ suite('text is plain text', () => {
     for (let b = 1; b < 256; ++b) {
       const text = 'a' + String.fromCharCode(b);
       const line = encodeMessage({ type: 'lcd', row: 0, text });
-      expect(parseLine(line), `byte ${b}`).toEqual({ ok: true, message: { type: 'lcd', row: 0, text } });
+      expect(parseLine(line), `byte ${b}`).toEqual({ ok: true, message: { type: 'lcd', row: 0, text }, framing: 1 });
     }
     expect(() => encodeMessage({ type: 'lcd', row: 0, text: 'é€' })).toThrow(/U\+20AC/);
     expect(() => encodeMessage({ type: 'lcd', row: 0, text: 'a\0' })).toThrow(/NUL/);
@@ -262,7 +264,7 @@ suite('property: random messages round trip', () => {
       }
       expect(line.length).toBeLessThanOrEqual(96);
       const r = parseLine(line);
-      expect(r).toEqual({ ok: true, message: m });
+      expect(r).toEqual({ ok: true, message: m, framing: 1 });
       messages.push(m);
       wire += line;
     }

@@ -15,12 +15,24 @@ export interface GoldenBad {
   line: string;
 }
 
-export function readGolden(): { ok: GoldenOk[]; bad: GoldenBad[] } {
-  const text = readFileSync(new URL('../fixtures/serial/golden.txt', import.meta.url), 'utf8');
+export interface GoldenCrc {
+  text: string;
+  crc: number;
+}
+
+/** golden.txt (EB1) or eb2-golden.txt, which adds "crc <text> <hex>" lines. */
+export function readGolden(file: 'golden.txt' | 'eb2-golden.txt' = 'golden.txt'): { ok: GoldenOk[]; bad: GoldenBad[]; crc: GoldenCrc[] } {
+  const text = readFileSync(new URL(`../fixtures/serial/${file}`, import.meta.url), 'utf8');
   const ok: GoldenOk[] = [];
   const bad: GoldenBad[] = [];
+  const crc: GoldenCrc[] = [];
   for (const raw of text.split('\n')) {
     if (raw === '' || raw.startsWith('#')) continue;
+    if (raw.startsWith('crc ')) {
+      const [, t, hex] = raw.split(' ');
+      crc.push({ text: t, crc: parseInt(hex, 16) });
+      continue;
+    }
     if (raw.startsWith('ok ')) {
       const bar = raw.indexOf(' | ');
       ok.push({ line: raw.slice(3, bar), decoded: raw.slice(bar + 3) });
@@ -28,10 +40,10 @@ export function readGolden(): { ok: GoldenOk[]; bad: GoldenBad[] } {
       const sp = raw.indexOf(' ', 4);
       bad.push({ reason: raw.slice(4, sp) as DropReason, line: raw.slice(sp + 1) });
     } else {
-      throw new Error(`golden.txt: cannot read ${JSON.stringify(raw)}`);
+      throw new Error(`${file}: cannot read ${JSON.stringify(raw)}`);
     }
   }
-  return { ok, bad };
+  return { ok, bad, crc };
 }
 
 /** The fixture's "decoded form" of a message. */
@@ -54,6 +66,8 @@ export function describe(m: BoardMessage): string {
       return 'query';
     case 'pid':
       return `pid kp=${m.kp} ki_milli=${m.ki_milli} kd=${m.kd}`;
+    case 'versions':
+      return `versions max_version=${m.max_version}`;
   }
 }
 

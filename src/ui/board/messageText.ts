@@ -1,5 +1,5 @@
 /**
- * One EB1 message as a short line of plain text for the log view ("L1 'OFF   G3 y 100  '").
+ * One EB1/EB2 message as a short line of plain text for the log view ("L1 'OFF   G3 y 100  '").
  * The result is shown with textContent; quoting keeps the spaces of an LCD row visible.
  */
 import type { BoardMessage } from '../../serial/messages.ts';
@@ -24,5 +24,7 @@ export function describeMessage(m: BoardMessage): string {
       return 'query';
     case 'pid':
       return `PID gains: kp ${m.kp}, ki ${m.ki_milli / 1000}, kd ${m.kd}`;
+    case 'versions':
+      return `offers protocol up to ${m.max_version} (EB2: CRC-16)`;
   }
 }
