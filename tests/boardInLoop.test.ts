@@ -67,7 +67,7 @@ const collect = (snaps: RideSnapshot[]): number[] => snaps.flatMap((s) => Array.
 describe('Board and Rig wrappers', () => {
   it('bytes in, bytes out, state by name; refusals name the field', () => {
     const b = new Board(core, { adc_bits: 10, start_gear: 2 });
-    expect(txText(b.takeTx())).toMatch(/^\$EBH,1,PIC16F877A ebike,10,50\*..\r\n\$EBL,0,/);
+    expect(txText(b.takeTx())).toMatch(/^\$EBV,2\*4F\r\n\$EBH,1,PIC16F877A ebike,10,50\*..\r\n\$EBL,0,/); // the EB2 offer, then the EB1 hello
     expect(b.takeTx()).toHaveLength(0);
     expect([b.gear, b.setpoint_adc, b.position_adc, b.adc_bits]).toEqual([2, 300, 300, 10]);
     // Split anywhere, a line still arrives whole; noise in between is dropped and counted.
@@ -136,7 +136,7 @@ describe('the scheduler with the board attached', () => {
     const s = new RideScheduler(core, { settings: SHORT, grade: FLAT }, { firmware: { enabled: true } });
     const first = s.current();
     expect(first.restart).toBe(true);
-    expect(txText(first.board!.tx).split('\r\n').map((l) => l.slice(0, 4))).toEqual(['$EBH', '$EBL', '$EBL', '$EBM', '$EBG', '']);
+    expect(txText(first.board!.tx).split('\r\n').map((l) => l.slice(0, 4))).toEqual(['$EBV', '$EBH', '$EBL', '$EBL', '$EBM', '$EBG', '']);
     expect(first.board).toMatchObject({ lcd: ['1Gear 2Pwr 3Reg ', 'OFF   G3 y 100  '], mode: 0, portb: 0xff, screen: 0, gear: 3 });
     expect(first.board).toMatchObject({ setpoint_adc: 100, position_adc: 100, plant_mode: OPEN, tx_dropped_lines: 0 });
     expect(first.board!.cvt_ratio).toBeCloseTo(1.2 + (50 / 200) * 3.4, 12);
@@ -332,13 +332,13 @@ describe('the Worker protocol with the board', () => {
     const [snap] = only(on, 'snapshot');
     const [status] = only(on, 'status');
     expect(snap.board!.setpoint_adc).toBe(600);
-    expect(txText(snap.board!.tx)).toMatch(/^\$EBH,1,PIC16F877A ebike,10,50\*/);
+    expect(txText(snap.board!.tx)).toMatch(/^\$EBV,2\*4F\r\n\$EBH,1,PIC16F877A ebike,10,50\*/);
     expect(on.transfer).toContain(snap.board!.tx.buffer);
     expect(status).toMatchObject({ replyTo: 2, firmware: { enabled: true, adc_bits: 10, start_gear: 5 } });
     const rx = session.handle({ type: 'boardRx', id: 3, bytes: eb1Line('EBQ') });
     expect(only(rx, 'status')[0].replyTo).toBe(3);
     // Q is answered at once: H, both rows, M, G.
-    expect(txText(only(rx, 'snapshot')[0].board!.tx).match(/\$EB[A-Z]/g)).toEqual(['$EBH', '$EBL', '$EBL', '$EBM', '$EBG']);
+    expect(txText(only(rx, 'snapshot')[0].board!.tx).match(/\$EB[A-Z]/g)).toEqual(['$EBV', '$EBH', '$EBL', '$EBL', '$EBM', '$EBG']);
     session.handle({ type: 'boardRx', bytes: eb1Line('EBK,2') });
     const step = session.handle({ type: 'step', id: 4 });
     expect(only(step, 'snapshot')[0].board!.mode).toBe(1);

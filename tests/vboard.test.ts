@@ -58,8 +58,10 @@ describe('vboard', () => {
     expect(r.code).toBe(0);
     const lines = r.lines.filter((l) => l.length > 0);
     expect(lines.every(checksumOk)).toBe(true);
-    expect(lines.slice(0, 5).map((l) => l.slice(0, 4))).toEqual(['$EBH', '$EBL', '$EBL', '$EBM', '$EBG']);
-    expect(lines[0]).toBe(line('EBH,1,PIC16F877A ebike,10,50'));
+    // The EB2 offer first; an EB1 page (this one sends EB1 lines) gets EB1 throughout.
+    expect(lines.slice(0, 6).map((l) => l.slice(0, 4))).toEqual(['$EBV', '$EBH', '$EBL', '$EBL', '$EBM', '$EBG']);
+    expect(lines[0]).toBe(line('EBV,2'));
+    expect(lines[1]).toBe(line('EBH,1,PIC16F877A ebike,10,50'));
     expect(lines).toContain(line('EBK,2,R'));
     expect(lines).toContain(line('EBM,POWER,E3,MAIN,0'));
     expect(lines.filter((l) => l.startsWith('$EBH'))).toHaveLength(2); // power-on and the answer to Q
@@ -77,7 +79,7 @@ describe('vboard', () => {
     const r = await run(['--speed', '5'], (_write, kill) => setTimeout(kill, 400));
     expect(r.signal).toBeNull();
     expect(r.code).toBe(0);
-    expect(r.lines[0]).toBe(line('EBH,1,PIC16F877A ebike,8,50'));
+    expect(r.lines[1]).toBe(line('EBH,1,PIC16F877A ebike,8,50'));
   });
 
   it('bad options and devices exit 2 naming the problem', () => {

@@ -1,25 +1,35 @@
 /**
- * The link to a board over any SerialTransport: the handshake, the watchdog, reconnection,
- * and the decoded stream, as typed events. No DOM: a view subscribes and shows the state's
- * reason text (as text).
+ * The link to a board over any SerialTransport: the handshake and protocol negotiation, the
+ * watchdog, reconnection, and the decoded stream, as typed events. No DOM: a view subscribes
+ * and shows the state's reason text (as text).
  *
  *   idle ──connect()──▶ connecting ──valid H──▶ connected ──unplug / 1.5 s silence──▶ lost
  *                           │                      ▲                                  │ 500 ms
  *                           │                      └────────valid H──── reconnecting ◀┘
  *                           └── no H in 10 s ──▶ disconnected ◀── 10 s after the loss ─┘
- *   disconnected ──reconnect()──▶ reconnecting (another 10 s)
+ *   disconnected ──any valid line, or a poll that finds the device──▶ reconnecting ──▶ …
+ *   disconnected ──reconnect()──▶ reconnecting (another 10 s of 500 ms attempts)
  *   an H of an unknown version ──▶ unsupported      open() failed ──▶ error
  *   close() from any state ──▶ idle
  *
  * On open the page sends Q; the board answers H, both L rows, M and G. While connecting,
  * lost or reconnecting, every 500 ms: a closed transport is reopened (reopen(), the same
- * port) and Q is sent again; the first valid H (protocol version 1) makes it connected.
+ * port) and Q is sent again; the first valid H of a known version makes it connected.
  * "Lost" has two causes: the transport closed ('unplugged'/'error'), or no valid line came
  * for 1.5 s although the port is open (the board died behind a port that stays, e.g. a PTY
  * whose board process was killed; telemetry alone comes every 100 ms). A transport that
  * ends itself as 'closed' (a replay at its end) is final: disconnected, no retries.
- * In 'disconnected' the port is kept if it is open, and a board that announces itself
- * (power-on H) is taken back; only the timed attempts stop.
+ * 'disconnected' is not the end either (docs/serial-protocol.md, "Recovery"): the page keeps
+ * listening — any valid line starts the attempts again at once — and every 2 s
+ * (pollInterval_ms) it reopens a closed port, or sends Q on an open one, until close().
+ *
+ * Negotiation (docs/serial-protocol.md, "Versions and negotiation"): every Q after a loss
+ * goes out in EB1 framing, which every board answers. An EB2 board's answer starts with
+ * V,2; the page then sends Q again in EB2 framing (and everything after it), holds the EB1
+ * hello that follows, and is connected when the EB2 hello comes — or, after one retry
+ * interval without it, on the EB1 hello it holds. Connected at protocol 2 the receiver takes
+ * EB2 lines only; an intact EB1 V or H then (a board that restarted) starts the negotiation
+ * over without a loss. An EB1 board never sends V: the page stays at protocol 1.
  * With an unknown protocol version the page sends nothing but Q (docs/serial-protocol.md).
  */
 import {
@@ -31,7 +41,7 @@ import {
   type DroppedLine,
 } from './codec.ts';
 import { systemClock, type Clock, type TimerHandle } from './clock.ts';
-import { PROTOCOL_VERSION, type BoardKey, type BoardMessage, type HelloMessage } from './messages.ts';
+import { PROTOCOL_VERSION, PROTOCOL_VERSION_EB2, type BoardKey, type BoardMessage, type Framing, type HelloMessage } from './messages.ts';
 import { errorText, type SerialTransport, type TransportCloseReason } from './transport.ts';
 
 export type ConnectionState = 'idle' | 'connecting' | 'connected' | 'lost' | 'reconnecting' | 'disconnected' | 'unsupported' | 'error';
@@ -84,7 +94,16 @@ export interface ConnectionOptions {
   lineTimeout_ms?: number;
   retryInterval_ms?: number;
   giveUpAfter_ms?: number;
+  /** While disconnected: how often a closed port is reopened (or Q sent on an open one). */
+  pollInterval_ms?: number;
+  /** The highest protocol version to negotiate: 2 (EB2, the default) or 1 (EB1 only, as an EB1 page). */
+  maxProtocol?: Framing;
 }
+
+/** The defaults (docs/serial-protocol.md, "Recovery"). */
+export const CONNECTION_DEFAULTS = { lineTimeout_ms: 1500, retryInterval_ms: 500, giveUpAfter_ms: 10_000, pollInterval_ms: 2000 } as const;
+
+const protocolText = (v: Framing) => (v === 2 ? 'protocol 2, CRC-16' : 'protocol 1, XOR checksum');
 
 /** A send the connection refused (not connected, unsupported protocol, no port). */
 export class ConnectionError extends Error {
@@ -99,6 +118,8 @@ export class Connection {
   private readonly lineTimeout_ms: number;
   private readonly retryInterval_ms: number;
   private readonly giveUpAfter_ms: number;
+  private readonly pollInterval_ms: number;
+  private readonly maxProtocol: Framing;
   private readonly decoder: LineDecoder;
   private readonly listeners: Listeners = { state: new Set(), message: new Set(), sent: new Set(), drop: new Set(), notice: new Set() };
 
@@ -108,6 +129,16 @@ export class Connection {
   private watchdog: TimerHandle | undefined;
   private attemptTimer: TimerHandle | undefined;
   private giveUpTimer: TimerHandle | undefined;
+  private pollTimer: TimerHandle | undefined;
+  private upgradeTimer: TimerHandle | undefined;
+  /** Negotiation: the framing of what the page sends, the protocol of the connected board, an EB1 hello held while an EB2 one is awaited. */
+  private txFraming: Framing = 1;
+  private protocolValue: Framing | undefined;
+  private upgradeQueriedAt = -Infinity;
+  private heldHello: HelloMessage | undefined;
+  private upgradePending = false;
+  /** The transport ended itself ('closed': a replay at its end): no listening, no polls. */
+  private finalValue = false;
   /** The generation whose attempt is running, if one is. */
   private attemptInFlight: number | undefined;
   private attemptCount = 0;
@@ -120,9 +151,11 @@ export class Connection {
   constructor(transport: SerialTransport, options: ConnectionOptions = {}) {
     this.transport = transport;
     this.clock = options.clock ?? systemClock;
-    this.lineTimeout_ms = options.lineTimeout_ms ?? 1500;
-    this.retryInterval_ms = options.retryInterval_ms ?? 500;
-    this.giveUpAfter_ms = options.giveUpAfter_ms ?? 10_000;
+    this.lineTimeout_ms = options.lineTimeout_ms ?? CONNECTION_DEFAULTS.lineTimeout_ms;
+    this.retryInterval_ms = options.retryInterval_ms ?? CONNECTION_DEFAULTS.retryInterval_ms;
+    this.giveUpAfter_ms = options.giveUpAfter_ms ?? CONNECTION_DEFAULTS.giveUpAfter_ms;
+    this.pollInterval_ms = options.pollInterval_ms ?? CONNECTION_DEFAULTS.pollInterval_ms;
+    this.maxProtocol = options.maxProtocol ?? 2;
     this.decoder = new LineDecoder({ onLine: (l) => this.onLine(l), onDrop: (d) => this.onDrop(d) });
   }
 
@@ -135,9 +168,14 @@ export class Connection {
     return this.reasonValue;
   }
 
-  /** The last hello of protocol version 1: board name, ADC resolution, control period. */
+  /** The last hello of a known version: board name, ADC resolution, control period. */
   get board(): HelloMessage | undefined {
     return this.boardValue;
+  }
+
+  /** The protocol the connected board speaks: 1 (EB1, XOR) or 2 (EB2, CRC-16); undefined unless connected. */
+  get protocol(): Framing | undefined {
+    return this.stateValue === 'connected' ? this.protocolValue : undefined;
   }
 
   get drops(): Readonly<DropCounts> {
@@ -163,6 +201,7 @@ export class Connection {
   async connect(): Promise<void> {
     if (this.stateValue !== 'idle' && this.stateValue !== 'error') return;
     const gen = this.generation;
+    this.finalValue = false;
     this.wireTransport();
     this.setState('connecting', `opening ${this.transport.label}`);
     const abort = new AbortController();
@@ -184,7 +223,19 @@ export class Connection {
     this.startAttempts('connecting', `waiting for the board's hello on ${this.transport.label}`, true);
   }
 
-  /** Starts another 10 s of attempts (the page's Reconnect button). */
+  /** Back to what every board understands: EB1 out, either framing in. */
+  private resetNegotiation(): void {
+    this.txFraming = 1;
+    this.protocolValue = undefined;
+    this.decoder.accept = 'any';
+    this.heldHello = undefined;
+    this.upgradePending = false;
+    this.upgradeQueriedAt = -Infinity;
+    if (this.upgradeTimer !== undefined) this.clock.clearTimeout(this.upgradeTimer);
+    this.upgradeTimer = undefined;
+  }
+
+  /** Starts another 10 s of 500 ms attempts at once (the page's Reconnect button). */
   reconnect(): void {
     switch (this.stateValue) {
       case 'idle':
@@ -260,6 +311,7 @@ export class Connection {
   private onTransportClose(reason: TransportCloseReason, detail?: string): void {
     const what = `${this.transport.label} ${reason === 'unplugged' ? 'was unplugged' : reason === 'error' ? 'failed' : 'closed'}${detail ? ` (${detail})` : ''}`;
     if (reason === 'closed') {
+      this.finalValue = true;
       this.clearTimers();
       this.setState('disconnected', what);
       return;
@@ -276,7 +328,7 @@ export class Connection {
         this.emit('notice', { text: what, at_ms: this.clock.now() });
         return;
       default:
-        // disconnected / unsupported: nothing runs; reconnect() will reopen.
+        // disconnected: the next poll reopens; unsupported: reconnect() will.
         this.emit('notice', { text: what, at_ms: this.clock.now() });
     }
   }
@@ -284,24 +336,87 @@ export class Connection {
   private onLine(line: DecodedLine): void {
     const at_ms = this.clock.now();
     const m = line.message;
-    if (m.type === 'hello') {
-      if (m.version !== PROTOCOL_VERSION) {
-        this.enterUnsupported(m.version);
-      } else {
-        this.boardValue = m;
-        if (this.stateValue !== 'connected') {
-          this.clearTimers();
-          this.setState('connected', `${m.board || 'board'} (protocol ${m.version}, ${m.adc_bits}-bit ADC, ${m.period_ms} ms pass) on ${this.transport.label}`);
-        }
-      }
+    if (this.stateValue === 'disconnected' && !this.finalValue && m.type !== 'hello') {
+      // Still listening: the board is talking again; ask for its hello now (a hello itself connects).
+      this.lossReason = 'the board is talking again';
+      this.startAttempts('reconnecting', `a valid line arrived on ${this.transport.label}: asking for the board's hello`, true);
     }
+    if (m.type === 'versions') this.onOffer(m.max_version);
+    else if (m.type === 'hello') this.onHello(m, line.framing);
     if (this.stateValue === 'connected') this.armWatchdog();
     this.emit('message', { message: m, raw: line.raw, at_ms });
+  }
+
+  /** V from the board: it speaks up to `max`. With EB2 on both sides, ask again in EB2 framing. */
+  private onOffer(max: number): void {
+    if (this.maxProtocol < 2 || max < 2 || this.protocolValue === 2 || this.stateValue === 'unsupported') return;
+    this.txFraming = 2;
+    this.upgradePending = true;
+    const now = this.clock.now();
+    // An offer comes with every EB1 answer to Q: one EB2 Q per retry interval is enough.
+    if (now - this.upgradeQueriedAt < this.retryInterval_ms) return;
+    this.upgradeQueriedAt = now;
+    const gen = this.generation;
+    if (this.upgradeTimer !== undefined) this.clock.clearTimeout(this.upgradeTimer);
+    this.upgradeTimer = this.clock.setTimeout(() => {
+      this.upgradeTimer = undefined;
+      if (gen !== this.generation || !this.upgradePending) return;
+      // No EB2 hello: the board offered more than it does. Go on in EB1.
+      this.upgradePending = false;
+      this.txFraming = 1;
+      this.emit('notice', { text: 'the board offered protocol 2 but did not answer in it; staying at protocol 1', at_ms: this.clock.now() });
+      const held = this.heldHello;
+      this.heldHello = undefined;
+      if (held) this.onHello(held, 1);
+    }, this.retryInterval_ms);
+    void this.write({ type: 'query' }).catch((e) => {
+      if (gen === this.generation) this.emit('notice', { text: `could not send Q: ${errorText(e)}`, at_ms: this.clock.now() });
+    });
+  }
+
+  private onHello(m: HelloMessage, framing: Framing): void {
+    if (m.version !== PROTOCOL_VERSION && m.version !== PROTOCOL_VERSION_EB2) {
+      this.enterUnsupported(m.version);
+      return;
+    }
+    if (m.version !== framing) {
+      this.emit('notice', { text: `ignored a hello of protocol ${m.version} that came in protocol ${framing}'s framing`, at_ms: this.clock.now() });
+      return;
+    }
+    if (m.version === 1 && this.upgradePending) {
+      // The EB1 answer to our EB1 Q; the EB2 one should follow.
+      this.heldHello = m;
+      return;
+    }
+    const version: Framing = m.version === 2 ? 2 : 1;
+    if (version === 2) {
+      this.upgradePending = false;
+      this.heldHello = undefined;
+      if (this.upgradeTimer !== undefined) this.clock.clearTimeout(this.upgradeTimer);
+      this.upgradeTimer = undefined;
+      this.txFraming = 2;
+    }
+    // Connected at 2, only EB2 lines count; at 1 either (an EB2 board may still be switching).
+    this.decoder.accept = version === 2 ? 2 : 'any';
+    this.boardValue = m;
+    const changed = this.protocolValue !== version;
+    this.protocolValue = version;
+    if (this.stateValue !== 'connected' || changed) {
+      this.clearTimers();
+      this.setState('connected', `${m.board || 'board'} (${protocolText(version)}, ${m.adc_bits}-bit ADC, ${m.period_ms} ms pass) on ${this.transport.label}`);
+    }
   }
 
   private onDrop(drop: DroppedLine): void {
     if (drop.helloVersion !== undefined) this.enterUnsupported(drop.helloVersion);
     this.emit('drop', { drop, counts: this.decoder.drops, at_ms: this.clock.now() });
+    const eb1 = drop.refusedEb1;
+    if (eb1 && (eb1.type === 'versions' || eb1.type === 'hello')) {
+      // Connected at 2 and the board speaks EB1 again (it restarted): negotiate anew, no loss.
+      this.emit('notice', { text: 'the board restarted in protocol 1; negotiating again', at_ms: this.clock.now() });
+      this.resetNegotiation();
+      this.onLine({ message: eb1, framing: 1, raw: drop.raw });
+    }
   }
 
   private enterUnsupported(version: number): void {
@@ -314,21 +429,36 @@ export class Connection {
 
   private startAttempts(state: 'connecting' | 'lost' | 'reconnecting', reason: string, now: boolean): void {
     this.clearTimers();
+    this.resetNegotiation();
     this.attemptCount = 0;
     this.setState(state, reason);
     const gen = this.generation;
     this.giveUpTimer = this.clock.setTimeout(() => {
       if (gen !== this.generation) return;
       this.giveUpTimer = undefined;
-      this.clearTimers();
       const s = this.giveUpAfter_ms / 1000;
-      this.setState(
-        'disconnected',
-        state === 'connecting' ? `no hello from the board on ${this.transport.label}; gave up after ${s} s; press Reconnect` : `gave up after ${s} s; press Reconnect (${this.lossReason})`,
+      this.enterDisconnected(
+        state === 'connecting' ? `no hello from the board on ${this.transport.label} in ${s} s` : `no answer for ${s} s (${this.lossReason})`,
       );
     }, this.giveUpAfter_ms);
     if (now) this.attempt();
     else this.attemptTimer = this.clock.setTimeout(() => this.attempt(), this.retryInterval_ms);
+  }
+
+  /** The slow phase: listen, and poll every pollInterval_ms, until close() or a board answers. */
+  private enterDisconnected(why: string): void {
+    this.clearTimers();
+    const every = this.pollInterval_ms / 1000;
+    this.setState('disconnected', `${why}; still listening, and trying every ${every} s — press Reconnect to retry now, Disconnect to stop`);
+    const gen = this.generation;
+    const poll = () => {
+      this.pollTimer = this.clock.setTimeout(() => {
+        if (gen !== this.generation || this.stateValue !== 'disconnected') return;
+        poll();
+        this.launch(gen);
+      }, this.pollInterval_ms);
+    };
+    poll();
   }
 
   private attempt(): void {
@@ -337,6 +467,10 @@ export class Connection {
       if (gen === this.generation) this.attempt();
     }, this.retryInterval_ms);
     if (this.stateValue === 'lost') this.setState('reconnecting', `trying again every ${this.retryInterval_ms} ms (${this.lossReason})`);
+    this.launch(gen);
+  }
+
+  private launch(gen: number): void {
     // A reopen can take longer than the interval: never two at once.
     if (this.attemptInFlight === gen) return;
     ++this.attemptCount;
@@ -371,7 +505,7 @@ export class Connection {
   }
 
   private attempting(): boolean {
-    return this.stateValue === 'connecting' || this.stateValue === 'lost' || this.stateValue === 'reconnecting';
+    return this.stateValue === 'connecting' || this.stateValue === 'lost' || this.stateValue === 'reconnecting' || this.stateValue === 'disconnected';
   }
 
   private armWatchdog(): void {
@@ -386,14 +520,14 @@ export class Connection {
   }
 
   private clearTimers(): void {
-    for (const t of [this.watchdog, this.attemptTimer, this.giveUpTimer]) if (t !== undefined) this.clock.clearTimeout(t);
-    this.watchdog = this.attemptTimer = this.giveUpTimer = undefined;
+    for (const t of [this.watchdog, this.attemptTimer, this.giveUpTimer, this.pollTimer, this.upgradeTimer]) if (t !== undefined) this.clock.clearTimeout(t);
+    this.watchdog = this.attemptTimer = this.giveUpTimer = this.pollTimer = this.upgradeTimer = undefined;
   }
 
   // ---- output -------------------------------------------------------------------
 
   private async write(message: BoardMessage): Promise<void> {
-    const line = encodeMessage(message);
+    const line = encodeMessage(message, this.txFraming);
     this.emit('sent', { message, raw: line.slice(0, -2), at_ms: this.clock.now() });
     await this.transport.write(asciiBytes(line));
   }
