@@ -105,6 +105,11 @@ export class Board {
     }
   }
 
+  /** 1 (EB1) or 2 (EB2): the framing the board sends, set by the last Q (docs/serial-protocol.md). */
+  get protocolVersion(): number {
+    return this.core.exports.board_protocol_version(this.live());
+  }
+
   get options(): Required<BoardOptions> {
     return { ...this.opts };
   }

@@ -52,13 +52,13 @@ describe('connection', () => {
     await settle();
     expect(port.writes[0]).toBe('$EBQ*56');
     expect(trail()).toEqual(['connecting', 'connected']);
-    expect(states.at(-1)!.reason).toContain('PIC16F877A ebike (protocol 1, 8-bit ADC, 50 ms pass) on fake port');
+    expect(states.at(-1)!.reason).toContain('PIC16F877A ebike (protocol 1, XOR checksum, 8-bit ADC, 50 ms pass) on fake port');
     expect(conn.board).toMatchObject({ board: 'PIC16F877A ebike', adc_bits: 8 });
     expect(messages).toEqual(ANSWER.split('\r\n').filter(Boolean));
     await conn.close();
   });
 
-  it('resends Q every 500 ms while connecting; no hello in 10 s → disconnected', async () => {
+  it('resends Q every 500 ms while connecting; no hello in 10 s → disconnected, then Q every 2 s', async () => {
     const { clock, port, conn, states, trail } = setup();
     port.board = undefined;
     await conn.connect();
@@ -68,11 +68,11 @@ describe('connection', () => {
     expect(conn.state).toBe('connecting');
     await clock.advance(1);
     expect(trail()).toEqual(['connecting', 'disconnected']);
-    expect(states.at(-1)!.reason).toMatch(/no hello from the board on fake port; gave up after 10 s; press Reconnect/);
+    expect(states.at(-1)!.reason).toBe('no hello from the board on fake port in 10 s; still listening, and trying every 2 s — press Reconnect to retry now, Disconnect to stop');
     const sent = port.queries();
     await clock.advance(30_000);
-    expect(port.queries()).toBe(sent);
-    expect(clock.pending).toBe(0);
+    expect(port.queries()).toBe(sent + 15); // the slow poll: one Q every 2 s
+    expect(clock.pending).toBe(1); // the next poll, nothing else
     expect(port.isOpen).toBe(true); // the port is kept: a board that powers on is still heard
     port.receive(HELLO);
     expect(conn.state).toBe('connected');
@@ -163,17 +163,20 @@ describe('connection', () => {
     expect(conn.state).toBe('reconnecting');
     await clock.advance(1);
     expect(conn.state).toBe('disconnected');
-    expect(states.at(-1)).toMatchObject({ reason: 'gave up after 10 s; press Reconnect (fake port was unplugged (cable pulled))', at_ms: lostAt + 10_000 });
+    expect(states.at(-1)).toMatchObject({
+      reason: 'no answer for 10 s (fake port was unplugged (cable pulled)); still listening, and trying every 2 s — press Reconnect to retry now, Disconnect to stop',
+      at_ms: lostAt + 10_000,
+    });
     const calls = port.reopenCalls;
     expect(calls).toBe(19); // at 0.5 s … 9.5 s
     await clock.advance(60_000);
-    expect(port.reopenCalls).toBe(calls);
-    expect(clock.pending).toBe(0);
+    expect(port.reopenCalls).toBe(calls + 30); // then every 2 s
+    expect(clock.pending).toBe(1);
     await expect(conn.sendKey('1')).rejects.toThrow(ConnectionError);
     conn.reconnect();
     expect(conn.state).toBe('reconnecting');
     await settle();
-    expect(port.reopenCalls).toBe(calls + 1); // at once, on request
+    expect(port.reopenCalls).toBe(calls + 31); // at once, on request
     await clock.advance(3000);
     port.present = true;
     await clock.advance(500);
@@ -183,12 +186,12 @@ describe('connection', () => {
 
   it('a hello of another version is unsupported, named; only Q may go out', async () => {
     const { clock, port, conn, states } = setup();
-    port.board = (line) => (line === '$EBQ*56' ? encodeMessage({ type: 'hello', version: 2, board: 'future', adc_bits: 10, period_ms: 50 }) : undefined);
+    port.board = (line) => (line === '$EBQ*56' ? encodeMessage({ type: 'hello', version: 4, board: 'future', adc_bits: 10, period_ms: 50 }) : undefined);
     await conn.connect();
     await settle();
     expect(conn.state).toBe('unsupported');
-    expect(states.at(-1)?.reason).toBe('unsupported protocol version 2');
-    await expect(conn.sendKey('2')).rejects.toThrow('cannot send key: unsupported protocol version 2');
+    expect(states.at(-1)?.reason).toBe('unsupported protocol version 4');
+    await expect(conn.sendKey('2')).rejects.toThrow('cannot send key: unsupported protocol version 4');
     await expect(conn.send({ type: 'query' })).resolves.toBeUndefined();
     await clock.advance(20_000);
     expect(conn.state).toBe('unsupported'); // no watchdog, no give-up: it is not a loss

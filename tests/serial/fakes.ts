@@ -1,5 +1,6 @@
 /** A clock the test moves by hand, and a transport the test drives: no real time anywhere. */
 import type { Clock, TimerHandle } from '../../src/serial/clock.ts';
+import type { Board } from '../../src/sim/board.ts';
 import { TransportError, type SerialTransport, type TransportCloseReason } from '../../src/serial/transport.ts';
 import { ascii } from './helpers.ts';
 
@@ -66,6 +67,8 @@ export class FakeTransport implements SerialTransport {
   writeError: Error | undefined;
   /** Answers each page line (without "\r\n"); undefined = no board. */
   board: ((line: string) => string | undefined) | undefined;
+  /** Gets every written chunk as bytes (a board model behind the port). */
+  sink: ((bytes: Uint8Array) => void) | undefined;
   /** Resolves a pending open/reopen by hand when set (to test overlaps). */
   holdOpen = false;
   private held: (() => void)[] = [];
@@ -97,6 +100,7 @@ export class FakeTransport implements SerialTransport {
   async write(bytes: Uint8Array): Promise<void> {
     if (!this.isOpen) throw new TransportError('fake port is not open');
     if (this.writeError) throw this.writeError;
+    this.sink?.(bytes.slice());
     const text = new TextDecoder('latin1').decode(bytes);
     for (const line of text.split('\r\n').filter(Boolean)) {
       this.writes.push(line);
@@ -130,5 +134,46 @@ export class FakeTransport implements SerialTransport {
 
   queries(): number {
     return this.writes.filter((w) => w === '$EBQ*56').length;
+  }
+}
+
+/**
+ * The board's C core (native/board.c in the wasm build) behind a FakeTransport: what the page
+ * writes goes to board_rx, and every 50 ms of the clock one board pass runs and what it
+ * queued is delivered. `cut` is a blackout (the cable's wires cut, the port still there):
+ * bytes are lost both ways. `powered` false: no passes, nothing heard.
+ */
+export class BoardBehindPort {
+  cut = false;
+  powered = true;
+  private timer: TimerHandle | undefined;
+
+  constructor(
+    readonly board: Board,
+    readonly port: FakeTransport,
+    private readonly clock: ManualClock,
+  ) {
+    port.sink = (bytes) => {
+      if (this.cut || !this.powered) return;
+      board.rx(bytes);
+      queueMicrotask(() => this.deliver());
+    };
+    const tick = () => {
+      this.timer = clock.setTimeout(tick, 50);
+      if (!this.powered) return;
+      board.step({ battery_v: 50, battery_a: 0, wheel_speed_mps: 0 });
+      this.deliver();
+    };
+    this.timer = clock.setTimeout(tick, 50);
+  }
+
+  private deliver(): void {
+    const tx = this.board.takeTx(); // taken even when unheard: a cut line loses bytes
+    if (tx.length && !this.cut && this.port.isOpen) this.port.onData?.(tx);
+  }
+
+  stop(): void {
+    if (this.timer !== undefined) this.clock.clearTimeout(this.timer);
+    this.port.sink = undefined;
   }
 }

@@ -98,6 +98,7 @@ export interface EbikeExports {
   board_gain_kd(b: number): number;
   board_rx_bad(b: number): number;
   board_rx_lines_ok(b: number): number;
+  board_protocol_version(b: number): number;
   rig_create(): number;
   rig_destroy(r: number): void;
   rig_reset(r: number): void;
