@@ -10,6 +10,14 @@
  * open, the transport probes the descriptor every PROBE_INTERVAL_MS with a zero-length
  * write, which a live tty accepts and a hung-up one answers with EIO; that, and any failed
  * write, ends the session as 'unplugged'.
+ *
+ * One SerialPort object serves every session (serialport's stream may be opened again after
+ * it closed), so a long-running host that reconnects many times keeps one stream and one set
+ * of listeners. @serialport/bindings-cpp 13.0.0 still leaks its native Poller (~2.4 KB) on
+ * every successful open — its destroy() drops the C++ object without deleting it — which no
+ * caller can avoid; a failed open (the device not there) creates none. So the leak grows with
+ * the times the device actually came back, not with polls: docs/serial-protocol.md, "Node
+ * host", gives the measurement (bench/serialReopen.ts).
  */
 import { write as fsWrite } from 'node:fs';
 import { SerialPort } from 'serialport';
@@ -31,8 +39,12 @@ export class NodeSerialTransport implements SerialTransport {
   onData?: (bytes: Uint8Array) => void;
   onClose?: (reason: TransportCloseReason, detail?: string) => void;
   onNotice?: (text: string) => void;
+  /** The one stream, made on the first open and reused. */
+  private serial: SerialPort | undefined;
+  /** Set while a session is open: the stream, for the session's own checks. */
   private port: SerialPort | undefined;
   private probe: ReturnType<typeof setInterval> | undefined;
+  private opens = 0;
 
   constructor(options: NodeSerialTransportOptions) {
     this.path = options.path;
@@ -47,18 +59,14 @@ export class NodeSerialTransport implements SerialTransport {
     return this.port !== undefined;
   }
 
-  async open(signal?: AbortSignal): Promise<void> {
-    if (this.port) return;
-    if (signal?.aborted) throw abortError(signal, `opening ${this.label}`);
+  /** Successful opens so far (each costs bindings-cpp one leaked Poller). */
+  get openCount(): number {
+    return this.opens;
+  }
+
+  private stream(): SerialPort {
+    if (this.serial) return this.serial;
     const port = new SerialPort({ path: this.path, baudRate: this.baudRate, dataBits: 8, stopBits: 1, parity: 'none', rtscts: false, autoOpen: false });
-    await new Promise<void>((resolve, reject) => {
-      port.open((err) => (err ? reject(new TransportError(`could not open ${this.label}: ${errorText(err)}`, err)) : resolve()));
-    });
-    if (signal?.aborted) {
-      await closePort(port);
-      throw abortError(signal, `opening ${this.label}`);
-    }
-    this.port = port;
     port.on('data', (chunk: Buffer) => {
       if (this.port === port) this.onData?.(new Uint8Array(chunk.buffer, chunk.byteOffset, chunk.length));
     });
@@ -67,9 +75,28 @@ export class NodeSerialTransport implements SerialTransport {
       if (this.port === port) this.onNotice?.(`${this.label}: ${errorText(err)}`);
     });
     port.on('close', (err: (Error & { disconnected?: boolean }) | null) => {
+      // A late 'close' of an earlier session while the stream is open again: not this session's.
+      if (port.isOpen) return;
       // A read that failed on a vanished device: serialport calls that 'disconnected'.
       this.end(port, err?.disconnected ? 'unplugged' : 'error', err ? errorText(err) : 'the port closed');
     });
+    this.serial = port;
+    return port;
+  }
+
+  async open(signal?: AbortSignal): Promise<void> {
+    if (this.port) return;
+    if (signal?.aborted) throw abortError(signal, `opening ${this.label}`);
+    const port = this.stream();
+    await new Promise<void>((resolve, reject) => {
+      port.open((err) => (err ? reject(new TransportError(`could not open ${this.label}: ${errorText(err)}`, err)) : resolve()));
+    });
+    ++this.opens;
+    if (signal?.aborted) {
+      await closePort(port);
+      throw abortError(signal, `opening ${this.label}`);
+    }
+    this.port = port;
     this.probe = setInterval(() => this.probeDevice(port), PROBE_INTERVAL_MS);
     this.probe.unref?.();
   }
@@ -84,7 +111,7 @@ export class NodeSerialTransport implements SerialTransport {
 
   /** Ends the session once: stops the probe, closes the port, reports why. */
   private end(port: SerialPort, reason: TransportCloseReason, detail: string): void {
-    if (this.port !== port) return; // already ended (close() reports 'closed' itself)
+    if (this.port !== port) return; // not in a session: already ended (close() reports 'closed' itself)
     this.port = undefined;
     clearInterval(this.probe);
     this.probe = undefined;
