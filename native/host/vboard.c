@@ -1,6 +1,6 @@
 /*
  * vboard — a virtual prototype board on a serial device: the board (board.h: firmware,
- * CVT actuator, EB1) in the loop with the bike plant (rig.h), talking EB1 over a tty, for
+ * CVT actuator, EB1/EB2) in the loop with the bike plant (rig.h), talking EB1/EB2 over a tty, for
  * end-to-end tests through a PTY and for trying the page without the hardware.
  *
  *   vboard --device /dev/pts/N [--baud 115200] [--speed 1] [--adc-bits 8] [--start-gear 3] [--seconds S]
@@ -17,6 +17,10 @@
  * SIGUSR1 injects 1 MiB of seeded random bytes into the stream to the page, between two
  * whole lines (fault injection for the end-to-end test: the page must read every line
  * after it; the noise never splits a line the board sent).
+ * SIGUSR2 cuts the line, and the next SIGUSR2 restores it (a blackout: the wires cut, the
+ * port still there): meanwhile bytes from the page are read and lost, and what the board
+ * sends is taken and lost, whole lines only; the board keeps running. Each toggle is
+ * reported on stderr ("vboard: line cut" / "vboard: line restored").
  *
  * Exit: 0 on SIGTERM/SIGINT or after --seconds; 2 for a bad option or a device that
  * cannot be opened or set up (the message names it); 1 when the device fails later.
@@ -36,10 +40,12 @@
 #include <time.h>
 #include <unistd.h>
 
-static volatile sig_atomic_t stop_requested, noise_requested;
+static volatile sig_atomic_t stop_requested, noise_requested, cut_toggles;
 static void on_signal(int sig) {
   if (sig == SIGUSR1)
     noise_requested = 1;
+  else if (sig == SIGUSR2)
+    ++cut_toggles;
   else
     stop_requested = 1;
 }
@@ -61,9 +67,10 @@ static void fill_noise(uint8_t *buf, int n, uint32_t *state) {
 static void usage(FILE *f) {
   fprintf(f, "usage: vboard (--device PATH | --stdio) [--baud 115200] [--speed 1] [--adc-bits 8|10]\n"
              "              [--start-gear 1..9] [--seconds S]\n"
-             "  a virtual PIC16F877A e-bike board (EB1 protocol, docs/serial-protocol.md) with the bike\n"
+             "  a virtual PIC16F877A e-bike board (EB1/EB2 protocol, docs/serial-protocol.md) with the bike\n"
              "  plant in the loop; --speed runs simulated time that many times faster than real time;\n"
-             "  SIGUSR1 sends 1 MiB of random bytes to the page between two lines (fault injection)\n");
+             "  SIGUSR1 sends 1 MiB of random bytes to the page between two lines; SIGUSR2 cuts the line\n"
+             "  both ways until the next SIGUSR2 (fault injection)\n");
 }
 
 static int fail_arg(const char *opt, const char *value, const char *why) {
@@ -235,6 +242,7 @@ int main(int argc, char **argv) {
   sigaction(SIGTERM, &sa, NULL);
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGUSR1, &sa, NULL);
+  sigaction(SIGUSR2, &sa, NULL);
   signal(SIGPIPE, SIG_IGN);
 
   plant *p = bike();
@@ -256,14 +264,21 @@ int main(int argc, char **argv) {
   int noise_left = 0, noise_len = 0, noise_at = 0;
   uint32_t noise_state = 20120517u;
   long long restarts = 0;
+  int cut = 0, cut_seen = 0;
   struct timespec deadline;
   clock_gettime(CLOCK_MONOTONIC, &deadline);
   while (!stop_requested) {
+    /* A blackout toggles only between whole lines: nothing half-sent is cut. */
+    if (cut_seen != cut_toggles && out_at == out_len) {
+      cut_seen = cut_toggles;
+      cut = !cut;
+      fprintf(stderr, "vboard: line %s\n", cut ? "cut" : "restored");
+    }
     /* Bytes from the page. */
     while (in_open) {
       const ssize_t n = read(in_fd, inbuf, sizeof inbuf);
       if (n > 0) {
-        board_rx(b, inbuf, (int)n);
+        if (!cut) board_rx(b, inbuf, (int)n);
         continue;
       }
       if (n == 0) {
@@ -312,7 +327,7 @@ int main(int argc, char **argv) {
     /* Bytes to the page, never blocking (held back while noise is still going out). */
     if (out_at == out_len && noise_left == 0) {
       out_len = board_tx_take(b, out, (int)sizeof out);
-      out_at = 0;
+      out_at = cut ? out_len : 0; /* cut: taken and lost */
     }
     while (out_at < out_len) {
       const ssize_t n = write(out_fd, out + out_at, (size_t)(out_len - out_at));

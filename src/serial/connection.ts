@@ -26,8 +26,8 @@
  * Negotiation (docs/serial-protocol.md, "Versions and negotiation"): every Q after a loss
  * goes out in EB1 framing, which every board answers. An EB2 board's answer starts with
  * V,2; the page then sends Q again in EB2 framing (and everything after it), holds the EB1
- * hello that follows, and is connected when the EB2 hello comes — or, after one retry
- * interval without it, on the EB1 hello it holds. Connected at protocol 2 the receiver takes
+ * hello that follows, and is connected when the EB2 hello comes — or, 2 s (UPGRADE_WAIT_MS)
+ * after the last V without it, on the EB1 hello it holds. Connected at protocol 2 the receiver takes
  * EB2 lines only; an intact EB1 V or H then (a board that restarted) starts the negotiation
  * over without a loss. An EB1 board never sends V: the page stays at protocol 1.
  * With an unknown protocol version the page sends nothing but Q (docs/serial-protocol.md).
@@ -102,6 +102,9 @@ export interface ConnectionOptions {
 
 /** The defaults (docs/serial-protocol.md, "Recovery"). */
 export const CONNECTION_DEFAULTS = { lineTimeout_ms: 1500, retryInterval_ms: 500, giveUpAfter_ms: 10_000, pollInterval_ms: 2000 } as const;
+
+/** How long an offer (V) waits for the EB2 hello before the page settles for protocol 1. */
+export const UPGRADE_WAIT_MS = 2000;
 
 const protocolText = (v: Framing) => (v === 2 ? 'protocol 2, CRC-16' : 'protocol 1, XOR checksum');
 
@@ -352,11 +355,9 @@ export class Connection {
     if (this.maxProtocol < 2 || max < 2 || this.protocolValue === 2 || this.stateValue === 'unsupported') return;
     this.txFraming = 2;
     this.upgradePending = true;
-    const now = this.clock.now();
-    // An offer comes with every EB1 answer to Q: one EB2 Q per retry interval is enough.
-    if (now - this.upgradeQueriedAt < this.retryInterval_ms) return;
-    this.upgradeQueriedAt = now;
     const gen = this.generation;
+    // Each further V (answers to earlier EB1 Qs, still in the pipe on a slow link) waits again:
+    // give up on EB2 only after UPGRADE_WAIT_MS with neither a V nor the EB2 hello.
     if (this.upgradeTimer !== undefined) this.clock.clearTimeout(this.upgradeTimer);
     this.upgradeTimer = this.clock.setTimeout(() => {
       this.upgradeTimer = undefined;
@@ -368,7 +369,11 @@ export class Connection {
       const held = this.heldHello;
       this.heldHello = undefined;
       if (held) this.onHello(held, 1);
-    }, this.retryInterval_ms);
+    }, UPGRADE_WAIT_MS);
+    const now = this.clock.now();
+    // An offer comes with every EB1 answer to Q: one EB2 Q per retry interval is enough.
+    if (now - this.upgradeQueriedAt < this.retryInterval_ms) return;
+    this.upgradeQueriedAt = now;
     void this.write({ type: 'query' }).catch((e) => {
       if (gen === this.generation) this.emit('notice', { text: `could not send Q: ${errorText(e)}`, at_ms: this.clock.now() });
     });

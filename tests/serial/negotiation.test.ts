@@ -119,7 +119,7 @@ describe('negotiation', () => {
     expect(first.board.protocolVersion).toBe(1);
   });
 
-  it('a board that offers EB2 but never answers in it: connected at protocol 1 one retry interval later, named', async () => {
+  it('a board that offers EB2 but never answers in it: connected at protocol 1 2 s after its last offer, named', async () => {
     const clock = new ManualClock();
     const port = new FakeTransport();
     const answer = encodeMessage({ type: 'versions', max_version: 2 }) + encodeMessage({ type: 'hello', version: 1, board: 'boaster', adc_bits: 8, period_ms: 50 });
@@ -129,8 +129,10 @@ describe('negotiation', () => {
     const notices: string[] = [];
     conn.on('notice', (n) => notices.push(n.text));
     await conn.connect();
-    await clock.advance(499);
+    await clock.advance(1999);
     expect(conn.state).toBe('connecting');
+    // Meanwhile every Q went out in EB2 framing, which this board ignores: no new offer.
+    expect(port.writes.slice(1).every((w) => w === '$EBQ*561BBB')).toBe(true);
     await clock.advance(1);
     expect(conn.state).toBe('connected');
     expect(conn.protocol).toBe(1);

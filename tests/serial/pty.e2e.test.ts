@@ -1,6 +1,6 @@
 /**
  * End to end over a PTY pair: socat joins two pseudo-terminals, native/build/vboard (the
- * board's C core with the bike plant in the loop) talks EB1 on one end, and the page's
+ * board's C core with the bike plant in the loop) talks EB1/EB2 on one end, and the page's
  * Connection, through NodeSerialTransport, on the other. What a USB cable does to the page
  * is done to the PTYs: 1 MB of noise each way, the board process is killed (the port stays: only the silence
  * tells), and socat is killed (the page's device disappears: an unplug).
@@ -9,170 +9,38 @@
  * the connection emits. Skipped where socat or vboard is missing, except under CI, where
  * .ci/run installs socat and `npm test` builds vboard first.
  */
-import { spawn, spawnSync, type ChildProcess } from 'node:child_process';
-import { existsSync, lstatSync, mkdtempSync, rmSync, unlinkSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { join } from 'node:path';
-import { fileURLToPath } from 'node:url';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { Connection, type ConnectionState } from '../../src/serial/connection.ts';
+import { encodeMessage } from '../../src/serial/codec.ts';
 import type { BoardMessage, GearMessage, KeyMessage, LcdMessage, ModeMessage, TelemetryMessage } from '../../src/serial/messages.ts';
-import { NodeSerialTransport } from '../../src/serial/nodeSerialTransport.ts';
 import { randomBytes } from './helpers.ts';
-
-const root = fileURLToPath(new URL('../..', import.meta.url));
-const VBOARD = join(root, 'native/build/vboard');
-const hasSocat = spawnSync('sh', ['-c', 'command -v socat'], { encoding: 'utf8' }).status === 0;
-if (!existsSync(VBOARD) && existsSync(join(root, 'native/host/vboard.c'))) spawnSync('make', ['-s', '-C', join(root, 'native'), 'build/vboard'], { stdio: 'ignore' });
-const enabled = (hasSocat && existsSync(VBOARD)) || !!process.env.CI;
-
-interface Received {
-  message: BoardMessage;
-  raw: string;
-  at_ms: number;
-}
-
-/** Everything the page saw, and a way to wait for a condition on it. */
-class Observer {
-  readonly lines: Received[] = [];
-  readonly states: { state: ConnectionState; reason: string; at_ms: number }[] = [];
-  private waiters = new Set<() => void>();
-
-  constructor(conn: Connection) {
-    conn.on('message', (m) => {
-      this.lines.push(m);
-      this.poke();
-    });
-    conn.on('state', (s) => {
-      this.states.push({ state: s.state, reason: s.reason, at_ms: performance.now() });
-      this.poke();
-    });
-  }
-
-  private poke(): void {
-    for (const w of [...this.waiters]) w();
-  }
-
-  /** Resolves with the first truthy value of check(), re-evaluated on every event. */
-  until<T>(what: string, check: () => T | undefined | false, timeout_ms = 10_000): Promise<T> {
-    return new Promise<T>((resolve, reject) => {
-      const tryIt = () => {
-        const v = check();
-        if (v !== undefined && v !== false) {
-          this.waiters.delete(tryIt);
-          clearTimeout(timer);
-          resolve(v as T);
-        }
-      };
-      const timer = setTimeout(() => {
-        this.waiters.delete(tryIt);
-        const last = this.lines.slice(-5).map((l) => l.raw);
-        reject(new Error(`timed out after ${timeout_ms} ms waiting for ${what}; state ${this.states.at(-1)?.state}; last lines ${JSON.stringify(last)}`));
-      }, timeout_ms);
-      this.waiters.add(tryIt);
-      tryIt();
-    });
-  }
-
-  since(t_ms: number): Received[] {
-    return this.lines.filter((l) => l.at_ms >= t_ms);
-  }
-
-  stateSince(t_ms: number, state: ConnectionState) {
-    return this.states.find((s) => s.at_ms >= t_ms && s.state === state);
-  }
-}
+import { PtyRig, exited, ptyEnabled, stderrContains, type Received } from './ptyHarness.ts';
 
 function onlyType<T extends BoardMessage>(lines: Received[], type: T['type']): (Received & { message: T })[] {
   return lines.filter((l): l is Received & { message: T } => l.message.type === type);
 }
 
-/** Waits for a process's stderr to contain `text`. */
-function stderrContains(child: ChildProcess, text: string, what: string, timeout_ms = 5000): Promise<string> {
-  return new Promise((resolve, reject) => {
-    let seen = '';
-    const timer = setTimeout(() => reject(new Error(`${what} not ready after ${timeout_ms} ms; stderr: ${seen}`)), timeout_ms);
-    child.stderr!.on('data', (d: Buffer) => {
-      seen += d.toString();
-      if (seen.includes(text)) {
-        clearTimeout(timer);
-        resolve(seen);
-      }
-    });
-    child.once('exit', (code) => {
-      clearTimeout(timer);
-      reject(new Error(`${what} exited with ${code} before it was ready; stderr: ${seen}`));
-    });
-  });
-}
+/** The page's echo of a key, as an EB2 board sends it. */
+const echo = (key: '2') => encodeMessage({ type: 'key', key, source: 'R' }, 2).slice(0, -2);
 
-function exited(child: ChildProcess): Promise<number | null> {
-  return child.exitCode !== null || child.signalCode !== null ? Promise.resolve(child.exitCode) : new Promise((resolve) => child.once('exit', (code) => resolve(code)));
-}
-
-describe.runIf(enabled)('EB1 end to end over a PTY pair (socat + vboard)', () => {
-  let dir: string;
-  let boardLink: string;
-  let pageLink: string;
-  let socat: ChildProcess | undefined;
-  let vboard: ChildProcess | undefined;
-  let transport: NodeSerialTransport;
-  let conn: Connection;
-  let seen: Observer;
+describe.runIf(ptyEnabled)('EB2 end to end over a PTY pair (socat + vboard)', () => {
+  let rig: PtyRig;
+  let transport: PtyRig['transport'];
+  let conn: PtyRig['conn'];
+  let seen: PtyRig['seen'];
   const timings: Record<string, number> = {};
-
-  async function startSocat(): Promise<void> {
-    // Stale links of a killed socat would point at freed (or reused) /dev/pts numbers.
-    for (const l of [boardLink, pageLink]) if (isLink(l)) unlinkSync(l);
-    const child = spawn('socat', ['-d', '-d', `pty,raw,echo=0,link=${boardLink}`, `pty,raw,echo=0,link=${pageLink}`], { stdio: ['ignore', 'ignore', 'pipe'] });
-    socat = child;
-    // With -d -d socat says this once both PTYs and their links exist.
-    await stderrContains(child, 'starting data transfer loop', 'socat');
-  }
-
-  async function startBoard(): Promise<ChildProcess> {
-    const child = spawn(VBOARD, ['--device', boardLink], { stdio: ['ignore', 'ignore', 'pipe'] });
-    vboard = child;
-    await stderrContains(child, `vboard: ${boardLink},`, 'vboard');
-    return child;
-  }
-
-  async function kill(child: ChildProcess | undefined): Promise<void> {
-    if (!child || child.exitCode !== null || child.signalCode !== null) return;
-    child.kill('SIGKILL');
-    await exited(child);
-  }
-
-  /** The board's current screen, as the page last heard it. */
-  function last<T extends BoardMessage>(type: T['type'], filter: (m: T) => boolean = () => true): T | undefined {
-    for (let i = seen.lines.length - 1; i >= 0; --i) {
-      const m = seen.lines[i].message;
-      if (m.type === type && filter(m as T)) return m as T;
-    }
-    return undefined;
-  }
-
+  const last = <T extends BoardMessage>(type: T['type'], filter?: (m: T) => boolean) => rig.last<T>(type, filter);
   const lcdRow = (row: 0 | 1) => last<LcdMessage>('lcd', (m) => m.row === row)?.text;
 
   beforeAll(async () => {
-    if (!hasSocat) throw new Error('socat is missing (CI installs it: .ci/run)');
-    if (!existsSync(VBOARD)) throw new Error(`${VBOARD} is missing: run make -s -C native`);
-    dir = mkdtempSync(join(tmpdir(), 'eb1-pty-'));
-    boardLink = join(dir, 'board');
-    pageLink = join(dir, 'page');
-    await startSocat();
-    await startBoard();
-    transport = new NodeSerialTransport({ path: pageLink, baudRate: 115200 });
-    conn = new Connection(transport);
-    seen = new Observer(conn);
+    rig = new PtyRig();
+    ({ transport, conn, seen } = rig);
+    await rig.startSocat();
+    await rig.startBoard();
   });
 
   afterAll(async () => {
-    await conn?.close();
-    await kill(vboard);
-    await kill(socat);
-    if (dir) rmSync(dir, { recursive: true, force: true });
-    console.log(`EB1 PTY end-to-end timings (ms): ${JSON.stringify(timings)}`);
+    await rig?.dispose();
+    console.log(`EB PTY end-to-end timings (ms): ${JSON.stringify(timings)}`);
   });
 
   it('connects after the hello that answers Q', async () => {
@@ -180,7 +48,9 @@ describe.runIf(enabled)('EB1 end to end over a PTY pair (socat + vboard)', () =>
     await conn.connect();
     await seen.until('connected', () => conn.state === 'connected');
     timings.connect = Math.round(performance.now() - t0);
-    expect(conn.board).toMatchObject({ version: 1, adc_bits: 8, period_ms: 50 });
+    // Both sides speak EB2: negotiated through the board's offer.
+    expect(conn.board).toMatchObject({ version: 2, adc_bits: 8, period_ms: 50 });
+    expect(conn.protocol).toBe(2);
     // Q's answer: both rows, mode and gear.
     await seen.until('the main screen', () => lcdRow(0) === '1Gear 2Pwr 3Reg ' && lcdRow(1)?.startsWith('OFF'));
     expect(last<ModeMessage>('mode')).toMatchObject({ mode: 'OFF', screen: 'MAIN' });
@@ -190,13 +60,13 @@ describe.runIf(enabled)('EB1 end to end over a PTY pair (socat + vboard)', () =>
   it('acts on keys from the page: the mode and the LCD follow', async () => {
     let from = performance.now();
     await conn.sendKey('2');
-    await seen.until("the echo K,2,R", () => seen.since(from).some((l) => l.raw === '$EBK,2,R*2C'));
+    await seen.until('the echo K,2,R', () => seen.since(from).some((l) => l.raw === echo('2')));
     // Relays off → power closes at once; from the other group there would be a WAIT dead time first.
     await seen.until('POWER on row 1', () => lcdRow(1)?.startsWith('POWER'));
     // The board sends the echo, then the rows of the same pass: every row 1 from then on
     // shows the new mode (rows before it may still be OFF with a moving position y).
-    const echo = seen.lines.findIndex((l) => l.at_ms >= from && l.raw === '$EBK,2,R*2C');
-    const rows1 = onlyType<LcdMessage>(seen.lines.slice(echo), 'lcd').filter((l) => l.message.row === 1).map((l) => l.message.text);
+    const echoAt = seen.lines.findIndex((l) => l.at_ms >= from && l.raw === echo('2'));
+    const rows1 = onlyType<LcdMessage>(seen.lines.slice(echoAt), 'lcd').filter((l) => l.message.row === 1).map((l) => l.message.text);
     expect(rows1.length).toBeGreaterThan(0);
     expect(rows1.every((t) => t.startsWith('POWER') || t.startsWith('WAIT')), JSON.stringify(rows1)).toBe(true);
     await seen.until('mode POWER', () => last<ModeMessage>('mode')?.mode === 'POWER' && last<ModeMessage>('mode')!.portb === 0xe3);
@@ -275,8 +145,8 @@ describe.runIf(enabled)('EB1 end to end over a PTY pair (socat + vboard)', () =>
     const before = last<TelemetryMessage>('telemetry')!;
     const t0 = performance.now();
     // vboard writes the noise between two whole lines (SIGUSR1) and says when it is all in the PTY.
-    const injected = stderrContains(vboard!, 'injected 1048576 bytes of noise', 'vboard noise', 30_000);
-    vboard!.kill('SIGUSR1');
+    const injected = stderrContains(rig.vboard!, 'injected 1048576 bytes of noise', 'vboard noise', 30_000);
+    rig.vboard!.kill('SIGUSR1');
     await injected;
     const injectedAt = performance.now();
     timings.noise_from_board = Math.round(injectedAt - t0);
@@ -284,7 +154,10 @@ describe.runIf(enabled)('EB1 end to end over a PTY pair (socat + vboard)', () =>
     await seen.until('20 telemetry lines after the noise', () => onlyType<TelemetryMessage>(seen.since(injectedAt), 'telemetry').length >= 20, 30_000);
     timings.noise_from_board_read = Math.round(performance.now() - t0);
     // Seconds of noise are seconds without a valid line: the page may call the link lost
-    // meanwhile (the 1.5 s rule) and must take it back by itself, never give up.
+    // meanwhile (the 1.5 s rule) and must take it back by itself, never give up. (The board's
+    // queued telemetry may come before the renegotiated hello: wait for the state.)
+    await seen.until('connected after the noise', () => conn.state === 'connected', 10_000);
+    expect(conn.protocol).toBe(2);
     const states = seen.states.filter((st) => st.at_ms >= t0).map((st) => st.state);
     timings.noise_from_board_state_changes = states.length;
     expect(states.length === 0 || states.at(-1) === 'connected', states.join(' → ')).toBe(true);
@@ -300,7 +173,7 @@ describe.runIf(enabled)('EB1 end to end over a PTY pair (socat + vboard)', () =>
 
   it('the board process dies behind an open port: lost on silence; a new board process: connected', async () => {
     const killedAt = performance.now();
-    await kill(vboard);
+    await rig.kill(rig.vboard);
     await seen.until('lost', () => seen.stateSince(killedAt, 'lost'), 5000);
     const lost = seen.stateSince(killedAt, 'lost')!;
     timings.kill_board_to_lost = Math.round(lost.at_ms - killedAt);
@@ -309,7 +182,7 @@ describe.runIf(enabled)('EB1 end to end over a PTY pair (socat + vboard)', () =>
     await seen.until('reconnecting', () => seen.stateSince(killedAt, 'reconnecting'));
 
     const restartedAt = performance.now();
-    await startBoard();
+    await rig.startBoard();
     await seen.until('connected again', () => seen.stateSince(restartedAt, 'connected'), 10_000);
     timings.restart_board_to_connected = Math.round(seen.stateSince(restartedAt, 'connected')!.at_ms - restartedAt);
     await seen.until('telemetry again', () => onlyType<TelemetryMessage>(seen.since(restartedAt), 'telemetry').length >= 3);
@@ -317,8 +190,8 @@ describe.runIf(enabled)('EB1 end to end over a PTY pair (socat + vboard)', () =>
 
   it('socat dies (the page device vanishes): unplugged; socat and vboard back on the same links: reopened, connected', async () => {
     const killedAt = performance.now();
-    const board = vboard;
-    await kill(socat);
+    const board = rig.vboard;
+    await rig.kill(rig.socat);
     await seen.until('lost', () => seen.stateSince(killedAt, 'lost'), 5000);
     const lost = seen.stateSince(killedAt, 'lost')!;
     timings.kill_socat_to_lost = Math.round(lost.at_ms - killedAt);
@@ -328,22 +201,14 @@ describe.runIf(enabled)('EB1 end to end over a PTY pair (socat + vboard)', () =>
     if (board) await exited(board);
 
     const restartedAt = performance.now();
-    await startSocat();
-    await startBoard();
+    await rig.startSocat();
+    await rig.startBoard();
     await seen.until('connected again', () => seen.stateSince(restartedAt, 'connected'), 10_000);
     timings.restart_socat_to_connected = Math.round(seen.stateSince(restartedAt, 'connected')!.at_ms - restartedAt);
     expect(transport.isOpen).toBe(true);
     await seen.until('telemetry again', () => onlyType<TelemetryMessage>(seen.since(restartedAt), 'telemetry').length >= 3);
     await conn.sendKey('2');
     await seen.until('POWER after the replug', () => lcdRow(1)?.startsWith('POWER'));
+    expect(conn.protocol).toBe(2);
   });
 });
-
-/** existsSync follows links; a dangling one must go too. */
-function isLink(path: string): boolean {
-  try {
-    return lstatSync(path).isSymbolicLink();
-  } catch {
-    return false;
-  }
-}
