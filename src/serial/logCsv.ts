@@ -1,6 +1,6 @@
 /**
  * The serial log as CSV (RFC 4180: "\r\n" rows, fields quoted when they hold a comma, quote,
- * line break or edge space), and back; and a raw capture (one EB1 line per line, as a
+ * line break or edge space), and back; and a raw capture (one EB1 or EB2 line per line, as a
  * terminal program saves it) as log records.
  *
  * Columns: time_ms, direction, type, raw, then values decoded from raw for a spreadsheet:
@@ -129,7 +129,7 @@ export function fromCsv(text: string): LogRecord[] {
     if (direction !== 'in' && direction !== 'out') throw new LogFormatError(line, `direction ${JSON.stringify(direction)} is neither in nor out`);
     const raw = fields[iRaw];
     const parsed = parseLine(raw);
-    if (!parsed.ok) throw new LogFormatError(line, `raw line ${JSON.stringify(raw)} is not valid EB1 (${parsed.reason}: ${parsed.detail})`);
+    if (!parsed.ok) throw new LogFormatError(line, `raw line ${JSON.stringify(raw)} is not valid EB1/EB2 (${parsed.reason}: ${parsed.detail})`);
     if (iType >= 0 && fields[iType] !== parsed.message.type) {
       throw new LogFormatError(line, `type ${JSON.stringify(fields[iType])} does not match the raw line, which is ${parsed.message.type}`);
     }
@@ -144,12 +144,12 @@ function fromPage(m: BoardMessage): boolean {
 }
 
 /**
- * Reads a raw capture: one EB1 line per text line ("\r\n" or "\n"); blank lines and lines
+ * Reads a raw capture: one EB1 or EB2 line per text line ("\r\n" or "\n"); blank lines and lines
  * starting with '#' are skipped. A capture has no page times, so they come from the board's
  * clock: each telemetry line's t_ms (relative to the first, across 2³² wraps), and every
  * other line takes the time of the line before; a capture without telemetry is all at 0.
  * Q, P and K without a source are page → board ('out'), the rest board → page ('in').
- * Throws LogFormatError naming the first line that is not valid EB1.
+ * Throws LogFormatError naming the first line that is not valid EB1 or EB2.
  */
 export function fromLines(text: string): LogRecord[] {
   const out: LogRecord[] = [];
@@ -159,7 +159,7 @@ export function fromLines(text: string): LogRecord[] {
     const raw = full.endsWith('\r') ? full.slice(0, -1) : full;
     if (raw.trim() === '' || raw.startsWith('#')) return;
     const parsed = parseLine(raw);
-    if (!parsed.ok) throw new LogFormatError(index + 1, `${JSON.stringify(raw.length > 60 ? raw.slice(0, 60) + '…' : raw)} is not valid EB1 (${parsed.reason}: ${parsed.detail})`);
+    if (!parsed.ok) throw new LogFormatError(index + 1, `${JSON.stringify(raw.length > 60 ? raw.slice(0, 60) + '…' : raw)} is not valid EB1/EB2 (${parsed.reason}: ${parsed.detail})`);
     const m = parsed.message;
     if (m.type === 'telemetry') {
       if (lastBoard_ms !== undefined) time_ms += (m.t_ms - lastBoard_ms + 2 ** 32) % 2 ** 32;

@@ -48,7 +48,7 @@ describe('CSV', () => {
     ['a,b\r\n', /line 1: the header needs the columns time_ms, direction and raw/],
     ['time_ms,direction,raw\r\n1,in,$EBQ*56\r\nx,in,$EBQ*56\r\n', /^line 3: time_ms "x" is not a number/],
     ['time_ms,direction,raw\r\n1,in,$EBQ*56\r\n2,sideways,$EBQ*56\r\n', /^line 3: direction "sideways"/],
-    ['time_ms,direction,raw\r\n1,in,$EBQ*57\r\n', /^line 2: raw line "\$EBQ\*57" is not valid EB1 \(checksum/],
+    ['time_ms,direction,raw\r\n1,in,$EBQ*57\r\n', /^line 2: raw line "\$EBQ\*57" is not valid EB1\/EB2 \(checksum/],
     ['time_ms,direction,raw\r\n1,in\r\n', /^line 2: 2 fields, the header has 3/],
     ['time_ms,direction,raw\r\n5,in,$EBQ*56\r\n4,in,$EBQ*56\r\n', /^line 3: time_ms 4 is before/],
     ['time_ms,direction,type,raw\r\n1,in,gear,$EBQ*56\r\n', /^line 2: type "gear" does not match the raw line, which is query/],
@@ -88,7 +88,7 @@ describe('raw captures', () => {
   });
 
   it('names the first bad line', () => {
-    expect(() => fromLines('$EBQ*56\n\n$EBG,10,100,100*6D\n')).toThrow(/^line 3: "\$EBG,10,100,100\*6D" is not valid EB1 \(range: G field 1 \(gear\): 10 is out of range 1..9\)/);
+    expect(() => fromLines('$EBQ*56\n\n$EBG,10,100,100*6D\n')).toThrow(/^line 3: "\$EBG,10,100,100\*6D" is not valid EB1\/EB2 \(range: G field 1 \(gear\): 10 is out of range 1..9\)/);
   });
 });
 
