@@ -339,6 +339,8 @@ export class Connection {
   private onLine(line: DecodedLine): void {
     const at_ms = this.clock.now();
     const m = line.message;
+    // What came in is told before what the page does about it (a Q it sends), so a log stays in time order.
+    this.emit('message', { message: m, raw: line.raw, at_ms });
     if (this.stateValue === 'disconnected' && !this.finalValue && m.type !== 'hello') {
       // Still listening: the board is talking again; ask for its hello now (a hello itself connects).
       this.lossReason = 'the board is talking again';
@@ -347,7 +349,6 @@ export class Connection {
     if (m.type === 'versions') this.onOffer(m.max_version);
     else if (m.type === 'hello') this.onHello(m, line.framing);
     if (this.stateValue === 'connected') this.armWatchdog();
-    this.emit('message', { message: m, raw: line.raw, at_ms });
   }
 
   /** V from the board: it speaks up to `max`. With EB2 on both sides, ask again in EB2 framing. */

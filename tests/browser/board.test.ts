@@ -37,6 +37,8 @@ interface FwLine {
 const KEYS: BoardKey[] = ['1', '2', '3', '4', '5', '6', '7', '8', '9', '*', '0', '#'];
 const testId = (key: BoardKey) => `key-${key === '*' ? 'star' : key === '#' ? 'hash' : key}`;
 const line = (m: BoardMessage) => encodeMessage(m);
+/** The virtual board (the C core in the worker) and the page negotiate EB2: its lines carry the CRC. */
+const line2 = (m: BoardMessage) => encodeMessage(m, 2);
 
 const lcdRows = (page: Page) => page.getByTestId('lcd').evaluate((el) => Array.from(el.children, (r) => r.textContent ?? ''));
 const text = (page: Page, id: string) => page.getByTestId(id).innerText();
@@ -79,6 +81,7 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
     await page.getByTestId('transport-virtual').check();
     await page.getByTestId('board-connect').click();
     await expect.poll(() => badge(page), { timeout: 20_000 }).toBe('connected');
+    expect(await text(page, 'conn-reason')).toContain('protocol 2, CRC-16');
     expect(await page.getByTestId('firmware-in-loop').isChecked()).toBe(true);
     expect(await text(page, 'board-source')).toContain('virtual board');
 
@@ -130,7 +133,7 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
     const wait = passOf(3);
     expect(wait.dead && wait.lcd[1].startsWith('WAIT')).toBe(true);
     // The board reports the dead time (M with wait 1) as the firmware's pass right after the key has it.
-    const waitLine = line({ type: 'mode', mode: wait.mode as 'REGEN', portb: wait.portb, screen: wait.screen as 'MAIN', wait: true }).trimEnd();
+    const waitLine = line2({ type: 'mode', mode: wait.mode as 'REGEN', portb: wait.portb, screen: wait.screen as 'MAIN', wait: true }).trimEnd();
     // 0: OFF, every relay open.
     await page.getByTestId(testId('0')).click();
     await expectScreen(settled(4));
@@ -145,7 +148,7 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
     await page.getByTestId('pid-kd').focus();
     await page.keyboard.press('7');
     await page.getByTestId(testId('#')).click();
-    const echo = (k: BoardKey) => line({ type: 'key', key: k, source: 'R' }).trimEnd();
+    const echo = (k: BoardKey) => line2({ type: 'key', key: k, source: 'R' }).trimEnd();
     await expect.poll(() => logText(page)).toContain(echo('#'));
     expect(await page.getByTestId('pid-kd').inputValue()).toContain('7');
 
@@ -158,13 +161,13 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
     const raw = (direction: 'in' | 'out') => records.filter((r) => r.direction === direction).map((r) => r.raw);
     let at = 0;
     for (const k of [...keys, '#'] as BoardKey[]) {
-      const sent = records.findIndex((r, i) => i >= at && r.direction === 'out' && r.raw === line({ type: 'key', key: k }).trimEnd());
+      const sent = records.findIndex((r, i) => i >= at && r.direction === 'out' && r.raw === line2({ type: 'key', key: k }).trimEnd());
       const back = records.findIndex((r, i) => i > sent && r.direction === 'in' && r.raw === echo(k));
       expect(sent, `K ${k} sent`).toBeGreaterThanOrEqual(at);
       expect(back, `K ${k} echoed`).toBeGreaterThan(sent);
       at = back;
     }
-    expect(raw('out')).not.toContain(line({ type: 'key', key: '7' }).trimEnd());
+    expect(raw('out')).not.toContain(line2({ type: 'key', key: '7' }).trimEnd());
     expect(raw('in')).toContain(waitLine);
     expect(errors).toEqual([]);
     await page.close();
