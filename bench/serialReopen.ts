@@ -4,7 +4,7 @@
  *   new-object   a new SerialPort per open (what NodeSerialTransport did before)
  *   reused       NodeSerialTransport: one SerialPort object for every session
  *   absent       NodeSerialTransport polling a path that is not there (the 2 s poll of a
- *                removed device): opens that fail
+ *                removed device): a stat, no open — the floor of Node's own churn
  *   npx tsx bench/serialReopen.ts [N]        (default 1000; needs socat)
  * Prints per mode: RSS and heap growth in total and per open. @serialport/bindings-cpp 13.0.0
  * leaks a native Poller per successful open whatever the caller does (docs/serial-protocol.md).

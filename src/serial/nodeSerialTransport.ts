@@ -15,11 +15,12 @@
  * it closed), so a long-running host that reconnects many times keeps one stream and one set
  * of listeners. @serialport/bindings-cpp 13.0.0 still leaks its native Poller (~2.4 KB) on
  * every successful open — its destroy() drops the C++ object without deleting it — which no
- * caller can avoid; a failed open (the device not there) creates none. So the leak grows with
+ * caller can avoid; a device that is not there is never handed to serialport (one stat). So the leak grows with
  * the times the device actually came back, not with polls: docs/serial-protocol.md, "Node
  * host", gives the measurement (bench/serialReopen.ts).
  */
 import { write as fsWrite } from 'node:fs';
+import { access } from 'node:fs/promises';
 import { SerialPort } from 'serialport';
 import { TransportError, abortError, errorText, type SerialTransport, type TransportCloseReason } from './transport.ts';
 
@@ -87,6 +88,13 @@ export class NodeSerialTransport implements SerialTransport {
   async open(signal?: AbortSignal): Promise<void> {
     if (this.port) return;
     if (signal?.aborted) throw abortError(signal, `opening ${this.label}`);
+    // A device that is not there is not handed to serialport at all: the 2 s poll of a removed
+    // device then costs one stat, nothing native.
+    try {
+      await access(this.path);
+    } catch (e) {
+      throw new TransportError(`could not open ${this.label}: ${errorText(e)}`, e);
+    }
     const port = this.stream();
     await new Promise<void>((resolve, reject) => {
       port.open((err) => (err ? reject(new TransportError(`could not open ${this.label}: ${errorText(err)}`, err)) : resolve()));
