@@ -7,6 +7,10 @@
  * state and I7, I11 become dependent, as §4.4 says. Every step is logged in plain words so the
  * assignment can be shown as a walkthrough; conflicts and algebraic loops are collected, not thrown,
  * so a broken graph can still be displayed with its problem named.
+ *
+ * Cost: each bond is assigned once and queues its two ends; a junction visit is O(its degree), so
+ * the whole procedure is O(Σ degree²) ≤ O(N·max degree) for N bonds — O(N) for the usual graphs of
+ * low-degree junctions, and bounded by the bond limit (limits.ts) for a star.
  */
 import type { Bond, BondElement, BondGraph, CausalBond } from './types.ts';
 
@@ -46,6 +50,7 @@ export interface Causality {
 }
 
 const CONSTRAINT_TYPES = new Set(['0', '1', 'TF', 'MTF', 'GY']);
+const STORAGE_TYPES = new Set(['I', 'C']);
 
 function describe(e: BondElement): string {
   const kind = e.type === '0' || e.type === '1' ? `${e.type}-junction` : e.type;
@@ -111,7 +116,7 @@ export function assignCausality(graph: BondGraph): Causality {
     log.push({ step, bond: b.number, element: by, explanation: why });
     for (const end of [b.from, b.to]) if (CONSTRAINT_TYPES.has(byId.get(end)!.type)) queue.push(end);
     // A storage reached by propagation whose bond comes out the non-preferred way is dependent.
-    const storageId = [b.from, b.to].find((id) => ['I', 'C'].includes(byId.get(id)!.type) && id !== by);
+    const storageId = [b.from, b.to].find((id) => STORAGE_TYPES.has(byId.get(id)!.type) && id !== by);
     if (storageId !== undefined) {
       const s = byId.get(storageId)!;
       const integral = s.type === 'I' ? at === s.id : at !== s.id;
@@ -193,8 +198,12 @@ export function assignCausality(graph: BondGraph): Causality {
     }
   }
 
+  // A read index instead of queue.shift(), which is O(queue length) per call.
+  let head = 0;
   function propagate(): void {
-    while (queue.length > 0) propagateAt(queue.shift()!);
+    while (head < queue.length) propagateAt(queue[head++]);
+    queue.length = 0;
+    head = 0;
   }
 
   const ofType = (types: string[]) => graph.elements.filter((e) => types.includes(e.type));

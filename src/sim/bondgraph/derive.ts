@@ -1,8 +1,8 @@
 /**
  * State equations of a linear bond graph, derived numerically instead of symbolically: every
  * junction, two-port and constitutive law is one row of a linear system in the bond efforts and
- * flows (2 unknowns and 2 equations per bond), solved by dense elimination for given states x,
- * inputs u and the efforts w of the storages in derivative causality. Those dependent storages are
+ * flows (2 unknowns and 2 equations per bond), solved by sparse elimination (sparseSolve.ts) for
+ * given states x, inputs u and the efforts w of the storages in derivative causality. Those dependent storages are
  * then eliminated the way §4.4 eliminates p7 and p11: their co-energy variable (flow of an I,
  * effort of a C) is a fixed combination of the states, y = Y·x, so their effort is w = K·Y·ẋ, and
  *
@@ -15,10 +15,17 @@
  * one-port is s·f with s = +1 when the half-arrow points into it, −1 when out of it. So
  * I: ṗ = e, s·f = p/I;  C: q̇ = s·f, e = q/C;  R: e = R·s·f;  Se: e = u;  Sf: −s·f = u (u is the
  * flow the source delivers). With bond 16 drawn out of C:Cb this gives the plant's q̇16 = −f16.
+ *
+ * Cost (N bonds, n states, m inputs, d dependent storages, k outputs): the rows O(N); the sparse
+ * elimination O(non-zeros) for a graph without algebraic loops (causality makes the system
+ * triangular), at worst O(N³) (bounded by the fill limit); M⁻¹ by Woodbury, since HS·W has rank d:
+ * O(d³ + d·n²) instead of O(n³); C and D O(k·(n + m)·(1 + d)); the text O(n·(n + m)).
  */
 import type { Causality } from './causality.ts';
 import { BondGraphError } from './errors.ts';
-import { identity, maxAbs, multiply, solve, SingularMatrixError, zeros, type Matrix } from './linalg.ts';
+import { BOND_GRAPH_LIMITS, BondGraphLimitError } from './limits.ts';
+import { identity, multiply, solve, SingularMatrixError, type Matrix } from './linalg.ts';
+import { SparseFillError, SparseSingularError, solveSparse, type SparseRow } from './sparseSolve.ts';
 import type { Bond, BondElement, BondGraph } from './types.ts';
 
 export interface StateSpace {
@@ -59,7 +66,14 @@ function linearText(terms: [number, string][]): string {
   return parts.length ? parts.join(' ') : '0';
 }
 
-export function deriveStateSpace(graph: BondGraph, causality: Causality): StateSpace {
+export interface DeriveOptions {
+  /** Progress of the long stages, for a worker to report (stage names are for people). */
+  onProgress?(stage: string, done: number, total: number): void;
+  /** Called between units of work; throws to stop (a budget or a cancel). */
+  check?(): void;
+}
+
+export function deriveStateSpace(graph: BondGraph, causality: Causality, opt: DeriveOptions = {}): StateSpace {
   const where = graph.fileName;
   if (causality.conflicts.length > 0) {
     const c = causality.conflicts[0];
@@ -81,11 +95,15 @@ export function deriveStateSpace(graph: BondGraph, causality: Causality): StateS
 
   const integral = new Set(causality.integralStorages);
   const stateEls = graph.elements.filter((e) => integral.has(e.id)).sort(byBond);
-  const depEls = graph.elements.filter((e) => causality.derivativeCausality.includes(e.id)).sort(byBond);
+  const dependent = new Set(causality.derivativeCausality);
+  const depEls = graph.elements.filter((e) => dependent.has(e.id)).sort(byBond);
   const inputEls = graph.elements.filter((e) => ['Se', 'MSe', 'Sf'].includes(e.type)).sort(byBond);
   const stateName = (e: BondElement) => `${e.type === 'I' ? 'p' : 'q'}${bondOf(e).number}`;
   const inputName = (e: BondElement) => `${e.type === 'Sf' ? 'f' : 'e'}${bondOf(e).number}`;
   const states = stateEls.map(stateName);
+  const stateK = new Map(stateEls.map((e, k) => [e.id, k]));
+  const depK = new Map(depEls.map((e, k) => [e.id, k]));
+  const inputK = new Map(inputEls.map((e, k) => [e.id, k]));
   const inputs = inputEls.map(inputName);
 
   const rows: Row[] = [];
@@ -102,13 +120,13 @@ export function deriveStateSpace(graph: BondGraph, causality: Causality): StateS
       case 'Se':
       case 'MSe': {
         const b = list[0];
-        row(`${el.id}: e${b.number} = u(${el.id})`, [[eI(b), 1]], { u: [[inputEls.indexOf(el), -1]] });
+        row(`${el.id}: e${b.number} = u(${el.id})`, [[eI(b), 1]], { u: [[inputK.get(el.id)!, -1]] });
         break;
       }
       case 'Sf': {
         const b = list[0];
         const s = into(el, b);
-        row(`${el.id}: f${b.number} = ${s > 0 ? '−' : ''}u(${el.id})`, [[fI(b), -s]], { u: [[inputEls.indexOf(el), -1]] });
+        row(`${el.id}: f${b.number} = ${s > 0 ? '−' : ''}u(${el.id})`, [[fI(b), -s]], { u: [[inputK.get(el.id)!, -1]] });
         break;
       }
       case 'R': {
@@ -121,14 +139,14 @@ export function deriveStateSpace(graph: BondGraph, causality: Causality): StateS
       case 'C': {
         const b = list[0];
         const s = into(el, b);
-        const k = stateEls.indexOf(el);
+        const k = stateK.get(el.id) ?? -1;
         const value = el.type === 'I' ? p.inertance : p.capacitance;
         if (k >= 0 && el.type === 'I') {
           row(`${el.id}: ${s > 0 ? '' : '−'}f${b.number} = p${b.number}/${fmt(value)}`, [[fI(b), s]], { x: [[k, -1 / value]] });
         } else if (k >= 0) {
           row(`${el.id}: e${b.number} = q${b.number}/${fmt(value)}`, [[eI(b), 1]], { x: [[k, -1 / value]] });
         } else {
-          const d = depEls.indexOf(el);
+          const d = depK.get(el.id)!;
           if (el.type === 'I') {
             row(`${el.id} (derivative): e${b.number} = ${s > 0 ? '' : '−'}${fmt(value)}·df${b.number}/dt`, [[eI(b), 1]], { w: [[d, -1]] });
           } else {
@@ -174,58 +192,67 @@ export function deriveStateSpace(graph: BondGraph, causality: Causality): StateS
   const n = stateEls.length;
   const m = inputEls.length;
   const d = depEls.length;
-  const G = zeros(nv, nv);
-  const rhs = zeros(nv, n + m + d);
-  rows.forEach((r, i) => {
-    for (const [j, c] of r.v) G[i][j] += c;
-    for (const [j, c] of r.x) rhs[i][j] -= c;
-    for (const [j, c] of r.u) rhs[i][n + j] -= c;
-    for (const [j, c] of r.w) rhs[i][n + m + j] -= c;
-  });
-  let sol: Matrix;
+  const G: SparseRow[] = [];
+  const rhs: SparseRow[] = [];
+  for (const r of rows) {
+    G.push(r.v);
+    const b = new Map<number, number>();
+    for (const [j, c] of r.x) b.set(j, (b.get(j) ?? 0) - c);
+    for (const [j, c] of r.u) b.set(n + j, (b.get(n + j) ?? 0) - c);
+    for (const [j, c] of r.w) b.set(n + m + j, (b.get(n + m + j) ?? 0) - c);
+    rhs.push(b);
+  }
+  if (G.length !== nv) throw new BondGraphError(`${where}: ${G.length} equations for ${nv} bond variables; the graph is not well formed`);
+  let sol: SparseRow[];
   try {
-    sol = solve(G, rhs, n + m + d);
+    sol = solveSparse(G, rhs, nv, { onProgress: (done, total) => opt.onProgress?.('elimination', done, total), check: opt.check });
   } catch (e) {
-    if (!(e instanceof SingularMatrixError)) throw new BondGraphError(`${where}: ${(e as Error).message}`);
-    const b = bonds[Math.floor(e.row / 2)];
+    if (e instanceof SparseFillError) {
+      throw new BondGraphLimitError(
+        `${where}: the equations couple too many bond variables: the elimination needs more than ${BOND_GRAPH_LIMITS.eliminationNonzeros.toLocaleString('en-US')} ` +
+          `non-zeros; the limit is ${BOND_GRAPH_LIMITS.eliminationNonzeros.toLocaleString('en-US')}`,
+        'eliminationNonzeros',
+      );
+    }
+    if (!(e instanceof SparseSingularError)) throw e;
+    const b = bonds[Math.floor(e.unknown / 2)];
     throw new BondGraphError(
-      `${where}: the junction and element equations do not determine the bond variables (singular near ${e.row % 2 ? 'f' : 'e'}${b.number}); ` +
+      `${where}: the junction and element equations do not determine the bond variables (singular near ${e.unknown % 2 ? 'f' : 'e'}${b.number}); ` +
         'the graph has a storage-free loop or an undetermined junction',
       `bond ${b.number}`,
     );
   }
-  const cols = (from: number, count: number) => sol.map((r) => r.slice(from, from + count));
-  const P = cols(0, n);
-  const Q = cols(n, m);
-  const S = cols(n + m, d);
+  opt.onProgress?.('state equations', 0, 1);
+  opt.check?.();
+  /** The x, u or w part of a bond variable's solution, dense. */
+  const part = (v: number, from: number, count: number, sign = 1): number[] => {
+    const out = new Array<number>(count).fill(0);
+    for (const [j, c] of sol[v]) if (j >= from && j < from + count) out[j - from] = sign * c;
+    return out;
+  };
+  /** The w part, sparse (dependent storages are few and touch few variables). */
+  const wPart = (v: number, sign = 1): [number, number][] => {
+    const out: [number, number][] = [];
+    for (const [j, c] of sol[v]) if (j >= n + m) out.push([j - n - m, sign * c]);
+    return out;
+  };
+  let solMax = 1;
+  for (const r of sol) for (const c of r.values()) solMax = Math.max(solMax, Math.abs(c));
+  const tol = 1e-12 * solMax;
 
-  // Hv picks each state's derivative from the bond variables; Yv each dependent storage's co-energy variable.
-  const Hv = zeros(n, nv);
-  stateEls.forEach((el, k) => {
-    const b = bondOf(el);
-    if (el.type === 'I') Hv[k][eI(b)] = 1;
-    else Hv[k][fI(b)] = into(el, b);
-  });
-  const Yv = zeros(d, nv);
-  const K = zeros(d, d);
+  // H picks each state's derivative from the bond variables; Y each dependent storage's co-energy variable.
+  const hVar = stateEls.map((el) => (el.type === 'I' ? { v: eI(bondOf(el)), s: 1 } : { v: fI(bondOf(el)), s: into(el, bondOf(el)) }));
+  const yVar = depEls.map((el) => (el.type === 'I' ? fI(bondOf(el)) : eI(bondOf(el))));
   depEls.forEach((el, k) => {
-    const b = bondOf(el);
-    Yv[k][el.type === 'I' ? fI(b) : eI(b)] = 1;
-    K[k][k] = into(el, b) * (el.type === 'I' ? el.parameters.inertance : el.parameters.capacitance);
-  });
-  const tol = 1e-12 * Math.max(1, maxAbs(P), maxAbs(Q), maxAbs(S));
-  const YQ = multiply(Yv, Q, m);
-  const YS = multiply(Yv, S, d);
-  depEls.forEach((el, k) => {
-    const j = YQ[k].findIndex((c) => Math.abs(c) > tol);
-    if (j >= 0) {
-      throw new BondGraphError(
-        `${where}: ${el.id} is in derivative causality and driven directly by input ${inputEls[j].id}: its effort needs that ` +
-          "input's time derivative, which ẋ = A·x + B·u cannot hold",
-        el.id,
-      );
-    }
-    if (YS[k].some((c) => Math.abs(c) > tol)) {
+    for (const [j, c] of sol[yVar[k]]) {
+      if (Math.abs(c) <= tol || j < n) continue;
+      if (j < n + m) {
+        throw new BondGraphError(
+          `${where}: ${el.id} is in derivative causality and driven directly by input ${inputEls[j - n].id}: its effort needs that ` +
+            "input's time derivative, which ẋ = A·x + B·u cannot hold",
+          el.id,
+        );
+      }
       throw new BondGraphError(
         `${where}: ${el.id} is in derivative causality and its ${el.type === 'I' ? 'flow' : 'effort'} depends on another dependent ` +
           "storage's effort: the elimination would need second derivatives (not supported)",
@@ -234,16 +261,54 @@ export function deriveStateSpace(graph: BondGraph, causality: Causality): StateS
     }
   });
 
-  const HP = multiply(Hv, P, n);
-  const HQ = multiply(Hv, Q, m);
-  const W = multiply(K, multiply(Yv, P, n), n); // w = W·ẋ
-  const HS = multiply(Hv, S, d);
-  const Mmat = identity(n).map((r, i) => r.map((v, j) => v - (d ? multiply([HS[i]], W, n)[0][j] : 0)));
-  const A = n ? solve(Mmat, HP, n) : [];
-  const B = n ? solve(Mmat, HQ, m) : [];
-  const SW = multiply(S, W, n);
-  const Cv = P.map((r, i) => r.map((v, j) => v + (n ? multiply([SW[i]], A, n)[0][j] : 0)));
-  const Dv = Q.map((r, i) => r.map((v, j) => v + (n ? multiply([SW[i]], B, m)[0][j] : 0)));
+  const HP = hVar.map(({ v, s }) => part(v, 0, n, s));
+  const HQ = hVar.map(({ v, s }) => part(v, n, m, s));
+  const HS = hVar.map(({ v, s }) => wPart(v, s));
+  const Kd = depEls.map((el) => into(el, bondOf(el)) * (el.type === 'I' ? el.parameters.inertance : el.parameters.capacitance));
+  const W = yVar.map((v, k) => part(v, 0, n, Kd[k])); // w = W·ẋ
+  // M = 1 − HS·W has rank-d correction, so M⁻¹ = 1 + HS·(1 − W·HS)⁻¹·W (Woodbury): A and B cost a
+  // d×d solve and O(d·n²), not an n×n solve; without dependent storages A = HP exactly.
+  const Mmat = identity(n);
+  HS.forEach((terms, i) => {
+    for (const [l, h] of terms) for (let j = 0; j < n; j++) Mmat[i][j] -= h * W[l][j];
+  });
+  let A: Matrix = HP;
+  let B: Matrix = HQ;
+  if (d > 0 && n > 0) {
+    const Z = identity(d);
+    HS.forEach((terms, i) => {
+      for (const [c, h] of terms) for (let l = 0; l < d; l++) Z[l][c] -= W[l][i] * h;
+    });
+    let Y: Matrix, Yb: Matrix;
+    try {
+      Y = solve(Z, multiply(W, HP, n), n);
+      Yb = solve(Z, multiply(W, HQ, m), m);
+    } catch (e) {
+      if (!(e instanceof SingularMatrixError)) throw e;
+      throw new BondGraphError(`${where}: the effective inertia M of the dependent storages is singular: the dependent storages cancel the states' own`, depEls[e.row]?.id);
+    }
+    A = HP.map((r) => [...r]);
+    B = HQ.map((r) => [...r]);
+    HS.forEach((terms, i) => {
+      for (const [l, h] of terms) {
+        for (let j = 0; j < n; j++) A[i][j] += h * Y[l][j];
+        for (let j = 0; j < m; j++) B[i][j] += h * Yb[l][j];
+      }
+    });
+  }
+  const WA = d ? multiply(W, A, n) : [];
+  const WB = d ? multiply(W, B, m) : [];
+  /** Bond variable v as rows of C and D: v = (P + S·W·A)·x + (Q + S·W·B)·u. */
+  const variableRows = (v: number, f = 1): { c: number[]; dRow: number[] } => {
+    const c = part(v, 0, n, f);
+    const dRow = part(v, n, m, f);
+    for (const [l, s] of wPart(v, f)) {
+      for (let j = 0; j < n; j++) c[j] += s * WA[l][j];
+      for (let j = 0; j < m; j++) dRow[j] += s * WB[l][j];
+    }
+    return { c, dRow };
+  };
+  const stateIndex = new Map(stateEls.map((e, k) => [e.id, k]));
 
   const storageEls = graph.elements.filter((e) => e.type === 'I' || e.type === 'C').sort(byBond);
   const outputs = graph.outputs ?? [...inputEls, ...storageEls].map((e) => `f${bondOf(e).number}`);
@@ -253,25 +318,18 @@ export function deriveStateSpace(graph: BondGraph, causality: Causality): StateS
     const kind = o[0];
     const num = Number(o.slice(1));
     const b = bonds[bondIndex.get(num)!];
+    let r: { c: number[]; dRow: number[] };
     if (kind === 'e' || kind === 'f') {
-      const i = kind === 'e' ? eI(b) : fI(b);
-      C.push([...Cv[i]]);
-      D.push([...Dv[i]]);
-      continue;
-    }
-    const el = [byId.get(b.from)!, byId.get(b.to)!].find((x) => x.type === (kind === 'p' ? 'I' : 'C'))!;
-    const k = stateEls.indexOf(el);
-    if (k >= 0) {
-      C.push(states.map((_, j) => (j === k ? 1 : 0)));
-      D.push(inputs.map(() => 0));
-    } else if (el.type === 'I') {
-      const f = el.parameters.inertance * into(el, b);
-      C.push(Cv[fI(b)].map((c) => c * f));
-      D.push(Dv[fI(b)].map((c) => c * f));
+      r = variableRows(kind === 'e' ? eI(b) : fI(b));
     } else {
-      C.push(Cv[eI(b)].map((c) => c * el.parameters.capacitance));
-      D.push(Dv[eI(b)].map((c) => c * el.parameters.capacitance));
+      const el = [byId.get(b.from)!, byId.get(b.to)!].find((x) => x.type === (kind === 'p' ? 'I' : 'C'))!;
+      const k = stateIndex.get(el.id);
+      if (k !== undefined) r = { c: states.map((_, j) => (j === k ? 1 : 0)), dRow: inputs.map(() => 0) };
+      else if (el.type === 'I') r = variableRows(fI(b), el.parameters.inertance * into(el, b));
+      else r = variableRows(eI(b), el.parameters.capacitance);
     }
+    C.push(r.c);
+    D.push(r.dRow);
   }
 
   const stateEquations = states.map(

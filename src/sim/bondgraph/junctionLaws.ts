@@ -19,9 +19,17 @@ export interface JunctionCheck {
 
 export function junctionChecks(graph: BondGraph, values: Map<number, { effort: number; flow: number }>): JunctionCheck[] {
   const out: JunctionCheck[] = [];
+  const at = new Map<string, typeof graph.bonds>();
+  for (const b of graph.bonds) {
+    for (const end of [b.from, b.to]) {
+      const list = at.get(end);
+      if (list) list.push(b);
+      else at.set(end, [b]);
+    }
+  }
   for (const j of graph.elements) {
     if (j.type !== '0' && j.type !== '1') continue;
-    const bonds = graph.bonds.filter((b) => b.from === j.id || b.to === j.id);
+    const bonds = at.get(j.id) ?? [];
     const summed = bonds.map((b) => {
       const v = values.get(b.number) ?? { effort: NaN, flow: NaN };
       const s = b.to === j.id ? 1 : -1;

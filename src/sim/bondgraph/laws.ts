@@ -48,13 +48,22 @@ interface Context {
 }
 
 function context(graph: BondGraph, symbols: Map<string, MathSymbol>, numeric: boolean): Context {
+  // Indexed once: a filter over all bonds per element would make a graph's laws O(elements·bonds).
   const sorted = [...graph.bonds].sort((a, b) => a.number - b.number);
+  const byElement = new Map<string, Bond[]>();
+  for (const b of sorted) {
+    for (const end of b.from === b.to ? [b.from] : [b.from, b.to]) {
+      const list = byElement.get(end);
+      if (list) list.push(b);
+      else byElement.set(end, [b]);
+    }
+  }
   const value = (el: BondElement): number => {
     const p = el.parameters;
     return p.inertance ?? p.capacitance ?? p.resistance ?? p.modulus ?? NaN;
   };
   return {
-    bondsOf: (elementId) => sorted.filter((b) => b.from === elementId || b.to === elementId),
+    bondsOf: (elementId) => byElement.get(elementId) ?? [],
     into: (el, b) => (b.to === el.id ? 1 : -1),
     param: (el) => (numeric ? num(value(el)) : sym(symbols.get(el.id) ?? { base: el.id })),
   };

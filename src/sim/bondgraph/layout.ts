@@ -49,10 +49,18 @@ export function elementBox(e: BondElement, glyph: string, opt: LayoutOptions = D
 /** The drawing's size: every glyph inside, with the margin around. */
 export function canvasSize(boxes: Box[], opt: LayoutOptions = DEFAULT_LAYOUT): { width_px: number; height_px: number; minX_px: number; minY_px: number } {
   if (boxes.length === 0) return { width_px: 2 * opt.margin_px, height_px: 2 * opt.margin_px, minX_px: 0, minY_px: 0 };
-  const minX = Math.min(...boxes.map((b) => b.center.x - b.halfWidth_px)) - opt.margin_px;
-  const minY = Math.min(...boxes.map((b) => b.center.y - b.halfHeight_px)) - opt.margin_px;
-  const maxX = Math.max(...boxes.map((b) => b.center.x + b.halfWidth_px)) + opt.margin_px;
-  const maxY = Math.max(...boxes.map((b) => b.center.y + b.halfHeight_px)) + opt.margin_px;
+  // A loop, not Math.min(...list): spreading thousands of arguments can overflow the stack.
+  let minX = Infinity, minY = Infinity, maxX = -Infinity, maxY = -Infinity;
+  for (const b of boxes) {
+    minX = Math.min(minX, b.center.x - b.halfWidth_px);
+    minY = Math.min(minY, b.center.y - b.halfHeight_px);
+    maxX = Math.max(maxX, b.center.x + b.halfWidth_px);
+    maxY = Math.max(maxY, b.center.y + b.halfHeight_px);
+  }
+  minX -= opt.margin_px;
+  minY -= opt.margin_px;
+  maxX += opt.margin_px;
+  maxY += opt.margin_px;
   return { width_px: maxX - minX, height_px: maxY - minY, minX_px: minX, minY_px: minY };
 }
 
@@ -140,7 +148,9 @@ export function parallelOffsets(bonds: Bond[], spacing_px = 10): Map<number, num
   const groups = new Map<string, Bond[]>();
   for (const b of bonds) {
     const key = [b.from, b.to].sort().join('\u0000');
-    groups.set(key, [...(groups.get(key) ?? []), b]);
+    const list = groups.get(key);
+    if (list) list.push(b);
+    else groups.set(key, [b]);
   }
   const out = new Map<number, number>();
   for (const list of groups.values()) {

@@ -3,8 +3,11 @@
  * unique ids and bond numbers, bonds that end on known elements, and the number of bonds each
  * element type allows — so that causality assignment and derivation can assume a well-formed
  * graph. Every problem is a BondGraphError naming the element or bond; nothing else is thrown.
+ * The size limits (limits.ts) are checked first, before any per-element work, so a huge file is
+ * refused in time proportional to reading it. Everything here is O(elements + bonds) with maps.
  */
 import { BondGraphError } from './errors.ts';
+import { BOND_GRAPH_LIMITS, checkDocumentCounts, checkElementSizes, checkJsonSize, overLimit, shortText } from './limits.ts';
 import {
   ELEMENT_TYPES,
   JUNCTIONS,
@@ -31,10 +34,11 @@ function parseElement(raw: unknown, k: number, where: string): BondElement {
   if (typeof id !== 'string' || id.length === 0) {
     throw new BondGraphError(`${where}: elements[${k}] needs a non-empty string "id"`);
   }
+  checkElementSizes({ id, label: raw.label, parameters: raw.parameters }, k, where);
   const type = raw.type;
   if (typeof type !== 'string' || !ELEMENT_TYPES.includes(type as ElementType)) {
     throw new BondGraphError(
-      `${where}: element ${id} has unknown type ${JSON.stringify(type)} (known: ${ELEMENT_TYPES.join(', ')})`,
+      `${where}: element ${id} has unknown type ${JSON.stringify(typeof type === 'string' ? shortText(type) : type)} (known: ${ELEMENT_TYPES.join(', ')})`,
       id,
     );
   }
@@ -62,6 +66,8 @@ function parseElement(raw: unknown, k: number, where: string): BondElement {
   if (!isObject(pos) || !finite(pos.x) || !finite(pos.y)) {
     throw new BondGraphError(`${where}: element ${id} needs "position": {"x": number, "y": number}`, id);
   }
+  const far = Math.max(Math.abs(pos.x), Math.abs(pos.y));
+  if (far > BOND_GRAPH_LIMITS.position) throw overLimit(where, `element ${id}: its position is`, far, 'grid units from the origin', 'position', id);
   const element: BondElement = { id, type: type as ElementType, parameters, position: { x: pos.x, y: pos.y } };
   if (raw.label !== undefined) {
     if (typeof raw.label !== 'string') throw new BondGraphError(`${where}: element ${id}: "label" must be a string`, id);
@@ -76,6 +82,7 @@ function parseBond(raw: unknown, k: number, where: string): Bond {
   if (!Number.isInteger(n) || (n as number) < 1) {
     throw new BondGraphError(`${where}: bonds[${k}] needs a positive integer "number"`);
   }
+  if ((n as number) > BOND_GRAPH_LIMITS.bondNumber) throw overLimit(where, `bonds[${k}]: its number is`, n as number, '', 'bondNumber', `bond ${n}`);
   const from = raw.from;
   const to = raw.to;
   if (typeof from !== 'string' || typeof to !== 'string') {
@@ -88,6 +95,7 @@ function parseBond(raw: unknown, k: number, where: string): Bond {
 export function parseBondGraph(json: unknown, fileName: string): BondGraph {
   let doc: unknown = json;
   if (typeof json === 'string') {
+    checkJsonSize(json, fileName);
     try {
       doc = JSON.parse(json);
     } catch (e) {
@@ -98,6 +106,7 @@ export function parseBondGraph(json: unknown, fileName: string): BondGraph {
   if (doc.format !== undefined && doc.format !== 'ebike-bondgraph/1') {
     throw new BondGraphError(`${fileName}: unknown format ${JSON.stringify(doc.format)} (expected "ebike-bondgraph/1")`);
   }
+  checkDocumentCounts(doc, fileName);
   if (!Array.isArray(doc.elements)) throw new BondGraphError(`${fileName}: "elements" must be an array`);
   if (!Array.isArray(doc.bonds)) throw new BondGraphError(`${fileName}: "bonds" must be an array`);
 
@@ -149,13 +158,14 @@ export function parseBondGraph(json: unknown, fileName: string): BondGraph {
       throw new BondGraphError(`${fileName}: "outputs" must be an array of names like "f7" or "q16"`);
     }
     outputs = doc.outputs as string[];
+    const byNumber = new Map(bonds.map((b) => [b.number, b]));
     for (const o of outputs) {
       const m = /^([efpq])(\d+)$/.exec(o);
       if (!m || !numbers.has(Number(m[2]))) {
-        throw new BondGraphError(`${fileName}: output ${JSON.stringify(o)} does not name a bond's e/f or a storage's p/q`, o);
+        throw new BondGraphError(`${fileName}: output ${JSON.stringify(shortText(o))} does not name a bond's e/f or a storage's p/q`, o);
       }
       if (m[1] === 'p' || m[1] === 'q') {
-        const b = bonds.find((x) => x.number === Number(m[2]))!;
+        const b = byNumber.get(Number(m[2]))!;
         const storage = [b.from, b.to].map((id) => byId.get(id)!).find((el) => el.type === (m[1] === 'p' ? 'I' : 'C'));
         if (!storage) throw new BondGraphError(`${fileName}: output ${o}: bond ${m[2]} has no ${m[1] === 'p' ? 'I' : 'C'} element`, o);
       }

@@ -5,8 +5,12 @@
 import type { StateSpace } from './derive.ts';
 import { eq, linear, variable, type Equation, type Expr } from './equationTerms.ts';
 
+/** Only the non-zero terms are built: a row of a large sparse A has a handful among hundreds. */
 function row(coefA: number[], names: string[], coefB: number[], inputs: string[]): Expr {
-  return linear([...names.map((n, j): [number, Expr] => [coefA[j], variable(n)]), ...inputs.map((u, j): [number, Expr] => [coefB[j], variable(u)])]);
+  const terms: [number, Expr][] = [];
+  coefA.forEach((c, j) => c !== 0 && terms.push([c, variable(names[j])]));
+  coefB.forEach((c, j) => c !== 0 && terms.push([c, variable(inputs[j])]));
+  return linear(terms);
 }
 
 export function stateEquationRows(ss: StateSpace): Equation[] {

@@ -27,10 +27,16 @@ function labelSymbol(e: BondElement): string | undefined {
   return m ? m[1] : undefined;
 }
 
-/** The first bond number at an element, for one-port subscripts (I on bond 3 → I₃). */
-function firstBond(graph: BondGraph, id: string): number | undefined {
-  const numbers = graph.bonds.filter((b) => b.from === id || b.to === id).map((b) => b.number);
-  return numbers.length ? Math.min(...numbers) : undefined;
+/** The lowest bond number at each element, for one-port subscripts (I on bond 3 → I₃); one pass. */
+function firstBonds(graph: BondGraph): Map<string, number> {
+  const out = new Map<string, number>();
+  for (const b of graph.bonds) {
+    for (const end of [b.from, b.to]) {
+      const k = out.get(end);
+      if (k === undefined || b.number < k) out.set(end, b.number);
+    }
+  }
+  return out;
 }
 
 /** Parameter symbol of every element that has a parameter (I, C, R, TF, MTF, GY). */
@@ -44,6 +50,7 @@ export function parameterSymbols(graph: BondGraph): Map<string, MathSymbol> {
     count.set(s, (count.get(s) ?? 0) + 1);
   }
   const out = new Map<string, MathSymbol>();
+  const first = firstBonds(graph);
   for (const e of graph.elements) {
     if (!PARAMETRIC.has(e.type)) continue;
     const s = fromLabels.get(e.id);
@@ -54,7 +61,7 @@ export function parameterSymbols(graph: BondGraph): Map<string, MathSymbol> {
     if (e.type === 'TF' || e.type === 'MTF') out.set(e.id, { base: 'n', sub: e.id });
     else if (e.type === 'GY') out.set(e.id, { base: 'r', sub: e.id });
     else {
-      const k = firstBond(graph, e.id);
+      const k = first.get(e.id);
       out.set(e.id, { base: e.type, sub: k === undefined ? e.id : String(k) });
     }
   }
