@@ -2,10 +2,12 @@
  * npm run bondgraph -- derive FILE [--json]: causality (SCAP, §3.4) and state equations of a bond
  * graph file. --json prints one object (states, derivativeCausality, algebraicLoops, conflicts, log,
  * A, B, C, D, inputs, outputs, …) for scripts; without it a readable report. Exit codes: 0 derived,
- * 1 the graph is well formed but has causal conflicts (no equations exist), 2 a bad file or usage.
+ * 1 the graph is well formed but has causal conflicts (no equations exist), 2 a bad file or usage,
+ * including a graph over a size limit (src/sim/bondgraph/limits.ts), refused before it is derived.
  */
-import { readFileSync } from 'node:fs';
+import { readFileSync, statSync } from 'node:fs';
 import { analyseBondGraph, BondGraphError } from '../sim/bondgraph/index.ts';
+import { BOND_GRAPH_LIMITS } from '../sim/bondgraph/limits.ts';
 
 const USAGE = 'usage: npm run bondgraph -- derive FILE [--json]';
 
@@ -24,6 +26,11 @@ const file = positional[1];
 
 let text: string;
 try {
+  // A file too large to be within the character limit even at one byte per character is refused
+  // before it is read, so a huge file costs neither the time nor the memory of reading it.
+  const bytes = statSync(file).size;
+  const most = 4 * BOND_GRAPH_LIMITS.jsonChars;
+  if (bytes > most) fail(`${file}: the file has ${bytes.toLocaleString('en-US')} bytes; the limit is ${BOND_GRAPH_LIMITS.jsonChars.toLocaleString('en-US')} characters`);
   text = readFileSync(file, 'utf8');
 } catch (e) {
   fail(`${file}: cannot read (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);

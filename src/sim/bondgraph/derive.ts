@@ -71,6 +71,8 @@ export interface DeriveOptions {
   onProgress?(stage: string, done: number, total: number): void;
   /** Called between units of work; throws to stop (a budget or a cancel). */
   check?(): void;
+  /** Fill bound of the elimination; BOND_GRAPH_LIMITS.eliminationNonzeros unless a test lowers it. */
+  maxNonzeros?: number;
 }
 
 export function deriveStateSpace(graph: BondGraph, causality: Causality, opt: DeriveOptions = {}): StateSpace {
@@ -205,12 +207,12 @@ export function deriveStateSpace(graph: BondGraph, causality: Causality, opt: De
   if (G.length !== nv) throw new BondGraphError(`${where}: ${G.length} equations for ${nv} bond variables; the graph is not well formed`);
   let sol: SparseRow[];
   try {
-    sol = solveSparse(G, rhs, nv, { onProgress: (done, total) => opt.onProgress?.('elimination', done, total), check: opt.check });
+    sol = solveSparse(G, rhs, nv, { onProgress: (done, total) => opt.onProgress?.('elimination', done, total), check: opt.check, maxNonzeros: opt.maxNonzeros });
   } catch (e) {
     if (e instanceof SparseFillError) {
+      const max = (opt.maxNonzeros ?? BOND_GRAPH_LIMITS.eliminationNonzeros).toLocaleString('en-US');
       throw new BondGraphLimitError(
-        `${where}: the equations couple too many bond variables: the elimination needs more than ${BOND_GRAPH_LIMITS.eliminationNonzeros.toLocaleString('en-US')} ` +
-          `non-zeros; the limit is ${BOND_GRAPH_LIMITS.eliminationNonzeros.toLocaleString('en-US')}`,
+        `${where}: the equations couple too many bond variables: the elimination held ${e.nonzeros.toLocaleString('en-US')} non-zeros; the limit is ${max} non-zeros`,
         'eliminationNonzeros',
       );
     }

@@ -43,7 +43,7 @@ export interface SparseSolveOptions {
  */
 export function solveSparse(a: SparseRow[], b: SparseRow[], n: number, opt: SparseSolveOptions = {}): SparseRow[] {
   const maxNonzeros = opt.maxNonzeros ?? BOND_GRAPH_LIMITS.eliminationNonzeros;
-  const every = opt.progressEvery ?? 256;
+  const every = opt.progressEvery ?? 64;
   let scale = 0;
   for (const r of a) for (const v of r.values()) scale = Math.max(scale, Math.abs(v));
   const pivotFloor = 1e-13 * Math.max(scale, 1e-300);

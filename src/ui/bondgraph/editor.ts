@@ -17,6 +17,7 @@ import {
   type EditableDoc,
 } from '../../sim/bondgraph/editableGraph.ts';
 import { ELEMENT_TYPES, REQUIRED_PARAMETER, type ElementType } from '../../sim/bondgraph/types.ts';
+import { appendInChunks } from './chunked.ts';
 import { h } from './dom.ts';
 
 export interface EditorHandlers {
@@ -51,10 +52,22 @@ export class GraphEditor {
       h('div', { class: 'bg-editor-files' }, exportButton, h('label', { class: 'file' }, 'Import JSON', importInput), revertButton),
       this.body,
     );
+    this.el.addEventListener('toggle', () => this.el.open && this.paint());
   }
 
+  /** The tables are built only while the editor is open, and in slices: a large graph has thousands of inputs. */
   render(doc: EditableDoc): void {
     this.doc = doc;
+    this.painted = undefined;
+    if (this.el.open) this.paint();
+  }
+
+  private painted: EditableDoc | undefined;
+
+  private paint(): void {
+    const doc = this.doc;
+    if (!doc || this.painted === doc) return;
+    this.painted = doc;
     this.body.replaceChildren(this.elementTable(doc), this.addElementForm(), this.bondTable(doc), this.addBondForm(doc));
   }
 
@@ -74,7 +87,7 @@ export class GraphEditor {
   }
 
   private elementTable(doc: EditableDoc): HTMLElement {
-    const rows = doc.elements.map((e) => {
+    const row = (e: EditableDoc['elements'][number]) => {
       const need = REQUIRED_PARAMETER[e.type];
       const label = h('input', { type: 'text', value: e.label ?? '', 'aria-label': `label of ${e.id}` });
       label.addEventListener('change', () => this.apply((d) => setLabel(d, e.id, label.value), `label of ${e.id}`));
@@ -91,14 +104,15 @@ export class GraphEditor {
         h('td', {}, label),
         h('td', {}, remove),
       );
-    });
-    return h(
+    };
+    const table = h(
       'table',
       { class: 'bg-editor-table', 'data-testid': 'bg-element-table' },
       h('caption', {}, 'Elements'),
       h('tr', {}, ...['id', 'type', 'parameter', 'x', 'y', 'label', ''].map((t) => h('th', {}, t))),
-      ...rows,
     );
+    appendInChunks(table, doc.elements, row);
+    return table;
   }
 
   private addElementForm(): HTMLElement {
@@ -120,22 +134,22 @@ export class GraphEditor {
   }
 
   private bondTable(doc: EditableDoc): HTMLElement {
-    const rows = [...doc.bonds]
-      .sort((a, b) => a.number - b.number)
-      .map((b) => {
+    const sorted = [...doc.bonds].sort((a, b) => a.number - b.number);
+    const row = (b: EditableDoc['bonds'][number]) => {
         const reverse = h('button', { type: 'button', class: 'secondary', 'data-testid': `bg-reverse-bond-${b.number}` }, 'Reverse');
         reverse.addEventListener('click', () => this.apply((d) => reverseBond(d, b.number), `reversed bond ${b.number}`));
         const remove = h('button', { type: 'button', class: 'secondary', 'data-testid': `bg-remove-bond-${b.number}` }, 'Remove');
         remove.addEventListener('click', () => this.apply((d) => removeBond(d, b.number), `removed bond ${b.number}`));
         return h('tr', { 'data-bond-row': b.number }, h('td', {}, String(b.number)), h('td', {}, `${b.from} → ${b.to}`), h('td', {}, reverse), h('td', {}, remove));
-      });
-    return h(
+    };
+    const table = h(
       'table',
       { class: 'bg-editor-table', 'data-testid': 'bg-bond-table' },
       h('caption', {}, 'Bonds (power positive from → to)'),
       h('tr', {}, ...['bond', 'from → to', '', ''].map((t) => h('th', {}, t))),
-      ...rows,
     );
+    appendInChunks(table, sorted, row);
+    return table;
   }
 
   private addBondForm(doc: EditableDoc): HTMLElement {

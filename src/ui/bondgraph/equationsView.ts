@@ -7,10 +7,26 @@ import { variable } from '../../sim/bondgraph/equationTerms.ts';
 import { causalEquations } from '../../sim/bondgraph/laws.ts';
 import { outputEquationRows, stateEquationRows } from '../../sim/bondgraph/stateRows.ts';
 import type { ViewAnalysis } from '../../sim/bondgraph/viewAnalysis.ts';
+import { appendInChunks } from './chunked.ts';
 import { h, m } from './dom.ts';
 import { columnMath, equationRow, exprMath, math, matrixMath, numberMath } from './mathml.ts';
 
 const isIdentity = (a: number[][]) => a.every((r, i) => r.every((v, j) => v === (i === j ? 1 : 0)));
+const nonzeros = (a: number[][]) => a.reduce((n, r) => n + r.filter((v) => v !== 0).length, 0);
+
+/** Largest state, input or output count typeset as MathML matrices. */
+export const MATRIX_MAX = 12;
+
+/** Builds a details element's content the first time it is opened (a closed one costs nothing). */
+function whenOpened(details: HTMLDetailsElement, build: () => void): void {
+  let built = false;
+  details.addEventListener('toggle', () => {
+    if (details.open && !built) {
+      built = true;
+      build();
+    }
+  });
+}
 
 export function renderEquations(container: HTMLElement, view: ViewAnalysis): void {
   const ss = view.stateSpace;
@@ -33,42 +49,65 @@ export function renderEquations(container: HTMLElement, view: ViewAnalysis): voi
   const xdot = ss.states.map((s) => variable(s, true));
   const u = ss.inputs.map((s) => variable(s));
   const y = ss.outputs.map((s) => variable(s));
-  const stateForm = m('mrow', {}, columnMath(xdot), m('mo', {}, '='), matrixMath(ss.A, 'A'), columnMath(x));
-  if (u.length) stateForm.append(m('mo', {}, '+'), matrixMath(ss.B, 'B'), columnMath(u));
-  parts.push(h('div', { class: 'bg-math-block', 'data-testid': 'bg-state-matrices' }, math(stateForm, 'block', 'x dot = A x + B u')));
+  // A matrix is typeset only while it is readable (and cheap: an n×n MathML table is n² cells);
+  // a larger system is shown row by row, its rows added in slices.
+  const typeset = Math.max(ss.states.length, ss.inputs.length, ss.outputs.length) <= MATRIX_MAX;
+  if (typeset) {
+    const stateForm = m('mrow', {}, columnMath(xdot), m('mo', {}, '='), matrixMath(ss.A, 'A'), columnMath(x));
+    if (u.length) stateForm.append(m('mo', {}, '+'), matrixMath(ss.B, 'B'), columnMath(u));
+    parts.push(h('div', { class: 'bg-math-block', 'data-testid': 'bg-state-matrices' }, math(stateForm, 'block', 'x dot = A x + B u')));
+  } else {
+    parts.push(
+      h(
+        'p',
+        { 'data-testid': 'bg-state-sizes' },
+        `ẋ = A·x + B·u with A ${ss.states.length}×${ss.states.length} (${nonzeros(ss.A).toLocaleString('en-US')} non-zeros) and B ${ss.states.length}×${ss.inputs.length}: ` +
+          `too large to typeset as matrices (more than ${MATRIX_MAX} rows or columns), so row by row; Export JSON and the CLI give them whole.`,
+      ),
+    );
+  }
   const rows = h('div', { class: 'bg-math-rows', 'data-testid': 'bg-state-rows' });
-  for (const e of stateEquationRows(ss)) rows.append(math(equationRow(e), 'block'));
+  appendInChunks(rows, stateEquationRows(ss), (e) => math(equationRow(e), 'block'));
   parts.push(rows);
   if (!isIdentity(ss.effectiveInertia)) {
     parts.push(
-      h('p', {}, 'The dependent storages make the left-hand side M·ẋ (the thesis’s bt for p3): ', math(m('mrow', {}, m('mi', {}, 'M'), m('mo', {}, '='), matrixMath(ss.effectiveInertia, 'M')))),
+      typeset
+        ? h('p', {}, 'The dependent storages make the left-hand side M·ẋ (the thesis’s bt for p3): ', math(m('mrow', {}, m('mi', {}, 'M'), m('mo', {}, '='), matrixMath(ss.effectiveInertia, 'M'))))
+        : h('p', {}, `The dependent storages make the left-hand side M·ẋ, M ${ss.states.length}×${ss.states.length} with ${nonzeros(ss.effectiveInertia).toLocaleString('en-US')} non-zeros.`),
     );
   }
   if (ss.outputs.length) {
-    const outForm = m('mrow', {}, columnMath(y), m('mo', {}, '='), matrixMath(ss.C, 'C'), columnMath(x));
-    if (u.length) outForm.append(m('mo', {}, '+'), matrixMath(ss.D, 'D'), columnMath(u));
-    const outRows = h('details', {}, h('summary', {}, `Outputs y = C·x + D·u (${ss.outputs.join(', ')})`), math(outForm, 'block'));
-    for (const e of outputEquationRows(ss)) outRows.append(math(equationRow(e), 'block'));
+    const outRows = h('details', {}, h('summary', {}, `Outputs y = C·x + D·u (${ss.outputs.length > MATRIX_MAX ? `${ss.outputs.length} outputs` : ss.outputs.join(', ')})`));
+    if (typeset) {
+      const outForm = m('mrow', {}, columnMath(y), m('mo', {}, '='), matrixMath(ss.C, 'C'), columnMath(x));
+      if (u.length) outForm.append(m('mo', {}, '+'), matrixMath(ss.D, 'D'), columnMath(u));
+      outRows.append(math(outForm, 'block'));
+    }
+    whenOpened(outRows, () => appendInChunks(outRows, outputEquationRows(ss), (e) => math(equationRow(e), 'block')));
     parts.push(outRows);
   }
 
   const causal = h('details', { 'data-testid': 'bg-causal-equations' }, h('summary', {}, 'Causal equations, symbolically (what the derivation solves)'));
   const list = h('ul', { class: 'bg-causal-list' });
-  for (const { element, equations } of causalEquations(view.graph, view.causality, view.symbols)) {
-    if (!equations.length) continue;
-    list.append(h('li', {}, h('span', { class: 'bg-eq-element' }, element), ...equations.flatMap((e, i) => [i ? ', ' : ' ', math(equationRow(e))])));
-  }
-  causal.append(list);
+  const graph = view.graph;
+  const causality = view.causality;
   const legend = h('p', { class: 'hint' }, 'Parameters: ');
-  let first = true;
-  for (const el of view.graph.elements) {
-    const sym = view.symbols.get(el.id);
-    const value = el.parameters.inertance ?? el.parameters.capacitance ?? el.parameters.resistance ?? el.parameters.modulus;
-    if (!sym || value === undefined) continue;
-    legend.append(first ? '' : '; ', math(m('mrow', {}, exprMath({ kind: 'id', base: sym.base, ...(sym.sub ? { sub: sym.sub } : {}) }), m('mo', {}, '='), numberMath(value))), ` (${el.id})`);
-    first = false;
-  }
-  causal.append(legend, h('p', { class: 'hint' }, 'u_k is the value of the source on bond k; a dot is d/dt.'));
+  causal.append(list, legend, h('p', { class: 'hint' }, 'u_k is the value of the source on bond k; a dot is d/dt.'));
+  whenOpened(causal, () => {
+    appendInChunks(list, causalEquations(graph, causality, view.symbols), ({ element, equations }) =>
+      equations.length ? h('li', {}, h('span', { class: 'bg-eq-element' }, element), ...equations.flatMap((e, i) => [i ? ', ' : ' ', math(equationRow(e))])) : undefined,
+    );
+    const withValue = graph.elements.flatMap((el) => {
+      const sym = view.symbols.get(el.id);
+      const value = el.parameters.inertance ?? el.parameters.capacitance ?? el.parameters.resistance ?? el.parameters.modulus;
+      return sym && value !== undefined ? [{ el, sym, value }] : [];
+    });
+    appendInChunks(legend, withValue, ({ el, sym, value }, i) => {
+      const frag = document.createDocumentFragment();
+      frag.append(i ? '; ' : '', math(m('mrow', {}, exprMath({ kind: 'id', base: sym.base, ...(sym.sub ? { sub: sym.sub } : {}) }), m('mo', {}, '='), numberMath(value))), ` (${el.id})`);
+      return frag;
+    });
+  });
   parts.push(causal);
   container.replaceChildren(...parts);
 }

@@ -1,9 +1,12 @@
 /**
  * Where the panel's graphs come from: the shipped files in public/bondgraphs (fetched from the
  * app's own origin) and one edited graph kept in localStorage with the selection, so an edit
- * survives a reload. What is read back is shape-checked; anything unusable is dropped.
+ * survives a reload. What is read back is shape-checked and held to the graph limits
+ * (src/sim/bondgraph/limits.ts) before anything else reads it; anything unusable is dropped and
+ * `dropped` says what and why, so a saved graph can never stop the page from starting.
  */
 import { toEditable, type EditableDoc } from '../../sim/bondgraph/editableGraph.ts';
+import { BOND_GRAPH_LIMITS, BondGraphLimitError, checkDocumentCounts, checkElementSizes } from '../../sim/bondgraph/limits.ts';
 
 export const SHIPPED_GRAPHS = [
   { id: 'fig4-15', label: 'Figure 4.15: the e-bike (the running plant)' },
@@ -24,6 +27,15 @@ export interface StoredGraphs {
   edited?: { basedOn: string; doc: EditableDoc };
 }
 
+export interface LoadedGraphs extends StoredGraphs {
+  /** Why a saved edited graph was not restored, when one was there. */
+  dropped?: string;
+}
+
+/** The stored text may exceed the graph's own JSON limit by the wrapper and the indentation. */
+const MAX_STORED_CHARS = 2 * BOND_GRAPH_LIMITS.jsonChars;
+const WHERE = 'the saved edited graph';
+
 export async function fetchShipped(id: string): Promise<string> {
   const response = await fetch(`${import.meta.env.BASE_URL}bondgraphs/${id}.json`);
   if (!response.ok) throw new Error(`bond graph ${id}: HTTP ${response.status}`);
@@ -32,21 +44,54 @@ export async function fetchShipped(id: string): Promise<string> {
 
 const known = (id: unknown): id is string => typeof id === 'string' && (id === ROAD || SHIPPED_GRAPHS.some((g) => g.id === id));
 
-export function loadStored(storage: Storage = localStorage): StoredGraphs {
+export function loadStored(storage: Storage = localStorage): LoadedGraphs {
+  const fallback: StoredGraphs = { selected: SHIPPED_GRAPHS[0].id };
+  let text: string | null = null;
+  try {
+    text = storage.getItem(KEY);
+  } catch {
+    return fallback;
+  }
+  if (text === null) return fallback;
+  if (text.length > MAX_STORED_CHARS) {
+    return { ...fallback, dropped: `${WHERE} was dropped: it is ${text.length.toLocaleString('en-US')} characters; the limit is ${MAX_STORED_CHARS.toLocaleString('en-US')} characters` };
+  }
   let raw: unknown;
   try {
-    raw = JSON.parse(storage.getItem(KEY) ?? 'null');
+    raw = JSON.parse(text);
   } catch {
-    raw = null;
+    return { ...fallback, dropped: 'the saved bond-graph state was not valid JSON and was dropped' };
   }
-  const fallback: StoredGraphs = { selected: SHIPPED_GRAPHS[0].id };
   if (typeof raw !== 'object' || raw === null) return fallback;
   const r = raw as Record<string, unknown>;
   const e = r.edited as Record<string, unknown> | undefined;
-  const doc = e && typeof e === 'object' ? toEditable(e.doc) : undefined;
+  let dropped: string | undefined;
+  let doc: EditableDoc | undefined;
+  if (e && typeof e === 'object' && typeof e.doc === 'object' && e.doc !== null) {
+    try {
+      const d = e.doc as Record<string, unknown>;
+      checkDocumentCounts(d, WHERE);
+      if (Array.isArray(d.elements)) {
+        d.elements.forEach((el: unknown, k) => {
+          const x = el as Record<string, unknown> | null;
+          if (x && typeof x.id === 'string') checkElementSizes({ id: x.id, label: x.label, parameters: x.parameters }, k, WHERE);
+        });
+      }
+      doc = toEditable(d);
+      if (!doc) dropped = `${WHERE} was not a graph document and was dropped`;
+    } catch (err) {
+      if (!(err instanceof BondGraphLimitError)) throw err;
+      dropped = `${err.message}; it was dropped`;
+    }
+  }
   const edited = doc && known(e!.basedOn) ? { basedOn: e!.basedOn as string, doc } : undefined;
   const selected = r.selected === EDITED && edited ? EDITED : known(r.selected) ? r.selected : fallback.selected;
-  return { selected, ...(edited ? { edited } : {}) };
+  return { selected, ...(edited ? { edited } : {}), ...(dropped ? { dropped } : {}) };
+}
+
+/** Forgets the edited graph (it could not be restored); the selection goes back to the default. */
+export function dropStoredEdit(storage: Storage = localStorage): void {
+  saveStored({ selected: SHIPPED_GRAPHS[0].id }, storage);
 }
 
 export function saveStored(s: StoredGraphs, storage: Storage = localStorage): void {

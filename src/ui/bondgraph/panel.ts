@@ -3,23 +3,32 @@
  * bond values of the running plant, the element inspector, the state equations, the energy
  * ledger and the editor, mounted into <section id="bondgraph-panel">. It only observes the ride
  * (snapshotBus); every number shown comes from the bond-graph core or the plant's outputs.
+ *
+ * Analysis (parse, causality, derivation) of a small graph runs here, at once (it takes a few
+ * milliseconds); a larger graph, every import and every graph restored from storage go to the
+ * bond-graph worker, with a progress line and Cancel after 200 ms. A graph is shown only once its
+ * analysis is back: a refusal (a limit, the budget, Cancel) leaves the graph on screen as it was,
+ * and a saved graph that is refused is dropped, the panel starting on figure 4.15 and saying why.
  */
 import { docFromGraph, docToJson, type EditableDoc } from '../../sim/bondgraph/editableGraph.ts';
 import { parseBondGraph } from '../../sim/bondgraph/parse.ts';
 import type { BondGraph } from '../../sim/bondgraph/types.ts';
 import { roadLiveTarget } from '../../sim/bondgraph/roadBonds.ts';
 import { buildRoadGraph, roadSettings } from '../../sim/bondgraph/roadGraph.ts';
-import { analyseForView, type LiveTarget, type ViewAnalysis } from '../../sim/bondgraph/viewAnalysis.ts';
+import { BondGraphLimitError } from '../../sim/bondgraph/limits.ts';
+import { analyseGraph, withMapping, type GraphAnalysis, type LiveTarget, type ViewAnalysis } from '../../sim/bondgraph/viewAnalysis.ts';
+import { BondGraphClient, BondGraphRequestFailed } from '../../sim/worker/bondGraphClient.ts';
 import type { Settings } from '../../sim/plant.ts';
 import type { StatusEvent } from '../../sim/schedulerProtocol.ts';
 import { observeSnapshots, observeStatus } from '../snapshotBus.ts';
 import { h } from './dom.ts';
 import { GraphEditor } from './editor.ts';
 import { renderEquations } from './equationsView.ts';
-import { EDITED, fetchShipped, loadStored, ROAD, ROAD_LABEL, saveStored, SHIPPED_GRAPHS, type StoredGraphs } from './graphStore.ts';
+import { dropStoredEdit, EDITED, fetchShipped, loadStored, ROAD, ROAD_LABEL, saveStored, SHIPPED_GRAPHS, type StoredGraphs } from './graphStore.ts';
 import { Inspector } from './inspector.ts';
 import { LedgerChart } from './ledgerChart.ts';
 import { LiveOverlay } from './liveOverlay.ts';
+import { ProgressView } from './progressView.ts';
 import { BondGraphSvg } from './svgView.ts';
 import { WalkthroughController } from './walkthroughController.ts';
 
@@ -36,6 +45,8 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
   const equations = h('div', { class: 'bg-equations', 'data-testid': 'bg-equations' });
   let selectedElement: string | undefined;
   let view: ViewAnalysis | undefined;
+  const analyser = new BondGraphClient();
+  const progress = new ProgressView(() => analyser.cancel());
 
   const svg = new BondGraphSvg((id) => {
     selectedElement = id;
@@ -58,6 +69,7 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
     h('div', { class: 'bg-head' }, h('h2', {}, 'Bond graph'), h('label', { class: 'inline' }, 'Graph ', select)),
     notes,
     message,
+    progress.el,
     overlay.status,
     h('div', { class: 'bg-diagram' }, svg.el),
     h('div', { class: 'bg-grid' }, walkthrough.el, inspector.el, h('div', { class: 'bg-live' }, overlay.table), ledger.el, equations),
@@ -133,7 +145,8 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
   // The thesis plant is figure 4.15 with fig4-15.json's bond directions (docs/model.md); the
   // road model's graph is built from the ride's settings, which its status reports.
   const plant = shipped.get('fig4-15');
-  let stored: StoredGraphs = loadStored();
+  const loaded = loadStored();
+  let stored: StoredGraphs = { selected: loaded.selected, ...(loaded.edited ? { edited: loaded.edited } : {}) };
   let current: { key: string; doc: EditableDoc } | undefined;
 
   const basedOn = (key: string) => (key === EDITED ? (stored.edited?.basedOn ?? 'fig4-15') : key);
@@ -154,10 +167,54 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
     select.value = current?.key ?? stored.selected;
   }
 
-  function show(key: string, doc: EditableDoc): void {
+  const fileNameFor = (key: string, base = stored.edited?.basedOn) => (key === EDITED ? `${base ?? 'graph'} (edited)` : key === ROAD ? roadGraph.fileName : `${key}.json`);
+
+  /** Graphs up to this size are analysed here, synchronously: a few milliseconds (docs/bondgraph.md). */
+  const IN_PAGE_ELEMENTS = 100;
+  const IN_PAGE_BONDS = 150;
+  let generation = 0;
+
+  /**
+   * Analyses a document or a file's text and hands the result to `done`, or the refusal to
+   * `failed`. In the page for a small document unless `worker` is asked for; otherwise in the
+   * worker. Only the latest request's answer is delivered: a newer one supersedes it.
+   */
+  function analyse(source: EditableDoc | string, fileName: string, worker: boolean, done: (a: GraphAnalysis) => void, failed: (e: BondGraphRequestFailed) => void): void {
+    const mine = ++generation;
+    const small = typeof source !== 'string' && source.elements.length <= IN_PAGE_ELEMENTS && source.bonds.length <= IN_PAGE_BONDS;
+    if (small && !worker) {
+      if (analyser.busy) analyser.cancel();
+      progress.stop();
+      let a: GraphAnalysis;
+      try {
+        a = analyseGraph(source, fileName);
+      } catch (e) {
+        failed(new BondGraphRequestFailed((e as Error).message, e instanceof BondGraphLimitError ? 'limit' : 'error', (e as BondGraphLimitError).limit));
+        return;
+      }
+      done(a);
+      return;
+    }
+    progress.start(`Analysing ${fileName}`);
+    analyser.analyse(source, fileName, { onProgress: (stage, d, t) => mine === generation && progress.update(`Analysing ${fileName}`, stage, d, t) }).then(
+      (a) => {
+        if (mine !== generation) return;
+        progress.stop();
+        done(a);
+      },
+      (e: BondGraphRequestFailed) => {
+        if (mine !== generation || e.reason === 'superseded') return;
+        progress.stop();
+        failed(e);
+      },
+    );
+  }
+
+  /** Draws an analysed graph: the only place the panel's views change. */
+  function present(key: string, analysis: GraphAnalysis): void {
+    const doc = analysis.doc;
     current = { key, doc };
-    const fileName = key === EDITED ? `${stored.edited?.basedOn ?? 'graph'} (edited)` : key === ROAD ? roadGraph.fileName : `${key}.json`;
-    view = analyseForView(doc, fileName, targetFor(key));
+    view = withMapping(analysis, targetFor(key));
     const strokes = view.causality ? new Map(view.causality.bonds.map((b) => [b.number, b.strokeAt])) : undefined;
     svg.render(doc, strokes, doc.name);
     walkthrough.load(view.steps);
@@ -170,42 +227,91 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
     editor.render(doc);
     svg.markProblem(view.problem?.subject);
     select.value = key;
+    section.dataset.graphElements = String(doc.elements.length);
   }
 
-  function showKey(key: string): void {
-    const doc =
-      key === EDITED && stored.edited ? stored.edited.doc : docFromGraph(key === ROAD ? roadGraph : (shipped.get(key) ?? shipped.get('fig4-15')!));
-    stored = { ...stored, selected: key === EDITED && !stored.edited ? 'fig4-15' : key };
-    saveStored(stored);
-    show(stored.selected, doc);
-    say(view?.problem ? view.problem.message : '', !!view?.problem);
+  /** Re-analyses what is shown (the ride's model changed what is live). */
+  function show(key: string, doc: EditableDoc): void {
+    analyse(doc, fileNameFor(key), false, (a) => present(key, a), (e) => say(`${e.message}. The graph shown is unchanged.`, true));
   }
 
-  function keepEdited(doc: EditableDoc): void {
-    const basedOn = current?.key === EDITED ? (stored.edited?.basedOn ?? 'fig4-15') : (current?.key ?? 'fig4-15');
-    stored = { selected: EDITED, edited: { basedOn, doc } };
+  const problemText = () => (view?.problem ? view.problem.message : '');
+
+  function showKey(key: string, restoring = false): void {
+    const edited = key === EDITED && stored.edited;
+    const target = edited ? EDITED : key;
+    const doc = edited ? stored.edited!.doc : docFromGraph(key === ROAD ? roadGraph : (shipped.get(key) ?? shipped.get('fig4-15')!));
+    const shownKey = key === EDITED && !stored.edited ? 'fig4-15' : target;
+    analyse(
+      doc,
+      fileNameFor(shownKey),
+      restoring && shownKey === EDITED,
+      (a) => {
+        stored = { ...stored, selected: shownKey };
+        saveStored(stored);
+        present(shownKey, a);
+        say(problemText(), !!view?.problem);
+      },
+      (e) => {
+        if (restoring) return dropRestored(e.message);
+        if (current) select.value = current.key;
+        say(`${e.message}. The graph shown is unchanged.`, true);
+      },
+    );
+  }
+
+  /** A saved graph that cannot be shown is forgotten, and the panel starts on the default. */
+  function dropRestored(why: string): void {
+    dropStoredEdit();
+    stored = { selected: 'fig4-15' };
+    fillSelect();
+    showKey('fig4-15');
+    say(`The saved edited graph was dropped: ${why}. Showing figure 4.15 instead.`, true);
+  }
+
+  function storeEdited(doc: EditableDoc): void {
+    const base = current?.key === EDITED ? (stored.edited?.basedOn ?? 'fig4-15') : (current?.key ?? 'fig4-15');
+    stored = { selected: EDITED, edited: { basedOn: base, doc } };
     saveStored(stored);
     fillSelect();
-    show(EDITED, doc);
   }
 
+  const editedBase = () => (current?.key === EDITED ? (stored.edited?.basedOn ?? 'fig4-15') : (current?.key ?? 'fig4-15'));
+
   function applyEdit(doc: EditableDoc, what: string): void {
-    keepEdited(doc);
-    if (view?.problem) say(`${what[0].toUpperCase()}${what.slice(1)}; causality re-run: ${view.problem.message}`, true);
-    else say(`${what[0].toUpperCase()}${what.slice(1)}; causality re-run and equations re-derived.`);
+    const What = `${what[0].toUpperCase()}${what.slice(1)}`;
+    analyse(
+      doc,
+      fileNameFor(EDITED, editedBase()),
+      false,
+      (a) => {
+        storeEdited(doc);
+        present(EDITED, { ...a, doc });
+        if (view?.problem) say(`${What}; causality re-run: ${view.problem.message}`, true);
+        else say(`${What}; causality re-run and equations re-derived.`);
+      },
+      (e) => say(`${What} refused: ${e.message}. The graph shown is unchanged.`, true),
+    );
   }
 
   function importGraph(text: string, fileName: string): void {
-    let graph: BondGraph;
-    try {
-      graph = parseBondGraph(text, fileName);
-    } catch (e) {
-      // The graph on screen (and in storage) stays as it was.
-      say(`Import failed: ${(e as Error).message}. The graph shown is unchanged.`, true);
-      return;
-    }
-    keepEdited(docFromGraph(graph));
-    say(`Imported ${fileName}.${view?.problem ? ` ${view.problem.message}` : ''}`, !!view?.problem);
+    // Always in the worker: the text is a file of any size until the limits have seen it.
+    analyse(
+      text,
+      fileName,
+      true,
+      (a) => {
+        if (a.problem?.kind === 'parse' || !a.graph) {
+          // The graph on screen (and in storage) stays as it was.
+          say(`Import failed: ${a.problem?.message ?? `${fileName}: not a bond graph`}. The graph shown is unchanged.`, true);
+          return;
+        }
+        storeEdited(a.doc);
+        present(EDITED, a);
+        say(`Imported ${fileName}.${view?.problem ? ` ${view.problem.message}` : ''}`, !!view?.problem);
+      },
+      (e) => say(`Import failed: ${e.message}. The graph shown is unchanged.`, true),
+    );
   }
 
   function revert(): void {
@@ -219,7 +325,8 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
 
   select.addEventListener('change', () => showKey(select.value));
   fillSelect();
-  showKey(stored.selected);
+  showKey(stored.selected, true);
+  if (loaded.dropped) say(`${loaded.dropped[0].toUpperCase()}${loaded.dropped.slice(1)}. Showing figure 4.15 instead.`, true);
   ready = true;
   if (early) onStatus(early);
 }
