@@ -2,13 +2,14 @@
  * The size limits of a bond graph, checked before anything else reads it (parse.ts, the stored
  * working copy, the CLI) so that no file, saved state or share link can make the derivation, the
  * drawing or the editor take unbounded time or memory. Each refusal names the quantity, its value
- * and the limit, e.g. "the graph has 3,214 elements; the limit is 1,000".
+ * and the limit, e.g. "the graph has 3,214 elements; the limit is 500 elements".
  *
  * Why these numbers (docs/bondgraph.md, "Limits"): a graph at every limit at once derives in well
  * under a second in the worker on a slow machine, and the page draws it without a main-thread task
  * over 200 ms. The road model, the largest graph the project ships, has 36 bonds; a textbook graph
- * rarely has 100 elements, so 1,000 leaves room for generated ladders without letting a file
- * freeze the page. The fill-in bound stops the one cost the element count cannot bound alone: a
+ * rarely has 100 elements, so 500 leaves room for generated ladders without letting a file
+ * freeze the page: drawing and laying out the graph is what the element count bounds on the page
+ * (about 12 SVG nodes per element and bond), and the browser test measures it at the limit. The fill-in bound stops the one cost the element count cannot bound alone: a
  * graph whose equations couple everything to everything (the sparse elimination would go dense).
  */
 import { BondGraphError } from './errors.ts';
@@ -16,8 +17,8 @@ import { BondGraphError } from './errors.ts';
 export const BOND_GRAPH_LIMITS = {
   /** Characters of a graph file or stored working copy (the JSON text). */
   jsonChars: 1_000_000,
-  elements: 1_000,
-  bonds: 1_500,
+  elements: 500,
+  bonds: 750,
   /** Named numbers on one element (a storage needs one; a source may add a "value"). */
   parametersPerElement: 8,
   /** Characters of an element id or a parameter name. */

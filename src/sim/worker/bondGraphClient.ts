@@ -7,7 +7,7 @@
  * reason 'budget', so the page never waits forever.
  */
 import type { GraphAnalysis } from '../bondgraph/viewAnalysis.ts';
-import type { BondGraphEvent, BondGraphRequest, FailureReason } from './bondGraphProtocol.ts';
+import { unpackAnalysis, type BondGraphEvent, type BondGraphRequest, type FailureReason } from './bondGraphProtocol.ts';
 import { budgetMessage } from './bondGraphService.ts';
 
 /** Default time allowed for one analysis: a graph at every limit takes well under a second. */
@@ -118,7 +118,7 @@ export class BondGraphClient {
     }
     this.pending = undefined;
     clearTimeout(p.timer);
-    if (e.kind === 'done') p.resolve(e.analysis);
+    if (e.kind === 'done') p.resolve(unpackAnalysis(e.analysis));
     else p.reject(new BondGraphRequestFailed(e.message, e.reason, e.limit));
   }
 }

@@ -6,7 +6,7 @@
  */
 import { BondGraphLimitError } from '../bondgraph/limits.ts';
 import { analyseGraph } from '../bondgraph/viewAnalysis.ts';
-import type { BondGraphEvent, BondGraphRequest } from './bondGraphProtocol.ts';
+import { packAnalysis, type BondGraphEvent, type BondGraphRequest } from './bondGraphProtocol.ts';
 
 export class BudgetExceeded extends Error {
   override name = 'BudgetExceeded';
@@ -18,7 +18,7 @@ export function budgetMessage(fileName: string, budget_ms: number, stage: string
   return `${fileName}: stopped after ${(budget_ms / 1000).toFixed(1)} s during ${stage}, the time allowed for one analysis; the graph is too costly to derive here`;
 }
 
-export function handleBondGraphRequest(req: BondGraphRequest, post: (e: BondGraphEvent) => void, now: () => number = () => performance.now()): void {
+export function handleBondGraphRequest(req: BondGraphRequest, post: (e: BondGraphEvent, transfer?: ArrayBuffer[]) => void, now: () => number = () => performance.now()): void {
   const start = now();
   let stage = 'reading the graph';
   let lastPost = -Infinity;
@@ -37,7 +37,8 @@ export function handleBondGraphRequest(req: BondGraphRequest, post: (e: BondGrap
       case 'analyse': {
         const analysis = analyseGraph(req.source, req.fileName, { onProgress, check });
         check();
-        post({ kind: 'done', request: 'analyse', id: req.id, analysis, elapsed_ms: now() - start });
+        const { wire, transfer } = packAnalysis(analysis);
+        post({ kind: 'done', request: 'analyse', id: req.id, analysis: wire, elapsed_ms: now() - start }, transfer);
         return;
       }
     }

@@ -6,5 +6,5 @@
 import type { BondGraphEvent, BondGraphRequest } from './bondGraphProtocol.ts';
 import { handleBondGraphRequest } from './bondGraphService.ts';
 
-const scope = self as unknown as { onmessage: ((e: MessageEvent<BondGraphRequest>) => void) | null; postMessage(e: BondGraphEvent): void };
-scope.onmessage = (e) => handleBondGraphRequest(e.data, (event) => scope.postMessage(event));
+const scope = self as unknown as { onmessage: ((e: MessageEvent<BondGraphRequest>) => void) | null; postMessage(e: BondGraphEvent, transfer: Transferable[]): void };
+scope.onmessage = (e) => handleBondGraphRequest(e.data, (event, transfer) => scope.postMessage(event, transfer ?? []));

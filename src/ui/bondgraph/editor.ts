@@ -20,6 +20,9 @@ import { ELEMENT_TYPES, REQUIRED_PARAMETER, type ElementType } from '../../sim/b
 import { appendInChunks } from './chunked.ts';
 import { h } from './dom.ts';
 
+/** Rows per page of the element and bond tables. */
+const PAGE = 50;
+
 export interface EditorHandlers {
   edit(doc: EditableDoc, what: string): void;
   /** An edit the document refused (duplicate id…): shown, nothing changes. */
@@ -111,8 +114,36 @@ export class GraphEditor {
       h('caption', {}, 'Elements'),
       h('tr', {}, ...['id', 'type', 'parameter', 'x', 'y', 'label', ''].map((t) => h('th', {}, t))),
     );
-    appendInChunks(table, doc.elements, row);
-    return table;
+    return this.paged(table, doc.elements, row, 'elements');
+  }
+
+  /**
+   * A table of at most PAGE rows with Previous/Next: a thousand rows of inputs would cost seconds
+   * of layout, and nobody edits a large graph by scrolling through all of it at once.
+   */
+  private paged<T>(table: HTMLTableElement, items: readonly T[], row: (item: T) => HTMLElement, what: string): HTMLElement {
+    const header = [...table.children];
+    const wrap = h('div', { class: 'bg-editor-paged' }, table);
+    if (items.length <= PAGE) {
+      appendInChunks(table, items, row, 25);
+      return wrap;
+    }
+    let start = 0;
+    const info = h('span', { 'data-testid': `bg-page-${what}` });
+    const prev = h('button', { type: 'button', class: 'secondary', 'data-testid': `bg-page-${what}-prev` }, 'Previous');
+    const next = h('button', { type: 'button', class: 'secondary', 'data-testid': `bg-page-${what}-next` }, 'Next');
+    const show = () => {
+      table.replaceChildren(...header);
+      appendInChunks(table, items.slice(start, start + PAGE), row, 25);
+      info.textContent = `${what} ${start + 1}–${Math.min(items.length, start + PAGE)} of ${items.length}`;
+      prev.disabled = start === 0;
+      next.disabled = start + PAGE >= items.length;
+    };
+    prev.addEventListener('click', () => ((start = Math.max(0, start - PAGE)), show()));
+    next.addEventListener('click', () => ((start = Math.min(items.length - 1, start + PAGE)), show()));
+    show();
+    wrap.prepend(h('div', { class: 'bg-editor-pager' }, info, ' ', prev, ' ', next));
+    return wrap;
   }
 
   private addElementForm(): HTMLElement {
@@ -148,8 +179,7 @@ export class GraphEditor {
       h('caption', {}, 'Bonds (power positive from → to)'),
       h('tr', {}, ...['bond', 'from → to', '', ''].map((t) => h('th', {}, t))),
     );
-    appendInChunks(table, sorted, row);
-    return table;
+    return this.paged(table, sorted, row, 'bonds');
   }
 
   private addBondForm(doc: EditableDoc): HTMLElement {

@@ -3,7 +3,7 @@
  * (what the derivation solves, in the direction the strokes give), the parameter values, and
  * ẋ = A·x + B·u, y = C·x + D·u with their numbers, as matrices and row by row.
  */
-import { variable } from '../../sim/bondgraph/equationTerms.ts';
+import { variable, type Equation } from '../../sim/bondgraph/equationTerms.ts';
 import { causalEquations } from '../../sim/bondgraph/laws.ts';
 import { outputEquationRows, stateEquationRows } from '../../sim/bondgraph/stateRows.ts';
 import type { ViewAnalysis } from '../../sim/bondgraph/viewAnalysis.ts';
@@ -12,10 +12,34 @@ import { h, m } from './dom.ts';
 import { columnMath, equationRow, exprMath, math, matrixMath, numberMath } from './mathml.ts';
 
 const isIdentity = (a: number[][]) => a.every((r, i) => r.every((v, j) => v === (i === j ? 1 : 0)));
-const nonzeros = (a: number[][]) => a.reduce((n, r) => n + r.filter((v) => v !== 0).length, 0);
+function nonzeros(a: number[][]): number {
+  let n = 0;
+  for (const r of a) for (const v of r) if (v !== 0) n++;
+  return n;
+}
 
 /** Largest state, input or output count typeset as MathML matrices. */
 export const MATRIX_MAX = 12;
+
+/** Equation rows shown at first, and added per "Show more": MathML layout is the cost of a row. */
+export const ROWS_SHOWN = 100;
+
+/** Fills `list` with the first ROWS_SHOWN rows; returns the "Show more" button when there are more. */
+function shownInPages(list: HTMLElement, eqs: Equation[], what: string): HTMLElement[] {
+  let shown = 0;
+  const more = h('button', { type: 'button', class: 'secondary', 'data-testid': 'bg-rows-more' });
+  const step = () => {
+    const end = Math.min(eqs.length, shown + ROWS_SHOWN);
+    appendInChunks(list, eqs.slice(shown, end), (e) => math(equationRow(e), 'block'), 50);
+    shown = end;
+    list.dataset.shown = String(shown);
+    more.textContent = `Show ${Math.min(ROWS_SHOWN, eqs.length - shown)} more of ${eqs.length} ${what}`;
+    more.hidden = shown >= eqs.length;
+  };
+  more.addEventListener('click', step);
+  step();
+  return eqs.length > ROWS_SHOWN ? [more] : [];
+}
 
 /** Builds a details element's content the first time it is opened (a closed one costs nothing). */
 function whenOpened(details: HTMLDetailsElement, build: () => void): void {
@@ -67,8 +91,7 @@ export function renderEquations(container: HTMLElement, view: ViewAnalysis): voi
     );
   }
   const rows = h('div', { class: 'bg-math-rows', 'data-testid': 'bg-state-rows' });
-  appendInChunks(rows, stateEquationRows(ss), (e) => math(equationRow(e), 'block'));
-  parts.push(rows);
+  parts.push(rows, ...shownInPages(rows, stateEquationRows(ss), 'state equations'));
   if (!isIdentity(ss.effectiveInertia)) {
     parts.push(
       typeset
@@ -83,7 +106,10 @@ export function renderEquations(container: HTMLElement, view: ViewAnalysis): voi
       if (u.length) outForm.append(m('mo', {}, '+'), matrixMath(ss.D, 'D'), columnMath(u));
       outRows.append(math(outForm, 'block'));
     }
-    whenOpened(outRows, () => appendInChunks(outRows, outputEquationRows(ss), (e) => math(equationRow(e), 'block')));
+    whenOpened(outRows, () => {
+      const list = h('div', { class: 'bg-math-rows' });
+      outRows.append(list, ...shownInPages(list, outputEquationRows(ss), 'output equations'));
+    });
     parts.push(outRows);
   }
 

@@ -28,12 +28,16 @@ export class LiveOverlay {
   private frame = 0;
   private readonly tableThrottle = new Throttle(TABLE_INTERVAL_MS, () => this.paintTable());
   private values: BondLive[] = [];
+  /** Whether the drawing carries live values to clear (clearing 1,000 bonds every frame for nothing costs). */
+  private liveShown = false;
 
   constructor(private readonly svg: BondGraphSvg) {}
 
   /** A new drawing or graph; undefined mapping: the graph has errors. */
   setMapping(mapping: LiveMapping | undefined, why?: string): void {
     this.mapping = mapping;
+    // Called after each new drawing, whose bonds carry no live values yet.
+    this.liveShown = false;
     this.describe(why);
     this.paint();
     this.paintTable();
@@ -67,6 +71,11 @@ export class LiveOverlay {
     const m = this.mapping;
     const live = m?.live && this.latest;
     this.values = live ? liveBondValues(m, this.latest!) : [];
+    if (!live && !this.liveShown) {
+      this.tableThrottle.request();
+      return;
+    }
+    this.liveShown = !!live;
     if (live) this.status.dataset.timeS = String(this.latest![outputId('time_s')]);
     const byBond = new Map(this.values.map((v) => [v.bond, v]));
     const full_w = Math.max(MIN_FULL_SCALE_W, ...this.values.map((v) => Math.abs(v.power_w)));

@@ -105,7 +105,13 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
   let roadGraph = buildRoadGraph();
   let roadJson = docToJson(docFromGraph(roadGraph));
 
+  /** What was dropped at start: kept on screen until the panel has something else to say. */
+  let startNotice: string | undefined;
   function say(text: string, error = false): void {
+    if (text === '' && startNotice) {
+      text = startNotice;
+      error = true;
+    } else if (text !== startNotice) startNotice = undefined;
     message.textContent = text;
     message.classList.toggle('error', error);
   }
@@ -216,16 +222,20 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
     current = { key, doc };
     view = withMapping(analysis, targetFor(key));
     const strokes = view.causality ? new Map(view.causality.bonds.map((b) => [b.number, b.strokeAt])) : undefined;
-    svg.render(doc, strokes, doc.name);
-    walkthrough.load(view.steps);
-    notes.textContent = doc.notes;
-    overlay.setMapping(view.mapping, view.problem?.message);
-    renderEquations(equations, view);
+    const shown = view;
     if (selectedElement && !doc.elements.some((e) => e.id === selectedElement)) selectedElement = undefined;
-    svg.select(selectedElement);
+    // What marks the drawing waits for it: a large graph is drawn over several tasks.
+    svg.render(doc, strokes, doc.name, () => {
+      if (view !== shown) return;
+      walkthrough.load(shown.steps);
+      overlay.setMapping(shown.mapping, shown.problem?.message);
+      svg.select(selectedElement);
+      svg.markProblem(shown.problem?.subject);
+    });
+    notes.textContent = doc.notes;
+    renderEquations(equations, view);
     inspector.show(view, selectedElement);
     editor.render(doc);
-    svg.markProblem(view.problem?.subject);
     select.value = key;
     section.dataset.graphElements = String(doc.elements.length);
   }
@@ -265,8 +275,9 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
     dropStoredEdit();
     stored = { selected: 'fig4-15' };
     fillSelect();
+    startNotice = `The saved edited graph was dropped: ${why}. The panel shows the default graph instead.`;
     showKey('fig4-15');
-    say(`The saved edited graph was dropped: ${why}. Showing figure 4.15 instead.`, true);
+    say(startNotice, true);
   }
 
   function storeEdited(doc: EditableDoc): void {
@@ -325,8 +336,13 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
 
   select.addEventListener('change', () => showKey(select.value));
   fillSelect();
+  // For the browser test's long-task window: the restore of a saved graph starts here.
+  performance.mark('bondgraph-restore');
   showKey(stored.selected, true);
-  if (loaded.dropped) say(`${loaded.dropped[0].toUpperCase()}${loaded.dropped.slice(1)}. Showing figure 4.15 instead.`, true);
+  if (loaded.dropped) {
+    startNotice = `${loaded.dropped[0].toUpperCase()}${loaded.dropped.slice(1)}. The panel shows the default graph instead.`;
+    say(startNotice, true);
+  }
   ready = true;
   if (early) onStatus(early);
 }

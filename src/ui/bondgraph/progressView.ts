@@ -28,7 +28,7 @@ export class ProgressView {
   }
 
   update(what: string, stage: string, done: number, total: number): void {
-    this.text.textContent = `${what}: ${stage}${total > 1 ? ` (${done.toLocaleString('en-US')} of ${total.toLocaleString('en-US')})` : ''}…`;
+    this.text.textContent = `${what}: ${stage}${total > 1 ? ` (${Math.round((100 * done) / total)} %)` : ''}…`;
     if (total > 1) this.bar.value = done / total;
   }
 

@@ -25,6 +25,9 @@ export interface Drawable {
   bonds: Bond[];
 }
 
+/** Bonds and elements drawn per macrotask: about 10 ms of DOM building each on a slow machine. */
+const SLICE = 120;
+
 const pts = (list: { x: number; y: number }[]) => list.map((p) => `${p.x.toFixed(1)},${p.y.toFixed(1)}`).join(' ');
 
 export class BondGraphSvg {
@@ -37,23 +40,37 @@ export class BondGraphSvg {
     this.el = s('svg', { class: 'bg-svg', 'data-testid': 'bg-svg', role: 'img' });
   }
 
-  render(graph: Drawable, strokeAt: Map<number, string> | undefined, title: string): void {
-    this.el.replaceChildren(s('title', {}, title));
-    this.el.setAttribute('aria-label', title);
+  /** Bumped by each render, so the slices of an older one stop. */
+  private renderToken = 0;
+
+  /**
+   * Draws the graph, `SLICE` bonds and elements per macrotask so a large graph never holds the
+   * main thread for long, off the page until it is complete (the previous drawing stays until
+   * then); `done` runs once everything is drawn, just before it is attached (at once for a small
+   * graph), so what it marks costs no second layout.
+   */
+  render(graph: Drawable, strokeAt: Map<number, string> | undefined, title: string, done?: () => void): void {
+    const token = ++this.renderToken;
+    const titleEl = s('title', {}, title);
     this.bonds.clear();
     this.elements.clear();
     this.strokeAt = strokeAt ?? new Map();
     const boxes = new Map<string, Box>(graph.elements.map((e) => [e.id, elementBox(e, elementGlyph(e))]));
     const size = canvasSize([...boxes.values()]);
-    this.el.setAttribute('viewBox', `${size.minX_px.toFixed(0)} ${size.minY_px.toFixed(0)} ${size.width_px.toFixed(0)} ${size.height_px.toFixed(0)}`);
-    this.el.style.setProperty('--bg-width', `${size.width_px.toFixed(0)}px`);
+    const show = () => {
+      this.el.replaceChildren(titleEl, bondLayer, elementLayer);
+      this.el.setAttribute('aria-label', title);
+      this.el.setAttribute('viewBox', `${size.minX_px.toFixed(0)} ${size.minY_px.toFixed(0)} ${size.width_px.toFixed(0)} ${size.height_px.toFixed(0)}`);
+      this.el.style.setProperty('--bg-width', `${size.width_px.toFixed(0)}px`);
+    };
     const offsets = parallelOffsets(graph.bonds);
     const bondLayer = s('g', { class: 'bg-bonds' });
     const elementLayer = s('g', { class: 'bg-elements' });
-    for (const b of [...graph.bonds].sort((x, y) => x.number - y.number)) {
+    const sorted = [...graph.bonds].sort((x, y) => x.number - y.number);
+    const drawBond = (b: Bond) => {
       const from = boxes.get(b.from);
       const to = boxes.get(b.to);
-      if (!from || !to) continue;
+      if (!from || !to) return;
       const g = bondGeometry(from, to, offsets.get(b.number) ?? 0);
       const title = s('title', {}, `bond ${b.number}: ${b.from} → ${b.to}`);
       const line = s('line', { class: 'bg-bond-line', x1: g.start.x, y1: g.start.y, x2: g.end.x, y2: g.end.y });
@@ -71,8 +88,8 @@ export class BondGraphSvg {
       group.append(arrow, value);
       bondLayer.append(group);
       this.bonds.set(b.number, { bond: b, group, line, value, arrow, title, geometry: g });
-    }
-    for (const e of graph.elements) {
+    };
+    const drawElement = (e: BondElement) => {
       const box = boxes.get(e.id)!;
       const glyph = elementGlyph(e);
       const group = s(
@@ -98,8 +115,28 @@ export class BondGraphSvg {
       });
       elementLayer.append(group);
       this.elements.set(e.id, group);
-    }
-    this.el.append(bondLayer, elementLayer);
+    };
+    const total = sorted.length + graph.elements.length;
+    let next = 0;
+    const slice = () => {
+      if (token !== this.renderToken) return;
+      const end = Math.min(total, next + SLICE);
+      for (; next < end; next++) {
+        if (next < sorted.length) drawBond(sorted[next]);
+        else drawElement(graph.elements[next - sorted.length]);
+      }
+      if (next < total) {
+        setTimeout(slice, 0);
+        return;
+      }
+      // Strokes, marks and live values go on before the drawing is attached, complete: one layout
+      // and paint of it, not one per slice or per mark.
+      done?.();
+      show();
+      this.el.dataset.complete = 'true';
+    };
+    delete this.el.dataset.complete;
+    slice();
   }
 
   /** Draws the strokes of `stroked` bonds, highlights `current`, marks the derivative storages. */
