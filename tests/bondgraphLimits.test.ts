@@ -3,7 +3,12 @@
  * with a message naming the quantity, the value and the limit, and accepts a graph at it. Graphs
  * come from the chain generator (tests/fixtures/bondgraphs/generateChain.ts), so sizes are exact.
  */
-import { describe, expect, it } from 'vitest';
+import { execFile } from 'node:child_process';
+import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { afterAll, describe, expect, it } from 'vitest';
 import { assignCausality } from '../src/sim/bondgraph/causality.ts';
 import { deriveStateSpace } from '../src/sim/bondgraph/derive.ts';
 import { BOND_GRAPH_LIMITS, BondGraphLimitError } from '../src/sim/bondgraph/limits.ts';
@@ -138,5 +143,47 @@ describe('bond-graph limits: each named in the refusal', () => {
     expect(err).toBeInstanceOf(BondGraphLimitError);
     expect((err as BondGraphLimitError).limit).toBe('eliminationNonzeros');
     expect((err as Error).message).toMatch(/^fill\.json: the equations couple too many bond variables: the elimination held [\d,]+ non-zeros; the limit is 500 non-zeros$/);
+  });
+});
+
+describe.concurrent('the CLI at and over the limits', () => {
+  const root = fileURLToPath(new URL('..', import.meta.url));
+  const dir = mkdtempSync(join(tmpdir(), 'ebike-bglimits-cli-'));
+  afterAll(() => rmSync(dir, { recursive: true, force: true }));
+  const cli = (file: string) =>
+    new Promise<{ code: number; out: string; err: string }>((resolve) => {
+      execFile('npx', ['tsx', 'src/cli/bondgraph.ts', 'derive', file, '--json'], { cwd: root, encoding: 'utf8', maxBuffer: 256 << 20 }, (error, out, err) =>
+        resolve({ code: error ? Number(error.code) : 0, out, err }),
+      );
+    });
+
+  it('refuses the 3,000-element graph of the issue with exit code 2, naming the limit', async () => {
+    const file = join(dir, 'ladder-3000.json');
+    writeFileSync(file, JSON.stringify(chainGraph(3000), null, 2));
+    const r = await cli(file);
+    expect(r.code).toBe(2);
+    expect(r.err.trim()).toBe(`${file}: the graph has 3,000 elements; the limit is ${n(L.elements)} elements`);
+  });
+
+  it('refuses a file too large to be read, before reading it', async () => {
+    const file = join(dir, 'huge.json');
+    writeFileSync(file, ' '.repeat(4 * L.jsonChars + 1));
+    const r = await cli(file);
+    expect(r.code).toBe(2);
+    expect(r.err.trim()).toBe(`${file}: the file has ${n(4 * L.jsonChars + 1)} bytes; the limit is ${n(L.jsonChars)} characters`);
+  });
+
+  it(`derives a graph at the element limit: the closed-form states, every bond stroked`, async () => {
+    const doc = chainGraph(L.elements, { rigidEvery: 10 });
+    const file = join(dir, 'ladder-at-limit.json');
+    writeFileSync(file, JSON.stringify(doc, null, 2));
+    const r = await cli(file);
+    expect(r.code).toBe(0);
+    const j = JSON.parse(r.out) as { states: string[]; causalStrokes: unknown[]; derivativeCausality: string[]; A: number[][] };
+    const dependent = doc.elements.filter((e) => e.id.startsWith('Ib_')).map((e) => e.id);
+    expect(j.derivativeCausality).toEqual(dependent);
+    expect(j.states.length).toBe(doc.elements.filter((e) => e.type === 'I' || e.type === 'C').length - dependent.length);
+    expect(j.causalStrokes.length).toBe(doc.bonds.length);
+    expect(j.A.length).toBe(j.states.length);
   });
 });

@@ -74,7 +74,8 @@ try {
     }
     process.stdout.write(`${lines.join('\n')}\n`);
   }
-  process.exit(causality.conflicts.length > 0 ? 1 : 0);
+  // exitCode, not exit(): exit() can cut a large report short while a pipe is still draining it.
+  process.exitCode = causality.conflicts.length > 0 ? 1 : 0;
 } catch (e) {
   if (e instanceof BondGraphError) fail(e.message);
   throw e;
