@@ -30,8 +30,11 @@ describe('bond-graph worker service', () => {
     expect(done.kind).toBe('done');
     expect(events.filter((e) => e.kind === 'progress').map((e) => (e as { stage: string }).stage)).toContain('elimination');
     if (done.kind !== 'done') return;
-    // What the page gets after unpacking is what deriving directly gives.
-    const a = unpackAnalysis(structuredClone(done.analysis));
+    // The large parts come ahead of done, one message each; reassembled and unpacked they are
+    // what deriving directly gives.
+    const parts = events.filter((e) => e.kind === 'part');
+    expect(parts.map((e) => (e as { name: string }).name)).toEqual(['graph', 'causality', 'steps', 'stateSpace']);
+    const a = unpackAnalysis(structuredClone({ ...done.analysis, ...Object.fromEntries(parts.map((e) => [(e as { name: string }).name, (e as { value: unknown }).value])) }));
     const g = parseBondGraph(doc, 'ladder.json');
     const ss = deriveStateSpace(g, assignCausality(g));
     expect(a.stateSpace!.A).toEqual(ss.A);
@@ -62,7 +65,10 @@ describe('bond-graph worker service', () => {
     doc.bonds[2].to = 'nowhere';
     const done = run({ source: doc, fileName: 'bad.json', budget_ms: 60_000 }).at(-1)!;
     expect(done.kind).toBe('done');
-    if (done.kind === 'done') expect(done.analysis.problem).toMatchObject({ kind: 'parse', subject: 'bond 3' });
+    if (done.kind === 'done') {
+      expect(done.analysis.problem).toMatchObject({ kind: 'parse', subject: 'bond 3' });
+      expect(done.analysis.doc!.bonds[2].to).toBe('nowhere');
+    }
   });
 
   it('packing transfers the matrices as buffers and loses nothing', () => {

@@ -95,6 +95,8 @@ describe.runIf(browserTestsEnabled)('bond graphs at the limits in Chromium', () 
     expect(await page.getByTestId('bg-state-sizes').innerText()).toContain(`A ${states}×${states}`);
     // The editor's tables show 50 rows a page.
     const rows = page.locator('[data-testid=bg-element-table] tr[data-element-row]');
+    const editorOpen = await page.getByTestId('bg-editor').evaluate((d) => (d as HTMLDetailsElement).open);
+    expect(editorOpen, `editor open; tables: ${await page.getByTestId('bg-element-table').count()}`).toBe(true);
     await expect.poll(() => rows.count()).toBe(50);
     expect(await page.getByTestId('bg-page-elements').innerText()).toBe(`elements 1–50 of ${L.elements}`);
     await page.getByTestId('bg-page-elements-next').click();
@@ -129,6 +131,34 @@ describe.runIf(browserTestsEnabled)('bond graphs at the limits in Chromium', () 
     expect(longest(editorTasks)).toBeLessThan(200);
     expect(longest(refusalTasks)).toBeLessThan(200);
     expect(longest(reloadTasks)).toBeLessThan(200);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('an analysis over 200 ms shows its progress and Cancel; Cancel keeps the graph shown, and the next import works', async () => {
+    const { page, errors } = await harness.openPage();
+    await page.getByTestId('bg-svg').locator('[data-element]').first().waitFor({ timeout: 30_000 });
+    const before = await elementsShown(page);
+    // The worker's script is held back, so the analysis cannot finish within 200 ms.
+    let release!: () => void;
+    const held = new Promise<void>((r) => (release = r));
+    await page.route(/bondGraphWorker\.ts/, async (route) => {
+      await held;
+      await route.continue();
+    });
+    await page.locator('[data-testid=bg-editor] > summary').click();
+    await page.getByTestId('bg-import').setInputFiles(atLimitFile);
+    const bar = page.getByTestId('bg-progress');
+    await bar.waitFor({ state: 'visible', timeout: 10_000 });
+    expect(await page.getByTestId('bg-progress-text').innerText()).toMatch(/^Analysing ladder-at-limit\.json: /);
+    await page.getByTestId('bg-cancel').click();
+    await expect.poll(() => message(page)).toMatch(/^Import cancelled: ladder-at-limit\.json: cancelled during [a-z ]+\. The graph shown is unchanged\.$/);
+    expect(await bar.isVisible()).toBe(false);
+    expect(await elementsShown(page)).toBe(before);
+    release();
+    await page.unroute(/bondGraphWorker\.ts/);
+    await page.getByTestId('bg-import').setInputFiles(atLimitFile);
+    await expect.poll(() => elementsShown(page), { timeout: 30_000 }).toBe(String(L.elements));
     expect(errors).toEqual([]);
     await page.close();
   });

@@ -7,7 +7,7 @@
  * reason 'budget', so the page never waits forever.
  */
 import type { GraphAnalysis } from '../bondgraph/viewAnalysis.ts';
-import { unpackAnalysis, type BondGraphEvent, type BondGraphRequest, type FailureReason } from './bondGraphProtocol.ts';
+import { unpackAnalysis, type BondGraphEvent, type BondGraphRequest, type FailureReason, type WireAnalysis } from './bondGraphProtocol.ts';
 import { budgetMessage } from './bondGraphService.ts';
 
 /** Default time allowed for one analysis: a graph at every limit takes well under a second. */
@@ -44,6 +44,8 @@ interface Pending {
   onProgress?: Progress;
   stage: string;
   timer: ReturnType<typeof setTimeout>;
+  /** Parts of the result that came ahead of `done`. */
+  parts: Record<string, unknown>;
 }
 
 export class BondGraphClient {
@@ -68,7 +70,7 @@ export class BondGraphClient {
         if (this.pending?.id !== id) return;
         this.stop('budget', budgetMessage(fileName, budget_ms, this.pending.stage));
       }, budget_ms + GRACE_MS);
-      this.pending = { id, fileName, budget_ms, resolve, reject, onProgress: options.onProgress, stage: 'starting the worker', timer };
+      this.pending = { id, fileName, budget_ms, resolve, reject, onProgress: options.onProgress, stage: 'starting the worker', timer, parts: {} };
       worker.postMessage({ kind: 'analyse', id, source, fileName, budget_ms });
     });
   }
@@ -116,9 +118,20 @@ export class BondGraphClient {
       p.onProgress?.(e.stage, e.done, e.total);
       return;
     }
+    if (e.kind === 'part') {
+      p.parts[e.name] = e.value;
+      return;
+    }
     this.pending = undefined;
     clearTimeout(p.timer);
-    if (e.kind === 'done') p.resolve(unpackAnalysis(e.analysis));
-    else p.reject(new BondGraphRequestFailed(e.message, e.reason, e.limit));
+    if (e.kind === 'done') {
+      // Unpacking and whatever the caller does with the result each get a task of their own,
+      // apart from the one that deserialized the message: three short tasks, not one long one.
+      const wire = { ...e.analysis, ...p.parts } as WireAnalysis;
+      setTimeout(() => {
+        const a = unpackAnalysis(wire);
+        setTimeout(() => p.resolve(a), 0);
+      }, 0);
+    } else p.reject(new BondGraphRequestFailed(e.message, e.reason, e.limit));
   }
 }

@@ -100,4 +100,18 @@ export interface FailedEvent {
   limit?: string;
 }
 
-export type BondGraphEvent = ProgressEvent | AnalyseDone | FailedEvent;
+/**
+ * A large part of a result sent ahead of its `done` (graph, causality, steps, stateSpace): each
+ * message is deserialized in a task of its own on the page, so no single one is long.
+ */
+export interface PartEvent {
+  kind: 'part';
+  id: number;
+  name: WirePart;
+  value: unknown;
+}
+
+export const WIRE_PARTS = ['graph', 'causality', 'steps', 'stateSpace'] as const;
+export type WirePart = (typeof WIRE_PARTS)[number];
+
+export type BondGraphEvent = ProgressEvent | PartEvent | AnalyseDone | FailedEvent;

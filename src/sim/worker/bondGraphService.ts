@@ -6,7 +6,7 @@
  */
 import { BondGraphLimitError } from '../bondgraph/limits.ts';
 import { analyseGraph } from '../bondgraph/viewAnalysis.ts';
-import { packAnalysis, type BondGraphEvent, type BondGraphRequest } from './bondGraphProtocol.ts';
+import { packAnalysis, WIRE_PARTS, type BondGraphEvent, type BondGraphRequest, type WireAnalysis } from './bondGraphProtocol.ts';
 
 export class BudgetExceeded extends Error {
   override name = 'BudgetExceeded';
@@ -38,7 +38,13 @@ export function handleBondGraphRequest(req: BondGraphRequest, post: (e: BondGrap
         const analysis = analyseGraph(req.source, req.fileName, { onProgress, check });
         check();
         const { wire, transfer } = packAnalysis(analysis);
-        post({ kind: 'done', request: 'analyse', id: req.id, analysis: wire, elapsed_ms: now() - start }, transfer);
+        const rest: Record<string, unknown> = { ...wire };
+        for (const name of WIRE_PARTS) {
+          if (rest[name] === undefined) continue;
+          post({ kind: 'part', id: req.id, name, value: rest[name] }, name === 'stateSpace' ? transfer : undefined);
+          delete rest[name];
+        }
+        post({ kind: 'done', request: 'analyse', id: req.id, analysis: rest as WireAnalysis, elapsed_ms: now() - start });
         return;
       }
     }

@@ -125,7 +125,7 @@ export class GraphEditor {
     const header = [...table.children];
     const wrap = h('div', { class: 'bg-editor-paged' }, table);
     if (items.length <= PAGE) {
-      appendInChunks(table, items, row, 25);
+      appendInChunks(table, items, row, 10);
       return wrap;
     }
     let start = 0;
@@ -134,7 +134,7 @@ export class GraphEditor {
     const next = h('button', { type: 'button', class: 'secondary', 'data-testid': `bg-page-${what}-next` }, 'Next');
     const show = () => {
       table.replaceChildren(...header);
-      appendInChunks(table, items.slice(start, start + PAGE), row, 25);
+      appendInChunks(table, items.slice(start, start + PAGE), row, 10);
       info.textContent = `${what} ${start + 1}–${Math.min(items.length, start + PAGE)} of ${items.length}`;
       prev.disabled = start === 0;
       next.disabled = start + PAGE >= items.length;

@@ -30,7 +30,7 @@ function shownInPages(list: HTMLElement, eqs: Equation[], what: string): HTMLEle
   const more = h('button', { type: 'button', class: 'secondary', 'data-testid': 'bg-rows-more' });
   const step = () => {
     const end = Math.min(eqs.length, shown + ROWS_SHOWN);
-    appendInChunks(list, eqs.slice(shown, end), (e) => math(equationRow(e), 'block'), 50);
+    appendInChunks(list, eqs.slice(shown, end), (e) => math(equationRow(e), 'block'), 20);
     shown = end;
     list.dataset.shown = String(shown);
     more.textContent = `Show ${Math.min(ROWS_SHOWN, eqs.length - shown)} more of ${eqs.length} ${what}`;

@@ -65,13 +65,17 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
     revert: () => revert(),
   });
 
+  const diagram = h('div', { class: 'bg-diagram' }, svg.el);
+  // Layout and paint containment (CSSOM, so the CSP needs no inline styles): a layout forced
+  // elsewhere on the page does not walk a large drawing that has not changed.
+  diagram.style.contain = 'content';
   section.replaceChildren(
     h('div', { class: 'bg-head' }, h('h2', {}, 'Bond graph'), h('label', { class: 'inline' }, 'Graph ', select)),
     notes,
     message,
     progress.el,
     overlay.status,
-    h('div', { class: 'bg-diagram' }, svg.el),
+    diagram,
     h('div', { class: 'bg-grid' }, walkthrough.el, inspector.el, h('div', { class: 'bg-live' }, overlay.table), ledger.el, equations),
     editor.el,
   );
@@ -138,7 +142,8 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
     if (changedModel && road && (key === 'fig4-15' || key === 'fig4-16')) showKey(ROAD);
     else if (changedModel && !road && key === ROAD) showKey('fig4-15');
     else if (key === ROAD && changedGraph) showKey(ROAD);
-    else if (changedModel && current) show(current.key, current.doc);
+    // Only what is live changed: the analysis stands, the mapping is redone (no re-derivation).
+    else if (changedModel && current && analysed) present(current.key, analysed);
   }
 
   const shipped = new Map<string, BondGraph>();
@@ -154,6 +159,8 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
   const loaded = loadStored();
   let stored: StoredGraphs = { selected: loaded.selected, ...(loaded.edited ? { edited: loaded.edited } : {}) };
   let current: { key: string; doc: EditableDoc } | undefined;
+  /** The analysis on screen, for redrawing when only the live target changes. */
+  let analysed: GraphAnalysis | undefined;
 
   const basedOn = (key: string) => (key === EDITED ? (stored.edited?.basedOn ?? 'fig4-15') : key);
 
@@ -218,6 +225,7 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
 
   /** Draws an analysed graph: the only place the panel's views change. */
   function present(key: string, analysis: GraphAnalysis): void {
+    analysed = analysis;
     const doc = analysis.doc;
     current = { key, doc };
     view = withMapping(analysis, targetFor(key));
@@ -233,16 +241,14 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
       svg.markProblem(shown.problem?.subject);
     });
     notes.textContent = doc.notes;
-    renderEquations(equations, view);
+    // A large graph's equations are typeset in a task of their own, after the drawing's first slice.
+    if (doc.elements.length <= IN_PAGE_ELEMENTS) renderEquations(equations, view);
+    else setTimeout(() => view === shown && renderEquations(equations, shown), 0);
     inspector.show(view, selectedElement);
-    editor.render(doc);
+    if (doc.elements.length <= IN_PAGE_ELEMENTS) editor.render(doc);
+    else setTimeout(() => view === shown && editor.render(doc), 0);
     select.value = key;
     section.dataset.graphElements = String(doc.elements.length);
-  }
-
-  /** Re-analyses what is shown (the ride's model changed what is live). */
-  function show(key: string, doc: EditableDoc): void {
-    analyse(doc, fileNameFor(key), false, (a) => present(key, a), (e) => say(`${e.message}. The graph shown is unchanged.`, true));
   }
 
   const problemText = () => (view?.problem ? view.problem.message : '');
@@ -257,8 +263,11 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
       fileNameFor(shownKey),
       restoring && shownKey === EDITED,
       (a) => {
-        stored = { ...stored, selected: shownKey };
-        saveStored(stored);
+        // Written only when it changes: a restored 500-element graph is 100 kB to store again.
+        if (stored.selected !== shownKey) {
+          stored = { ...stored, selected: shownKey };
+          saveStored(stored);
+        }
         present(shownKey, a);
         say(problemText(), !!view?.problem);
       },
@@ -301,7 +310,7 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
         if (view?.problem) say(`${What}; causality re-run: ${view.problem.message}`, true);
         else say(`${What}; causality re-run and equations re-derived.`);
       },
-      (e) => say(`${What} refused: ${e.message}. The graph shown is unchanged.`, true),
+      (e) => say(`${What} ${e.reason === 'cancelled' ? 'cancelled' : 'refused'}: ${e.message}. The graph shown is unchanged.`, true),
     );
   }
 
@@ -321,7 +330,7 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
         present(EDITED, a);
         say(`Imported ${fileName}.${view?.problem ? ` ${view.problem.message}` : ''}`, !!view?.problem);
       },
-      (e) => say(`Import failed: ${e.message}. The graph shown is unchanged.`, true),
+      (e) => say(`Import ${e.reason === 'cancelled' ? 'cancelled' : 'failed'}: ${e.message}. The graph shown is unchanged.`, true),
     );
   }
 
