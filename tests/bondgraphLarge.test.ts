@@ -10,7 +10,9 @@ import { describe, expect, it } from 'vitest';
 import { assignCausality } from '../src/sim/bondgraph/causality.ts';
 import { deriveStateSpace } from '../src/sim/bondgraph/derive.ts';
 import { solve } from '../src/sim/bondgraph/linalg.ts';
+import { BOND_GRAPH_LIMITS } from '../src/sim/bondgraph/limits.ts';
 import { parseBondGraph } from '../src/sim/bondgraph/parse.ts';
+import type { BondGraph } from '../src/sim/bondgraph/types.ts';
 import { solveSparse } from '../src/sim/bondgraph/sparseSolve.ts';
 import { chainGraph } from './fixtures/bondgraphs/generateChain.ts';
 import { seeded } from './seeded.ts';
@@ -57,10 +59,12 @@ function ladderExpected(doc: ReturnType<typeof chainGraph>) {
 }
 
 describe('the sparse derivation on large graphs', () => {
-  for (const [size, rigid] of [[101, 0], [500, 0], [1000, 0], [500, 3], [1000, 2]] as const) {
+  // 2,000 is over the element limit: the graph is handed to the core directly (the parser would
+  // refuse it), to show the derivation itself still holds there.
+  for (const [size, rigid] of [[101, 0], [500, 0], [250, 3], [500, 2], [2000, 10]] as const) {
     it(`a ${size}-element ladder${rigid ? ` with a dependent inertia every ${rigid} cells` : ''}: A and B equal the closed form to 1e-12`, () => {
       const doc = chainGraph(size, { rigidEvery: rigid });
-      const g = parseBondGraph(doc, 'chain.json');
+      const g: BondGraph = size <= BOND_GRAPH_LIMITS.elements ? parseBondGraph(doc, 'chain.json') : { fileName: 'chain.json', name: doc.name, notes: '', elements: doc.elements as BondGraph['elements'], bonds: doc.bonds };
       const c = assignCausality(g);
       expect(c.conflicts).toEqual([]);
       const ss = deriveStateSpace(g, c);
