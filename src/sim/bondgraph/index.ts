@@ -8,6 +8,7 @@ import { parseBondGraph } from './parse.ts';
 import type { BondGraph } from './types.ts';
 
 export { BondGraphError } from './errors.ts';
+export { BOND_GRAPH_LIMITS, BondGraphLimitError } from './limits.ts';
 export { assignCausality, parseBondGraph, deriveStateSpace };
 export type { BondGraph, Causality, StateSpace };
 export type * from './types.ts';

@@ -1,7 +1,8 @@
 /**
- * Dense linear algebra for the derivation: the graphs here have under 40 bonds, so the junction and
- * constitutive equations (2 per bond) form at most an 80×80 system, which Gaussian elimination with
- * partial pivoting solves exactly enough (the tests ask 1e-12 relative) without a library.
+ * Small dense linear algebra for the derivation: the d×d system of the dependent storages
+ * (Woodbury, derive.ts) and products with it. The bond equations themselves are sparse and go to
+ * sparseSolve.ts. Gaussian elimination with partial pivoting is exact enough here (the tests ask
+ * 1e-12 relative) without a library; d is at most a few hundred under the element limit.
  */
 export type Matrix = number[][];
 
