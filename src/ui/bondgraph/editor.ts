@@ -17,7 +17,11 @@ import {
   type EditableDoc,
 } from '../../sim/bondgraph/editableGraph.ts';
 import { ELEMENT_TYPES, REQUIRED_PARAMETER, type ElementType } from '../../sim/bondgraph/types.ts';
+import { appendInChunks } from './chunked.ts';
 import { h } from './dom.ts';
+
+/** Rows per page of the element and bond tables. */
+const PAGE = 50;
 
 export interface EditorHandlers {
   edit(doc: EditableDoc, what: string): void;
@@ -51,10 +55,22 @@ export class GraphEditor {
       h('div', { class: 'bg-editor-files' }, exportButton, h('label', { class: 'file' }, 'Import JSON', importInput), revertButton),
       this.body,
     );
+    this.el.addEventListener('toggle', () => this.el.open && this.paint());
   }
 
+  /** The tables are built only while the editor is open, and in slices: a large graph has thousands of inputs. */
   render(doc: EditableDoc): void {
     this.doc = doc;
+    this.painted = undefined;
+    if (this.el.open) this.paint();
+  }
+
+  private painted: EditableDoc | undefined;
+
+  private paint(): void {
+    const doc = this.doc;
+    if (!doc || this.painted === doc) return;
+    this.painted = doc;
     this.body.replaceChildren(this.elementTable(doc), this.addElementForm(), this.bondTable(doc), this.addBondForm(doc));
   }
 
@@ -74,7 +90,7 @@ export class GraphEditor {
   }
 
   private elementTable(doc: EditableDoc): HTMLElement {
-    const rows = doc.elements.map((e) => {
+    const row = (e: EditableDoc['elements'][number]) => {
       const need = REQUIRED_PARAMETER[e.type];
       const label = h('input', { type: 'text', value: e.label ?? '', 'aria-label': `label of ${e.id}` });
       label.addEventListener('change', () => this.apply((d) => setLabel(d, e.id, label.value), `label of ${e.id}`));
@@ -91,14 +107,43 @@ export class GraphEditor {
         h('td', {}, label),
         h('td', {}, remove),
       );
-    });
-    return h(
+    };
+    const table = h(
       'table',
       { class: 'bg-editor-table', 'data-testid': 'bg-element-table' },
       h('caption', {}, 'Elements'),
       h('tr', {}, ...['id', 'type', 'parameter', 'x', 'y', 'label', ''].map((t) => h('th', {}, t))),
-      ...rows,
     );
+    return this.paged(table, doc.elements, row, 'elements');
+  }
+
+  /**
+   * A table of at most PAGE rows with Previous/Next: a thousand rows of inputs would cost seconds
+   * of layout, and nobody edits a large graph by scrolling through all of it at once.
+   */
+  private paged<T>(table: HTMLTableElement, items: readonly T[], row: (item: T) => HTMLElement, what: string): HTMLElement {
+    const header = [...table.children];
+    const wrap = h('div', { class: 'bg-editor-paged' }, table);
+    if (items.length <= PAGE) {
+      appendInChunks(table, items, row, 10);
+      return wrap;
+    }
+    let start = 0;
+    const info = h('span', { 'data-testid': `bg-page-${what}` });
+    const prev = h('button', { type: 'button', class: 'secondary', 'data-testid': `bg-page-${what}-prev` }, 'Previous');
+    const next = h('button', { type: 'button', class: 'secondary', 'data-testid': `bg-page-${what}-next` }, 'Next');
+    const show = () => {
+      table.replaceChildren(...header);
+      appendInChunks(table, items.slice(start, start + PAGE), row, 10);
+      info.textContent = `${what} ${start + 1}–${Math.min(items.length, start + PAGE)} of ${items.length}`;
+      prev.disabled = start === 0;
+      next.disabled = start + PAGE >= items.length;
+    };
+    prev.addEventListener('click', () => ((start = Math.max(0, start - PAGE)), show()));
+    next.addEventListener('click', () => ((start = Math.min(items.length - 1, start + PAGE)), show()));
+    show();
+    wrap.prepend(h('div', { class: 'bg-editor-pager' }, info, ' ', prev, ' ', next));
+    return wrap;
   }
 
   private addElementForm(): HTMLElement {
@@ -120,22 +165,21 @@ export class GraphEditor {
   }
 
   private bondTable(doc: EditableDoc): HTMLElement {
-    const rows = [...doc.bonds]
-      .sort((a, b) => a.number - b.number)
-      .map((b) => {
+    const sorted = [...doc.bonds].sort((a, b) => a.number - b.number);
+    const row = (b: EditableDoc['bonds'][number]) => {
         const reverse = h('button', { type: 'button', class: 'secondary', 'data-testid': `bg-reverse-bond-${b.number}` }, 'Reverse');
         reverse.addEventListener('click', () => this.apply((d) => reverseBond(d, b.number), `reversed bond ${b.number}`));
         const remove = h('button', { type: 'button', class: 'secondary', 'data-testid': `bg-remove-bond-${b.number}` }, 'Remove');
         remove.addEventListener('click', () => this.apply((d) => removeBond(d, b.number), `removed bond ${b.number}`));
         return h('tr', { 'data-bond-row': b.number }, h('td', {}, String(b.number)), h('td', {}, `${b.from} → ${b.to}`), h('td', {}, reverse), h('td', {}, remove));
-      });
-    return h(
+    };
+    const table = h(
       'table',
       { class: 'bg-editor-table', 'data-testid': 'bg-bond-table' },
       h('caption', {}, 'Bonds (power positive from → to)'),
       h('tr', {}, ...['bond', 'from → to', '', ''].map((t) => h('th', {}, t))),
-      ...rows,
     );
+    return this.paged(table, sorted, row, 'bonds');
   }
 
   private addBondForm(doc: EditableDoc): HTMLElement {
