@@ -56,6 +56,12 @@ $(B)/loop_host: host/loop_host.c $(LOOP) $(LOOP_HDRS) | $(B)
 $(B)/bench_plant: host/bench_plant.c $(BOARD) $(BOARD_HDRS) | $(B)
 	$(CC) $(CFLAGS) -o $@ host/bench_plant.c $(BOARD) -lm
 
+# Performance curves (road_steady.c).
+$(B)/test_road_steady: ../tests/native/test_road_steady.c $(CORE) $(HDRS) $(CHECK_H) | $(B)
+	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -I. -o $@ ../tests/native/test_road_steady.c $(CORE) -lm
+
+all: $(B)/test_road_steady
+
 ifneq ($(TEST_ROAD),)
 $(B)/test_road: $(TEST_ROAD) $(CORE) $(HDRS) $(CHECK_H) | $(B)
 	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -I. -o $@ $(TEST_ROAD) $(CORE) -lm
@@ -67,7 +73,7 @@ endif
 $(B)/test_protocol: ../tests/native/test_protocol.c $(PROTO) $(PROTO_HDRS) $(CHECK_H) ../tests/fixtures/serial/golden.txt | $(B)
 	$(CC) $(CFLAGS) -fsanitize=address,undefined -fno-sanitize-recover=all -I. -o $@ ../tests/native/test_protocol.c $(PROTO)
 
-test: $(B)/test_hybrid $(B)/test_grade $(B)/test_plant $(B)/plant_host $(B)/test_firmware $(B)/test_actuator_loop $(B)/loop_host $(B)/test_protocol $(TEST_ROAD_BIN)
+test: $(B)/test_hybrid $(B)/test_grade $(B)/test_plant $(B)/plant_host $(B)/test_firmware $(B)/test_actuator_loop $(B)/loop_host $(B)/test_protocol $(TEST_ROAD_BIN) $(B)/test_road_steady
 	./$(B)/test_hybrid
 	./$(B)/test_grade
 	./$(B)/test_plant
@@ -75,6 +81,7 @@ test: $(B)/test_hybrid $(B)/test_grade $(B)/test_plant $(B)/plant_host $(B)/test
 	./$(B)/test_actuator_loop
 	./$(B)/test_protocol ../tests/fixtures/serial/golden.txt
 	$(if $(TEST_ROAD),./$(B)/test_road)
+	./$(B)/test_road_steady
 
 # The board (firmware, actuator, EB1) and the rig that steps it with the plant; vboard puts
 # the two on a serial device. rig_host prints a rig run for the native-vs-wasm golden test.

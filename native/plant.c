@@ -13,6 +13,7 @@
  */
 #include "plant.h"
 #include "road.h"
+#include "road_steady.h"
 #include "thesis.h"
 
 #include <math.h>
@@ -242,6 +243,30 @@ double plant_battery_ocv(const plant *p, double soc) { return road_battery_ocv(p
 void plant_motor_point(const plant *p, double omega_radps, double current_a, double *out4) {
   road_motor_point(p->rd, omega_radps, current_a, out4);
 }
+
+/* Performance curves (road_steady.h): the road model's right-hand side at one speed. */
+static int steady_refused(plant *p, double v) {
+  if (!is_road(p)) {
+    snprintf(p->err, sizeof p->err, "performance curves need the road model (model_variant 2)");
+    return 1;
+  }
+  if (!(v > 0.0) || !isfinite(v) || v > 100.0) {
+    snprintf(p->err, sizeof p->err, "speed %g m/s for a performance curve is not in (0, 100]", v);
+    return 1;
+  }
+  return 0;
+}
+int plant_steady_point(plant *p, double speed_mps, int flags, double *out) {
+  if (steady_refused(p, speed_mps)) return -1;
+  road_steady_point(p->rd, p->set, speed_mps, flags, out);
+  return 0;
+}
+int plant_steady_speed(plant *p, double v_max_mps, int flags, double *out) {
+  if (steady_refused(p, v_max_mps)) return -1;
+  return road_steady_speed(p->rd, p->set, v_max_mps, flags, out);
+}
+int plant_steady_count(void) { return ROAD_NSTEADY; }
+const char *plant_steady_name(int k) { return road_steady_name(k); }
 
 /* ---- stepping and recording ------------------------------------------------------- */
 

@@ -268,6 +268,17 @@ double plant_battery_ocv(const plant *p, double soc);
  * out[0] torque N·m (after no-load losses), out[1] mechanical power W, out[2] electrical power W,
  * out[3] efficiency (0..1, of whichever direction power flows). For efficiency maps. */
 void plant_motor_point(const plant *p, double omega_radps, double current_a, double *out4);
+/* Road model only: performance curves (native/road_steady.h). plant_steady_point writes
+ * plant_steady_count() values (names: plant_steady_name) for riding at speed_mps with the present
+ * settings, road and state; flags: 1 hold the speed (target speed and limit = speed_mps), 2 the
+ * battery's RC pair at its present voltage instead of settled. Returns 0, or -1 (not the road
+ * model, or the speed not in (0, 100] m/s; see plant_error).
+ * plant_steady_speed: the lowest speed up to v_max_mps where drive meets load, its point in out;
+ * returns 1 found, 0 none (the bike slows at every speed), 2 still faster at v_max_mps, -1 as above. */
+int plant_steady_point(plant *p, double speed_mps, int flags, double *out);
+int plant_steady_speed(plant *p, double v_max_mps, int flags, double *out);
+int plant_steady_count(void);
+const char *plant_steady_name(int k);
 
 /* Introspection of the tables above. */
 int plant_setting_models(int id); /* bit mask: PLANT_MODELS_* */

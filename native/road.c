@@ -38,6 +38,7 @@
 #include "road_motor.h"
 #include "road_regen_chain.h"
 #include "road_rider.h"
+#include "road_steady.h"
 #include "road_vehicle.h"
 
 #include <float.h>
@@ -1405,4 +1406,42 @@ double road_battery_ocv(const road *r, double soc) { return rb_ocv(&r->d.bat, so
 
 void road_motor_point(const road *r, double omega_radps, double current_a, double *out4) {
   rm_point(&r->d.mot, r->y.x[XTW], omega_radps, current_a, out4);
+}
+
+/* ---- the hook for performance curves (road_steady.c, road_steady.h) ---------------------------- */
+
+void road_eval_point(road *r, double v_mps, int hold, const road_point_state *st, road_point *o) {
+  road_modes m = r->m;
+  m.rstate = RS_RIDE;
+  m.brake = BR_NONE;
+  m.motion = 1;
+  double x[NX];
+  for (int j = 0; j < NX; ++j) x[j] = r->y.x[j];
+  x[XV] = v_mps;
+  if (st) x[XSOC] = st->soc, x[XVRC] = st->v_rc_v, x[XTW] = st->t_winding_c;
+  m.chain = 0;
+  if (chain_usable(r)) {
+    const double voc = rg_open_v(&r->d.chn, r->d.mot.ke * v_mps * r->d.veh.inv_r);
+    m.chain = voc > r->d.chn.vin_min && voc <= r->d.chn.vin_max;
+  }
+  const rr_params rid = r->d.rid;
+  if (hold) r->d.rid.v_target = v_mps, r->d.rid.v_limit = v_mps;
+  road_eval e;
+  eval_at(r, &m, x, v_mps, 0, &e);
+  r->d.rid = rid;
+  *o = (road_point){.v = e.v, .omega = e.omega, .theta = e.theta, .rho = e.rho, .v_air = e.v_air,
+                    .m_eff = r->d.veh.m_eff_kg, .r_wheel = r->d.veh.r, .f_drag = e.f_drag, .f_roll = e.f_roll,
+                    .f_rear = e.f_rear, .f_front = e.f_front, .f_iron = e.f_iron, .f_grade = e.f_grade,
+                    .t_loss = e.t_loss, .f_motor = e.f_motor, .f_chain = e.f_chain, .f_regen = e.f_regen,
+                    .f_rider = e.f_rider, .f_brake = e.f_brake, .accel = e.accel, .i_m = e.i_m, .i_b = e.i_b,
+                    .i_in = e.i_in, .i_chg = e.i_chg, .v_bus = e.v_bus, .v_m = e.v_m, .e = e.e, .ocv = e.ocv,
+                    .duty = e.duty, .gear = e.gear, .w_c = e.w_c, .p_crank = e.p_crank, .p_cu = e.p_cu,
+                    .p_iron = e.p_iron, .p_ctrl = e.p_ctrl, .p_rect = e.p_rect, .p_conv = e.p_conv,
+                    .p_bint = e.p_bint, .p_chem = e.p_chem, .p_regen = e.p_regen, .limited = e.limited};
+}
+
+void road_point_state_now(const road *r, road_point_state *st) {
+  st->soc = r->y.x[XSOC];
+  st->v_rc_v = r->y.x[XVRC];
+  st->t_winding_c = r->y.x[XTW];
 }
