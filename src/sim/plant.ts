@@ -116,6 +116,39 @@ export class Plant {
     }
   }
 
+  /**
+   * Road model: every element at speed_mps with the present settings, road and state, riding
+   * forward (native/road_steady.h; fields in plant_steady_name order, see perfCurves.ts).
+   * flags: 1 hold the speed, 2 the RC pair at its present voltage instead of settled.
+   */
+  steadyPoint(speed_mps: number, flags = 0): Float64Array {
+    return this.withSteadyOut((out) => {
+      if (this.core.exports.plant_steady_point(this.ptr, speed_mps, flags, out) !== 0) throw new PlantInputError(this.error());
+      return 0;
+    }).values;
+  }
+
+  /** Road model: the lowest speed up to v_max_mps where drive meets load (1 found, 0 none, 2 faster than v_max_mps), with its point. */
+  steadySpeed(v_max_mps: number, flags = 0): { code: number; values: Float64Array } {
+    return this.withSteadyOut((out) => {
+      const code = this.core.exports.plant_steady_speed(this.ptr, v_max_mps, flags, out);
+      if (code < 0) throw new PlantInputError(this.error());
+      return code;
+    });
+  }
+
+  private withSteadyOut(call: (out: number) => number): { code: number; values: Float64Array } {
+    const x = this.core.exports;
+    const n = x.plant_steady_count();
+    const out = x.malloc(n * 8);
+    try {
+      const code = call(out);
+      return { code, values: this.core.f64(out, n).slice() };
+    } finally {
+      x.free(out);
+    }
+  }
+
   /** Copies two equal-length arrays into wasm memory for one table call; a refusal carries the plant's message. */
   private withTable(
     what: string,

@@ -46,6 +46,10 @@ export interface EbikeExports {
   plant_set_stops(p: number, xPtr: number, n: number): number;
   plant_battery_ocv(p: number, soc: number): number;
   plant_motor_point(p: number, omega_radps: number, current_a: number, outPtr: number): void;
+  plant_steady_point(p: number, speed_mps: number, flags: number, outPtr: number): number;
+  plant_steady_speed(p: number, v_max_mps: number, flags: number, outPtr: number): number;
+  plant_steady_count(): number;
+  plant_steady_name(k: number): number;
   plant_output_count(): number;
   plant_output_name(id: number): number;
   loop_check(configPtr: number): number;
