@@ -15,19 +15,33 @@ import { DEFAULT_STEP_BUDGET } from './limits.ts';
 export type EnvValue = number | boolean;
 export type Environment = ReadonlyMap<string, EnvValue> | Readonly<Record<string, EnvValue>>;
 
-const hasOwn = Object.prototype.hasOwnProperty;
-
 /** A resolved environment: values by name, in a prototype-free map. */
 export type Scope = ReadonlyMap<string, EnvValue>;
+
+/**
+ * The value of one name in env: a Map entry, or an own data property of an object. Never the
+ * prototype chain, never a getter (which would run caller code), and a Proxy that throws is
+ * reported as a RuleError like any other bad input.
+ */
+export function readInput(env: unknown, name: string, what: string): unknown {
+  try {
+    if (env instanceof Map) return env.get(name);
+    if (env === null || typeof env !== 'object') throw new RuleError('value', `the ${what}s must be an object or a Map`, 0, 0);
+    const desc = Object.getOwnPropertyDescriptor(env, name);
+    if (desc === undefined) return undefined;
+    if (!('value' in desc)) throw new RuleError('value', `${what} '${name}' is an accessor, not a value`, 0, 0);
+    return desc.value;
+  } catch (e) {
+    if (e instanceof RuleError) throw e;
+    throw new RuleError('value', `${what} '${name}' could not be read`, 0, 0);
+  }
+}
 
 /** Reads the names the program uses out of env, refusing missing and non-finite ones. */
 export function scopeOf(names: readonly string[], env: Environment, what = 'variable'): Scope {
   const scope = new Map<string, EnvValue>();
-  const isMap = env instanceof Map;
   for (const name of names) {
-    let v: unknown;
-    if (isMap) v = (env as ReadonlyMap<string, EnvValue>).get(name);
-    else if (env !== null && typeof env === 'object' && hasOwn.call(env, name)) v = (env as Record<string, unknown>)[name];
+    const v = readInput(env, name, what);
     if (v === undefined) throw new RuleError('value', `${what} '${name}' was not given`, 0, 0);
     if (typeof v === 'boolean') scope.set(name, v);
     else if (typeof v === 'number' && Number.isFinite(v)) scope.set(name, v);

@@ -13,7 +13,7 @@
  * continues the line. Comments run from `#` or `//` to the end of the line.
  */
 import { RuleError, type SourcePos } from './errors.ts';
-import { Evaluator } from './evaluate.ts';
+import { Evaluator, readInput } from './evaluate.ts';
 import { describeToken, ExprParser, namesIn, variableTable, type ExprNode, type VariableDef } from './expression.ts';
 import { DEFAULT_STEP_BUDGET, MAX_RULES } from './limits.ts';
 import { tokenize, type Token } from './tokens.ts';
@@ -105,8 +105,11 @@ function parseAction(p: ExprParser): RuleActionNode {
     if (amount.dim !== 'any' && amount.dim !== 'current') {
       throw new RuleError('unit', `the regeneration current must be in amps (A), not ${amount.dim}`, amount.pos.line, amount.pos.column);
     }
-    if (amount.k === 'num' && amount.value < 0) {
-      throw new RuleError('value', 'the regeneration current must be ≥ 0', amount.pos.line, amount.pos.column);
+    if (namesIn(amount).size === 0) {
+      const v = new Evaluator(new Map(), DEFAULT_STEP_BUDGET).eval(amount);
+      if (typeof v === 'number' && v < 0) {
+        throw new RuleError('value', `the regeneration current must be ≥ 0 (it is ${v} A)`, amount.pos.line, amount.pos.column);
+      }
     }
     return { kind: 'regen', amount, pos: tok.pos };
   }
@@ -174,8 +177,6 @@ function childrenOf(node: ExprNode): readonly ExprNode[] {
   }
 }
 
-const hasOwn = Object.prototype.hasOwnProperty;
-
 /**
  * The action of the first rule that holds, or null when none does. inputs: the program's inputs
  * (program.inputs) in SI, as own properties of an object or entries of a Map; a missing or
@@ -187,13 +188,8 @@ export function evaluateRule(
   options: { stepBudget?: number } = {},
 ): RuleAction | null {
   const scope = new Map<string, number | boolean>();
-  const isMap = inputs instanceof Map;
   for (const name of program.inputs) {
-    const v: unknown = isMap
-      ? (inputs as ReadonlyMap<string, number>).get(name)
-      : inputs !== null && typeof inputs === 'object' && hasOwn.call(inputs, name)
-        ? (inputs as Record<string, unknown>)[name]
-        : undefined;
+    const v = readInput(inputs, name, 'input');
     if (v === undefined) throw new RuleError('value', `input '${name}' was not given`, 0, 0);
     if (typeof v !== 'number' || !Number.isFinite(v)) {
       throw new RuleError('value', `input '${name}' is not a finite number (${typeof v === 'number' ? String(v) : typeof v})`, 0, 0);
