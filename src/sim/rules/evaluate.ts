@@ -69,17 +69,17 @@ export class Evaluator {
   }
 
   num(node: ExprNode): number {
-    const v = this.eval(node);
+    const v = this.visit(node);
     if (typeof v !== 'number') throw new RuleError('type', 'expected a number, found a condition', node.pos.line, node.pos.column);
     return v;
   }
   bool(node: ExprNode): boolean {
-    const v = this.eval(node);
+    const v = this.visit(node);
     if (typeof v !== 'boolean') throw new RuleError('type', 'expected a condition, found a number', node.pos.line, node.pos.column);
     return v;
   }
 
-  eval(node: ExprNode): EnvValue {
+  visit(node: ExprNode): EnvValue {
     if (++this.steps > this.budget) {
       throw new RuleError('budget', `evaluation ran past its step budget of ${this.budget} steps`, node.pos.line, node.pos.column);
     }
@@ -135,7 +135,7 @@ export class Evaluator {
         return !stopAt;
       }
       case 'call': {
-        if (node.fn === 'if') return this.bool(node.args[0]) ? this.eval(node.args[1]) : this.eval(node.args[2]);
+        if (node.fn === 'if') return this.bool(node.args[0]) ? this.visit(node.args[1]) : this.visit(node.args[2]);
         const def = FUNCTIONS.get(node.fn);
         if (!def) throw new RuleError('name', `unknown function '${node.fn}'`, node.pos.line, node.pos.column);
         const args = node.args.map((a) => this.num(a));
@@ -170,7 +170,7 @@ function compare(op: string, a: number, b: number): boolean {
  */
 export function evaluateExpression(expr: Expression, env: Environment, budget: number = DEFAULT_STEP_BUDGET): number {
   const ev = new Evaluator(scopeOf(expr.names, env), budget);
-  const v = ev.eval(expr.root);
+  const v = ev.visit(expr.root);
   if (typeof v !== 'number') throw new RuleError('type', 'the expression is a condition, not a number', expr.root.pos.line, expr.root.pos.column);
   return v;
 }
@@ -178,7 +178,7 @@ export function evaluateExpression(expr: Expression, env: Environment, budget: n
 /** The same for a condition (parseExpression(source, names, { type: 'boolean' })). */
 export function evaluateCondition(expr: Expression, env: Environment, budget: number = DEFAULT_STEP_BUDGET): boolean {
   const ev = new Evaluator(scopeOf(expr.names, env), budget);
-  const v = ev.eval(expr.root);
+  const v = ev.visit(expr.root);
   if (typeof v !== 'boolean') throw new RuleError('type', 'the expression is a number, not a condition', expr.root.pos.line, expr.root.pos.column);
   return v;
 }

@@ -106,7 +106,7 @@ function parseAction(p: ExprParser): RuleActionNode {
       throw new RuleError('unit', `the regeneration current must be in amps (A), not ${amount.dim}`, amount.pos.line, amount.pos.column);
     }
     if (namesIn(amount).size === 0) {
-      const v = new Evaluator(new Map(), DEFAULT_STEP_BUDGET).eval(amount);
+      const v = new Evaluator(new Map(), DEFAULT_STEP_BUDGET).visit(amount);
       if (typeof v === 'number' && v < 0) {
         throw new RuleError('value', `the regeneration current must be ≥ 0 (it is ${v} A)`, amount.pos.line, amount.pos.column);
       }
@@ -153,7 +153,7 @@ export function parseRule(source: string): RuleProgram {
 /** Evaluates every input-free subtree once, so a constant division by zero is a parse error. */
 function checkConstants(node: ExprNode): void {
   if (namesIn(node).size === 0) {
-    new Evaluator(new Map(), DEFAULT_STEP_BUDGET).eval(node);
+    new Evaluator(new Map(), DEFAULT_STEP_BUDGET).visit(node);
     return;
   }
   for (const child of childrenOf(node)) checkConstants(child);
@@ -229,7 +229,7 @@ export function ruleThresholds(program: RuleProgram): { input: string; value: nu
   };
   const constant = (node: ExprNode): number | null => {
     if (node.type !== 'number' || namesIn(node).size > 0) return null;
-    const v = new Evaluator(new Map(), DEFAULT_STEP_BUDGET).eval(node);
+    const v = new Evaluator(new Map(), DEFAULT_STEP_BUDGET).visit(node);
     return typeof v === 'number' ? v : null;
   };
   const walk = (node: ExprNode) => {
