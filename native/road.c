@@ -38,7 +38,6 @@
 #include "road_motor.h"
 #include "road_regen_chain.h"
 #include "road_rider.h"
-#include "road_steady.h"
 #include "road_vehicle.h"
 
 #include <float.h>
@@ -1409,6 +1408,8 @@ void road_motor_point(const road *r, double omega_radps, double current_a, doubl
 }
 
 /* ---- the hook for performance curves (road_steady.c, road_steady.h) ---------------------------- */
+/* Included here, not above, so the whole hook is one block at the end of this file. */
+#include "road_steady.h"
 
 void road_eval_point(road *r, double v_mps, int hold, const road_point_state *st, road_point *o) {
   road_modes m = r->m;
