@@ -10,7 +10,9 @@
 import { describe, expect, it } from 'vitest';
 import { Plant, type Settings } from '../src/sim/plant.ts';
 import {
+  MAX_CURVE_POINTS,
   MAX_SETUPS,
+  operatingPoints,
   PerfCurveError,
   perfCurves,
   perfCurveSets,
@@ -182,6 +184,7 @@ describe('curve shapes', () => {
     expect(() => perfCurves(core, ok, { speeds_mps: [1, 0] })).toThrow(/speeds_mps\[1\]/);
     expect(() => perfCurves(core, { ...ok, settings: { cda_m2: -1 } })).toThrow(/cda_m2/);
     expect(() => perfCurveSets(core, Array(MAX_SETUPS + 1).fill(ok))).toThrow(PerfCurveError);
+    expect(() => perfCurves(core, ok, { points: MAX_CURVE_POINTS + 1 })).toThrow(/points/);
   });
 
   it('a climb too steep and a descent too fast are reported, not invented', () => {
@@ -192,5 +195,26 @@ describe('curve shapes', () => {
     const above = perfCurves(core, { preset: 'prototype', grade: -0.3, throttle: 0 }, { points: 4, steady_search_max_mps: 10 });
     expect(above.steady.status).toBe('above');
     expect(above.steady.speed_mps).toBeNull();
+  });
+});
+
+describe("a ride's operating points lie on its curves", () => {
+  it('each recorded row of a fixed-throttle climb is the drive curve at that row\'s speed', () => {
+    const setup: PerfSetup = { preset: 'hub-750w-52v', settings: { ...STILL }, grade: 0.03, throttle: 0.6 };
+    const plant = new Plant(core, setupSettings(setup));
+    plant.setGradeTable([0], [Math.atan(0.03)]);
+    plant.reset();
+    plant.record(10);
+    plant.advanceAdaptive(900);
+    const ops = operatingPoints(plant.series());
+    plant.destroy();
+    expect(ops.speed_mps.length).toBeGreaterThan(30);
+    for (const g of ops.grade) expect(g).toBeCloseTo(0.03, 12);
+    // Late rows, where the run is steady: the point and the curve agree to 1e-6.
+    const last = ops.speed_mps.length - 1;
+    const end = settle(setup, ops.time_s[last]);
+    const c = perfCurves(core, atEnd(setup, end), { speeds_mps: [ops.speed_mps[last]] });
+    expect(rel(c.drive.battery_power_w[0], ops.battery_power_w[last])).toBeLessThan(1e-6);
+    expect(rel(c.drive.battery_current_a[0], ops.battery_current_a[last])).toBeLessThan(1e-6);
   });
 });

@@ -13,7 +13,7 @@
  * state of charge and winding temperature (start_soc, motor_start_temp_c), the battery's RC pair
  * settled at R1·I_b (docs/perf-curves.md). SI throughout; grade as rise over run.
  */
-import { Plant, PlantInputError, type Settings } from './plant.ts';
+import { Plant, PlantInputError, type Series, type Settings } from './plant.ts';
 import { presetSettings, type PresetId } from './presets.ts';
 import type { EbikeCore } from './wasm/ebikeCore.ts';
 
@@ -31,8 +31,9 @@ export type SteadyField = (typeof STEADY_FIELDS)[number];
 export type SteadyPoint = Record<SteadyField, number>;
 export type SteadyCurve = Record<SteadyField, Float64Array>;
 
-/** Most speeds in one curve (a curve costs about 10 µs a point in wasm; 2000 stay under 50 ms). */
-export const MAX_CURVE_POINTS = 2000;
+/** Most speeds in one curve. A speed costs about 60 µs in wasm here (drive and hold points), so
+ * four set-ups at this limit take about 120 ms and stay under the 200 ms a main-thread task may. */
+export const MAX_CURVE_POINTS = 500;
 /** Most set-ups overlaid. */
 export const MAX_SETUPS = 4;
 /** Fastest speed a curve covers, m/s (the C side refuses above 100). */
@@ -202,6 +203,41 @@ export function perfCurveSets(core: EbikeCore, setups: readonly PerfSetup[], opt
     throw new PerfCurveError('setups', `give 1 to ${MAX_SETUPS} set-ups to overlay (got ${Array.isArray(setups) ? setups.length : typeof setups})`);
   }
   return setups.map((s) => perfCurves(core, s, options));
+}
+
+/** A ride's operating points, to draw on the curves: one per recorded row where the bike moves. */
+export interface OperatingPoints {
+  speed_mps: Float64Array;
+  battery_power_w: Float64Array;
+  battery_current_a: Float64Array;
+  /** Rise over run at each point, so a view can keep the points near the curve's grade. */
+  grade: Float64Array;
+  time_s: Float64Array;
+}
+
+/** Rows below this speed are left out: a standstill has no place on a curve against speed. */
+export const OPERATING_MIN_SPEED_MPS = 0.1;
+
+export function operatingPoints(series: Series): OperatingPoints {
+  const col = (name: string) => {
+    const k = series.columns.indexOf(name as (typeof series.columns)[number]);
+    if (k < 0) throw new PerfCurveError('series', `the ride's series has no column ${name}`);
+    return k;
+  };
+  const cs = series.columns.length;
+  // (The series' motor_power_w is the motor's electromagnetic power, before its no-load loss, so
+  // it is not the curves' motor_thrust_n · v: battery power and current are what both share.)
+  const [cv, cu, ci, cg, ct] = ['speed_mps', 'voltage_v', 'current_a', 'grade_rad', 'time_s'].map(col);
+  const rows: number[] = [];
+  for (let r = 0; r < series.rows; r++) if (series.data[r * cs + cv] >= OPERATING_MIN_SPEED_MPS) rows.push(r);
+  const pick = (f: (base: number) => number) => Float64Array.from(rows, (r) => f(r * cs));
+  return {
+    speed_mps: pick((b) => series.data[b + cv]),
+    battery_power_w: pick((b) => series.data[b + cu] * series.data[b + ci]),
+    battery_current_a: pick((b) => series.data[b + ci]),
+    grade: pick((b) => Math.tan(series.data[b + cg])),
+    time_s: pick((b) => series.data[b + ct]),
+  };
 }
 
 export { PlantInputError };
