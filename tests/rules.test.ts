@@ -149,6 +149,13 @@ describe('units convert to SI by their definitions', () => {
       expect(t.value).toBeCloseTo(si, 12);
     });
   }
+  it('a ratio compared with a bare number beyond ±1 is warned about, where it stands', () => {
+    expect(parseRule('grade < -1.5 -> regen').warnings).toEqual([
+      { line: 1, column: 9, message: 'grade is a ratio: -1.5 means -150 %; write -1.5% for -1.5 %' },
+    ]);
+    expect(parseRule('speed > 0 -> regen\n80 < soc -> no regen').warnings.map((w) => [w.line, w.column])).toEqual([[2, 1]]);
+    expect(parseRule('grade < -1.5% and soc < 0.9 and speed > 12 -> regen').warnings).toEqual([]);
+  });
   it('a unit in the wrong case is named with its spelling', () => {
     expect(() => parseRule('speed > 12 Mph -> regen')).toThrow("unknown unit 'Mph': write 'mph' at 1:12");
   });

@@ -8,9 +8,10 @@
  *       The only error parsing or evaluating throws. message = "<problem> at <line>:<column>"
  *       (1-based; 0:0 and no suffix when the problem has no place, e.g. a missing input).
  *
- *   parseRule(source): RuleProgram
+ *   parseRule(source): RuleProgram   { rules, inputs, warnings, source }
  *       Tokenizer → recursive-descent parser → typed syntax tree. No eval, no Function. Unknown
  *       names, property access (a.b), indexing (a[0]), strings and unit mismatches are refused here.
+ *       warnings: likely mistakes that parse, e.g. `grade < -1.5` (that is −150 %).
  *   evaluateRule(program, inputs, { stepBudget? }): RuleAction | null
  *       First rule that holds decides; null when none does. inputs: SI numbers by name (own
  *       properties of an object, or a Map); only program.inputs are read and must be finite.
@@ -30,7 +31,7 @@
  * MAX_NESTING_DEPTH 32, MAX_CALL_ARGS 8, DEFAULT_STEP_BUDGET 10 000 nodes an evaluation.
  */
 export { RuleError, type RuleErrorKind, type SourcePos } from './errors.ts';
-export { parseRule, evaluateRule, ruleInputNames, ruleThresholds, RULE_INPUTS, type RuleAction, type RuleProgram, type Rule } from './ruleProgram.ts';
+export { parseRule, evaluateRule, ruleInputNames, ruleThresholds, RULE_INPUTS, type RuleAction, type RuleProgram, type Rule, type RuleWarning } from './ruleProgram.ts';
 export { parseExpression, type Expression, type ExprNode, type AllowedNames, type VariableDef, type ValueType } from './expression.ts';
 export { evaluateExpression, evaluateCondition, type Environment } from './evaluate.ts';
 export { FUNCTIONS } from './functions.ts';

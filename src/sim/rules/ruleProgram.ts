@@ -51,8 +51,17 @@ export interface Rule {
   readonly line: number;
 }
 
+/** Something that parses but is probably not what was meant, e.g. `grade < -1.5` (−150 %). */
+export interface RuleWarning {
+  readonly line: number;
+  readonly column: number;
+  readonly message: string;
+}
+
 export interface RuleProgram {
   readonly rules: readonly Rule[];
+  /** Likely mistakes that still parse; a page shows them beside the rule. */
+  readonly warnings: readonly RuleWarning[];
   /** The inputs the program reads; only these must be given to evaluateRule. */
   readonly inputs: readonly string[];
   readonly source: string;
@@ -147,7 +156,33 @@ export function parseRule(source: string): RuleProgram {
     for (const node of [condition, action.kind === 'regen' ? action.amount : null]) if (node) checkConstants(node);
   }
   if (rules.length === 0) throw new RuleError('syntax', 'the rule is empty: write e.g. "grade < -1.5% -> regen"', 1, 1);
-  return { rules, inputs: ruleInputNames.filter((n) => used.has(n)), source };
+  return { rules, warnings: ratioWarnings(rules), inputs: ruleInputNames.filter((n) => used.has(n)), source };
+}
+
+/** A ratio input (grade, soc) compared with a bare number beyond ±1 was most likely meant in %. */
+function ratioWarnings(rules: readonly Rule[]): RuleWarning[] {
+  const out: RuleWarning[] = [];
+  const visit = (node: ExprNode) => {
+    if (node.k === 'cmp') {
+      for (let k = 0; k < node.ops.length; k++) {
+        const pair = [node.args[k], node.args[k + 1]];
+        const v = pair.find((n) => n.k === 'var' && n.dim === 'ratio');
+        const c = pair.find((n) => n !== v && n.dim === 'any' && n.type === 'number' && namesIn(n).size === 0);
+        if (!v || !c || v.k !== 'var') continue;
+        const value = new Evaluator(new Map(), DEFAULT_STEP_BUDGET).visit(c);
+        if (typeof value === 'number' && Math.abs(value) > 1) {
+          out.push({
+            line: c.pos.line,
+            column: c.pos.column,
+            message: `${v.name} is a ratio: ${value} means ${value * 100} %; write ${value}% for ${value} %`,
+          });
+        }
+      }
+    }
+    for (const child of childrenOf(node)) visit(child);
+  };
+  for (const r of rules) if (r.condition) visit(r.condition);
+  return out;
 }
 
 /** Evaluates every input-free subtree once, so a constant division by zero is a parse error. */
