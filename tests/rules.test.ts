@@ -156,6 +156,12 @@ describe('units convert to SI by their definitions', () => {
     expect(parseRule('speed > 0 -> regen\n80 < soc -> no regen').warnings.map((w) => [w.line, w.column])).toEqual([[2, 1]]);
     expect(parseRule('grade < -1.5% and soc < 0.9 and speed > 12 -> regen').warnings).toEqual([]);
   });
+  it('rules after one that always holds are warned about', () => {
+    expect(parseRule('speed > 1 -> regen\nelse -> off\ngrade < 0 -> regen').warnings).toEqual([
+      { line: 3, column: 1, message: 'this rule is never reached: the rule on line 2 always holds' },
+    ]);
+    expect(parseRule('speed > 1 -> regen\nelse -> off').warnings).toEqual([]);
+  });
   it('a unit in the wrong case is named with its spelling', () => {
     expect(() => parseRule('speed > 12 Mph -> regen')).toThrow("unknown unit 'Mph': write 'mph' at 1:12");
   });

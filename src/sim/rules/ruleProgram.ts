@@ -156,7 +156,13 @@ export function parseRule(source: string): RuleProgram {
     for (const node of [condition, action.kind === 'regen' ? action.amount : null]) if (node) checkConstants(node);
   }
   if (rules.length === 0) throw new RuleError('syntax', 'the rule is empty: write e.g. "grade < -1.5% -> regen"', 1, 1);
-  return { rules, warnings: ratioWarnings(rules), inputs: ruleInputNames.filter((n) => used.has(n)), source };
+  const warnings = ratioWarnings(rules);
+  const always = rules.findIndex((r) => r.condition === null);
+  if (always >= 0 && always < rules.length - 1) {
+    const next = rules[always + 1];
+    warnings.push({ line: next.line, column: 1, message: `this rule is never reached: the rule on line ${rules[always].line} always holds` });
+  }
+  return { rules, warnings, inputs: ruleInputNames.filter((n) => used.has(n)), source };
 }
 
 /** A ratio input (grade, soc) compared with a bare number beyond ±1 was most likely meant in %. */
