@@ -18,26 +18,43 @@ static const char *const steady_names[] = {
 
 const char *road_steady_name(int k) { return (k >= 0 && k < ROAD_NSTEADY) ? steady_names[k] : ""; }
 
-/* Iterations of v_rc = R1·I_b(v_rc). The map contracts by R1·|∂I_b/∂V| (R1 is milliohms against a
- * controller and motor of tenths of ohms), so a few iterations reach a fixed point to the bit. */
-#define RC_ITERATIONS 60
+/* The RC pair settled: v_rc = R1·I_b(v_rc). The map contracts by R1·|∂I_b/∂V| (R1 milliohms against
+ * a controller and motor of tenths of ohms), so plain iteration reaches the fixed point to the bit
+ * in a few steps. For a pack whose R1 is large the map need not contract; then bisection on
+ * g(v) = v − R1·I_b(v), which rises with v (I_b falls as the cell voltage behind R1 falls), between
+ * the voltages R1·(∓RC_BRACKET_A). */
+#define RC_ITERATIONS 30
+#define RC_BRACKET_A 1000.0
 
 static void evaluate(road *r, const double *set, double v, int flags, road_point *pt, road_point_state *st) {
+  const int hold = flags & ROAD_STEADY_HOLD;
   road_point_state_now(r, st);
   if (flags & ROAD_STEADY_RC_PRESENT) {
-    road_eval_point(r, v, flags & ROAD_STEADY_HOLD, st, pt);
+    road_eval_point(r, v, hold, st, pt);
     return;
   }
   rb_params bat;
   rb_derive(&bat, set);
   st->v_rc_v = 0.0;
   for (int k = 0; k < RC_ITERATIONS; ++k) {
-    road_eval_point(r, v, flags & ROAD_STEADY_HOLD, st, pt);
+    road_eval_point(r, v, hold, st, pt);
     const double next = bat.r1 * pt->i_b;
-    if (next == st->v_rc_v) break;
+    if (next == st->v_rc_v) return;
     st->v_rc_v = next;
   }
-  road_eval_point(r, v, flags & ROAD_STEADY_HOLD, st, pt);
+  double lo = -bat.r1 * RC_BRACKET_A, hi = bat.r1 * RC_BRACKET_A;
+  for (int k = 0; k < 200; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    if (!(mid > lo && mid < hi)) break;
+    st->v_rc_v = mid;
+    road_eval_point(r, v, hold, st, pt);
+    if (mid - bat.r1 * pt->i_b > 0.0)
+      hi = mid;
+    else
+      lo = mid;
+  }
+  st->v_rc_v = 0.5 * (lo + hi);
+  road_eval_point(r, v, hold, st, pt);
 }
 
 static void fill(const road_point *p, const road_point_state *st, road *r, double *o) {

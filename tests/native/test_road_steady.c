@@ -146,6 +146,25 @@ static void test_no_side_effects(void) {
   plant_destroy(b);
 }
 
+/* The RC pair settles at R1·I_b, by iteration, or by bisection when R1 is too large to iterate. */
+static void test_rc_settled(void) {
+  const double r1s[] = {0.002, 0.05, 1.0};
+  for (int k = 0; k < 3; ++k) {
+    plant *p = steady_plant(0.02, 1.0);
+    set(p, "battery_cell_r1_ohm", r1s[k]);
+    set(p, "battery_parallel_strings", 1);
+    set(p, "battery_capacity_ah", 10);
+    plant_reset(p);
+    double o[ROAD_NSTEADY];
+    plant_steady_point(p, 4.0, 0, o);
+    const double r1 = r1s[k] * plant_get(p, plant_setting_by_name("battery_series_cells"));
+    CHECK(fabs(o[ROAD_ST_RC_V] - r1 * o[ROAD_ST_BATT_CURRENT]) <= 1e-12 * fmax(1.0, fabs(o[ROAD_ST_RC_V])),
+          "R1 %g: v_rc %.15g vs R1·I_b %.15g", r1, o[ROAD_ST_RC_V], r1 * o[ROAD_ST_BATT_CURRENT]);
+    for (int j = 0; j < ROAD_NSTEADY; ++j) CHECK(isfinite(o[j]), "R1 %g: %s not finite", r1, plant_steady_name(j));
+    plant_destroy(p);
+  }
+}
+
 static void test_refusals(void) {
   plant *p = plant_create();
   double o[ROAD_NSTEADY];
@@ -174,6 +193,7 @@ int main(void) {
   test_settled_run();
   test_target_run();
   test_no_side_effects();
+  test_rc_settled();
   test_refusals();
   return check_summary("test_road_steady");
 }
