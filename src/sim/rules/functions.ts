@@ -11,7 +11,6 @@
  *
  * (if is handled by the evaluator itself; it is listed here for its arity.)
  */
-import { describeDimension, type Dimension } from './units.ts';
 
 export interface FunctionDef {
   readonly minArgs: number;
@@ -43,7 +42,3 @@ export const FUNCTIONS: ReadonlyMap<string, FunctionDef> = new Map<string, Funct
   ['sat', fn(2, 2, 'same', ([x, lim]) => (lim >= 0 ? Math.min(Math.max(x, -lim), lim) : `sat with a negative limit (${lim})`))],
   ['if', fn(3, 3, 'branch', () => 'if is evaluated lazily')],
 ]);
-
-export function dimensionWords(dim: Dimension): string {
-  return describeDimension(dim);
-}
