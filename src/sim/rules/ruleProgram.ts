@@ -69,7 +69,8 @@ export interface RuleProgram {
 
 export interface RuleAction {
   regen: boolean;
-  /** The regeneration current asked for (battery side, A, ≥ 0); absent: as much as the chain or controller gives. */
+  /** The regeneration current asked for (A, ≥ 0): the road model caps the generator (motor) current at it
+   * (regen_motor_current_max_a, src/sim/strategies). Absent: as much as the chain or controller gives. */
   regen_current_a?: number;
   /** Index of the rule that decided, and its source line. */
   rule: number;
