@@ -8,6 +8,11 @@
  * ranges: a bad or stale value falls back to its base and is reported in `notes`,
  * never dropped silently. State saved by the first dashboard (flat keys, rider mass in
  * kg, a thesis model_variant) is migrated.
+ *
+ * A saved custom route is only checked for shape here (O(points)); the page then
+ * rebuilds it in the route Worker with the importer's limits and RESTORE_BUDGET_MS
+ * (routeImportClient.ts), and if that fails the page starts on the default route
+ * and says what it dropped (main.ts selectRoute).
  */
 import { SETTINGS } from '../sim/plantLayout.generated.ts';
 import type { SettingName } from '../sim/plant.ts';
@@ -157,6 +162,9 @@ export function checkStateWithNotes(raw: unknown): LoadedState {
   if (typeof raw !== 'object' || raw === null) return { state: d, notes };
   const s = raw as Record<string, unknown>;
   const custom = checkRoute(s.custom);
+  if (s.routeId === 'custom' && !custom) {
+    notes.push(`the saved custom route is ${s.custom === undefined ? 'missing' : 'not a list of [lat, lon, elevation] points'}; the default route ${d.routeId} is used`);
+  }
   const routeId = typeof s.routeId === 'string' && (s.routeId !== 'custom' || custom) ? s.routeId : d.routeId;
   let model: ModelId;
   let settings: Record<ModelId, SettingEdits>;

@@ -7,13 +7,10 @@ import './style.css';
 import { outputId, type SettingName } from '../sim/plant.ts';
 import { LIBRARY_ROUTES } from '../sim/routeLibrary.ts';
 import { summarizeOutputs } from '../sim/run.ts';
-import { importRoute } from '../sim/routeImport/importRoute.ts';
-import { browserXmlParser } from '../sim/routeImport/xmlParser.ts';
 import { SimClient } from '../sim/worker/simClient.ts';
 import { routeToGeoJson, routeToGpx } from '../sim/routeImport/exportRoute.ts';
 import { SERIES_COLUMNS } from '../sim/plantLayout.generated.ts';
 import { seriesToCsv } from '../sim/seriesCsv.ts';
-import { dragElevation } from '../sim/elevation/dragElevation.ts';
 import { surfaceById } from '../sim/surfaces.ts';
 import type { SnapshotEvent, StatusEvent } from '../sim/schedulerProtocol.ts';
 import { controls, readNumber, setStatus, writeControls } from './controlsForm.ts';
@@ -23,7 +20,8 @@ import { MapView } from './mapView.ts';
 import { ProfileView } from './profileView.ts';
 import { renderCompare, renderSummary, type RunRecord } from './summaryView.ts';
 import { UNITS } from './unitSystem.ts';
-import { geoRoad, geoToStored, libraryRoad, storedToGeo, withElevation, type RideRoad } from './routeSource.ts';
+import { draggedRoad, geoToStored, importedRoad, libraryRoad, pointsRoad, regradedRoad, showRouteProgressAfter, type RideRoad } from './routeSource.ts';
+import { isSuperseded, RESTORE_BUDGET_MS } from './routeImportClient.ts';
 import { publishSnapshot, publishStatus } from './snapshotBus.ts';
 import { BikeSection } from './bike/bikeSection.ts';
 import { baseValue, modelById, presetById, type ModelId } from './bike/catalog.ts';
@@ -62,12 +60,13 @@ writeControls(state);
 // Stored or shared values that did not check out: said once, by name, and replaced by their defaults.
 controls.stateNotes.textContent = loaded.notes.length ? `Not restored: ${loaded.notes.join('; ')}.` : '';
 
+showRouteProgressAfter(controls.status);
 const units = () => UNITS[state.units];
 const charts = new LiveCharts($('plot-live'));
 charts.setRoadChannels(state.model === 'road');
 const map = new MapView($('map'), $('map-note'), {
   onHover: (k) => profile.highlight(k < 0 || !road ? -1 : nearestByDistance(road.profile.distance_m, road.geometry[k].distance_m)),
-  onRouteChanged: (points) => void useCustom(storedToGeo({ name: 'Drawn route', points: points.map((p) => [p.lat_deg, p.lon_deg, null]) }, 'drawn on the map'), []),
+  onRouteChanged: (points) => void useCustom(pointsRoad({ name: 'Drawn route', points: points.map((p) => [p.lat_deg, p.lon_deg, null]) }, 'drawn on the map', state.grade_window_m)).catch(routeFailed),
   onRouteClick: (k) => {
     if (road && k >= 0) features.placeAt(road.geometry[k].distance_m);
   },
@@ -245,41 +244,51 @@ async function loadNow(generation: number): Promise<void> {
 }
 
 async function selectRoute(): Promise<void> {
+  const saved = state.routeId === 'custom' ? state.custom : undefined;
   try {
-    if (state.routeId === 'custom' && state.custom) {
-      await useCustom(storedToGeo(state.custom, 'saved custom route'), [], true);
+    if (saved) {
+      await useCustom(pointsRoad(saved, 'saved custom route', state.grade_window_m, RESTORE_BUDGET_MS), true);
     } else {
       setStatus('Loading the route…');
       await showRoad(await libraryRoad(state.routeId));
     }
   } catch (e) {
-    setStatus(`The route could not be loaded: ${(e as Error).message}`, true);
+    if (isSuperseded(e)) return;
+    if (!saved) return setStatus(`The route could not be loaded: ${(e as Error).message}`, true);
+    // A saved route that fails or runs out of time is dropped, said, and the page starts on the default route.
+    const { custom: _dropped, ...others } = state.features;
+    state = { ...state, routeId: defaultState().routeId, custom: undefined, features: others };
+    controls.route.value = state.routeId;
+    remember();
+    controls.stateNotes.textContent = `Not restored: the saved custom route "${saved.name}" (${saved.points.length} points): ${(e as Error).message}; the default route is used.`;
+    await selectRoute();
   }
 }
 
 /** A drawn or imported route; a new one starts without the stop signs and surfaces placed on the last. */
-async function useCustom(route: Parameters<typeof geoRoad>[0], notes: string[], keepFeatures = false): Promise<void> {
-  const filled = await withElevation(route, (t) => setStatus(t));
-  const next = geoRoad(filled.route, [...notes, ...filled.notes], state.grade_window_m);
+async function useCustom(prepared: Promise<RideRoad>, keepFeatures = false): Promise<void> {
+  const next = await prepared;
   const { custom: _old, ...others } = state.features;
-  state = { ...state, routeId: 'custom', custom: geoToStored(filled.route), features: keepFeatures ? state.features : others };
+  state = { ...state, routeId: 'custom', custom: next.geo ? geoToStored(next.geo) : undefined, features: keepFeatures ? state.features : others };
   controls.route.value = 'custom';
   remember();
   await showRoad(next);
+}
+
+/** A route job that failed: said in the status line; the route the page had stays. */
+function routeFailed(e: unknown): void {
+  if (!isSuperseded(e)) setStatus((e as Error).message, true);
 }
 
 async function importFile(file: File): Promise<void> {
   setStatus(`Importing ${file.name}…`);
   const t0 = performance.now();
   try {
-    const text = await file.text();
-    const route = importRoute(text, { fileName: file.name, xml: browserXmlParser() });
-    await useCustom(route, [`Imported from ${file.name}.`]);
+    await useCustom(importedRoad(file, state.grade_window_m));
     // Read by npm run bench:ui: file chosen → route, profile and plant ready.
     controls.routeInfo.dataset.importMs = String(performance.now() - t0);
   } catch (e) {
-    // The current route stays as it was.
-    setStatus((e as Error).message, true);
+    routeFailed(e);
   }
 }
 
@@ -525,7 +534,7 @@ controls.gradeWindow.addEventListener('change', () => {
   controls.inputError.textContent = '';
   state = { ...state, grade_window_m: v };
   remember();
-  if (road?.geo) void showRoad(geoRoad(road.geo, road.notes.slice(0, 1), v));
+  if (road?.geo) void regradedRoad(road.geo, road.notes.slice(0, 1), v).then(showRoad, routeFailed);
 });
 
 const profileEdit = $<HTMLInputElement>('profile-edit');
@@ -541,11 +550,12 @@ profileEdit.addEventListener('change', () => {
     const xs = road.geo.points.map((p) => p.distance_m);
     const j = nearestByDistance(xs, road.profile.distance_m[k]);
     const delta = elevation_m - road.profile.elevation_m[k];
-    const edited = dragElevation(road.geo, xs[Math.max(0, j - 1)], xs[j], xs[Math.min(xs.length - 1, j + 1)], delta);
-    state = { ...state, routeId: 'custom', custom: geoToStored(edited) };
-    controls.route.value = 'custom';
-    remember();
-    void showRoad(geoRoad(edited, road.notes.slice(0, 1), state.grade_window_m));
+    void draggedRoad(road.geo, road.notes.slice(0, 1), state.grade_window_m, xs[Math.max(0, j - 1)], xs[j], xs[Math.min(xs.length - 1, j + 1)], delta).then((next) => {
+      state = { ...state, routeId: 'custom', custom: geoToStored(next.geo!) };
+      controls.route.value = 'custom';
+      remember();
+      return showRoad(next);
+    }, routeFailed);
   });
 });
 

@@ -26,16 +26,30 @@
  * window_m = 0 means no smoothing: steps 1–2 are skipped and θ = atan(Δh/Δx) is held
  * constant on each interval between distinct input points (a step at each point),
  * which reproduces the input profile exactly.
+ *
+ * Resolution and bounds (docs/route-format.md). The grid has at most MAX_GRID_NODES
+ * nodes: a route longer than (MAX_GRID_NODES − 1)·step_m gets a coarser step, and the
+ * window widens to at least 4 steps so it still smooths. With tolerance_rad > 0 the
+ * node table keeps only the rows a piecewise-linear θ needs to stay within
+ * tolerance_rad of every node's angle (mergeRows: one pass, O(n)); 0 keeps every node
+ * whose angle differs from a neighbour's (the library routes, pinned bit for bit).
+ * So a smoothed table has at most 1000/step_m rows a kilometre and MAX_GRID_NODES + 1
+ * in all; an unsmoothed one at most two rows per distinct input point. Every step is
+ * O(points + nodes).
  */
 import type { GradeTable } from '../routes.ts';
 
 /** 200 m: GPS elevation noise of a few metres becomes < 1 % of grade, a 100 m ramp keeps most of its height. */
 export const DEFAULT_GRADE_WINDOW_M = 200;
 export const DEFAULT_GRADE_STEP_M = 10;
+/** 200 000 nodes: 2 000 km at the 10 m step; 20 000 km get a 100 m step. */
+export const MAX_GRID_NODES = 200_000;
 
 export interface GradeOptions {
   window_m?: number;
   step_m?: number;
+  /** Rows are merged while θ stays within this of every dropped node (rad); 0: only equal angles. */
+  tolerance_rad?: number;
 }
 
 export interface Profile {
@@ -45,6 +59,9 @@ export interface Profile {
 
 export interface GradeResult {
   grade: GradeTable;
+  /** The grid step and window used: larger than asked for on a route too long for MAX_GRID_NODES. */
+  step_m: number;
+  window_m: number;
   /** The profile the angles were taken from (smoothed unless window_m = 0). */
   profile: { distance_m: Float64Array; elevation_m: Float64Array };
   /** Intervals steeper than the plant accepts, clamped. */
@@ -130,11 +147,20 @@ export function movingAverage(h: Float64Array, k: number): Float64Array {
   return out;
 }
 
+/** The grid step and window for a route of this span: the asked ones, coarsened to keep MAX_GRID_NODES. */
+export function gridFor(span_m: number, options: GradeOptions = {}): { step_m: number; window_m: number } {
+  const window_m = options.window_m ?? DEFAULT_GRADE_WINDOW_M;
+  const asked = options.step_m ?? DEFAULT_GRADE_STEP_M;
+  if (!(span_m / asked > MAX_GRID_NODES - 2)) return { step_m: asked, window_m };
+  const step_m = span_m / (MAX_GRID_NODES - 2);
+  return { step_m, window_m: window_m === 0 ? 0 : Math.max(window_m, 4 * step_m) };
+}
+
 /** The profile grades are taken from: resampled and smoothed, or the distinct input points for window 0. */
 export function smoothedProfile(p: Profile, options: GradeOptions = {}): { distance_m: Float64Array; elevation_m: Float64Array } {
-  const window_m = options.window_m ?? DEFAULT_GRADE_WINDOW_M;
-  const step_m = options.step_m ?? DEFAULT_GRADE_STEP_M;
-  checkProfile(p, step_m, window_m);
+  checkProfile(p, options.step_m ?? DEFAULT_GRADE_STEP_M, options.window_m ?? DEFAULT_GRADE_WINDOW_M);
+  const n = p.distance_m.length;
+  const { step_m, window_m } = gridFor(p.distance_m[n - 1] - p.distance_m[0], options);
   if (window_m === 0) {
     const xs: number[] = [];
     const hs: number[] = [];
@@ -155,21 +181,24 @@ export function smoothedProfile(p: Profile, options: GradeOptions = {}): { dista
 }
 
 export function gradeFromElevation(p: Profile, maxAngle_rad: number, options: GradeOptions = {}): GradeResult {
+  const tolerance_rad = options.tolerance_rad ?? 0;
+  if (!(tolerance_rad >= 0) || !Number.isFinite(tolerance_rad)) throw new RangeError(`tolerance_rad must be zero or positive (got ${tolerance_rad})`);
   const profile = smoothedProfile(p, options);
+  const grid = gridFor(p.distance_m[p.distance_m.length - 1] - p.distance_m[0], options);
   const clamp = { count: 0 };
   const limit = (theta: number): number => {
     if (Math.abs(theta) <= maxAngle_rad) return theta;
     clamp.count++;
     return Math.sign(theta) * maxAngle_rad;
   };
-  const grade = (options.window_m ?? DEFAULT_GRADE_WINDOW_M) === 0 ? stepTable(profile, limit) : nodeTable(profile, limit);
-  return { grade, profile, clamped: clamp.count };
+  const grade = grid.window_m === 0 ? stepTable(profile, limit) : nodeTable(profile, limit, tolerance_rad);
+  return { grade, profile, clamped: clamp.count, ...grid };
 }
 
 type Limit = (theta: number) => number;
 
 /** Smoothed profile: θ at each node from the centred difference, linear between nodes. */
-function nodeTable({ distance_m: x, elevation_m: h }: GradeResult['profile'], limit: Limit): GradeTable {
+function nodeTable({ distance_m: x, elevation_m: h }: GradeResult['profile'], limit: Limit, tolerance_rad: number): GradeTable {
   const n = x.length;
   const theta = new Float64Array(n);
   for (let i = 0; i < n; i++) {
@@ -179,6 +208,16 @@ function nodeTable({ distance_m: x, elevation_m: h }: GradeResult['profile'], li
   }
   const distance: number[] = [];
   const angle: number[] = [];
+  if (tolerance_rad > 0) {
+    const s = new Float64Array(n); // along the road
+    s[0] = x[0];
+    for (let i = 1; i < n; i++) s[i] = s[i - 1] + Math.hypot(x[i] - x[i - 1], h[i] - h[i - 1]);
+    for (const i of mergeRows(s, theta, tolerance_rad)) {
+      distance.push(s[i]);
+      angle.push(theta[i]);
+    }
+    return flatAfterEnd(distance, angle);
+  }
   let s = x[0]; // along the road
   for (let i = 0; i < n; i++) {
     if (i > 0) s += Math.hypot(x[i] - x[i - 1], h[i] - h[i - 1]);
@@ -188,6 +227,38 @@ function nodeTable({ distance_m: x, elevation_m: h }: GradeResult['profile'], li
     angle.push(theta[i]);
   }
   return flatAfterEnd(distance, angle);
+}
+
+/**
+ * The nodes to keep so that θ drawn straight between kept nodes is within tol of θ at
+ * every dropped node (and so, θ being linear between nodes, everywhere). Greedy from
+ * each kept node a: the slopes of the lines from a that pass within tol of the nodes
+ * seen so far form an interval [lo, hi]; node j can end the segment while the line
+ * a → j has a slope in it. Each node enters the interval once: O(n). x increasing.
+ */
+export function mergeRows(x: ArrayLike<number>, theta: ArrayLike<number>, tol: number): number[] {
+  const n = x.length;
+  const kept = [0];
+  let a = 0;
+  let lo = -Infinity;
+  let hi = Infinity;
+  for (let j = 1; j < n; j++) {
+    const dx = x[j] - x[a];
+    const slope = (theta[j] - theta[a]) / dx;
+    if (j > a + 1 && !(slope >= lo && slope <= hi)) {
+      // j is out of reach from a: the segment ends at j − 1, which starts the next.
+      a = j - 1;
+      kept.push(a);
+      lo = -Infinity;
+      hi = Infinity;
+      j--;
+      continue;
+    }
+    lo = Math.max(lo, (theta[j] - tol - theta[a]) / dx);
+    hi = Math.min(hi, (theta[j] + tol - theta[a]) / dx);
+  }
+  if (kept[kept.length - 1] !== n - 1) kept.push(n - 1);
+  return kept;
 }
 
 /** Unsmoothed profile: θ constant on each interval between input points, a step at each point. */

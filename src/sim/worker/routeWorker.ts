@@ -1,0 +1,44 @@
+/**
+ * The route Worker: runs route jobs (routeJob.ts) off the page's main thread, so a
+ * 1 000 000-point file or a 20 000 km route never blocks the page. XML goes through
+ * @xmldom/xmldom (a Worker has no DOMParser); elevations come from Open-Meteo with the
+ * worker's fetch, or the route is taken as flat with a note when that fails.
+ */
+/// <reference lib="webworker" />
+import { flatElevation } from '../elevation/applyElevations.ts';
+import { fillRouteElevation } from '../elevation/fillRouteElevation.ts';
+import { OpenMeteoElevationClient } from '../elevation/openMeteoClient.ts';
+import type { GeoRoute } from '../routeImport/geoRoute.ts';
+import { xmldomParser } from '../routeImport/xmldomParser.ts';
+import type { RouteJobMessage, RouteWorkerEvent } from './routeProtocol.ts';
+import { runRouteJob } from './routeJob.ts';
+
+const scope = self as unknown as DedicatedWorkerGlobalScope;
+const post = (e: RouteWorkerEvent) => scope.postMessage(e);
+const elevationClient = new OpenMeteoElevationClient({ fetch: (url, init) => fetch(url, init) });
+
+async function fillElevation(route: GeoRoute): Promise<{ route: GeoRoute; notes: string[] }> {
+  try {
+    return { route: await fillRouteElevation(route, elevationClient), notes: ['Elevations from Open-Meteo.'] };
+  } catch (e) {
+    return { route: flatElevation(route), notes: [`No elevations (${(e as Error).message}); the route is taken as flat.`] };
+  }
+}
+
+async function fetchText(url: string): Promise<string> {
+  const response = await fetch(url);
+  if (!response.ok) throw new Error(`${url.replace(/^.*\//, '')}: HTTP ${response.status}`);
+  return response.text();
+}
+
+scope.onmessage = async (e: MessageEvent<RouteJobMessage>) => {
+  const { id, job } = e.data;
+  const t0 = performance.now();
+  try {
+    const road = await runRouteJob(job, { xml: xmldomParser, progress: (stage) => post({ id, type: 'progress', stage }), fillElevation, fetchText });
+    post({ id, type: 'done', road, elapsed_ms: performance.now() - t0 });
+  } catch (err) {
+    const error = err instanceof Error ? err : new Error(String(err));
+    post({ id, type: 'error', message: error.message, name: error.name });
+  }
+};
