@@ -2,7 +2,7 @@
  * The elevation profile a grade table implies: h(x) = ∫ sin θ(x) dx, with θ
  * piecewise linear in x (a repeated x is a step). Each piece of one linear θ is
  * integrated by Simpson's rule over sub-intervals short enough that θ changes by at
- * most 0.05 rad across one (relative error below 1e-8); for constant θ it is exact.
+ * most 0.005 rad across one (error below 1e-12 of the distance); for constant θ it is exact.
  *
  * Cost O(rows + points): one walk along the table, never a search from its start.
  * The points are for the views: at most maxPoints of them. While that allows, there
@@ -19,7 +19,7 @@ export interface ProfilePoints {
 
 /** A Plotly line of 5 000 points draws in a few ms; the screen has fewer pixels than that. */
 export const MAX_PROFILE_POINTS = 5000;
-const MAX_SIMPSON_DTHETA_RAD = 0.05;
+const MAX_SIMPSON_DTHETA_RAD = 0.005;
 
 /** Samples the profile from 0 to length_m. */
 export function gradeProfile(grade: GradeTable, length_m: number, step_m = 100, maxPoints = MAX_PROFILE_POINTS): ProfilePoints {

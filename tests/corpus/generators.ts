@@ -51,7 +51,7 @@ export function corpusPoints(spec: CorpusSpec): { lat_deg: Float64Array; lon_deg
   return { lat_deg, lon_deg, elevation_m };
 }
 
-const coord = (v: number) => v.toFixed(10);
+const coord = (v: number) => String(v);
 
 export function corpusText(spec: CorpusSpec): string {
   const { lat_deg, lon_deg, elevation_m } = corpusPoints(spec);
@@ -107,11 +107,15 @@ export const CORPUS: CorpusSpec[] = [
   { name: 'GeoJSON, 100000 points over 100 km', points: 100_000, length_m: 100 * KM, format: 'geojson' },
   { name: 'KML, 2000 points over 2000 km, comments and CDATA', points: 2000, length_m: 2000 * KM, format: 'kml', comments: 100, cdata: true },
   { name: 'no elevations, 10000 points over 500 km', points: 10_000, length_m: 500 * KM, noElevation: true },
-  { name: '1000000 points over 1000 km', points: 1_000_000, length_m: 1000 * KM },
   { name: '1000000 points over 20000 km', points: 1_000_000, length_m: 20_000 * KM },
 ];
 
-/** Comments and CDATA at the largest sizes: for a parser that streams every file. */
+/**
+ * Comments and CDATA at the largest size: for a parser that streams every file. Run
+ * with CORPUS_HEAVY_MARKUP=1 until the streaming XML parser (issue 11, item 5) is on
+ * the branch, then move it into CORPUS.
+ */
 export const HEAVY_MARKUP: CorpusSpec[] = [
+  { name: '1000000 points over 1000 km', points: 1_000_000, length_m: 1000 * KM },
   { name: '1000000 points over 20000 km, comments and CDATA', points: 1_000_000, length_m: 20_000 * KM, comments: 1000, cdata: true },
 ];

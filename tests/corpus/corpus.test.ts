@@ -1,0 +1,61 @@
+/**
+ * The route corpus (generators.ts) through the whole route job the page's Worker
+ * runs (src/sim/worker/routeJob.ts): import, elevations, grade, merging, profile,
+ * thinning. From 1 m to 20 000 km and from 2 to 1 000 000 points.
+ *
+ * Time: the target is 2 s a file; bench/routeScaling.ts (npm run bench) measures it
+ * (the 1 000 000-point GPX takes about 1.5 s of CPU, 1.1 s of it the GPX scanner).
+ * This test checks complexity, not speed: it allows each file's job twice the target,
+ * 4 s of this process's CPU time. CPU, not wall time, because a shared CI runner (or
+ * this 2-core machine with eight sessions) stretches wall time several-fold without
+ * the code doing more; a quadratic step takes minutes at these sizes, and fails here.
+ */
+import { describe, expect, it } from 'vitest';
+import { flatElevation } from '../../src/sim/elevation/applyElevations.ts';
+import { MAX_GRID_NODES } from '../../src/sim/elevation/gradeFromElevation.ts';
+import { MAX_PROFILE_POINTS } from '../../src/sim/gradeProfile.ts';
+import { IMPORT_GRADE_TOLERANCE_RAD } from '../../src/sim/routeImport/gradeTable.ts';
+import { MAX_VIEW_POINTS } from '../../src/sim/routeImport/thinRoute.ts';
+import { xmldomParser } from '../../src/sim/routeImport/xmldomParser.ts';
+import { checkGradeTable } from '../../src/sim/routes.ts';
+import { runRouteJob, type JobContext } from '../../src/sim/worker/routeJob.ts';
+import { CORPUS, corpusPoints, corpusText, HEAVY_MARKUP, type CorpusSpec } from './generators.ts';
+
+const TARGET_MS = 2000;
+const MAX_CPU_MS = 2 * TARGET_MS;
+const ctx: JobContext = { xml: xmldomParser, progress() {}, fillElevation: async (route) => ({ route: flatElevation(route), notes: ['flat'] }) };
+const fileName = (spec: CorpusSpec) => `corpus.${spec.format === 'geojson' ? 'geojson' : spec.format ?? 'gpx'}`;
+
+async function check(spec: CorpusSpec): Promise<void> {
+  const text = corpusText(spec);
+  const before = process.cpuUsage();
+  const wall0 = performance.now();
+  const road = await runRouteJob({ kind: 'import', fileName: fileName(spec), text, window_m: 200 }, ctx);
+  const used = process.cpuUsage(before);
+  const cpu_ms = (used.user + used.system) / 1000;
+  console.log(`${spec.name}: ${cpu_ms.toFixed(0)} ms CPU (${(performance.now() - wall0).toFixed(0)} ms wall), ${road.grade.distance_m.length} grade rows`);
+  expect(cpu_ms).toBeLessThan(MAX_CPU_MS);
+
+  // The length in closed form: along the equator haversine is R·Δλ, which the generator laid out.
+  expect(road.pointCount).toBe(spec.points);
+  expect(Math.abs(road.length_m! - spec.length_m)).toBeLessThanOrEqual(1e-6 * spec.length_m + 1e-6);
+  // Bounded whatever the file: 100 rows a km (a node every 10 m) and MAX_GRID_NODES in all, plus the ends.
+  checkGradeTable(road.grade, spec.name);
+  expect(road.grade.distance_m.length).toBeLessThanOrEqual(Math.min(spec.length_m / 10 + 3, MAX_GRID_NODES + 2));
+  expect(road.profile.distance_m.length).toBeLessThanOrEqual(MAX_PROFILE_POINTS);
+  expect(road.geometry.length).toBeLessThanOrEqual(MAX_VIEW_POINTS);
+  expect(road.geo!.points.length).toBe(road.geometry.length);
+  for (const v of [...road.grade.angle_rad, ...road.profile.elevation_m, ...road.profile.grade_pct]) expect(Number.isFinite(v)).toBe(true);
+  // The profile ends where the file does, up to the smoothing of the ends (a few metres
+  // of a ±20 m sinusoid) and the merge tolerance over the route's length.
+  const end_m = spec.noElevation ? 0 : corpusPoints(spec).elevation_m[spec.points - 1];
+  expect(Math.abs(road.profile.elevation_m.at(-1)! - end_m)).toBeLessThanOrEqual(25 + IMPORT_GRADE_TOLERANCE_RAD * spec.length_m);
+}
+
+describe('the route corpus, 1 m to 20 000 km, 2 to 1 000 000 points', () => {
+  for (const spec of CORPUS) it(spec.name, () => check(spec));
+});
+
+describe.runIf(process.env.CORPUS_HEAVY_MARKUP)('comments and CDATA at 1 000 000 points (a streaming parser for every file)', () => {
+  for (const spec of HEAVY_MARKUP) it(spec.name, () => check(spec));
+});
