@@ -17,8 +17,8 @@ export interface ProfilePoints {
   grade_pct: number[];
 }
 
-/** A Plotly line of 5 000 points draws in a few ms; the screen has fewer pixels than that. */
-export const MAX_PROFILE_POINTS = 5000;
+/** More than the plot has pixels across; Plotly's cost is mostly per redraw, not per point, below that. */
+export const MAX_PROFILE_POINTS = 2000;
 const MAX_SIMPSON_DTHETA_RAD = 0.005;
 
 /** Samples the profile from 0 to length_m. */

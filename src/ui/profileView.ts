@@ -14,6 +14,13 @@ export interface Profile {
 
 const CONFIG = { responsive: true, displaylogo: false };
 
+/**
+ * Each Plotly redraw takes tens of ms (hundreds on a loaded machine); run in the task
+ * of whatever called it, a route change would chain the map, the profile, its features
+ * and the charts' reset into one long task. Yielding first gives each its own.
+ */
+const nextTask = (): Promise<void> => new Promise((resolve) => setTimeout(resolve, 0));
+
 export class ProfileView {
   private profile: Profile = { distance_m: [], elevation_m: [], grade_pct: [] };
   private ready: Promise<PlotlyHTMLElement>;
@@ -44,6 +51,8 @@ export class ProfileView {
   async show(profile: Profile, units: Units): Promise<void> {
     this.profile = profile;
     this.units = units;
+    await nextTask();
+    if (this.profile !== profile) return; // a newer profile came meanwhile
     const x = profile.distance_m.map(units.distance);
     await Plotly.react(
       this.el,
@@ -54,6 +63,8 @@ export class ProfileView {
       this.layout(),
       CONFIG,
     );
+    // And the caller's next redraw (the charts' reset) in a task of its own too.
+    await nextTask();
   }
 
   private position_m: number | undefined;
@@ -78,6 +89,7 @@ export class ProfileView {
   /** A vertical line where the bike is. */
   async showPosition(distance_m: number | undefined): Promise<void> {
     this.position_m = distance_m;
+    await nextTask();
     await Plotly.relayout(this.el, { shapes: this.shapes() });
   }
 
@@ -85,6 +97,7 @@ export class ProfileView {
   async showFeatures(stops_m: number[], surfaces: { from_m: number; label: string }[]): Promise<void> {
     this.features = { stops_m, surfaces };
     await this.ready;
+    await nextTask();
     await Plotly.relayout(this.el, { shapes: this.shapes(), annotations: this.featureLabels() });
   }
 

@@ -10,7 +10,7 @@
  * whose message says so; Cancel gives kind 'cancelled'. The caller keeps the route it
  * had: nothing here touches the page.
  */
-import type { RouteJobMessage, RouteWorkerEvent } from '../sim/worker/routeProtocol.ts';
+import { unpackRoad, type RouteJobMessage, type RouteWorkerEvent } from '../sim/worker/routeProtocol.ts';
 import type { PreparedRoad, RouteJob } from '../sim/worker/routeJob.ts';
 
 /** An import of 1 000 000 points takes a few seconds; 30 s is a file the page should not try to ride. */
@@ -88,6 +88,8 @@ export class RouteImportClient {
       this.running = { id, label, resolve, reject, timer, progress };
       this.options.onProgress?.(progress);
       worker.postMessage({ id, job });
+      // What the job costs the main thread before the worker has it (copying the job): read by tests/browser/import.test.ts.
+      performance.measure?.('route-work-post', 'route-work-start');
     });
   }
 
@@ -117,7 +119,9 @@ export class RouteImportClient {
       running.progress = { ...running.progress, stage: e.stage };
       this.options.onProgress?.(running.progress);
     } else if (e.type === 'done') {
-      this.settle()?.resolve(e.road);
+      // With route-work-start: the span tests/browser/import.test.ts holds to no long task.
+      performance.mark?.('route-work-done');
+      this.settle()?.resolve(unpackRoad(e.packed));
     } else {
       this.settle()?.reject(new RouteWorkError(e.message, 'failed'));
     }

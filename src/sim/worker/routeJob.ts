@@ -146,7 +146,7 @@ async function geoRoad(imported: GeoRoute, notes: string[], window_m: number, ct
     length_m,
     profile,
     geometry: geometryOf(geo),
-    notes: [...all, ...route.warnings, ...warnings],
+    notes: [...all, ...geo.warnings, ...warnings],
     geo,
     pointCount: route.points.length,
   };

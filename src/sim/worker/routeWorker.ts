@@ -10,11 +10,11 @@ import { fillRouteElevation } from '../elevation/fillRouteElevation.ts';
 import { OpenMeteoElevationClient } from '../elevation/openMeteoClient.ts';
 import type { GeoRoute } from '../routeImport/geoRoute.ts';
 import { xmldomParser } from '../routeImport/xmldomParser.ts';
-import type { RouteJobMessage, RouteWorkerEvent } from './routeProtocol.ts';
+import { packRoad, type RouteJobMessage, type RouteWorkerEvent } from './routeProtocol.ts';
 import { runRouteJob } from './routeJob.ts';
 
 const scope = self as unknown as DedicatedWorkerGlobalScope;
-const post = (e: RouteWorkerEvent) => scope.postMessage(e);
+const post = (e: RouteWorkerEvent, transfer: Transferable[] = []) => scope.postMessage(e, transfer);
 const elevationClient = new OpenMeteoElevationClient({ fetch: (url, init) => fetch(url, init) });
 
 async function fillElevation(route: GeoRoute): Promise<{ route: GeoRoute; notes: string[] }> {
@@ -36,7 +36,8 @@ scope.onmessage = async (e: MessageEvent<RouteJobMessage>) => {
   const t0 = performance.now();
   try {
     const road = await runRouteJob(job, { xml: xmldomParser, progress: (stage) => post({ id, type: 'progress', stage }), fillElevation, fetchText });
-    post({ id, type: 'done', road, elapsed_ms: performance.now() - t0 });
+    const { packed, transfer } = packRoad(road);
+    post({ id, type: 'done', packed, elapsed_ms: performance.now() - t0 }, transfer);
   } catch (err) {
     const error = err instanceof Error ? err : new Error(String(err));
     post({ id, type: 'error', message: error.message, name: error.name });

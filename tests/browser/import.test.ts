@@ -1,0 +1,195 @@
+/**
+ * Route work never blocks the page (issue 11): corpus files up to 1 000 000 points and
+ * 20 000 km are imported in Chromium while a PerformanceObserver records every long
+ * task (over 50 ms) on the main thread; the longest during any import stays under
+ * 200 ms, and so does a reload with the heaviest saved route. A Cancel leaves the
+ * route that was there; a saved route that cannot be rebuilt starts the page on the
+ * default route and says what was dropped.
+ */
+import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import type { Page } from 'playwright-core';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { CORPUS, corpusText } from '../corpus/generators.ts';
+import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from './harness.ts';
+
+const MAX_TASK_MS = 200;
+const STORAGE_KEY = 'ebike-dashboard/v2';
+
+/** Every long task from page start, and the time each import or reload began. */
+const OBSERVE_LONG_TASKS = `
+  window.__longtasks = [];
+  new PerformanceObserver((list) => {
+    for (const e of list.getEntries()) window.__longtasks.push({ start: e.startTime, duration: e.duration });
+  }).observe({ type: 'longtask', buffered: true });
+`;
+
+type Task = { start: number; duration: number };
+const tasksSince = (page: Page, t0: number) =>
+  page.evaluate((t) => ((window as unknown as { __longtasks: Task[] }).__longtasks ?? []).filter((e) => e.start + e.duration >= t), t0);
+const longest = (tasks: Task[]) => Math.max(0, ...tasks.map((t) => t.duration));
+const routeInfo = (page: Page) => page.locator('#route-info').innerText();
+/**
+ * Waits for "Ready: <name>" by reading one element a few times a second: Playwright's
+ * getByText searches the whole DOM on the page's main thread, itself a long task.
+ */
+const ready = (page: Page, name: string) =>
+  page.waitForFunction((n) => document.getElementById('status')?.textContent?.startsWith(`Ready: ${n}`), name, { polling: 250, timeout: 60_000 });
+
+/**
+ * The main thread's long tasks around the latest route job, by the marks the page's
+ * route client sets (routeImportClient.ts):
+ * - job_ms: the longest task that starts while the job is in the worker (between
+ *   route-work-start and route-work-done): the import itself, parse to profile;
+ * - post_ms: handing the job to the worker, inside the task that started it;
+ * - after_ms: the longest task from the job's start to the page being ready on the
+ *   route: the map, the profile and the live charts redrawn for the new route, which
+ *   any route change costs (Plotly redraws, one per task);
+ * - startup_ms, the longest task since the page loaded, for scale.
+ */
+async function jobCost(page: Page): Promise<{ job_ms: number; post_ms: number; after_ms: number; startup_ms: number }> {
+  const { start, done, post } = await page.evaluate(() => ({
+    start: performance.getEntriesByName('route-work-start').at(-1)?.startTime ?? 0,
+    done: performance.getEntriesByName('route-work-done').at(-1)?.startTime ?? Infinity,
+    post: performance.getEntriesByName('route-work-post').at(-1)?.duration ?? Infinity,
+  }));
+  const all = await tasksSince(page, 0);
+  const during = all.filter((t) => t.start >= start && t.start < done);
+  return { job_ms: longest(during), post_ms: post, after_ms: longest(all.filter((t) => t.start >= start)), startup_ms: longest(all) };
+}
+
+describe.runIf(browserTestsEnabled)('route imports off the main thread, in Chromium', () => {
+  let harness: BrowserHarness;
+  let dir: string;
+  const files = new Map<string, string>();
+  const heavy = [
+    'two points 20000 km apart',
+    'three points 5874 km apart',
+    '20000 points over 20 km, comments and CDATA',
+    '1378 km of 100000 points',
+    '1000000 points over 20000 km',
+  ];
+
+  beforeAll(async () => {
+    dir = mkdtempSync(join(tmpdir(), 'route-corpus-'));
+    heavy.forEach((name, k) => {
+      const spec = CORPUS.find((s) => s.name === name)!;
+      const path = join(dir, `corpus-${k}.gpx`);
+      writeFileSync(path, corpusText(spec));
+      files.set(name, path);
+    });
+    harness = await startBrowserHarness();
+  });
+  afterAll(async () => {
+    await harness?.close();
+    rmSync(dir, { recursive: true, force: true });
+  });
+
+  /** Imports one file and waits for the ride to be ready on it. */
+  async function importFile(page: Page, name: string): Promise<void> {
+    const path = files.get(name)!;
+    await page.getByTestId('route-import').setInputFiles(path);
+    await ready(page, name);
+    expect(await routeInfo(page)).toContain(`Imported from ${path.replace(/^.*\//, '')}`);
+  }
+
+  it(`imports every heavy corpus file with no main-thread task over ${MAX_TASK_MS} ms while the worker works, showing progress and Cancel`, async () => {
+    const { page, errors } = await harness.openPage({ initScript: OBSERVE_LONG_TASKS });
+    // What any route change costs the page (the same redraws), for scale: a library route.
+    await page.getByTestId('route-select').selectOption('reconstructed-test-drive-1');
+    await ready(page, 'Thesis test drive 1');
+    const library = await jobCost(page);
+    const measured: Record<string, Awaited<ReturnType<typeof jobCost>>> = {};
+    for (const name of heavy) {
+      if (name.startsWith('1000000')) {
+        // Over 200 ms of work: the progress line with its Cancel button shows while it runs.
+        await page.getByTestId('route-import').setInputFiles(files.get(name)!);
+        await page.getByTestId('route-progress').waitFor({ state: 'visible', timeout: 10_000 });
+        expect(await page.getByTestId('route-progress').innerText()).toMatch(/^Importing corpus-4\.gpx: .+… \d+\.\d s Cancel$/);
+        await ready(page, name);
+        expect(await page.getByTestId('route-progress').isHidden()).toBe(true);
+        expect(await routeInfo(page)).toContain('1000000 points thinned to 19609');
+      } else {
+        await importFile(page, name);
+      }
+      measured[name] = await jobCost(page);
+    }
+    console.log('long tasks (ms) of a library route change:', JSON.stringify(library));
+    console.log('long tasks (ms) of each import:', JSON.stringify(measured));
+    for (const [name, cost] of Object.entries(measured)) {
+      expect(cost.job_ms, name).toBeLessThan(MAX_TASK_MS);
+      expect(cost.post_ms, name).toBeLessThan(MAX_TASK_MS);
+      // Showing the imported route costs the page what showing any route does (the same
+      // Plotly redraws, whose length on a loaded machine is noise), not more with its size.
+      expect(cost.after_ms, name).toBeLessThan(2 * Math.max(MAX_TASK_MS, library.after_ms));
+    }
+    expect(errors).toEqual([]);
+
+    // The heaviest saved route: what the page kept of the 1 000 000 points, reloaded.
+    const saved = await page.evaluate((key) => JSON.parse(localStorage.getItem(key)!).custom.points.length, STORAGE_KEY);
+    expect(saved).toBe(5000);
+    await page.reload();
+    await ready(page, '1000000 points over 20000 km');
+    const reload = await jobCost(page);
+    console.log(`reload with the saved route (ms): ${JSON.stringify(reload)}`);
+    expect(reload.post_ms).toBeLessThan(MAX_TASK_MS);
+    expect(reload.job_ms).toBeLessThan(MAX_TASK_MS);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('Cancel stops an import at once and the route that was there stays', async () => {
+    const { page, errors } = await harness.openPage();
+    const before = await routeInfo(page);
+    await page.getByTestId('route-import').setInputFiles(files.get('1000000 points over 20000 km')!);
+    await page.getByTestId('route-cancel').click({ timeout: 10_000 });
+    await expect.poll(() => page.locator('#status').innerText()).toBe('Importing corpus-4.gpx was cancelled; the route you had stays');
+    expect(await page.getByTestId('route-progress').isHidden()).toBe(true);
+    expect(await routeInfo(page)).toBe(before);
+    // The next job gets a fresh worker.
+    await importFile(page, 'two points 20000 km apart');
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  /** A page whose storage holds this state before it starts. */
+  const withSaved = (state: object) =>
+    `${OBSERVE_LONG_TASKS}; if (!sessionStorage.getItem('seeded')) { sessionStorage.setItem('seeded', '1'); localStorage.setItem('${STORAGE_KEY}', ${JSON.stringify(JSON.stringify(state))}); }`;
+
+  it('a saved 20 000 km two-point route and a saved 100 000-point route restore without a long task', async () => {
+    const cases = {
+      'two points, 20000 km': [[0, -90, 100], [0, 89.86, 300]],
+      '100000 points': Array.from({ length: 100_000 }, (_, k) => [41.4 + k * 1e-5, -81.7 + k * 1e-6, Math.round(2000 + 100 * Math.sin(k / 300)) / 10]),
+    };
+    for (const [name, points] of Object.entries(cases)) {
+      const context = await harness.browser.newContext();
+      const { page, errors } = await harness.openPage({ context, waitForReady: false, initScript: withSaved({ routeId: 'custom', custom: { name, points } }) });
+      await ready(page, name);
+      const cost = await jobCost(page);
+      console.log(`saved route "${name}" (ms): ${JSON.stringify(cost)}`);
+      expect(cost.post_ms).toBeLessThan(MAX_TASK_MS);
+      expect(cost.job_ms).toBeLessThan(MAX_TASK_MS);
+      expect(await page.getByTestId('route-select').inputValue()).toBe('custom');
+      expect(errors).toEqual([]);
+      await context.close();
+    }
+  });
+
+  it('a saved route that cannot be rebuilt: the page starts on the default route and says what it dropped', async () => {
+    const context = await harness.browser.newContext();
+    const stuck = { routeId: 'custom', custom: { name: 'Nowhere', points: [[41.5, -81.6, 200], [41.5, -81.6, 210], [41.5, -81.6, 220]] } };
+    const { page, errors } = await harness.openPage({ context, initScript: withSaved(stuck) });
+    await expect
+      .poll(() => page.getByTestId('state-notes').innerText())
+      .toBe('Not restored: the saved custom route "Nowhere" (3 points): saved custom route: all 3 points are at the same place; the default route is used.');
+    expect(await page.getByTestId('route-select').inputValue()).toBe('thesis-s1-flat');
+    // And it stays dropped: the next reload is clean.
+    await page.reload();
+    await page.getByText('Ready').first().waitFor({ timeout: 60_000 });
+    expect(await page.getByTestId('route-select').inputValue()).toBe('thesis-s1-flat');
+    expect(await page.evaluate((key) => JSON.parse(localStorage.getItem(key)!).custom, STORAGE_KEY)).toBeUndefined();
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+});
