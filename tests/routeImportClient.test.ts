@@ -61,6 +61,7 @@ describe('RouteImportClient', () => {
     const result = client.run(job, 'Loading x');
     workers[0].say({ id: 1, type: 'progress', stage: 'parsing' });
     workers[0].say(done(1));
+    vi.advanceTimersByTime(0); // the road is handed over in a task of its own
     await expect(result).resolves.toEqual(road); // packed into columns and back, unchanged
     expect(progress).toEqual(['starting', 'parsing', undefined]);
     expect(client.busy).toBe(false);
@@ -79,6 +80,7 @@ describe('RouteImportClient', () => {
     const next = client.run(job, 'Loading x');
     expect(workers).toHaveLength(2);
     workers[1].say(done(2));
+    vi.advanceTimersByTime(0);
     await expect(next).resolves.toEqual(road);
   });
 

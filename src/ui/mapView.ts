@@ -10,7 +10,8 @@ import 'leaflet/dist/leaflet.css';
 import '@geoman-io/leaflet-geoman-free/dist/leaflet-geoman.css';
 
 export const OSM_TILES = 'https://tile.openstreetmap.org/{z}/{x}/{y}.png';
-const MAX_DRAWN_POINTS = 4000;
+/** Vertices drawn: the route fills at most ~1 000 px, and projecting more costs the main thread for nothing. */
+const MAX_DRAWN_POINTS = 2000;
 const OSM_ATTRIBUTION = '&copy; <a href="https://www.openstreetmap.org/copyright">OpenStreetMap</a> contributors';
 
 export interface LatLon {
@@ -97,6 +98,8 @@ export class MapView {
     for (let k = 0; k < points.length; k += step) this.drawnIndex.push(k);
     if (this.drawnIndex[this.drawnIndex.length - 1] !== points.length - 1) this.drawnIndex.push(points.length - 1);
     const latlngs = this.drawnIndex.map((k) => L.latLng(points[k].lat_deg, points[k].lon_deg));
+    // The view first, then the line: projected once, at the zoom it is shown at.
+    this.map.fitBounds(L.latLngBounds(latlngs), { padding: [16, 16], animate: false });
     this.route = L.polyline(latlngs, { color: '#0b5cad', weight: 4 }).addTo(this.map);
     this.route.on('mousemove', (e: L.LeafletMouseEvent) => this.cb.onHover(this.nearest(e.latlng)));
     this.route.on('mouseout', () => this.cb.onHover(-1));
@@ -109,10 +112,9 @@ export class MapView {
       L.circleMarker(latlngs[0], { radius: 6, color: '#15803d', fillOpacity: 1 }).bindTooltip('start').addTo(this.map),
       L.circleMarker(latlngs[latlngs.length - 1], { radius: 6, color: '#b91c1c', fillOpacity: 1 }).bindTooltip('end').addTo(this.map),
     ];
-    this.map.fitBounds(this.route.getBounds(), { padding: [16, 16] });
   }
 
-  /** The route point nearest the pointer, among the drawn ones (a few thousand at most). */
+  /** The route point nearest the pointer, among the drawn ones (MAX_DRAWN_POINTS at most). */
   private nearest(p: L.LatLng): number {
     let best = -1, bestD = Infinity;
     for (const k of this.drawnIndex) {

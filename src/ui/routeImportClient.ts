@@ -121,7 +121,10 @@ export class RouteImportClient {
     } else if (e.type === 'done') {
       // With route-work-start: the span tests/browser/import.test.ts holds to no long task.
       performance.mark?.('route-work-done');
-      this.settle()?.resolve(unpackRoad(e.packed));
+      const road = unpackRoad(e.packed);
+      const running = this.settle();
+      // The caller draws the route in a task of its own, not in the one that read the message.
+      setTimeout(() => running?.resolve(road), 0);
     } else {
       this.settle()?.reject(new RouteWorkError(e.message, 'failed'));
     }

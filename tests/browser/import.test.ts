@@ -37,6 +37,18 @@ const routeInfo = (page: Page) => page.locator('#route-info').innerText();
 const ready = (page: Page, name: string) =>
   page.waitForFunction((n) => document.getElementById('status')?.textContent?.startsWith(`Ready: ${n}`), name, { polling: 250, timeout: 60_000 });
 
+/** Waits until the page has had no long task for a second: the last route's redraws are over. */
+const quiet = (page: Page) =>
+  page.waitForFunction(
+    () => {
+      const lt = (window as unknown as { __longtasks: Task[] }).__longtasks;
+      const last = lt.length ? lt[lt.length - 1].start + lt[lt.length - 1].duration : 0;
+      return performance.now() - last > 1000;
+    },
+    undefined,
+    { polling: 250, timeout: 30_000 },
+  );
+
 /**
  * The main thread's long tasks around the latest route job, by the marks the page's
  * route client sets (routeImportClient.ts):
@@ -97,11 +109,13 @@ describe.runIf(browserTestsEnabled)('route imports off the main thread, in Chrom
   it(`imports every heavy corpus file with no main-thread task over ${MAX_TASK_MS} ms while the worker works, showing progress and Cancel`, async () => {
     const { page, errors } = await harness.openPage({ initScript: OBSERVE_LONG_TASKS });
     // What any route change costs the page (the same redraws), for scale: a library route.
+    await quiet(page);
     await page.getByTestId('route-select').selectOption('reconstructed-test-drive-1');
     await ready(page, 'Thesis test drive 1');
     const library = await jobCost(page);
     const measured: Record<string, Awaited<ReturnType<typeof jobCost>>> = {};
     for (const name of heavy) {
+      await quiet(page);
       if (name.startsWith('1000000')) {
         // Over 200 ms of work: the progress line with its Cancel button shows while it runs.
         await page.getByTestId('route-import').setInputFiles(files.get(name)!);
