@@ -75,6 +75,7 @@ describe('dashboard state', () => {
     expect(state.preset).toBe(DEFAULT_STATE.preset);
     expect(state.warp).toBe(DEFAULT_STATE.warp);
     expect(state.routeId).toBe(DEFAULT_STATE.routeId); // a custom route that does not check out is dropped
+    expect(notes).toContain(`the saved custom route is not a list of [lat, lon, elevation] points; the default route ${DEFAULT_STATE.routeId} is used`);
     expect(notes.some((n) => n.startsWith('model'))).toBe(true);
     expect(notes.some((n) => n.startsWith('preset'))).toBe(true);
     expect(decodeShare('#s=e30')).toEqual(checkStateWithNotes({}).state);
