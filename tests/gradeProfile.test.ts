@@ -112,7 +112,8 @@ describe('the grid cap', () => {
     const L = 20_000_000;
     const r = gradeFromElevation({ distance_m: [0, L], elevation_m: [100, 300] }, MAX_ANGLE_RAD, { tolerance_rad: 1e-9 });
     expect(r.profile.distance_m.length).toBeLessThanOrEqual(MAX_GRID_NODES);
-    expect(r.step_m).toBeCloseTo(L / (MAX_GRID_NODES - 2), 9);
+    expect(r.step_m).toBeCloseTo(L / (MAX_GRID_NODES - 1), 9);
+    expect(gradeFromElevation({ distance_m: [0, 2_000_000], elevation_m: [0, 10] }, MAX_ANGLE_RAD).step_m).toBe(10); // 2 000 km: still 10 m
     expect(r.window_m).toBeGreaterThanOrEqual(4 * r.step_m);
     expect(r.grade.distance_m.length).toBe(3); // start, end, flat after the end
     expect(r.grade.angle_rad[0]).toBeCloseTo(Math.atan(200 / L), 15);

@@ -5,7 +5,7 @@
  *
  * All of it runs in the route Worker (src/sim/worker/routeJob.ts) through one
  * RouteImportClient: the main thread only receives the PreparedRoad, bounded in size
- * (at most 20 000 points, 2 000 profile points, 200 000 grade rows), and shows a
+ * (at most 20 000 points, 2 000 profile points, 200 002 smoothed grade rows), and shows a
  * progress line with Cancel for work that takes over 200 ms.
  */
 import type { GeoRoute } from '../sim/routeImport/geoRoute.ts';

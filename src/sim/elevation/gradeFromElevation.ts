@@ -42,8 +42,8 @@ import type { GradeTable } from '../routes.ts';
 /** 200 m: GPS elevation noise of a few metres becomes < 1 % of grade, a 100 m ramp keeps most of its height. */
 export const DEFAULT_GRADE_WINDOW_M = 200;
 export const DEFAULT_GRADE_STEP_M = 10;
-/** 200 000 nodes: 2 000 km at the 10 m step; 20 000 km get a 100 m step. */
-export const MAX_GRID_NODES = 200_000;
+/** 2 000 km at the 10 m step; 20 000 km get a 100 m step. */
+export const MAX_GRID_NODES = 200_001;
 
 export interface GradeOptions {
   window_m?: number;
@@ -151,8 +151,9 @@ export function movingAverage(h: Float64Array, k: number): Float64Array {
 export function gridFor(span_m: number, options: GradeOptions = {}): { step_m: number; window_m: number } {
   const window_m = options.window_m ?? DEFAULT_GRADE_WINDOW_M;
   const asked = options.step_m ?? DEFAULT_GRADE_STEP_M;
-  if (!(span_m / asked > MAX_GRID_NODES - 2)) return { step_m: asked, window_m };
-  const step_m = span_m / (MAX_GRID_NODES - 2);
+  // resampleUniform makes ceil(span/step) + 1 nodes.
+  if (!(Math.ceil(span_m / asked - 1e-9) + 1 > MAX_GRID_NODES)) return { step_m: asked, window_m };
+  const step_m = span_m / (MAX_GRID_NODES - 1);
   return { step_m, window_m: window_m === 0 ? 0 : Math.max(window_m, 4 * step_m) };
 }
 

@@ -38,7 +38,7 @@ export function routeGradeTable(route: GeoRoute, options: GradeOptions = {}): { 
   if (result.clamped > 0) warnings.push(`${result.clamped} interval(s) steeper than ±${MAX_ANGLE_RAD} rad were clamped (window ${result.window_m} m)`);
   if (result.step_m > (options.step_m ?? DEFAULT_GRADE_STEP_M)) {
     warnings.push(
-      `the route is too long for a grade node every ${options.step_m ?? DEFAULT_GRADE_STEP_M} m: the grade is taken every ${result.step_m.toFixed(1)} m, smoothed over ${result.window_m.toFixed(0)} m`,
+      `the route is too long for a grade node every ${options.step_m ?? DEFAULT_GRADE_STEP_M} m: the grade is taken every ${result.step_m.toFixed(result.step_m < 100 ? 2 : 0)} m, smoothed over ${result.window_m.toFixed(0)} m`,
     );
   }
   return { grade: result.grade, warnings };
