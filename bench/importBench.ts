@@ -1,11 +1,11 @@
 /**
- * Import time for a 200 000-point GPX 1.1 track (about 13 MB, one point a metre):
- * the default path (fast scanner) and, for comparison, xmldom + togeojson.
- * Run: npx tsx bench/importBench.ts [points]. The target is under 1 s for the default path.
+ * Import time for a 200 000-point GPX 1.1 track (about 13 MB, one point a metre), plain
+ * and with a comment, a CDATA section and a DOCTYPE (one parser, saxes, reads both).
+ * Run: npx tsx bench/importBench.ts [points]. Targets: 200 000 points under 1 s,
+ * 1 000 000 well under 2 s.
  */
 import { pathToFileURL } from 'node:url';
 import { importRoute } from '../src/sim/routeImport/importRoute.ts';
-import { xmldomParser } from '../src/sim/routeImport/xmldomParser.ts';
 
 export function syntheticGpx(points: number): string {
   const parts: string[] = [];
@@ -28,9 +28,10 @@ function main(): void {
   const text = syntheticGpx(points);
   console.log(`GPX of ${points} points, ${(text.length / 1e6).toFixed(1)} MB`);
   for (let run = 1; run <= 3; run++) {
-    time(`default path (scanner), run ${run}`, () => importRoute(text, { fileName: 'bench.gpx', xml: xmldomParser }).points.length);
+    time(`importRoute, run ${run}`, () => importRoute(text, { fileName: 'bench.gpx' }).points.length);
   }
-  time('xmldom + togeojson', () => importRoute(text, { fileName: 'bench.gpx', xml: xmldomParser, gpxFastPath: false }).points.length);
+  const decorated = text.replace('<trk>', '<!-- a comment --><trk><desc><![CDATA[a < b & c]]></desc>').replace('<gpx ', '<!DOCTYPE gpx>\n<gpx ');
+  time('importRoute, with a comment, CDATA and a DOCTYPE', () => importRoute(decorated, { fileName: 'bench.gpx' }).points.length);
 }
 
 // The test imports syntheticGpx from here; only a direct run times anything.

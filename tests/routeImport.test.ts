@@ -9,17 +9,12 @@ import { RouteImportError, type GeoRoute } from '../src/sim/routeImport/geoRoute
 import { routeToGeoJson, routeToGpx, seriesToCsv } from '../src/sim/routeImport/exportRoute.ts';
 import { routeGradeTable } from '../src/sim/routeImport/gradeTable.ts';
 import { importRoute, type ImportOptions } from '../src/sim/routeImport/importRoute.ts';
-import { scanGpx } from '../src/sim/routeImport/gpxScan.ts';
-import { xmldomParser } from '../src/sim/routeImport/xmldomParser.ts';
+import { referenceImport } from './xmlDifferentialReference.ts';
 
 const fixture = (name: string): string => readFileSync(new URL(`./fixtures/routes/${name}`, import.meta.url), 'utf8');
-const load = (text: string, fileName = 'test.gpx', more: ImportOptions = {}): GeoRoute =>
-  importRoute(text, { fileName, xml: xmldomParser, ...more });
-/** Both GPX paths: the fast scanner and xmldom + togeojson. */
-const both = (text: string, fileName = 'test.gpx'): [GeoRoute, GeoRoute] => [
-  load(text, fileName),
-  load(text, fileName, { gpxFastPath: false }),
-];
+const load = (text: string, fileName = 'test.gpx', more: ImportOptions = {}): GeoRoute => importRoute(text, { fileName, ...more });
+/** The import (saxes, streamed) and the DOM reference (xmldom + togeojson, tests/xmlDifferentialReference.ts). */
+const both = (text: string, fileName = 'test.gpx'): [GeoRoute, GeoRoute] => [load(text, fileName), referenceImport(text, { fileName })];
 const gpx = (body: string, version = '1.1'): string =>
   `<?xml version="1.0"?><gpx version="${version}" xmlns="http://www.topografix.com/GPX/1/${version === '1.1' ? 1 : 0}">${body}</gpx>`;
 const pt = (lat: number, lon: number, ele?: string): string =>
@@ -83,8 +78,11 @@ describe('import: each format', () => {
     expect(load('\ufeff' + fixture('euclid.geojson'), 'route.gpx').format).toBe('geojson');
     expect(load(fixture('euclid.kml'), 'route.json').format).toBe('kml');
   });
-  it('the XML parser is injected: none available is a clear error, not a crash', () => {
-    expect(() => importRoute(fixture('euclid.kml'), { fileName: 'a.kml' })).toThrow(/no XML parser available/);
+  it('needs no XML parser passed in: one parser reads GPX and KML everywhere (the old xml option is ignored)', () => {
+    const kml = importRoute(fixture('euclid.kml'), { fileName: 'a.kml' });
+    expect(kml.points).toHaveLength(4);
+    expect(importRoute(fixture('euclid.kml'), { fileName: 'a.kml', xml: () => null })).toEqual(kml);
+    expect(kml).toEqual(referenceImport(fixture('euclid.kml'), { fileName: 'a.kml' }));
   });
 });
 
@@ -95,9 +93,10 @@ describe('import: bad files do no harm', () => {
     ['plain text', 'hello, world', /not a GPX, KML or GeoJSON file \(it starts with "hello, world"\)/],
     ['binary junk', '\u0000\u0001PK\u0003\u0004', /not a GPX, KML or GeoJSON file/],
     ['other XML', '<?xml version="1.0"?><html><body/></html>', /root element <html> is neither <gpx> nor <kml>/],
-    ['truncated GPX', '<gpx version="1.1"><trk><trkseg><trkpt lat="1" lon="2">', /not well-formed XML \(unclosed xml tag/],
-    ['mismatched tags', '<gpx><trk></trkseg></gpx>', /not well-formed XML/],
-    ['undefined entity', gpx('<trk><name>&nbsp;</name></trk>'), /not well-formed XML \(entity not found/],
+    ['truncated GPX', '<gpx version="1.1"><trk><trkseg><trkpt lat="1" lon="2">', /not well-formed XML at line 1, column 55: unclosed tag: trkpt$/],
+    ['mismatched tags', '<gpx><trk></trkseg></gpx>', /not well-formed XML at line 1, column 19: unexpected close tag$/],
+    ['undefined entity', gpx('<trk><name>&nbsp;</name></trk>'), /not well-formed XML at line 1, column \d+: undefined entity \(XML defines only/],
+    ['malformed XML in a file of another root', '<html><body></html>', /not well-formed XML at line 1, column 19: unexpected close tag/],
     ['GPX with no points', gpx('<trk><trkseg></trkseg></trk>'), /GPX holds no track or route points/],
     ['GPX with only waypoints', gpx('<wpt lat="41.5" lon="-81.6"/><wpt lat="41.6" lon="-81.6"/>'), /2 waypoint\(s\) but no track or route/],
     ['GPX with one point', track(pt(41.5, -81.6, '200')), /GPX holds only one point; a route needs at least two/],
@@ -113,18 +112,16 @@ describe('import: bad files do no harm', () => {
     ['KML empty', '<kml xmlns="http://www.opengis.net/kml/2.2"><Document/></kml>', /KML holds no LineString or gx:Track/],
   ];
   it.each(cases)('%s: a RouteImportError naming the problem', (_, text, message) => {
-    for (const gpxFastPath of [true, false]) {
-      let error: unknown;
-      try {
-        load(text, 'bad.gpx', { gpxFastPath });
-      } catch (e) {
-        error = e;
-      }
-      expect(error).toBeInstanceOf(RouteImportError);
-      expect(error).toBeInstanceOf(RouteFormatError); // callers that catch the old class catch this too
-      expect((error as Error).message).toMatch(/^bad\.gpx: /);
-      expect((error as Error).message).toMatch(message);
+    let error: unknown;
+    try {
+      load(text, 'bad.gpx');
+    } catch (e) {
+      error = e;
     }
+    expect(error).toBeInstanceOf(RouteImportError);
+    expect(error).toBeInstanceOf(RouteFormatError); // callers that catch the old class catch this too
+    expect((error as Error).message).toMatch(/^bad\.gpx: /);
+    expect((error as Error).message).toMatch(message);
   });
   it('too many points and too much text are refused before any work', () => {
     expect(() => load(track(pt(41.5, -81.6), pt(41.6, -81.6), pt(41.7, -81.6)), 'big.gpx', { maxPoints: 2 })).toThrow(
@@ -132,13 +129,8 @@ describe('import: bad files do no harm', () => {
     );
     expect(() => load(' '.repeat(50), 'big.gpx', { maxChars: 10 })).toThrow(/50 characters is more than the limit of 10/);
   });
-  it('a failure inside a parser still arrives as the typed error', () => {
-    const broken = () => {
-      throw new TypeError('boom');
-    };
-    expect(() => importRoute(fixture('euclid.kml'), { fileName: 'x.kml', xml: broken })).toThrow(RouteImportError);
-    const weird = () => ({}) as never; // a "document" without the DOM's methods
-    expect(() => importRoute(fixture('euclid.kml'), { fileName: 'x.kml', xml: weird })).toThrow(/x\.kml: could not be imported/);
+  it('what is not text arrives as the typed error too', () => {
+    expect(() => importRoute(42 as never, { fileName: 'x.kml' })).toThrow(/^x\.kml: expected the file's text, got number$/);
   });
   it('no elevation anywhere: needs elevation, no elevation_m; the grade refuses until filled', () => {
     const [r, d] = both(track(pt(41.5, -81.6), pt(41.501, -81.6), pt(41.502, -81.6)));
@@ -160,7 +152,7 @@ describe('import: bad files do no harm', () => {
     expect(r.needsElevation).toBe(false);
     expect(r.warnings.join(' ')).toMatch(/4 of 6 points had a missing, non-numeric or implausible elevation/);
   });
-  it('a lone point in one segment is left out as togeojson leaves it out, on both paths', () => {
+  it('a lone point in one segment is left out as togeojson leaves it out, in both readers', () => {
     const text = gpx(`<trk><trkseg>${pt(41.4, -81.6, '1')}</trkseg><trkseg>${pt(41.5, -81.6, '2')}${pt(41.6, -81.6, '3')}</trkseg></trk>`);
     const [r, d] = both(text);
     expect(r).toEqual(d);
@@ -169,22 +161,86 @@ describe('import: bad files do no harm', () => {
   });
 });
 
-describe('the fast GPX scanner declines what it does not handle, and the full parser takes over', () => {
+describe('one XML parser: what XML refuses is refused, and markup never forces a slow path', () => {
+  const body = `<trk><name>T</name><trkseg>${pt(41.5, -81.6, '1')}${pt(41.6, -81.6, '2')}</trkseg></trk>`;
   it.each([
-    ['a comment', '<!-- hi -->'],
-    ['CDATA', '<desc><![CDATA[a < b]]></desc>'],
-  ])('%s: scanner returns null, import still succeeds', (_, extra) => {
-    const text = gpx(`<trk>${extra}<trkseg>${pt(41.5, -81.6, '1')}${pt(41.6, -81.6, '2')}</trkseg></trk>`);
-    expect(scanGpx(text)).toBeNull();
-    expect(load(text).points).toHaveLength(2);
+    ['a comment', `<!-- hi -->${body}`],
+    ['CDATA in a description and an elevation', body.replace('<name>T</name>', '<name>T</name><desc><![CDATA[a < b]]></desc>').replace('<ele>1</ele>', '<ele><![CDATA[1]]></ele>')],
+    ['a processing instruction', `<?pi data?>${body}`],
+    ['character and entity references', body.replace('lat="41.5"', 'lat="&#52;1.5"').replace('<name>T</name>', '<name>&#x54;</name>')],
+    ['CRLF line ends', body.replace(/></g, '>\r\n<')],
+  ])('%s: read by the same reader, the same route as without it', (_, withIt) => {
+    const plain = load(gpx(body));
+    expect(load(gpx(withIt))).toEqual(plain);
+    expect(referenceImport(gpx(withIt), { fileName: 'test.gpx' })).toEqual(plain);
   });
-  it('a DOCTYPE is declined by the scanner', () => {
-    expect(scanGpx(`<!DOCTYPE gpx>${track(pt(1, 2), pt(3, 4))}`)).toBeNull();
+  it('a DOCTYPE is read; an entity it declares is refused, not expanded', () => {
+    const plain = load(gpx(body));
+    expect(load(`<!DOCTYPE gpx>${gpx(body).replace('<?xml version="1.0"?>', '')}`)).toEqual(plain);
+    const bomb = `<?xml version="1.0"?><!DOCTYPE gpx [<!ENTITY a "aaaaaaaaaa"><!ENTITY b "&a;&a;&a;&a;">]><gpx><trk><name>&b;</name></trk></gpx>`;
+    expect(() => load(bomb)).toThrow(/not well-formed XML at line 1, column \d+: undefined entity/);
+  });
+  it.each([
+    ['a duplicate attribute', gpx(`<trk><trkseg><trkpt lat="1" lat="2" lon="3"/></trkseg></trk>`), /column \d+: duplicate attribute: lat$/],
+    ['the same attribute by two prefixes', `<gpx xmlns:a="urn:x" xmlns:b="urn:x"><trk a:n="1" b:n="2"/></gpx>`, /duplicate attribute: \{urn:x\}n$/],
+    ['XML version 2.0', '<?xml version="2.0"?><gpx/>', /column 19: the XML declaration gives a version other than 1\.x$/],
+    ['a declaration after white space', ' <?xml version="1.0"?><gpx/>', /an XML declaration must be at the start of the document$/],
+    ['a malformed encoding name', '<?xml version="1.0" encoding="%"?><gpx/>', /malformed encoding name$/],
+    ['&#0;', gpx('<trk><name>&#0;</name></trk>'), /a character reference names no XML character/],
+    ['&#xD800; (a surrogate)', gpx('<trk><name>&#xD800;</name></trk>'), /a character reference names no XML character/],
+    ['&#x110000; (beyond Unicode)', gpx('<trk><name>&#x110000;</name></trk>'), /a character reference names no XML character/],
+    ['a raw control character', gpx('<trk><name>\u0001</name></trk>'), /disallowed character$/],
+    ['a bare ampersand', gpx('<trk><name>Tom & Jerry</name></trk>'), /line 1, column \d+: '&' starts no entity or character reference \(an ampersand is written &amp;\)$/],
+    ['an unquoted attribute', '<gpx version=1.1/>', /unquoted attribute value$/],
+    ['"]]>" in text', gpx('<trk><name>a ]]> b</name></trk>'), /the string "\]\]>" is disallowed in char data$/],
+    ['an unbound prefix', gpx('<trk><g:name>x</g:name></trk>'), /unbound namespace prefix: "g"$/],
+    ['text after the root', `${gpx('')}x`, /text data outside of root node$/],
+    ['a second root', `${gpx('')}<gpx/>`, /documents may contain only one root$/],
+  ])('%s is refused as an XML parser refuses it, named, with no parser boilerplate', (_, text, message) => {
+    let error: Error | undefined;
+    try {
+      load(text, 'bad.gpx');
+    } catch (e) {
+      error = e as Error;
+    }
+    expect(error).toBeInstanceOf(RouteImportError);
+    expect(error?.message).toMatch(/^bad\.gpx: not well-formed XML at line \d+, column \d+: /);
+    expect(error?.message).toMatch(message);
+    expect(error?.message).not.toMatch(/This page contains|parsererror|xmldom|\d+:\d+:/);
+  });
+  it('a <trkpt> nested in a <trkpt> is a point of its own, after its parent, as togeojson reads it', () => {
+    const text = gpx(
+      '<trk><trkseg><trkpt lat="41.1" lon="-81.1"><trkpt lat="41.2" lon="-81.2"><ele>12</ele></trkpt><ele>11</ele></trkpt>' +
+        '<trkpt lat="41.3" lon="-81.3"><extensions><ele>99</ele></extensions></trkpt></trkseg></trk>',
+    );
+    const [mine, dom] = both(text);
+    expect(mine).toEqual(dom);
+    expect(mine.points.map((p) => [p.lat_deg, p.elevation_m])).toEqual([
+      [41.1, 12], // the first <ele> inside it, at any depth: the nested point's
+      [41.2, 12],
+      [41.3, 99],
+    ]);
+  });
+  it('names: the first named track that has points, then the file (1.1 <metadata>, 1.0 root), then the file stem', () => {
+    const seg = `<trkseg>${pt(41.5, -81.6, '1')}${pt(41.6, -81.6, '2')}</trkseg>`;
+    const cases: [string, string][] = [
+      [gpx(`<metadata><name>Meta</name></metadata><trk><name>Empty</name><trkseg/></trk><trk><name> </name>${seg}</trk><trk><name>Second</name>${seg}</trk>`), 'Second'],
+      [gpx(`<metadata><name>  Meta  </name></metadata><trk>${seg}</trk>`), 'Meta'],
+      [gpx(`<name>Root</name><trk>${seg}</trk>`, '1.0'), 'Root'],
+      [gpx(`<trk><extensions><metadata><name>Deep</name></metadata></extensions>${seg}</trk>`), 'test'],
+      [gpx(`<trk><trkseg><name>In a segment</name></trkseg>${seg}</trk>`), 'test'],
+      [gpx(`<rte><name>Route</name><rtept lat="41.5" lon="-81.6"/><rtept lat="41.6" lon="-81.6"/></rte>`), 'Route'],
+    ];
+    for (const [text, name] of cases) {
+      const [mine, dom] = both(text, 'test.gpx');
+      expect(mine.name).toBe(name);
+      expect(dom.name).toBe(name);
+    }
   });
 });
 
 describe('200 000 points', () => {
-  it('import correctly on the default path (the time is printed by bench/importBench.ts)', () => {
+  it('import correctly (the time is printed by bench/importBench.ts)', () => {
     const n = 200_000;
     const r = load(syntheticGpx(n), 'bench.gpx');
     expect(r.points).toHaveLength(n);
@@ -201,10 +257,9 @@ describe('200 000 points', () => {
     expect(end_m / last.distance_m - 1).toBeGreaterThanOrEqual(0);
     expect(end_m / last.distance_m - 1).toBeLessThan(1e-3);
   });
-  it('the fast scanner reads the same points as xmldom + togeojson (20 000-point sample)', () => {
-    const text = syntheticGpx(20_000);
-    const [fast, dom] = both(text);
-    expect(fast).toEqual(dom);
+  it('the streamed reader gives what xmldom + togeojson give (20 000-point sample)', () => {
+    const [mine, dom] = both(syntheticGpx(20_000));
+    expect(mine).toEqual(dom);
   });
 });
 
@@ -224,7 +279,7 @@ describe('export and round trips', () => {
       }
     });
   };
-  it('GPX 1.1 out and back in: same points, name and licence, on both paths', () => {
+  it('GPX 1.1 out and back in: same points, name and licence, in both readers', () => {
     const text = routeToGpx(original);
     expect(text).toMatch(/^<\?xml version="1.0" encoding="UTF-8"\?>\n<gpx version="1.1"/);
     expect(text).toContain('<ele>201.2</ele>');

@@ -8,7 +8,7 @@ import { outputId, type SettingName } from '../sim/plant.ts';
 import { LIBRARY_ROUTES } from '../sim/routeLibrary.ts';
 import { summarizeOutputs } from '../sim/run.ts';
 import { importRoute } from '../sim/routeImport/importRoute.ts';
-import { browserXmlParser } from '../sim/routeImport/xmlParser.ts';
+import { decodeRouteFile } from '../sim/routeImport/textEncoding.ts';
 import { SimClient } from '../sim/worker/simClient.ts';
 import { routeToGeoJson, routeToGpx } from '../sim/routeImport/exportRoute.ts';
 import { SERIES_COLUMNS } from '../sim/plantLayout.generated.ts';
@@ -272,8 +272,8 @@ async function importFile(file: File): Promise<void> {
   setStatus(`Importing ${file.name}…`);
   const t0 = performance.now();
   try {
-    const text = await file.text();
-    const route = importRoute(text, { fileName: file.name, xml: browserXmlParser() });
+    const text = decodeRouteFile(new Uint8Array(await file.arrayBuffer()), file.name);
+    const route = importRoute(text, { fileName: file.name });
     await useCustom(route, [`Imported from ${file.name}.`]);
     // Read by npm run bench:ui: file chosen → route, profile and plant ready.
     controls.routeInfo.dataset.importMs = String(performance.now() - t0);

@@ -8,7 +8,6 @@ import { flatElevation } from '../elevation/applyElevations.ts';
 import { roadOfPoints, roadOfRoute, type RideRoad } from '../rideRoad.ts';
 import { importRoute } from '../routeImport/importRoute.ts';
 import { routeGradeTable } from '../routeImport/gradeTable.ts';
-import { xmldomParser } from '../routeImport/xmldomParser.ts';
 import { parseRouteText } from '../routes.ts';
 import type { RouteInfo } from '../run.ts';
 import { readRoadFile } from './routeFiles.ts';
@@ -41,7 +40,7 @@ export function loadRoadFile(path: string): LoadedRoad {
       notes: route.reconstructed ? [`reconstructed route, not a recorded GPS trace: ${route.source}`] : [],
     };
   }
-  let geo = importRoute(text, { fileName: path, xml: xmldomParser });
+  let geo = importRoute(text, { fileName: path });
   const notes = [...geo.warnings];
   if (geo.needsElevation) {
     geo = flatElevation(geo);

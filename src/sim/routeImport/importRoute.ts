@@ -3,39 +3,39 @@
  * by content, not by file name. Whatever the input, the only thing thrown is a
  * RouteImportError naming the file and the problem; repairs (interpolated
  * elevations, dropped points, joined segments) are listed in route.warnings.
+ *
+ * GPX and KML go through one XML parser, saxes (xmlReader.ts), in Node, the page and
+ * Workers alike: GPX streamed (gpxRead.ts), KML as a DOM built from the same events
+ * (kmlDom.ts) for @tmcw/togeojson. Bytes become text through decodeRouteFile
+ * (textEncoding.ts) before they get here.
  */
 import { kml } from '@tmcw/togeojson';
+import type { Document as XmlDocument } from '@xmldom/xmldom';
 import { buildRoute, type RawTrack } from './buildRoute.ts';
 import { geoJsonLines, type GeoJsonContent } from './geoJsonLines.ts';
 import { RouteImportError, UNKNOWN_LICENCE, type GeoRoute } from './geoRoute.ts';
-import { gpxFromDom } from './gpxDom.ts';
-import { scanGpx, type GpxContent } from './gpxScan.ts';
+import { readGpx, type GpxContent } from './gpxRead.ts';
+import { kmlDocument } from './kmlDom.ts';
 import { joinLines } from './lines.ts';
-import { browserXmlParser, parseXml, xmlTree, type XmlParse } from './xmlParser.ts';
+import { encodingProblem } from './textEncoding.ts';
+import { readXml, type XmlTag } from './xmlReader.ts';
 
 export interface ImportOptions {
   /** Named in every message and the route's source; its stem names a route that has no name. */
   fileName?: string;
-  /** XML parser for GPX and KML; default the browser's DOMParser. In Node pass xmldomParser. */
-  xml?: XmlParse;
+  /**
+   * @deprecated Ignored: GPX and KML are read by one built-in parser everywhere, so no
+   * parser is passed any more. Kept so that callers written for the old option compile.
+   */
+  xml?: unknown;
   /** Licence to record when the file states none (GPX 1.1 <copyright><license> is read). */
   licence?: string;
   maxPoints?: number;
   /** Characters of text refused before parsing: 200 M is ~3 million GPX points. */
   maxChars?: number;
-  /** false forces GPX through the XML parser and togeojson (the fast scanner is otherwise tried first). */
-  gpxFastPath?: boolean;
 }
 
 const DEFAULT_MAX_CHARS = 200_000_000;
-const SKIPPABLE = /^\s*(?:<\?[\s\S]*?\?>|<!--[\s\S]*?-->|<!DOCTYPE[^>[]*(?:\[[\s\S]*?\])?\s*>)/;
-const ROOT = /^\s*<([A-Za-z_][\w.-]*:)?([A-Za-z_][\w.-]*)/;
-
-function rootElement(text: string): string | undefined {
-  let rest = text;
-  for (let m = SKIPPABLE.exec(rest); m; m = SKIPPABLE.exec(rest)) rest = rest.slice(m[0].length);
-  return ROOT.exec(rest)?.[2];
-}
 
 const stem = (fileName: string): string => fileName.replace(/^.*[\\/]/, '').replace(/\.[^.]*$/, '') || fileName;
 const preview = (text: string): string => JSON.stringify(text.trim().slice(0, 24).replace(/[^\x20-\x7e]/g, '?'));
@@ -58,26 +58,49 @@ function importUnchecked(raw: string, options: ImportOptions, where: string): Ge
   const text = raw.charCodeAt(0) === 0xfeff ? raw.slice(1) : raw;
   const trimmed = text.trimStart();
   if (trimmed === '') throw new RouteImportError(`${where}: the file is empty`);
+  const misread = encodingProblem(text, where);
+  if (misread) throw misread;
   const ctx = { where, options, fallbackName: stem(where) };
   if (trimmed[0] === '{' || trimmed[0] === '[') return importGeoJson(text, ctx);
-  const root = trimmed[0] === '<' ? rootElement(trimmed) : undefined;
-  if (root === 'gpx') return importGpx(text, ctx);
-  if (root === 'kml') return importKml(text, ctx);
-  if (root !== undefined) throw new RouteImportError(`${where}: XML root element <${root}> is neither <gpx> nor <kml>`);
-  throw new RouteImportError(`${where}: not a GPX, KML or GeoJSON file (it starts with ${preview(trimmed)})`);
+  if (trimmed[0] !== '<') throw new RouteImportError(`${where}: not a GPX, KML or GeoJSON file (it starts with ${preview(trimmed)})`);
+  const root = xmlRoot(text, where);
+  if (root.local === 'gpx') return routeFromGpx(readGpx(text, where), ctx);
+  if (root.local === 'kml') return routeFromKml(kmlDocument(text, where), ctx);
+  // Checked as XML first, so a malformed file is named as such whatever its root.
+  readXml(text, where, { open() {}, close() {} });
+  throw new RouteImportError(`${where}: XML root element <${root.name}> is neither <gpx> nor <kml>`);
 }
 
-interface Ctx {
+/** The root element's start tag, read by the same parser (so a bad prolog is named as such); the rest is not read. */
+function xmlRoot(text: string, where: string): XmlTag {
+  const found = { tag: undefined as XmlTag | undefined };
+  const stop = new Error('root found');
+  try {
+    readXml(text, where, {
+      root(tag) {
+        found.tag = tag;
+        throw stop;
+      },
+      open() {},
+      close() {},
+    });
+  } catch (e) {
+    if (e !== stop) throw e;
+  }
+  if (!found.tag) throw new RouteImportError(`${where}: not well-formed XML (no root element)`);
+  return found.tag;
+}
+
+/** What the importers share; exported with routeFromGpx and routeFromKml for the DOM reference in the tests. */
+export interface ImportContext {
   where: string;
   options: ImportOptions;
   fallbackName: string;
 }
+type Ctx = ImportContext;
 
-function importGpx(text: string, ctx: Ctx): GeoRoute {
+export function routeFromGpx(c: GpxContent, ctx: Ctx): GeoRoute {
   const { where, options } = ctx;
-  let content: GpxContent | null = options.gpxFastPath === false ? null : scanGpx(text);
-  if (!content) content = gpxFromDom(parseXml(options.xml ?? browserXmlParser(), text, where), where);
-  const c = content;
   const total = c.trkptCount + c.rteptCount;
   const useTracks = c.tracks.length > 0;
   const lines = useTracks ? c.tracks : c.routes;
@@ -127,8 +150,7 @@ function fromLines(content: GeoJsonContent, ctx: Ctx, kind: 'KML' | 'GeoJSON', w
   return joinLines(usable, `${kind} lines`, warnings);
 }
 
-function importKml(text: string, ctx: Ctx): GeoRoute {
-  const doc = parseXml(ctx.options.xml ?? browserXmlParser(), text, ctx.where);
+export function routeFromKml(doc: XmlDocument, ctx: Ctx): GeoRoute {
   const content = geoJsonLines(kml(doc), ctx.where);
   const warnings: string[] = [];
   const track = fromLines(content, ctx, 'KML', warnings);
@@ -137,7 +159,8 @@ function importKml(text: string, ctx: Ctx): GeoRoute {
     track.elevation_m.fill(NaN);
     warnings.push('every KML altitude is 0 (a path clamped to the ground): taken as no elevation');
   }
-  const docEl = xmlTree(doc).getElementsByTagName('Document')[0];
+  // The file's own name: the first direct <name> of the first <Document>, as for GPX's <metadata>.
+  const docEl = doc.getElementsByTagName('Document')[0];
   const docName = docEl ? Array.from(docEl.childNodes).find((c) => c.nodeName === 'name')?.textContent?.trim() : undefined;
   return buildRoute(track, {
     name: content.trackName ?? (docName || undefined) ?? ctx.fallbackName,

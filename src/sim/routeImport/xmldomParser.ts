@@ -1,12 +1,15 @@
 /**
- * @xmldom/xmldom as an XmlParse: pure JavaScript, so it serves Node, workers and
- * tests alike. Errors and fatal errors stop the parse with xmldom's own message;
- * warnings (e.g. a missing XML declaration) do not.
+ * @xmldom/xmldom as a parser function, errors and fatal errors thrown (warnings, e.g. a
+ * missing XML declaration, let through).
+ *
+ * Route import no longer uses it (see xmlParser.ts: importRoute ignores its `xml`
+ * option): xmldom accepts documents XML forbids. It stays as the DOM side of the XML
+ * differential fuzz (tests/xmlDifferentialReference.ts) and so that callers written for
+ * the old option still compile.
  */
-import { DOMParser } from '@xmldom/xmldom';
-import type { XmlParse } from './xmlParser.ts';
+import { DOMParser, type Document } from '@xmldom/xmldom';
 
-export const xmldomParser: XmlParse = (text) => {
+export function xmldomParser(text: string): Document {
   let first: string | undefined;
   const parser = new DOMParser({
     onError: (level, message) => {
@@ -16,8 +19,10 @@ export const xmldomParser: XmlParse = (text) => {
     },
   });
   try {
-    return parser.parseFromString(text, 'text/xml');
+    const doc = parser.parseFromString(text, 'text/xml');
+    if (!doc.documentElement) throw new Error('no root element');
+    return doc;
   } catch (e) {
     throw new Error(first ?? (e instanceof Error ? e.message : String(e)));
   }
-};
+}
