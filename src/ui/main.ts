@@ -9,6 +9,8 @@ import { LIBRARY_ROUTES } from '../sim/routeLibrary.ts';
 import { summarizeOutputs } from '../sim/run.ts';
 import { importRoute } from '../sim/routeImport/importRoute.ts';
 import { decodeRouteFile } from '../sim/routeImport/textEncoding.ts';
+import { setLongText, shortText } from './longText.ts';
+import { tilesFromQuery } from './tileSource.ts';
 import { SimClient } from '../sim/worker/simClient.ts';
 import { routeToGeoJson, routeToGpx } from '../sim/routeImport/exportRoute.ts';
 import { SERIES_COLUMNS } from '../sim/plantLayout.generated.ts';
@@ -65,13 +67,16 @@ controls.stateNotes.textContent = loaded.notes.length ? `Not restored: ${loaded.
 const units = () => UNITS[state.units];
 const charts = new LiveCharts($('plot-live'));
 charts.setRoadChannels(state.model === 'road');
+// A shared link's ?tiles= is checked (https only; an unknown host only if the user agrees): tileSource.ts.
+const tiles = tilesFromQuery(location.search, (question) => window.confirm(question));
+if (tiles.note) controls.stateNotes.textContent = [controls.stateNotes.textContent, tiles.note].filter(Boolean).join(' ');
 const map = new MapView($('map'), $('map-note'), {
   onHover: (k) => profile.highlight(k < 0 || !road ? -1 : nearestByDistance(road.profile.distance_m, road.geometry[k].distance_m)),
   onRouteChanged: (points) => void useCustom(storedToGeo({ name: 'Drawn route', points: points.map((p) => [p.lat_deg, p.lon_deg, null]) }, 'drawn on the map'), []),
   onRouteClick: (k) => {
     if (road && k >= 0) features.placeAt(road.geometry[k].distance_m);
   },
-}, new URLSearchParams(location.search).get('tiles') ?? undefined);
+}, tiles.url);
 const profile = new ProfileView($('plot-elevation'), units(), (k) => {
   if (!road || k < 0 || road.geometry.length === 0) return map.showHighlight(-1);
   map.showHighlight(nearestByDistance(geometryDistance_m, road.profile.distance_m[k]));
@@ -193,7 +198,7 @@ function changeFeatures(f: RouteFeatures): void {
 async function showRoad(next: RideRoad): Promise<void> {
   road = next;
   geometryDistance_m = Float64Array.from(next.geometry, (g) => g.distance_m);
-  controls.routeInfo.textContent = [next.name, ...next.notes].join(' · ');
+  setLongText(controls.routeInfo, next.name, next.notes.map((n) => ` · ${n}`).join(''));
   map.setRoute(next.geometry);
   await profile.show(next.profile, units());
   renderBike();
@@ -237,7 +242,7 @@ async function loadNow(generation: number): Promise<void> {
       route: { id: state.routeId, name: road.name, ...(road.length_m !== undefined ? { length_m: road.length_m } : {}) },
     });
     await client.setWarp(state.warp);
-    if (generation === loadGeneration) setStatus(`Ready: ${road.name}. Press Play, or To the end.`);
+    if (generation === loadGeneration) setStatus(`Ready: ${shortText(road.name)}. Press Play, or To the end.`);
   } catch (e) {
     const err = e as Error & { field?: string };
     if (generation === loadGeneration) showError(err.field, err.message);
