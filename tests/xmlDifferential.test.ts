@@ -11,7 +11,7 @@
  * - where xmldom refuses the XML, importRoute refuses it too;
  * - where xmldom accepts a file importRoute refuses, the refusal is of a kind xmldom is
  *   known to let through (LENIENT, each kind checked against Chromium's parser in
- *   tests/xmlDifferentialChromium.test.ts);
+ *   tests/routeImportChromium.test.ts);
  * - everywhere else both give the same route, or the same message, to the last bit.
  *
  * Deterministic (seeded), bounded (a count, not a time), and about 20-40 s here.
