@@ -51,11 +51,12 @@ interface Owner {
   segs: Seg[];
   name?: string;
 }
-/** An open point: where its elevation goes once its first <ele> is read (usually one line). */
+/** An open point: where its elevation goes once its first <ele> is read (one line, but for nested segments). */
 interface OpenPoint {
   eleStarted: boolean;
-  lines: Line[];
-  index: number[];
+  line: Line | null;
+  index: number;
+  more: { line: Line; index: number }[] | null;
 }
 /** Text being collected for an element; objects with a kind, not closures: one is made per <ele>. */
 const CAPTURE_ELE = 0;
@@ -67,6 +68,8 @@ interface Capture {
   depth: number;
   kind: number;
   text: string;
+  /** For an <ele>: the point (or, rarely, the points) waiting for it. */
+  point?: OpenPoint;
   points?: OpenPoint[];
   owner?: Owner;
 }
@@ -81,10 +84,20 @@ const RTEPT = 5;
 const ELE = 6;
 const METADATA = 7;
 const COPYRIGHT = 8;
-// Maps, not object literals: an element may be called "constructor" or "__proto__".
-const KIND = new Map([['trk', TRK], ['trkseg', TRKSEG], ['trkpt', TRKPT], ['rte', RTE], ['rtept', RTEPT], ['ele', ELE], ['metadata', METADATA], ['copyright', COPYRIGHT]]);
-
-const FIRST_BIT = new Map([['name', 1], ['metadata', 2], ['copyright', 4], ['license', 8]]);
+const NAME = 9;
+const LICENSE = 10;
+const WPT = 11;
+// A Map, not an object literal: an element may be called "constructor" or "__proto__".
+const KIND = new Map([
+  ['trk', TRK], ['trkseg', TRKSEG], ['trkpt', TRKPT], ['rte', RTE], ['rtept', RTEPT], ['ele', ELE],
+  ['metadata', METADATA], ['copyright', COPYRIGHT], ['name', NAME], ['license', LICENSE], ['wpt', WPT],
+]);
+/** For the kinds whose first child of a parent matters, a bit in childSeen. */
+const FIRST_BIT: number[] = [];
+FIRST_BIT[NAME] = 1;
+FIRST_BIT[METADATA] = 2;
+FIRST_BIT[COPYRIGHT] = 4;
+FIRST_BIT[LICENSE] = 8;
 
 // saxes makes attributes with a null prototype, so a plain look-up is safe.
 const attr = (tag: XmlTag, name: string): string | undefined => tag.attributes[name];
@@ -110,16 +123,21 @@ export function readGpx(text: string, where: string): GpxContent {
   let rootName: string | undefined;
   let metadataName: string | undefined;
 
-  const capture = (depth: number, kind: number, points?: OpenPoint[], owner?: Owner): void => {
+  const capture = (depth: number, kind: number, owner?: Owner, point?: OpenPoint, points?: OpenPoint[]): void => {
     if (captures.length === 0) control?.wantText(true);
-    captures.push({ depth, kind, text: '', points, owner });
+    captures.push({ depth, kind, text: '', owner, point, points });
+  };
+  const setEle = (p: OpenPoint, h: number): void => {
+    if (p.line) p.line.elevation_m[p.index] = h;
+    if (p.more) for (const m of p.more) m.line.elevation_m[m.index] = h;
   };
   const finish = (c: Capture): void => {
     switch (c.kind) {
       case CAPTURE_ELE: {
         const h = Number.parseFloat(c.text);
         if (Number.isNaN(h)) return;
-        for (const p of c.points as OpenPoint[]) for (let j = 0; j < p.lines.length; j++) p.lines[j].elevation_m[p.index[j]] = h;
+        if (c.point) setEle(c.point, h);
+        if (c.points) for (const p of c.points) setEle(p, h);
         return;
       }
       case CAPTURE_OWNER_NAME:
@@ -140,9 +158,9 @@ export function readGpx(text: string, where: string): GpxContent {
   const addText = (t: string): void => {
     for (const c of captures) c.text += t;
   };
-  /** True the first time the element at depth has a child of this name (for the names in FIRST_BIT). */
-  const firstChild = (depth: number, name: string): boolean => {
-    const bit = FIRST_BIT.get(name);
+  /** True the first time the element at depth has a child of this kind (for the kinds in FIRST_BIT). */
+  const firstChild = (depth: number, kind: number): boolean => {
+    const bit = FIRST_BIT[kind];
     if (bit === undefined || depth < 0) return false;
     const seen = childSeen[depth];
     childSeen[depth] = seen | bit;
@@ -161,7 +179,7 @@ export function readGpx(text: string, where: string): GpxContent {
         const kind = KIND.get(name) ?? OTHER;
         const depth = kinds.length; // of this element; its parent is at depth - 1
         const parentKind = depth > 0 ? kinds[depth - 1] : -1;
-        const isFirst = firstChild(depth - 1, name);
+        const isFirst = kind >= METADATA && kind <= LICENSE ? firstChild(depth - 1, kind) : false;
         kinds.push(kind);
         childSeen.push(0);
         switch (kind) {
@@ -197,11 +215,15 @@ export function readGpx(text: string, where: string): GpxContent {
               break;
             }
             const holders = kind === TRKPT ? openSegs : openRouteLines;
-            const point: OpenPoint = { eleStarted: false, lines: [], index: [] };
+            const point: OpenPoint = { eleStarted: false, line: null, index: 0, more: null };
             for (const seg of holders) {
               const line = seg.line;
-              point.lines.push(line);
-              point.index.push(line.elevation_m.length);
+              if (point.line === null) {
+                point.line = line;
+                point.index = line.elevation_m.length;
+              } else {
+                (point.more ??= []).push({ line, index: line.elevation_m.length });
+              }
               line.lat_deg.push(lat);
               line.lon_deg.push(lon);
               line.elevation_m.push(NaN);
@@ -210,14 +232,17 @@ export function readGpx(text: string, where: string): GpxContent {
             break;
           }
           case ELE: {
-            let waiting: OpenPoint[] | undefined;
+            // Usually one open point, the innermost; a nested one leaves its parents waiting too.
+            let first: OpenPoint | undefined;
+            let others: OpenPoint[] | undefined;
             for (const p of openPoints) {
               if (p && !p.eleStarted) {
                 p.eleStarted = true;
-                (waiting ??= []).push(p);
+                if (!first) first = p;
+                else (others ??= []).push(p);
               }
             }
-            if (waiting) capture(depth, CAPTURE_ELE, waiting);
+            if (first) capture(depth, CAPTURE_ELE, undefined, first, others);
             break;
           }
           case METADATA:
@@ -226,16 +251,19 @@ export function readGpx(text: string, where: string): GpxContent {
           case COPYRIGHT:
             if (depth === 2 && inMetadata && isFirst) inCopyright = true;
             break;
-          default:
-            if (name === 'wpt') out.wptCount++;
-            else if (name === 'name' && isFirst) {
+          case WPT:
+            out.wptCount++;
+            break;
+          case NAME:
+            if (isFirst) {
               const owner = parentKind === TRK ? openTracks[openTracks.length - 1] : parentKind === RTE ? openRoutes[openRoutes.length - 1] : undefined;
-              if (owner) capture(depth, CAPTURE_OWNER_NAME, undefined, owner);
+              if (owner) capture(depth, CAPTURE_OWNER_NAME, owner);
               else if (depth === 1) capture(depth, CAPTURE_ROOT_NAME);
               else if (depth === 2 && inMetadata) capture(depth, CAPTURE_METADATA_NAME);
-            } else if (name === 'license' && isFirst && depth === 3 && inCopyright) {
-              capture(depth, CAPTURE_LICENSE);
             }
+            break;
+          case LICENSE:
+            if (isFirst && depth === 3 && inCopyright) capture(depth, CAPTURE_LICENSE);
         }
       },
       close() {

@@ -63,11 +63,16 @@ class Tag implements XmlTag {
   constructor(
     readonly name: string,
     readonly local: string,
-    readonly uri: string,
+    /** The resolved URI of a prefixed name; undefined for an unprefixed one, resolved when asked (GPX never asks). */
+    private prefixedUri: string | undefined,
     readonly attributes: Record<string, string>,
     private readonly ns: Namespaces,
     private readonly depth: number,
   ) {}
+
+  get uri(): string {
+    return this.prefixedUri ?? this.ns.resolveAt('', this.depth) ?? '';
+  }
 
   attributeUri(name: string): string {
     if (name === 'xmlns') return XMLNS_NAMESPACE;
@@ -128,10 +133,8 @@ class Namespaces {
       }
     }
     let local = plain.name;
-    let uri: string;
-    if (!local.includes(':')) {
-      uri = this.resolve('') ?? '';
-    } else {
+    let uri: string | undefined;
+    if (local.includes(':')) {
       let prefix: string;
       [prefix, local] = this.qname(plain.name);
       if (prefix === 'xmlns') this.fail('tags may not have "xmlns" as prefix.');
