@@ -16,6 +16,7 @@ import { buildRoute } from '../routeImport/buildRoute.ts';
 import { UNKNOWN_LICENCE, type GeoRoute } from '../routeImport/geoRoute.ts';
 import { routeGradeTable } from '../routeImport/gradeTable.ts';
 import { importRoute } from '../routeImport/importRoute.ts';
+import { decodeRouteFile } from '../routeImport/textEncoding.ts';
 import { thinRoute } from '../routeImport/thinRoute.ts';
 import type { XmlParse } from '../routeImport/xmlParser.ts';
 import { parseRouteText, type GradeTable, type SurfaceTable } from '../routes.ts';
@@ -77,7 +78,8 @@ export async function runRouteJob(job: RouteJob, ctx: JobContext): Promise<Prepa
       return libraryRoad(job, ctx);
     case 'import': {
       ctx.progress('reading the file');
-      const text = job.text ?? (await job.file!.text());
+      // The same decoding as the CLI's (textEncoding.ts): a UTF-16 or mis-declared file is decoded or refused alike.
+      const text = job.text ?? decodeRouteFile(new Uint8Array(await job.file!.arrayBuffer()), job.fileName);
       ctx.progress(`parsing ${(text.length / 1e6).toFixed(1)} MB`);
       const route = importRoute(text, { fileName: job.fileName, xml: ctx.xml, ...(ctx.maxPoints ? { maxPoints: ctx.maxPoints } : {}) });
       return geoRoad(route, [`Imported from ${job.fileName}.`], job.window_m, ctx);
