@@ -150,10 +150,10 @@ describe.concurrent('sim CLI', () => {
 
   const shaker = `${ROUTES_DIR}reconstructed-shaker-to-downtown.json`;
   const roadRefusals: [string, string[], RegExp][] = [
-    ['a negative CdA', ['--cda-m2', '-0.1'], /--cda-m2: -0.1 is outside the allowed range 0 to 3 \(cda_m2\)/],
+    ['a negative CdA', ['--cda-m2', '-0.1'], /--cda-m2: -0.1 m² is outside the allowed range 0 to 3 m² \(cda_m2\)/],
     ['a pack of 0 cells', ['--battery-series-cells', '0'], /--battery-series-cells: 0 is outside the allowed range 1 to 1000/],
     ['an efficiency above 1', ['--ctrl-efficiency', '1.2'], /--ctrl-efficiency: 1.2 is outside the allowed range 0.01 to 1/],
-    ['a capacity of 0', ['--battery-capacity-ah', '0'], /--battery-capacity-ah: 0 is outside the allowed range/],
+    ['a capacity of 0', ['--battery-capacity-ah', '0'], /--battery-capacity-ah: 0 A·h is outside the allowed range 0.01 to 1000 A·h/],
     ['half an assist level', ['--pas-level', '2.5'], /--pas-level: 2.5 is not a whole number \(pas_level\)/],
     ['an unknown chemistry', ['--battery-chemistry', 'plutonium'], /--battery-chemistry: "plutonium" is not one of vrla, nmc, lifepo4/],
     ['an unknown preset', ['--preset', 'moped'], /--preset: "moped" is not one of prototype, geared-250w-36v/],

@@ -7,7 +7,13 @@
 import { readFileSync } from 'node:fs';
 import { analyseBondGraph, BondGraphError } from '../sim/bondgraph/index.ts';
 
-const USAGE = 'usage: npm run bondgraph -- derive FILE [--json]';
+const USAGE = `usage: npm run --silent bondgraph -- derive FILE [--json]
+
+Assigns causality (SCAP, thesis §3.4) to the bond graph in FILE (JSON, as public/bondgraphs/*.json or
+the panel's export) and derives its state equations.
+  --json     one JSON object (states, causality log, A, B, C, D, inputs, outputs, equations)
+  --help     this text
+Exit codes: 0 derived, 1 causal conflicts (no equations exist), 2 a bad file or usage.`;
 
 function fail(message: string): never {
   process.stderr.write(`${message}\n`);
@@ -15,6 +21,10 @@ function fail(message: string): never {
 }
 
 const args = process.argv.slice(2);
+if (args.includes('--help') || args.includes('-h')) {
+  process.stdout.write(`${USAGE}\n`);
+  process.exit(0);
+}
 const json = args.includes('--json');
 const positional = args.filter((a) => a !== '--json');
 const unknown = positional.find((a) => a.startsWith('--'));

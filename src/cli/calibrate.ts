@@ -8,6 +8,16 @@ import { fileURLToPath } from 'node:url';
 import { calibrate } from '../sim/calibration/calibrate.ts';
 import { calibratedPrototypeSource, roadSection, withRoadSection } from '../sim/calibration/report.ts';
 import { loadEbikeNode } from '../sim/node/loadWasm.ts';
+import { flagsOrHelp } from './cliArgs.ts';
+
+const USAGE = `usage: npm run calibrate
+
+Fits the prototype preset (CdA, the rider's target speed, the battery's polarisation resistance) to road
+test 1 on its reconstructed route, predicts road tests 2 and 3 without refitting, measures what
+regeneration changes, and writes docs/calibration.json, the road section of docs/validation.md and
+src/sim/calibratedPrototype.ts. Deterministic: a rerun writes the same bytes. Takes about a minute.
+  --help     this text`;
+flagsOrHelp(process.argv.slice(2), USAGE, [], 'calibrate');
 
 const path = (rel: string) => fileURLToPath(new URL(`../../${rel}`, import.meta.url));
 

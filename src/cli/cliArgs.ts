@@ -34,3 +34,20 @@ export function parseNumber(option: string, text: string): number {
   if (!Number.isFinite(value)) throw new UsageError(`--${option}: "${text}" is not a finite number`);
   return value;
 }
+
+/**
+ * For commands whose only options are flags: --help (or -h) prints the usage and exits 0; an option the
+ * command does not know is refused with the usage (exit 2) before the command writes anything.
+ */
+export function flagsOrHelp(argv: readonly string[], usage: string, flags: readonly string[], command: string): Set<string> {
+  if (argv.includes('--help') || argv.includes('-h')) {
+    process.stdout.write(usage.endsWith('\n') ? usage : `${usage}\n`);
+    process.exit(0);
+  }
+  const unknown = argv.find((a) => !flags.includes(a));
+  if (unknown !== undefined) {
+    process.stderr.write(`${command}: unknown option ${unknown}\n${usage.endsWith('\n') ? usage : `${usage}\n`}`);
+    process.exit(2);
+  }
+  return new Set(argv);
+}

@@ -4,6 +4,7 @@
  */
 import { writeFileSync } from 'node:fs';
 import { UsageError } from './cliArgs.ts';
+import { tableNumber } from './tableNumber.ts';
 import { parseSimArgs, USAGE, type SimArgs } from './simArgs.ts';
 import { socForRestVoltage } from '../sim/battery.ts';
 import { parseGradeCsv } from '../sim/gradeCsv.ts';
@@ -123,8 +124,9 @@ function printEntry(key: string, value: unknown): void {
     value.forEach((x, i) => console.log(`${`${key}[${i}]`.padEnd(36)} ${JSON.stringify(x)}`));
   } else if (typeof value === 'object' && value !== null) {
     for (const [k, x] of Object.entries(value)) printEntry(`${key}.${k}`, x);
-  } else console.log(`${key.padEnd(36)} ${value}`);
+  } else console.log(`${key.padEnd(36)} ${typeof value === 'number' ? tableNumber(value) : value}`);
 }
+
 
 try {
   process.exitCode = main(process.argv.slice(2));

@@ -133,7 +133,8 @@ const OPTIONS: Record<string, OptionSpec> = {
 function setting(option: string, name: SettingName, value: number): number {
   const info = settingInfo(name);
   if (value < info.min || value > info.max) {
-    throw new UsageError(`--${option}: ${value} is outside the allowed range ${info.min} to ${info.max} (${name})`);
+    const unit = info.unit === '1' || info.unit === 'bool' || info.unit === 'enum' ? '' : ` ${info.unit}`;
+    throw new UsageError(`--${option}: ${value}${unit} is outside the allowed range ${info.min} to ${info.max}${unit} (${name})`);
   }
   if ((info.unit === 'enum' || info.unit === 'bool' || WHOLE_COUNTS.has(name)) && !Number.isInteger(value)) {
     throw new UsageError(`--${option}: ${value} is not a whole number (${name})`);
@@ -198,7 +199,17 @@ export function parseSimArgs(argv: string[]): SimArgs | 'help' {
   if (mass !== undefined) {
     if (mass < 0) throw new UsageError(`--rider-mass-kg: ${mass} is negative`);
     if (model.id === 'road') o.rider_mass_kg = setting('rider-mass-kg', 'rider_mass_kg', mass);
-    else o.rider_weight_n = setting('rider-mass-kg', 'rider_weight_n', mass * GRAVITY_MPS2);
+    else {
+      // The thesis variants read a weight; the refusal speaks of the mass the user gave, in kg.
+      const w = settingInfo('rider_weight_n');
+      if (mass * GRAVITY_MPS2 > w.max) {
+        const maxKg = Math.floor((w.max / GRAVITY_MPS2) * 10) / 10;
+        throw new UsageError(
+          `--rider-mass-kg: ${mass} kg is outside the allowed range 0 to ${maxKg} kg (the ${model.id} model reads the rider's weight, mass × ${GRAVITY_MPS2} m/s², at most ${w.max} N)`,
+        );
+      }
+      o.rider_weight_n = setting('rider-mass-kg', 'rider_weight_n', mass * GRAVITY_MPS2);
+    }
   }
   const gear = num('gear');
   if (gear !== undefined) o.gear_ratio = setting('gear', 'gear_ratio', gear);

@@ -7,12 +7,22 @@
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { roadSectionOf, withRoadSection } from '../sim/calibration/report.ts';
+import { flagsOrHelp } from './cliArgs.ts';
 import { loadEbikeNode } from '../sim/node/loadWasm.ts';
 import { loadLibraryRoute } from '../sim/node/routeFiles.ts';
 import type { Settings } from '../sim/plant.ts';
 import { runRide, type RunSummary } from '../sim/run.ts';
 import { findScenario } from '../sim/scenarios.ts';
 import { mpsToMph } from '../sim/units.ts';
+
+const USAGE = `usage: npm run validate [-- --stdout]
+
+Rides every thesis scenario (Tables 5.1-5.3, scenario 3's figures) with both the thesis and the corrected
+variant and writes docs/validation.md beside the thesis's values (the road section is kept as written by
+npm run calibrate).
+  --stdout   print the report instead of writing the file
+  --help     this text`;
+const flags = flagsOrHelp(process.argv.slice(2), USAGE, ['--stdout'], 'validate');
 
 const core = loadEbikeNode();
 
@@ -275,7 +285,7 @@ rolling losses, ΔPE and ΔKE computed from the bond powers, to within a relativ
 const path = fileURLToPath(new URL('../../docs/validation.md', import.meta.url));
 const road = existsSync(path) ? roadSectionOf(readFileSync(path, 'utf8')) : '';
 const text = road ? withRoadSection(report(), road) : report();
-if (process.argv.includes('--stdout')) process.stdout.write(text);
+if (flags.has('--stdout')) process.stdout.write(text);
 else {
   writeFileSync(path, text);
   console.log(`wrote ${path}`);
