@@ -45,10 +45,23 @@ describe('Bike section fields', () => {
     const abc = parseField(mass, u, 'abc');
     expect(abc.ok).toBe(false);
     if (!abc.ok) expect(abc.message).toMatch(/rider_mass_kg.*not a number/);
-    const comma = parseField(mass, u, '70,5');
-    if (!comma.ok) expect(comma.message).toContain('point for decimals');
+    const comma = parseField(mass, u, '70,5', 'en-US');
+    if (!comma.ok) expect(comma.message).toContain('use a point for decimals, e.g. 70.5');
     expect(comma.ok).toBe(false);
     expect(parseField(mass, u, '').ok).toBe(false);
+    if (!abc.ok) expect(abc.message).toContain('"abc" is not a number');
+  });
+
+  it('decimal commas follow the locale: 70,5 is 70.5 kg in German, refused (never 705) in English', () => {
+    const mass = road.find((r) => r.name === 'rider_mass_kg')!;
+    const u = fieldUnit('kg', 'si', mass.max);
+    expect(parseField(mass, u, '70,5', 'de-DE')).toEqual({ ok: true, value: 70.5 });
+    expect(parseField(mass, u, '70.5', 'de-DE')).toEqual({ ok: true, value: 70.5 });
+    expect(parseField(mass, u, '70,5', 'en-US').ok).toBe(false);
+    // A thousands separator is refused in every locale rather than guessed at.
+    expect(parseField(mass, u, '1,070.5', 'en-US').ok).toBe(false);
+    expect(parseField(mass, u, '1.070,5', 'de-DE').ok).toBe(false);
+    expect(parseField(mass, u, ' 80 ', 'en-US')).toEqual({ ok: true, value: 80 });
   });
 
   it('enum settings list their choices from the table description', () => {

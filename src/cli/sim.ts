@@ -5,7 +5,8 @@
 import { writeFileSync } from 'node:fs';
 import { UsageError } from './cliArgs.ts';
 import { tableNumber } from './tableNumber.ts';
-import { parseSimArgs, USAGE, type SimArgs } from './simArgs.ts';
+import { optionOf, parseSimArgs, USAGE, type SimArgs } from './simArgs.ts';
+import { checkSettingRules } from '../sim/settingRules.ts';
 import { socForRestVoltage } from '../sim/battery.ts';
 import { parseGradeCsv } from '../sim/gradeCsv.ts';
 import { MODELS } from '../sim/models.ts';
@@ -96,6 +97,8 @@ function main(argv: string[]): number {
   const core = loadEbikeNode();
   const settings = rideSettings(args, scenario);
   if (args.startRestVoltage_v !== undefined) settings.start_soc = startSoc(core, settings, args.startRestVoltage_v);
+  const [bad] = checkSettingRules(MODELS[args.model], settings);
+  if (bad) throw new UsageError(`--${optionOf(bad.field as never)}: ${bad.message}`);
   const result = runModelRide(
     core,
     MODELS[args.model],

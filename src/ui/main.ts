@@ -33,6 +33,8 @@ import { riderEvents } from './bike/riderState.ts';
 import { RouteFeaturesView } from './bike/routeFeaturesView.ts';
 import { simRoadOf } from './bike/simRoad.ts';
 import { showReadouts } from './readouts.ts';
+import { boardOwned } from './bike/boardOwnership.ts';
+import { checkSettingRules, type SettingViolation } from '../sim/settingRules.ts';
 import { shown } from './bike/settingUnits.ts';
 // panel imports: one line per panel (board, bond graph)
 import { mountBoardPanel } from './board/boardPanel.ts';
@@ -109,6 +111,43 @@ const routeFeatures = (): RouteFeatures | undefined => state.features[featureKey
 function renderBike(): void {
   bike.render(state, state.units);
   renderFeatures();
+  showRuleViolations();
+}
+
+/** The last load was refused by a cross-field rule: the worker holds no ride for these settings. */
+let rideBlocked = false;
+
+/** Fields that show a cross-field refusal now (src/sim/settingRules.ts), so a fixed one can be cleared. */
+let ruleFields = new Set<string>();
+
+/** What the settings as they stand would make meaningless, shown at each field to fix. */
+function showRuleViolations(): SettingViolation[] {
+  const found = checkSettingRules(modelById(state.model), plantSettings(state, road?.length_m));
+  const next = new Set(found.map((v) => v.field));
+  for (const f of ruleFields) if (!next.has(f)) bike.fieldError(f, '');
+  for (const v of found) bike.fieldError(v.field, `${v.message}; the ride cannot start until this is changed`);
+  ruleFields = next;
+  return found;
+}
+
+/**
+ * Play, Step and To the end start nothing while a field holds a refused value: the field would show one
+ * value and the ride use another. Focus goes to the first bad field, and the status line says why.
+ */
+function refuseWhileInvalid(): boolean {
+  const rules = showRuleViolations();
+  const field = bike.firstInvalid();
+  const gradeBad = controls.gradeWindow.getAttribute('aria-invalid') === 'true';
+  if (!field && !gradeBad && rules.length === 0) return false;
+  const target = field?.input ?? (gradeBad ? controls.gradeWindow : undefined);
+  if (target) {
+    const group = target.closest('details');
+    if (group) group.open = true;
+    target.focus();
+  }
+  const what = field ? field.input.getAttribute('name') ?? 'a setting' : gradeBad ? 'the grade smoothing window' : rules[0].field;
+  setStatus(`Not started: fix ${what} first (its message is beside the field).`, true);
+  return true;
 }
 
 function renderFeatures(): void {
@@ -167,6 +206,27 @@ function changeSetting(name: SettingName, value: number): void {
   const wasModified = presetEdits(state).length > 0;
   state = { ...state, settings: { ...state.settings, [state.model]: edits } };
   remember();
+  // A combination that means nothing never reaches the ride: it waits at its field until it is fixed.
+  if (showRuleViolations().length > 0) {
+    rideBlocked = true;
+    return;
+  }
+  if (rideBlocked) {
+    rideBlocked = false;
+    renderBike();
+    // Not started yet: a fresh load with everything as it now stands. Mid-ride: whatever was held back.
+    if (lastRow.time_s === 0) {
+      void loadRide();
+      return;
+    }
+    const now = plantSettings(state, road?.length_m) as Record<string, number>;
+    const held = Object.fromEntries(Object.entries(now).filter(([n, v]) => rideSettings[n] !== v && n !== 'max_distance_m'));
+    void client.setInputs(held).then(
+      () => Object.assign(rideSettings, held),
+      (e: Error & { field?: string }) => showError(e.field, e.message),
+    );
+    return;
+  }
   const inputs = { [name]: value, ...extra };
   client.setInputs(inputs).then(
     () => {
@@ -224,6 +284,12 @@ async function loadNow(generation: number): Promise<void> {
   lastRiderState = 0;
   renderSummary($('summary'), undefined, units());
   const settings = plantSettings(state, road.length_m);
+  if (showRuleViolations().length > 0) {
+    rideBlocked = true;
+    if (generation === loadGeneration) setStatus('The ride cannot start with these settings: see the message beside the field.', true);
+    return;
+  }
+  rideBlocked = false;
   try {
     const ride = simRoadOf(road, routeFeatures());
     // Before the load: its first snapshot already belongs to this ride.
@@ -396,6 +462,7 @@ function onSnapshot(snap: SnapshotEvent): void {
   const whole = snap.integrator === 'adaptive';
   flushCharts(x, snap.restart || ended || whole, !whole);
   showReadouts(snap.outputs, units(), state.model === 'road');
+  for (const name of ['drive_mode', 'gear_ratio'] as const) if (bike.isOwned(name)) bike.showOwnedValue(name, snap.outputs[outputId(name)]);
   map.showBike(bikeAt(x));
   publishSnapshot(snap);
   const now = performance.now();
@@ -407,6 +474,7 @@ function onSnapshot(snap: SnapshotEvent): void {
 }
 
 function onStatus(s: StatusEvent): void {
+  bike.setOwned(boardOwned(s));
   controls.run.disabled = s.playing || s.plantStatus !== 'running' && s.plantStatus !== 'stalled';
   controls.pause.disabled = !s.playing;
   if (s.plantStatus !== 'running') setStatus(`Ride ended: ${s.plantStatus} after ${(s.time_s / 60).toFixed(1)} min.`);
@@ -443,12 +511,19 @@ controls.warp.addEventListener('change', () => {
   remember();
   void client.setWarp(state.warp);
 });
-controls.run.addEventListener('click', () => void client.setWarp(state.warp).then(() => client.play()));
+controls.run.addEventListener('click', () => {
+  if (refuseWhileInvalid()) return;
+  void client.setWarp(state.warp).then(() => client.play());
+});
 controls.pause.addEventListener('click', () => void client.pause());
-controls.step.addEventListener('click', () => void client.step());
+controls.step.addEventListener('click', () => {
+  if (refuseWhileInvalid()) return;
+  void client.step();
+});
 // A fresh ride with the settings as they are now (the scheduler's own reset replays the loaded ones).
 controls.reset.addEventListener('click', () => void loadRide());
 controls.toEnd.addEventListener('click', () => {
+  if (refuseWhileInvalid()) return;
   setStatus('Running to the end…');
   void client.runToEnd();
 });
@@ -520,9 +595,11 @@ controls.gradeWindow.addEventListener('change', () => {
   const v = readNumber(controls.gradeWindow, 'Grade smoothing window');
   if (typeof v === 'string') {
     controls.inputError.textContent = v;
+    controls.gradeWindow.setAttribute('aria-invalid', 'true');
     return;
   }
   controls.inputError.textContent = '';
+  controls.gradeWindow.removeAttribute('aria-invalid');
   state = { ...state, grade_window_m: v };
   remember();
   if (road?.geo) void showRoad(geoRoad(road.geo, road.notes.slice(0, 1), v));

@@ -9,8 +9,21 @@ import type { Units } from './unitSystem.ts';
 
 const $ = (id: string) => document.getElementById(id)!;
 
+const IDS = ['speed', 'rpm', 'voltage', 'current', 'power', 'soc', 'motor-temp', 'rider', 'distance', 'time'];
+
 export function showReadouts(o: Float64Array, u: Units, road: boolean): void {
   const get = (name: OutputName) => o[outputId(name)];
+  // Before the first step the outputs are the plant's algebra at rest (the thesis plant's stall current
+  // V/Re = 2.49 A at 0 mph), not anything the ride did: nothing to read yet.
+  if (get('time_s') === 0) {
+    for (const id of IDS) {
+      const el = $(`readout-${id}`);
+      el.textContent = '—';
+      el.title = 'No ride yet: press Play, Step or To the end.';
+    }
+    return;
+  }
+  for (const id of IDS) $(`readout-${id}`).removeAttribute('title');
   $('readout-speed').textContent = `${u.speed(get('speed_mps')).toFixed(2)} ${u.speedLabel}`;
   $('readout-rpm').textContent = `${get('pedal_rpm').toFixed(0)} rpm`;
   $('readout-voltage').textContent = `${get('voltage_v').toFixed(2)} V`;

@@ -62,6 +62,9 @@ export function buildField({ state, units, name, onCommit }: BuildFieldOptions):
 export class BikeSection {
   private readonly fields = new Map<string, SettingField>();
   private readonly openGroups = new Set(GROUPS.filter((g) => g.open).map((g) => g.id));
+  /** Settings another owner sets (the board in the loop), with the reason shown at each field. */
+  private owned = new Map<string, string>();
+  private ownedValues = new Map<string, number>();
 
   constructor(private readonly root: HTMLElement, private readonly on: BikeSectionHandlers) {}
 
@@ -113,6 +116,40 @@ export class BikeSection {
       parts.push(details);
     }
     this.root.replaceChildren(...parts);
+    for (const [n, reason] of this.owned) {
+      const f = this.fields.get(n);
+      f?.setOwner(reason);
+      const v = this.ownedValues.get(n);
+      if (f && v !== undefined) f.showValue(v);
+    }
+  }
+
+  /**
+   * Hands these settings to another owner (reason shown at each field), or back to the user (an empty map):
+   * while the board owns mode and gear, their fields show the board's values and cannot be edited.
+   */
+  setOwned(owned: ReadonlyMap<string, string>): void {
+    for (const n of this.owned.keys()) if (!owned.has(n)) this.fields.get(n)?.setOwner(undefined);
+    for (const [n, reason] of owned) if (this.owned.get(n) !== reason) this.fields.get(n)?.setOwner(reason);
+    if (owned.size === 0) this.ownedValues.clear();
+    this.owned = new Map(owned);
+  }
+
+  /** The owner's present value of an owned setting (SI), as the ride reports it. */
+  showOwnedValue(name: string, value_si: number): void {
+    if (!this.owned.has(name) || this.ownedValues.get(name) === value_si) return;
+    this.ownedValues.set(name, value_si);
+    this.fields.get(name)?.showValue(value_si);
+  }
+
+  /** The first field (in page order) whose value was refused and still shows its message. */
+  firstInvalid(): SettingField | undefined {
+    for (const f of this.fields.values()) if (f.input.getAttribute('aria-invalid') === 'true') return f;
+    return undefined;
+  }
+
+  isOwned(name: string): boolean {
+    return this.owned.has(name);
   }
 
   /** A message at the field (empty clears it); with focus, the field is scrolled to and focused. */

@@ -4,6 +4,7 @@
  * units the field shows.
  */
 import type { SettingRow } from './catalog.ts';
+import { parseDecimal } from './decimalText.ts';
 import { shown, type FieldUnit } from './settingUnits.ts';
 
 export type FieldResult = { ok: true; value: number } | { ok: false; message: string };
@@ -21,18 +22,16 @@ export function rangeText(row: SettingRow, unit: FieldUnit): string {
   return `${lo} to ${hi}${unit.label ? ` ${unit.label}` : ''}`;
 }
 
-/**
- * text is what the user typed; badInput is the browser's own verdict on a number
- * field (it reports "70,5" or "abc" as an empty value).
- */
-export function parseField(row: SettingRow, unit: FieldUnit, text: string, badInput = false): FieldResult {
+/** text is what the user typed; locale decides the decimal mark it may use (the browser's language). */
+export function parseField(row: SettingRow, unit: FieldUnit, text: string, locale?: string): FieldResult {
   const name = `${fieldLabel(row)} (${row.name})`;
   const t = text.trim();
-  if (badInput || (t !== '' && !/^[-+]?(\d+\.?\d*|\.\d+)(e[-+]?\d+)?$/i.test(t))) {
-    return { ok: false, message: `${name}: that is not a number${/\d,\d/.test(t) || badInput ? ' (use a point for decimals, e.g. 70.5)' : ''}; the ride keeps the old value` };
+  const parsed = parseDecimal(t, locale);
+  if (!parsed.ok) {
+    if (parsed.reason === 'empty') return { ok: false, message: `${name}: empty; give a value from ${rangeText(row, unit)}` };
+    return { ok: false, message: `${name}: ${parsed.reason}; the ride keeps the old value` };
   }
-  if (t === '') return { ok: false, message: `${name}: empty; give a value from ${rangeText(row, unit)}` };
-  const si = unit.fromView(Number(t));
+  const si = unit.fromView(parsed.value);
   // A range end shown in other units comes back with round-off; within it, it is the end.
   const eps = 1e-5 * Math.max(Math.abs(row.min), Math.abs(row.max), 1e-9);
   if (si < row.min - eps || si > row.max + eps) {

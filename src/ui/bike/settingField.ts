@@ -33,6 +33,13 @@ export interface SettingField {
   el: HTMLElement;
   input: HTMLInputElement | HTMLSelectElement;
   showError(message: string): void;
+  /**
+   * Another owner (the board in the loop) sets this value: the field shows the owner's value and is
+   * read-only with the reason beside it; undefined gives the field back to the user.
+   */
+  setOwner(reason: string | undefined): void;
+  /** Shows a value (SI) the owner set, without committing it. */
+  showValue(value_si: number): void;
 }
 
 export function settingField({ row, unit, value, base, source, onCommit }: SettingFieldOptions): SettingField {
@@ -53,8 +60,9 @@ export function settingField({ row, unit, value, base, source, onCommit }: Setti
     baseText = choices.find(([v]) => v === base)?.[1] ?? String(base);
   } else {
     input = h('input', {
-      id, name, type: 'number', step: 'any', inputmode: 'decimal',
-      min: shown(unit.toView(row.min)), max: shown(unit.toView(row.max)),
+      // Text, not number: see decimalText.ts for why the page reads the digits itself.
+      id, name, type: 'text', inputmode: 'decimal', autocomplete: 'off', spellcheck: 'false',
+      'data-min': shown(unit.toView(row.min)), 'data-max': shown(unit.toView(row.max)),
       value: shown(unit.toView(value)),
       'data-testid': testid, 'data-setting': name, 'data-unit': unit.label,
       'aria-describedby': `${id}-hint ${id}-error`,
@@ -74,13 +82,38 @@ export function settingField({ row, unit, value, base, source, onCommit }: Setti
     if (message) input.setAttribute('aria-invalid', 'true');
     else input.removeAttribute('aria-invalid');
   };
+  const owner = h('p', { class: 'hint owner', id: `${id}-owner`, 'data-testid': `owner-${name}`, hidden: '' });
+  el.insertBefore(owner, hint);
+  const setOwner = (reason: string | undefined) => {
+    owner.textContent = reason ?? '';
+    owner.hidden = reason === undefined;
+    input.disabled = reason !== undefined;
+    if (reason !== undefined) {
+      input.setAttribute('aria-describedby', `${id}-owner ${id}-hint ${id}-error`);
+      el.dataset.owner = 'board';
+      showError('');
+    } else {
+      input.setAttribute('aria-describedby', `${id}-hint ${id}-error`);
+      delete el.dataset.owner;
+    }
+  };
+  const showValue = (value_si: number) => {
+    if (input instanceof HTMLSelectElement) {
+      const v = String(value_si);
+      // A state the user may not choose (the board's relays all open) still has to read as what it is.
+      if (![...input.options].some((o) => o.value === v)) {
+        const text = enumChoices(row).find(([k]) => String(k) === v)?.[1] ?? v;
+        input.add(new Option(text, v));
+      }
+      input.value = v;
+    } else input.value = shown(unit.toView(value_si));
+  };
   input.addEventListener('change', () => {
     const text = input.value;
-    const bad = input instanceof HTMLInputElement && input.validity.badInput;
-    const r = parseField(row, unit, text, bad);
+    const r = parseField(row, unit, text, navigator.language);
     if (!r.ok) return showError(r.message);
     showError('');
     onCommit(name, r.value);
   });
-  return { el, input, showError };
+  return { el, input, showError, setOwner, showValue };
 }
