@@ -37,8 +37,8 @@ describe.runIf(browserTestsEnabled)('the Bike section in Chromium', () => {
       [...document.querySelectorAll<HTMLInputElement | HTMLSelectElement>('[data-setting]')].map((el) => ({
         name: el.dataset.setting!,
         tag: el.tagName,
-        min: el.getAttribute('min'),
-        max: el.getAttribute('max'),
+        min: el.dataset.min ?? null,
+        max: el.dataset.max ?? null,
         label: document.querySelector(`label[for="${el.id}"]`)?.textContent ?? '',
         hint: document.getElementById(`${el.id}-hint`)?.textContent ?? '',
       })),
@@ -107,9 +107,13 @@ describe.runIf(browserTestsEnabled)('the Bike section in Chromium', () => {
     const { page, errors } = await harness.openPage();
     await page.getByTestId('route-select').selectOption('reconstructed-test-drive-1');
     await page.getByText('Ready').first().waitFor({ timeout: 20_000 });
-    await page.getByTestId('warp').selectOption('1000');
+    // Before the first step the readouts have nothing to say; one step gives the ride's state.
+    expect(await page.getByTestId('readout-soc').innerText()).toBe('—');
+    await page.getByTestId('step').click();
+    await expect.poll(() => page.getByTestId('readout-soc').innerText()).toMatch(/%$/);
     const soc0 = await number(page, 'readout-soc');
     const temp0 = await number(page, 'readout-motor-temp');
+    await page.getByTestId('warp').selectOption('1000');
     await page.getByTestId('run').click();
     await expect.poll(() => number(page, 'readout-distance'), { timeout: 60_000 }).toBeGreaterThan(1);
     await page.getByTestId('pause').click();
