@@ -628,6 +628,6 @@ profileEdit.addEventListener('change', () => {
 
 renderCompare($('compare'), undefined, undefined, units(), '', '');
 // panel mounts: one line per panel (board, bond graph)
-mountBoardPanel($('board-panel'), { client, charts });
+mountBoardPanel($('board-panel'), { client, charts, units });
 void mountBondGraphPanel($('bondgraph-panel'));
 void selectRoute();

@@ -18,6 +18,8 @@ import { fromCsv } from '../../src/serial/telemetryLog.ts';
 import { webSerialSupport } from '../../src/serial/webSerialTransport.ts';
 import { ActuatorLoop } from '../../src/sim/actuatorLoop.ts';
 import { core } from '../helpers.ts';
+import { wheelSpeedText } from '../../src/ui/board/boardStatusView.ts';
+import { UNITS } from '../../src/ui/unitSystem.ts';
 import { browserTestsEnabled, root, startBrowserHarness, type BrowserHarness } from './harness.ts';
 import { fakeSerialScript, NO_WEB_SERIAL_SCRIPT, type FakeBoardLines } from './helpers/fakeSerial.ts';
 
@@ -218,7 +220,9 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
     const s = telemetryToSample(telemetry);
     await expect.poll(() => text(page, 'board-battery-v')).toBe(s.battery_v.toFixed(2));
     expect(await text(page, 'board-battery-a')).toBe(s.battery_a.toFixed(2));
-    expect(await text(page, 'board-wheel-speed')).toBe(s.wheel_speed_mps.toFixed(2));
+    // In the page's units (imperial by default), to a tenth.
+    expect(await text(page, 'board-wheel-speed')).toBe(wheelSpeedText(s.wheel_speed_mps, UNITS.imperial));
+    expect(await text(page, 'board-wheel-speed')).toMatch(/^\d+\.\d mph$/);
     await expect
       .poll(() => page.getByTestId('board-telemetry-plot').evaluate((el) => ((el as unknown as { data?: { y: number[] }[] }).data?.[0]?.y.length ?? 0)))
       .toBeGreaterThan(2);

@@ -30,6 +30,7 @@ import { downloadText } from './download.ts';
 import { FirmwareToggle } from './firmwareToggle.ts';
 import { Keypad } from './keypad.ts';
 import { LcdView } from './lcdView.ts';
+import { lcdLegend } from './lcdLegend.ts';
 import { LogView } from './logView.ts';
 import { describeMessage } from './messageText.ts';
 import { PidPanel } from './pidPanel.ts';
@@ -37,11 +38,14 @@ import { TelemetryChart } from './telemetryChart.ts';
 import { twinInputs, type TwinInputs } from './twinInputs.ts';
 import { TwinToggle } from './twinToggle.ts';
 import { virtualBoardLink } from './virtualBoardLink.ts';
+import type { Units } from '../unitSystem.ts';
 
 export interface BoardPanelDeps {
   client: SimClient;
   /** The dashboard's live charts, for the digital twin's measured overlay. */
   charts?: LiveCharts;
+  /** The page's units, for the board's wheel speed. */
+  units?: () => Units;
 }
 
 /**
@@ -64,7 +68,7 @@ export class BoardPanel {
   private readonly charts: LiveCharts | undefined;
   private readonly lcd = new LcdView();
   private readonly keypad: Keypad;
-  private readonly status = new BoardStatusView();
+  private readonly status: BoardStatusView;
   private readonly conn: ConnectionPanel;
   private readonly firmware: FirmwareToggle;
   private readonly twin: TwinToggle;
@@ -93,6 +97,7 @@ export class BoardPanel {
   private renderFrame = 0;
 
   constructor(private readonly el: HTMLElement, deps: BoardPanelDeps) {
+    this.status = new BoardStatusView(deps.units);
     this.client = deps.client;
     this.charts = deps.charts;
     // Focusable, so the keyboard reaches the keypad after a click anywhere on the panel.
@@ -128,7 +133,7 @@ export class BoardPanel {
       h('div', { class: 'board-grid' },
         this.conn.el,
         h('div', { class: 'board-face', 'aria-label': 'Board LCD, keypad and relays' },
-          this.lcd.el, this.keypad.el,
+          this.lcd.el, lcdLegend(), this.keypad.el,
           h('p', { class: 'hint', text: 'Keys: click, or type 0–9 * # while the pointer is over this panel or it has the focus.' }),
           this.clockNote,
           this.status.el),

@@ -7,6 +7,21 @@
  */
 import { h } from './dom.ts';
 import { RELAY_BITS, relayOn, type BoardState } from './boardState.ts';
+import { WHEEL_CIRCUMFERENCE_M } from '../../serial/codec.ts';
+import { UNITS, type Units } from '../unitSystem.ts';
+
+/** One Hall pulse a wheel turn, and none for 2 s reads as standing (docs/serial-protocol.md): the slowest speed the board can see. */
+export const SLOWEST_SEEN_MPS = WHEEL_CIRCUMFERENCE_M / 2;
+
+/**
+ * The board's wheel speed in the page's units. The sensor resolves a turn, so "0" would claim a stop it
+ * cannot see: below one turn in 2 s it reads "below" that speed.
+ */
+export function wheelSpeedText(v_mps: number, u: Units): string {
+  const slowest = u.speed(SLOWEST_SEEN_MPS);
+  if (v_mps < SLOWEST_SEEN_MPS) return `< ${slowest.toFixed(1)} ${u.speedLabel}`;
+  return `${u.speed(v_mps).toFixed(1)} ${u.speedLabel}`;
+}
 
 export class BoardStatusView {
   readonly el: HTMLElement;
@@ -21,7 +36,7 @@ export class BoardStatusView {
   private readonly battery_a: HTMLOutputElement;
   private readonly wheel_mps: HTMLOutputElement;
 
-  constructor() {
+  constructor(private readonly units: () => Units = () => UNITS.imperial) {
     const out = (testid: string) => h('output', { 'data-testid': testid, text: '–' });
     this.mode = out('board-mode');
     this.screen = out('board-screen');
@@ -44,7 +59,7 @@ export class BoardStatusView {
       h('div', { class: 'board-readouts' },
         item('Mode', this.mode), item('Screen', this.screen), item('Gear', this.gear),
         item('Set point (ADC)', this.setpoint), item('Pot position (ADC)', this.position), item('CVT ratio', this.ratio),
-        item('Battery (V)', this.battery_v), item('Current (A)', this.battery_a), item('Wheel (m/s)', this.wheel_mps)));
+        item('Battery (V)', this.battery_v), item('Current (A)', this.battery_a), item('Wheel speed', this.wheel_mps)));
   }
 
   show(s: BoardState, cvt_ratio?: number): void {
@@ -65,6 +80,7 @@ export class BoardStatusView {
     const t = s.telemetry;
     this.battery_v.textContent = t ? t.battery_v.toFixed(2) : '–';
     this.battery_a.textContent = t ? t.battery_a.toFixed(2) : '–';
-    this.wheel_mps.textContent = t ? t.wheel_speed_mps.toFixed(2) : '–';
+    this.wheel_mps.textContent = t ? wheelSpeedText(t.wheel_speed_mps, this.units()) : '–';
+    this.wheel_mps.title = t ? `one Hall pulse a wheel turn; below ${wheelSpeedText(SLOWEST_SEEN_MPS, this.units()).slice(2)} (a turn in 2 s) the board reads the wheel as standing` : '';
   }
 }
