@@ -4,7 +4,9 @@
  */
 import { writeFileSync } from 'node:fs';
 import { UsageError } from './cliArgs.ts';
-import { parseSimArgs, USAGE, type SimArgs } from './simArgs.ts';
+import { tableNumber } from './tableNumber.ts';
+import { optionOf, parseSimArgs, USAGE, type SimArgs } from './simArgs.ts';
+import { checkSettingRules } from '../sim/settingRules.ts';
 import { socForRestVoltage } from '../sim/battery.ts';
 import { parseGradeCsv } from '../sim/gradeCsv.ts';
 import { MODELS } from '../sim/models.ts';
@@ -95,6 +97,8 @@ function main(argv: string[]): number {
   const core = loadEbikeNode();
   const settings = rideSettings(args, scenario);
   if (args.startRestVoltage_v !== undefined) settings.start_soc = startSoc(core, settings, args.startRestVoltage_v);
+  const [bad] = checkSettingRules(MODELS[args.model], settings);
+  if (bad) throw new UsageError(`--${optionOf(bad.field as never)}: ${bad.message}`);
   const result = runModelRide(
     core,
     MODELS[args.model],
@@ -123,8 +127,9 @@ function printEntry(key: string, value: unknown): void {
     value.forEach((x, i) => console.log(`${`${key}[${i}]`.padEnd(36)} ${JSON.stringify(x)}`));
   } else if (typeof value === 'object' && value !== null) {
     for (const [k, x] of Object.entries(value)) printEntry(`${key}.${k}`, x);
-  } else console.log(`${key.padEnd(36)} ${value}`);
+  } else console.log(`${key.padEnd(36)} ${typeof value === 'number' ? tableNumber(value) : value}`);
 }
+
 
 try {
   process.exitCode = main(process.argv.slice(2));
