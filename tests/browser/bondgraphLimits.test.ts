@@ -89,7 +89,9 @@ describe.runIf(browserTestsEnabled)('bond graphs at the limits in Chromium', () 
     // The first 100 rows, then "Show more" adds the next.
     expect(await page.getByTestId('bg-state-rows').locator('math').count()).toBe(Math.min(states, 100));
     if (states > 100) {
-      await page.getByTestId('bg-rows-more').first().click();
+      // A DOM click, not a pointer one at coordinates: rows still being added below would move the
+      // button, and a pointer click could land on the editor's summary instead.
+      await page.getByTestId('bg-rows-more').first().dispatchEvent('click');
       await expect.poll(() => page.getByTestId('bg-state-rows').locator('math').count()).toBe(Math.min(states, 200));
     }
     expect(await page.getByTestId('bg-state-sizes').innerText()).toContain(`A ${states}×${states}`);
@@ -99,7 +101,7 @@ describe.runIf(browserTestsEnabled)('bond graphs at the limits in Chromium', () 
     expect(editorOpen, `editor open; tables: ${await page.getByTestId('bg-element-table').count()}`).toBe(true);
     await expect.poll(() => rows.count()).toBe(50);
     expect(await page.getByTestId('bg-page-elements').innerText()).toBe(`elements 1–50 of ${L.elements}`);
-    await page.getByTestId('bg-page-elements-next').click();
+    await page.getByTestId('bg-page-elements-next').dispatchEvent('click');
     await expect.poll(() => rows.first().getAttribute('data-element-row')).toBe(doc.elements[50].id);
     await settled(page);
     const editorTasks = await tasksSince(page, t0);

@@ -345,13 +345,17 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
 
   select.addEventListener('change', () => showKey(select.value));
   fillSelect();
-  // For the browser test's long-task window: the restore of a saved graph starts here.
-  performance.mark('bondgraph-restore');
-  showKey(stored.selected, true);
-  if (loaded.dropped) {
-    startNotice = `${loaded.dropped[0].toUpperCase()}${loaded.dropped.slice(1)}. The panel shows the default graph instead.`;
-    say(startNotice, true);
-  }
-  ready = true;
-  if (early) onStatus(early);
+  if (loaded.dropped) startNotice = `${loaded.dropped[0].toUpperCase()}${loaded.dropped.slice(1)}. The panel shows the default graph instead.`;
+  const start = () => {
+    // For the browser test's long-task window: the restore of a saved graph starts here.
+    performance.mark('bondgraph-restore');
+    showKey(stored.selected, true);
+    if (startNotice) say(startNotice, true);
+    ready = true;
+    if (early) onStatus(early);
+  };
+  // A saved edited graph (possibly large) is restored once the page's own start-up has settled,
+  // so the two do not add up to one slow start; the shipped graphs are shown at once.
+  if (stored.selected === EDITED && typeof requestIdleCallback === 'function') requestIdleCallback(start, { timeout: 1000 });
+  else start();
 }
