@@ -125,7 +125,12 @@ extern "C" {
   X(WALK_ON, rider_walks, 1.0, 0.0, 1.0, "bool", 4, "rider", "On a climb too steep to ride, walk (1) or end the ride there (0)") \
   X(WALK_SPEED, rider_walk_speed_mps, 1.3, 0.1, 3.0, "m/s", 4, "rider", "Walking speed pushing the bike") \
   X(ROLLBACK, allow_rollback, 0.0, 0.0, 1.0, "bool", 4, "rider", "Let the bike roll backwards (1); otherwise the rider holds it") \
-  X(BATT_RPOL, battery_cell_rpol_ohm, 0.001875, 0.0, 1.0, "Ω", 4, "battery", "Polarization resistance K of one cell at full charge, K/soc as the pack empties (Shepherd; Tremblay & Dessaint 2009): the end-of-discharge knee. Default an assumption: a 12 V 10 Ah VRLA block at C/2 (5 A) reaches 10.5 V, the datasheets' 1.75 V a cell end of discharge, at 5 % charge; 0 turns it off")
+  X(BATT_RPOL, battery_cell_rpol_ohm, 0.001875, 0.0, 1.0, "Ω", 4, "battery", "Polarization resistance K of one cell at full charge, K/soc as the pack empties (Shepherd; Tremblay & Dessaint 2009): the end-of-discharge knee. Default an assumption: a 12 V 10 Ah VRLA block at C/2 (5 A) reaches 10.5 V, the datasheets' 1.75 V a cell end of discharge, at 5 % charge; 0 turns it off") \
+  X(REGEN_WHEN, regen_when, 0.0, 0.0, 5.0, "enum", 4, "regen_strategy", "When braking may regenerate (road_strategy.h): 0 = whenever braking, 1 = above regen_above_speed_mps, 2 = on descents steeper than regen_descent_grade_pct, 3 = braking for stop signs only, 4 = braking to the speed limit only (holding it downhill), 5 = while regen_gate_on (switched by the host: the keypad, custom rules)") \
+  X(REGEN_ABOVE_SPEED, regen_above_speed_mps, 2.68224, 0.0, 40.0, "m/s", 4, "regen_strategy", "regen_when = 1: regenerate only above this speed (default 6 mph: the thesis finds charging worth it above 6 mph)") \
+  X(REGEN_DESCENT_GRADE, regen_descent_grade_pct, 1.5, 0.0, 100.0, "%", 4, "regen_strategy", "regen_when = 2: regenerate only where the road falls more steeply than this grade") \
+  X(REGEN_GATE, regen_gate_on, 1.0, 0.0, 1.0, "bool", 4, "regen_strategy", "regen_when = 5: regeneration allowed now; the host switches it mid-ride (keypad places, custom rules)") \
+  X(REGEN_CURRENT_MAX, regen_motor_current_max_a, 0.0, 0.0, 200.0, "A", 4, "regen_strategy", "Cap on the generator (motor) current while regenerating, any strategy (0: none beyond the controller's or chain's own)")
 
 typedef enum {
 #define PLANT_X_ENUM(id, name, def, lo, hi, unit, models, group, desc) PLANT_S_##id,

@@ -38,6 +38,7 @@
 #include "road_motor.h"
 #include "road_regen_chain.h"
 #include "road_rider.h"
+#include "road_strategy.h"
 #include "road_vehicle.h"
 
 #include <float.h>
@@ -53,7 +54,7 @@ enum {
 };
 /* The drive's kinks (road_eval.sw): each a continuous switching function of the state whose
  * zero is where a min/max of the drive changes branch. */
-enum { K_GLO, K_GHI, K_GMIN, K_GMAX, K_TAUP, K_TAU0, K_PAS, K_CMD, K_POS, K_PH, K_IB, K_T0, K_TMIN, K_LMIN, K_BRK, NK };
+enum { K_GLO, K_GHI, K_GMIN, K_GMAX, K_TAUP, K_TAU0, K_PAS, K_CMD, K_POS, K_PH, K_IB, K_T0, K_TMIN, K_LMIN, K_BRK, K_RGATE, NK };
 enum { G_VLOW, G_VHIGH, G_XMAX, G_TMAX, G_SURF, G_GSTEP, G_STOP, G_WALK, G_CHAIN, G_MOTION, G_EMPTY, G_FULL, G_K0,
        NG = G_K0 + NK };
 enum { RS_RIDE = 0, RS_WALK = 1, RS_STAND = 2, RS_HELD = 3 };
@@ -87,6 +88,7 @@ typedef struct {
   rg_params chn;
   rb_params bat;
   rr_params rid;
+  rs_params strat;
   int drive_mode, chain_on, ctrl_regen;
   double throttle, pas_per_unit; /* pas_level·pas_assist_per_level */
   double tau_fast_s;             /* the fastest time constant, for fixed-step sub-steps */
@@ -144,6 +146,7 @@ static void derive(road *r) {
   rg_derive(&d->chn, s);
   rb_derive(&d->bat, s);
   rr_derive(&d->rid, s);
+  rs_derive(&d->strat, s);
   d->drive_mode = (int)s[PLANT_S_MODE];
   d->chain_on = s[PLANT_S_CHAIN_ON] != 0.0;
   d->ctrl_regen = s[PLANT_S_CTRL_REGEN_ON] != 0.0;
@@ -338,9 +341,13 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
     if (f_b < 0.0) f_b = 0.0;
   }
   if (f_b > 0.0) {
-    /* Regeneration takes what it can, friction the rest. */
-    const double i_req = f_b * vp->r / d->mot.ke;
-    if (mode == PLANT_MODE_REGEN && chain_usable(r)) {
+    /* Regeneration takes what it can where the strategy lets it (road_strategy.h), friction the rest. */
+    const double gate = rs_gate(&d->strat, m->brake == BR_STOP, v, e->theta);
+    e->sw[K_RGATE] = gate;
+    const double i_req = rs_current(&d->strat, f_b * vp->r / d->mot.ke);
+    if (!(gate > 0.0)) {
+      /* friction only */
+    } else if (mode == PLANT_MODE_REGEN && chain_usable(r)) {
       if (m->chain) {
         rg_out g;
         rg_charge(&d->chn, e->e, e->rw, e->ve, r_chg, i_req, &g);

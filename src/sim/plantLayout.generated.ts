@@ -889,6 +889,56 @@ export const SETTINGS = [
     "models": 4,
     "group": "battery",
     "description": "Polarization resistance K of one cell at full charge, K/soc as the pack empties (Shepherd; Tremblay & Dessaint 2009): the end-of-discharge knee. Default an assumption: a 12 V 10 Ah VRLA block at C/2 (5 A) reaches 10.5 V, the datasheets' 1.75 V a cell end of discharge, at 5 % charge; 0 turns it off"
+  },
+  {
+    "name": "regen_when",
+    "default": 0,
+    "min": 0,
+    "max": 5,
+    "unit": "enum",
+    "models": 4,
+    "group": "regen_strategy",
+    "description": "When braking may regenerate (road_strategy.h): 0 = whenever braking, 1 = above regen_above_speed_mps, 2 = on descents steeper than regen_descent_grade_pct, 3 = braking for stop signs only, 4 = braking to the speed limit only (holding it downhill), 5 = while regen_gate_on (switched by the host: the keypad, custom rules)"
+  },
+  {
+    "name": "regen_above_speed_mps",
+    "default": 2.68224,
+    "min": 0,
+    "max": 40,
+    "unit": "m/s",
+    "models": 4,
+    "group": "regen_strategy",
+    "description": "regen_when = 1: regenerate only above this speed (default 6 mph: the thesis finds charging worth it above 6 mph)"
+  },
+  {
+    "name": "regen_descent_grade_pct",
+    "default": 1.5,
+    "min": 0,
+    "max": 100,
+    "unit": "%",
+    "models": 4,
+    "group": "regen_strategy",
+    "description": "regen_when = 2: regenerate only where the road falls more steeply than this grade"
+  },
+  {
+    "name": "regen_gate_on",
+    "default": 1,
+    "min": 0,
+    "max": 1,
+    "unit": "bool",
+    "models": 4,
+    "group": "regen_strategy",
+    "description": "regen_when = 5: regeneration allowed now; the host switches it mid-ride (keypad places, custom rules)"
+  },
+  {
+    "name": "regen_motor_current_max_a",
+    "default": 0,
+    "min": 0,
+    "max": 200,
+    "unit": "A",
+    "models": 4,
+    "group": "regen_strategy",
+    "description": "Cap on the generator (motor) current while regenerating, any strategy (0: none beyond the controller's or chain's own)"
   }
 ] as const;
 
