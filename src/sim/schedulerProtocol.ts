@@ -1,7 +1,7 @@
 /**
  * The messages between the page and the simulation Worker, and the Worker side's
  * handling of them as a plain object (SchedulerSession): a command in, events and
- * their transferables out. Keeping it free of Worker globals lets Node tests drive
+ * their transferables out (each event with its own transfer list). Keeping it free of Worker globals lets Node tests drive
  * it exactly as the Worker does, and lets a worker pool reuse it.
  *
  * Every command may carry an id; its reply (status, or error) carries it back as
@@ -116,9 +116,28 @@ export interface ErrorEvent {
 
 export type SimEvent = SnapshotEvent | StatusEvent | ErrorEvent;
 
-export interface Outgoing {
-  events: SimEvent[];
+/** One event to post, with the buffers that go with it (transferred, not copied). */
+export interface Posted<E = SimEvent> {
+  event: E;
   transfer: ArrayBuffer[];
+}
+
+/**
+ * What one command gives back: each event carries its own transfer list, so whoever posts it
+ * (a Worker, a test, a pool) passes exactly those buffers and nobody works them out again.
+ */
+export class Outgoing<E = SimEvent> {
+  readonly posts: Posted<E>[] = [];
+  push(event: E, transfer: ArrayBuffer[] = []): void {
+    this.posts.push({ event, transfer });
+  }
+  get events(): E[] {
+    return this.posts.map((p) => p.event);
+  }
+  /** Every buffer of every event, in order. */
+  get transfer(): ArrayBuffer[] {
+    return this.posts.flatMap((p) => p.transfer);
+  }
 }
 
 /** A plant message starts with the setting's name ("drive_mode: 3 is outside …"). */
@@ -159,16 +178,16 @@ export class SchedulerSession {
   constructor(readonly core: EbikeCore) {}
 
   handle(msg: unknown): Outgoing {
-    const out: Outgoing = { events: [], transfer: [] };
+    const out = new Outgoing();
     if (!isCommand(msg)) {
       const type = typeof msg === 'object' && msg !== null ? JSON.stringify((msg as { type?: unknown }).type) : typeof msg;
-      out.events.push({ type: 'error', command: 'message', message: `not a simulator command (type ${type})` });
+      out.push({ type: 'error', command: 'message', message: `not a simulator command (type ${type})` });
       return out;
     }
     try {
       this.dispatch(msg, out);
     } catch (e) {
-      out.events.push(errorEvent(msg.type, e, msg.id));
+      out.push(errorEvent(msg.type, e, msg.id));
     }
     return out;
   }
@@ -178,7 +197,7 @@ export class SchedulerSession {
     const s = this.scheduler;
     if (!s) {
       const reply = cmd.id === undefined ? {} : { replyTo: cmd.id };
-      out.events.push({ type: 'error', command: cmd.type, ...reply, message: `${cmd.type}: no ride loaded yet (send load first)` });
+      out.push({ type: 'error', command: cmd.type, ...reply, message: `${cmd.type}: no ride loaded yet (send load first)` });
       return;
     }
     switch (cmd.type) {
@@ -243,24 +262,25 @@ export class SchedulerSession {
   }
 
   private pushSnapshot(out: Outgoing, snap: RideSnapshot, replyTo?: number): void {
-    out.events.push({
-      type: 'snapshot',
-      ...(replyTo === undefined ? {} : { replyTo }),
-      seq: this.seq++,
-      restart: snap.restart,
-      integrator: snap.integrator,
-      columns: snap.columns,
-      rows: snap.rows,
-      data: snap.data,
-      outputs: snap.outputs,
-      ...(snap.board ? { board: snap.board } : {}),
-      marks: snap.marks,
-    });
-    out.transfer.push(snap.data.buffer as ArrayBuffer, snap.outputs.buffer as ArrayBuffer);
-    if (snap.board) out.transfer.push(snap.board.tx.buffer as ArrayBuffer);
+    out.push(
+      {
+        type: 'snapshot',
+        ...(replyTo === undefined ? {} : { replyTo }),
+        seq: this.seq++,
+        restart: snap.restart,
+        integrator: snap.integrator,
+        columns: snap.columns,
+        rows: snap.rows,
+        data: snap.data,
+        outputs: snap.outputs,
+        ...(snap.board ? { board: snap.board } : {}),
+        marks: snap.marks,
+      },
+      [snap.data.buffer as ArrayBuffer, snap.outputs.buffer as ArrayBuffer, ...(snap.board ? [snap.board.tx.buffer as ArrayBuffer] : [])],
+    );
     if (snap.status === 'numeric-error' && !this.reportedNumericError) {
       this.reportedNumericError = true;
-      out.events.push({ type: 'error', command: 'plant', message: this.scheduler?.plantError ?? 'numeric error' });
+      out.push({ type: 'error', command: 'plant', message: this.scheduler?.plantError ?? 'numeric error' });
     }
   }
 
@@ -272,7 +292,7 @@ export class SchedulerSession {
     const s = this.scheduler!;
     const reply = replyTo === undefined ? {} : { replyTo };
     this.lastReported = this.statusKey(s);
-    out.events.push({
+    out.push({
       type: 'status',
       ...reply,
       playing: s.playing,

@@ -1,19 +1,14 @@
 /**
  * The page's handle on the simulation Worker: typed commands that return promises
- * (settled by the worker's reply), callbacks for snapshots, status and errors, and
- * the frame clock.
- *
- * The clock is the page's requestAnimationFrame, not a timer in the worker, because
- * (1) snapshots then arrive once per displayed frame, never piling up between
- * paints; (2) a hidden tab gets no frames, so the ride pauses with it instead of
- * racing ahead unseen; (3) only one tick is in flight at a time, and the wall time of
- * frames skipped meanwhile goes with the next tick, so a slow worker makes frames
- * coarser, never a backlog, and sim time still follows the wall clock.
+ * (settled by the worker's reply) and callbacks for snapshots, status and errors. The
+ * messaging only: the frame clock that sends `tick` while the ride plays is frameClock.ts,
+ * given this client's tick sender and told when each tick is answered.
  */
 import type { Settings } from '../plant.ts';
 import type { GradeTable } from '../routes.ts';
 import type { FirmwareOptions, RideSpec, SchedulerOptions } from '../scheduler.ts';
 import type { ErrorEvent, SimCommand, SimEvent, SnapshotEvent, StatusEvent } from '../schedulerProtocol.ts';
+import { FrameClock, type FrameSource } from './frameClock.ts';
 
 export interface SimClientHandlers {
   onSnapshot?(snapshot: SnapshotEvent): void;
@@ -37,24 +32,20 @@ export class SimCommandError extends Error {
 /** Distributes Omit over the union, so each command keeps its own fields. */
 type Body<C> = C extends unknown ? Omit<C, 'id'> : never;
 
-/** A tab back from the background should not be asked for minutes of ride in one frame. */
-const MAX_TICK_WALL_S = 0.25;
-
 export class SimClient {
   private readonly worker: Worker;
   private nextId = 1;
   private readonly waiting = new Map<number, { resolve(s: StatusEvent): void; reject(e: Error): void }>();
-  private playing = false;
-  private frame = 0;
-  private lastFrame_ms: number | undefined;
-  private owedWall_s = 0;
   private tickInFlight: number | undefined;
+  private readonly clock: FrameClock;
 
   constructor(
     private readonly handlers: SimClientHandlers = {},
     worker: Worker = new Worker(new URL('./simWorker.ts', import.meta.url), { type: 'module' }),
+    frames?: FrameSource,
   ) {
     this.worker = worker;
+    this.clock = new FrameClock((wallDt_s) => this.sendTick(wallDt_s), frames);
     this.worker.onmessage = (e: MessageEvent<SimEvent>) => this.receive(e.data);
     this.worker.onerror = (e) => {
       e.preventDefault();
@@ -88,7 +79,7 @@ export class SimClient {
   boardWrite = (bytes: Uint8Array): Promise<StatusEvent> => this.command({ type: 'boardRx', bytes });
 
   terminate(): void {
-    this.stopFrames();
+    this.clock.stop();
     this.worker.terminate();
     for (const w of this.waiting.values()) w.reject(new Error('simulation worker terminated'));
     this.waiting.clear();
@@ -105,6 +96,7 @@ export class SimClient {
   private receive(event: SimEvent): void {
     if (event.replyTo !== undefined && event.replyTo === this.tickInFlight && event.type !== 'status') {
       this.tickInFlight = undefined;
+      this.clock.tickAnswered();
     }
     if (event.type === 'snapshot') {
       this.handlers.onSnapshot?.(event);
@@ -113,7 +105,7 @@ export class SimClient {
     const waiter = event.replyTo === undefined ? undefined : this.waiting.get(event.replyTo);
     if (event.replyTo !== undefined) this.waiting.delete(event.replyTo);
     if (event.type === 'status') {
-      this.follow(event.playing);
+      this.clock.follow(event.playing);
       this.handlers.onStatus?.(event);
       waiter?.resolve(event);
     } else if (waiter) {
@@ -124,39 +116,15 @@ export class SimClient {
   }
 
   private fail(event: ErrorEvent): void {
-    this.stopFrames();
+    this.clock.stop();
     for (const w of this.waiting.values()) w.reject(new SimCommandError(event));
     this.waiting.clear();
     this.handlers.onError?.(event);
   }
 
-  private follow(playing: boolean): void {
-    if (playing && !this.playing) {
-      this.playing = true;
-      // The paused interval is not ride time.
-      this.lastFrame_ms = undefined;
-      this.owedWall_s = 0;
-      this.frame = requestAnimationFrame(this.onFrame);
-    } else if (!playing) {
-      this.stopFrames();
-    }
+  private sendTick(wallDt_s: number): void {
+    const id = this.nextId++;
+    this.tickInFlight = id;
+    this.worker.postMessage({ type: 'tick', wallDt_s, id } satisfies SimCommand);
   }
-
-  private stopFrames(): void {
-    this.playing = false;
-    cancelAnimationFrame(this.frame);
-  }
-
-  private readonly onFrame = (now_ms: number): void => {
-    if (!this.playing) return;
-    if (this.lastFrame_ms !== undefined) this.owedWall_s += (now_ms - this.lastFrame_ms) / 1000;
-    this.lastFrame_ms = now_ms;
-    if (this.tickInFlight === undefined && this.owedWall_s > 0) {
-      const id = this.nextId++;
-      this.tickInFlight = id;
-      this.worker.postMessage({ type: 'tick', wallDt_s: Math.min(this.owedWall_s, MAX_TICK_WALL_S), id } satisfies SimCommand);
-      this.owedWall_s = 0;
-    }
-    this.frame = requestAnimationFrame(this.onFrame);
-  };
 }
