@@ -2,35 +2,27 @@
  * npm run --silent sim -- --scenario ID | --route FILE [--model M] [--preset P] [--json] [--csv FILE] [settings]
  * Exit codes: 0 done, 2 bad input (the message names the option or field), 1 failure.
  */
-import { writeFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import { UsageError } from './cliArgs.ts';
 import { parseSimArgs, USAGE, type SimArgs } from './simArgs.ts';
-import { socForRestVoltage } from '../sim/battery.ts';
 import { parseGradeCsv } from '../sim/gradeCsv.ts';
 import { MODELS } from '../sim/models.ts';
 import { loadRoadFile } from '../sim/node/loadRoad.ts';
 import { loadEbikeNode } from '../sim/node/loadWasm.ts';
 import { loadLibraryRoute, readRoadFile } from '../sim/node/routeFiles.ts';
 import { PlantInputError, type Settings } from '../sim/plant.ts';
-import { PRESETS, presetSettings } from '../sim/presets.ts';
+import { PRESETS, type PresetId } from '../sim/presets.ts';
+import { rideSettings, startSocForRestVoltage } from '../sim/sweep/rideSettings.ts';
 import { roadOfRoute, withStops, type RideRoad } from '../sim/rideRoad.ts';
 import { RouteFormatError } from '../sim/routes.ts';
-import { runModelRide, stopReasonText, type RouteInfo } from '../sim/run.ts';
+import { stopReasonText, type RouteInfo } from '../sim/run.ts';
+import { parseStrategy, runStrategyRide, StrategyError, strategyPlan, type StrategyPlan } from '../sim/strategies/index.ts';
+import type { ModelDescription } from '../sim/models.ts';
 import { findScenario, SCENARIOS, type Scenario } from '../sim/scenarios.ts';
 import { seriesToCsv } from '../sim/seriesCsv.ts';
 import { miToM, mToMi } from '../sim/units.ts';
 import type { EbikeCore } from '../sim/wasm/ebikeCore.ts';
 
-/** With the road model, a thesis scenario gives its road and the rider's mode and gear; the bike is the preset's. */
-const SCENARIO_SETTINGS_FOR_ROAD = ['drive_mode', 'gear_ratio'] as const;
-
-function rideSettings(args: SimArgs, scenario: Scenario | undefined): Settings {
-  if (args.model !== 'road') return { ...(scenario?.settings ?? {}), model_variant: MODELS[args.model].variant, ...args.overrides };
-  const fromScenario = Object.fromEntries(
-    SCENARIO_SETTINGS_FOR_ROAD.flatMap((k) => (scenario?.settings[k] !== undefined ? [[k, scenario.settings[k]]] : [])),
-  );
-  return { ...presetSettings(args.preset!), ...fromScenario, ...args.overrides };
-}
 
 function rideRoad(args: SimArgs, scenario: Scenario | undefined): { road: RideRoad; route?: RouteInfo; notes: string[] } {
   if (args.routeFile) return loadRoadFile(args.routeFile);
@@ -45,15 +37,26 @@ function rideRoad(args: SimArgs, scenario: Scenario | undefined): { road: RideRo
   };
 }
 
-/** The state of charge whose open-circuit voltage is this rest voltage, for the pack these settings describe. */
 function startSoc(core: EbikeCore, settings: Settings, voltage_v: number): number {
-  const plant = MODELS.road.create(core, settings);
   try {
-    return socForRestVoltage(plant, voltage_v);
+    return startSocForRestVoltage(core, settings, voltage_v);
   } catch (e) {
     throw new UsageError(`--start-voltage-v: ${(e as Error).message}`);
-  } finally {
-    plant.destroy();
+  }
+}
+
+/** A strategy named on the command line; rule:FILE reads the rule from FILE. */
+function cliStrategyPlan(text: string, model: ModelDescription): StrategyPlan {
+  const choice = parseStrategy(text);
+  const rules = choice.kind === 'rule' ? { [choice.name]: readRuleFile(choice.name) } : {};
+  return strategyPlan(choice, model, rules);
+}
+
+export function readRuleFile(path: string): string {
+  try {
+    return readFileSync(path, 'utf8');
+  } catch (e) {
+    throw new UsageError(`--strategy rule:${path}: cannot read the rule file (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
   }
 }
 
@@ -93,19 +96,22 @@ function main(argv: string[]): number {
   }
   for (const note of loaded.notes) process.stderr.write(`sim: note: ${note}\n`);
   const core = loadEbikeNode();
-  const settings = rideSettings(args, scenario);
+  const settings = rideSettings(MODELS[args.model], args.preset as PresetId | undefined, scenario, args.overrides);
   if (args.startRestVoltage_v !== undefined) settings.start_soc = startSoc(core, settings, args.startRestVoltage_v);
-  const result = runModelRide(
+  const plan = args.strategy === undefined ? undefined : cliStrategyPlan(args.strategy, MODELS[args.model]);
+  const result = runStrategyRide(
     core,
     MODELS[args.model],
     settings,
     road,
+    plan,
     { integrator: args.integrator, dt_s: args.dt_s, record_interval_s: args.csv ? args.csvInterval_s : 0 },
     { ...(args.preset ? { preset: args.preset } : {}), ...(loaded.route ? { route: loaded.route } : {}) },
   );
   if (args.csv && result.series) writeFileSync(args.csv, seriesToCsv(result.series));
   const summary = {
     ...(scenario ? { scenario: scenario.id } : {}),
+    ...(args.strategy !== undefined ? { strategy: args.strategy } : {}),
     ...result.summary,
     stop_reason_text: stopReasonText(result.summary),
   };
@@ -129,7 +135,7 @@ function printEntry(key: string, value: unknown): void {
 try {
   process.exitCode = main(process.argv.slice(2));
 } catch (e) {
-  const known = e instanceof UsageError || e instanceof PlantInputError || e instanceof RouteFormatError;
+  const known = e instanceof UsageError || e instanceof PlantInputError || e instanceof RouteFormatError || e instanceof StrategyError;
   process.stderr.write(`sim: ${(e as Error).message}\n`);
   if (e instanceof UsageError) process.stderr.write('(npm run --silent sim -- --help lists the options)\n');
   process.exitCode = known ? 2 : 1;

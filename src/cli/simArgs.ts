@@ -58,6 +58,7 @@ function settingHelp(): string {
 }
 
 export const USAGE = `usage: npm run --silent sim -- --scenario ID [options]
+       npm run --silent sim -- sweep --param NAME=VALUES ... [options]   (sweep --help; docs/sweeps.md)
        npm run --silent sim -- --route FILE [--model road] [--preset NAME] [options]
        npm run --silent sim -- --list [--json]
 
@@ -70,6 +71,8 @@ export const USAGE = `usage: npm run --silent sim -- --scenario ID [options]
                            road: drag, rider, motor, controller, battery (default with --route alone)
   --preset ${PRESET_IDS.join('|')}
                            the road model's bike (default prototype; --list shows them)
+  --strategy S             regeneration strategy: off, always, stops, above-speed[:MPH], descent[:PCT],
+                           speed-limit[:MPH[/MPH]], keypad:MI/MI/..., rule:FILE (docs/strategies.md)
   --json                   print one JSON object (the summary) instead of a table
   --csv FILE               write the time series (the model's columns) to FILE
   --csv-interval-s S       seconds between CSV rows (default 10)
@@ -104,6 +107,8 @@ export interface SimArgs {
   stops_mi?: number[];
   /** Road model: a rest voltage to start from, turned into start_soc on the pack's open-circuit curve. */
   startRestVoltage_v?: number;
+  /** A regeneration strategy's text (src/sim/strategies), checked when the ride is built. */
+  strategy?: string;
   /** Applied over the scenario's (or preset's) settings, in this order. */
   overrides: Settings;
 }
@@ -126,6 +131,7 @@ const OPTIONS: Record<string, OptionSpec> = {
   route: { type: 'string' },
   'grade-csv': { type: 'string' },
   'stops-mi': { type: 'string' },
+  strategy: { type: 'string' },
   ...Object.fromEntries(SETTINGS.map((s) => [optionOf(s.name), { type: 'string' } as const])),
 };
 
@@ -244,6 +250,7 @@ export function parseSimArgs(argv: string[]): SimArgs | 'help' {
     gradeCsvFile: str('grade-csv'),
     ...(stops ? { stops_mi: stops } : {}),
     ...(startRestVoltage_v !== undefined ? { startRestVoltage_v } : {}),
+    ...(str('strategy') !== undefined ? { strategy: str('strategy') } : {}),
     overrides: o,
   };
   if (!args.list && args.scenario === undefined && args.routeFile === undefined && args.gradeCsvFile === undefined) {
