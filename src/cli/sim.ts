@@ -1,9 +1,12 @@
 /**
- * npm run --silent sim -- --scenario ID | --route FILE [--model M] [--preset P] [--json] [--csv FILE] [settings]
+ * npm run --silent sim -- --scenario ID | --route FILE [--model M] [--preset P] [--strategy S] [--json] [--csv FILE] [settings]
+ * npm run --silent sim -- sweep ... (sweep.ts)
  * Exit codes: 0 done, 2 bad input (the message names the option or field), 1 failure.
  */
 import { readFileSync, writeFileSync } from 'node:fs';
 import { UsageError } from './cliArgs.ts';
+import { sweepMain } from './sweep.ts';
+import { SweepSpecError } from '../sim/sweep/plan.ts';
 import { parseSimArgs, USAGE, type SimArgs } from './simArgs.ts';
 import { parseGradeCsv } from '../sim/gradeCsv.ts';
 import { MODELS } from '../sim/models.ts';
@@ -132,11 +135,24 @@ function printEntry(key: string, value: unknown): void {
   } else console.log(`${key.padEnd(36)} ${value}`);
 }
 
-try {
-  process.exitCode = main(process.argv.slice(2));
-} catch (e) {
-  const known = e instanceof UsageError || e instanceof PlantInputError || e instanceof RouteFormatError || e instanceof StrategyError;
+function fail(e: unknown, help: string): void {
+  const known =
+    e instanceof UsageError || e instanceof PlantInputError || e instanceof RouteFormatError || e instanceof StrategyError || e instanceof SweepSpecError;
   process.stderr.write(`sim: ${(e as Error).message}\n`);
-  if (e instanceof UsageError) process.stderr.write('(npm run --silent sim -- --help lists the options)\n');
+  if (e instanceof UsageError) process.stderr.write(`(npm run --silent sim -- ${help} lists the options)\n`);
   process.exitCode = known ? 2 : 1;
+}
+
+const argv = process.argv.slice(2);
+if (argv[0] === 'sweep') {
+  sweepMain(argv.slice(1)).then(
+    (code) => (process.exitCode = code),
+    (e: unknown) => fail(e, 'sweep --help'),
+  );
+} else {
+  try {
+    process.exitCode = main(argv);
+  } catch (e) {
+    fail(e, '--help');
+  }
 }

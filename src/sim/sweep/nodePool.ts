@@ -1,7 +1,7 @@
 /**
  * startSweep in Node: worker_threads, one per core (os.availableParallelism()), roads read from
- * public/routes. Node only; the page uses browserPool.ts. Under tsx (the CLI, benchmarks) the
- * workers inherit its loader; elsewhere (vitest) they are started with `--import tsx`.
+ * public/routes. Node only; the page uses browserPool.ts. Workers start from nodeWorkerBoot.mjs,
+ * which registers tsx's loader (a worker does not inherit its parent's module hooks).
  */
 import { availableParallelism } from 'node:os';
 import { Worker } from 'node:worker_threads';
@@ -11,19 +11,14 @@ import { runPool, type WorkerFactory } from './pool.ts';
 import { sweepRoadOfRoute, sweepRouteIds } from './roads.ts';
 import type { SweepHandle, SweepOptions, SweepRoads, SweepSpec } from './types.ts';
 
-const WORKER_URL = new URL('./nodeWorker.ts', import.meta.url);
-
-function execArgv(): string[] {
-  const has = process.execArgv.some((a) => a.includes('tsx'));
-  return has ? process.execArgv : [...process.execArgv, '--import', 'tsx'];
-}
+const WORKER_URL = new URL('./nodeWorkerBoot.mjs', import.meta.url);
 
 export function nodeRoads(spec: SweepSpec): SweepRoads {
   return Object.fromEntries(sweepRouteIds(spec).map((id) => [id, sweepRoadOfRoute(loadLibraryRoute(id))]));
 }
 
 const nodeWorker: WorkerFactory = (onEvent, onCrash) => {
-  const w = new Worker(WORKER_URL, { execArgv: execArgv() });
+  const w = new Worker(WORKER_URL);
   w.on('message', onEvent);
   w.on('error', (e) => onCrash(e.message));
   w.on('exit', (code) => {

@@ -68,11 +68,13 @@ function gridSize(axes: SweepAxis[], field: string): number {
 
 /** The k-th grid point, first axis slowest. */
 function gridPoint(axes: SweepAxis[], k: number, into: Record<string, SweepValue>): void {
+  const at = new Array<number>(axes.length);
   for (let a = axes.length - 1; a >= 0; a--) {
     const len = axes[a].values.length;
-    into[axes[a].name] = axes[a].values[k % len];
+    at[a] = k % len;
     k = Math.floor(k / len);
   }
+  axes.forEach((axis, a) => (into[axis.name] = axis.values[at[a]]));
 }
 
 /** mulberry32: a small, well-mixed 32-bit generator, identical in every JS engine. */

@@ -7,7 +7,8 @@
  *   of 0.3 ms thesis runs is not dominated by messages and a sweep of slow rides stays balanced.
  * - Timeout: a worker that reports nothing for timeout_ms is terminated; the point it was on
  *   fails ("timed out"), the rest of its chunk goes back in the queue and a new worker starts.
- *   A worker that crashes is treated the same way. A worker that cannot start fails the sweep.
+ *   A worker that crashes is treated the same way. A worker that cannot start (crashes before it
+ *   answers init) fails the sweep: `done` rejects.
  * - Cancel terminates every worker at once; `done` resolves with what had finished.
  * - ETA: the mean time per finished point so far × the points left.
  */
@@ -30,6 +31,8 @@ interface Slot {
   chunk: SweepPoint[];
   lastProgress_ms: number;
   alive: boolean;
+  /** It answered init: a crash from now on is the job's, before it the sweep's. */
+  ready: boolean;
 }
 
 export interface PoolOptions extends Omit<SweepOptions, 'shard'> {
@@ -105,11 +108,13 @@ export function runPool(spec: SweepSpec, points: SweepPoint[], roads: Promise<Sw
     if (!finished) spawn(slots.indexOf(slot), roadsNow);
   };
   const spawn = (at: number, roadsNow: SweepRoads) => {
-    const slot: Slot = { worker: undefined as unknown as PoolWorker, chunk: [], lastProgress_ms: now(), alive: true };
+    const slot: Slot = { worker: undefined as unknown as PoolWorker, chunk: [], lastProgress_ms: now(), alive: true, ready: false };
     slot.worker = factory(
       (e) => {
         if (finished || !slot.alive) return;
-        if (e.type === 'outcome') {
+        if (e.type === 'ready') {
+          slot.ready = true;
+        } else if (e.type === 'outcome') {
           slot.lastProgress_ms = now();
           const k = slot.chunk.findIndex((p) => p.index === e.outcome.index);
           if (k >= 0) slot.chunk.splice(k, 1);
@@ -124,7 +129,10 @@ export function runPool(spec: SweepSpec, points: SweepPoint[], roads: Promise<Sw
         }
       },
       (message) => {
-        if (!finished && slot.alive) replace(slot, `worker crashed: ${message}`, roadsNow);
+        if (finished || !slot.alive) return;
+        if (slot.ready) return replace(slot, `worker crashed: ${message}`, roadsNow);
+        stopAll();
+        reject(new Error(`sweep worker could not start: ${message}`));
       },
     );
     slots[at] = slot;
