@@ -3,3 +3,4 @@ export { parseStrategy, StrategyError, type StrategyChoice } from './strategySpe
 export { strategyPlan, RULE_PERIOD_S, type StrategyPlan, type SampledRule } from './strategyPlan.ts';
 export { runStrategyRide, type SampledStats } from './strategyRide.ts';
 export { ruleInputs, NO_STOP_M } from './ruleInputs.ts';
+export { FRESH_PLANTS, type PlantSource } from './plantSource.ts';

@@ -9,10 +9,11 @@
 import { evaluateRule, type RuleAction } from '../rules/index.ts';
 import type { ModelDescription } from '../models.ts';
 import { DRIVE_MODES, type Plant, type Settings } from '../plant.ts';
-import { applyRoad, type RideRoad } from '../rideRoad.ts';
-import { runModelRide, summarize, type RunContext, type RunOptions, type RunResult } from '../run.ts';
+import type { RideRoad } from '../rideRoad.ts';
+import { runToEnd, summarize, type RunContext, type RunOptions, type RunResult } from '../run.ts';
 import { selectColumns } from '../seriesColumns.ts';
 import type { EbikeCore } from '../wasm/ebikeCore.ts';
+import { FRESH_PLANTS, type PlantSource } from './plantSource.ts';
 import { ruleInputs, type RuleInputContext } from './ruleInputs.ts';
 import type { SampledRule, StrategyPlan } from './strategyPlan.ts';
 
@@ -68,12 +69,12 @@ export function runStrategyRide(
   plan: StrategyPlan | undefined,
   options: RunOptions = {},
   context: RunContext = {},
+  plants: PlantSource = FRESH_PLANTS,
 ): RunResult & { sampled?: SampledStats } {
   const all = plan ? { ...settings, ...plan.settings } : settings;
-  if (!plan?.sampled) return runModelRide(core, model, all, road, options, context);
-  const plant = model.create(core, all);
+  const plant = plants.acquire(core, model, all, road);
   try {
-    applyRoad(plant, road);
+    if (!plan?.sampled) return runToEnd(plant, options, context);
     plant.reset();
     const interval = options.record_interval_s ?? 0;
     plant.record(interval);
@@ -86,6 +87,6 @@ export function runStrategyRide(
       sampled: stats,
     };
   } finally {
-    plant.destroy();
+    plants.release(plant);
   }
 }

@@ -6,7 +6,7 @@
 import { PlantInputError } from '../plant.ts';
 import { RouteFormatError } from '../routes.ts';
 import type { RunSummary } from '../run.ts';
-import { runStrategyRide } from '../strategies/index.ts';
+import { FRESH_PLANTS, runStrategyRide, type PlantSource } from '../strategies/index.ts';
 import type { EbikeCore } from '../wasm/ebikeCore.ts';
 import { pointRide, SweepInputError } from './pointRide.ts';
 import type { SweepMetrics, SweepOutcome, SweepPoint, SweepRoads, SweepSpec } from './types.ts';
@@ -31,11 +31,12 @@ export function sweepMetrics(s: RunSummary): SweepMetrics {
 /** The setting a plant message is about ("gear_ratio: 9 is outside …"). */
 const plantField = (message: string): string | undefined => /^([a-z_][a-z0-9_]*):/i.exec(message)?.[1];
 
-export function runSweepPoint(core: EbikeCore, spec: SweepSpec, point: SweepPoint, roads: SweepRoads): SweepOutcome {
+/** plants: where the ride's plant comes from (a worker passes its PlantCache). */
+export function runSweepPoint(core: EbikeCore, spec: SweepSpec, point: SweepPoint, roads: SweepRoads, plants: PlantSource = FRESH_PLANTS): SweepOutcome {
   const base = { index: point.index, inputs: point.inputs };
   try {
     const ride = pointRide(core, spec, point, roads);
-    const { summary } = runStrategyRide(core, ride.model, ride.settings, ride.road, ride.plan, {}, ride.context);
+    const { summary } = runStrategyRide(core, ride.model, ride.settings, ride.road, ride.plan, {}, ride.context, plants);
     return { ...base, ok: true, metrics: sweepMetrics(summary), summary };
   } catch (e) {
     const message = e instanceof Error ? e.message : String(e);

@@ -119,4 +119,5 @@ export interface SweepHandle {
 
 export type PlanSweep = (spec: SweepSpec, shard?: SweepShard) => SweepPoint[];
 export type RunSweepPoint = (core: EbikeCore, spec: SweepSpec, point: SweepPoint, roads: SweepRoads) => SweepOutcome;
+
 export type StartSweep = (spec: SweepSpec, opts?: SweepOptions) => SweepHandle;

@@ -7,6 +7,7 @@
  * worker_threads (sweep/nodeWorker.ts) and tests drive it the same way.
  */
 import { Outgoing } from '../schedulerProtocol.ts';
+import { PlantCache } from '../sweep/plantCache.ts';
 import { runSweepPoint } from '../sweep/runPoint.ts';
 import type { SweepOutcome, SweepPoint, SweepRoads, SweepSpec } from '../sweep/types.ts';
 import type { EbikeCore } from '../wasm/ebikeCore.ts';
@@ -24,6 +25,8 @@ export type BatchEvent =
 export class BatchSession {
   private spec: SweepSpec | undefined;
   private roads: SweepRoads = {};
+  /** One plant reused while the model and road stay (plantCache.ts). */
+  private readonly plants = new PlantCache();
 
   constructor(
     readonly core: EbikeCore,
@@ -39,6 +42,7 @@ export class BatchSession {
     };
     const cmd = msg as BatchCommand | null;
     if (cmd?.type === 'init') {
+      this.plants.drop();
       this.spec = cmd.spec;
       this.roads = cmd.roads;
       one({ type: 'ready' });
@@ -48,7 +52,7 @@ export class BatchSession {
       if (!this.spec) return one({ type: 'error', message: 'jobs before init' });
       for (const point of cmd.points) {
         const t0 = this.now();
-        const outcome = runSweepPoint(this.core, this.spec, point, this.roads);
+        const outcome = runSweepPoint(this.core, this.spec, point, this.roads, this.plants);
         one({ type: 'outcome', outcome, run_ms: this.now() - t0 });
       }
       one({ type: 'idle' });
