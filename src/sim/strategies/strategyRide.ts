@@ -19,6 +19,8 @@ import type { SampledRule, StrategyPlan } from './strategyPlan.ts';
 
 const REGEN = DRIVE_MODES.indexOf('regen');
 const BATTERY = DRIVE_MODES.indexOf('battery');
+/** regen_motor_current_max_a's upper bound (native/plant.h); a larger cap is as good as none. */
+const CAP_MAX_A = 200;
 
 /** How often the gate switched, and for how long regeneration was allowed (s), in a sampled ride. */
 export interface SampledStats {
@@ -28,9 +30,11 @@ export interface SampledStats {
 
 /** What the rule's answer sets: the gate and current cap (road) or the drive mode (thesis variants). */
 function actionSettings(action: RuleAction | null, acts: SampledRule['acts']): Settings {
-  const on = action?.regen === true;
+  // "regen 0 A" is no regeneration (the plant's cap of 0 means none).
+  const cap = action?.regen_current_a;
+  const on = action?.regen === true && cap !== 0;
   if (acts === 'mode') return { drive_mode: on ? REGEN : BATTERY };
-  return { regen_gate_on: on ? 1 : 0, regen_motor_current_max_a: on && action!.regen_current_a !== undefined ? action!.regen_current_a : 0 };
+  return { regen_gate_on: on ? 1 : 0, regen_motor_current_max_a: on && cap !== undefined ? Math.min(cap, CAP_MAX_A) : 0 };
 }
 
 function runSampled(plant: Plant, rule: SampledRule, road: RideRoad, options: RunOptions, stats: SampledStats): void {

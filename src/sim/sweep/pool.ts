@@ -5,7 +5,7 @@
  * - Chunks: one point to begin with, then as many as take about CHUNK_TARGET_MS at the runs'
  *   mean time (at most MAX_CHUNK, and never more than a fair share of what is left), so a sweep
  *   of 0.3 ms thesis runs is not dominated by messages and a sweep of slow rides stays balanced.
- * - Timeout: a worker that reports nothing for timeout_ms is terminated; the point it was on
+ * - Timeout: a worker that reports nothing for timeout_ms once started is terminated; the point it was on
  *   fails ("timed out"), the rest of its chunk goes back in the queue and a new worker starts.
  *   A worker that crashes is treated the same way. A worker that cannot start (crashes before it
  *   answers init) fails the sweep: `done` rejects.
@@ -95,7 +95,8 @@ export function runPool(spec: SweepSpec, points: SweepPoint[], roads: Promise<Sw
     const k = chunkSize();
     slot.chunk = queue.splice(Math.max(0, queue.length - k)).reverse();
     slot.lastProgress_ms = now();
-    slot.worker.post({ type: 'jobs', points: slot.chunk });
+    // A copy: the pool crosses points off slot.chunk as outcomes come in.
+    slot.worker.post({ type: 'jobs', points: slot.chunk.slice() });
   };
   /** The slot's worker is gone (timeout or crash): its point fails, the rest go back, a new worker starts. */
   const replace = (slot: Slot, reason: string, roadsNow: SweepRoads) => {
@@ -114,6 +115,8 @@ export function runPool(spec: SweepSpec, points: SweepPoint[], roads: Promise<Sw
         if (finished || !slot.alive) return;
         if (e.type === 'ready') {
           slot.ready = true;
+          // A job's clock starts when its worker can run it, not while it loads.
+          slot.lastProgress_ms = now();
         } else if (e.type === 'outcome') {
           slot.lastProgress_ms = now();
           const k = slot.chunk.findIndex((p) => p.index === e.outcome.index);
