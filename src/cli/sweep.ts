@@ -67,7 +67,7 @@ function progressLine(p: SweepProgress): string {
 /** The shards' lines checked against the plan: every point once, with the inputs the plan gives it. */
 function merge(args: SweepArgs): number {
   const plan = planSweep(args.spec);
-  const seen = new Map<number, string>();
+  const seen = new Map<number, { where: string; line: string }>();
   for (const file of args.merge!) {
     readText(file)
       .split('\n')
@@ -85,8 +85,8 @@ function merge(args: SweepArgs): number {
         if (JSON.stringify(o.inputs) !== JSON.stringify(p.inputs)) {
           throw new UsageError(`${where}: point ${o.index} has inputs ${JSON.stringify(o.inputs)}, the plan ${JSON.stringify(p.inputs)} (a different sweep?)`);
         }
-        if (seen.has(o.index)) throw new UsageError(`${where}: point ${o.index} again (first in ${seen.get(o.index)})`);
-        seen.set(o.index, where + '\u0000' + line);
+        if (seen.has(o.index)) throw new UsageError(`${where}: point ${o.index} again (first in ${seen.get(o.index)!.where})`);
+        seen.set(o.index, { where, line });
       });
   }
   const missing = plan.filter((p) => !seen.has(p.index)).map((p) => p.index);
@@ -94,7 +94,7 @@ function merge(args: SweepArgs): number {
     const list = missing.slice(0, 10).join(', ') + (missing.length > 10 ? `, … (${missing.length} in all)` : '');
     throw new UsageError(`sweep merge: points missing: ${list}`);
   }
-  const out = [...seen.entries()].sort((a, b) => a[0] - b[0]).map(([, v]) => v.slice(v.indexOf('\u0000') + 1));
+  const out = [...seen.entries()].sort((a, b) => a[0] - b[0]).map(([, v]) => v.line);
   process.stdout.write(`${out.join('\n')}\n`);
   return 0;
 }

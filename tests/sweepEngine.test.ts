@@ -1,0 +1,165 @@
+/**
+ * The sweep engine end to end in Node: worker threads, the sweep CLI, and the issue's must-show
+ * "sweep results equal single runs": a random subset of a sweep's points, each run by the CLI's
+ * single run (`sim --json`) with the same inputs, must give the same summary bit for bit (JSON
+ * keeps every double exactly); and the shards of --shard i/n, merged, must be the whole sweep.
+ */
+import { execFile } from 'node:child_process';
+import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { afterAll, describe, expect, it } from 'vitest';
+import { singleRunArgs } from '../src/cli/sweepArgs.ts';
+import { ROUTES_DIR } from '../src/sim/node/routeFiles.ts';
+import { nodeRoads, startSweep } from '../src/sim/sweep/nodePool.ts';
+import { planSweep } from '../src/sim/sweep/plan.ts';
+import { runSweepPoint } from '../src/sim/sweep/runPoint.ts';
+import type { SweepOutcome, SweepSpec } from '../src/sim/sweep/types.ts';
+import { core, seeded } from './helpers.ts';
+
+const root = fileURLToPath(new URL('..', import.meta.url));
+const tsx = `${root}node_modules/.bin/tsx`;
+const dir = mkdtempSync(join(tmpdir(), 'ebike-sweep-'));
+afterAll(() => rmSync(dir, { recursive: true, force: true }));
+
+function sim(...args: string[]): Promise<{ code: number; out: string; err: string }> {
+  return new Promise((resolve) => {
+    execFile(tsx, [`${root}src/cli/sim.ts`, ...args], { cwd: root, encoding: 'utf8', maxBuffer: 64 << 20 }, (error, out, err) => {
+      resolve({ code: error ? Number(error.code) : 0, out, err });
+    });
+  });
+}
+const jsonl = (text: string): SweepOutcome[] =>
+  text
+    .split('\n')
+    .filter((l) => l.trim() !== '')
+    .map((l) => JSON.parse(l) as SweepOutcome)
+    .sort((a, b) => a.index - b.index);
+
+const RULE = 'grade < -1% and speed > 8 mph -> regen 6 A\nstopping -> regen\nelse -> no regen\n';
+const ruleFile = join(dir, 'downhill.rule');
+writeFileSync(ruleFile, RULE);
+
+/** Road model on test drive 1: masses × strategies (in the plant, keypad and a custom rule, sampled) × presets. */
+const ROAD_ARGS = [
+  '--route', 'reconstructed-test-drive-1',
+  '--param', 'rider-mass-kg=60,95',
+  '--param', `strategy=off,always,stops,descent:2,speed-limit:14,keypad:2/4.5,rule:${ruleFile}`,
+  '--param', 'preset=prototype,dd-500w-48v-regen',
+  '--set', 'rider-speed-limit-mps=7',
+];
+/** Thesis scenario 3 on the thesis model: gear × strategy × model. */
+const S3_ARGS = ['--scenario', 'thesis-s3-regen', '--param', 'gear=1.2:4.6:1.7', '--param', 'strategy=off,always,descent', '--param', 'model=thesis,corrected'];
+
+describe('sweep engine (Node)', () => {
+  it('the CLI sweep streams JSONL, and every point of a random subset equals the CLI single run bit for bit', async () => {
+    for (const args of [ROAD_ARGS, S3_ARGS]) {
+      const specRun = await sim('sweep', ...args, '--print-spec');
+      expect(specRun.code).toBe(0);
+      const spec = JSON.parse(specRun.out) as SweepSpec;
+      const swept = await sim('sweep', ...args, '--jsonl', '--workers', '2');
+      expect(swept.code, swept.err).toBe(0);
+      const outcomes = jsonl(swept.out);
+      const plan = planSweep(spec);
+      expect(outcomes.map((o) => o.index)).toEqual(plan.map((p) => p.index));
+      expect(outcomes.every((o) => o.ok)).toBe(true);
+      const rnd = seeded(args.length);
+      const subset = [...new Set(Array.from({ length: 4 }, () => Math.floor(rnd() * plan.length)))];
+      await Promise.all(
+        subset.map(async (k) => {
+          const single = await sim(...singleRunArgs(spec, plan[k], ROUTES_DIR), '--json');
+          expect(single.code, single.err).toBe(0);
+          const { scenario: _s, strategy: _t, stop_reason_text: _r, ...summary } = JSON.parse(single.out);
+          const o = outcomes[k];
+          expect(o.ok && o.summary).toEqual(summary);
+        }),
+      );
+    }
+  }, 600_000);
+
+  it('the shards of --shard i/n together are the whole sweep, and merge checks them against the plan', async () => {
+    const whole = await sim('sweep', ...S3_ARGS, '--jsonl', '--workers', '1');
+    expect(whole.code).toBe(0);
+    const files = await Promise.all(
+      [1, 2, 3].map(async (i) => {
+        const r = await sim('sweep', ...S3_ARGS, '--jsonl', '--workers', '1', '--shard', `${i}/3`);
+        expect(r.code).toBe(0);
+        const indices = jsonl(r.out).map((o) => o.index);
+        expect(indices.every((x) => x % 3 === i - 1)).toBe(true);
+        const f = join(dir, `s3-${i}.jsonl`);
+        writeFileSync(f, r.out);
+        return f;
+      }),
+    );
+    const merged = await sim('sweep', 'merge', ...S3_ARGS, ...files);
+    expect(merged.code, merged.err).toBe(0);
+    expect(jsonl(merged.out)).toEqual(jsonl(whole.out));
+    // In index order, one line a point.
+    expect(merged.out.trim().split('\n').map((l) => JSON.parse(l).index)).toEqual(jsonl(whole.out).map((o) => o.index));
+    const missing = await sim('sweep', 'merge', ...S3_ARGS, files[0], files[2]);
+    expect(missing.code).toBe(2);
+    expect(missing.err).toMatch(/points missing: 1, 4, 7/);
+    const twice = await sim('sweep', 'merge', ...S3_ARGS, files[0], files[0], files[1], files[2]);
+    expect(twice.err).toMatch(/point 0 again \(first in .*s3-1\.jsonl:1\)/);
+    const other = await sim('sweep', 'merge', '--scenario', 'thesis-s3-regen', '--param', 'gear=1.2:4.6:1.7', '--param', 'strategy=off,always,stops', '--param', 'model=thesis,corrected', ...files);
+    expect(other.code).toBe(2);
+    expect(other.err).toMatch(/has inputs .* the plan .* \(a different sweep\?\)/);
+  }, 600_000);
+
+  it('worker threads give what runSweepPoint gives in this thread, and bad points fail with their reason without stopping the sweep', async () => {
+    const spec: SweepSpec = {
+      version: 1,
+      base: { scenario: 'thesis-s3-regen' },
+      sampling: {
+        kind: 'grid',
+        axes: [
+          { name: 'gear_ratio', values: [1.4, 9, 2.2] },
+          { name: 'strategy', values: ['always', 'sometimes', 'rule:missing'] },
+          { name: 'preset', values: ['prototype'] },
+        ],
+      },
+    };
+    const streamed: number[] = [];
+    const out = await startSweep({ ...spec, sampling: { kind: 'grid', axes: spec.sampling.kind === 'grid' ? spec.sampling.axes.slice(0, 2) : [] } }, {
+      workers: 2,
+      onResult: (o) => streamed.push(o.index),
+    }).done;
+    expect(streamed.sort((a, b) => a - b)).toEqual(out.map((o) => o.index));
+    const byKey = Object.fromEntries(out.map((o) => [`${o.inputs.gear_ratio} ${o.inputs.strategy}`, o]));
+    expect(byKey['1.4 always'].ok).toBe(true);
+    expect(byKey['2.2 always'].ok).toBe(true);
+    expect(byKey['9 always']).toMatchObject({ ok: false, field: 'gear_ratio', error: 'gear_ratio: 9 is outside the allowed range 1.2 to 4.6' });
+    expect(byKey['1.4 sometimes']).toMatchObject({ ok: false, field: 'strategy', error: expect.stringMatching(/"sometimes" is not one of off, always/) });
+    expect(byKey['1.4 rule:missing']).toMatchObject({ ok: false, field: 'strategy', error: expect.stringMatching(/no rule named "missing"/) });
+    const roads = nodeRoads(spec);
+    const local = planSweep({ ...spec, sampling: { kind: 'grid', axes: spec.sampling.kind === 'grid' ? spec.sampling.axes.slice(0, 2) : [] } }).map((p) =>
+      runSweepPoint(core, spec, p, roads),
+    );
+    expect(JSON.parse(JSON.stringify(out))).toEqual(JSON.parse(JSON.stringify(local)));
+    // A preset on the thesis model is refused by name.
+    const withPreset = runSweepPoint(core, spec, planSweep(spec)[0], roads);
+    expect(withPreset).toMatchObject({ ok: false, field: 'preset', error: 'preset: presets are bikes for the road model, not thesis' });
+  }, 120_000);
+
+  it('cancel stops the worker threads: done settles within 200 ms with the points finished so far', async () => {
+    const spec: SweepSpec = {
+      version: 1,
+      base: { route: 'reconstructed-test-drive-1' },
+      sampling: { kind: 'grid', axes: [{ name: 'rider_mass_kg', values: Array.from({ length: 60 }, (_, k) => 50 + k) }] },
+    };
+    let cancelledAt = 0;
+    const handle = startSweep(spec, {
+      workers: 2,
+      onResult: () => {
+        if (cancelledAt) return;
+        cancelledAt = performance.now();
+        handle.cancel();
+      },
+    });
+    const out = await handle.done;
+    expect(performance.now() - cancelledAt).toBeLessThan(200);
+    expect(out.length).toBeGreaterThanOrEqual(1);
+    expect(out.length).toBeLessThan(60);
+  }, 120_000);
+});
