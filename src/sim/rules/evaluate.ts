@@ -15,19 +15,33 @@ import { DEFAULT_STEP_BUDGET } from './limits.ts';
 export type EnvValue = number | boolean;
 export type Environment = ReadonlyMap<string, EnvValue> | Readonly<Record<string, EnvValue>>;
 
-const hasOwn = Object.prototype.hasOwnProperty;
-
 /** A resolved environment: values by name, in a prototype-free map. */
 export type Scope = ReadonlyMap<string, EnvValue>;
+
+/**
+ * The value of one name in env: a Map entry, or an own data property of an object. Never the
+ * prototype chain, never a getter (which would run caller code), and a Proxy that throws is
+ * reported as a RuleError like any other bad input.
+ */
+export function readInput(env: unknown, name: string, what: string): unknown {
+  try {
+    if (env instanceof Map) return env.get(name);
+    if (env === null || typeof env !== 'object') throw new RuleError('value', `the ${what}s must be an object or a Map`, 0, 0);
+    const desc = Object.getOwnPropertyDescriptor(env, name);
+    if (desc === undefined) return undefined;
+    if (!('value' in desc)) throw new RuleError('value', `${what} '${name}' is an accessor, not a value`, 0, 0);
+    return desc.value;
+  } catch (e) {
+    if (e instanceof RuleError) throw e;
+    throw new RuleError('value', `${what} '${name}' could not be read`, 0, 0);
+  }
+}
 
 /** Reads the names the program uses out of env, refusing missing and non-finite ones. */
 export function scopeOf(names: readonly string[], env: Environment, what = 'variable'): Scope {
   const scope = new Map<string, EnvValue>();
-  const isMap = env instanceof Map;
   for (const name of names) {
-    let v: unknown;
-    if (isMap) v = (env as ReadonlyMap<string, EnvValue>).get(name);
-    else if (env !== null && typeof env === 'object' && hasOwn.call(env, name)) v = (env as Record<string, unknown>)[name];
+    const v = readInput(env, name, what);
     if (v === undefined) throw new RuleError('value', `${what} '${name}' was not given`, 0, 0);
     if (typeof v === 'boolean') scope.set(name, v);
     else if (typeof v === 'number' && Number.isFinite(v)) scope.set(name, v);
@@ -55,17 +69,17 @@ export class Evaluator {
   }
 
   num(node: ExprNode): number {
-    const v = this.eval(node);
+    const v = this.visit(node);
     if (typeof v !== 'number') throw new RuleError('type', 'expected a number, found a condition', node.pos.line, node.pos.column);
     return v;
   }
   bool(node: ExprNode): boolean {
-    const v = this.eval(node);
+    const v = this.visit(node);
     if (typeof v !== 'boolean') throw new RuleError('type', 'expected a condition, found a number', node.pos.line, node.pos.column);
     return v;
   }
 
-  eval(node: ExprNode): EnvValue {
+  visit(node: ExprNode): EnvValue {
     if (++this.steps > this.budget) {
       throw new RuleError('budget', `evaluation ran past its step budget of ${this.budget} steps`, node.pos.line, node.pos.column);
     }
@@ -121,7 +135,7 @@ export class Evaluator {
         return !stopAt;
       }
       case 'call': {
-        if (node.fn === 'if') return this.bool(node.args[0]) ? this.eval(node.args[1]) : this.eval(node.args[2]);
+        if (node.fn === 'if') return this.bool(node.args[0]) ? this.visit(node.args[1]) : this.visit(node.args[2]);
         const def = FUNCTIONS.get(node.fn);
         if (!def) throw new RuleError('name', `unknown function '${node.fn}'`, node.pos.line, node.pos.column);
         const args = node.args.map((a) => this.num(a));
@@ -156,7 +170,7 @@ function compare(op: string, a: number, b: number): boolean {
  */
 export function evaluateExpression(expr: Expression, env: Environment, budget: number = DEFAULT_STEP_BUDGET): number {
   const ev = new Evaluator(scopeOf(expr.names, env), budget);
-  const v = ev.eval(expr.root);
+  const v = ev.visit(expr.root);
   if (typeof v !== 'number') throw new RuleError('type', 'the expression is a condition, not a number', expr.root.pos.line, expr.root.pos.column);
   return v;
 }
@@ -164,7 +178,7 @@ export function evaluateExpression(expr: Expression, env: Environment, budget: n
 /** The same for a condition (parseExpression(source, names, { type: 'boolean' })). */
 export function evaluateCondition(expr: Expression, env: Environment, budget: number = DEFAULT_STEP_BUDGET): boolean {
   const ev = new Evaluator(scopeOf(expr.names, env), budget);
-  const v = ev.eval(expr.root);
+  const v = ev.visit(expr.root);
   if (typeof v !== 'boolean') throw new RuleError('type', 'the expression is a number, not a condition', expr.root.pos.line, expr.root.pos.column);
   return v;
 }

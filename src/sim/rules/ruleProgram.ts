@@ -13,7 +13,7 @@
  * continues the line. Comments run from `#` or `//` to the end of the line.
  */
 import { RuleError, type SourcePos } from './errors.ts';
-import { Evaluator } from './evaluate.ts';
+import { Evaluator, readInput } from './evaluate.ts';
 import { describeToken, ExprParser, namesIn, variableTable, type ExprNode, type VariableDef } from './expression.ts';
 import { DEFAULT_STEP_BUDGET, MAX_RULES } from './limits.ts';
 import { tokenize, type Token } from './tokens.ts';
@@ -51,8 +51,17 @@ export interface Rule {
   readonly line: number;
 }
 
+/** Something that parses but is probably not what was meant, e.g. `grade < -1.5` (−150 %). */
+export interface RuleWarning {
+  readonly line: number;
+  readonly column: number;
+  readonly message: string;
+}
+
 export interface RuleProgram {
   readonly rules: readonly Rule[];
+  /** Likely mistakes that still parse; a page shows them beside the rule. */
+  readonly warnings: readonly RuleWarning[];
   /** The inputs the program reads; only these must be given to evaluateRule. */
   readonly inputs: readonly string[];
   readonly source: string;
@@ -105,8 +114,11 @@ function parseAction(p: ExprParser): RuleActionNode {
     if (amount.dim !== 'any' && amount.dim !== 'current') {
       throw new RuleError('unit', `the regeneration current must be in amps (A), not ${amount.dim}`, amount.pos.line, amount.pos.column);
     }
-    if (amount.k === 'num' && amount.value < 0) {
-      throw new RuleError('value', 'the regeneration current must be ≥ 0', amount.pos.line, amount.pos.column);
+    if (namesIn(amount).size === 0) {
+      const v = new Evaluator(new Map(), DEFAULT_STEP_BUDGET).visit(amount);
+      if (typeof v === 'number' && v < 0) {
+        throw new RuleError('value', `the regeneration current must be ≥ 0 (it is ${v} A)`, amount.pos.line, amount.pos.column);
+      }
     }
     return { kind: 'regen', amount, pos: tok.pos };
   }
@@ -144,13 +156,45 @@ export function parseRule(source: string): RuleProgram {
     for (const node of [condition, action.kind === 'regen' ? action.amount : null]) if (node) checkConstants(node);
   }
   if (rules.length === 0) throw new RuleError('syntax', 'the rule is empty: write e.g. "grade < -1.5% -> regen"', 1, 1);
-  return { rules, inputs: ruleInputNames.filter((n) => used.has(n)), source };
+  const warnings = ratioWarnings(rules);
+  const always = rules.findIndex((r) => r.condition === null);
+  if (always >= 0 && always < rules.length - 1) {
+    const next = rules[always + 1];
+    warnings.push({ line: next.line, column: 1, message: `this rule is never reached: the rule on line ${rules[always].line} always holds` });
+  }
+  return { rules, warnings, inputs: ruleInputNames.filter((n) => used.has(n)), source };
+}
+
+/** A ratio input (grade, soc) compared with a bare number beyond ±1 was most likely meant in %. */
+function ratioWarnings(rules: readonly Rule[]): RuleWarning[] {
+  const out: RuleWarning[] = [];
+  const visit = (node: ExprNode) => {
+    if (node.k === 'cmp') {
+      for (let k = 0; k < node.ops.length; k++) {
+        const pair = [node.args[k], node.args[k + 1]];
+        const v = pair.find((n) => n.k === 'var' && n.dim === 'ratio');
+        const c = pair.find((n) => n !== v && n.dim === 'any' && n.type === 'number' && namesIn(n).size === 0);
+        if (!v || !c || v.k !== 'var') continue;
+        const value = new Evaluator(new Map(), DEFAULT_STEP_BUDGET).visit(c);
+        if (typeof value === 'number' && Math.abs(value) > 1) {
+          out.push({
+            line: c.pos.line,
+            column: c.pos.column,
+            message: `${v.name} is a ratio: ${value} means ${value * 100} %; write ${value}% for ${value} %`,
+          });
+        }
+      }
+    }
+    for (const child of childrenOf(node)) visit(child);
+  };
+  for (const r of rules) if (r.condition) visit(r.condition);
+  return out;
 }
 
 /** Evaluates every input-free subtree once, so a constant division by zero is a parse error. */
 function checkConstants(node: ExprNode): void {
   if (namesIn(node).size === 0) {
-    new Evaluator(new Map(), DEFAULT_STEP_BUDGET).eval(node);
+    new Evaluator(new Map(), DEFAULT_STEP_BUDGET).visit(node);
     return;
   }
   for (const child of childrenOf(node)) checkConstants(child);
@@ -174,8 +218,6 @@ function childrenOf(node: ExprNode): readonly ExprNode[] {
   }
 }
 
-const hasOwn = Object.prototype.hasOwnProperty;
-
 /**
  * The action of the first rule that holds, or null when none does. inputs: the program's inputs
  * (program.inputs) in SI, as own properties of an object or entries of a Map; a missing or
@@ -187,13 +229,8 @@ export function evaluateRule(
   options: { stepBudget?: number } = {},
 ): RuleAction | null {
   const scope = new Map<string, number | boolean>();
-  const isMap = inputs instanceof Map;
   for (const name of program.inputs) {
-    const v: unknown = isMap
-      ? (inputs as ReadonlyMap<string, number>).get(name)
-      : inputs !== null && typeof inputs === 'object' && hasOwn.call(inputs, name)
-        ? (inputs as Record<string, unknown>)[name]
-        : undefined;
+    const v = readInput(inputs, name, 'input');
     if (v === undefined) throw new RuleError('value', `input '${name}' was not given`, 0, 0);
     if (typeof v !== 'number' || !Number.isFinite(v)) {
       throw new RuleError('value', `input '${name}' is not a finite number (${typeof v === 'number' ? String(v) : typeof v})`, 0, 0);
@@ -233,7 +270,7 @@ export function ruleThresholds(program: RuleProgram): { input: string; value: nu
   };
   const constant = (node: ExprNode): number | null => {
     if (node.type !== 'number' || namesIn(node).size > 0) return null;
-    const v = new Evaluator(new Map(), DEFAULT_STEP_BUDGET).eval(node);
+    const v = new Evaluator(new Map(), DEFAULT_STEP_BUDGET).visit(node);
     return typeof v === 'number' ? v : null;
   };
   const walk = (node: ExprNode) => {
