@@ -8,17 +8,17 @@ import { runPool, type WorkerFactory } from './pool.ts';
 import { sweepRoadOfRoute, sweepRouteIds } from './roads.ts';
 import type { SweepHandle, SweepOptions, SweepRoads, SweepSpec } from './types.ts';
 
-async function fetchRoads(spec: SweepSpec): Promise<SweepRoads> {
+async function fetchRoads(spec: SweepSpec, given: SweepRoads = {}): Promise<SweepRoads> {
   const base = import.meta.env.BASE_URL;
   const entries = await Promise.all(
-    sweepRouteIds(spec).map(async (id) => {
+    sweepRouteIds(spec).filter((id) => !Object.prototype.hasOwnProperty.call(given, id)).map(async (id) => {
       const url = `${base}routes/${id}.json`;
       const response = await fetch(url);
       if (!response.ok) throw new Error(`route ${id}: could not load ${url} (HTTP ${response.status})`);
       return [id, sweepRoadOfRoute(parseRouteText(await response.text(), id))] as const;
     }),
   );
-  return Object.fromEntries(entries);
+  return { ...Object.fromEntries(entries), ...given };
 }
 
 const browserWorker: WorkerFactory = (onEvent, onCrash) => {
@@ -35,5 +35,5 @@ const browserWorker: WorkerFactory = (onEvent, onCrash) => {
 export function startSweep(spec: SweepSpec, opts: SweepOptions = {}): SweepHandle {
   const points = planSweep(spec, opts.shard);
   const workers = opts.workers ?? Math.max(1, navigator.hardwareConcurrency || 1);
-  return runPool(spec, points, fetchRoads(spec), browserWorker, { ...opts, workers });
+  return runPool(spec, points, fetchRoads(spec, opts.roads), browserWorker, { ...opts, workers });
 }

@@ -13,8 +13,9 @@ import type { SweepHandle, SweepOptions, SweepRoads, SweepSpec } from './types.t
 
 const WORKER_URL = new URL('./nodeWorkerBoot.mjs', import.meta.url);
 
-export function nodeRoads(spec: SweepSpec): SweepRoads {
-  return Object.fromEntries(sweepRouteIds(spec).map((id) => [id, sweepRoadOfRoute(loadLibraryRoute(id))]));
+export function nodeRoads(spec: SweepSpec, given: SweepRoads = {}): SweepRoads {
+  const ids = sweepRouteIds(spec).filter((id) => !Object.prototype.hasOwnProperty.call(given, id));
+  return { ...Object.fromEntries(ids.map((id) => [id, sweepRoadOfRoute(loadLibraryRoute(id))])), ...given };
 }
 
 const nodeWorker: WorkerFactory = (onEvent, onCrash) => {
@@ -30,6 +31,6 @@ const nodeWorker: WorkerFactory = (onEvent, onCrash) => {
 /** Throws SweepSpecError for a spec that cannot be planned, RouteFormatError for a route that cannot be read. */
 export function startSweep(spec: SweepSpec, opts: SweepOptions = {}): SweepHandle {
   const points = planSweep(spec, opts.shard);
-  const roads = nodeRoads(spec);
+  const roads = nodeRoads(spec, opts.roads);
   return runPool(spec, points, Promise.resolve(roads), nodeWorker, { ...opts, workers: opts.workers ?? availableParallelism() });
 }

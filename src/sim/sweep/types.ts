@@ -108,6 +108,12 @@ export interface SweepOptions {
   onResult?(o: SweepOutcome): void;
   onProgress?(p: SweepProgress): void;
   shard?: SweepShard;
+  /**
+   * Roads given instead of loaded, by route id (e.g. a route drawn or imported in the page, or
+   * one another engine parsed: a points route's grade comes from the engine's Math.sin/atan2,
+   * which differ in the last bit between engines). Route ids not given are loaded as usual.
+   */
+  roads?: SweepRoads;
 }
 
 export interface SweepHandle {
