@@ -6,7 +6,8 @@
  * thesis scenario 3 (the issue's stand-in until the road model is fast enough), and each
  * ride's cost single-threaded. Not a test: nothing fails. One JSON line at the end.
  *
- * SWEEP_BENCH_SCALE=0.1 runs a tenth of every count (a quick look); SWEEP_BENCH_BROWSER=0 skips Chromium.
+ * SWEEP_BENCH_SCALE=0.1 runs a tenth of every count (a quick look); SWEEP_BENCH_BROWSER=0 skips Chromium,
+ * SWEEP_BENCH_ROAD=0 the road model's sweep (on this machine it takes minutes: see docs/sweeps.md).
  */
 import { existsSync } from 'node:fs';
 import { availableParallelism } from 'node:os';
@@ -19,6 +20,7 @@ import { PRESET_IDS } from '../src/sim/presets.ts';
 
 const SCALE = Number(process.env.SWEEP_BENCH_SCALE ?? 1);
 const BROWSER = process.env.SWEEP_BENCH_BROWSER !== '0';
+const ROAD = process.env.SWEEP_BENCH_ROAD !== '0';
 const CHROMIUM = '/usr/bin/chromium';
 const SINGLE_RUNS = Math.max(20, Math.round(200 * SCALE));
 
@@ -47,7 +49,7 @@ const S3_SPEC: SweepSpec = {
     kind: 'grid',
     axes: [
       { name: 'rider_mass_kg', values: span(50, 122, 2 * side) },
-      { name: 'gear_ratio', values: span(1.2, 4.6, side) },
+      { name: 'gear_ratio', values: span(1.2, 4.6, 2 * side) },
       { name: 'strategy', values: ['off', 'always'] },
       { name: 'model', values: ['thesis', 'corrected'] },
     ],
@@ -114,11 +116,13 @@ async function browserSweep(specs: SweepSpec[]): Promise<{ s: number; runs: numb
   }
 }
 
-const roadSingle = singleThreaded(ROAD_SPEC);
+const none = { s: NaN, runs: 0, failed: 0, workers: 0 };
+const roadSingle = ROAD ? singleThreaded(ROAD_SPEC) : { us: NaN, steps: NaN };
 const s3Single = singleThreaded(S3_SPEC);
-const roadNode = await nodeSweep(ROAD_SPEC);
+const roadNode = ROAD ? await nodeSweep(ROAD_SPEC) : none;
 const s3Node = await nodeSweep(S3_SPEC);
-const browser = BROWSER && existsSync(CHROMIUM) ? await browserSweep([ROAD_SPEC, S3_SPEC]) : undefined;
+const browserRuns = BROWSER && existsSync(CHROMIUM) ? await browserSweep(ROAD ? [ROAD_SPEC, S3_SPEC] : [S3_SPEC]) : undefined;
+const browser = browserRuns && (ROAD ? browserRuns : [none, browserRuns[0]]);
 
 const fmt = (r: { s: number; runs: number; failed: number; workers: number }) =>
   `${r.s.toFixed(2)} s for ${r.runs} runs (${r.failed} failed), ${r.workers} workers, ${((r.s * 1e6) / r.runs).toFixed(0)} µs/run wall`;
@@ -144,6 +148,6 @@ console.log(
     s3_node_s: s3Node.s,
     s3_runs: s3Node.runs,
     s3_browser_s: browser?.[1].s ?? null,
-    workers: roadNode.workers,
+    workers: s3Node.workers,
   }),
 );
