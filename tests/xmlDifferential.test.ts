@@ -42,6 +42,7 @@ export const LENIENT: [string, RegExp][] = [
   ['colon misplaced in a name (NCName)', /malformed name/],
   ['unmatched closing tag after the root', /unmatched closing tag|text data outside of root node/],
   ['duplicate attribute by namespace', /duplicate attribute: \{/],
+  ['"/ >" closing an empty-element tag', /forward-slash in opening tag not followed by >/],
 ];
 
 const BOILERPLATE = /This page contains the following errors|Below is a rendering|parsererror|\[xmldom|@#\[line|element parse error/;
@@ -78,7 +79,8 @@ describe('XML differential fuzz: importRoute (saxes) against xmldom + togeojson'
     const counts = { agreeRoute: 0, agreeError: 0, bothRefuse: 0, lenient: new Map<string, number>() };
     const problems: string[] = [];
     const t0 = performance.now();
-    for (let i = 0; i < MUTANTS && problems.length < 5; i++) {
+    let run = 0;
+    for (let i = 0; i < MUTANTS && problems.length < 5; i++, run++) {
       const text = mutate(rand, pool);
       const fileName = `mutant-${i}.${i % 2 ? 'gpx' : 'kml'}`;
       let mine: Outcome;
@@ -92,13 +94,15 @@ describe('XML differential fuzz: importRoute (saxes) against xmldom + togeojson'
         mine = { error: e.message };
       }
       const refusedXml = 'error' in mine && /: not well-formed XML|: encoding problem/.test(mine.error);
-      if (text.trimStart().startsWith('<') && refusedXml !== saxesRefuses(text)) {
+      // Two gaps in saxes, closed in xmlReader.ts and refused by xmldom too: xmlns:4ml (a prefix that is no NCName), a malformed DOCTYPE.
+      const saxesGap = refusedXml && /: malformed name: xmlns:|: malformed DOCTYPE/.test((mine as { error: string }).error);
+      if (text.trimStart().startsWith('<') && refusedXml !== saxesRefuses(text) && !saxesGap) {
         problems.push(`#${i}: importRoute ${refusedXml ? 'refuses' : 'accepts'} XML saxes (xmlns) ${refusedXml ? 'accepts' : 'refuses'}: ${JSON.stringify(text.slice(0, 400))} ${JSON.stringify(mine).slice(0, 200)}`);
         continue;
       }
       const ref = outcome(() => referenceImport(text, { fileName }));
       if ('error' in ref && ref.error.startsWith('Error: xmldom:')) {
-        if (refusedXml || ('error' in mine && /: not a GPX, KML or GeoJSON file|: the file is empty/.test(mine.error))) counts.bothRefuse++;
+        if (refusedXml || ('error' in mine && /: not a GPX, KML or GeoJSON file|: the file is empty|: not valid JSON/.test(mine.error))) counts.bothRefuse++;
         else problems.push(`#${i}: xmldom refuses (${ref.error.slice(0, 120)}), importRoute does not: ${JSON.stringify(text.slice(0, 400))}`);
         continue;
       }
@@ -117,7 +121,7 @@ describe('XML differential fuzz: importRoute (saxes) against xmldom + togeojson'
     }
     const seconds = (performance.now() - t0) / 1000;
     console.log(
-      `xml differential: ${MUTANTS} mutants in ${seconds.toFixed(1)} s: same route ${counts.agreeRoute}, same message ${counts.agreeError}, ` +
+      `xml differential: ${run} mutants in ${seconds.toFixed(1)} s: same route ${counts.agreeRoute}, same message ${counts.agreeError}, ` +
         `both refuse the XML ${counts.bothRefuse}, refused where xmldom is lenient ${[...counts.lenient.values()].reduce((a, b) => a + b, 0)} ` +
         `(${[...counts.lenient].map(([k, n]) => `${k}: ${n}`).join('; ')})`,
     );

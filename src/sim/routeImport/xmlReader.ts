@@ -49,6 +49,8 @@ export interface XmlControl {
 
 /** NameChars that are not NameStartChars (XML 1.0 5th ed. [4], [4a]). */
 const NOT_NAME_START = /^[-.0-9\u00B7\u0300-\u036F\u203F\u2040]/;
+/** doctypedecl without '<!DOCTYPE' and '>' (XML 1.0 [28], [75]; the internal subset only bracketed). */
+const DOCTYPE = /^\s+[^\s[>]+(?:\s+(?:SYSTEM\s+(?:"[^"]*"|'[^']*')|PUBLIC\s+(?:"[- \r\na-zA-Z0-9'()+,./:=?;!*#@$_%]*"|'[- \r\na-zA-Z0-9()+,./:=?;!*#@$_%]*')\s+(?:"[^"]*"|'[^']*')))?\s*(?:\[[\s\S]*\]\s*)?$/;
 const XML_NAMESPACE = 'http://www.w3.org/XML/1998/namespace';
 const XMLNS_NAMESPACE = 'http://www.w3.org/2000/xmlns/';
 
@@ -258,6 +260,11 @@ export function readXml(text: string, where: string, handler: XmlHandler, contro
     handler.close();
   });
   parser.on('processinginstruction', (pi) => ns.piTarget(pi.target));
+  // saxes reads a DOCTYPE loosely ("<!DOCTYPE gpx a=1>" passes); its outer form is checked here. The
+  // internal subset's declarations are not parsed (nothing in them is used: no entity is ever expanded).
+  parser.on('doctype', (doctype) => {
+    if (!DOCTYPE.test(doctype)) parser.fail('malformed DOCTYPE: only a name, an optional SYSTEM or PUBLIC identifier and an internal subset may follow <!DOCTYPE.');
+  });
   const onText = handler.text?.bind(handler);
   if (onText) parser.on('text', onText);
   if (handler.cdata) parser.on('cdata', handler.cdata.bind(handler));
