@@ -24,7 +24,7 @@ import { ProfileView } from './profileView.ts';
 import { renderCompare, renderSummary, type RunRecord } from './summaryView.ts';
 import { UNITS } from './unitSystem.ts';
 import { geoRoad, geoToStored, libraryRoad, storedToGeo, withElevation, type RideRoad } from './routeSource.ts';
-import { publishSnapshot, publishStatus } from './snapshotBus.ts';
+import { observeSnapshots, publishSnapshot, publishStatus } from './snapshotBus.ts';
 import { BikeSection } from './bike/bikeSection.ts';
 import { baseValue, modelById, presetById, type ModelId } from './bike/catalog.ts';
 import { effectiveValues, plantSettings, presetEdits, withPreset } from './bike/rideSettings.ts';
@@ -37,6 +37,7 @@ import { shown } from './bike/settingUnits.ts';
 // panel imports: one line per panel (board, bond graph)
 import { mountBoardPanel } from './board/boardPanel.ts';
 import { mountBondGraphPanel } from './bondgraph/panel.ts';
+import { mountExplorePanel } from './explore/panel.ts';
 
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 
@@ -484,15 +485,17 @@ controls.share.addEventListener('click', () => {
     () => setStatus(`Share link: ${url}`),
   );
 });
-controls.defaults.addEventListener('click', () => {
-  state = defaultState();
+/** Another whole state: the defaults, or a run opened from the explorer. */
+function useState(next: DashboardState): void {
+  state = next;
   controls.stateNotes.textContent = '';
   charts.setRoadChannels(state.model === 'road');
   history.replaceState(null, '', location.pathname);
   writeControls(state);
   remember();
   void selectRoute();
-});
+}
+controls.defaults.addEventListener('click', () => useState(defaultState()));
 
 function download(name: string, type: string, text: string): void {
   const a = document.createElement('a');
@@ -553,4 +556,5 @@ renderCompare($('compare'), undefined, undefined, units(), '', '');
 // panel mounts: one line per panel (board, bond graph)
 mountBoardPanel($('board-panel'), { client, charts });
 void mountBondGraphPanel($('bondgraph-panel'));
+mountExplorePanel($('explore-panel'), { bus: { observeSnapshots }, dashboard: { state: () => state, open: (next) => (useState(next), scrollTo(0, 0)) }, keepButton: controls.keep });
 void selectRoute();

@@ -1,0 +1,196 @@
+/**
+ * The sweep form: the base ride (a thesis scenario or a library route, the model, the road
+ * model's preset, a regeneration strategy), the sampling (a grid, or a random or Latin-hypercube
+ * sample with its count and seed), and the parameters with their values or ranges. It reads
+ * itself into a SweepSpec, checked by the sweep engine's own planner, and says how many runs
+ * that is; a mistake is shown at its row and nothing runs.
+ */
+import { MODEL_IDS, MODELS } from '../../sim/models.ts';
+import { PRESETS } from '../../sim/presets.ts';
+import { LIBRARY_ROUTES } from '../../sim/routeLibrary.ts';
+import { SCENARIOS } from '../../sim/scenarios.ts';
+import { sweepSize, SweepSpecError } from '../../sim/sweep/plan.ts';
+import { SPECIAL_AXES, type SweepAxis, type SweepBase, type SweepRange, type SweepSpec } from '../../sim/sweep/types.ts';
+import { h } from '../board/dom.ts';
+import { axisText, parseAxisValues, parseRange } from './axisText.ts';
+
+/** Strategy names the form suggests (the sweep engine's built-ins; 'rule:NAME' for one's own). */
+export const STRATEGY_SUGGESTIONS = ['off', 'always', 'keypad', 'above-speed', 'descent', 'stops', 'speed-limit'];
+/** The form refuses to start a sweep bigger than this (the engine's own limit is far above). */
+export const MAX_PAGE_SWEEP_POINTS = 100_000;
+
+type Kind = 'grid' | 'random' | 'lhs';
+
+interface ParamRow {
+  el: HTMLElement;
+  name: HTMLSelectElement;
+  values: HTMLInputElement;
+  error: HTMLElement;
+}
+
+const NON_NUMERIC = new Set<string>(['preset', 'route', 'scenario', 'strategy', 'model']);
+
+export class SweepForm {
+  readonly el: HTMLElement;
+  private readonly ride = h('select', { 'data-testid': 'explore-ride' });
+  private readonly model = h('select', { 'data-testid': 'explore-model' });
+  private readonly preset = h('select', { 'data-testid': 'explore-preset' });
+  private readonly strategy = h('input', { type: 'text', list: 'explore-strategies', placeholder: '(the model\'s own)', 'data-testid': 'explore-strategy' });
+  private readonly kind = h('select', { 'data-testid': 'explore-kind' });
+  private readonly count = h('input', { type: 'number', min: 1, step: 1, value: 200, 'data-testid': 'explore-count' });
+  private readonly seed = h('input', { type: 'number', step: 1, value: 1, 'data-testid': 'explore-seed' });
+  private readonly rows: ParamRow[] = [];
+  private readonly rowsEl = h('div', { class: 'explore-params', 'data-testid': 'explore-params' });
+  readonly size = h('p', { class: 'hint', 'data-testid': 'explore-size', 'aria-live': 'polite' });
+  private readonly sampleFields = h('div', { class: 'explore-sample-fields' });
+
+  constructor(private readonly onChange: () => void) {
+    for (const s of SCENARIOS) this.ride.add(new Option(`scenario: ${s.title}`, `scenario:${s.id}`));
+    for (const r of LIBRARY_ROUTES) this.ride.add(new Option(`route: ${r.label}`, `route:${r.id}`));
+    for (const id of MODEL_IDS) this.model.add(new Option(MODELS[id].label, id));
+    for (const p of PRESETS) this.preset.add(new Option(p.label, p.id));
+    this.kind.add(new Option('grid (every combination)', 'grid'));
+    this.kind.add(new Option('random sample', 'random'));
+    this.kind.add(new Option('Latin hypercube sample', 'lhs'));
+    const datalist = h('datalist', { id: 'explore-strategies' }, ...STRATEGY_SUGGESTIONS.map((s) => h('option', { value: s })));
+    this.sampleFields.append(h('label', {}, 'runs', this.count), h('label', {}, 'seed', this.seed));
+    const add = h('button', { type: 'button', class: 'secondary', 'data-testid': 'explore-add-param', text: '+ parameter' });
+    add.addEventListener('click', () => {
+      this.addRow('gear_ratio', '1.2:4.6:0.2');
+      this.changed();
+    });
+    this.el = h(
+      'fieldset',
+      { class: 'explore-form' },
+      h('legend', { text: 'Sweep' }),
+      h('div', { class: 'explore-base' }, h('label', {}, 'Ride', this.ride), h('label', {}, 'Model', this.model), h('label', {}, 'Preset (road model)', this.preset), h('label', {}, 'Regeneration strategy', this.strategy), datalist),
+      h('div', { class: 'explore-base' }, h('label', {}, 'Sampling', this.kind), this.sampleFields),
+      h('p', { class: 'hint', text: 'Values: a list (60, 80, 100 or off, always) or from:to:step (50:120:5). Random and Latin-hypercube samples take lo:hi for numbers; lists are crossed with every sample.' }),
+      this.rowsEl,
+      add,
+      this.size,
+    );
+    for (const c of [this.ride, this.model, this.preset, this.kind, this.count, this.seed]) c.addEventListener('change', () => this.changed());
+    this.strategy.addEventListener('change', () => this.changed());
+    this.fill(defaultSpec());
+  }
+
+  private paramNames(): string[] {
+    const model = MODELS[this.model.value as keyof typeof MODELS] ?? MODELS.road;
+    return [...SPECIAL_AXES, ...model.settings.map((s) => s.name).filter((n) => n !== 'model_variant' && n !== 'drive_mode')];
+  }
+
+  private addRow(name: string, values: string): void {
+    const k = this.rows.length;
+    const select = h('select', { 'data-testid': `explore-param-name-${k}`, 'aria-label': `parameter ${k + 1}` });
+    for (const n of this.paramNames()) select.add(new Option(n, n));
+    if (![...select.options].some((o) => o.value === name)) select.add(new Option(name, name));
+    select.value = name;
+    const input = h('input', { type: 'text', value: values, 'data-testid': `explore-param-values-${k}`, 'aria-label': `values of parameter ${k + 1}` });
+    const error = h('p', { class: 'error field-error', role: 'alert', 'data-testid': `explore-param-error-${k}` });
+    const remove = h('button', { type: 'button', class: 'secondary small', 'aria-label': `remove parameter ${k + 1}`, text: '×' });
+    const el = h('div', { class: 'explore-param' }, select, input, remove, error);
+    const row = { el, name: select, values: input, error };
+    remove.addEventListener('click', () => {
+      this.rows.splice(this.rows.indexOf(row), 1);
+      el.remove();
+      this.changed();
+    });
+    select.addEventListener('change', () => this.changed());
+    input.addEventListener('input', () => this.changed());
+    this.rows.push(row);
+    this.rowsEl.append(el);
+  }
+
+  private changed(): void {
+    this.preset.disabled = this.model.value !== 'road';
+    this.sampleFields.hidden = this.kind.value === 'grid';
+    const r = this.read();
+    this.size.classList.toggle('error', typeof r === 'string');
+    this.size.textContent = typeof r === 'string' ? r : `${r.points.toLocaleString('en-US')} run${r.points === 1 ? '' : 's'}`;
+    this.onChange();
+  }
+
+  /** The spec the form describes and its size, or what is wrong (also shown at the row). */
+  read(): { spec: SweepSpec; points: number } | string {
+    for (const r of this.rows) {
+      r.error.textContent = '';
+      r.values.removeAttribute('aria-invalid');
+    }
+    const [what, id] = this.ride.value.split(':');
+    const base: SweepBase = { [what]: id, model: this.model.value };
+    if (this.model.value === 'road') base.preset = this.preset.value;
+    if (this.strategy.value.trim()) base.strategy = this.strategy.value.trim();
+    const kind = this.kind.value as Kind;
+    const axes: SweepAxis[] = [];
+    const ranges: SweepRange[] = [];
+    for (const [k, r] of this.rows.entries()) {
+      const name = r.name.value;
+      const sampled = kind !== 'grid' && !NON_NUMERIC.has(name) && name !== 'drive_mode' && /^\s*[^,]+:[^,:]+\s*$/.test(r.values.value);
+      const parsed = sampled ? parseRange(r.values.value) : parseAxisValues(r.values.value);
+      if (typeof parsed === 'string') return this.rowError(k, parsed);
+      if (Array.isArray(parsed)) axes.push({ name, values: parsed });
+      else ranges.push({ name, ...parsed });
+    }
+    if (this.rows.length === 0) return 'add a parameter to sweep';
+    let sampling: SweepSpec['sampling'];
+    if (kind === 'grid') sampling = { kind, axes };
+    else {
+      if (ranges.length === 0) return 'a random or Latin-hypercube sample needs at least one lo:hi range';
+      sampling = { kind, ranges, count: Number(this.count.value), seed: Number(this.seed.value), ...(axes.length ? { fixed: axes } : {}) };
+    }
+    const spec: SweepSpec = { version: 1, base, sampling };
+    try {
+      const points = sweepSize(spec);
+      if (points > MAX_PAGE_SWEEP_POINTS) return `${points.toLocaleString('en-US')} runs: the page runs at most ${MAX_PAGE_SWEEP_POINTS.toLocaleString('en-US')} (use the CLI's sweep with --shard for more)`;
+      if (!Number.isInteger(spec.sampling.kind === 'grid' ? 1 : spec.sampling.count) || (spec.sampling.kind !== 'grid' && spec.sampling.count < 1)) return 'runs must be a whole number ≥ 1';
+      return { spec, points };
+    } catch (e) {
+      if (e instanceof SweepSpecError) {
+        const m = /\[(\d+)\]/.exec(e.field);
+        if (m && kind === 'grid') return this.rowError(Number(m[1]), e.message);
+        return e.message;
+      }
+      throw e;
+    }
+  }
+
+  private rowError(k: number, message: string): string {
+    const r = this.rows[k];
+    if (r) {
+      r.error.textContent = message;
+      r.values.setAttribute('aria-invalid', 'true');
+    }
+    return `parameter ${k + 1} (${r?.name.value}): ${message}`;
+  }
+
+  /** The form as a spec describes it (a share link, an imported sweep). */
+  fill(spec: SweepSpec): void {
+    const b = spec.base;
+    this.ride.value = b.scenario ? `scenario:${b.scenario}` : `route:${b.route ?? LIBRARY_ROUTES[0].id}`;
+    this.model.value = b.model ?? (b.scenario ? 'thesis' : 'road');
+    if (b.preset) this.preset.value = b.preset;
+    this.strategy.value = b.strategy ?? '';
+    this.kind.value = spec.sampling.kind;
+    for (const r of this.rows) r.el.remove();
+    this.rows.length = 0;
+    if (spec.sampling.kind === 'grid') {
+      for (const a of spec.sampling.axes) this.addRow(a.name, axisText(a.values));
+    } else {
+      this.count.value = String(spec.sampling.count);
+      this.seed.value = String(spec.sampling.seed);
+      for (const r of spec.sampling.ranges) this.addRow(r.name, `${r.lo}:${r.hi}`);
+      for (const a of spec.sampling.fixed ?? []) this.addRow(a.name, axisText(a.values));
+    }
+    this.changed();
+  }
+}
+
+/** The form's first sweep: the thesis's scenario 3 by rider weight, with and without regeneration (its "lighter bike goes further"). */
+export function defaultSpec(): SweepSpec {
+  return {
+    version: 1,
+    base: { scenario: 'thesis-s3-regen', model: 'thesis' },
+    sampling: { kind: 'grid', axes: [{ name: 'rider_weight_n', values: [500, 600, 700, 800, 900, 1000] }, { name: 'drive_mode', values: ['battery', 'regen'] }] },
+  };
+}
