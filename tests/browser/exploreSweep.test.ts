@@ -1,0 +1,192 @@
+/**
+ * Sweeps in the Explore view, in real Chromium, offline, on the sweep engine's worker pool:
+ * - Cancel stops every worker within 200 ms of the click (measured in the page from the click
+ *   to the last pool Worker's terminate(), counted by a wrapper round the Worker constructor)
+ *   and no result arrives after it;
+ * - a finished sweep's points equal the engine's runs of the same inputs in Node; a failed
+ *   point is listed with its reason and the others run;
+ * - hovering a point shows its inputs, clicking it picks it, and "Open in the ride" loads that
+ *   run into the dashboard;
+ * - the HTML report opens with every request refused and draws every chart;
+ * - the share link reproduces the view, and a tampered one is refused with a message.
+ * Skipped where Chromium is missing, except under CI.
+ */
+import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import type { Page } from 'playwright-core';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { loadEbikeNode } from '../../src/sim/node/loadWasm.ts';
+import { parseRouteText } from '../../src/sim/routes.ts';
+import { sweepRoadOfRoute } from '../../src/sim/sweep/roads.ts';
+import { runSweepPoint } from '../../src/sim/sweep/runPoint.ts';
+import { planSweep } from '../../src/sim/sweep/plan.ts';
+import type { SweepSpec } from '../../src/sim/sweep/types.ts';
+import { browserTestsEnabled, root, startBrowserHarness, type BrowserHarness } from './harness.ts';
+import { openReportOffline } from './helpers/offlineReport.ts';
+
+/** Counts the pool's Workers (sweepWorker) alive, and when each was terminated; notes the Cancel click's time. */
+const WORKER_PROBE = `(() => {
+  const Orig = window.Worker;
+  const probe = { created: 0, live: 0, terminatedAt: [], cancelAt: null };
+  window.__poolProbe = probe;
+  window.Worker = class extends Orig {
+    constructor(url, opts) {
+      super(url, opts);
+      this.__pool = String(url).includes('sweepWorker');
+      if (this.__pool) { probe.created++; probe.live++; }
+    }
+    terminate() {
+      super.terminate();
+      if (this.__pool && !this.__done) { this.__done = true; probe.live--; probe.terminatedAt.push(performance.now()); }
+    }
+  };
+  document.addEventListener('click', (e) => {
+    if (e.target instanceof Element && e.target.closest('[data-testid=explore-cancel]')) probe.cancelAt = performance.now();
+  }, true);
+})();`;
+
+interface Probe { created: number; live: number; terminatedAt: number[]; cancelAt: number | null }
+const probe = (page: Page) => page.evaluate(() => (window as unknown as { __poolProbe: Probe }).__poolProbe);
+
+async function setParams(page: Page, rows: [string, string][]): Promise<void> {
+  // Remove the form's own rows, then add ours.
+  while (await page.locator('.explore-param button').count()) await page.locator('.explore-param button').first().click();
+  for (const [k, [name, values]] of rows.entries()) {
+    await page.getByTestId('explore-add-param').click();
+    await page.getByTestId(`explore-param-name-${k}`).selectOption(name);
+    await page.getByTestId(`explore-param-values-${k}`).fill(values);
+  }
+}
+
+const statusText = (page: Page) => page.getByTestId('explore-status').innerText();
+
+describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on the worker pool', () => {
+  let harness: BrowserHarness;
+  const dir = mkdtempSync(join(tmpdir(), 'ebike-sweep-'));
+
+  beforeAll(async () => {
+    harness = await startBrowserHarness();
+  });
+  afterAll(async () => {
+    await harness?.close();
+    rmSync(dir, { recursive: true, force: true });
+  });
+
+  it('stops every worker within 200 ms of Cancel, and nothing arrives after', async () => {
+    const { page, errors } = await harness.openPage({ initScript: WORKER_PROBE });
+    await page.getByTestId('explore-ride').selectOption('scenario:thesis-s3-regen');
+    await setParams(page, [['rider_weight_n', '500:1000:1'], ['drive_mode', 'battery, regen']]);
+    await expect.poll(() => page.getByTestId('explore-size').innerText()).toBe('1,002 runs');
+    await page.getByTestId('explore-run').click();
+    // Busy: the pool's workers are up and results are coming in.
+    await expect.poll(async () => Number(await page.getByTestId('explore-progress').getAttribute('value')), { timeout: 60_000 }).toBeGreaterThanOrEqual(8);
+    const before = await probe(page);
+    expect(before.created).toBeGreaterThanOrEqual(1);
+    expect(before.live).toBe(before.created);
+    await page.getByTestId('explore-cancel').click();
+    await expect.poll(async () => (await probe(page)).live, { timeout: 5_000 }).toBe(0);
+    const after = await probe(page);
+    const latency_ms = Math.max(...after.terminatedAt) - after.cancelAt!;
+    console.log(`cancel: ${after.created} pool workers, all terminated ${latency_ms.toFixed(1)} ms after the click`);
+    expect(after.terminatedAt).toHaveLength(after.created);
+    expect(latency_ms).toBeLessThan(200);
+    await expect.poll(() => statusText(page)).toMatch(/^Cancelled: \d+ of 1002 runs had finished/);
+    const done = Number(/Cancelled: (\d+)/.exec(await statusText(page))![1]);
+    expect(done).toBeLessThan(1002);
+    const progress = await page.getByTestId('explore-progress').getAttribute('value');
+    await page.waitForTimeout(600);
+    expect(await page.getByTestId('explore-progress').getAttribute('value')).toBe(progress);
+    expect((await probe(page)).created).toBe(after.created);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('runs a sweep whose points equal the engine\'s single runs, lists a failed point, and opens a clicked point in the ride', async () => {
+    const { page, errors } = await harness.openPage();
+    await page.getByTestId('explore-ride').selectOption('scenario:thesis-s3-regen');
+    await setParams(page, [['gear_ratio', '1.4, 1.8, 9'], ['drive_mode', 'battery, regen']]);
+    await page.getByTestId('explore-run').click();
+    await expect.poll(() => statusText(page), { timeout: 60_000 }).toMatch(/^Done: 6 runs in [\d.]+ s, 2 failed\./);
+    const failures = await page.getByTestId('explore-failure-list').locator('li').allTextContents();
+    expect(failures).toHaveLength(2);
+    for (const f of failures) expect(f).toMatch(/gear_ratio = 9.*gear_ratio: 9 is outside the allowed range 1\.2 to 4\.6/);
+
+    // The CSV's numbers against the engine's runs of the same spec in Node.
+    const spec: SweepSpec = { version: 1, base: { scenario: 'thesis-s3-regen', model: 'thesis' }, sampling: { kind: 'grid', axes: [{ name: 'gear_ratio', values: [1.4, 1.8, 9] }, { name: 'drive_mode', values: ['battery', 'regen'] }] } };
+    const core = loadEbikeNode();
+    const roads = { 'thesis-s3': sweepRoadOfRoute(parseRouteText(readFileSync(join(root, 'public/routes/thesis-s3.json'), 'utf8'), 'thesis-s3')) };
+    const expected = planSweep(spec).map((p) => runSweepPoint(core, spec, p, roads));
+    const [csvDl] = await Promise.all([page.waitForEvent('download'), page.getByTestId('explore-csv').click()]);
+    const rows = readFileSync(await csvDl.path(), 'utf8').trim().split('\r\n').map((l) => l.split(','));
+    expect(rows[0].slice(0, 5)).toEqual(['index', 'gear_ratio', 'drive_mode', 'ok', 'distance_mi']);
+    for (const o of expected) {
+      const row = rows.find((r) => r[0] === String(o.index))!;
+      expect(row[3]).toBe(String(o.ok));
+      if (o.ok) {
+        expect(Number(row[4])).toBe(o.metrics.distance_mi);
+        expect(Number(row[6])).toBe(o.metrics.energy_wh);
+      }
+    }
+
+    // Hover: a point's inputs. Lines of range against gear_ratio, one per drive mode.
+    await page.locator('[data-testid=explore-plot] .main-svg').first().waitFor();
+    const point = page.locator('[data-testid=explore-plot] .scatterlayer .trace').first().locator('.points path').nth(1);
+    // Plotly's drag layer takes the pointer: move the mouse to the point's centre, as a user does.
+    const box = (await point.boundingBox())!;
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    await expect.poll(() => page.locator('[data-testid=explore-plot] .hoverlayer').textContent()).toMatch(/gear_ratio = 1\.8[\s\S]*drive_mode = battery/);
+    await page.mouse.click(box.x + box.width / 2, box.y + box.height / 2);
+    await expect.poll(() => page.getByTestId('explore-picked').innerText()).toMatch(/Run #2: gear_ratio = 1\.8, drive_mode = battery/);
+    await page.getByTestId('explore-open-run').click();
+    await expect.poll(() => page.locator('#status').innerText(), { timeout: 60_000 }).toMatch(/^Ready: Thesis scenario 3/);
+    const saved = await page.evaluate(() => JSON.parse(localStorage.getItem('ebike-dashboard/v2')!));
+    expect(saved.model).toBe('thesis');
+    expect(saved.routeId).toBe('thesis-s3');
+    expect(saved.settings.thesis.gear_ratio).toBe(1.8);
+    expect(saved.settings.thesis.drive_mode ?? 0).toBe(0);
+    expect(await page.getByTestId('model-select').inputValue()).toBe('thesis');
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('makes a report that opens offline with every chart, and a share link that reproduces the view', async () => {
+    const { page, errors } = await harness.openPage();
+    // The form's own first sweep: scenario 3 by rider weight, with and without regeneration.
+    await page.getByTestId('explore-run').click();
+    await expect.poll(() => statusText(page), { timeout: 60_000 }).toMatch(/^Done: 12 runs/);
+    await page.getByTestId('explore-chart').selectOption('heatmap');
+    await page.locator('[data-testid=explore-plot] .heatmaplayer').waitFor();
+
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.getByTestId('explore-report').click()]);
+    const html = readFileSync(await dl.path(), 'utf8');
+    const report = await openReportOffline(harness.browser, html, dir);
+    // The heatmap shown, the lines and the regeneration gain.
+    expect(report.charts).toBe(3);
+    expect(report.rendered).toBe(3);
+    expect(report.blocked).toEqual([]);
+    expect(report.errors).toEqual([]);
+    expect(report.text).toContain('rider_weight_n');
+    expect(report.text).toContain('500, 600, 700, 800, 900, 1000');
+    expect(report.text).toMatch(/plant \(wasm\) SHA-256\s*[0-9a-f]{64}/);
+
+    await page.context().grantPermissions(['clipboard-read', 'clipboard-write']).catch(() => undefined);
+    await page.getByTestId('explore-share').click();
+    await expect.poll(() => page.url()).toContain('?explore=');
+    const url = page.url();
+    const { page: again } = await harness.openPage({ path: url.slice(harness.base.length) });
+    await expect.poll(() => statusText(again), { timeout: 60_000 }).toMatch(/^Done: 12 runs/);
+    expect(await again.getByTestId('explore-chart').inputValue()).toBe('heatmap');
+    expect(await again.getByTestId('explore-x').inputValue()).toBe('rider_weight_n');
+    await again.locator('[data-testid=explore-plot] .heatmaplayer').waitFor();
+    await again.close();
+
+    const tampered = url.replace(/explore=([A-Za-z0-9_-]{10})/, 'explore=$1zz');
+    const { page: bad } = await harness.openPage({ path: tampered.slice(harness.base.length) });
+    await expect.poll(() => statusText(bad)).toMatch(/^The share link was not used: /);
+    expect(await bad.getByTestId('explore-size').innerText()).toBe('12 runs');
+    await bad.close();
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+});
