@@ -112,7 +112,8 @@ function linesFigure(outcomes: readonly SweepOutcome[], view: ExploreView, fixed
   LINE_METRICS.forEach((key, m) => {
     const info = metricInfo(key);
     const top = 1 - m * (h + gap);
-    layout[m === 0 ? 'yaxis' : `yaxis${m + 1}`] = { title: { text: `${info.label} (${info.unit})`, font: { size: 11 } }, domain: [top - h, top] };
+    // '.4~g': a metric that hardly varies reads 108, not 108.0000001.
+    layout[m === 0 ? 'yaxis' : `yaxis${m + 1}`] = { title: { text: `${info.label} (${info.unit})`, font: { size: 11 } }, domain: [top - h, top], tickformat: '.4~g' };
   });
   return { title: `Range, time, energy, Wh/mi and regenerated Wh against ${view.x}`, data, layout };
 }

@@ -15,6 +15,7 @@ import type { StartSweep, SweepOutcome } from '../../sim/sweep/types.ts';
 import { h } from '../board/dom.ts';
 import { downloadText } from '../board/download.ts';
 import type { DashboardState } from '../dashboardState.ts';
+import { CurvesView } from './curvesView.ts';
 import { dashboardStateOf } from './openRun.ts';
 import { plotlySource } from './plotly.ts';
 import { reportModel } from './reportInputs.ts';
@@ -94,12 +95,14 @@ export function mountExplorePanel(el: HTMLElement, ctx: ExploreContext): () => v
   }
 
   const section = (title: string, body: HTMLElement, open: boolean, id: string) => h('details', { class: 'explore-section', open, 'data-testid': id }, h('summary', { text: title }), body);
-  const curvesNote = h('p', { class: 'hint', 'data-testid': 'curves-pending', text: 'Performance curves (power, efficiency, thrust, battery current and the load line against speed, up to four set-ups, the ride\'s operating points on top) arrive with the curve engine.' });
+  const curves = new CurvesView(traces);
+  const curvesSection = section('Performance curves', curves.el, false, 'explore-curves');
+  curvesSection.addEventListener('toggle', () => curves.setActive((curvesSection as HTMLDetailsElement).open));
   el.replaceChildren(
     h('h2', { text: 'Explore: what-if sweeps, performance curves and scenario sets' }),
     h('p', { class: 'hint', text: 'Sweep any setting over a grid or a sample on a pool of workers; hover a point for its inputs, click it to pick it and open that run in the ride. Compare scenario sets side by side. Reports open offline.' }),
     section('Sweeps', sweep.el, true, 'explore-sweeps'),
-    section('Performance curves', curvesNote, false, 'explore-curves'),
+    curvesSection,
     section('Scenario sets', sets.el, false, 'explore-sets'),
   );
 
@@ -120,6 +123,7 @@ export function mountExplorePanel(el: HTMLElement, ctx: ExploreContext): () => v
     unsubscribe();
     ctx.keepButton?.removeEventListener('click', onKeep);
     sweep.dispose();
+    curves.dispose();
     sets.dispose();
     rider.dispose();
     el.replaceChildren();

@@ -34,7 +34,8 @@ export class RideTraces {
     const t = this.current.columns.time_s;
     for (let r = 0; r < snap.rows; r++) {
       const time = snap.data[r * n + idx[0]];
-      if (t.length && time < t[t.length - 1] + ROW_INTERVAL_S && r !== snap.rows - 1) continue;
+      // The same rows as the dashboard's CSV export keeps: one a simulated second.
+      if (t.length && time < t[t.length - 1] + ROW_INTERVAL_S) continue;
       TRACE_COLUMNS.forEach((c, j) => this.current.columns[c].push(idx[j] >= 0 ? snap.data[r * n + idx[j]] : Number.NaN));
       this.current.rows++;
     }
