@@ -91,7 +91,7 @@ function checkSettings(path: string, v: unknown): Record<string, number> {
     const row = SETTING.get(name as never);
     if (!row) throw new ScenarioSetError(`${path}.${name}`, 'is not a plant setting (docs/parameters.md)');
     if (typeof value !== 'number' || !Number.isFinite(value)) throw new ScenarioSetError(`${path}.${name}`, `${JSON.stringify(value)} is not a finite number`);
-    if (value < row.min || value > row.max) throw new ScenarioSetError(`${path}.${name}`, `${value} is outside ${row.min} to ${row.max} ${row.unit}`);
+    if (value < row.min || value > row.max) throw new ScenarioSetError(`${path}.${name}`, `${value} is outside ${row.min} to ${row.max}${row.unit === '1' ? '' : ` ${row.unit}`}`);
     out[name] = value;
   }
   return out;
