@@ -87,9 +87,9 @@ describe('share links', () => {
     const text = encodeShareState(share);
     expect(text).toMatch(/^[A-Za-z0-9_-]+$/);
     expect(decodeShareState(text)).toEqual(share);
-    // Non-ASCII text survives (a rule's name, a unit).
-    const s2 = { ...share, spec: { ...spec, rules: { 'départ': 'speed > 12 mph -> regen 8 A' } } };
-    expect(decodeShareState(encodeShareState(s2)).spec.rules).toEqual(s2.spec.rules);
+    // A custom rule, and non-ASCII text, survive.
+    const s2 = { ...share, spec: { ...spec, rules: { mine: 'grade < -1.5% and speed > 12 mph -> regen 8 A' } }, view: { ...share.view, fixed: { route: 'départ' } } };
+    expect(decodeShareState(encodeShareState(s2))).toEqual(s2);
   });
 
   it('refuse cut, tampered, newer and oversized state, naming the problem', () => {
@@ -105,6 +105,7 @@ describe('share links', () => {
     expect(refused(raw({ ...share, spec: { ...spec, sampling: { kind: 'grid', axes: [{ name: '__proto__', values: [1] }] } } }))).toMatch(/neither a plant setting/);
     const big = { kind: 'grid', axes: [{ name: 'rider_mass_kg', values: Array.from({ length: 200 }, (_, k) => k) }, { name: 'gear_ratio', values: Array.from({ length: 101 }, (_, k) => 1.2 + k / 100) }] };
     expect(refused(raw({ ...share, spec: { ...spec, sampling: big } }))).toContain(`at most ${MAX_SHARED_POINTS}`);
+    expect(refused(raw({ ...share, spec: { ...spec, rules: { mine: 'constructor.x > 1 -> regen' } } }))).toMatch(/^spec\.rules\.mine: .* at 1:\d+$/);
     expect(refused(raw({ ...share, spec: { ...spec, sampling: { kind: 'lhs', ranges: [{ name: 'gear_ratio', lo: 2, hi: 1 }], count: 5, seed: 1 } } }))).toMatch(/lo ≤ hi/);
   });
 });
@@ -204,5 +205,24 @@ describe('the report HTML', () => {
   it('refuses a bundle that would end its script element early', () => {
     expect(() => buildReportHtml(report(), 'var Plotly; "</script>"')).toThrow(/<\/script/);
     expect(() => buildReportHtml(report(), 'var x;')).toThrow(/does not define Plotly/);
+  });
+});
+
+describe('the sweep form\'s value lists', () => {
+  it('read ranges with both ends, rounded to the step, and lists of numbers and names', async () => {
+    const { parseAxisValues, parseRange } = await import('../src/ui/explore/axisText.ts');
+    expect(parseAxisValues('1.2:1.8:0.2')).toEqual([1.2, 1.4, 1.6, 1.8]);
+    expect(parseAxisValues('50:120:5')).toHaveLength(15);
+    expect(parseAxisValues('0.1:0.3:0.1')).toEqual([0.1, 0.2, 0.3]);
+    expect(parseAxisValues('60, 80,100')).toEqual([60, 80, 100]);
+    expect(parseAxisValues('off, descent:2%, keypad:0.5/1.5, rule:mine')).toEqual(['off', 'descent:2%', 'keypad:0.5/1.5', 'rule:mine']);
+    expect(parseAxisValues('5:1:1')).toMatch(/backwards/);
+    expect(parseAxisValues('1:5:0')).toMatch(/step .* above 0/);
+    expect(parseAxisValues('0:1e9:1')).toMatch(/at most 10000/);
+    expect(parseAxisValues('1,,2')).toMatch(/empty item/);
+    expect(parseAxisValues('1, 1')).toMatch(/twice/);
+    expect(parseAxisValues('a b')).toMatch(/neither a number nor a name/);
+    expect(parseRange(' 50 : 120 ')).toEqual({ lo: 50, hi: 120 });
+    expect(parseRange('120:50')).toMatch(/lo must not be above hi/);
   });
 });

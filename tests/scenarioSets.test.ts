@@ -30,7 +30,7 @@ describe('scenario-set files', () => {
   });
 
   it('keep a road-model run with preset, strategy and settings', () => {
-    const sets = [{ name: 'road', runs: [{ label: 'r', route: 'reconstructed-test-drive-1', model: 'road', preset: 'dd-500w-48v-regen', strategy: 'rule:mine', settings: { rider_mass_kg: 80, gear_ratio: 2 } }] }];
+    const sets = [{ name: 'road', runs: [{ label: 'r', route: 'reconstructed-test-drive-1', model: 'road', preset: 'dd-500w-48v-regen', strategy: 'rule:mine', rules: { mine: 'grade < -1.5% and speed > 12 mph -> regen 8 A' }, settings: { rider_mass_kg: 80, gear_ratio: 2 } }] }];
     expect(parseScenarioSets(file(sets))).toEqual(sets);
   });
 
@@ -66,6 +66,10 @@ describe('scenario-set files', () => {
       [{ name: 'b', runs: [run({ preset: 'moped' })] }, 'sets[1].runs[0].preset', /not a known preset/],
       [{ name: 'b', runs: [run({ model: 'magic' })] }, 'sets[1].runs[0].model', /not a known model/],
       [{ name: 'b', runs: [run({ colour: 'red' })] }, 'sets[1].runs[0].colour', /not a field of a run/],
+      [{ name: 'b', runs: [run({ strategy: 'descent:abc' })] }, 'sets[1].runs[0].strategy', /"abc" is not a grade/],
+      [{ name: 'b', runs: [run({ strategy: 'rule:mine' })] }, 'sets[1].runs[0].strategy', /names a rule the run does not give/],
+      [{ name: 'b', runs: [run({ strategy: 'rule:mine', rules: { mine: 'speed > -> regen' } })] }, 'sets[1].runs[0].rules.mine', / at 1:9$/],
+      [{ name: 'b', runs: [run({ strategy: 'rule:mine', rules: { mine: 'window.x > 1 -> regen' } })] }, 'sets[1].runs[0].rules.mine', / at 1:\d+$/],
       [{ name: '', runs: [run()] }, 'sets[1].name', /non-empty/],
       [{ name: 'b', runs: [] }, 'sets[1].runs', /at least one run/],
       [{ name: 'b', runs: Array.from({ length: 17 }, () => run()) }, 'sets[1].runs', /at most 16/],

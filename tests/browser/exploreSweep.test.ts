@@ -218,4 +218,27 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
     expect(errors).toEqual([]);
     await page.close();
   });
+
+  it('rides a custom rule as a strategy, and refuses a malformed one at its line and column', async () => {
+    const { page, errors } = await harness.openPage();
+    await page.getByTestId('explore-ride').selectOption('route:thesis-s3');
+    await page.getByTestId('explore-model').selectOption('road');
+    await setParams(page, [['rider_mass_kg', '70, 90']]);
+    await page.getByTestId('explore-strategy').fill('rule:mine');
+    await page.getByTestId('explore-strategy').dispatchEvent('change');
+    await expect.poll(() => page.getByTestId('explore-strategy-error').innerText()).toMatch(/write the rule under "Custom rule"/);
+    expect(await page.getByTestId('explore-run').isDisabled()).toBe(true);
+    await page.locator('.explore-rule summary').click();
+    await page.getByTestId('explore-rule').fill('grade < -1.5% -> regen\nspeed > -> regen 8 A');
+    await page.getByTestId('explore-rule').dispatchEvent('change');
+    await expect.poll(() => page.getByTestId('explore-rule-error').innerText()).toMatch(/ at 2:9$/);
+    expect(await page.getByTestId('explore-run').isDisabled()).toBe(true);
+    await page.getByTestId('explore-rule').fill('grade < -1.5% and speed > 12 mph -> regen 8 A');
+    await page.getByTestId('explore-rule').dispatchEvent('change');
+    await expect.poll(() => page.getByTestId('explore-size').innerText()).toBe('2 runs');
+    await page.getByTestId('explore-run').click();
+    await expect.poll(() => statusText(page), { timeout: 60_000 }).toMatch(/^Done: 2 runs in [\d.]+ s, 0 failed\./);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
 });

@@ -4,7 +4,7 @@
  * sweep is deterministic) and draws the same chart. What comes back from a URL is checked
  * like a file: a bad link gives a message naming the problem, and the page keeps its own.
  */
-import { isObject, checkBase, ScenarioSetError } from '../scenarioSets/schema.ts';
+import { isObject, checkBase, checkRules, ScenarioSetError } from '../scenarioSets/schema.ts';
 import { METRICS } from '../scenarioSets/diffTable.ts';
 import { isSweepInputName, sweepSize, SweepSpecError } from '../sweep/plan.ts';
 import type { SweepSpec, SweepValue } from '../sweep/types.ts';
@@ -72,6 +72,7 @@ export function checkSharedSpec(v: unknown): SweepSpec {
   if (!isObject(v.base)) throw new ShareLinkError('spec.base: must be an object');
   try {
     checkBase('spec.base', v.base, false);
+    if (v.rules !== undefined) checkRules('spec.rules', v.rules);
   } catch (e) {
     throw new ShareLinkError((e as ScenarioSetError).message);
   }

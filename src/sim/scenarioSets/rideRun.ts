@@ -35,8 +35,8 @@ export function runRouteId(run: ScenarioRun): string {
 
 /** The run as the one-point sweep it is. */
 export function runSpec(run: ScenarioRun): SweepSpec {
-  const { label: _label, ...base } = run;
-  return { version: 1, base, sampling: { kind: 'grid', axes: [] } };
+  const { label: _label, rules, ...base } = run;
+  return { version: 1, base, sampling: { kind: 'grid', axes: [] }, ...(rules ? { rules } : {}) };
 }
 
 export function rideRun(core: EbikeCore, run: ScenarioRun, route: Route): { summary: RunSummary; metrics: SweepMetrics; series: RiddenSeries } {

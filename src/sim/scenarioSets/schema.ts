@@ -14,6 +14,8 @@ import { SETTINGS } from '../plantLayout.generated.ts';
 import { PRESET_IDS } from '../presets.ts';
 import { LIBRARY_ROUTES } from '../routeLibrary.ts';
 import { SCENARIOS } from '../scenarios.ts';
+import { parseRule } from '../rules/index.ts';
+import { parseStrategy } from '../strategies/strategySpec.ts';
 import type { SweepBase } from '../sweep/types.ts';
 
 export const SCENARIO_SETS_FORMAT = 'ebike-scenario-sets';
@@ -29,6 +31,8 @@ export const MAX_FILE_BYTES = 2_000_000;
 
 export interface ScenarioRun extends SweepBase {
   label: string;
+  /** Custom rules by name, for a strategy 'rule:NAME' (docs/rules.md). */
+  rules?: Record<string, string>;
 }
 
 export interface ScenarioSet {
@@ -78,9 +82,14 @@ function oneOf(path: string, v: unknown, ids: Iterable<string>, what: string): s
   return v;
 }
 
-/** Strategies are the sweep engine's ('off', 'always', 'rule:NAME', ...): checked when the run is ridden, here only for shape. */
+/** Strategies are the sweep engine's ('off', 'descent:2%', 'keypad:0.5/1.2', 'rule:NAME', ...), read by its own parser. */
 function strategy(path: string, v: unknown): string {
-  if (typeof v !== 'string' || !/^[a-z][\w:.-]{0,80}$/i.test(v)) throw new ScenarioSetError(path, `${JSON.stringify(v)} is not a strategy name`);
+  if (typeof v !== 'string' || v.length > 200) throw new ScenarioSetError(path, `${JSON.stringify(v)} is not a strategy`);
+  try {
+    parseStrategy(v);
+  } catch (e) {
+    throw new ScenarioSetError(path, (e as Error).message);
+  }
   return v;
 }
 
@@ -113,10 +122,30 @@ export function checkBase(path: string, v: Record<string, unknown>, needRoad = t
   return base;
 }
 
+/** Custom rules by name, each parsed by the rule language (a RuleError gives its line and column). */
+export function checkRules(path: string, v: unknown): Record<string, string> {
+  if (!isObject(v)) throw new ScenarioSetError(path, 'must be an object of rule names and sources');
+  const out: Record<string, string> = {};
+  for (const [name, source] of Object.entries(v)) {
+    if (!/^[a-z][\w-]{0,40}$/i.test(name)) throw new ScenarioSetError(`${path}.${name}`, 'is not a rule name (a letter, then letters, digits, _ or -)');
+    if (typeof source !== 'string') throw new ScenarioSetError(`${path}.${name}`, 'must be the rule\'s source text');
+    try {
+      parseRule(source);
+    } catch (e) {
+      throw new ScenarioSetError(`${path}.${name}`, (e as Error).message);
+    }
+    out[name] = source;
+  }
+  return out;
+}
+
 function checkRun(path: string, v: unknown): ScenarioRun {
-  if (!isObject(v)) throw new ScenarioSetError(path, 'must be an object { label, scenario | route, model, preset, strategy, settings }');
+  if (!isObject(v)) throw new ScenarioSetError(path, 'must be an object { label, scenario | route, model, preset, strategy, settings, rules }');
   const run: ScenarioRun = { label: text(`${path}.label`, v.label), ...checkBase(path, v) };
-  const unknown = Object.keys(v).filter((k) => k !== 'label' && !BASE_FIELDS.includes(k));
+  if (v.rules !== undefined) run.rules = checkRules(`${path}.rules`, v.rules);
+  const rule = /^rule:(.*)$/.exec(run.strategy ?? '');
+  if (rule && !(run.rules && Object.prototype.hasOwnProperty.call(run.rules, rule[1]))) throw new ScenarioSetError(`${path}.strategy`, `${run.strategy} names a rule the run does not give in rules`);
+  const unknown = Object.keys(v).filter((k) => k !== 'label' && k !== 'rules' && !BASE_FIELDS.includes(k));
   if (unknown.length) throw new ScenarioSetError(`${path}.${unknown[0]}`, 'is not a field of a run');
   return run;
 }

@@ -32,7 +32,7 @@ export function parseAxisValues(text: string): SweepValue[] | string {
   if (parts.length > MAX_AXIS_VALUES) return `${parts.length} values; at most ${MAX_AXIS_VALUES} on one axis`;
   const values = parts.map((p) => (isNumber(p) ? Number(p) : p));
   const names = values.filter((v) => typeof v === 'string') as string[];
-  const bad = names.find((n) => !/^[a-z][\w:.-]*$/i.test(n));
+  const bad = names.find((n) => !/^[a-z][\w:.%/+-]*$/i.test(n));
   if (bad !== undefined) return `"${bad}" is neither a number nor a name`;
   if (new Set(values).size !== values.length) return `"${t}" lists a value twice`;
   return values;

@@ -48,7 +48,8 @@ export function mountExplorePanel(el: HTMLElement, ctx: ExploreContext): () => v
     startSweep: ctx.startSweep,
     open: (o) => openRun(o),
     addToSet: (o) => {
-      const base = sweep.shareState()?.spec.base ?? {};
+      const spec = sweep.shareState()?.spec;
+      const base = spec?.base ?? {};
       const settings = { ...(base.settings ?? {}) };
       const run: Record<string, unknown> = { ...base, label: Object.entries(o.inputs).map(([k, v]) => `${k} ${v}`).join(', ').slice(0, 120) || `run #${o.index}` };
       for (const [k, v] of Object.entries(o.inputs)) {
@@ -57,7 +58,7 @@ export function mountExplorePanel(el: HTMLElement, ctx: ExploreContext): () => v
         else if (typeof v === 'number') settings[k] = v;
       }
       if (run.scenario && run.route) delete run[base.scenario ? 'route' : 'scenario'];
-      sets.addRun({ ...run, settings } as never);
+      sets.addRun({ ...run, settings, ...(spec?.rules ? { rules: spec.rules } : {}) } as never);
     },
   });
   sets = new SetsView({ ride: rider.ride, report: (ridden, figure, rows, header) => comparisonReport(ridden, figure, rows, header) });

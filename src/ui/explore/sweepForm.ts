@@ -11,11 +11,15 @@ import { LIBRARY_ROUTES } from '../../sim/routeLibrary.ts';
 import { SCENARIOS } from '../../sim/scenarios.ts';
 import { sweepSize, SweepSpecError } from '../../sim/sweep/plan.ts';
 import { SPECIAL_AXES, type SweepAxis, type SweepBase, type SweepRange, type SweepSpec } from '../../sim/sweep/types.ts';
+import { BUILTIN_STRATEGY_IDS, parseRule, RuleError } from '../../sim/rules/index.ts';
+import { parseStrategy } from '../../sim/strategies/strategySpec.ts';
 import { h } from '../board/dom.ts';
 import { axisText, parseAxisValues, parseRange } from './axisText.ts';
 
-/** Strategy names the form suggests (the sweep engine's built-ins; 'rule:NAME' for one's own). */
-export const STRATEGY_SUGGESTIONS = ['off', 'always', 'keypad', 'above-speed', 'descent', 'stops', 'speed-limit'];
+/** Strategy names the form suggests: the built-ins (with parameters, e.g. descent:2%) and the custom rule. */
+export const STRATEGY_SUGGESTIONS = [...BUILTIN_STRATEGY_IDS.filter((id) => id !== 'keypad'), 'keypad:0.5/1.5', 'above-speed:12', 'descent:2%', 'speed-limit:15', 'rule:mine'];
+/** The form's custom rule is the spec's rules.mine, ridden by strategy rule:mine. */
+export const FORM_RULE_NAME = 'mine';
 /** The form refuses to start a sweep bigger than this (the engine's own limit is far above). */
 export const MAX_PAGE_SWEEP_POINTS = 100_000;
 
@@ -36,6 +40,9 @@ export class SweepForm {
   private readonly model = h('select', { 'data-testid': 'explore-model' });
   private readonly preset = h('select', { 'data-testid': 'explore-preset' });
   private readonly strategy = h('input', { type: 'text', list: 'explore-strategies', placeholder: '(the model\'s own)', 'data-testid': 'explore-strategy' });
+  private readonly rule = h('textarea', { rows: 2, cols: 60, spellcheck: 'false', placeholder: 'grade < -1.5% and speed > 12 mph -> regen 8 A', 'data-testid': 'explore-rule' });
+  private readonly ruleError = h('p', { class: 'error field-error', role: 'alert', 'data-testid': 'explore-rule-error' });
+  private readonly strategyError = h('p', { class: 'error field-error', role: 'alert', 'data-testid': 'explore-strategy-error' });
   private readonly kind = h('select', { 'data-testid': 'explore-kind' });
   private readonly count = h('input', { type: 'number', min: 1, step: 1, value: 200, 'data-testid': 'explore-count' });
   private readonly seed = h('input', { type: 'number', step: 1, value: 1, 'data-testid': 'explore-seed' });
@@ -64,6 +71,8 @@ export class SweepForm {
       { class: 'explore-form' },
       h('legend', { text: 'Sweep' }),
       h('div', { class: 'explore-base' }, h('label', {}, 'Ride', this.ride), h('label', {}, 'Model', this.model), h('label', {}, 'Preset (road model)', this.preset), h('label', {}, 'Regeneration strategy', this.strategy), datalist),
+      this.strategyError,
+      h('details', { class: 'explore-rule' }, h('summary', { text: `Custom rule (strategy rule:${FORM_RULE_NAME}; docs/rules.md)` }), this.rule, this.ruleError),
       h('div', { class: 'explore-base' }, h('label', {}, 'Sampling', this.kind), this.sampleFields),
       h('p', { class: 'hint', text: 'Values: a list (60, 80, 100 or off, always) or from:to:step (50:120:5). Random and Latin-hypercube samples take lo:hi for numbers; lists are crossed with every sample.' }),
       this.rowsEl,
@@ -72,6 +81,7 @@ export class SweepForm {
     );
     for (const c of [this.ride, this.model, this.preset, this.kind, this.count, this.seed]) c.addEventListener('change', () => this.changed());
     this.strategy.addEventListener('change', () => this.changed());
+    this.rule.addEventListener('change', () => this.changed());
     this.fill(defaultSpec());
   }
 
@@ -121,6 +131,31 @@ export class SweepForm {
     const base: SweepBase = { [what]: id, model: this.model.value };
     if (this.model.value === 'road') base.preset = this.preset.value;
     if (this.strategy.value.trim()) base.strategy = this.strategy.value.trim();
+    this.strategyError.textContent = this.ruleError.textContent = '';
+    this.strategy.removeAttribute('aria-invalid');
+    this.rule.removeAttribute('aria-invalid');
+    const rules: Record<string, string> = {};
+    if (this.rule.value.trim()) {
+      try {
+        parseRule(this.rule.value);
+      } catch (e) {
+        const message = e instanceof RuleError ? e.message : String(e);
+        this.ruleError.textContent = message;
+        this.rule.setAttribute('aria-invalid', 'true');
+        return `custom rule: ${message}`;
+      }
+      rules[FORM_RULE_NAME] = this.rule.value;
+    }
+    if (base.strategy) {
+      try {
+        parseStrategy(base.strategy);
+        if (base.strategy.startsWith('rule:') && !(base.strategy.slice(5) in rules)) throw new Error(`${base.strategy}: write the rule under "Custom rule" (it is rule:${FORM_RULE_NAME})`);
+      } catch (e) {
+        this.strategyError.textContent = (e as Error).message;
+        this.strategy.setAttribute('aria-invalid', 'true');
+        return (e as Error).message;
+      }
+    }
     const kind = this.kind.value as Kind;
     const axes: SweepAxis[] = [];
     const ranges: SweepRange[] = [];
@@ -139,7 +174,7 @@ export class SweepForm {
       if (ranges.length === 0) return 'a random or Latin-hypercube sample needs at least one lo:hi range';
       sampling = { kind, ranges, count: Number(this.count.value), seed: Number(this.seed.value), ...(axes.length ? { fixed: axes } : {}) };
     }
-    const spec: SweepSpec = { version: 1, base, sampling };
+    const spec: SweepSpec = { version: 1, base, sampling, ...(Object.keys(rules).length ? { rules } : {}) };
     try {
       const points = sweepSize(spec);
       if (points > MAX_PAGE_SWEEP_POINTS) return `${points.toLocaleString('en-US')} runs: the page runs at most ${MAX_PAGE_SWEEP_POINTS.toLocaleString('en-US')} (use the CLI's sweep with --shard for more)`;
@@ -171,6 +206,7 @@ export class SweepForm {
     this.model.value = b.model ?? (b.scenario ? 'thesis' : 'road');
     if (b.preset) this.preset.value = b.preset;
     this.strategy.value = b.strategy ?? '';
+    this.rule.value = spec.rules?.[FORM_RULE_NAME] ?? '';
     this.kind.value = spec.sampling.kind;
     for (const r of this.rows) r.el.remove();
     this.rows.length = 0;
