@@ -9,15 +9,18 @@
 import { evaluateRule, type RuleAction } from '../rules/index.ts';
 import type { ModelDescription } from '../models.ts';
 import { DRIVE_MODES, type Plant, type Settings } from '../plant.ts';
-import { applyRoad, type RideRoad } from '../rideRoad.ts';
-import { runModelRide, summarize, type RunContext, type RunOptions, type RunResult } from '../run.ts';
+import type { RideRoad } from '../rideRoad.ts';
+import { runToEnd, summarize, type RunContext, type RunOptions, type RunResult } from '../run.ts';
 import { selectColumns } from '../seriesColumns.ts';
 import type { EbikeCore } from '../wasm/ebikeCore.ts';
+import { FRESH_PLANTS, type PlantSource } from './plantSource.ts';
 import { ruleInputs, type RuleInputContext } from './ruleInputs.ts';
 import type { SampledRule, StrategyPlan } from './strategyPlan.ts';
 
 const REGEN = DRIVE_MODES.indexOf('regen');
 const BATTERY = DRIVE_MODES.indexOf('battery');
+/** regen_motor_current_max_a's upper bound (native/plant.h); a larger cap is as good as none. */
+const CAP_MAX_A = 200;
 
 /** How often the gate switched, and for how long regeneration was allowed (s), in a sampled ride. */
 export interface SampledStats {
@@ -27,9 +30,11 @@ export interface SampledStats {
 
 /** What the rule's answer sets: the gate and current cap (road) or the drive mode (thesis variants). */
 function actionSettings(action: RuleAction | null, acts: SampledRule['acts']): Settings {
-  const on = action?.regen === true;
+  // "regen 0 A" is no regeneration (the plant's cap of 0 means none).
+  const cap = action?.regen_current_a;
+  const on = action?.regen === true && cap !== 0;
   if (acts === 'mode') return { drive_mode: on ? REGEN : BATTERY };
-  return { regen_gate_on: on ? 1 : 0, regen_motor_current_max_a: on && action!.regen_current_a !== undefined ? action!.regen_current_a : 0 };
+  return { regen_gate_on: on ? 1 : 0, regen_motor_current_max_a: on && cap !== undefined ? Math.min(cap, CAP_MAX_A) : 0 };
 }
 
 function runSampled(plant: Plant, rule: SampledRule, road: RideRoad, options: RunOptions, stats: SampledStats): void {
@@ -68,12 +73,12 @@ export function runStrategyRide(
   plan: StrategyPlan | undefined,
   options: RunOptions = {},
   context: RunContext = {},
+  plants: PlantSource = FRESH_PLANTS,
 ): RunResult & { sampled?: SampledStats } {
   const all = plan ? { ...settings, ...plan.settings } : settings;
-  if (!plan?.sampled) return runModelRide(core, model, all, road, options, context);
-  const plant = model.create(core, all);
+  const plant = plants.acquire(core, model, all, road);
   try {
-    applyRoad(plant, road);
+    if (!plan?.sampled) return runToEnd(plant, options, context);
     plant.reset();
     const interval = options.record_interval_s ?? 0;
     plant.record(interval);
@@ -86,6 +91,6 @@ export function runStrategyRide(
       sampled: stats,
     };
   } finally {
-    plant.destroy();
+    plants.release(plant);
   }
 }
