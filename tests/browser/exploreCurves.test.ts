@@ -81,7 +81,7 @@ describe.runIf(browserTestsEnabled)('Explore: performance curves in Chromium, of
     const lines = readFileSync(await dl.path(), 'utf8').trim().split(/\r?\n/);
     const head = lines[0].split(',');
     const rows = lines.slice(1).map((l) => l.split(',').map(Number));
-    const moving = rows.filter((r) => r[head.indexOf('speed_mps')] > 0.1);
+    const moving = rows.filter((r) => r[head.indexOf('speed_mps')] >= 0.1);
     const csvSpeed = moving.map((r) => r[head.indexOf('speed_mps')] / MPH);
     const csvCurrent = moving.map((r) => r[head.indexOf('current_a')]);
     // The CSV adds the ride's very last row; otherwise row for row.

@@ -9,16 +9,16 @@
  * curves are computed when a set-up changes (4 × 120 points, a few ms), and the ride's points
  * are redrawn at most once a second, only when the ride has new rows.
  */
-import { MAX_SETUPS, perfCurveSets, type PerfCurves, type PerfSetup } from '../../sim/perfCurves.ts';
+import { MAX_SETUPS, operatingPoints, perfCurveSets, type PerfCurves, type PerfSetup } from '../../sim/perfCurves.ts';
 import { PRESETS, type PresetId } from '../../sim/presets.ts';
 import { SETTINGS } from '../../sim/plantLayout.generated.ts';
-import type { Settings } from '../../sim/plant.ts';
+import type { Series, Settings } from '../../sim/plant.ts';
 import type { Figure } from '../../sim/report/figures.ts';
 import { loadEbikeBrowser } from '../../sim/wasm/loadBrowser.ts';
 import type { EbikeCore } from '../../sim/wasm/ebikeCore.ts';
 import { h } from '../board/dom.ts';
 import { loadPlotly, PLOT_CONFIG, withLoadedPlotly } from './plotly.ts';
-import type { RideTrace, RideTraces } from './rideTraces.ts';
+import { TRACE_COLUMNS, type RideTrace, type RideTraces } from './rideTraces.ts';
 
 const MPH = 0.44704;
 const PALETTE = ['#0b5cad', '#c2410c', '#15803d', '#7c3aed'];
@@ -199,6 +199,13 @@ export class CurvesView {
   }
 }
 
+/** A trace as the series perfCurves.operatingPoints reads. */
+function traceSeries(r: RideTrace): Series {
+  const data = new Float64Array(r.rows * TRACE_COLUMNS.length);
+  for (let i = 0; i < r.rows; i++) TRACE_COLUMNS.forEach((c, j) => (data[i * TRACE_COLUMNS.length + j] = r.columns[c][i]));
+  return { columns: TRACE_COLUMNS as unknown as Series['columns'], rows: r.rows, data };
+}
+
 function thin<T>(xs: readonly T[], max: number): T[] {
   if (xs.length <= max) return xs.slice();
   const step = Math.ceil(xs.length / max);
@@ -236,13 +243,14 @@ export function curvesFigure(curves: readonly PerfCurves[], rides: readonly (Rid
   });
   rides.forEach((r, k) => {
     if (!r || r.rows === 0) return;
-    const idx = thin(Array.from({ length: r.rows }, (_, i) => i), MAX_RIDE_POINTS).filter((i) => r.columns.speed_mps[i] > 0.1);
+    const op = operatingPoints(traceSeries(r));
+    const idx = thin(Array.from({ length: op.speed_mps.length }, (_, i) => i), MAX_RIDE_POINTS);
     const color = k === 0 ? RIDE_COLORS.current : RIDE_COLORS.kept;
-    const x = idx.map((i) => r.columns.speed_mps[i] / MPH);
+    const x = idx.map((i) => op.speed_mps[i] / MPH);
     const marker = { color, size: 4 };
     data.push(
-      { type: 'scatter', mode: 'markers', x, y: idx.map((i) => r.columns.voltage_v[i] * r.columns.current_a[i]), yaxis: 'y', name: `ride: ${r.label}`, legendgroup: `ride${k}`, marker, hovertemplate: `${r.label}: %{y:.4g} W at %{x:.1f} mph<extra></extra>` },
-      { type: 'scatter', mode: 'markers', x, y: idx.map((i) => r.columns.current_a[i]), yaxis: 'y4', name: `ride: ${r.label}`, legendgroup: `ride${k}`, showlegend: false, marker, hovertemplate: `${r.label}: %{y:.3g} A at %{x:.1f} mph<extra></extra>` },
+      { type: 'scatter', mode: 'markers', x, y: idx.map((i) => op.battery_power_w[i]), yaxis: 'y', name: `ride: ${r.label}`, legendgroup: `ride${k}`, marker, hovertemplate: `${r.label}: %{y:.4g} W at %{x:.1f} mph<extra></extra>` },
+      { type: 'scatter', mode: 'markers', x, y: idx.map((i) => op.battery_current_a[i]), yaxis: 'y4', name: `ride: ${r.label}`, legendgroup: `ride${k}`, showlegend: false, marker, hovertemplate: `${r.label}: %{y:.3g} A at %{x:.1f} mph<extra></extra>` },
     );
   });
   const titles = ['battery power (W)', 'thrust, load line (N)', 'efficiency (%)', 'battery current (A)'];
