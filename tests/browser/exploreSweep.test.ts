@@ -133,6 +133,7 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
     await page.locator('[data-testid=explore-plot] .main-svg').first().waitFor();
     const point = page.locator('[data-testid=explore-plot] .scatterlayer .trace').first().locator('.points path').nth(1);
     // Plotly's drag layer takes the pointer: move the mouse to the point's centre, as a user does.
+    await point.scrollIntoViewIfNeeded();
     const box = (await point.boundingBox())!;
     await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
     await expect.poll(() => page.locator('[data-testid=explore-plot] .hoverlayer').textContent()).toMatch(/gear_ratio = 1\.8[\s\S]*drive_mode = battery/);
@@ -157,6 +158,11 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
     await expect.poll(() => statusText(page), { timeout: 60_000 }).toMatch(/^Done: 12 runs/);
     await page.getByTestId('explore-chart').selectOption('heatmap');
     await page.locator('[data-testid=explore-plot] .heatmaplayer').waitFor();
+    // A click on a heatmap cell picks that cell's run: the top-right cell is rider 1000 N with regeneration.
+    await page.locator('[data-testid=explore-plot] .nsewdrag').first().scrollIntoViewIfNeeded();
+    const cells = (await page.locator('[data-testid=explore-plot] .nsewdrag').first().boundingBox())!;
+    await page.mouse.click(cells.x + cells.width * 0.97, cells.y + cells.height * 0.1);
+    await expect.poll(() => page.getByTestId('explore-picked').innerText()).toMatch(/Run #11: rider_weight_n = 1000, drive_mode = regen/);
 
     const [dl] = await Promise.all([page.waitForEvent('download'), page.getByTestId('explore-report').click()]);
     const html = readFileSync(await dl.path(), 'utf8');
