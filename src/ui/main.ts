@@ -24,7 +24,7 @@ import { renderCompare, renderSummary, type RunRecord } from './summaryView.ts';
 import { UNITS } from './unitSystem.ts';
 import { draggedRoad, geoToStored, importedRoad, libraryRoad, pointsRoad, regradedRoad, showRouteProgressAfter, type RideRoad } from './routeSource.ts';
 import { isSuperseded, RESTORE_BUDGET_MS } from './routeImportClient.ts';
-import { publishSnapshot, publishStatus } from './snapshotBus.ts';
+import { observeSnapshots, publishSnapshot, publishStatus } from './snapshotBus.ts';
 import { BikeSection } from './bike/bikeSection.ts';
 import { baseValue, modelById, presetById, type ModelId } from './bike/catalog.ts';
 import { effectiveValues, plantSettings, presetEdits, withPreset } from './bike/rideSettings.ts';
@@ -39,6 +39,7 @@ import { shown } from './bike/settingUnits.ts';
 // panel imports: one line per panel (board, bond graph)
 import { mountBoardPanel } from './board/boardPanel.ts';
 import { mountBondGraphPanel } from './bondgraph/panel.ts';
+import { mountExplorePanel } from './explore/panel.ts';
 
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 
@@ -573,15 +574,17 @@ controls.share.addEventListener('click', () => {
     () => setStatus(`Share link: ${url}`),
   );
 });
-controls.defaults.addEventListener('click', () => {
-  state = defaultState();
+/** Another whole state: the defaults, or a run opened from the explorer. */
+function useState(next: DashboardState): void {
+  state = next;
   controls.stateNotes.textContent = '';
   charts.setRoadChannels(state.model === 'road');
   history.replaceState(null, '', location.pathname);
   writeControls(state);
   remember();
   void selectRoute();
-});
+}
+controls.defaults.addEventListener('click', () => useState(defaultState()));
 
 function download(name: string, type: string, text: string): void {
   const a = document.createElement('a');
@@ -645,4 +648,5 @@ renderCompare($('compare'), undefined, undefined, units(), '', '');
 // panel mounts: one line per panel (board, bond graph)
 mountBoardPanel($('board-panel'), { client, charts, units });
 void mountBondGraphPanel($('bondgraph-panel'));
+mountExplorePanel($('explore-panel'), { bus: { observeSnapshots }, dashboard: { state: () => state, open: (next) => (useState(next), scrollTo(0, 0)) }, keepButton: controls.keep });
 void selectRoute();
