@@ -3,7 +3,7 @@
  * Targets (issue 2): wasm fixed-step ≥ 0.8× native; one adaptive
  * thesis-s1-battery-70 run under 50 µs with its distance within 1e-5 of a
  * tight-tolerance run. Issue 9: one road-model run over reconstructed test drive 1, every
- * element on, the whole ride, ≤ 300 µs wasm at ≤ 1e-6 relative distance error against an
+ * element on, the whole ride, ≤ 300 µs wasm (CPU time) at ≤ 1e-6 relative distance error against an
  * rtol 1e-13 run. Prints a table and one JSON line. Not a test: nothing fails.
  */
 import { execFileSync } from 'node:child_process';
@@ -170,15 +170,18 @@ for (let k = 0; k < 200; k++) {
   roadPlant.reset();
   roadPlant.advanceAdaptive();
 }
+// CPU time (user + system) of this process, not wall time: on a shared, loaded machine the wall
+// clock counts other processes' turns too.
 let roadUs = Infinity;
 const ROAD_RUNS = 100;
 for (let rep = 0; rep < 5; rep++) {
-  t0 = performance.now();
+  const c0 = process.cpuUsage();
   for (let k = 0; k < ROAD_RUNS; k++) {
     roadPlant.reset();
     roadPlant.advanceAdaptive();
   }
-  roadUs = Math.min(roadUs, ((performance.now() - t0) / ROAD_RUNS) * 1000);
+  const c = process.cpuUsage(c0);
+  roadUs = Math.min(roadUs, (c.user + c.system) / ROAD_RUNS);
 }
 const roadDistance = roadPlant.read('distance_m');
 const roadTime = roadPlant.read('time_s');
@@ -214,8 +217,8 @@ const rows: [string, string][] = [
   ['native rig, shifting gear every 2 s', `${(native.rig_shifting_steps_per_s / 1e3).toFixed(1)} k steps/s`],
   ['wasm rig, shifting gear every 2 s', `${(rigShiftStepsPerS / 1e3).toFixed(1)} k steps/s`],
   [`scenario suite (${SCENARIOS.length} scenarios × 2 variants, adaptive, wasm)`, `${suiteMs.toFixed(1)} ms`],
-  [`road model, test drive 1, every element on, whole ride, rtol ${ROAD_RTOL}, wasm`, `${roadUs.toFixed(1)} µs/run (target ≤ 300)`],
-  [`road model, same run, native`, `${native.road_run_us.toFixed(1)} µs/run`],
+  [`road model, test drive 1, every element on, whole ride, rtol ${ROAD_RTOL}, wasm`, `${roadUs.toFixed(1)} µs CPU/run (target ≤ 300)`],
+  [`road model, same run, native`, `${native.road_run_us.toFixed(1)} µs CPU/run`],
   ['road ride end (wasm)', `${(roadDistance / 1000).toFixed(3)} km at ${(roadTime / 60).toFixed(1)} min, ${roadStatus}`],
   ['road end distance vs rtol 1e-13 (target ≤ 1e-6)', roadRel.toExponential(2)],
   ['road end time vs rtol 1e-13', roadTimeRel.toExponential(2)],

@@ -22,7 +22,11 @@ cd "$here"
 # vectorizes those loops instead); -fno-builtin-memcpy keeps hy_copy a loop, since
 # clang made it a call to musl's memcpy, about 15 % of the time. Neither flag
 # changes floating-point results (the native-vs-wasm test checks every bit).
-emcc -O3 -fno-builtin-memcpy -std=c11 -ffp-contract=off -Wall -Wextra -Werror \
+# -flto lets clang inline across files (road.c calls road_controller.c's currents, grade.c's
+# lookups in every evaluation): the road model's bench ride 5-6 % less CPU time, the thesis
+# fixed step about 4 % more (still 0.87× native); -O2 -flto measured the same as -O3 -flto on
+# the road ride. -msimd128 is left out: not every browser the dashboard serves runs it.
+emcc -O3 -flto -fno-builtin-memcpy -std=c11 -ffp-contract=off -Wall -Wextra -Werror \
   --no-entry -sSTANDALONE_WASM -sALLOW_MEMORY_GROWTH=1 -sINITIAL_MEMORY=1MB -sTOTAL_STACK=64KB \
   -sEXPORTED_FUNCTIONS="[_malloc,_free,${exports}]" \
   -o "$out" plant.c thesis.c grade.c road.c $(ls road_*.c 2>/dev/null | LC_ALL=C sort) \

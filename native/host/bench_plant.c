@@ -10,7 +10,7 @@
  *             bench/bench.ts mirrors), adaptive at rtol argv[6] from the start to where the ride
  *             ends (the route's end or a stop rule; argv[7] can cut it short): µs per run; the
  *             distance and time at the end against an rtol 1e-13 run, at this rtol and at 1e-4 and
- *             1e-5; the distance 2400 s in (mid-ride, where a time lag shows as distance); and
+ *             1e-5 (µs of CPU time); the distance 2400 s in (mid-ride, where a time lag shows as distance); and
  *             where the work went (road_profile: attempts, rejections, events by guard)
  */
 #define _POSIX_C_SOURCE 199309L
@@ -79,6 +79,14 @@ static int read_road_fixture(const char *path, double **gx, double **ga, int *gn
 static double now_s(void) {
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+/* This process's CPU time (the road model's figure: on a shared, loaded machine the wall clock
+ * counts other processes' turns too). */
+static double cpu_s(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
@@ -184,12 +192,12 @@ int main(int argc, char **argv) {
     mid_err = fabs(plant_outputs(q)[PLANT_O_DISTANCE] - tight_mid) / tight_mid;
     const int road_runs = runs / 4 > 10 ? runs / 4 : 10;
     for (int rep = 0; rep < 5; ++rep) {
-      const double t0 = now_s();
+      const double t0 = cpu_s();
       for (int k = 0; k < road_runs; ++k) {
         plant_reset(q);
         plant_advance_adaptive(q, road_t_end);
       }
-      const double per_run = (now_s() - t0) / road_runs;
+      const double per_run = (cpu_s() - t0) / road_runs;
       if (per_run < road_s) road_s = per_run;
     }
     road_x = plant_outputs(q)[PLANT_O_DISTANCE];
