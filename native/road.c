@@ -116,6 +116,7 @@ struct road {
   double ke0, ec0; /* kinetic and RC-capacitor energy the ledger counts from, J */
   dist_table grade, heading, wind, surface;
   double *gslope; /* the grade table's segment slopes, rad/m (0 across a step) */
+  double *wslope; /* the wind fraction's segment slopes, 1/m (set with the wind table) */
   int hint_grade, hint_wind;
   double *gsteps; /* grade steps (repeated x), ascending */
   int ngsteps;
@@ -194,6 +195,23 @@ static inline void road_grade(road *r, double xq, double *th, double *sn, double
   *cs = det_cos(a);
 }
 
+/* The wind's head-on fraction at x: dist_table_linear's value, its walk and arithmetic, with the
+ * segment slopes computed once per table (rebuild_wind) instead of a division per evaluation. */
+static inline double road_wind_fraction(road *r, double xq) {
+  const dist_table *t = &r->wind;
+  const int n = t->n;
+  int k = r->hint_wind;
+  if (k < -1 || k > n - 1 || xq != xq) k = -1;
+  int moves = 0;
+  while (k + 1 < n && t->x[k + 1] <= xq && moves < 8) ++k, ++moves;
+  while (k >= 0 && xq < t->x[k] && moves < 8) --k, ++moves;
+  if (moves == 8) k = dist_table_segment(t, xq, 1);
+  r->hint_wind = k;
+  if (k < 0) return t->v[0];
+  if (k >= n - 1) return t->v[n - 1];
+  return t->v[k] + r->wslope[k] * (xq - t->x[k]);
+}
+
 /* Every element at state x with speed v under modes m. best: full effort and throttle (the
  * rider asking whether riding is possible), drive on whatever the braking plan. */
 static void eval_at(road *r, const road_modes *m, const double *x, double v, int best, road_eval *e) {
@@ -207,7 +225,7 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   road_grade(r, x[XX], &e->theta, &e->sin_t, &e->cos_t);
   e->rho = rv_air_density(vp, x[XH]);
   double wind = vp->headwind;
-  if (r->wind.n > 0) wind += vp->wind_speed * dist_table_linear(&r->wind, &r->hint_wind, x[XX]);
+  if (r->wind.n > 0) wind += vp->wind_speed * road_wind_fraction(r, x[XX]);
   e->v_air = v + wind;
   e->f_drag = rv_drag_n(vp, e->rho, e->v_air);
   const double sg = (double)motion;
@@ -225,7 +243,13 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   e->rw = rm_resistance(&d->mot, x[XTW]);
   e->e = d->mot.ke * e->omega;
   e->gear = rr_gear(&d->rid, e->omega);
-  for (int k = 0; k < NK; ++k) e->sw[k] = 1.0;
+  /* Unrolled: a loop of NK stores cost ~60 instructions an evaluation (gcc -O2). */
+  _Static_assert(NK == 15, "one store per drive kink");
+  {
+    double *sw = e->sw;
+    sw[0] = sw[1] = sw[2] = sw[3] = sw[4] = sw[5] = sw[6] = sw[7] = 1.0;
+    sw[8] = sw[9] = sw[10] = sw[11] = sw[12] = sw[13] = sw[14] = 1.0;
+  }
   /* Signed, so the right-hand side stays continuous where a stage probes below v = 0. */
   e->w_c = e->omega / e->gear;
 
@@ -1017,6 +1041,7 @@ void road_destroy(road *r) {
   dist_table_free(&r->surface);
   free(r->gsteps);
   free(r->gslope);
+  free(r->wslope);
   free(r->stops);
   free(r->series);
   free(r);
@@ -1034,6 +1059,8 @@ static int rebuild_wind(road *r) {
   const int n = r->heading.n;
   if (n == 0) {
     dist_table_free(&r->wind);
+    free(r->wslope);
+    r->wslope = NULL;
     return 0;
   }
   double *c = (double *)malloc(sizeof(double) * (size_t)n);
@@ -1043,6 +1070,22 @@ static int rebuild_wind(road *r) {
   const int rc = dist_table_set(&r->wind, r->heading.x, c, n, &spec, r->err, sizeof r->err);
   free(c);
   r->hint_wind = DIST_HINT_START;
+  /* The slopes of whatever table the wind holds now (a refused table leaves the old one). */
+  const dist_table *t = &r->wind;
+  free(r->wslope);
+  r->wslope = NULL;
+  if (t->n > 0) {
+    r->wslope = (double *)malloc(sizeof(double) * (size_t)t->n);
+    if (!r->wslope) {
+      dist_table_free(&r->wind);
+      snprintf(r->err, sizeof r->err, "heading table: out of memory for %d points", t->n);
+      return -1;
+    }
+    /* The same division dist_table_linear makes, so the fraction is the same to the bit. */
+    for (int k = 0; k < t->n; ++k)
+      r->wslope[k] =
+          (k + 1 < t->n && t->x[k + 1] > t->x[k]) ? (t->v[k + 1] - t->v[k]) / (t->x[k + 1] - t->x[k]) : 0.0;
+  }
   return rc;
 }
 
