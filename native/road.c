@@ -247,11 +247,11 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   e->e = d->mot.ke * e->omega;
   e->gear = rr_gear(&d->rid, e->omega);
   /* Unrolled: a loop of NK stores cost ~60 instructions an evaluation (gcc -O2). */
-  _Static_assert(NK == 15, "one store per drive kink");
+  _Static_assert(NK == 16, "one store per drive kink");
   {
     double *sw = e->sw;
     sw[0] = sw[1] = sw[2] = sw[3] = sw[4] = sw[5] = sw[6] = sw[7] = 1.0;
-    sw[8] = sw[9] = sw[10] = sw[11] = sw[12] = sw[13] = sw[14] = 1.0;
+    sw[8] = sw[9] = sw[10] = sw[11] = sw[12] = sw[13] = sw[14] = sw[15] = 1.0;
   }
   /* Signed, so the right-hand side stays continuous where a stage probes below v = 0. */
   e->w_c = e->omega / e->gear;
