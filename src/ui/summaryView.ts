@@ -31,7 +31,12 @@ interface Line {
   digits: number;
   /** Road model only. */
   road?: boolean;
+  /** A reason the value is not physically possible as shown (the summary flags it beside the number). */
+  flag?: (value: number) => string | undefined;
 }
+
+/** The hottest a winding may be shown without a flag: the settings table's ceiling for motor_start_temp_c, under class F insulation's 155 °C. */
+export const MAX_WINDING_C = 150;
 
 const out = (r: RunRecord, name: (typeof OUTPUTS)[number]) => r.outputs[OUTPUTS.indexOf(name)];
 const netWh = (s: RunSummary) => s.energy_wh.battery_out - s.energy_wh.battery_in;
@@ -54,7 +59,17 @@ export const SUMMARY_LINES: Line[] = [
   { label: 'final voltage', value: (r) => r.summary.final_voltage_v, unit: () => 'V', digits: 2 },
   { label: 'max speed', value: (r, u) => u.speed(r.summary.max_speed_mps), unit: (u) => u.speedLabel, digits: 2 },
   { label: 'state of charge at the end', value: (r) => out(r, 'soc') * 100, unit: () => '%', digits: 1, road: true },
-  { label: 'hottest motor winding', value: (r) => out(r, 'max_motor_temp_c'), unit: () => '°C', digits: 1, road: true },
+  {
+    label: 'hottest motor winding',
+    value: (r) => out(r, 'max_motor_temp_c'),
+    unit: () => '°C',
+    digits: 1,
+    road: true,
+    flag: (v) =>
+      v > MAX_WINDING_C
+        ? `above ${MAX_WINDING_C} °C: beyond what a hub motor's winding insulation survives (class F 155 °C); the road model has no thermal derating, so a real controller would have cut the power before this`
+        : undefined,
+  },
   { label: 'stop signs stopped at', value: (r) => out(r, 'stops_made'), unit: () => '', digits: 0, road: true },
   { label: 'walks', value: (r) => out(r, 'walk_count'), unit: () => '', digits: 0, road: true },
   { label: 'time walking', value: (r) => out(r, 'walk_time_s') / 60, unit: () => 'min', digits: 1, road: true },
@@ -103,7 +118,17 @@ export function renderSummary(table: HTMLTableElement, r: RunRecord | undefined,
     row(['model / mode', `${r.model} / ${r.summary.mode}`]),
     ...(r.preset ? [row(['preset', r.preset])] : []),
     row(['route', r.route]),
-    ...linesFor(r).map((l) => row([l.label, withUnit(fmt(l.value(r, u), l.digits), l.value(r, u) === undefined ? '' : l.unit(u))])),
+    ...linesFor(r).map((l) => {
+      const v = l.value(r, u);
+      const flag = v === undefined ? undefined : l.flag?.(v);
+      const text = withUnit(fmt(v, l.digits), v === undefined ? '' : l.unit(u));
+      if (!flag) return row([l.label, text]);
+      const cell = document.createElement('span');
+      cell.className = 'flagged';
+      cell.dataset.flag = 'true';
+      cell.textContent = `${text} ⚠ ${flag}`;
+      return row([l.label, cell]);
+    }),
     row(['changed mid-ride', r.changes.length ? r.changes.join('; ') : 'nothing']),
     row(['settings used', settingsList(r.settings)]),
   );

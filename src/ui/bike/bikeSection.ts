@@ -24,6 +24,7 @@ const GROUPS: { id: string; title: string; open: boolean }[] = [
   { id: 'motor', title: 'Motor', open: false },
   { id: 'controller', title: 'Controller', open: false },
   { id: 'regen_chain', title: 'Regeneration chain (chapter VI)', open: false },
+  { id: 'regen_strategy', title: 'Regeneration strategy: when braking may regenerate', open: false },
   { id: 'battery', title: 'Battery', open: false },
   { id: 'rider', title: 'Rider', open: false },
   { id: 'thesis', title: 'Thesis plant (App. A, B.2)', open: false },
