@@ -76,8 +76,10 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
   it('stops every worker within 200 ms of Cancel, and nothing arrives after', async () => {
     const { page, errors } = await harness.openPage({ initScript: WORKER_PROBE });
     await page.getByTestId('explore-ride').selectOption('scenario:thesis-s3-regen');
-    await setParams(page, [['rider_weight_n', '500:1000:1'], ['drive_mode', 'battery, regen']]);
-    await expect.poll(() => page.getByTestId('explore-size').innerText()).toBe('1,002 runs');
+    // Big enough that it is still running when Cancel is clicked on an idle machine (a thesis ride is ~0.3 ms).
+    const gears = Array.from({ length: 18 }, (_, k) => (1.2 + 0.2 * k).toFixed(1)).join(', ');
+    await setParams(page, [['rider_weight_n', '500:1000:1'], ['drive_mode', 'battery, regen'], ['gear_ratio', gears]]);
+    await expect.poll(() => page.getByTestId('explore-size').innerText()).toBe('18,036 runs');
     await page.getByTestId('explore-run').click();
     // Busy: the pool's workers are up and results are coming in.
     await expect.poll(async () => Number(await page.getByTestId('explore-progress').getAttribute('value')), { timeout: 60_000 }).toBeGreaterThanOrEqual(8);
@@ -91,9 +93,9 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
     console.log(`cancel: ${after.created} pool workers, all terminated ${latency_ms.toFixed(1)} ms after the click`);
     expect(after.terminatedAt).toHaveLength(after.created);
     expect(latency_ms).toBeLessThan(200);
-    await expect.poll(() => statusText(page)).toMatch(/^Cancelled: \d+ of 1002 runs had finished/);
+    await expect.poll(() => statusText(page)).toMatch(/^Cancelled: \d+ of 18036 runs had finished/);
     const done = Number(/Cancelled: (\d+)/.exec(await statusText(page))![1]);
-    expect(done).toBeLessThan(1002);
+    expect(done).toBeLessThan(18036);
     const progress = await page.getByTestId('explore-progress').getAttribute('value');
     await page.waitForTimeout(600);
     expect(await page.getByTestId('explore-progress').getAttribute('value')).toBe(progress);

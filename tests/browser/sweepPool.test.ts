@@ -58,7 +58,9 @@ describe.skipIf(!browserTestsEnabled)('sweep pool in Chromium', () => {
     h = await startBrowserHarness();
     ({ page } = await h.openPage({ path: '/routes/thesis-s3.json', waitForReady: false, initScript: COUNT_WORKERS }));
     // The pool as the page would import it (a module script: the test file's own import() is rewritten by vitest).
-    await page.addScriptTag({ type: 'module', content: "window.__pool = await import('/src/sim/sweep/browserPool.ts');" });
+    // A dynamic import from the app's own origin (an inline module script would break the page's CSP),
+    // as a string so that it reaches the page untransformed.
+    await page.evaluate("import('/src/sim/sweep/browserPool.ts').then((m) => { window.__pool = m; })");
     await page.waitForFunction(() => (window as unknown as { __pool?: unknown }).__pool !== undefined, undefined, { timeout: 60_000 });
   });
   afterAll(async () => h?.close());
