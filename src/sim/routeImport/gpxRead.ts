@@ -23,6 +23,7 @@
  * it (once, but for nested segments), text is kept only inside <ele> and <name>.
  */
 import { emptyLine, type Line } from './lines.ts';
+import { parseDecimal } from './parseDecimal.ts';
 import { readXml, type XmlControl, type XmlTag } from './xmlReader.ts';
 
 export interface GpxContent {
@@ -101,7 +102,10 @@ FIRST_BIT[LICENSE] = 8;
 
 // saxes makes attributes with a null prototype, so a plain look-up is safe.
 const attr = (tag: XmlTag, name: string): string | undefined => tag.attributes[name];
-const coordinate = (tag: XmlTag, name: string): number => Number.parseFloat(attr(tag, name) ?? '');
+const coordinate = (tag: XmlTag, name: string): number => {
+  const v = attr(tag, name);
+  return v === undefined ? NaN : parseDecimal(v);
+};
 
 export function readGpx(text: string, where: string): GpxContent {
   const out: GpxContent = { tracks: [], routes: [], trkptCount: 0, rteptCount: 0, wptCount: 0, skippedPoints: 0, shortLines: 0 };
@@ -134,7 +138,7 @@ export function readGpx(text: string, where: string): GpxContent {
   const finish = (c: Capture): void => {
     switch (c.kind) {
       case CAPTURE_ELE: {
-        const h = Number.parseFloat(c.text);
+        const h = parseDecimal(c.text);
         if (Number.isNaN(h)) return;
         if (c.point) setEle(c.point, h);
         if (c.points) for (const p of c.points) setEle(p, h);

@@ -47,6 +47,49 @@ export interface XmlControl {
   wantText(on: boolean): void;
 }
 
+/**
+ * saxes keeps each event handler in a property of its own ("textHandler"...), added by
+ * a keyed store when on() is first called. V8 turns an object into a slow dictionary
+ * after about seven such additions, and every character saxes reads then costs a
+ * dictionary look-up: a parser with eight handlers read a GPX 4-5x slower than one with
+ * seven. So every handler property is made here, by plain stores in the constructor,
+ * before any on(). SAXES_HANDLER_PROPERTIES must be the names saxes's on() uses
+ * (tests/routeImportXml.test.ts checks that); a name missing here only costs speed.
+ */
+export const SAXES_HANDLER_PROPERTIES = [
+  'xmldeclHandler', 'textHandler', 'piHandler', 'doctypeHandler', 'commentHandler', 'openTagStartHandler', 'attributeHandler',
+  'openTagHandler', 'closeTagHandler', 'cdataHandler', 'errorHandler', 'endHandler', 'readyHandler',
+] as const;
+type HandlerSlots = Record<(typeof SAXES_HANDLER_PROPERTIES)[number], unknown>;
+
+/** XML 1.0 rules whatever the declaration says: the rules browsers and xmldom apply. */
+interface ReaderOptions {
+  xmlns: false;
+  position: true;
+  defaultXMLVersion: '1.0';
+  forceXMLVersion: true;
+}
+
+class Parser extends SaxesParser<ReaderOptions> {
+  constructor(options: ReaderOptions) {
+    super(options);
+    const slots = this as unknown as HandlerSlots;
+    slots.xmldeclHandler = undefined;
+    slots.textHandler = undefined;
+    slots.piHandler = undefined;
+    slots.doctypeHandler = undefined;
+    slots.commentHandler = undefined;
+    slots.openTagStartHandler = undefined;
+    slots.attributeHandler = undefined;
+    slots.openTagHandler = undefined;
+    slots.closeTagHandler = undefined;
+    slots.cdataHandler = undefined;
+    slots.errorHandler = undefined;
+    slots.endHandler = undefined;
+    slots.readyHandler = undefined;
+  }
+}
+
 /** NameChars that are not NameStartChars (XML 1.0 5th ed. [4], [4a]). */
 const NOT_NAME_START = /^[-.0-9\u00B7\u0300-\u036F\u203F\u2040]/;
 /** doctypedecl without '<!DOCTYPE' and '>' (XML 1.0 [28], [75]; the internal subset only bracketed). */
@@ -117,11 +160,17 @@ class Namespaces {
     }
   }
 
-  open(plain: SaxesTagPlain): XmlTag {
+  /**
+   * special: some attribute of the tag starts with "x" or holds a colon (readXml's
+   * attribute handler notes it). Without one no attribute can declare or use a prefix,
+   * so the attributes are not walked: a for-in over saxes's null-prototype attribute
+   * objects was a fifth of the parse of a large GPX.
+   */
+  open(plain: SaxesTagPlain, special: boolean): XmlTag {
     const depth = this.depth++;
     const attributes = plain.attributes;
     let prefixed: string[] | undefined;
-    for (const name in attributes) {
+    if (special) for (const name in attributes) {
       if (name.charCodeAt(0) === 120 /* x */ && (name === 'xmlns' || name.startsWith('xmlns:'))) {
         const local = name === 'xmlns' ? '' : this.qname(name)[1];
         const uri = attributes[name].trim();
@@ -235,8 +284,7 @@ function explain(message: string): string {
 }
 
 export function readXml(text: string, where: string, handler: XmlHandler, control?: (c: XmlControl) => void): void {
-  // XML 1.0 rules whatever the declaration says: the rules browsers and xmldom apply.
-  const parser = new SaxesParser({ xmlns: false, position: true, defaultXMLVersion: '1.0', forceXMLVersion: true });
+  const parser = new Parser({ xmlns: false, position: true, defaultXMLVersion: '1.0', forceXMLVersion: true });
   let failure: string | undefined;
   parser.on('error', (e) => {
     failure = e.message;
@@ -247,8 +295,14 @@ export function readXml(text: string, where: string, handler: XmlHandler, contro
     throw new Error('unreachable: the error handler throws');
   });
   let sawRoot = false;
+  let special = false;
+  parser.on('attribute', (a) => {
+    const name = a.name;
+    if (name.charCodeAt(0) === 120 /* x */ || name.indexOf(':') >= 0) special = true;
+  });
   parser.on('opentag', (plain) => {
-    const tag = ns.open(plain);
+    const tag = ns.open(plain, special);
+    special = false;
     if (!sawRoot) {
       sawRoot = true;
       handler.root?.(tag);
@@ -265,9 +319,14 @@ export function readXml(text: string, where: string, handler: XmlHandler, contro
   parser.on('doctype', (doctype) => {
     if (!DOCTYPE.test(doctype)) parser.fail('malformed DOCTYPE: only a name, an optional SYSTEM or PUBLIC identifier and an internal subset may follow <!DOCTYPE.');
   });
+  // Every parser gets every handler property, in this order, even those it does not
+  // use (set, then unset): saxes adds them as they are set, and parsers of different
+  // shapes (the root sniffer, GPX, KML) made its character loop polymorphic, 3-6x slower.
   const onText = handler.text?.bind(handler);
-  if (onText) parser.on('text', onText);
-  if (handler.cdata) parser.on('cdata', handler.cdata.bind(handler));
+  parser.on('text', onText ?? (() => {}));
+  if (!onText) parser.off('text');
+  parser.on('cdata', handler.cdata ? handler.cdata.bind(handler) : () => {});
+  if (!handler.cdata) parser.off('cdata');
   control?.({
     wantText(on) {
       if (!onText) return;
