@@ -88,6 +88,11 @@ class Parser extends SaxesParser<ReaderOptions> {
     slots.endHandler = undefined;
     slots.readyHandler = undefined;
   }
+
+  /** on('text') / off('text') by a plain store: GPX switches text on and off twice a point, on()'s keyed store cost more. */
+  setTextHandler(handler: ((text: string) => void) | undefined): void {
+    (this as unknown as HandlerSlots).textHandler = handler;
+  }
 }
 
 /** NameChars that are not NameStartChars (XML 1.0 5th ed. [4], [4a]). */
@@ -330,8 +335,7 @@ export function readXml(text: string, where: string, handler: XmlHandler, contro
   control?.({
     wantText(on) {
       if (!onText) return;
-      if (on) parser.on('text', onText);
-      else parser.off('text');
+      parser.setTextHandler(on ? onText : undefined);
     },
   });
   try {
