@@ -2,7 +2,8 @@
  * Import time for a 200 000-point GPX 1.1 track (about 13 MB, one point a metre), plain
  * and with a comment, a CDATA section and a DOCTYPE (one parser, saxes, reads both).
  * Run: npx tsx bench/importBench.ts [points]. Targets: 200 000 points under 1 s,
- * 1 000 000 well under 2 s.
+ * 1 000 000 under 2 s. Wall time, so only meaningful on an idle machine; CPU time per
+ * stage (parse, GPX handling, geodesy, grade, profile, thinning): bench/importStages.ts.
  */
 import { pathToFileURL } from 'node:url';
 import { importRoute } from '../src/sim/routeImport/importRoute.ts';

@@ -3,12 +3,15 @@
  * runs (src/sim/worker/routeJob.ts): import, elevations, grade, merging, profile,
  * thinning. From 1 m to 20 000 km and from 2 to 1 000 000 points.
  *
- * Time: the target is 2 s a file; bench/routeScaling.ts (npm run bench) measures it
- * (the 1 000 000-point GPX takes about 1.5 s of CPU, 1.1 s of it the GPX scanner).
- * This test checks complexity, not speed: it allows each file's job twice the target,
- * 4 s of this process's CPU time. CPU, not wall time, because a shared CI runner (or
- * this 2-core machine with eight sessions) stretches wall time several-fold without
- * the code doing more; a quadratic step takes minutes at these sizes, and fails here.
+ * Time: the target is 2 s a file (issue 11); bench/importStages.ts measures each
+ * stage's CPU time and bench/routeScaling.ts the curve. The 1 000 000-point GPX takes
+ * 1.9-2.7 s of CPU on this 2-core machine under a load of 7-10 (saxes's own reading
+ * ~1.0-1.2 s of it, GPX handling ~0.5-0.8 s, buildRoute, grade and profile ~0.4 s), so
+ * the target is not asserted: this test allows each file's job 4 s of this process's
+ * CPU time (process.cpuUsage, user + system) on the CI machine. CPU, not wall time,
+ * because a shared CI runner (or this machine with eight sessions) stretches wall time
+ * several-fold without the code doing more; a quadratic step takes minutes at these
+ * sizes, and fails here.
  */
 import { describe, expect, it } from 'vitest';
 import { flatElevation } from '../../src/sim/elevation/applyElevations.ts';
@@ -19,7 +22,7 @@ import { MAX_VIEW_POINTS } from '../../src/sim/routeImport/thinRoute.ts';
 import { xmldomParser } from '../../src/sim/routeImport/xmldomParser.ts';
 import { checkGradeTable } from '../../src/sim/routes.ts';
 import { runRouteJob, type JobContext } from '../../src/sim/worker/routeJob.ts';
-import { CORPUS, corpusPoints, corpusText, HEAVY_MARKUP, type CorpusSpec } from './generators.ts';
+import { CORPUS, corpusPoints, corpusText, type CorpusSpec } from './generators.ts';
 
 const TARGET_MS = 2000;
 const MAX_CPU_MS = 2 * TARGET_MS;
@@ -52,10 +55,6 @@ async function check(spec: CorpusSpec): Promise<void> {
   expect(Math.abs(road.profile.elevation_m.at(-1)! - end_m)).toBeLessThanOrEqual(25 + IMPORT_GRADE_TOLERANCE_RAD * spec.length_m);
 }
 
-describe('the route corpus, 1 m to 20 000 km, 2 to 1 000 000 points', () => {
+describe('the route corpus, 1 m to 20 000 km, 2 to 1 000 000 points, comments and CDATA included', () => {
   for (const spec of CORPUS) it(spec.name, () => check(spec));
-});
-
-describe.runIf(process.env.CORPUS_HEAVY_MARKUP)('comments and CDATA at 1 000 000 points (a streaming parser for every file)', () => {
-  for (const spec of HEAVY_MARKUP) it(spec.name, () => check(spec));
 });

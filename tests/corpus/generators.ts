@@ -86,9 +86,8 @@ export function corpusText(spec: CorpusSpec): string {
 const KM = 1000;
 
 /**
- * The corpus. Comments and CDATA are on files small enough for the XML path the
- * fast GPX scanner hands them to; a streaming parser for every file (issue 11,
- * item 5) lets HEAVY_MARKUP join it.
+ * The corpus: comments and CDATA at every size, up to 1 000 000 points, since one
+ * streaming parser (saxes, xmlReader.ts) reads every file.
  */
 export const CORPUS: CorpusSpec[] = [
   { name: 'two points 1 m apart', points: 2, length_m: 1 },
@@ -108,14 +107,6 @@ export const CORPUS: CorpusSpec[] = [
   { name: 'KML, 2000 points over 2000 km, comments and CDATA', points: 2000, length_m: 2000 * KM, format: 'kml', comments: 100, cdata: true },
   { name: 'no elevations, 10000 points over 500 km', points: 10_000, length_m: 500 * KM, noElevation: true },
   { name: '1000000 points over 20000 km', points: 1_000_000, length_m: 20_000 * KM },
-];
-
-/**
- * Comments and CDATA at the largest size: for a parser that streams every file. Run
- * with CORPUS_HEAVY_MARKUP=1 until the streaming XML parser (issue 11, item 5) is on
- * the branch, then move it into CORPUS.
- */
-export const HEAVY_MARKUP: CorpusSpec[] = [
   { name: '1000000 points over 1000 km', points: 1_000_000, length_m: 1000 * KM },
   { name: '1000000 points over 20000 km, comments and CDATA', points: 1_000_000, length_m: 20_000 * KM, comments: 1000, cdata: true },
 ];
