@@ -78,6 +78,9 @@ const MAX_MARKS = 60;
 const CONFIG = { responsive: true, displaylogo: false, scrollZoom: true };
 const MAX_POINTS_PER_TRACE = 800;
 
+/** A macrotask: a redraw after it runs in a task of its own, not in its caller's. */
+const nextTask = (): Promise<void> => new Promise((resolve) => setTimeout(resolve, 0));
+
 export class LiveCharts {
   private units!: Units;
   private xAxis: XAxis = 'time';
@@ -89,6 +92,10 @@ export class LiveCharts {
   private measured: MeasuredSample[] = [];
   private channels: Channel[] = BASE_CHANNELS;
   private marks: ChartMark[] = [];
+
+  /** Bumped by every change to what is drawn: a reset knows whether the lanes are still the blank ones it drew. */
+  private drawnVersion = 0;
+  private blankKey: string | undefined;
 
   constructor(private readonly el: HTMLElement) {}
 
@@ -159,9 +166,13 @@ export class LiveCharts {
   /** Adds marks (mid-ride changes, stops, walks, stalls) to the present run. */
   async addMarks(marks: ChartMark[]): Promise<void> {
     if (marks.length === 0 || !this.units) return;
+    this.drawnVersion++;
     this.marks.push(...marks);
     if (this.marks.length > MAX_MARKS) this.marks = this.marks.slice(-MAX_MARKS);
-    await Plotly.relayout(this.el, { shapes: this.markShapes(), annotations: this.markLabels() });
+    const t0 = performance.now();
+    const drawn = Plotly.relayout(this.el, { shapes: this.markShapes(), annotations: this.markLabels() });
+    performance.measure('charts:marks', { start: t0, end: performance.now() });
+    await drawn;
   }
 
   get chartMarks(): readonly ChartMark[] {
@@ -175,13 +186,27 @@ export class LiveCharts {
     this.current = [];
     this.measured = [];
     this.marks = [];
-    await this.redraw();
+    // A route change resets twice (the page's load, then the ride's first snapshot): the
+    // second would redraw the same empty lanes, six subplots, for nothing.
+    const key = [this.xAxis, units.distanceLabel, units.speedLabel, this.channelKeys.join(), this.kept.length, this.keptLabel, this.measuredOn].join('|');
+    if (this.blankKey === key) return;
+    // In a task of its own: the caller's work (the profile, the Bike section) has had its own.
+    await nextTask();
+    const drawn = this.redraw();
+    const version = this.drawnVersion;
+    await drawn;
+    if (version === this.drawnVersion) this.blankKey = key;
   }
 
   async redraw(units = this.units, xAxis = this.xAxis): Promise<void> {
     this.units = units;
     this.xAxis = xAxis;
-    await Plotly.react(this.el, [...this.traces(this.current, false), ...this.traces(this.kept, true), ...this.measuredTraces()], this.layout(), CONFIG);
+    this.drawnVersion++;
+    this.blankKey = undefined;
+    const t0 = performance.now();
+    const drawn = Plotly.react(this.el, [...this.traces(this.current, false), ...this.traces(this.kept, true), ...this.measuredTraces()], this.layout(), CONFIG);
+    performance.measure('charts:redraw', { start: t0, end: performance.now() });
+    await drawn;
   }
 
   private mx(m: MeasuredSample): number {
@@ -214,6 +239,8 @@ export class LiveCharts {
   /** Adds measured readings to the overlay (ignored while it is off). */
   async appendMeasured(samples: MeasuredSample[]): Promise<void> {
     if (!this.measuredOn || samples.length === 0 || !this.units) return;
+    this.drawnVersion++;
+    this.blankKey = undefined;
     this.measured.push(...samples);
     const drawn = (this.el as HTMLElement & { data?: unknown[] }).data?.length ?? 0;
     if (this.measured.length > MAX_POINTS_PER_TRACE || drawn < 10) {
@@ -233,6 +260,8 @@ export class LiveCharts {
   /** Streams new samples onto the present run's traces. */
   async append(samples: Sample[]): Promise<void> {
     if (samples.length === 0) return;
+    this.drawnVersion++;
+    this.blankKey = undefined;
     this.current.push(...samples);
     // Plotly redraws a whole trace on every update, so a long ride is thinned to
     // every other point whenever it outgrows the bound: the cost per update stays flat.
@@ -242,11 +271,14 @@ export class LiveCharts {
       return;
     }
     const xs = samples.map((s) => this.x(s));
-    await Plotly.extendTraces(
+    const t0 = performance.now();
+    const drawn = Plotly.extendTraces(
       this.el,
       { x: this.channels.map(() => xs), y: this.channels.map((c) => samples.map((s) => c.conv(this.units)(s[c.key]))) },
       this.channels.map((_, k) => k),
     );
+    performance.measure('charts:append', { start: t0, end: performance.now() });
+    await drawn;
   }
 
   /** Keeps the present run as the dashed overlay. */

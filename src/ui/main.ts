@@ -259,10 +259,20 @@ async function showRoad(next: RideRoad): Promise<void> {
   road = next;
   geometryDistance_m = Float64Array.from(next.geometry, (g) => g.distance_m);
   setLongText(controls.routeInfo, next.name, next.notes.map((n) => ` · ${n}`).join(''));
-  map.setRoute(next.geometry);
+  timed('route:map', () => map.setRoute(next.geometry));
   await profile.show(next.profile, units());
-  renderBike();
+  timed('route:bike', renderBike);
   await loadRide();
+}
+
+/** A named span on the Performance timeline (DevTools, and tests/browser/import.test.ts): what a route change costs, part by part. */
+function timed<T>(name: string, fn: () => T): T {
+  const t0 = performance.now();
+  try {
+    return fn();
+  } finally {
+    performance.measure(name, { start: t0, end: performance.now() });
+  }
 }
 
 /*
@@ -341,9 +351,11 @@ async function selectRoute(): Promise<void> {
 async function useCustom(prepared: Promise<RideRoad>, keepFeatures = false): Promise<void> {
   const next = await prepared;
   const { custom: _old, ...others } = state.features;
-  state = { ...state, routeId: 'custom', custom: next.geo ? geoToStored(next.geo) : undefined, features: keepFeatures ? state.features : others };
+  state = { ...state, routeId: 'custom', custom: next.geo ? timed('route:stored', () => geoToStored(next.geo!)) : undefined, features: keepFeatures ? state.features : others };
   controls.route.value = 'custom';
-  remember();
+  timed('route:save', remember);
+  // Saving a long route (JSON into localStorage) and drawing it are tasks of their own.
+  await new Promise((resolve) => setTimeout(resolve));
   await showRoad(next);
 }
 
@@ -443,6 +455,10 @@ function record(outputs: Float64Array): RunRecord {
 }
 
 function onSnapshot(snap: SnapshotEvent): void {
+  timed('snapshot', () => takeSnapshot(snap));
+}
+
+function takeSnapshot(snap: SnapshotEvent): void {
   integrator = snap.integrator;
   const samples = samplesOf(snap);
   const x = snap.outputs[outputId('distance_m')];
@@ -479,7 +495,7 @@ function onSnapshot(snap: SnapshotEvent): void {
   showReadouts(snap.outputs, units(), state.model === 'road');
   for (const name of ['drive_mode', 'gear_ratio'] as const) if (bike.isOwned(name)) bike.showOwnedValue(name, snap.outputs[outputId(name)]);
   map.showBike(bikeAt(x));
-  publishSnapshot(snap);
+  timed('snapshot:observers', () => publishSnapshot(snap));
   const now = performance.now();
   if (now - lastSummaryPaint_ms > 250 || ended) {
     lastSummaryPaint_ms = now;
@@ -489,6 +505,10 @@ function onSnapshot(snap: SnapshotEvent): void {
 }
 
 function onStatus(s: StatusEvent): void {
+  timed('status', () => takeStatus(s));
+}
+
+function takeStatus(s: StatusEvent): void {
   bike.setOwned(boardOwned(s));
   controls.run.disabled = s.playing || s.plantStatus !== 'running' && s.plantStatus !== 'stalled';
   controls.pause.disabled = !s.playing;
@@ -649,4 +669,6 @@ renderCompare($('compare'), undefined, undefined, units(), '', '');
 mountBoardPanel($('board-panel'), { client, charts, units });
 void mountBondGraphPanel($('bondgraph-panel'));
 mountExplorePanel($('explore-panel'), { bus: { observeSnapshots }, dashboard: { state: () => state, open: (next) => (useState(next), scrollTo(0, 0)) }, keepButton: controls.keep });
-void selectRoute();
+// In a task of its own: the page's start-up (module evaluation, the panels) is one long task
+// whatever the route; the saved route's rebuild and redraws follow in tasks of their own.
+setTimeout(() => void selectRoute());

@@ -4,13 +4,10 @@
  * click on the plot reports its distance, for placing them).
  */
 import Plotly, { type PlotlyHTMLElement } from 'plotly.js-basic-dist-min';
+import { drawnRows, type Profile } from './profileRows.ts';
 import type { Units } from './unitSystem.ts';
 
-export interface Profile {
-  distance_m: number[];
-  elevation_m: number[];
-  grade_pct: number[];
-}
+export type { Profile };
 
 const CONFIG = { responsive: true, displaylogo: false };
 
@@ -21,14 +18,17 @@ const CONFIG = { responsive: true, displaylogo: false };
  */
 const nextTask = (): Promise<void> => new Promise((resolve) => setTimeout(resolve, 0));
 
+
 export class ProfileView {
   private profile: Profile = { distance_m: [], elevation_m: [], grade_pct: [] };
   private ready: Promise<PlotlyHTMLElement>;
+  /** The profile rows the traces show, in order: drawn point j is profile row rows[j]. */
+  private rows: number[] = [];
 
   constructor(private readonly el: HTMLElement, private units: Units, onHover: (k: number) => void) {
     this.ready = Plotly.newPlot(el, [], this.layout(), CONFIG);
     void this.ready.then((plot) => {
-      plot.on('plotly_hover', (e) => onHover(e.points[0]?.pointIndex ?? -1));
+      plot.on('plotly_hover', (e) => onHover(this.rows[e.points[0]?.pointIndex ?? -1] ?? -1));
       plot.on('plotly_unhover', () => onHover(-1));
     });
   }
@@ -53,16 +53,21 @@ export class ProfileView {
     this.units = units;
     await nextTask();
     if (this.profile !== profile) return; // a newer profile came meanwhile
-    const x = profile.distance_m.map(units.distance);
-    await Plotly.react(
+    const rows = drawnRows(profile);
+    this.rows = rows;
+    const x = rows.map((k) => units.distance(profile.distance_m[k]));
+    const t0 = performance.now();
+    const drawn = Plotly.react(
       this.el,
       [
-        { x, y: profile.elevation_m.map(units.elevation), name: 'elevation', type: 'scatter', mode: 'lines', line: { color: '#0b5cad' } },
-        { x, y: profile.grade_pct, name: 'grade', type: 'scatter', mode: 'lines', yaxis: 'y2', line: { color: '#64748b', dash: 'dot', shape: 'hv' } },
+        { x, y: rows.map((k) => units.elevation(profile.elevation_m[k])), name: 'elevation', type: 'scatter', mode: 'lines', line: { color: '#0b5cad' } },
+        { x, y: rows.map((k) => profile.grade_pct[k]), name: 'grade', type: 'scatter', mode: 'lines', yaxis: 'y2', line: { color: '#64748b', dash: 'dot', shape: 'hv' } },
       ],
       this.layout(),
       CONFIG,
     );
+    performance.measure('route:profile', { start: t0, end: performance.now() });
+    await drawn;
     // And the caller's next redraw (the charts' reset) in a task of its own too.
     await nextTask();
   }
@@ -141,8 +146,9 @@ export class ProfileView {
       const { xaxis, yaxis } = plot._fullLayout;
       let best = 12;
       picked = -1;
-      this.profile.distance_m.forEach((x, k) => {
-        const d = Math.hypot(xaxis.l2p(this.units.distance(x)) - px, yaxis.l2p(this.units.elevation(this.profile.elevation_m[k])) - py);
+      // Among the points on screen: a long profile draws a subset of its rows.
+      this.rows.forEach((k) => {
+        const d = Math.hypot(xaxis.l2p(this.units.distance(this.profile.distance_m[k])) - px, yaxis.l2p(this.units.elevation(this.profile.elevation_m[k])) - py);
         if (d < best) {
           best = d;
           picked = k;
@@ -173,7 +179,15 @@ export class ProfileView {
   }
 
   highlight(k: number): void {
-    if (k < 0 || k >= this.profile.distance_m.length) Plotly.Fx.unhover(this.el);
-    else Plotly.Fx.hover(this.el, [{ curveNumber: 0, pointNumber: k }]);
+    if (k < 0 || k >= this.profile.distance_m.length || this.rows.length === 0) return Plotly.Fx.unhover(this.el);
+    // The drawn point nearest row k (rows is ascending).
+    let lo = 0, hi = this.rows.length - 1;
+    while (hi - lo > 1) {
+      const mid = (lo + hi) >> 1;
+      if (this.rows[mid] <= k) lo = mid;
+      else hi = mid;
+    }
+    const j = Math.abs(this.rows[hi] - k) < Math.abs(this.rows[lo] - k) ? hi : lo;
+    Plotly.Fx.hover(this.el, [{ curveNumber: 0, pointNumber: j }]);
   }
 }

@@ -2,12 +2,13 @@
  * Route work never blocks the page (issue 11): corpus files up to 1 000 000 points and
  * 20 000 km are imported in Chromium while a PerformanceObserver records every long
  * task (over 50 ms) on the main thread; the longest during any import stays under
- * 200 ms, and so does a reload with the heaviest saved route. A Cancel leaves the
+ * 200 ms from the file chosen until the route, profile and ride are ready and redrawn,
+ * and so does a reload with the heaviest saved route. A Cancel leaves the
  * route that was there; a saved route that cannot be rebuilt starts the page on the
  * default route and says what was dropped.
  */
 import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { loadavg, tmpdir } from 'node:os';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
@@ -37,6 +38,10 @@ const routeInfo = (page: Page) => page.locator('#route-info').innerText();
 const ready = (page: Page, name: string) =>
   page.waitForFunction((n) => document.getElementById('status')?.textContent?.startsWith(`Ready: ${n}`), name, { polling: 250, timeout: 60_000 });
 
+const now = (page: Page) => page.evaluate(() => performance.now());
+/** When the page's first route job started: a restore's, after the page's own start-up task. */
+const firstJob = (page: Page) => page.evaluate(() => performance.getEntriesByName('route-work-start')[0]?.startTime ?? 0);
+
 /** Waits until the page has had no long task for a second: the last route's redraws are over. */
 const quiet = (page: Page) =>
   page.waitForFunction(
@@ -55,12 +60,14 @@ const quiet = (page: Page) =>
  * - job_ms: the longest task that starts while the job is in the worker (between
  *   route-work-start and route-work-done): the import itself, parse to profile;
  * - post_ms: handing the job to the worker, inside the task that started it;
- * - after_ms: the longest task from the job's start to the page being ready on the
- *   route: the map, the profile and the live charts redrawn for the new route, which
- *   any route change costs (Plotly redraws, one per task);
+ * - after_ms: the longest task from t0 (the file chosen, the route selected, the page
+ *   navigated to) until the page is quiet after "Ready": the map, the profile, the Bike
+ *   section, the live charts' reset and the ride's first snapshot, each in a task of its
+ *   own (showRoad in src/ui/main.ts; its parts are performance measures, `route:*`);
  * - startup_ms, the longest task since the page loaded, for scale.
  */
-async function jobCost(page: Page): Promise<{ job_ms: number; post_ms: number; after_ms: number; startup_ms: number }> {
+async function jobCost(page: Page, t0: number): Promise<{ job_ms: number; post_ms: number; after_ms: number; startup_ms: number }> {
+  await quiet(page);
   const { start, done, post } = await page.evaluate(() => ({
     start: performance.getEntriesByName('route-work-start').at(-1)?.startTime ?? 0,
     done: performance.getEntriesByName('route-work-done').at(-1)?.startTime ?? Infinity,
@@ -68,7 +75,7 @@ async function jobCost(page: Page): Promise<{ job_ms: number; post_ms: number; a
   }));
   const all = await tasksSince(page, 0);
   const during = all.filter((t) => t.start >= start && t.start < done);
-  return { job_ms: longest(during), post_ms: post, after_ms: longest(all.filter((t) => t.start >= start)), startup_ms: longest(all) };
+  return { job_ms: longest(during), post_ms: post, after_ms: longest(all.filter((t) => t.start + t.duration >= t0)), startup_ms: longest(all) };
 }
 
 describe.runIf(browserTestsEnabled)('route imports off the main thread, in Chromium', () => {
@@ -110,12 +117,14 @@ describe.runIf(browserTestsEnabled)('route imports off the main thread, in Chrom
     const { page, errors } = await harness.openPage({ initScript: OBSERVE_LONG_TASKS });
     // What any route change costs the page (the same redraws), for scale: a library route.
     await quiet(page);
+    const libraryFrom = await now(page);
     await page.getByTestId('route-select').selectOption('reconstructed-test-drive-1');
     await ready(page, 'Thesis test drive 1');
-    const library = await jobCost(page);
+    const library = await jobCost(page, libraryFrom);
     const measured: Record<string, Awaited<ReturnType<typeof jobCost>>> = {};
     for (const name of heavy) {
       await quiet(page);
+      const chosen = await now(page);
       if (name.startsWith('1000000')) {
         // Over 200 ms of work: the progress line with its Cancel button shows while it runs.
         await page.getByTestId('route-import').setInputFiles(files.get(name)!);
@@ -127,16 +136,17 @@ describe.runIf(browserTestsEnabled)('route imports off the main thread, in Chrom
       } else {
         await importFile(page, name);
       }
-      measured[name] = await jobCost(page);
+      measured[name] = await jobCost(page, chosen);
     }
-    console.log('long tasks (ms) of a library route change:', JSON.stringify(library));
+    const load = loadavg().map((x) => x.toFixed(1)).join(' ');
+    console.log(`long tasks (ms) of a library route change (load average ${load}):`, JSON.stringify(library));
     console.log('long tasks (ms) of each import:', JSON.stringify(measured));
+    expect(library.after_ms).toBeLessThan(MAX_TASK_MS);
     for (const [name, cost] of Object.entries(measured)) {
       expect(cost.job_ms, name).toBeLessThan(MAX_TASK_MS);
       expect(cost.post_ms, name).toBeLessThan(MAX_TASK_MS);
-      // Showing the imported route costs the page what showing any route does (the same
-      // Plotly redraws, whose length on a loaded machine is noise), not more with its size.
-      expect(cost.after_ms, name).toBeLessThan(2 * Math.max(MAX_TASK_MS, library.after_ms));
+      // The Must-show: file chosen → route, profile and ride ready, and their redraws done.
+      expect(cost.after_ms, name).toBeLessThan(MAX_TASK_MS);
     }
     expect(errors).toEqual([]);
 
@@ -145,10 +155,13 @@ describe.runIf(browserTestsEnabled)('route imports off the main thread, in Chrom
     expect(saved).toBe(5000);
     await page.reload();
     await ready(page, '1000000 points over 20000 km');
-    const reload = await jobCost(page);
-    console.log(`reload with the saved route (ms): ${JSON.stringify(reload)}`);
+    // From the saved route's job on. The page's start-up before it is one task whatever the
+    // route (module evaluation, the panels): logged as startup_ms, not the route's cost.
+    const reload = await jobCost(page, await firstJob(page));
+    console.log(`reload with the saved route (ms, load average ${loadavg().map((x) => x.toFixed(1)).join(' ')}): ${JSON.stringify(reload)}`);
     expect(reload.post_ms).toBeLessThan(MAX_TASK_MS);
     expect(reload.job_ms).toBeLessThan(MAX_TASK_MS);
+    expect(reload.after_ms).toBeLessThan(MAX_TASK_MS);
     expect(errors).toEqual([]);
     await page.close();
   });
@@ -180,10 +193,11 @@ describe.runIf(browserTestsEnabled)('route imports off the main thread, in Chrom
       const context = await harness.browser.newContext();
       const { page, errors } = await harness.openPage({ context, waitForReady: false, initScript: withSaved({ routeId: 'custom', custom: { name, points } }) });
       await ready(page, name);
-      const cost = await jobCost(page);
+      const cost = await jobCost(page, await firstJob(page));
       console.log(`saved route "${name}" (ms): ${JSON.stringify(cost)}`);
       expect(cost.post_ms).toBeLessThan(MAX_TASK_MS);
       expect(cost.job_ms).toBeLessThan(MAX_TASK_MS);
+      expect(cost.after_ms).toBeLessThan(MAX_TASK_MS);
       expect(await page.getByTestId('route-select').inputValue()).toBe('custom');
       expect(errors).toEqual([]);
       await context.close();

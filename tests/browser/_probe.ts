@@ -1,0 +1,37 @@
+import { writeFileSync } from 'node:fs';
+import { CORPUS, corpusText } from '../corpus/generators.ts';
+import { startBrowserHarness } from './harness.ts';
+import { loadavg } from 'node:os';
+const OBS = `window.__lt=[];new PerformanceObserver((l)=>{for(const e of l.getEntries())window.__lt.push({start:e.startTime,duration:e.duration});}).observe({type:'longtask',buffered:true});window.__loaf=[];new PerformanceObserver((l)=>{for(const e of l.getEntries())window.__loaf.push({start:e.startTime,duration:e.duration,render:e.renderStart?e.startTime+e.duration-e.renderStart:0,scripts:e.scripts.map(s=>({d:Math.round(s.duration),inv:s.invoker,src:(s.sourceURL||'').split('/').pop()+':'+s.sourceFunctionName}))});}).observe({type:'long-animation-frame',buffered:true});`;
+const spec = CORPUS.find((s) => s.name === (process.env.FILE ?? '1000000 points over 20000 km'))!;
+const path = '/tmp/imptask/corpus-4.gpx';
+writeFileSync(path, corpusText(spec));
+const h = await startBrowserHarness();
+const { page } = await h.openPage({ initScript: OBS });
+const dump = async (label: string, t0: number) => {
+  const r = await page.evaluate((t0) => {
+    const lt = (window as any).__lt.filter((e: any) => e.start >= t0);
+    const ms = performance.getEntriesByType('measure').filter((m) => m.startTime >= t0);
+    const lf = (window as any).__loaf.filter((e: any) => e.start >= t0);
+    return lt.map((t: any) => ({ loaf: lf.filter((f: any) => f.start <= t.start + 1 && f.start + f.duration >= t.start + t.duration - 1).map((f: any) => `render:${Math.round(f.render)} ` + f.scripts.filter((s: any) => s.d > 20).map((s: any) => `${s.inv}|${s.src}:${s.d}`).join(', ')).join(' ; '), start: Math.round(t.start - t0), ms: Math.round(t.duration), parts: ms.filter((m) => m.startTime >= t.start - 1 && m.startTime <= t.start + t.duration).map((m) => `${m.name}:${Math.round(m.duration)}`).join(' ') }));
+  }, t0);
+  console.log(label, 'load', loadavg().map((x) => x.toFixed(2)).join(' '));
+  for (const x of r) console.log('  ', JSON.stringify(x));
+};
+const wait = (ms: number) => new Promise((r) => setTimeout(r, ms));
+await wait(3000);
+let t0 = await page.evaluate(() => performance.now());
+await page.getByTestId('route-select').selectOption('reconstructed-test-drive-1');
+await page.waitForFunction(() => document.getElementById('status')?.textContent?.startsWith('Ready: Thesis'), undefined, { polling: 250, timeout: 60000 });
+await wait(3000);
+await dump('library', t0);
+t0 = await page.evaluate(() => performance.now());
+await page.getByTestId('route-import').setInputFiles(path);
+await page.waitForFunction((n) => document.getElementById('status')?.textContent?.startsWith('Ready: ' + n), spec.name.slice(0, 6), { polling: 250, timeout: 60000 });
+await wait(3000);
+await dump('import 1M', t0);
+await page.reload();
+await page.waitForFunction((n) => document.getElementById('status')?.textContent?.startsWith('Ready: ' + n), spec.name.slice(0, 6), { polling: 250, timeout: 60000 });
+await wait(3000);
+await dump('reload', 0);
+await h.close();
