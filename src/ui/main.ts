@@ -281,6 +281,8 @@ function timed<T>(name: string, fn: () => T): T {
  */
 let loadChain: Promise<void> = Promise.resolve();
 let loadGeneration = 0;
+/** The load during which a route job's failure was said (routeFailed): that load keeps the message up. */
+let failedDuringLoad = -1;
 
 function loadRide(): Promise<void> {
   const generation = ++loadGeneration;
@@ -318,7 +320,7 @@ async function loadNow(generation: number): Promise<void> {
       route: { id: state.routeId, name: road.name, ...(road.length_m !== undefined ? { length_m: road.length_m } : {}) },
     });
     await client.setWarp(state.warp);
-    if (generation === loadGeneration) setStatus(`Ready: ${shortText(road.name)}. Press Play, or To the end.`);
+    if (generation === loadGeneration && failedDuringLoad !== generation) setStatus(`Ready: ${shortText(road.name)}. Press Play, or To the end.`);
   } catch (e) {
     const err = e as Error & { field?: string };
     if (generation === loadGeneration) showError(err.field, err.message);
@@ -361,7 +363,10 @@ async function useCustom(prepared: Promise<RideRoad>, keepFeatures = false): Pro
 
 /** A route job that failed: said in the status line; the route the page had stays. */
 function routeFailed(e: unknown): void {
-  if (!isSuperseded(e)) setStatus((e as Error).message, true);
+  if (isSuperseded(e)) return;
+  setStatus((e as Error).message, true);
+  // A ride still loading from the last route change must not cover this with its "Ready".
+  failedDuringLoad = loadGeneration;
 }
 
 async function importFile(file: File): Promise<void> {

@@ -66,7 +66,7 @@ const quiet = (page: Page) =>
  *   own (showRoad in src/ui/main.ts; its parts are performance measures, `route:*`);
  * - startup_ms, the longest task since the page loaded, for scale.
  */
-async function jobCost(page: Page, t0: number): Promise<{ job_ms: number; post_ms: number; after_ms: number; startup_ms: number }> {
+async function jobCost(page: Page, t0: number): Promise<{ job_ms: number; post_ms: number; after_ms: number; startup_ms: number; longest_parts: string }> {
   await quiet(page);
   const { start, done, post } = await page.evaluate(() => ({
     start: performance.getEntriesByName('route-work-start').at(-1)?.startTime ?? 0,
@@ -75,7 +75,16 @@ async function jobCost(page: Page, t0: number): Promise<{ job_ms: number; post_m
   }));
   const all = await tasksSince(page, 0);
   const during = all.filter((t) => t.start >= start && t.start < done);
-  return { job_ms: longest(during), post_ms: post, after_ms: longest(all.filter((t) => t.start + t.duration >= t0)), startup_ms: longest(all) };
+  const after = all.filter((t) => t.start + t.duration >= t0);
+  const worst = after.reduce<Task | undefined>((a, t) => (!a || t.duration > a.duration ? t : a), undefined);
+  // What the page's own measures (route:*, charts:*, snapshot…) say the longest task was made of.
+  const longest_parts = worst
+    ? await page.evaluate(
+        (w) => performance.getEntriesByType('measure').filter((m) => m.startTime >= w.start - 1 && m.startTime <= w.start + w.duration).map((m) => `${m.name} ${Math.round(m.duration)}`).join(', '),
+        worst,
+      )
+    : '';
+  return { job_ms: longest(during), post_ms: post, after_ms: longest(after), startup_ms: longest(all), longest_parts };
 }
 
 describe.runIf(browserTestsEnabled)('route imports off the main thread, in Chromium', () => {
