@@ -345,7 +345,11 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
 
   select.addEventListener('change', () => showKey(select.value));
   fillSelect();
-  if (loaded.dropped) startNotice = `${loaded.dropped[0].toUpperCase()}${loaded.dropped.slice(1)}. The panel shows the default graph instead.`;
+  if (loaded.dropped) {
+    startNotice = `${loaded.dropped[0].toUpperCase()}${loaded.dropped.slice(1)}. The panel shows the default graph instead.`;
+    // At once, not after the next analysis: the next start must not meet the refused state again.
+    saveStored(stored);
+  }
   const start = () => {
     // For the browser test's long-task window: the restore of a saved graph starts here.
     performance.mark('bondgraph-restore');
