@@ -69,7 +69,6 @@ enum { BR_NONE = 0, BR_STOP = 1 };
 #define EMPTY_RESUME_SOC 0.01 /* a pack cut off empty serves again once recharged to 1 % */
 #define FULL_RESUME_SOC 0.995 /* a full pack takes charge again once below 99.5 % */
 #define STOP_OVERRUN_M 0.05   /* past a stop sign by this much, the bike has arrived */
-#define KINK_TOL_PER_RTOL 100.0 /* a kink-only event is located to this × rtol of its step */
 
 typedef struct {
   int rstate, brake, motion;
@@ -1342,16 +1341,8 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
   }
   /* Located to 0.1 s × rtol (3 µs at the bench's 3e-5, 10 ps at the default 1e-10): the state
    * is taken at the located time whatever it is, so this only moves the switch a little, and
-   * a kink moved by δt changes the state by O(δt²). When only drive kinks are hunted the
-   * right-hand side does not change at the root: ending the step up to KINK_TOL_PER_RTOL·rtol
-   * of its length past it only lets that sliver straddle the kink (an O(h·δt) error in the
-   * step, the kink's slope change seen by the last stage), and saves the probes that would
-   * close the bracket to 3 µs (docs/model.md). */
-  double tol = (4.0 * DBL_EPSILON * fabs(y->t + h) + 1e-12 + 0.1 * y->rtol) / h;
-  int kinks_only = 1;
-  for (int j = 0; j < G_K0; ++j)
-    if (hunt[j]) kinks_only = 0;
-  if (kinks_only && KINK_TOL_PER_RTOL * y->rtol > tol) tol = KINK_TOL_PER_RTOL * y->rtol;
+   * a kink moved by δt changes the state by O(δt²). */
+  const double tol = (4.0 * DBL_EPSILON * fabs(y->t + h) + 1e-12 + 0.1 * y->rtol) / h;
   for (int it = 0; it < 200 && hi - lo > tol; ++it) {
     double th = hi - ghi * (hi - lo) / (ghi - glo);
     if (th != th) th = 0.5 * (lo + hi);
