@@ -22,6 +22,10 @@ const ROAD_RTOL = Number(process.env.ROAD_RTOL ?? 3e-5);
 /** Two more tolerances whose end-of-ride errors are shown, and the mid-ride check time. */
 const ROAD_SWEEP_RTOLS = [1e-4, 1e-5];
 const ROAD_MID_S = 2400;
+/** Every ROAD_CHECK_S of the ride, a run that ends there against an rtol 1e-13 run that does:
+ * the relative distance error at one time depends on where it falls (a stop puts both runs back
+ * on the sign; a pull-away shows the lag), so the worst and the mean over the ride are printed. */
+const ROAD_CHECK_S = 100;
 const ROAD_FIXTURE = fileURLToPath(new URL('../tests/fixtures/road/test-drive-1.txt', import.meta.url));
 const FIXED_STEPS = 300_000;
 /** Rig steps (the board in the loop, one 50 ms pass per step) per measurement. */
@@ -166,6 +170,19 @@ setRoadTol(ROAD_RTOL);
 roadPlant.reset();
 roadPlant.advanceAdaptive(ROAD_MID_S);
 const roadMidRel = Math.abs(roadPlant.read('distance_m') - roadTightMid) / roadTightMid;
+const roadChecks: { t_s: number; rel: number }[] = [];
+for (let t = ROAD_CHECK_S; t < roadTightTime; t += ROAD_CHECK_S) {
+  setRoadTol(1e-13);
+  roadPlant.reset();
+  roadPlant.advanceAdaptive(t);
+  const tight = roadPlant.read('distance_m');
+  setRoadTol(ROAD_RTOL);
+  roadPlant.reset();
+  roadPlant.advanceAdaptive(t);
+  roadChecks.push({ t_s: t, rel: Math.abs(roadPlant.read('distance_m') - tight) / tight });
+}
+const roadCheckWorst = roadChecks.reduce((a, b) => (b.rel > a.rel ? b : a), { t_s: 0, rel: 0 });
+const roadCheckMean = roadChecks.reduce((a, b) => a + b.rel, 0) / Math.max(1, roadChecks.length);
 for (let k = 0; k < 200; k++) {
   roadPlant.reset();
   roadPlant.advanceAdaptive();
@@ -223,6 +240,10 @@ const rows: [string, string][] = [
   ['road end distance vs rtol 1e-13 (target ≤ 1e-6)', roadRel.toExponential(2)],
   ['road end time vs rtol 1e-13', roadTimeRel.toExponential(2)],
   [`road distance ${ROAD_MID_S} s in vs rtol 1e-13 (mid-ride check)`, roadMidRel.toExponential(2)],
+  [
+    `road distance every ${ROAD_CHECK_S} s (a run ending there) vs rtol 1e-13: worst / mean`,
+    `${roadCheckWorst.rel.toExponential(2)} at ${roadCheckWorst.t_s} s / ${roadCheckMean.toExponential(2)}`,
+  ],
   ...roadSweep.map((r): [string, string] => [
     `road at rtol ${r.rtol}: end distance / end time error, evaluations`,
     `${r.distance_rel_error.toExponential(2)} / ${r.time_rel_error.toExponential(2)}, ${r.rhs_evals}`,
@@ -254,6 +275,9 @@ console.log(
     road_distance_rel_error: roadRel,
     road_time_rel_error: roadTimeRel,
     road_mid_distance_rel_error: roadMidRel,
+    road_checkpoint_distance_rel_error_worst: roadCheckWorst.rel,
+    road_checkpoint_distance_rel_error_worst_t_s: roadCheckWorst.t_s,
+    road_checkpoint_distance_rel_error_mean: roadCheckMean,
     road_sweep: roadSweep,
     road_steps: roadSteps,
     road_rhs_evals: roadEvals,
