@@ -14,6 +14,8 @@ import type { RideRoad } from '../rideRoad.ts';
 import { FRESH_PLANTS, type PlantSource } from '../strategies/index.ts';
 import type { EbikeCore } from '../wasm/ebikeCore.ts';
 
+const MODEL_VARIANT_ID = SETTINGS.findIndex((s) => s.name === 'model_variant');
+
 export class PlantCache implements PlantSource {
   private plant: Plant | undefined;
   private model: ModelDescription | undefined;
@@ -52,10 +54,13 @@ export class PlantCache implements PlantSource {
   }
 
   private bringTo(plant: Plant, settings: Settings, road: RideRoad): void {
-    for (const s of SETTINGS) {
-      if (s.name === 'model_variant') continue;
+    const get = plant.core.exports.plant_get;
+    for (let id = 0; id < SETTINGS.length; id++) {
+      if (id === MODEL_VARIANT_ID) continue;
+      const s = SETTINGS[id];
       const want = settings[s.name as SettingName] ?? s.default;
-      if (plant.get(s.name as SettingName) !== want) plant.set(s.name as SettingName, want);
+      // Object.is: a -0 asked for is set, as a fresh plant would hold it.
+      if (!Object.is(get(plant.ptr, id), want)) plant.set(s.name as SettingName, want);
     }
     // As applyRoad: the route's end lowers max_distance_m (the tables are this road's already).
     if (road.length_m !== undefined) plant.set('max_distance_m', Math.min(road.length_m, plant.get('max_distance_m')));

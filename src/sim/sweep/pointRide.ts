@@ -82,6 +82,30 @@ export function pointInputs(spec: SweepSpec, point: SweepPoint): { special: Reco
   return { special, settings };
 }
 
+/**
+ * A sweep has a handful of strategies and thousands of points: each strategy's plan (its parsed
+ * rule, its settings) is made once per spec and model, not once per point. Plans are only read.
+ */
+const plans = new WeakMap<SweepSpec, Map<string, StrategyPlan | SweepInputError>>();
+
+function planOf(spec: SweepSpec, model: ModelDescription, strategy: string): StrategyPlan {
+  let byKey = plans.get(spec);
+  if (!byKey) plans.set(spec, (byKey = new Map()));
+  const key = `${model.id}\u0000${strategy}`;
+  let plan = byKey.get(key);
+  if (plan === undefined) {
+    try {
+      plan = strategyPlan(parseStrategy(strategy), model, spec.rules ?? {});
+    } catch (e) {
+      if (!(e instanceof StrategyError)) throw e;
+      plan = new SweepInputError('strategy', e.message);
+    }
+    byKey.set(key, plan);
+  }
+  if (plan instanceof SweepInputError) throw new SweepInputError(plan.field, plan.message);
+  return plan;
+}
+
 export function pointRide(core: EbikeCore, spec: SweepSpec, point: SweepPoint, roads: SweepRoads): PointRide {
   const { special, settings: given } = pointInputs(spec, point);
   const scenarioId = text('scenario', special.scenario);
@@ -134,16 +158,8 @@ export function pointRide(core: EbikeCore, spec: SweepSpec, point: SweepPoint, r
   // The same cross-field refusals as the CLI's single run (settingRules.ts): a point the CLI refuses fails here too.
   const [bad] = checkSettingRules(model, settings);
   if (bad) throw new SweepInputError(bad.field, `${bad.field}: ${bad.message}`);
-  let plan: StrategyPlan | undefined;
   const strategy = text('strategy', special.strategy);
-  if (strategy !== undefined) {
-    try {
-      plan = strategyPlan(parseStrategy(strategy), model, spec.rules ?? {});
-    } catch (e) {
-      if (e instanceof StrategyError) throw new SweepInputError('strategy', e.message);
-      throw e;
-    }
-  }
+  const plan = strategy === undefined ? undefined : planOf(spec, model, strategy);
   return {
     model,
     settings,

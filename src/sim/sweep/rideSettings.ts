@@ -21,7 +21,15 @@ export function rideSettings(model: ModelDescription, preset: PresetId | undefin
   const fromScenario = Object.fromEntries(
     SCENARIO_SETTINGS_FOR_ROAD.flatMap((k) => (scenario?.settings[k] !== undefined ? [[k, scenario.settings[k]]] : [])),
   );
-  return { ...presetSettings(preset ?? 'prototype'), ...fromScenario, ...overrides };
+  return { ...presetOf(preset ?? 'prototype'), ...fromScenario, ...overrides };
+}
+
+/** A preset's settings, built once (a sweep asks for them at every point); callers copy them. */
+const presets = new Map<PresetId, Readonly<Settings>>();
+function presetOf(id: PresetId): Readonly<Settings> {
+  let s = presets.get(id);
+  if (!s) presets.set(id, (s = Object.freeze(presetSettings(id))));
+  return s;
 }
 
 /** The state of charge whose open-circuit voltage is this rest voltage, for the pack these settings describe (RangeError outside it). */
