@@ -5,9 +5,9 @@
  * keeps every double exactly); and the shards of --shard i/n, merged, must be the whole sweep.
  */
 import { execFile } from 'node:child_process';
-import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { join } from 'node:path';
+import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { afterAll, describe, expect, it } from 'vitest';
 import { singleRunArgs } from '../src/cli/sweepArgs.ts';
@@ -162,4 +162,23 @@ describe('sweep engine (Node)', () => {
     expect(out.length).toBeGreaterThanOrEqual(1);
     expect(out.length).toBeLessThan(60);
   }, 120_000);
+});
+
+describe('the Node pool starts its workers from a bundle', () => {
+  it('builds the worker as one module whose manifest names its inputs with their current size and time, and reuses it', async () => {
+    const { nodeWorkerBundle } = await import('../src/sim/sweep/nodeWorkerBundle.ts');
+    const url = await nodeWorkerBundle();
+    expect(url).toBeDefined();
+    const bundle = fileURLToPath(url!);
+    expect(statSync(bundle).size).toBeGreaterThan(10_000);
+    const manifest = JSON.parse(readFileSync(join(dirname(bundle), 'manifest.json'), 'utf8')) as Record<string, string>;
+    expect(Object.keys(manifest)).toEqual(expect.arrayContaining(['src/sim/sweep/nodeWorker.ts', 'src/sim/worker/batchSession.ts', 'src/sim/sweep/runPoint.ts']));
+    for (const [path, stamp] of Object.entries(manifest)) {
+      const s = statSync(join(root, path));
+      expect(stamp, path).toBe(`${s.size}:${s.mtimeMs}`);
+    }
+    // Plain JavaScript: nothing in it needs tsx's loader.
+    const text = readFileSync(bundle, 'utf8');
+    expect(text).not.toMatch(/from ["']tsx/);
+  });
 });
