@@ -203,8 +203,9 @@ const none: PoolRun = { s: NaN, cpu_s: NaN, runs: 0, failed: 0, workers: 0, load
 const noSingle = { us: NaN, integrator_us: NaN, steps: NaN, events: NaN, rhs_evals: NaN };
 const l0 = load();
 const roadSingle = ROAD ? singleThreaded(ROAD_SPEC) : noSingle;
-const roadDefaultSpec: SweepSpec = { ...ROAD_SPEC, base: { ...ROAD_SPEC.base, settings: {} } };
-const roadSingleDefault = ROAD ? singleThreaded(roadDefaultSpec) : noSingle;
+const roadAt = (rtol?: number): SweepSpec => ({ ...ROAD_SPEC, base: { ...ROAD_SPEC.base, settings: rtol === undefined ? {} : { rtol, atol_scale: rtol } } });
+const roadSingle1e6 = ROAD ? singleThreaded(roadAt(1e-6)) : noSingle;
+const roadSingleDefault = ROAD ? singleThreaded(roadAt()) : noSingle;
 const s3Single = singleThreaded(S3_SPEC);
 const singleLoad = (l0 + load()) / 2;
 const roadNode = ROAD ? await nodeSweep(ROAD_SPEC) : none;
@@ -220,6 +221,7 @@ const fmtSingle = (x: typeof roadSingle) =>
   `${x.us.toFixed(0)} µs CPU/run (integrator ${x.integrator_us.toFixed(0)} µs), ${x.steps.toFixed(0)} steps, ${x.events.toFixed(0)} events, ${x.rhs_evals.toFixed(0)} rhs/run`;
 const rows: [string, string][] = [
   [`road, test drive 1, one thread, rtol ${ROAD_RTOL} (load ${singleLoad.toFixed(1)})`, fmtSingle(roadSingle)],
+  ['road, the same at rtol 1e-6', fmtSingle(roadSingle1e6)],
   ['road, the same at the default rtol 1e-10', fmtSingle(roadSingleDefault)],
   ['road, mass×gear×strategy×preset, Node pool (target < 5 s at 10k)', fmt(roadNode)],
   ...(browser ? [['road, same sweep, Chromium pool (target < 8 s at 10k)', fmt(browser[0])] as [string, string]] : []),
@@ -236,6 +238,7 @@ console.log(
     road_rtol: ROAD_RTOL,
     road_single_us: roadSingle.us,
     road_single_integrator_us: roadSingle.integrator_us,
+    road_single_1e6_us: roadSingle1e6.us,
     road_single_default_rtol_us: roadSingleDefault.us,
     road_steps: roadSingle.steps,
     road_node_s: roadNode.s,
