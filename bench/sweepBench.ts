@@ -213,10 +213,10 @@ const s3Node = await nodeSweep(S3_SPEC);
 const browserRuns = BROWSER && existsSync(CHROMIUM) ? await browserSweep(ROAD ? [ROAD_SPEC, S3_SPEC] : [S3_SPEC]) : undefined;
 const browser = browserRuns && (ROAD ? browserRuns : [none, browserRuns[0]]);
 
-const per10k = (r: PoolRun, x: number) => (x * 10_000) / r.runs;
+// CPU time includes starting the workers (~0.3 s in Node), so a scaled-down run is not a tenth of the whole.
 const fmt = (r: PoolRun) =>
-  `${r.s.toFixed(2)} s wall, ${r.cpu_s.toFixed(2)} s CPU (${(r.cpu_s / r.workers).toFixed(2)} s a worker; ` +
-  `${per10k(r, r.cpu_s / r.workers).toFixed(2)} s a worker at 10k) for ${r.runs} runs (${r.failed} failed), ${r.workers} workers, load ${r.load.toFixed(1)}`;
+  `${r.s.toFixed(2)} s wall, ${r.cpu_s.toFixed(2)} s CPU (${(r.cpu_s / r.workers).toFixed(2)} s a worker) ` +
+  `for ${r.runs} runs (${r.failed} failed), ${r.workers} workers, load ${r.load.toFixed(1)}`;
 const fmtSingle = (x: typeof roadSingle) =>
   `${x.us.toFixed(0)} µs CPU/run (integrator ${x.integrator_us.toFixed(0)} µs), ${x.steps.toFixed(0)} steps, ${x.events.toFixed(0)} events, ${x.rhs_evals.toFixed(0)} rhs/run`;
 const rows: [string, string][] = [

@@ -41,13 +41,16 @@ const RULE = 'grade < -1% and speed > 8 mph -> regen 6 A\nstopping -> regen\nels
 const ruleFile = join(dir, 'downhill.rule');
 writeFileSync(ruleFile, RULE);
 
-/** Road model on test drive 1: masses × strategies (in the plant, keypad and a custom rule, sampled) × presets. */
+/** Road model on test drive 1: masses × strategies (in the plant, keypad and a custom rule, sampled) × presets, at the bench's tolerance. */
 const ROAD_ARGS = [
   '--route', 'reconstructed-test-drive-1',
   '--param', 'rider-mass-kg=60,95',
   '--param', `strategy=off,always,stops,descent:2,speed-limit:14,keypad:2/4.5,rule:${ruleFile}`,
   '--param', 'preset=prototype,dd-500w-48v-regen',
   '--set', 'rider-speed-limit-mps=7',
+  // The sweep bench's tolerance (bench/sweepBench.ts): a base setting like any other, so the single run gets it too.
+  '--set', 'rtol=3e-5',
+  '--set', 'atol-scale=3e-5',
 ];
 /** Thesis scenario 3 on the thesis model: gear × strategy × model. */
 const S3_ARGS = ['--scenario', 'thesis-s3-regen', '--param', 'gear=1.2:4.6:1.7', '--param', 'strategy=off,always,descent', '--param', 'model=thesis,corrected'];
