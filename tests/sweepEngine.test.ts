@@ -185,3 +185,40 @@ describe('the Node pool starts its workers from a bundle', () => {
     expect(text).not.toMatch(/from ["']tsx/);
   });
 });
+
+describe('a strategy is planned once per spec', () => {
+  it('every point gets the same ride and the same refusal as with a spec of its own', () => {
+    const spec: SweepSpec = {
+      version: 1,
+      base: { route: 'reconstructed-test-drive-1', model: 'road', settings: { rtol: 1e-4, atol_scale: 1e-4, max_distance_m: 3000 } },
+      rules: { down: 'grade < -1% -> regen 5 A\nelse -> no regen' },
+      sampling: {
+        kind: 'grid',
+        axes: [
+          { name: 'strategy', values: ['nope', 'descent:2', 'rule:down', 'rule:missing', 'descent:2', 'nope', 'rule:down'] },
+          { name: 'model', values: ['road', 'thesis'] },
+        ],
+      },
+    };
+    const roads = nodeRoads(spec);
+    const points = planSweep(spec);
+    const shared = points.map((p) => runSweepPoint(core, spec, p, roads));
+    const alone = points.map((p) => runSweepPoint(core, structuredClone(spec), p, roads));
+    expect(shared).toEqual(alone);
+    const byStrategy = (s: string, model: string) => shared.filter((o) => o.inputs.strategy === s && o.inputs.model === model);
+    for (const model of ['road', 'thesis']) {
+      const [a, b] = byStrategy('nope', model);
+      expect(a.ok || b.ok).toBe(false);
+      expect(!a.ok && a.field).toBe('strategy');
+      expect(!a.ok && !b.ok && a.error === b.error && /"nope" is not one of/.test(a.error)).toBe(true);
+      const [m] = byStrategy('rule:missing', model);
+      expect(!m.ok && m.error).toMatch(/no rule named "missing"/);
+      // The same strategy twice: the same ride (the shared plan was not changed by the first).
+      const [d1, d2] = byStrategy('descent:2', model);
+      const [r1, r2] = byStrategy('rule:down', model);
+      expect(d1.ok && d2.ok && r1.ok && r2.ok).toBe(true);
+      expect(d1.ok && d2.ok && d1.summary).toEqual(d2.ok && d2.summary);
+      expect(r1.ok && r2.ok && r1.summary).toEqual(r2.ok && r2.summary);
+    }
+  });
+});
