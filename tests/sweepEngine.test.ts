@@ -5,9 +5,9 @@
  * keeps every double exactly); and the shards of --shard i/n, merged, must be the whole sweep.
  */
 import { execFile } from 'node:child_process';
-import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { join } from 'node:path';
+import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { afterAll, describe, expect, it } from 'vitest';
 import { singleRunArgs } from '../src/cli/sweepArgs.ts';
@@ -41,13 +41,16 @@ const RULE = 'grade < -1% and speed > 8 mph -> regen 6 A\nstopping -> regen\nels
 const ruleFile = join(dir, 'downhill.rule');
 writeFileSync(ruleFile, RULE);
 
-/** Road model on test drive 1: masses × strategies (in the plant, keypad and a custom rule, sampled) × presets. */
+/** Road model on test drive 1: masses × strategies (in the plant, keypad and a custom rule, sampled) × presets, at the bench's tolerance. */
 const ROAD_ARGS = [
   '--route', 'reconstructed-test-drive-1',
   '--param', 'rider-mass-kg=60,95',
   '--param', `strategy=off,always,stops,descent:2,speed-limit:14,keypad:2/4.5,rule:${ruleFile}`,
   '--param', 'preset=prototype,dd-500w-48v-regen',
   '--set', 'rider-speed-limit-mps=7',
+  // The sweep bench's tolerance (bench/sweepBench.ts): a base setting like any other, so the single run gets it too.
+  '--set', 'rtol=3e-5',
+  '--set', 'atol-scale=3e-5',
 ];
 /** Thesis scenario 3 on the thesis model: gear × strategy × model. */
 const S3_ARGS = ['--scenario', 'thesis-s3-regen', '--param', 'gear=1.2:4.6:1.7', '--param', 'strategy=off,always,descent', '--param', 'model=thesis,corrected'];
@@ -162,4 +165,60 @@ describe('sweep engine (Node)', () => {
     expect(out.length).toBeGreaterThanOrEqual(1);
     expect(out.length).toBeLessThan(60);
   }, 120_000);
+});
+
+describe('the Node pool starts its workers from a bundle', () => {
+  it('builds the worker as one module whose manifest names its inputs with their current size and time, and reuses it', async () => {
+    const { nodeWorkerBundle } = await import('../src/sim/sweep/nodeWorkerBundle.ts');
+    const url = await nodeWorkerBundle();
+    expect(url).toBeDefined();
+    const bundle = fileURLToPath(url!);
+    expect(statSync(bundle).size).toBeGreaterThan(10_000);
+    const manifest = JSON.parse(readFileSync(join(dirname(bundle), 'manifest.json'), 'utf8')) as Record<string, string>;
+    expect(Object.keys(manifest)).toEqual(expect.arrayContaining(['src/sim/sweep/nodeWorker.ts', 'src/sim/worker/batchSession.ts', 'src/sim/sweep/runPoint.ts']));
+    for (const [path, stamp] of Object.entries(manifest)) {
+      const s = statSync(join(root, path));
+      expect(stamp, path).toBe(`${s.size}:${s.mtimeMs}`);
+    }
+    // Plain JavaScript: nothing in it needs tsx's loader.
+    const text = readFileSync(bundle, 'utf8');
+    expect(text).not.toMatch(/from ["']tsx/);
+  });
+});
+
+describe('a strategy is planned once per spec', () => {
+  it('every point gets the same ride and the same refusal as with a spec of its own', () => {
+    const spec: SweepSpec = {
+      version: 1,
+      base: { route: 'reconstructed-test-drive-1', model: 'road', settings: { rtol: 1e-4, atol_scale: 1e-4, max_distance_m: 3000 } },
+      rules: { down: 'grade < -1% -> regen 5 A\nelse -> no regen' },
+      sampling: {
+        kind: 'grid',
+        axes: [
+          { name: 'strategy', values: ['nope', 'descent:2', 'rule:down', 'rule:missing', 'descent:2', 'nope', 'rule:down'] },
+          { name: 'model', values: ['road', 'thesis'] },
+        ],
+      },
+    };
+    const roads = nodeRoads(spec);
+    const points = planSweep(spec);
+    const shared = points.map((p) => runSweepPoint(core, spec, p, roads));
+    const alone = points.map((p) => runSweepPoint(core, structuredClone(spec), p, roads));
+    expect(shared).toEqual(alone);
+    const byStrategy = (s: string, model: string) => shared.filter((o) => o.inputs.strategy === s && o.inputs.model === model);
+    for (const model of ['road', 'thesis']) {
+      const [a, b] = byStrategy('nope', model);
+      expect(a.ok || b.ok).toBe(false);
+      expect(!a.ok && a.field).toBe('strategy');
+      expect(!a.ok && !b.ok && a.error === b.error && /"nope" is not one of/.test(a.error)).toBe(true);
+      const [m] = byStrategy('rule:missing', model);
+      expect(!m.ok && m.error).toMatch(/no rule named "missing"/);
+      // The same strategy twice: the same ride (the shared plan was not changed by the first).
+      const [d1, d2] = byStrategy('descent:2', model);
+      const [r1, r2] = byStrategy('rule:down', model);
+      expect(d1.ok && d2.ok && r1.ok && r2.ok).toBe(true);
+      expect(d1.ok && d2.ok && d1.summary).toEqual(d2.ok && d2.summary);
+      expect(r1.ok && r2.ok && r1.summary).toEqual(r2.ok && r2.summary);
+    }
+  });
 });
