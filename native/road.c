@@ -1524,11 +1524,13 @@ int road_record(road *r, double interval_s) {
 const road_profile *road_get_profile(const road *r) { return &r->prof; }
 
 const char *road_guard_name(int k) {
-  static const char *const names[NG] = {"v_low", "v_high", "x_max", "t_max", "surface", "grade_step", "stop",
+  static const char *const names[] = {"v_low", "v_high", "x_max", "t_max", "surface", "grade_step", "stop",
                                         "walk", "chain", "motion", "empty", "full", "k_gear_lo", "k_gear_hi",
                                         "k_gear_min", "k_gear_max", "k_tau_power", "k_tau_zero", "k_pas", "k_cmd",
                                         "k_pos", "k_phase", "k_batt", "k_target0", "k_target_min", "k_limit_min",
-                                        "k_brake"};
+                                        "k_brake", "k_rgate"};
+  /* A name per guard: a missing one read as NULL and dropped k_rgate from the event counts' names. */
+  _Static_assert(sizeof names / sizeof names[0] == NG, "one name per guard");
   return k >= 0 && k < NG ? names[k] : "";
 }
 
