@@ -4,7 +4,7 @@ import { describe, expect, it } from 'vitest';
 import { flatElevation } from '../src/sim/elevation/applyElevations.ts';
 import { elevationKey, type ElevationStore } from '../src/sim/elevation/elevationCache.ts';
 import { ElevationError } from '../src/sim/elevation/elevationError.ts';
-import { fillRouteElevation, sampleIndices } from '../src/sim/elevation/fillRouteElevation.ts';
+import { fillRouteElevation } from '../src/sim/elevation/fillRouteElevation.ts';
 import { DEFAULT_GRADE_WINDOW_M, gradeFromElevation, movingAverage } from '../src/sim/elevation/gradeFromElevation.ts';
 import { OpenMeteoElevationClient, type FetchLike, type ResponseLike } from '../src/sim/elevation/openMeteoClient.ts';
 import { profileStats } from '../src/sim/elevation/profileStats.ts';
@@ -217,7 +217,7 @@ describe('Open-Meteo elevation client (recorded responses, no network)', () => {
   });
   it('batching: 250 points are 3 requests of ≤ 100, at most maxConcurrent in flight', async () => {
     const fetch = synthetic();
-    const client = new OpenMeteoElevationClient({ fetch, maxConcurrent: 2 });
+    const client = new OpenMeteoElevationClient({ fetch, maxConcurrent: 2, minInterval_ms: 0 }); // the rate is tested in elevationSampling
     const pts = Array.from({ length: 250 }, (_, k) => ({ lat_deg: 41.5 + k * 1e-3, lon_deg: -81.6 }));
     const h = await client.elevations(pts);
     expect(fetch.urls.map((u) => query(u).latitude.length)).toEqual([100, 100, 50]);
@@ -306,17 +306,22 @@ describe('Open-Meteo elevation client (recorded responses, no network)', () => {
     const a = await failure(new OpenMeteoElevationClient({ fetch: synthetic() }).elevations([{ lat_deg: 41.5, lon_deg: -81.6 }], abort.signal));
     expect(a.kind).toBe('aborted');
   });
-  it('fillRoute: a dense drawn route is sampled every 50 m, filled, and gets a grade', async () => {
+  it('fillRoute: a dense track (points ~10 m apart) is looked up about every 30 m, filled, and gets a grade', async () => {
     const coords = Array.from({ length: 1001 }, (_, k) => [-81.6, 41.5 + k * 9e-5]); // ~10 m apart, ~10 km
     const route = importRoute(JSON.stringify({ type: 'LineString', coordinates: coords }), { fileName: 'drawn.geojson', xml: xmldomParser });
     const fetch = synthetic();
-    const filled = await fillRouteElevation(route, new OpenMeteoElevationClient({ fetch }));
-    const picked = sampleIndices(route.points.map((p) => p.distance_m), 50);
-    expect(picked.length).toBeLessThan(route.points.length / 4);
-    expect(fetch.urls.length).toBe(Math.ceil(picked.length / 100));
-    expect(filled.needsElevation).toBe(false);
-    filled.points.forEach((p) => expect(p.elevation_m).toBeCloseTo(200 + 1000 * (p.lat_deg - 41.5), 0));
-    checkGradeTable(routeGradeTable(filled).grade, 'filled');
+    const filled = await fillRouteElevation(route, new OpenMeteoElevationClient({ fetch, minInterval_ms: 0 }));
+    // No gap over 30 m: at least ⌈10 008 m / 30 m⌉ lookups; each kept point is at most 30 m past the last, so fewer than 1 in 1.
+    const gaps = filled.samples.slice(1).map((p, k) => p.distance_m - filled.samples[k].distance_m);
+    expect(Math.max(...gaps)).toBeLessThanOrEqual(30);
+    expect(filled.samples.length).toBeGreaterThanOrEqual(Math.ceil(route.points.at(-1)!.distance_m / 30));
+    expect(filled.samples.length).toBeLessThanOrEqual(route.points.length / 2 + 1);
+    expect(fetch.urls.length).toBe(Math.ceil(filled.samples.length / 100));
+    expect(filled.fetched).toBe(true);
+    expect(filled.route.points).toHaveLength(route.points.length); // nothing inserted: no leg over 30 m
+    expect(filled.route.needsElevation).toBe(false);
+    filled.route.points.forEach((p) => expect(p.elevation_m).toBeCloseTo(200 + 1000 * (p.lat_deg - 41.5), 0));
+    checkGradeTable(routeGradeTable(filled.route).grade, 'filled');
   });
 });
 

@@ -11,6 +11,9 @@
  * backed by a persistent store. fetch is injected: the tests replay recorded
  * responses and nothing here reaches the network unless the caller's fetch does.
  *
+ * Rate: requests start at least minInterval_ms apart (default 100 ms, so at most
+ * 600 a minute, the free API's per-minute limit), whatever maxConcurrent allows.
+ *
  * Retry policy: HTTP 429 and 503 are retried up to maxRetries times (default 2),
  * waiting Retry-After seconds when the response gives them, else 1 s then 2 s
  * (doubling), each wait capped at maxRetryWait_ms; then the error names the status
@@ -44,6 +47,8 @@ export interface ElevationClientOptions {
   maxRetries?: number;
   retryBase_ms?: number;
   maxRetryWait_ms?: number;
+  /** Least time between the starts of two requests. */
+  minInterval_ms?: number;
   /** Injected so tests need not wait; must reject when the signal aborts. */
   sleep?: (ms: number, signal: AbortSignal) => Promise<void>;
   store?: ElevationStore;
@@ -65,6 +70,7 @@ const DEFAULTS = {
   maxRetries: 2,
   retryBase_ms: 1000,
   maxRetryWait_ms: 30_000,
+  minInterval_ms: 100,
   keyDecimals: KEY_DECIMALS,
 };
 
@@ -80,6 +86,8 @@ export class OpenMeteoElevationClient {
   readonly stats = { requests: 0, cacheHits: 0, pointsFetched: 0 };
   private readonly cache = new Map<string, number>();
   private readonly o: typeof DEFAULTS & ElevationClientOptions;
+  /** When the next request may start (performance.now() ms). */
+  private nextSlot_ms = -Infinity;
 
   constructor(options: ElevationClientOptions) {
     this.o = { ...DEFAULTS, ...options };
@@ -90,6 +98,11 @@ export class OpenMeteoElevationClient {
     if (!Number.isInteger(maxConcurrent) || maxConcurrent < 1) {
       throw new ElevationError('bad-input', `maxConcurrent must be a positive integer (got ${maxConcurrent})`);
     }
+  }
+
+  /** What the in-memory cache already holds for each point (undefined: not fetched yet); sends nothing. */
+  cached(points: readonly LatLon[]): (number | undefined)[] {
+    return points.map((p) => this.cache.get(elevationKey(p.lat_deg, p.lon_deg, this.o.keyDecimals)));
   }
 
   /** Elevations (m) of the points, in order. */
@@ -160,7 +173,8 @@ export class OpenMeteoElevationClient {
     const lon = keys.map((k) => k.split(',')[1]);
     const url = `${this.o.endpoint}?latitude=${lat.join(',')}&longitude=${lon.join(',')}`;
     for (let attempt = 0; ; attempt++) {
-      const response = await this.send(url, stop);
+      // A retry has just waited a second or more: the rate is kept already.
+      const response = await this.send(url, stop, attempt > 0);
       if (response.status === 429 || response.status === 503) {
         const reason = await reasonOf(response);
         const what = `HTTP ${response.status} (${response.status === 429 ? 'rate limited' : 'unavailable'}${reason ? `: ${reason}` : ''})`;
@@ -198,8 +212,12 @@ export class OpenMeteoElevationClient {
     return Math.min(wait, this.o.maxRetryWait_ms);
   }
 
-  private async send(url: string, stop: AbortSignal): Promise<ResponseLike> {
+  private async send(url: string, stop: AbortSignal, retry: boolean): Promise<ResponseLike> {
     if (stop.aborted) throw stop.reason;
+    const now = performance.now();
+    const wait_ms = retry ? 0 : this.nextSlot_ms - now;
+    this.nextSlot_ms = Math.max(now, retry ? now : this.nextSlot_ms) + this.o.minInterval_ms;
+    if (wait_ms > 0) await (this.o.sleep ?? defaultSleep)(wait_ms, stop);
     this.stats.requests++;
     const timeout = new AbortController();
     const timedOut = new ElevationError('timeout', `${API}: no response within ${this.o.timeout_ms} ms`);

@@ -9,7 +9,7 @@
  *   ends take the nearest usable value), with a warning that counts them.
  */
 import { cumulativeDistance_m } from './geodesy.ts';
-import { RouteImportError, type GeoFormat, type GeoPoint, type GeoRoute } from './geoRoute.ts';
+import { NEEDS_ELEVATION_WARNING, RouteImportError, type GeoFormat, type GeoPoint, type GeoRoute } from './geoRoute.ts';
 
 /** Lower than the Dead Sea shore, higher than any road: outside is a broken value, not a place. */
 export const MIN_ELEVATION_M = -500;
@@ -62,7 +62,7 @@ export function buildRoute(raw: RawTrack, meta: RouteMeta): GeoRoute {
       ? { lat_deg: raw.lat_deg[k], lon_deg: raw.lon_deg[k], elevation_m: elevation_m[k], distance_m: distance_m[k] }
       : { lat_deg: raw.lat_deg[k], lon_deg: raw.lon_deg[k], distance_m: distance_m[k] };
   }
-  if (!elevation_m) warnings.push('no point has an elevation: the route needs elevation (elevation client or flat fallback)');
+  if (!elevation_m) warnings.push(NEEDS_ELEVATION_WARNING);
   return {
     name: meta.name,
     source: meta.source,

@@ -19,6 +19,9 @@ export interface GeoPoint {
 
 export type GeoFormat = 'gpx' | 'kml' | 'geojson' | 'ebike-route';
 
+/** The importer's warning for a route with no elevation at all; answered (and replaced) by the elevation fill's own note. */
+export const NEEDS_ELEVATION_WARNING = 'no point has an elevation: the route needs elevation (elevation client or flat fallback)';
+
 export interface GeoRoute {
   name: string;
   /** Where the geometry came from (file name and format). */

@@ -2,10 +2,10 @@
  * The route Worker: runs route jobs (routeJob.ts) off the page's main thread, so a
  * 1 000 000-point file or a 20 000 km route never blocks the page. XML goes through
  * @xmldom/xmldom (a Worker has no DOMParser); elevations come from Open-Meteo with the
- * worker's fetch, or the route is taken as flat with a note when that fails.
+ * worker's fetch, every 30 m along the line (fillRouteElevation.ts), or from what
+ * was fetched before, or flat, with one plain note, when that fails.
  */
 /// <reference lib="webworker" />
-import { flatElevation } from '../elevation/applyElevations.ts';
 import { fillRouteElevation } from '../elevation/fillRouteElevation.ts';
 import { OpenMeteoElevationClient } from '../elevation/openMeteoClient.ts';
 import type { GeoRoute } from '../routeImport/geoRoute.ts';
@@ -17,13 +17,8 @@ const scope = self as unknown as DedicatedWorkerGlobalScope;
 const post = (e: RouteWorkerEvent, transfer: Transferable[] = []) => scope.postMessage(e, transfer);
 const elevationClient = new OpenMeteoElevationClient({ fetch: (url, init) => fetch(url, init) });
 
-async function fillElevation(route: GeoRoute): Promise<{ route: GeoRoute; notes: string[] }> {
-  try {
-    return { route: await fillRouteElevation(route, elevationClient), notes: ['Elevations from Open-Meteo.'] };
-  } catch (e) {
-    return { route: flatElevation(route), notes: [`No elevations (${(e as Error).message}); the route is taken as flat.`] };
-  }
-}
+// Offline, fillRouteElevation falls back itself (cached or flat) and says so in the route's one note.
+const fillElevation = async (route: GeoRoute): Promise<{ route: GeoRoute; notes: string[] }> => ({ route: (await fillRouteElevation(route, elevationClient)).route, notes: [] });
 
 async function fetchText(url: string): Promise<string> {
   const response = await fetch(url);
