@@ -654,13 +654,9 @@ profileEdit.addEventListener('change', () => {
     setStatus('Only a route with map geometry has elevations to edit; draw or import one.', true);
     return;
   }
-  profile.enableDrag(profileEdit.checked, (k, elevation_m) => {
+  profile.enableDrag(profileEdit.checked, (edit) => {
     if (!road?.geo) return;
-    // The route point nearest the dragged profile point moves; its neighbours anchor the change.
-    const xs = road.geo.points.map((p) => p.distance_m);
-    const j = nearestByDistance(xs, road.profile.distance_m[k]);
-    const delta = elevation_m - road.profile.elevation_m[k];
-    void draggedRoad(road.geo, road.notes.slice(0, 1), state.grade_window_m, xs[Math.max(0, j - 1)], xs[j], xs[Math.min(xs.length - 1, j + 1)], delta).then((next) => {
+    void draggedRoad(road.geo, road.notes.slice(0, 1), state.grade_window_m, edit).then((next) => {
       state = { ...state, routeId: 'custom', custom: geoToStored(next.geo!) };
       controls.route.value = 'custom';
       remember();

@@ -5,6 +5,7 @@
  */
 import Plotly, { type PlotlyHTMLElement } from 'plotly.js-basic-dist-min';
 import { drawnRows, type Profile } from './profileRows.ts';
+import { attachHandleDrag, editAt, elevationAxisRange, handleDistances_m, plotAreaPoint, profileElevationAt, type ElevationEdit } from './elevationEditor.ts';
 import type { Units } from './unitSystem.ts';
 
 export type { Profile };
@@ -40,11 +41,36 @@ export class ProfileView {
       showlegend: true,
       legend: { orientation: 'h', y: 1.12 },
       xaxis: { title: { text: `distance (${u.distanceLabel})` } },
-      yaxis: { title: { text: `elevation (${u.elevationLabel})` } },
+      yaxis: { title: { text: `elevation (${u.elevationLabel})` }, ...this.yRange() },
       yaxis2: { title: { text: 'grade (%)' }, overlaying: 'y', side: 'right', zeroline: false },
       shapes: this.shapes(),
       annotations: this.featureLabels(),
       dragmode: this.dragOn ? false : 'zoom',
+    };
+  }
+
+  /** Shown elevations (page units) of the drawn rows: the axis spans them, and at least MIN_SPAN. */
+  private shownElevation: number[] = [];
+
+  private yRange(): object {
+    const range = elevationAxisRange(this.shownElevation, this.units, this.dragOn);
+    return range ? { range, autorange: false } : { autorange: true };
+  }
+
+  /** The edit handles: distances (m) and the profile's elevation (m) there. */
+  private handles: { x_m: number[]; h_m: number[] } = { x_m: [], h_m: [] };
+
+  private handleTrace(): object {
+    const u = this.units;
+    return {
+      x: this.handles.x_m.map((x) => u.distance(x)),
+      y: this.handles.h_m.map((h) => u.elevation(h)),
+      name: 'drag a handle up or down',
+      type: 'scatter',
+      mode: 'markers',
+      hoverinfo: 'skip',
+      marker: { size: 13, color: '#ffffff', line: { color: '#0b5cad', width: 2.5 } },
+      visible: this.dragOn,
     };
   }
 
@@ -56,12 +82,17 @@ export class ProfileView {
     const rows = drawnRows(profile);
     this.rows = rows;
     const x = rows.map((k) => units.distance(profile.distance_m[k]));
+    const y = rows.map((k) => units.elevation(profile.elevation_m[k]));
+    this.shownElevation = y;
+    const xs_m = handleDistances_m(profile);
+    this.handles = { x_m: xs_m, h_m: xs_m.map((x_m) => profileElevationAt(profile, x_m)) };
     const t0 = performance.now();
     const drawn = Plotly.react(
       this.el,
       [
-        { x, y: rows.map((k) => units.elevation(profile.elevation_m[k])), name: 'elevation', type: 'scatter', mode: 'lines', line: { color: '#0b5cad' } },
+        { x, y, name: 'elevation', type: 'scatter', mode: 'lines', line: { color: '#0b5cad' } },
         { x, y: rows.map((k) => profile.grade_pct[k]), name: 'grade', type: 'scatter', mode: 'lines', yaxis: 'y2', line: { color: '#64748b', dash: 'dot', shape: 'hv' } },
+        this.handleTrace(),
       ],
       this.layout(),
       CONFIG,
@@ -111,64 +142,36 @@ export class ProfileView {
     type Axis = { p2l(px: number): number; _length: number };
     this.el.addEventListener('click', (e) => {
       if (this.dragOn) return;
-      const plot = this.el as unknown as { _fullLayout?: { xaxis: Axis; yaxis: Axis; _size: { l: number; t: number } } };
-      const L = plot._fullLayout;
-      if (!L) return;
-      const box = this.el.getBoundingClientRect();
-      const px = e.clientX - box.left - L._size.l;
-      const py = e.clientY - box.top - L._size.t;
+      const L = (this.el as unknown as { _fullLayout?: { xaxis: Axis; yaxis: Axis } })._fullLayout;
+      const at = plotAreaPoint(this.el, e);
+      if (!L || !at) return;
+      const { px, py } = at;
       if (px < 0 || px > L.xaxis._length || py < 0 || py > L.yaxis._length) return;
       fn(L.xaxis.p2l(px) / this.units.distance(1));
     });
   }
 
   /**
-   * Dragging a point of the elevation trace (the manual elevation fallback): a press
-   * within a few pixels of a point picks it, the release reports its new height in
-   * metres. While editing, Plotly's own drag (zoom) is off.
+   * Editing the elevation (the manual fallback): round handles appear along the
+   * profile, a drag moves one up or down (it follows the pointer), and the release
+   * reports the edit, placed at the handle, in metres (elevationEditor.ts). While
+   * editing, Plotly's own drag (zoom) is off and the axis has room above and below.
    */
-  enableDrag(on: boolean, onDragEnd: (k: number, elevation_m: number) => void): void {
+  enableDrag(on: boolean, onEdit: (edit: ElevationEdit) => void): void {
     this.dragHandler?.();
     this.dragHandler = undefined;
     this.dragOn = on;
-    void Plotly.relayout(this.el, { dragmode: on ? false : 'zoom' });
+    void this.ready.then(() => Plotly.relayout(this.el, { dragmode: on ? false : 'zoom', yaxis: { ...(this.layout() as { yaxis: object }).yaxis } })).then(() => Plotly.restyle(this.el, { visible: on }, [2]));
     if (!on) return;
-    type Axis = { l2p(v: number): number; p2l(px: number): number };
-    const plot = this.el as unknown as { _fullLayout: { xaxis: Axis; yaxis: Axis; _size: { l: number; t: number } } };
-    let picked = -1;
-    const local = (e: MouseEvent) => {
-      const box = this.el.getBoundingClientRect();
-      const size = plot._fullLayout._size;
-      return { px: e.clientX - box.left - size.l, py: e.clientY - box.top - size.t };
-    };
-    const down = (e: MouseEvent) => {
-      const { px, py } = local(e);
-      const { xaxis, yaxis } = plot._fullLayout;
-      let best = 12;
-      picked = -1;
-      // Among the points on screen: a long profile draws a subset of its rows.
-      this.rows.forEach((k) => {
-        const d = Math.hypot(xaxis.l2p(this.units.distance(this.profile.distance_m[k])) - px, yaxis.l2p(this.units.elevation(this.profile.elevation_m[k])) - py);
-        if (d < best) {
-          best = d;
-          picked = k;
-        }
-      });
-      if (picked >= 0) e.preventDefault();
-    };
-    const up = (e: MouseEvent) => {
-      if (picked < 0) return;
-      const k = picked;
-      picked = -1;
-      const shown = plot._fullLayout.yaxis.p2l(local(e).py);
-      onDragEnd(k, shown / this.units.elevation(1));
-    };
-    this.el.addEventListener('mousedown', down, true);
-    window.addEventListener('mouseup', up);
-    this.dragHandler = () => {
-      this.el.removeEventListener('mousedown', down, true);
-      window.removeEventListener('mouseup', up);
-    };
+    this.dragHandler = attachHandleDrag(this.el, {
+      handles: () => this.handles,
+      units: () => this.units,
+      onMove: (j, elevation_m) => {
+        const y = this.handles.h_m.map((h, i) => this.units.elevation(i === j ? elevation_m : h));
+        void Plotly.restyle(this.el, { y: [y] }, [2]);
+      },
+      onRelease: (j, elevation_m) => onEdit(editAt(this.profile, this.handles.x_m, j, elevation_m, this.units)),
+    });
   }
 
   private dragHandler?: () => void;

@@ -41,9 +41,9 @@ export const pointsRoad = (route: StoredRoute, source: string, window_m: number,
 export const regradedRoad = (route: GeoRoute, notes: string[], window_m: number): Promise<RideRoad> =>
   client.run({ kind: 'geo', route, notes, window_m }, 'Smoothing the grade');
 
-/** The manual elevation fallback: one point dragged by delta_m, tapering to its neighbours. */
-export const draggedRoad = (route: GeoRoute, notes: string[], window_m: number, left_m: number, at_m: number, right_m: number, delta_m: number): Promise<RideRoad> =>
-  client.run({ kind: 'drag', route, notes, window_m, left_m, at_m, right_m, delta_m }, 'Editing the elevation');
+/** The manual elevation fallback: one handle dragged by delta_m, tapering to its neighbours (where: the place in the page's units). */
+export const draggedRoad = (route: GeoRoute, notes: string[], window_m: number, edit: { left_m: number; at_m: number; right_m: number; delta_m: number; where: string }): Promise<RideRoad> =>
+  client.run({ kind: 'drag', route, notes, window_m, ...edit }, 'Editing the elevation');
 
 export function geoToStored(route: GeoRoute): StoredRoute {
   return { name: route.name, points: route.points.map((p) => [p.lat_deg, p.lon_deg, p.elevation_m ?? null]) };

@@ -171,7 +171,7 @@ describe.runIf(browserTestsEnabled)('the dashboard in Chromium, offline', () => 
       await page.mouse.up();
     }
     await expect.poll(() => page.locator('#route-info').innerText(), { timeout: 20_000 }).toContain('Drawn route');
-    expect(await page.locator('#route-info').innerText()).toMatch(/taken as flat/);
+    expect(await page.locator('#route-info').innerText()).toMatch(/flat for now/);
     expect(await page.getByTestId('route-select').inputValue()).toBe('custom');
     const drawn = await routeLength();
     // Edit mode: drag the last waypoint further out; the route gets longer.

@@ -1,23 +1,62 @@
 /**
- * The manual elevation fallback: the user drags one point of the profile to a new
- * height. The change is spread over the route points between the neighbouring
- * profile points with a hat weight (1 at the dragged point, 0 at its neighbours),
- * so the profile stays continuous and the rest of the route is untouched.
+ * The manual elevation fallback: the user drags one handle of the profile, at
+ * distance x₀, by Δh. The change tapers linearly to nothing at the neighbouring
+ * handles x₋ and x₊ (a hat), so the profile stays continuous and the rest of the
+ * route is untouched:
  *
- *   h'(x) = h(x) + Δh · w(x),  w = (x − x₋)/(x₀ − x₋) on [x₋, x₀], (x₊ − x)/(x₊ − x₀) on [x₀, x₊]
+ *   h'(x) = h(x) + Δh · w(x),  w = (x − x₋)/(x₀ − x₋) on [x₋, x₀], (x₊ − x)/(x₊ − x₀) on [x₀, x₊], 0 elsewhere
+ *
+ * The route gets a point at x₋, x₀ and x₊ when it has none within 0.5 m (on the
+ * great circle between its neighbours, elevation linear between theirs): a route's
+ * points can be far apart (a straight road, thinned), and the hat's peak must be
+ * where the handle was, not at whichever point happens to be nearest.
  */
 import { withElevations } from './applyElevations.ts';
-import type { GeoRoute } from '../routeImport/geoRoute.ts';
+import type { GeoPoint, GeoRoute } from '../routeImport/geoRoute.ts';
+import { greatCirclePoint } from './sampleLine.ts';
 
-export function dragElevation(route: GeoRoute, left_m: number, at_m: number, right_m: number, delta_m: number): GeoRoute {
-  const h = route.points.map((p) => {
+/** Closer than this to an existing point, a new one is not needed. */
+const SAME_PLACE_M = 0.5;
+export const EDIT_NOTE = 'Elevation edited by hand';
+
+/** where: the place in the page's units ("1.20 mi"), for the note. */
+export function dragElevation(route: GeoRoute, left_m: number, at_m: number, right_m: number, delta_m: number, where?: string): GeoRoute {
+  if (!(left_m <= at_m && at_m <= right_m) || !Number.isFinite(delta_m)) {
+    throw new RangeError(`an elevation edit needs left ≤ at ≤ right and a finite change (got ${left_m}, ${at_m}, ${right_m} m, ${delta_m} m)`);
+  }
+  const points = withPointsAt(route.points, [left_m, at_m, right_m]);
+  const h = points.map((p) => {
     const x = p.distance_m;
     const base = p.elevation_m ?? 0;
     let w = 0;
-    if (x === at_m) w = 1;
+    if (Math.abs(x - at_m) <= SAME_PLACE_M) w = 1;
     else if (x > left_m && x < at_m) w = (x - left_m) / (at_m - left_m);
     else if (x > at_m && x < right_m) w = (right_m - x) / (right_m - at_m);
     return base + delta_m * w;
   });
-  return withElevations(route, h, `elevation edited by hand near ${(at_m / 1000).toFixed(2)} km`);
+  // One note for all the edits, not one per drag.
+  const earlier = route.warnings.filter((w) => w.startsWith(EDIT_NOTE));
+  const count = 1 + earlier.reduce((n, w) => n + Number(/ at (\d+) places/.exec(w)?.[1] ?? 1), 0);
+  const place = where ?? `${Math.round(at_m)} m`;
+  const note = count === 1 ? `${EDIT_NOTE} at ${place}.` : `${EDIT_NOTE} at ${count} places, the last at ${place}.`;
+  return withElevations({ ...route, points, warnings: route.warnings.filter((w) => !w.startsWith(EDIT_NOTE)) }, h, note);
+}
+
+/** The points, with one inserted at each distance that has none within SAME_PLACE_M (inside the route). */
+function withPointsAt(points: readonly GeoPoint[], at: number[]): GeoPoint[] {
+  let out = points.slice();
+  for (const x of at) {
+    let k = 0;
+    while (k < out.length && out[k].distance_m < x) k++;
+    if (k === 0 || k === out.length) continue; // at or beyond an end: the end point stands for it
+    const a = out[k - 1];
+    const b = out[k];
+    if (x - a.distance_m <= SAME_PLACE_M || b.distance_m - x <= SAME_PLACE_M) continue;
+    const t = (x - a.distance_m) / (b.distance_m - a.distance_m);
+    const ha = a.elevation_m ?? 0;
+    const hb = b.elevation_m ?? 0;
+    const p: GeoPoint = { ...greatCirclePoint(a, b, t), distance_m: x, elevation_m: ha + t * (hb - ha) };
+    out = [...out.slice(0, k), p, ...out.slice(k)];
+  }
+  return out;
 }

@@ -55,7 +55,7 @@ export type RouteJob =
   /** A geometric route again, e.g. with another smoothing window. */
   | { kind: 'geo'; route: GeoRoute; notes: string[]; window_m: number }
   /** The manual elevation fallback: one profile point dragged by delta_m (dragElevation.ts). */
-  | { kind: 'drag'; route: GeoRoute; notes: string[]; window_m: number; left_m: number; at_m: number; right_m: number; delta_m: number };
+  | { kind: 'drag'; route: GeoRoute; notes: string[]; window_m: number; left_m: number; at_m: number; right_m: number; delta_m: number; where?: string };
 
 export interface JobContext {
   xml: XmlParse;
@@ -90,7 +90,7 @@ export async function runRouteJob(job: RouteJob, ctx: JobContext): Promise<Prepa
     case 'geo':
       return geoRoad(job.route, job.notes, job.window_m, ctx);
     case 'drag': {
-      const edited = dragElevation(job.route, job.left_m, job.at_m, job.right_m, job.delta_m);
+      const edited = dragElevation(job.route, job.left_m, job.at_m, job.right_m, job.delta_m, job.where);
       return geoRoad(edited, job.notes, job.window_m, ctx);
     }
   }
@@ -148,7 +148,8 @@ async function geoRoad(imported: GeoRoute, notes: string[], window_m: number, ct
     length_m,
     profile,
     geometry: geometryOf(geo),
-    notes: [...all, ...geo.warnings, ...warnings],
+    // Each once: an edited route brings its first note back with its own warnings.
+    notes: [...new Set([...all, ...geo.warnings, ...warnings])],
     geo,
     pointCount: route.points.length,
   };
