@@ -335,4 +335,22 @@ describe('dragging a profile point (manual fallback)', () => {
     expect(h).toEqual([200, 200, 200, 200, 210, 220, 210, 200, 200, 200, 200]);
     expect(route.points[5].elevation_m).toBe(200); // the original is not mutated
   });
+  it('lands at the handle on a route with far-apart points: points are inserted at x₋, x₀, x₊ on the line', async () => {
+    const { dragElevation } = await import('../src/sim/elevation/dragElevation.ts');
+    // Two points 2.78 km apart on a meridian (a drawn leg); the edit at 1000 m, tapering to 700 m and 1300 m.
+    const d = 6_371_008.8 * 0.025 * (Math.PI / 180);
+    const points = [
+      { lat_deg: 41.5, lon_deg: -81.6, distance_m: 0, elevation_m: 200 },
+      { lat_deg: 41.525, lon_deg: -81.6, distance_m: d, elevation_m: 200 + d / 100 },
+    ];
+    const route = { name: 't', source: 't', licence: 'x', format: 'geojson' as const, points, needsElevation: false, warnings: [] };
+    const out = dragElevation(route, 700, 1000, 1300, 30, '0.62 mi');
+    expect(out.points.map((p) => p.distance_m)).toEqual([0, 700, 1000, 1300, d]);
+    // On the meridian: latitude linear in distance; elevation linear between the ends, plus the hat.
+    out.points.forEach((p) => expect(p.lat_deg).toBeCloseTo(41.5 + (0.025 * p.distance_m) / d, 9));
+    expect(out.points.map((p) => p.elevation_m)).toEqual([200, 207, 240, 213, 200 + d / 100]);
+    expect(out.warnings).toEqual(['Elevation edited by hand at 0.62 mi.']);
+    const again = dragElevation(dragElevation(out, 0, 700, 1000, 5, '0.43 mi'), 1000, 1300, d, -5, '0.81 mi');
+    expect(again.warnings).toEqual(['Elevation edited by hand at 3 places, the last at 0.81 mi.']);
+  });
 });
