@@ -12,6 +12,7 @@
  * Pixels to data: Plotly's axes (p2l/l2p) count from the plot area's corner, which
  * sits _size.l, _size.t inside the plot's SVG.
  */
+import { profileAt } from '../sim/elevation/dragElevation.ts';
 import type { Profile } from './profileRows.ts';
 import type { Units } from './unitSystem.ts';
 
@@ -58,22 +59,7 @@ export function handleSpacing_m(length_m: number): number {
 }
 
 /** The profile's elevation at distance x (linear between rows; ends held). */
-export function profileElevationAt(profile: Profile, x_m: number): number {
-  const x = profile.distance_m;
-  const h = profile.elevation_m;
-  const n = x.length;
-  if (n === 0) return 0;
-  if (x_m <= x[0]) return h[0];
-  if (x_m >= x[n - 1]) return h[n - 1];
-  let lo = 0, hi = n - 1;
-  while (hi - lo > 1) {
-    const mid = (lo + hi) >> 1;
-    if (x[mid] <= x_m) lo = mid;
-    else hi = mid;
-  }
-  const t = x[hi] > x[lo] ? (x_m - x[lo]) / (x[hi] - x[lo]) : 0;
-  return h[lo] + t * (h[hi] - h[lo]);
-}
+export const profileElevationAt = (profile: Profile, x_m: number): number => (profile.distance_m.length ? profileAt(profile, x_m) : 0);
 
 /** Handle distances: 0, s, 2s, … and the end. */
 export function handleDistances_m(profile: Profile): number[] {

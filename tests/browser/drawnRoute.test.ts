@@ -45,6 +45,14 @@ function recordedHeight(lat: number, lon: number): number {
   return (1 - t) * ((1 - u) * node(0, 0) + u * node(0, 1)) + t * ((1 - u) * node(1, 0) + u * node(1, 1));
 }
 
+/** y at x, linear between the points of an ascending x. */
+function interpolate(xs: number[], ys: number[], x: number): number {
+  let k = 1;
+  while (k < xs.length - 1 && xs[k] < x) k++;
+  const t = (x - xs[k - 1]) / (xs[k] - xs[k - 1]);
+  return ys[k - 1] + Math.min(1, Math.max(0, t)) * (ys[k] - ys[k - 1]);
+}
+
 const R = 6_371_008.8;
 const RAD = Math.PI / 180;
 type LL = { lat: number; lon: number };
@@ -225,13 +233,14 @@ describe.runIf(browserTestsEnabled)('a route drawn on the map', () => {
       const after = await plotState(page);
       expect((await page.locator('#route-info').innerText())).toContain(`at ${before.handles.x[j].toFixed(2)} mi`);
       // Where the profile rose most is the handle's distance, and it rose to where the pointer let go.
-      const rise = after.y.map((y, k) => y - before.y[k]);
-      expect(after.x).toEqual(before.x);
+      // The grade table's rows move with the edit: compare the two profiles at the new one's distances.
+      const rise = after.x.map((x, k) => after.y[k] - interpolate(before.x, before.y, x));
       const most = rise.indexOf(Math.max(...rise));
       expect(Math.abs(after.x[most] - before.handles.x[j])).toBeLessThan(0.05);
       const lift = grab.target - before.handles.y[j];
       expect(lift).toBeGreaterThan(10);
-      expect(Math.abs(after.y[most] - grab.target)).toBeLessThan(0.12 * lift + 2);
+      // The smoothing's rounding of the peak is made up for (dragElevation.ts): the profile passes through the pointer.
+      expect(Math.abs(after.y[most] - grab.target)).toBeLessThan(0.02 * lift + 1);
       expect(errors).toEqual([]);
       await context.close();
     });

@@ -10,6 +10,12 @@
  * great circle between its neighbours, elevation linear between theirs): a route's
  * points can be far apart (a straight road, thinned), and the hat's peak must be
  * where the handle was, not at whichever point happens to be nearest.
+ *
+ * The page shows the profile after the grade smoothing (gradeFromElevation.ts), which
+ * takes a little off a narrow hat's peak. Smoothing is linear, so one trial edit
+ * measures the factor c = (shown after − shown before)/Δh at x₀ and the edit is
+ * made again with Δh/c (landingDelta_m): the shown profile then passes through the
+ * height the pointer was released at.
  */
 import { withElevations } from './applyElevations.ts';
 import type { GeoPoint, GeoRoute } from '../routeImport/geoRoute.ts';
@@ -59,4 +65,34 @@ function withPointsAt(points: readonly GeoPoint[], at: number[]): GeoPoint[] {
     out = [...out.slice(0, k), p, ...out.slice(k)];
   }
   return out;
+}
+
+/**
+ * The change that makes the shown profile reach target_m at the handle, from a trial
+ * with delta_m that reached reached_m there (shown before = target − delta_m). Kept
+ * as it was when the trial is already within 1 cm or the factor is not plausible
+ * (under 0.3: a hat far narrower than the smoothing window, where scaling would
+ * throw the neighbours about).
+ */
+export function landingDelta_m(delta_m: number, target_m: number, reached_m: number): number {
+  if (Math.abs(target_m - reached_m) < 0.01 || delta_m === 0) return delta_m;
+  const c = (reached_m - (target_m - delta_m)) / delta_m;
+  return c >= 0.3 && c <= 1.5 ? delta_m / c : delta_m;
+}
+
+/** A profile's elevation at distance x, linear between its rows (ends held). */
+export function profileAt(profile: { distance_m: ArrayLike<number>; elevation_m: ArrayLike<number> }, x_m: number): number {
+  const x = profile.distance_m;
+  const h = profile.elevation_m;
+  const n = x.length;
+  if (x_m <= x[0]) return h[0];
+  if (x_m >= x[n - 1]) return h[n - 1];
+  let lo = 0, hi = n - 1;
+  while (hi - lo > 1) {
+    const mid = (lo + hi) >> 1;
+    if (x[mid] <= x_m) lo = mid;
+    else hi = mid;
+  }
+  const t = x[hi] > x[lo] ? (x_m - x[lo]) / (x[hi] - x[lo]) : 0;
+  return h[lo] + t * (h[hi] - h[lo]);
 }

@@ -10,7 +10,7 @@
  * MAX_VIEW_POINTS points, MAX_PROFILE_POINTS profile points and MAX_GRID_NODES + 2
  * grade rows.
  */
-import { dragElevation } from '../elevation/dragElevation.ts';
+import { dragElevation, landingDelta_m, profileAt } from '../elevation/dragElevation.ts';
 import { gradeProfile, type ProfilePoints } from '../gradeProfile.ts';
 import { buildRoute } from '../routeImport/buildRoute.ts';
 import { UNKNOWN_LICENCE, type GeoRoute } from '../routeImport/geoRoute.ts';
@@ -55,7 +55,7 @@ export type RouteJob =
   /** A geometric route again, e.g. with another smoothing window. */
   | { kind: 'geo'; route: GeoRoute; notes: string[]; window_m: number }
   /** The manual elevation fallback: one profile point dragged by delta_m (dragElevation.ts). */
-  | { kind: 'drag'; route: GeoRoute; notes: string[]; window_m: number; left_m: number; at_m: number; right_m: number; delta_m: number; where?: string };
+  | { kind: 'drag'; route: GeoRoute; notes: string[]; window_m: number; left_m: number; at_m: number; right_m: number; delta_m: number; where?: string; elevation_m?: number };
 
 export interface JobContext {
   xml: XmlParse;
@@ -90,8 +90,12 @@ export async function runRouteJob(job: RouteJob, ctx: JobContext): Promise<Prepa
     case 'geo':
       return geoRoad(job.route, job.notes, job.window_m, ctx);
     case 'drag': {
-      const edited = dragElevation(job.route, job.left_m, job.at_m, job.right_m, job.delta_m, job.where);
-      return geoRoad(edited, job.notes, job.window_m, ctx);
+      const drag = (delta_m: number) => geoRoad(dragElevation(job.route, job.left_m, job.at_m, job.right_m, delta_m, job.where), job.notes, job.window_m, ctx);
+      const first = await drag(job.delta_m);
+      if (job.elevation_m === undefined) return first;
+      // The grade smoothing rounds the hat's peak off: scale it so the shown profile reaches the handle.
+      const scaled = landingDelta_m(job.delta_m, job.elevation_m, profileAt(first.profile, job.at_m));
+      return scaled === job.delta_m ? first : drag(scaled);
     }
   }
 }
