@@ -33,6 +33,7 @@ import { riderEvents } from './bike/riderState.ts';
 import { RouteFeaturesView } from './bike/routeFeaturesView.ts';
 import { simRoadOf } from './bike/simRoad.ts';
 import { showReadouts } from './readouts.ts';
+import { stepNote } from './rideTime.ts';
 import { boardOwned } from './bike/boardOwnership.ts';
 import { checkSettingRules, type SettingViolation } from '../sim/settingRules.ts';
 import { shown } from './bike/settingUnits.ts';
@@ -558,7 +559,7 @@ controls.run.addEventListener('click', () => {
 controls.pause.addEventListener('click', () => void client.pause());
 controls.step.addEventListener('click', () => {
   if (refuseWhileInvalid()) return;
-  void client.step();
+  void client.step().then((s) => setStatus(stepNote(s)));
 });
 // A fresh ride with the settings as they are now (the scheduler's own reset replays the loaded ones).
 controls.reset.addEventListener('click', () => void loadRide());

@@ -5,6 +5,7 @@
  */
 import { outputId, type OutputName } from '../sim/plant.ts';
 import { riderStateText } from './bike/riderState.ts';
+import { formatRideTime } from './rideTime.ts';
 import type { Units } from './unitSystem.ts';
 
 const $ = (id: string) => document.getElementById(id)!;
@@ -34,5 +35,5 @@ export function showReadouts(o: Float64Array, u: Units, road: boolean): void {
   const status = get('status');
   $('readout-rider').textContent = road ? (status === 5 ? 'stalled' : riderStateText(get('rider_state'))) : status === 5 ? 'stalled' : 'riding';
   $('readout-distance').textContent = `${u.distance(get('distance_m')).toFixed(3)} ${u.distanceLabel}`;
-  $('readout-time').textContent = `${(get('time_s') / 60).toFixed(1)} min`;
+  $('readout-time').textContent = formatRideTime(get('time_s'));
 }

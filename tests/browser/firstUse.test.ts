@@ -73,7 +73,7 @@ describe.runIf(browserTestsEnabled)('first use in Chromium, offline', () => {
       expect(await page.getByTestId('mass-input').getAttribute('aria-invalid')).toBeNull();
       await page.getByText('Ready').first().waitFor({ timeout: 30_000 });
       await page.getByTestId('run').click();
-      await expect.poll(async () => text(page, 'readout-time'), { timeout: 20_000 }).toMatch(/min$/);
+      await expect.poll(async () => text(page, 'readout-time'), { timeout: 20_000 }).toMatch(/^\d+:\d\d\.\d\d$/);
       expect(errors).toEqual([]);
       await page.close();
     });
