@@ -114,8 +114,10 @@ describe('sampleLine: spacing along great circles', () => {
     const pts = line([[41.0, -81.6], [41.0 + 100_000 / (R * RAD), -81.6]]);
     const { spacing_m, samples } = sampleLine(pts);
     expect(samples.length).toBeLessThanOrEqual(MAX_SAMPLES);
-    expect(samples.length).toBeGreaterThan(MAX_SAMPLES * 0.9);
-    expect(spacing_m).toBeGreaterThan(100_000 / MAX_SAMPLES);
+    // The smallest spacing that fits, to 1 %: 1999 gaps of 100 km / 1999 = 50.03 m.
+    expect(samples.length).toBeGreaterThan(MAX_SAMPLES * 0.99);
+    expect(spacing_m).toBeGreaterThanOrEqual(100_000 / (MAX_SAMPLES - 1));
+    expect(spacing_m).toBeLessThan((1.01 * 100_000) / (MAX_SAMPLES - 1));
     for (let i = 1; i < samples.length; i++) expect(samples[i].distance_m - samples[i - 1].distance_m).toBeLessThanOrEqual(spacing_m + 1e-9);
   });
 

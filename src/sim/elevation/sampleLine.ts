@@ -17,8 +17,8 @@
  *   p(t) = [sin((1−t)δ)·a + sin(tδ)·b] / sin δ
  *
  * Cap: at most maxSamples lookups (the client's maxPoints, 2000 by default = 20
- * requests). A longer line gets a larger spacing, s' = s·count/maxSamples (and at
- * least 10 % larger each try), until it fits; the spacing used is returned. O(n) per
+ * requests). A longer line gets a larger spacing, s' = s·(count − 1)/(maxSamples − 1)
+ * (and at least 1 % larger each try), until it fits; the spacing used is returned. O(n) per
  * try, a handful of tries.
  */
 import { EARTH_RADIUS_M } from '../routeImport/geodesy.ts';
@@ -120,11 +120,12 @@ export function sampleLine(points: readonly LinePoint[], options: { spacing_m?: 
   const maxSamples = options.maxSamples ?? MAX_SAMPLES;
   if (!(maxSamples >= 2)) throw new RangeError(`maxSamples must be at least 2 (got ${maxSamples})`);
   let spacing_m = options.spacing_m ?? SAMPLE_SPACING_M;
-  // Each try grows the spacing by at least 10 %: 200 tries pass any line on Earth.
-  for (let tries = 0; tries < 200; tries++) {
+  // Gaps scale with the spacing, so the next try is the ratio of gaps (count − 1 of them), a hair over;
+  // at least 1 % more each try: 2000 tries pass any line on Earth.
+  for (let tries = 0; tries < 2000; tries++) {
     const count = walk(points, spacing_m);
     if (count <= maxSamples) return { spacing_m, samples: samplesAt(points, spacing_m) };
-    spacing_m = Math.max(spacing_m * 1.1, (spacing_m * count) / maxSamples);
+    spacing_m = Math.max(spacing_m * 1.01, ((spacing_m * (count - 1)) / (maxSamples - 1)) * 1.0001);
   }
   throw new RangeError(`no spacing keeps ${points.length} points to ${maxSamples} samples`);
 }
