@@ -210,6 +210,8 @@ describe.runIf(browserTestsEnabled)('a route drawn on the map', () => {
       await page.getByTestId('profile-edit').check();
       await expect.poll(async () => (await plotState(page)).handles.visible).toBe(true);
       const before = await plotState(page);
+      // The pointer works in the viewport: on a phone the plot must be scrolled to first.
+      await page.getByTestId('plot-elevation').scrollIntoViewIfNeeded();
       const wanted_mi = (cornerAt_mi + plot.x[plot.x.length - 1]) / 2;
       let j = 0;
       before.handles.x.forEach((x, k) => (Math.abs(x - wanted_mi) < Math.abs(before.handles.x[j] - wanted_mi) ? (j = k) : 0));
@@ -228,7 +230,8 @@ describe.runIf(browserTestsEnabled)('a route drawn on the map', () => {
       await page.mouse.down();
       await page.mouse.move(grab.x, grab.y - 60, { steps: 5 });
       await page.mouse.up();
-      await expect.poll(() => page.locator('#route-info').innerText(), { timeout: 30_000 }).toMatch(/Elevation edited by hand at \d+\.\d\d mi\./);
+      // Generous: the edit is two route jobs, and eight sessions share two cores.
+      await expect.poll(() => page.locator('#route-info').innerText(), { timeout: 60_000 }).toMatch(/Elevation edited by hand at \d+\.\d\d mi\./);
       await expect.poll(async () => Math.max(...(await plotState(page)).y.slice(Math.floor(plot.y.length / 2))), { timeout: 30_000 }).toBeGreaterThan(Math.max(...plot.y.slice(Math.floor(plot.y.length / 2))) + 1);
       const after = await plotState(page);
       expect((await page.locator('#route-info').innerText())).toContain(`at ${before.handles.x[j].toFixed(2)} mi`);
