@@ -33,6 +33,7 @@ import { riderEvents } from './bike/riderState.ts';
 import { RouteFeaturesView } from './bike/routeFeaturesView.ts';
 import { simRoadOf } from './bike/simRoad.ts';
 import { showReadouts } from './readouts.ts';
+import { stepNote } from './rideTime.ts';
 import { boardOwned } from './bike/boardOwnership.ts';
 import { checkSettingRules, type SettingViolation } from '../sim/settingRules.ts';
 import { shown } from './bike/settingUnits.ts';
@@ -558,7 +559,7 @@ controls.run.addEventListener('click', () => {
 controls.pause.addEventListener('click', () => void client.pause());
 controls.step.addEventListener('click', () => {
   if (refuseWhileInvalid()) return;
-  void client.step();
+  void client.step().then((s) => setStatus(stepNote(s)));
 });
 // A fresh ride with the settings as they are now (the scheduler's own reset replays the loaded ones).
 controls.reset.addEventListener('click', () => void loadRide());
@@ -654,13 +655,9 @@ profileEdit.addEventListener('change', () => {
     setStatus('Only a route with map geometry has elevations to edit; draw or import one.', true);
     return;
   }
-  profile.enableDrag(profileEdit.checked, (k, elevation_m) => {
+  profile.enableDrag(profileEdit.checked, (edit) => {
     if (!road?.geo) return;
-    // The route point nearest the dragged profile point moves; its neighbours anchor the change.
-    const xs = road.geo.points.map((p) => p.distance_m);
-    const j = nearestByDistance(xs, road.profile.distance_m[k]);
-    const delta = elevation_m - road.profile.elevation_m[k];
-    void draggedRoad(road.geo, road.notes.slice(0, 1), state.grade_window_m, xs[Math.max(0, j - 1)], xs[j], xs[Math.min(xs.length - 1, j + 1)], delta).then((next) => {
+    void draggedRoad(road.geo, road.notes.slice(0, 1), state.grade_window_m, edit).then((next) => {
       state = { ...state, routeId: 'custom', custom: geoToStored(next.geo!) };
       controls.route.value = 'custom';
       remember();
