@@ -27,6 +27,28 @@ describe('parseDecimal', () => {
       '٣', '1\u00a0', '12abc', '1.5e', '.e1', '1_000']) same(s);
   });
 
+  it('equals parseFloat where the digits reach 2^53 and the fraction 10^22', () => {
+    // 2^53 = 9007199254740992: below it the digits sum exactly, from it on they may not.
+    for (const m of ['9007199254740990', '9007199254740991', '9007199254740992', '9007199254740993', '9007199254740995', '18014398509481985', '99999999999999999999']) {
+      for (let point = 0; point < m.length; point++) {
+        const s = point === 0 ? m : `${m.slice(0, point)}.${m.slice(point)}`;
+        same(s);
+        same(`-${s}`);
+      }
+    }
+    for (let k = 20; k <= 24; k++) {
+      same(`0.${'0'.repeat(k - 1)}1`);
+      same(`1.${'3'.repeat(k)}`);
+      same(`0.${'7'.repeat(k)}`);
+    }
+    for (const s of ['-89.82035066714288', '-89.99999999999999', '179.99999999999997', '-0.000000000000000000001', '00000000000000000000000001']) same(s);
+  });
+
+  it('equals parseFloat on the coordinates String(number) writes along the corpus equator', () => {
+    const u = uniform(17);
+    for (let k = 0; k < 100_000; k++) same(String(-90 + u() * 180));
+  });
+
   it('equals parseFloat on 200 000 random decimals and near-decimals', () => {
     const u = uniform(11);
     const alphabet = '0123456789.-+e ';

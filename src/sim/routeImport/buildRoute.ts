@@ -17,11 +17,14 @@ export const MAX_ELEVATION_M = 9000;
 /** Far above a day's GPS track at 1 Hz (86 400) and the 200 000-point benchmark. */
 export const DEFAULT_MAX_POINTS = 1_000_000;
 
+/** Plain arrays from the GeoJSON and KML readers, typed arrays from the GPX reader. */
+export type Coordinates = number[] | Float64Array;
+
 export interface RawTrack {
-  lat_deg: number[];
-  lon_deg: number[];
+  lat_deg: Coordinates;
+  lon_deg: Coordinates;
   /** NaN where the file has no usable elevation. */
-  elevation_m: number[];
+  elevation_m: Coordinates;
 }
 
 export interface RouteMeta {
@@ -56,12 +59,11 @@ export function buildRoute(raw: RawTrack, meta: RouteMeta): GeoRoute {
 
   const warnings = [...meta.warnings];
   const elevation_m = fillElevations(raw.elevation_m, distance_m, warnings);
+  // One loop per shape, so each allocation site makes objects of one shape.
   const points: GeoPoint[] = new Array(n);
-  for (let k = 0; k < n; k++) {
-    points[k] = elevation_m
-      ? { lat_deg: raw.lat_deg[k], lon_deg: raw.lon_deg[k], elevation_m: elevation_m[k], distance_m: distance_m[k] }
-      : { lat_deg: raw.lat_deg[k], lon_deg: raw.lon_deg[k], distance_m: distance_m[k] };
-  }
+  const { lat_deg, lon_deg } = raw;
+  if (elevation_m) for (let k = 0; k < n; k++) points[k] = { lat_deg: lat_deg[k], lon_deg: lon_deg[k], elevation_m: elevation_m[k], distance_m: distance_m[k] };
+  else for (let k = 0; k < n; k++) points[k] = { lat_deg: lat_deg[k], lon_deg: lon_deg[k], distance_m: distance_m[k] };
   if (!elevation_m) warnings.push('no point has an elevation: the route needs elevation (elevation client or flat fallback)');
   return {
     name: meta.name,
@@ -75,7 +77,7 @@ export function buildRoute(raw: RawTrack, meta: RouteMeta): GeoRoute {
 }
 
 /** The elevations with gaps interpolated, or undefined when there is nothing to interpolate from. */
-function fillElevations(h: number[], x: Float64Array, warnings: string[]): number[] | undefined {
+function fillElevations(h: Coordinates, x: Float64Array, warnings: string[]): Coordinates | undefined {
   const n = h.length;
   let bad = 0;
   for (let k = 0; k < n; k++) if (!usable(h[k])) bad++;

@@ -20,12 +20,29 @@ export function haversine_m(lat1_deg: number, lon1_deg: number, lat2_deg: number
   return 2 * EARTH_RADIUS_M * Math.asin(Math.min(1, Math.sqrt(a)));
 }
 
-/** Cumulative distances along parallel arrays of latitudes and longitudes. */
+/**
+ * Cumulative distances along parallel arrays of latitudes and longitudes: haversine_m
+ * step by step, each point's cos φ computed once (it ends one step and starts the
+ * next), so the sums are haversine_m's to the last bit at a third fewer cosines.
+ */
 export function cumulativeDistance_m(lat_deg: ArrayLike<number>, lon_deg: ArrayLike<number>): Float64Array {
   const n = lat_deg.length;
   const d = new Float64Array(n);
+  if (n === 0) return d;
+  let phi1 = lat_deg[0] * RAD_PER_DEG;
+  let cos1 = Math.cos(phi1);
+  let lon1 = lon_deg[0];
   for (let k = 1; k < n; k++) {
-    d[k] = d[k - 1] + haversine_m(lat_deg[k - 1], lon_deg[k - 1], lat_deg[k], lon_deg[k]);
+    const phi2 = lat_deg[k] * RAD_PER_DEG;
+    const cos2 = Math.cos(phi2);
+    const lon2 = lon_deg[k];
+    const sDphi = Math.sin((phi2 - phi1) / 2);
+    const sDlambda = Math.sin(((lon2 - lon1) * RAD_PER_DEG) / 2);
+    const a = sDphi * sDphi + cos1 * cos2 * sDlambda * sDlambda;
+    d[k] = d[k - 1] + 2 * EARTH_RADIUS_M * Math.asin(Math.min(1, Math.sqrt(a)));
+    phi1 = phi2;
+    cos1 = cos2;
+    lon1 = lon2;
   }
   return d;
 }

@@ -22,7 +22,7 @@
  * Memory and time are linear in the file: a point is pushed once per segment that holds
  * it (once, but for nested segments), text is kept only inside <ele> and <name>.
  */
-import { emptyLine, type Line } from './lines.ts';
+import { LineBuilder, type Line } from './lines.ts';
 import { parseDecimal } from './parseDecimal.ts';
 import { readXml, type XmlControl, type XmlTag } from './xmlReader.ts';
 
@@ -46,7 +46,7 @@ export interface GpxContent {
 }
 
 interface Seg {
-  line: Line;
+  line: LineBuilder;
 }
 interface Owner {
   segs: Seg[];
@@ -55,9 +55,9 @@ interface Owner {
 /** An open point: where its elevation goes once its first <ele> is read (one line, but for nested segments). */
 interface OpenPoint {
   eleStarted: boolean;
-  line: Line | null;
+  line: LineBuilder | null;
   index: number;
-  more: { line: Line; index: number }[] | null;
+  more: { line: LineBuilder; index: number }[] | null;
 }
 /** Text being collected for an element; objects with a kind, not closures: one is made per <ele>. */
 const CAPTURE_ELE = 0;
@@ -88,11 +88,30 @@ const COPYRIGHT = 8;
 const NAME = 9;
 const LICENSE = 10;
 const WPT = 11;
-// A Map, not an object literal: an element may be called "constructor" or "__proto__".
-const KIND = new Map([
-  ['trk', TRK], ['trkseg', TRKSEG], ['trkpt', TRKPT], ['rte', RTE], ['rtept', RTEPT], ['ele', ELE],
-  ['metadata', METADATA], ['copyright', COPYRIGHT], ['name', NAME], ['license', LICENSE], ['wpt', WPT],
-]);
+/**
+ * The kind of an element by its qualified name, by length and then ===: a Map look-up
+ * hashed every name saxes had just sliced, a fifth of this reader's own time.
+ */
+function kindOf(name: string): number {
+  switch (name.length) {
+    case 3:
+      return name === 'ele' ? ELE : name === 'trk' ? TRK : name === 'rte' ? RTE : name === 'wpt' ? WPT : OTHER;
+    case 4:
+      return name === 'name' ? NAME : OTHER;
+    case 5:
+      return name === 'trkpt' ? TRKPT : name === 'rtept' ? RTEPT : OTHER;
+    case 6:
+      return name === 'trkseg' ? TRKSEG : OTHER;
+    case 7:
+      return name === 'license' ? LICENSE : OTHER;
+    case 8:
+      return name === 'metadata' ? METADATA : OTHER;
+    case 9:
+      return name === 'copyright' ? COPYRIGHT : OTHER;
+    default:
+      return OTHER;
+  }
+}
 /** For the kinds whose first child of a parent matters, a bit in childSeen. */
 const FIRST_BIT: number[] = [];
 FIRST_BIT[NAME] = 1;
@@ -118,6 +137,10 @@ export function readGpx(text: string, where: string): GpxContent {
   const openSegs: Seg[] = [];
   const openPoints: (OpenPoint | null)[] = [];
   const captures: Capture[] = [];
+  // One OpenPoint per depth of point nesting, one Capture per depth of captures, reused:
+  // a point's capture is finished before the point closes, so nothing outlives its slot.
+  const pointPool: OpenPoint[] = [];
+  const capturePool: Capture[] = [];
   let control: XmlControl | undefined;
   /** Per open element, which of <name>, <metadata>, <copyright>, <license> it has had as a child (bits). */
   const childSeen: number[] = [];
@@ -128,8 +151,19 @@ export function readGpx(text: string, where: string): GpxContent {
   let metadataName: string | undefined;
 
   const capture = (depth: number, kind: number, owner?: Owner, point?: OpenPoint, points?: OpenPoint[]): void => {
-    if (captures.length === 0) control?.wantText(true);
-    captures.push({ depth, kind, text: '', owner, point, points });
+    const slot = captures.length;
+    if (slot === 0) control?.wantText(true);
+    let c = capturePool[slot];
+    if (c === undefined) capturePool[slot] = c = { depth, kind, text: '', owner, point, points };
+    else {
+      c.depth = depth;
+      c.kind = kind;
+      c.text = '';
+      c.owner = owner;
+      c.point = point;
+      c.points = points;
+    }
+    captures.push(c);
   };
   const setEle = (p: OpenPoint, h: number): void => {
     if (p.line) p.line.elevation_m[p.index] = h;
@@ -160,7 +194,7 @@ export function readGpx(text: string, where: string): GpxContent {
     }
   };
   const addText = (t: string): void => {
-    for (const c of captures) c.text += t;
+    for (let k = 0; k < captures.length; k++) captures[k].text += t;
   };
   /** True the first time the element at depth has a child of this kind (for the kinds in FIRST_BIT). */
   const firstChild = (depth: number, kind: number): boolean => {
@@ -180,7 +214,7 @@ export function readGpx(text: string, where: string): GpxContent {
       },
       open(tag) {
         const name = tag.name;
-        const kind = KIND.get(name) ?? OTHER;
+        const kind = kindOf(name);
         const depth = kinds.length; // of this element; its parent is at depth - 1
         const parentKind = depth > 0 ? kinds[depth - 1] : -1;
         const isFirst = kind >= METADATA && kind <= LICENSE ? firstChild(depth - 1, kind) : false;
@@ -194,13 +228,13 @@ export function readGpx(text: string, where: string): GpxContent {
             break;
           }
           case TRKSEG: {
-            const seg: Seg = { line: emptyLine() };
+            const seg: Seg = { line: new LineBuilder() };
             for (const trk of openTracks) trk.segs.push(seg);
             openSegs.push(seg);
             break;
           }
           case RTE: {
-            const seg: Seg = { line: emptyLine() };
+            const seg: Seg = { line: new LineBuilder() };
             const rte: Owner = { segs: [seg] };
             routes.push(rte);
             openRoutes.push(rte);
@@ -219,18 +253,24 @@ export function readGpx(text: string, where: string): GpxContent {
               break;
             }
             const holders = kind === TRKPT ? openSegs : openRouteLines;
-            const point: OpenPoint = { eleStarted: false, line: null, index: 0, more: null };
-            for (const seg of holders) {
-              const line = seg.line;
+            const slot = openPoints.length;
+            let point = pointPool[slot];
+            if (point === undefined) pointPool[slot] = point = { eleStarted: false, line: null, index: 0, more: null };
+            else {
+              point.eleStarted = false;
+              point.line = null;
+              point.index = 0;
+              point.more = null;
+            }
+            for (let h = 0; h < holders.length; h++) {
+              const line = holders[h].line;
+              const index = line.push(lat, lon);
               if (point.line === null) {
                 point.line = line;
-                point.index = line.elevation_m.length;
+                point.index = index;
               } else {
-                (point.more ??= []).push({ line, index: line.elevation_m.length });
+                (point.more ??= []).push({ line, index });
               }
-              line.lat_deg.push(lat);
-              line.lon_deg.push(lon);
-              line.elevation_m.push(NaN);
             }
             openPoints.push(point);
             break;
@@ -286,7 +326,7 @@ export function readGpx(text: string, where: string): GpxContent {
           case RTE: {
             const seg = (kind === TRKSEG ? openSegs : openRouteLines).pop() as Seg;
             if (kind === RTE) openRoutes.pop();
-            if (seg.line.lat_deg.length === 1) out.shortLines++;
+            if (seg.line.length === 1) out.shortLines++;
             break;
           }
           case TRKPT:
@@ -314,16 +354,23 @@ export function readGpx(text: string, where: string): GpxContent {
     const t = n?.trim();
     return t ? t : undefined;
   };
+  // A segment nested in another is held by more than one track: one Line per segment.
+  const lines = new Map<LineBuilder, Line>();
+  const lineOf = (b: LineBuilder): Line => {
+    let line = lines.get(b);
+    if (line === undefined) lines.set(b, (line = b.line()));
+    return line;
+  };
   for (const trk of tracks) {
-    const usable = trk.segs.filter((s) => s.line.lat_deg.length >= 2);
+    const usable = trk.segs.filter((s) => s.line.length >= 2);
     if (usable.length === 0) continue;
-    for (const s of usable) out.tracks.push(s.line);
+    for (const s of usable) out.tracks.push(lineOf(s.line));
     out.trackName ??= named(trk.name);
   }
   for (const rte of routes) {
     const line = rte.segs[0].line;
-    if (line.lat_deg.length < 2) continue;
-    out.routes.push(line);
+    if (line.length < 2) continue;
+    out.routes.push(lineOf(line));
     out.routeName ??= named(rte.name);
   }
   out.metaName = named(metadataName) ?? named(rootName);

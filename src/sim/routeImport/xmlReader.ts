@@ -33,8 +33,9 @@ export interface XmlTag {
 }
 
 export interface XmlHandler {
-  /** The root element's start tag; may throw to stop the parse. */
+  /** The root element's start tag (a Tag of its own, which may be kept); may throw to stop the parse. */
   root?(tag: XmlTag): void;
+  /** Every start tag; but for the root's, the tag is valid only during the call (it is reused). */
   open(tag: XmlTag): void;
   close(): void;
   /** Character data, entity references decoded, line ends normalised to \n. */
@@ -108,17 +109,31 @@ interface Scope {
   bindings: Map<string, string>;
 }
 
-/** A class, not an object literal with a closure: one is made per element. */
+/**
+ * A class, not an object literal with a closure. The root gets a Tag of its own (a
+ * caller may keep it); every other element is handed the one reused Tag of its parse,
+ * valid only during its open() call: a Tag made per element was a tenth of readXml's
+ * own time on a 1 000 000-point GPX.
+ */
 class Tag implements XmlTag {
   constructor(
-    readonly name: string,
-    readonly local: string,
+    public name: string,
+    public local: string,
     /** The resolved URI of a prefixed name; undefined for an unprefixed one, resolved when asked (GPX never asks). */
     private prefixedUri: string | undefined,
-    readonly attributes: Record<string, string>,
+    public attributes: Record<string, string>,
     private readonly ns: Namespaces,
-    private readonly depth: number,
+    private depth: number,
   ) {}
+
+  set(name: string, local: string, prefixedUri: string | undefined, attributes: Record<string, string>, depth: number): this {
+    this.name = name;
+    this.local = local;
+    this.prefixedUri = prefixedUri;
+    this.attributes = attributes;
+    this.depth = depth;
+    return this;
+  }
 
   get uri(): string {
     return this.prefixedUri ?? this.ns.resolveAt('', this.depth) ?? '';
@@ -134,6 +149,8 @@ class Tag implements XmlTag {
 class Namespaces {
   private scopes: Scope[] = [{ depth: -1, bindings: new Map([['xml', XML_NAMESPACE], ['xmlns', XMLNS_NAMESPACE]]) }];
   private depth = 0;
+  /** The Tag every element but the root is handed (see Tag). */
+  private readonly shared = new Tag('', '', undefined, {}, this, 0);
   constructor(private readonly fail: (message: string) => never) {}
 
   resolve(prefix: string): string | undefined {
@@ -169,11 +186,12 @@ class Namespaces {
    * special: some attribute of the tag starts with "x" or holds a colon (readXml's
    * attribute handler notes it). Without one no attribute can declare or use a prefix,
    * so the attributes are not walked: a for-in over saxes's null-prototype attribute
-   * objects was a fifth of the parse of a large GPX.
+   * objects was a fifth of the parse of a large GPX. Nor is an unprefixed name split.
    */
-  open(plain: SaxesTagPlain, special: boolean): XmlTag {
+  open(plain: SaxesTagPlain, special: boolean, root: boolean): XmlTag {
     const depth = this.depth++;
     const attributes = plain.attributes;
+    if (!special && !root && plain.name.indexOf(':') < 0) return this.shared.set(plain.name, plain.name, undefined, attributes, depth);
     let prefixed: string[] | undefined;
     if (special) for (const name in attributes) {
       if (name.charCodeAt(0) === 120 /* x */ && (name === 'xmlns' || name.startsWith('xmlns:'))) {
@@ -208,7 +226,7 @@ class Namespaces {
         seen.add(expanded);
       }
     }
-    return new Tag(plain.name, local, uri, attributes, this, depth);
+    return root ? new Tag(plain.name, local, uri, attributes, this, depth) : this.shared.set(plain.name, local, uri, attributes, depth);
   }
 
   /** Resolution as it was at an element's start tag (its scope may still be open below others). */
@@ -306,12 +324,16 @@ export function readXml(text: string, where: string, handler: XmlHandler, contro
     if (name.charCodeAt(0) === 120 /* x */ || name.indexOf(':') >= 0) special = true;
   });
   parser.on('opentag', (plain) => {
-    const tag = ns.open(plain, special);
-    special = false;
-    if (!sawRoot) {
-      sawRoot = true;
-      handler.root?.(tag);
+    if (sawRoot) {
+      const tag = ns.open(plain, special, false);
+      special = false;
+      handler.open(tag);
+      return;
     }
+    const tag = ns.open(plain, special, true);
+    special = false;
+    sawRoot = true;
+    handler.root?.(tag);
     handler.open(tag);
   });
   parser.on('closetag', () => {
