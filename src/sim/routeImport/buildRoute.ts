@@ -40,40 +40,100 @@ export interface RouteMeta {
 
 const usable = (h: number): boolean => Number.isFinite(h) && h >= MIN_ELEVATION_M && h <= MAX_ELEVATION_M;
 
+/**
+ * A checked route as columns, before any GeoPoint is made: what a route job grades and
+ * thins (routeJob.ts), so a 1 000 000-point file never becomes a million objects (each
+ * of a GeoPoint's four numbers is a heap object of its own in V8; making and moving
+ * them cost a sixth of the whole job). routeOfTrack makes the GeoRoute.
+ */
+export interface RouteTrack {
+  name: string;
+  source: string;
+  licence: string;
+  format: GeoFormat;
+  lat_deg: Coordinates;
+  lon_deg: Coordinates;
+  /** Undefined when no point has one (the route needs elevation). */
+  elevation_m: Coordinates | undefined;
+  distance_m: Float64Array;
+  warnings: string[];
+}
+
 export function buildRoute(raw: RawTrack, meta: RouteMeta): GeoRoute {
+  return routeOfTrack(checkTrack(raw, meta));
+}
+
+/** Every check and repair of buildRoute, without making the points. */
+export function checkTrack(raw: RawTrack, meta: RouteMeta): RouteTrack {
   const { where } = meta;
   const n = raw.lat_deg.length;
   const maxPoints = meta.maxPoints ?? DEFAULT_MAX_POINTS;
   if (n === 0) throw new RouteImportError(`${where}: the file holds no points`);
   if (n === 1) throw new RouteImportError(`${where}: the file holds only one point; a route needs at least two`);
   if (n > maxPoints) throw new RouteImportError(`${where}: ${n} points is more than the limit of ${maxPoints}`);
+  const { lat_deg, lon_deg } = raw;
   for (let k = 0; k < n; k++) {
-    const lat = raw.lat_deg[k];
-    const lon = raw.lon_deg[k];
+    const lat = lat_deg[k];
+    const lon = lon_deg[k];
     if (!(Math.abs(lat) <= 90) || !(Math.abs(lon) <= 180)) {
       throw new RouteImportError(`${where}: point ${k + 1} has latitude ${lat}°, longitude ${lon}°, outside ±90°/±180°`);
     }
   }
-  const distance_m = cumulativeDistance_m(raw.lat_deg, raw.lon_deg);
+  const distance_m = cumulativeDistance_m(lat_deg, lon_deg);
   if (distance_m[n - 1] === 0) throw new RouteImportError(`${where}: all ${n} points are at the same place`);
 
   const warnings = [...meta.warnings];
   const elevation_m = fillElevations(raw.elevation_m, distance_m, warnings);
+  if (!elevation_m) warnings.push('no point has an elevation: the route needs elevation (elevation client or flat fallback)');
+  return { name: meta.name, source: meta.source, licence: meta.licence, format: meta.format, lat_deg, lon_deg, elevation_m, distance_m, warnings };
+}
+
+/** The GeoRoute of a track: every point, or those at the given indices (increasing), with the track's warnings and more. */
+export function routeOfTrack(track: RouteTrack, indices?: ArrayLike<number>, moreWarnings: string[] = []): GeoRoute {
+  const { lat_deg, lon_deg, elevation_m, distance_m } = track;
+  const n = indices ? indices.length : lat_deg.length;
   // One loop per shape, so each allocation site makes objects of one shape.
   const points: GeoPoint[] = new Array(n);
-  const { lat_deg, lon_deg } = raw;
-  if (elevation_m) for (let k = 0; k < n; k++) points[k] = { lat_deg: lat_deg[k], lon_deg: lon_deg[k], elevation_m: elevation_m[k], distance_m: distance_m[k] };
-  else for (let k = 0; k < n; k++) points[k] = { lat_deg: lat_deg[k], lon_deg: lon_deg[k], distance_m: distance_m[k] };
-  if (!elevation_m) warnings.push('no point has an elevation: the route needs elevation (elevation client or flat fallback)');
+  if (elevation_m) {
+    for (let j = 0; j < n; j++) {
+      const k = indices ? indices[j] : j;
+      points[j] = { lat_deg: lat_deg[k], lon_deg: lon_deg[k], elevation_m: elevation_m[k], distance_m: distance_m[k] };
+    }
+  } else {
+    for (let j = 0; j < n; j++) {
+      const k = indices ? indices[j] : j;
+      points[j] = { lat_deg: lat_deg[k], lon_deg: lon_deg[k], distance_m: distance_m[k] };
+    }
+  }
   return {
-    name: meta.name,
-    source: meta.source,
-    licence: meta.licence,
-    format: meta.format,
+    name: track.name,
+    source: track.source,
+    licence: track.licence,
+    format: track.format,
     points,
     needsElevation: !elevation_m,
-    warnings,
+    warnings: moreWarnings.length ? [...track.warnings, ...moreWarnings] : track.warnings,
   };
+}
+
+/** A GeoRoute's columns again (O(n)): elevation_m undefined unless every point has one. */
+export function trackOfRoute(route: GeoRoute): RouteTrack {
+  const n = route.points.length;
+  const lat_deg = new Float64Array(n);
+  const lon_deg = new Float64Array(n);
+  const distance_m = new Float64Array(n);
+  let elevation_m: Float64Array | undefined = route.needsElevation ? undefined : new Float64Array(n);
+  for (let k = 0; k < n; k++) {
+    const p = route.points[k];
+    lat_deg[k] = p.lat_deg;
+    lon_deg[k] = p.lon_deg;
+    distance_m[k] = p.distance_m;
+    if (elevation_m) {
+      if (p.elevation_m === undefined) elevation_m = undefined;
+      else elevation_m[k] = p.elevation_m;
+    }
+  }
+  return { name: route.name, source: route.source, licence: route.licence, format: route.format, lat_deg, lon_deg, elevation_m, distance_m, warnings: route.warnings };
 }
 
 /** The elevations with gaps interpolated, or undefined when there is nothing to interpolate from. */

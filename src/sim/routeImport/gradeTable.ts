@@ -10,22 +10,21 @@
  */
 import { DEFAULT_GRADE_STEP_M, gradeFromElevation, type GradeOptions } from '../elevation/gradeFromElevation.ts';
 import { checkGradeTable, MAX_ANGLE_RAD, type GradeTable } from '../routes.ts';
+import { trackOfRoute, type RouteTrack } from './buildRoute.ts';
 import { RouteImportError, type GeoRoute } from './geoRoute.ts';
 
 export const IMPORT_GRADE_TOLERANCE_RAD = 1e-5;
 
 export function routeGradeTable(route: GeoRoute, options: GradeOptions = {}): { grade: GradeTable; warnings: string[] } {
-  const where = route.source;
-  const n = route.points.length;
-  const distance_m = new Float64Array(n);
-  const elevation_m = new Float64Array(n);
-  for (let k = 0; k < n; k++) {
-    const p = route.points[k];
-    if (route.needsElevation || p.elevation_m === undefined) {
-      throw new RouteImportError(`${where}: the route has no elevations; fill them (elevation client or flat fallback) first`);
-    }
-    distance_m[k] = p.distance_m;
-    elevation_m[k] = p.elevation_m;
+  return trackGradeTable(trackOfRoute(route), options);
+}
+
+/** routeGradeTable of a route's columns (buildRoute.ts), so a route job needs no GeoPoints for it. */
+export function trackGradeTable(track: RouteTrack, options: GradeOptions = {}): { grade: GradeTable; warnings: string[] } {
+  const where = track.source;
+  const { distance_m, elevation_m } = track;
+  if (elevation_m === undefined) {
+    throw new RouteImportError(`${where}: the route has no elevations; fill them (elevation client or flat fallback) first`);
   }
   let result;
   try {

@@ -11,7 +11,7 @@
  */
 import { kml } from '@tmcw/togeojson';
 import type { Document as XmlDocument } from '@xmldom/xmldom';
-import { buildRoute, type RawTrack } from './buildRoute.ts';
+import { checkTrack, routeOfTrack, type RawTrack, type RouteTrack } from './buildRoute.ts';
 import { geoJsonLines, type GeoJsonContent } from './geoJsonLines.ts';
 import { RouteImportError, UNKNOWN_LICENCE, type GeoRoute } from './geoRoute.ts';
 import { readGpx, type GpxContent } from './gpxRead.ts';
@@ -41,6 +41,11 @@ const stem = (fileName: string): string => fileName.replace(/^.*[\\/]/, '').repl
 const preview = (text: string): string => JSON.stringify(text.trim().slice(0, 24).replace(/[^\x20-\x7e]/g, '?'));
 
 export function importRoute(text: string, options: ImportOptions = {}): GeoRoute {
+  return routeOfTrack(importTrack(text, options));
+}
+
+/** importRoute's checked columns, before any GeoPoint is made (buildRoute.ts, RouteTrack): for the route job. */
+export function importTrack(text: string, options: ImportOptions = {}): RouteTrack {
   const where = options.fileName ?? 'route file';
   try {
     return importUnchecked(text, options, where);
@@ -51,7 +56,7 @@ export function importRoute(text: string, options: ImportOptions = {}): GeoRoute
   }
 }
 
-function importUnchecked(raw: string, options: ImportOptions, where: string): GeoRoute {
+function importUnchecked(raw: string, options: ImportOptions, where: string): RouteTrack {
   if (typeof raw !== 'string') throw new RouteImportError(`${where}: expected the file's text, got ${typeof raw}`);
   const maxChars = options.maxChars ?? DEFAULT_MAX_CHARS;
   if (raw.length > maxChars) throw new RouteImportError(`${where}: ${raw.length} characters is more than the limit of ${maxChars}`);
@@ -64,8 +69,8 @@ function importUnchecked(raw: string, options: ImportOptions, where: string): Ge
   if (trimmed[0] === '{' || trimmed[0] === '[') return importGeoJson(text, ctx);
   if (trimmed[0] !== '<') throw new RouteImportError(`${where}: not a GPX, KML or GeoJSON file (it starts with ${preview(trimmed)})`);
   const root = xmlRoot(text, where);
-  if (root.local === 'gpx') return routeFromGpx(readGpx(text, where), ctx);
-  if (root.local === 'kml') return routeFromKml(kmlDocument(text, where), ctx);
+  if (root.local === 'gpx') return trackFromGpx(readGpx(text, where), ctx);
+  if (root.local === 'kml') return trackFromKml(kmlDocument(text, where), ctx);
   // Checked as XML first, so a malformed file is named as such whatever its root.
   readXml(text, where, { open() {}, close() {} });
   throw new RouteImportError(`${where}: XML root element <${root.name}> is neither <gpx> nor <kml>`);
@@ -100,6 +105,10 @@ export interface ImportContext {
 type Ctx = ImportContext;
 
 export function routeFromGpx(c: GpxContent, ctx: Ctx): GeoRoute {
+  return routeOfTrack(trackFromGpx(c, ctx));
+}
+
+function trackFromGpx(c: GpxContent, ctx: Ctx): RouteTrack {
   const { where, options } = ctx;
   const total = c.trkptCount + c.rteptCount;
   const useTracks = c.tracks.length > 0;
@@ -122,7 +131,7 @@ export function routeFromGpx(c: GpxContent, ctx: Ctx): GeoRoute {
   if (c.shortLines > 0) warnings.push(`${c.shortLines} GPX segment(s) or route(s) of a single point were left out`);
   if (useTracks && c.routes.length > 0) warnings.push(`the file also holds ${c.routes.length} GPX route(s); the track was used`);
   const track = joinLines(lines, useTracks ? 'GPX track segments' : 'GPX routes', warnings);
-  return buildRoute(track, {
+  return checkTrack(track, {
     name: (useTracks ? c.trackName : c.routeName) ?? c.metaName ?? ctx.fallbackName,
     source: `${where} (GPX ${c.version ?? 'of unstated version'})`,
     licence: options.licence ?? c.licence ?? UNKNOWN_LICENCE,
@@ -151,6 +160,10 @@ function fromLines(content: GeoJsonContent, ctx: Ctx, kind: 'KML' | 'GeoJSON', w
 }
 
 export function routeFromKml(doc: XmlDocument, ctx: Ctx): GeoRoute {
+  return routeOfTrack(trackFromKml(doc, ctx));
+}
+
+function trackFromKml(doc: XmlDocument, ctx: Ctx): RouteTrack {
   const content = geoJsonLines(kml(doc), ctx.where);
   const warnings: string[] = [];
   const track = fromLines(content, ctx, 'KML', warnings);
@@ -162,7 +175,7 @@ export function routeFromKml(doc: XmlDocument, ctx: Ctx): GeoRoute {
   // The file's own name: the first direct <name> of the first <Document>, as for GPX's <metadata>.
   const docEl = doc.getElementsByTagName('Document')[0];
   const docName = docEl ? Array.from(docEl.childNodes).find((c) => c.nodeName === 'name')?.textContent?.trim() : undefined;
-  return buildRoute(track, {
+  return checkTrack(track, {
     name: content.trackName ?? (docName || undefined) ?? ctx.fallbackName,
     source: `${ctx.where} (KML)`,
     licence: ctx.options.licence ?? UNKNOWN_LICENCE,
@@ -173,7 +186,7 @@ export function routeFromKml(doc: XmlDocument, ctx: Ctx): GeoRoute {
   });
 }
 
-function importGeoJson(text: string, ctx: Ctx): GeoRoute {
+function importGeoJson(text: string, ctx: Ctx): RouteTrack {
   let json: unknown;
   try {
     json = JSON.parse(text);
@@ -185,7 +198,7 @@ function importGeoJson(text: string, ctx: Ctx): GeoRoute {
   const track = fromLines(content, ctx, 'GeoJSON', warnings);
   const props = (json as { properties?: { licence?: unknown; license?: unknown } }).properties;
   const fileLicence = typeof props?.licence === 'string' ? props.licence : typeof props?.license === 'string' ? props.license : undefined;
-  return buildRoute(track, {
+  return checkTrack(track, {
     name: content.trackName ?? content.routeName ?? ctx.fallbackName,
     source: `${ctx.where} (GeoJSON)`,
     licence: ctx.options.licence ?? fileLicence ?? UNKNOWN_LICENCE,

@@ -12,12 +12,12 @@
  */
 import { dragElevation } from '../elevation/dragElevation.ts';
 import { gradeProfile, type ProfilePoints } from '../gradeProfile.ts';
-import { buildRoute } from '../routeImport/buildRoute.ts';
+import { buildRoute, routeOfTrack, trackOfRoute, type RouteTrack } from '../routeImport/buildRoute.ts';
 import { UNKNOWN_LICENCE, type GeoRoute } from '../routeImport/geoRoute.ts';
-import { routeGradeTable } from '../routeImport/gradeTable.ts';
-import { importRoute } from '../routeImport/importRoute.ts';
+import { trackGradeTable } from '../routeImport/gradeTable.ts';
+import { importTrack } from '../routeImport/importRoute.ts';
 import { decodeRouteFile } from '../routeImport/textEncoding.ts';
-import { thinRoute } from '../routeImport/thinRoute.ts';
+import { thinRoute, thinTrack } from '../routeImport/thinRoute.ts';
 import type { XmlParse } from '../routeImport/xmlParser.ts';
 import { parseRouteText, type GradeTable, type SurfaceTable } from '../routes.ts';
 
@@ -81,8 +81,10 @@ export async function runRouteJob(job: RouteJob, ctx: JobContext): Promise<Prepa
       // The same decoding as the CLI's (textEncoding.ts): a UTF-16 or mis-declared file is decoded or refused alike.
       const text = job.text ?? decodeRouteFile(new Uint8Array(await job.file!.arrayBuffer()), job.fileName);
       ctx.progress(`parsing ${(text.length / 1e6).toFixed(1)} MB`);
-      const route = importRoute(text, { fileName: job.fileName, xml: ctx.xml, ...(ctx.maxPoints ? { maxPoints: ctx.maxPoints } : {}) });
-      return geoRoad(route, [`Imported from ${job.fileName}.`], job.window_m, ctx);
+      // As columns (buildRoute.ts, RouteTrack): GeoPoints are made only for the thinned route that goes back.
+      const track = importTrack(text, { fileName: job.fileName, xml: ctx.xml, ...(ctx.maxPoints ? { maxPoints: ctx.maxPoints } : {}) });
+      const notes = [`Imported from ${job.fileName}.`];
+      return track.elevation_m ? trackRoad(track, notes, job.window_m, ctx) : geoRoad(routeOfTrack(track), notes, job.window_m, ctx);
     }
     case 'points':
       ctx.progress(`checking ${job.route.points.length} points`);
@@ -134,23 +136,28 @@ async function geoRoad(imported: GeoRoute, notes: string[], window_m: number, ct
     route = filled.route;
     all.push(...filled.notes);
   }
-  ctx.progress(`deriving the grade of ${route.points.length} points`);
-  const { grade, warnings } = routeGradeTable(route, { window_m });
-  const length_m = route.points[route.points.length - 1].distance_m;
+  return trackRoad(trackOfRoute(route), all, window_m, ctx);
+}
+
+function trackRoad(track: RouteTrack, notes: string[], window_m: number, ctx: JobContext): PreparedRoad {
+  const n = track.distance_m.length;
+  ctx.progress(`deriving the grade of ${n} points`);
+  const { grade, warnings } = trackGradeTable(track, { window_m });
+  const length_m = track.distance_m[n - 1];
   ctx.progress(`building the profile of ${grade.distance_m.length} grade rows`);
   const profile = gradeProfile(grade, length_m);
-  const h0 = route.points[0].elevation_m ?? 0;
+  const h0 = track.elevation_m?.[0] ?? 0;
   for (let k = 0; k < profile.elevation_m.length; k++) profile.elevation_m[k] += h0;
-  const geo = thinRoute(route);
+  const geo = thinTrack(track);
   return {
-    name: route.name,
+    name: track.name,
     grade,
     length_m,
     profile,
     geometry: geometryOf(geo),
-    notes: [...all, ...geo.warnings, ...warnings],
+    notes: [...notes, ...geo.warnings, ...warnings],
     geo,
-    pointCount: route.points.length,
+    pointCount: n,
   };
 }
 
