@@ -7,14 +7,15 @@ import { SaxesParser } from 'saxes';
 import { CORPUS, corpusText } from '../tests/corpus/generators.ts';
 import { flatElevation } from '../src/sim/elevation/applyElevations.ts';
 import { gradeProfile } from '../src/sim/gradeProfile.ts';
-import { buildRoute } from '../src/sim/routeImport/buildRoute.ts';
+import { checkTrack, routeOfTrack } from '../src/sim/routeImport/buildRoute.ts';
 import { readGpx } from '../src/sim/routeImport/gpxRead.ts';
-import { routeGradeTable } from '../src/sim/routeImport/gradeTable.ts';
+import { trackGradeTable } from '../src/sim/routeImport/gradeTable.ts';
 import { importRoute } from '../src/sim/routeImport/importRoute.ts';
 import { joinLines } from '../src/sim/routeImport/lines.ts';
-import { thinRoute } from '../src/sim/routeImport/thinRoute.ts';
+import { thinTrack } from '../src/sim/routeImport/thinRoute.ts';
 import { readXml } from '../src/sim/routeImport/xmlReader.ts';
 import { runRouteJob } from '../src/sim/worker/routeJob.ts';
+import type { GeoRoute } from '../src/sim/routeImport/geoRoute.ts';
 
 function cpu<T>(label: string, run: () => T): T {
   const before = process.cpuUsage();
@@ -44,17 +45,17 @@ async function main(): Promise<void> {
   });
   cpu('readXml (saxes + namespace checks), no-op handler', () => readXml(text, 'x', { open() {}, close() {} }));
   const gpx = cpu('readGpx (GPX events, point arrays)', () => readGpx(text, 'x'));
-  const track = cpu('joinLines', () => joinLines(gpx.tracks, 'segments', []));
-  const route = cpu('buildRoute (checks, geodesy, points)', () =>
-    buildRoute(track, { name: 'x', source: 'x', licence: 'x', format: 'gpx', where: 'x', warnings: [] }),
+  const raw = cpu('joinLines', () => joinLines(gpx.tracks, 'segments', []));
+  const track = cpu('checkTrack (checks, geodesy; columns)', () =>
+    checkTrack(raw, { name: 'x', source: 'x', licence: 'x', format: 'gpx', where: 'x', warnings: [] }),
   );
-  const filled = route.needsElevation ? flatElevation(route) : route;
-  const { grade } = cpu('routeGradeTable (resample, smooth, merge)', () => routeGradeTable(filled, { window_m: 200 }));
-  cpu('gradeProfile', () => gradeProfile(grade, route.points[route.points.length - 1].distance_m));
-  const thin = cpu('thinRoute', () => thinRoute(route));
-  cpu('geometry copy', () => thin.points.map((p) => ({ lat_deg: p.lat_deg, lon_deg: p.lon_deg, distance_m: p.distance_m })));
+  const { grade } = cpu('trackGradeTable (resample, smooth, merge)', () => trackGradeTable(track, { window_m: 200 }));
+  cpu('gradeProfile', () => gradeProfile(grade, track.distance_m[track.distance_m.length - 1]));
+  cpu('thinTrack (GeoPoints of the kept points)', () => thinTrack(track));
+  // What the job no longer does (it grades and thins the columns): a GeoPoint for every point.
+  cpu('routeOfTrack (every point a GeoPoint; not in the job)', () => routeOfTrack(track));
   cpu('importRoute (all of the import)', () => importRoute(text, { fileName: 'x.gpx' }));
-  const ctx = { xml: undefined as never, progress() {}, fillElevation: async (r: typeof route) => ({ route: flatElevation(r), notes: [] }) };
+  const ctx = { xml: undefined as never, progress() {}, fillElevation: async (r: GeoRoute) => ({ route: flatElevation(r), notes: [] }) };
   const before = process.cpuUsage();
   await runRouteJob({ kind: 'import', fileName: 'x.gpx', text, window_m: 200 }, ctx);
   const used = process.cpuUsage(before);

@@ -5,13 +5,15 @@
  *
  * Time: the target is 2 s a file (issue 11); bench/importStages.ts measures each
  * stage's CPU time and bench/routeScaling.ts the curve. The 1 000 000-point GPX takes
- * 1.9-2.7 s of CPU on this 2-core machine under a load of 7-10 (saxes's own reading
- * ~1.0-1.2 s of it, GPX handling ~0.5-0.8 s, buildRoute, grade and profile ~0.4 s), so
- * the target is not asserted: this test allows each file's job 4 s of this process's
- * CPU time (process.cpuUsage, user + system) on the CI machine. CPU, not wall time,
- * because a shared CI runner (or this machine with eight sessions) stretches wall time
- * several-fold without the code doing more; a quadratic step takes minutes at these
- * sizes, and fails here.
+ * about 1.7-1.9 s of CPU on this 2-core machine at a load of 1 and 1.9-2.6 s at a load
+ * of 20-30 (saxes's own reading, the floor of any strict parse, ~0.9 s of it at load 1
+ * and 1.2 s under load; docs/route-format.md). CPU time inflates with contention, so
+ * the 2 s target itself would fail on a busy shared runner while the code does no more
+ * work: this test allows each file's job 3 s of this process's CPU time
+ * (process.cpuUsage, user + system), 1.5 times the target and above the worst seen
+ * under a load of 28. CPU, not wall time, because a shared CI runner (or this machine
+ * with eight sessions) stretches wall time several-fold; a quadratic step takes
+ * minutes at these sizes, and fails here.
  */
 import { describe, expect, it } from 'vitest';
 import { flatElevation } from '../../src/sim/elevation/applyElevations.ts';
@@ -25,7 +27,7 @@ import { runRouteJob, type JobContext } from '../../src/sim/worker/routeJob.ts';
 import { CORPUS, corpusPoints, corpusText, type CorpusSpec } from './generators.ts';
 
 const TARGET_MS = 2000;
-const MAX_CPU_MS = 2 * TARGET_MS;
+const MAX_CPU_MS = 1.5 * TARGET_MS;
 const ctx: JobContext = { xml: xmldomParser, progress() {}, fillElevation: async (route) => ({ route: flatElevation(route), notes: ['flat'] }) };
 const fileName = (spec: CorpusSpec) => `corpus.${spec.format === 'geojson' ? 'geojson' : spec.format ?? 'gpx'}`;
 
