@@ -4,10 +4,10 @@
  * thinning. From 1 m to 20 000 km and from 2 to 1 000 000 points.
  *
  * Time: the target is 2 s a file (issue 11); bench/importStages.ts measures each
- * stage's CPU time and bench/routeScaling.ts the curve. The 1 000 000-point GPX takes
- * about 1.7-1.9 s of CPU on this 2-core machine at a load of 1 and 1.9-2.6 s at a load
- * of 20-30 (saxes's own reading, the floor of any strict parse, ~0.9 s of it at load 1
- * and 1.2 s under load; docs/route-format.md). CPU time inflates with contention, so
+ * stage's CPU time and bench/routeScaling.ts the curve. The 1 000 000-point GPX costs
+ * about 1.85 times saxes's own reading of it (the floor of any strict parse, 0.86-0.93 s
+ * of CPU on this 2-core machine at a load below 1), so about 1.6-1.75 s there, and took
+ * 1.9-2.6 s at a load of 20-30 (docs/route-format.md). CPU time inflates with contention, so
  * the 2 s target itself would fail on a busy shared runner while the code does no more
  * work: this test allows each file's job 3 s of this process's CPU time
  * (process.cpuUsage, user + system), 1.5 times the target and above the worst seen
