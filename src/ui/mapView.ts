@@ -154,4 +154,9 @@ export class MapView {
   invalidateSize(): void {
     this.map.invalidateSize();
   }
+
+  /** Removes the map and its window listeners (the ride view's dispose). */
+  dispose(): void {
+    this.map.remove();
+  }
 }

@@ -1,5 +1,5 @@
 /**
- * The present values above the map. The road model adds state of charge, motor
+ * The present values in the readout bar (src/ui/shell/rideBar.ts), looked up under its element. The road model adds state of charge, motor
  * temperature and what the rider is doing; the thesis variants have none of these,
  * so their readouts say so instead of showing zeros.
  */
@@ -7,11 +7,10 @@ import { outputId, type OutputName } from '../sim/plant.ts';
 import { riderStateText } from './bike/riderState.ts';
 import type { Units } from './unitSystem.ts';
 
-const $ = (id: string) => document.getElementById(id)!;
-
 const IDS = ['speed', 'rpm', 'voltage', 'current', 'power', 'soc', 'motor-temp', 'rider', 'distance', 'time'];
 
-export function showReadouts(o: Float64Array, u: Units, road: boolean): void {
+export function showReadouts(root: ParentNode, o: Float64Array, u: Units, road: boolean): void {
+  const $ = (id: string) => root.querySelector<HTMLElement>(`#${id}`)!;
   const get = (name: OutputName) => o[outputId(name)];
   // Before the first step the outputs are the plant's algebra at rest (the thesis plant's stall current
   // V/Re = 2.49 A at 0 mph), not anything the ride did: nothing to read yet.

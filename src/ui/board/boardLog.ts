@@ -16,7 +16,7 @@ export class BoardLog {
   constructor(private readonly onStorageNote: (text: string) => void) {
     // The log writes in batches (a quarter second apart): hand the last one to IndexedDB
     // as the page goes, so a reload keeps the lines of its final moments too.
-    addEventListener('pagehide', () => void this.log.flush());
+    addEventListener('pagehide', this.flushOnHide);
     this.ready = IndexedDbLogStore.open().then(
       async (store) => {
         const onStorageError = (e: LogStoreError) => this.onStorageNote(e.message);
@@ -28,6 +28,14 @@ export class BoardLog {
       },
       (e: LogStoreError) => this.onStorageNote(e.message),
     );
+  }
+
+  private readonly flushOnHide = () => void this.log.flush();
+
+  /** Hands the last batch to storage and stops listening to the page (the panel's dispose). */
+  dispose(): void {
+    removeEventListener('pagehide', this.flushOnHide);
+    void this.log.flush();
   }
 
   /** at_ms: page milliseconds, as the connection's events carry them. */

@@ -20,13 +20,13 @@ import { boardMapping, type BoardMapping } from '../../sim/board.ts';
 import { loadEbikeBrowser } from '../../sim/wasm/loadBrowser.ts';
 import type { SimClient } from '../../sim/worker/simClient.ts';
 import type { LiveCharts, MeasuredSample } from '../liveCharts.ts';
-import { observeSnapshots, observeStatus } from '../snapshotBus.ts';
+import type { RideObservers } from '../snapshotBus.ts';
 import { BoardLog } from './boardLog.ts';
 import { applyMessage, emptyBoardState, type BoardState } from './boardState.ts';
 import { BoardStatusView } from './boardStatusView.ts';
 import { ConnectionPanel, type TransportChoice } from './connectionPanel.ts';
 import { h } from './dom.ts';
-import { downloadText } from './download.ts';
+import { downloadText } from '../dom.ts';
 import { FirmwareToggle } from './firmwareToggle.ts';
 import { Keypad } from './keypad.ts';
 import { LcdView } from './lcdView.ts';
@@ -42,6 +42,8 @@ import type { Units } from '../unitSystem.ts';
 
 export interface BoardPanelDeps {
   client: SimClient;
+  /** The page's bus (the view context's): snapshots and status of the ride. */
+  bus: RideObservers;
   /** The dashboard's live charts, for the digital twin's measured overlay. */
   charts?: LiveCharts;
   /** The page's units, for the board's wheel speed. */
@@ -59,8 +61,10 @@ const TWIN_OVERLAY_INTERVAL_MS = 250;
 
 const SOURCE_TEXT: Record<TransportChoice, string> = { virtual: 'virtual board (in this page)', usb: 'USB board (Web Serial)', replay: 'replay' };
 
-export function mountBoardPanel(el: HTMLElement, deps: BoardPanelDeps): BoardPanel {
-  return new BoardPanel(el, deps);
+/** The view contract (src/ui/shell/context.ts): mount, and the function that takes it all down again. */
+export function mountBoardPanel(el: HTMLElement, deps: BoardPanelDeps): () => void {
+  const panel = new BoardPanel(el, deps);
+  return () => panel.dispose();
 }
 
 export class BoardPanel {
@@ -95,10 +99,13 @@ export class BoardPanel {
   private overlay: MeasuredSample[] = [];
   private overlayTimer = 0;
   private renderFrame = 0;
+  private readonly bus: RideObservers;
+  private readonly unsubscribe: (() => void)[] = [];
 
   constructor(private readonly el: HTMLElement, deps: BoardPanelDeps) {
     this.status = new BoardStatusView(deps.units);
     this.client = deps.client;
+    this.bus = deps.bus;
     this.charts = deps.charts;
     // Focusable, so the keyboard reaches the keypad after a click anywhere on the panel.
     el.tabIndex = -1;
@@ -150,21 +157,35 @@ export class BoardPanel {
       this.pid.el,
     );
 
-    observeSnapshots((snap) => {
+    this.unsubscribe.push(deps.bus.observeSnapshots((snap) => {
       this.ride = { time_s: snap.outputs[outputId('time_s')], distance_m: snap.outputs[outputId('distance_m')] };
       if (snap.board) {
         this.cvtRatio = snap.board.cvt_ratio;
         this.scheduleRender();
       }
-    });
-    observeStatus((s) => {
+    }));
+    this.unsubscribe.push(deps.bus.observeStatus((s) => {
       this.playing = s.playing;
       this.showClockNote();
       const attached = s.firmware !== undefined;
       if (attached !== this.firmwareAttached) this.onFirmwareChanged(attached);
-    });
+    }));
     this.showSource();
     this.onLinkState('idle', 'not connected');
+  }
+
+  /** Closes the link and stops every observer, timer and document listener the panel started. */
+  dispose(): void {
+    for (const stop of this.unsubscribe.splice(0)) stop();
+    const link = this.link;
+    this.link = undefined;
+    if (link && link.state !== 'idle') void link.close();
+    clearTimeout(this.twinTimer);
+    clearTimeout(this.overlayTimer);
+    cancelAnimationFrame(this.renderFrame);
+    this.keypad.dispose();
+    this.boardLog.dispose();
+    this.el.replaceChildren();
   }
 
   // ---- connecting ---------------------------------------------------------------------
@@ -198,7 +219,7 @@ export class BoardPanel {
         return;
       }
     }
-    const transport = new VirtualTransport(virtualBoardLink(this.client, (text) => this.logView.add('note', text)));
+    const transport = new VirtualTransport(virtualBoardLink(this.client, this.bus, (text) => this.logView.add('note', text)));
     this.start(transport, 'virtual', { lineTimeout_ms: VIRTUAL_LINE_TIMEOUT_MS });
   }
 

@@ -58,6 +58,12 @@ export class Keypad {
     this.setEnabled(false);
   }
 
+  /** Stops listening to the document's keys (the panel's dispose). */
+  dispose(): void {
+    document.removeEventListener('keydown', this.onKeyDown);
+    for (const t of this.timers.values()) clearTimeout(t);
+  }
+
   /** Keys only go somewhere while a board is connected. */
   setEnabled(enabled: boolean): void {
     this.enabled = enabled;

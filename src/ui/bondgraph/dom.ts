@@ -1,34 +1,8 @@
 /**
- * DOM building for the bond-graph panel. Graph files are user data (labels, names, notes), so
- * every string goes in as a text node or an attribute value, never through innerHTML: a label
- * like "<img onerror=…>" shows as those characters.
+ * DOM building for the bond-graph panel: the shared helper (src/ui/dom.ts; graph files are user
+ * data, so every string goes in as a text node or an attribute value) and number formatting.
  */
-export const SVG_NS = 'http://www.w3.org/2000/svg';
-export const MATHML_NS = 'http://www.w3.org/1998/Math/MathML';
-
-type Child = Node | string | undefined | false;
-type Attrs = Record<string, string | number | undefined>;
-
-function fill<E extends Element>(el: E, attrs: Attrs, children: Child[]): E {
-  for (const [k, v] of Object.entries(attrs)) if (v !== undefined) el.setAttribute(k, String(v));
-  for (const c of children) {
-    if (c === undefined || c === false) continue;
-    el.append(typeof c === 'string' ? document.createTextNode(c) : c);
-  }
-  return el;
-}
-
-export function h<K extends keyof HTMLElementTagNameMap>(tag: K, attrs: Attrs = {}, ...children: Child[]): HTMLElementTagNameMap[K] {
-  return fill(document.createElement(tag), attrs, children);
-}
-
-export function s<K extends keyof SVGElementTagNameMap>(tag: K, attrs: Attrs = {}, ...children: Child[]): SVGElementTagNameMap[K] {
-  return fill(document.createElementNS(SVG_NS, tag) as SVGElementTagNameMap[K], attrs, children);
-}
-
-export function m(tag: string, attrs: Attrs = {}, ...children: Child[]): MathMLElement {
-  return fill(document.createElementNS(MATHML_NS, tag) as MathMLElement, attrs, children);
-}
+export { h, m, s, MATHML_NS, SVG_NS } from '../dom.ts';
 
 /** Round for display without trailing zeros: 6 significant figures by default. */
 export function fmt(x: number, digits = 6): string {

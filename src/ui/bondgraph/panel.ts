@@ -2,7 +2,7 @@
  * The bond-graph panel: a graph selector, the drawing with its causality walkthrough, the live
  * bond values of the running plant, the element inspector, the state equations, the energy
  * ledger and the editor, mounted into <section id="bondgraph-panel">. It only observes the ride
- * (snapshotBus); every number shown comes from the bond-graph core or the plant's outputs.
+ * (the view context's bus); every number shown comes from the bond-graph core or the plant's outputs.
  *
  * Analysis (parse, causality, derivation) of a small graph runs here, at once (it takes a few
  * milliseconds); a larger graph, every import and every graph restored from storage go to the
@@ -20,7 +20,8 @@ import { analyseGraph, withMapping, type GraphAnalysis, type LiveTarget, type Vi
 import { BondGraphClient, BondGraphRequestFailed } from '../../sim/worker/bondGraphClient.ts';
 import type { Settings } from '../../sim/plant.ts';
 import type { StatusEvent } from '../../sim/schedulerProtocol.ts';
-import { observeSnapshots, observeStatus } from '../snapshotBus.ts';
+import type { RideObservers } from '../snapshotBus.ts';
+import { downloadText } from '../dom.ts';
 import { h } from './dom.ts';
 import { GraphEditor } from './editor.ts';
 import { renderEquations } from './equationsView.ts';
@@ -32,13 +33,21 @@ import { ProgressView } from './progressView.ts';
 import { BondGraphSvg } from './svgView.ts';
 import { WalkthroughController } from './walkthroughController.ts';
 
-function download(name: string, text: string): void {
-  const a = h('a', { href: URL.createObjectURL(new Blob([text], { type: 'application/json' })), download: name });
-  a.click();
-  setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+const download = (name: string, text: string) => downloadText(name, 'application/json', text);
+
+/**
+ * The view contract (src/ui/shell/context.ts): mounts at once (the shipped graphs load after), and
+ * the returned function stops every observer and the analysis worker.
+ */
+export function mountBondGraphPanel(section: HTMLElement, ctx: { bus: RideObservers }): () => void {
+  const cleanup: (() => void)[] = [];
+  void mountInto(section, ctx.bus, cleanup);
+  return () => {
+    for (const stop of cleanup.splice(0)) stop();
+  };
 }
 
-export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
+async function mountInto(section: HTMLElement, bus: RideObservers, cleanup: (() => void)[]): Promise<void> {
   const select = h('select', { 'data-testid': 'bg-graph-select', 'aria-label': 'Bond graph' });
   const notes = h('p', { class: 'hint bg-notes', 'data-testid': 'bg-notes' });
   const message = h('p', { class: 'bg-message', 'data-testid': 'bg-message', role: 'alert' });
@@ -46,6 +55,7 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
   let selectedElement: string | undefined;
   let view: ViewAnalysis | undefined;
   const analyser = new BondGraphClient();
+  cleanup.push(() => analyser.dispose());
   const progress = new ProgressView(() => analyser.cancel());
 
   const svg = new BondGraphSvg((id) => {
@@ -65,7 +75,7 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
     revert: () => revert(),
   });
 
-  const diagram = h('div', { class: 'bg-diagram' }, svg.el);
+  const diagram = h('div', { class: 'bg-diagram' }, svg.zoomBar, svg.el);
   // Layout and paint containment (CSSOM, so the CSP needs no inline styles): a layout forced
   // elsewhere on the page does not walk a large drawing that has not changed.
   diagram.style.contain = 'content';
@@ -90,17 +100,19 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
     ledger.onSnapshot(outputs);
     inspector.onSnapshot(outputs);
   };
-  observeSnapshots((snap) => {
+  cleanup.push(bus.observeSnapshots((snap) => {
     if (visible) forward(snap.outputs);
     else unseen = snap.outputs;
-  });
-  new IntersectionObserver((entries) => {
+  }));
+  const seen = new IntersectionObserver((entries) => {
     visible = entries[entries.length - 1].isIntersecting;
     if (visible && unseen) {
       forward(unseen);
       unseen = undefined;
     }
-  }).observe(section);
+  });
+  seen.observe(section);
+  cleanup.push(() => seen.disconnect());
 
   // Set once the graphs are loaded; a status that comes earlier is kept and applied then.
   let ready = false;
@@ -123,10 +135,10 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
   // The ride's model and settings: a road ride makes the road graph the live one (switching from
   // the thesis plant's graphs, not from one the user is studying or editing), and a change of
   // which elements are on redraws it.
-  observeStatus((status) => {
+  cleanup.push(bus.observeStatus((status) => {
     if (ready) onStatus(status);
     else early = status;
-  });
+  }));
   function onStatus(status: StatusEvent): void {
     // What the plant will use from its next step: an input waits there until then.
     const settings = { ...status.settings, ...status.pendingInputs } as Settings;

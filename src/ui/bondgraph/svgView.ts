@@ -3,12 +3,14 @@
  * numbers and half-arrows, and the causal strokes that have been assigned so far. Geometry comes
  * from src/sim/bondgraph/layout.ts; this file only places it. Bonds and elements carry data
  * attributes (data-bond, data-element, data-stroke-at, data-derivative) that the live overlay
- * sets values on and tests read.
+ * sets values on and tests read. It fits the panel's width and zooms and pans (zoomPan.ts; its
+ * toolbar is `zoomBar`, placed by the panel).
  */
 import { bondGeometry, canvasSize, causalStroke, elementBox, parallelOffsets, type BondGeometry, type Box } from '../../sim/bondgraph/layout.ts';
 import { elementGlyph } from '../../sim/bondgraph/symbols.ts';
 import type { Bond, BondElement } from '../../sim/bondgraph/types.ts';
 import { s } from './dom.ts';
+import { ZoomPan } from './zoomPan.ts';
 
 export interface DrawnBond {
   bond: Bond;
@@ -35,9 +37,14 @@ export class BondGraphSvg {
   readonly bonds = new Map<number, DrawnBond>();
   private readonly elements = new Map<string, SVGGElement>();
   private strokeAt = new Map<number, string>();
+  private readonly zoomPan: ZoomPan;
+  /** Zoom in, out, fit and pan buttons, for the keyboard and for anyone without a wheel. */
+  readonly zoomBar: HTMLElement;
 
   constructor(private readonly onSelect: (elementId: string) => void) {
     this.el = s('svg', { class: 'bg-svg', 'data-testid': 'bg-svg', role: 'img' });
+    this.zoomPan = new ZoomPan(this.el);
+    this.zoomBar = this.zoomPan.toolbar;
   }
 
   /** Bumped by each render, so the slices of an older one stop. */
@@ -60,7 +67,7 @@ export class BondGraphSvg {
     const show = () => {
       this.el.replaceChildren(titleEl, bondLayer, elementLayer);
       this.el.setAttribute('aria-label', title);
-      this.el.setAttribute('viewBox', `${size.minX_px.toFixed(0)} ${size.minY_px.toFixed(0)} ${size.width_px.toFixed(0)} ${size.height_px.toFixed(0)}`);
+      this.zoomPan.setGraph({ x: Math.round(size.minX_px), y: Math.round(size.minY_px), width: Math.round(size.width_px), height: Math.round(size.height_px) });
       this.el.style.setProperty('--bg-width', `${size.width_px.toFixed(0)}px`);
     };
     const offsets = parallelOffsets(graph.bonds);

@@ -13,7 +13,7 @@ import { buildReportHtml } from '../../sim/report/reportHtml.ts';
 import { decodeShareState, SHARE_PARAM } from '../../sim/report/shareState.ts';
 import type { StartSweep, SweepOutcome } from '../../sim/sweep/types.ts';
 import { h } from '../board/dom.ts';
-import { downloadText } from '../board/download.ts';
+import { downloadText } from '../dom.ts';
 import type { DashboardState } from '../dashboardState.ts';
 import { CurvesView } from './curvesView.ts';
 import { dashboardStateOf } from './openRun.ts';

@@ -10,7 +10,7 @@ import { MAX_COMPARED_RUNS, MAX_FILE_BYTES, MAX_RUNS_PER_SET, mergeSets, parseSc
 import type { Figure } from '../../sim/report/figures.ts';
 import type { SweepMetrics, SweepOutcome } from '../../sim/sweep/types.ts';
 import { h } from '../board/dom.ts';
-import { downloadText } from '../board/download.ts';
+import { downloadText } from '../dom.ts';
 import { loadPlotly, PLOT_CONFIG, withLoadedPlotly } from './plotly.ts';
 import { SetStore } from './setStore.ts';
 
