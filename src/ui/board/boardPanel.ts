@@ -6,6 +6,7 @@
  * link (src/serial/connection.ts) and to the ride (SimClient, the snapshot bus). It owns
  * no physics: the board, the firmware and the loop are C, in wasm.
  */
+import Plotly from 'plotly.js-basic-dist-min';
 import { telemetryToSample } from '../../serial/codec.ts';
 import { Connection, type ConnectionOptions, type ConnectionState } from '../../serial/connection.ts';
 import type { BoardKey, TelemetrySample } from '../../serial/messages.ts';
@@ -185,6 +186,8 @@ export class BoardPanel {
     cancelAnimationFrame(this.renderFrame);
     this.keypad.dispose();
     this.boardLog.dispose();
+    // Plotly's responsive charts (telemetry, PID step) each listen to the window's resize.
+    for (const plot of this.el.querySelectorAll<HTMLElement>('.js-plotly-plot')) Plotly.purge(plot);
     this.el.replaceChildren();
   }
 

@@ -10,6 +10,7 @@
  * analysis is back: a refusal (a limit, the budget, Cancel) leaves the graph on screen as it was,
  * and a saved graph that is refused is dropped, the panel starting on figure 4.15 and saying why.
  */
+import Plotly from 'plotly.js-basic-dist-min';
 import { docFromGraph, docToJson, type EditableDoc } from '../../sim/bondgraph/editableGraph.ts';
 import { parseBondGraph } from '../../sim/bondgraph/parse.ts';
 import type { BondGraph } from '../../sim/bondgraph/types.ts';
@@ -44,6 +45,9 @@ export function mountBondGraphPanel(section: HTMLElement, ctx: { bus: RideObserv
   void mountInto(section, ctx.bus, cleanup);
   return () => {
     for (const stop of cleanup.splice(0)) stop();
+    // The ledger's responsive chart listens to the window's resize.
+    for (const plot of section.querySelectorAll<HTMLElement>('.js-plotly-plot')) Plotly.purge(plot);
+    section.replaceChildren();
   };
 }
 
