@@ -12,7 +12,7 @@
  */
 import { parseLine, telemetryToSample } from './codec.ts';
 import type { BoardMessage } from './messages.ts';
-import type { LogDirection, LogRecord } from './telemetryLog.ts';
+import type { LogDirection, LogRecord } from './logRecord.ts';
 
 export const CSV_COLUMNS = ['time_ms', 'direction', 'type', 'raw', 'battery_v', 'battery_a', 'wheel_speed_mps', 'pot_adc', 'lcd_row', 'lcd_text'] as const;
 

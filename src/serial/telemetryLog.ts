@@ -8,19 +8,11 @@
  */
 import { systemClock, type Clock, type TimerHandle } from './clock.ts';
 import { toCsv } from './logCsv.ts';
+import type { LogDirection, LogRecord } from './logRecord.ts';
 
 export { CSV_COLUMNS, LogFormatError, fromCsv, fromLines, toCsv } from './logCsv.ts';
 
-export type LogDirection = 'in' | 'out';
-
-export interface LogRecord {
-  /** Milliseconds on the recorder's clock (the board panel uses Unix ms), rounded to 1 µs so a CSV round trip is exact. */
-  time_ms: number;
-  /** in: board → page; out: page → board. */
-  direction: LogDirection;
-  /** The line from '$' to the checksum, without "\r\n". */
-  raw: string;
-}
+export type { LogDirection, LogRecord } from './logRecord.ts';
 
 export type LogStoreErrorKind = 'unavailable' | 'full' | 'failed';
 

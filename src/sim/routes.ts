@@ -20,10 +20,9 @@ import { cumulativeDistance_m } from './routeImport/geodesy.ts';
 import { SURFACES, surfaceById } from './surfaces.ts';
 import { M_PER_FOOT, M_PER_MILE } from './units.ts';
 
-export interface GradeTable {
-  distance_m: number[];
-  angle_rad: number[];
-}
+import { RouteFormatError, type GradeTable } from './routeTypes.ts';
+
+export { RouteFormatError, type GradeTable } from './routeTypes.ts';
 
 export interface Route {
   id: string;
@@ -52,10 +51,6 @@ export interface SurfaceTable {
 
 /** The road model's crr range (native/plant.h). */
 export const MAX_CRR = 0.5;
-
-export class RouteFormatError extends Error {
-  override name = 'RouteFormatError';
-}
 
 const DISTANCE_UNITS: Record<string, number> = { m: 1, km: 1000, mi: M_PER_MILE, ft: M_PER_FOOT };
 /** The plant accepts |θ| ≤ 0.6 rad; see native/plant.c. */

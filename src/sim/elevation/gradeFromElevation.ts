@@ -37,7 +37,7 @@
  * in all; an unsmoothed one at most two rows per distinct input point. Every step is
  * O(points + nodes).
  */
-import type { GradeTable } from '../routes.ts';
+import type { GradeTable } from '../routeTypes.ts';
 
 /** 200 m: GPS elevation noise of a few metres becomes < 1 % of grade, a 100 m ramp keeps most of its height. */
 export const DEFAULT_GRADE_WINDOW_M = 200;

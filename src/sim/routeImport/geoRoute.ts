@@ -7,7 +7,7 @@
  * Elevations are metres above sea level as the file gives them; a route whose file
  * had none is marked needsElevation and carries no elevation_m at all.
  */
-import { RouteFormatError } from '../routes.ts';
+import { RouteFormatError } from '../routeTypes.ts';
 
 export interface GeoPoint {
   lat_deg: number;
