@@ -58,7 +58,7 @@ const tightDistance = plant.read('distance_m');
 let wasmFixedStepsPerS = 0;
 let wasmFixedDistance = 0;
 let adaptiveUs = Infinity;
-let t0 = 0;
+let t0: number;
 for (let rep = 0; rep < 5; rep++) {
   plant.set('rtol', 1e-10);
   plant.reset();

@@ -172,7 +172,6 @@ function synthetic(): FetchLike & { urls: string[]; inFlight: number; maxInFligh
 }
 
 const pointsOf = (r: Recorded) => r.request.latitude.map((lat_deg, k) => ({ lat_deg, lon_deg: r.request.longitude[k] }));
-const noWait = async () => {};
 
 async function failure(p: Promise<unknown>): Promise<ElevationError> {
   try {

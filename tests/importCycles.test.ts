@@ -39,15 +39,21 @@ export function cycles(graph: Map<string, string[]>): string[][] {
   // Iterative, so a long chain of imports cannot overflow the call stack.
   for (const start of graph.keys()) {
     if (idx.has(start)) continue;
+    const visit = (v: string) => {
+      idx.set(v, index);
+      low.set(v, index++);
+      stack.push(v);
+      onStack.add(v);
+    };
     const work: { v: string; k: number }[] = [{ v: start, k: 0 }];
-    idx.set(start, index), low.set(start, index++), stack.push(start), onStack.add(start);
+    visit(start);
     while (work.length) {
       const top = work[work.length - 1];
       const next = (graph.get(top.v) ?? []).filter((w) => graph.has(w));
       if (top.k < next.length) {
         const w = next[top.k++];
         if (!idx.has(w)) {
-          idx.set(w, index), low.set(w, index++), stack.push(w), onStack.add(w);
+          visit(w);
           work.push({ v: w, k: 0 });
         } else if (onStack.has(w)) low.set(top.v, Math.min(low.get(top.v)!, idx.get(w)!));
         continue;

@@ -207,7 +207,7 @@ function probe(source: string, inputs: Record<string, number>): 'parsed' | 'refu
   try {
     program = parseRule(source);
   } catch (e) {
-    if (!(e instanceof RuleError)) throw new Error(`parseRule threw ${String(e)} for ${JSON.stringify(source)}`);
+    if (!(e instanceof RuleError)) throw new Error(`parseRule threw ${String(e)} for ${JSON.stringify(source)}`, { cause: e });
     expect(e.line).toBeGreaterThanOrEqual(0);
     expect(e.message.length).toBeGreaterThan(0);
     return 'refused';
@@ -218,7 +218,7 @@ function probe(source: string, inputs: Record<string, number>): 'parsed' | 'refu
     if (a && a.regen_current_a !== undefined) expect(Number.isFinite(a.regen_current_a) && a.regen_current_a >= 0).toBe(true);
     return 'evaluated';
   } catch (e) {
-    if (!(e instanceof RuleError)) throw new Error(`evaluateRule threw ${String(e)} for ${JSON.stringify(source)}`);
+    if (!(e instanceof RuleError)) throw new Error(`evaluateRule threw ${String(e)} for ${JSON.stringify(source)}`, { cause: e });
     return 'parsed';
   }
 }
@@ -268,7 +268,7 @@ describe('fuzz: random input never throws anything but RuleError, and never hang
         const v = evaluateExpression(ex, { e: (rand() - 0.5) * 10, f: rand() < 0.2 ? 0 : rand() - 0.5, q: 0, p: 1e300 });
         expect(Number.isFinite(v)).toBe(true);
       } catch (e) {
-        if (!(e instanceof RuleError)) throw new Error(`threw ${String(e)} for ${JSON.stringify(src)}`);
+        if (!(e instanceof RuleError)) throw new Error(`threw ${String(e)} for ${JSON.stringify(src)}`, { cause: e });
       }
     }
   });

@@ -58,7 +58,7 @@ export function referenceImport(text: string, options: ImportOptions & { fileNam
   try {
     doc = xmldomParser(text.charCodeAt(0) === 0xfeff ? text.slice(1) : text);
   } catch (e) {
-    throw new Error(`xmldom: ${(e as Error).message}`);
+    throw new Error(`xmldom: ${(e as Error).message}`, { cause: e });
   }
   const root = doc.documentElement as Element;
   const local = root.localName ?? root.nodeName;

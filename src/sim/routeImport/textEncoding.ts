@@ -103,6 +103,7 @@ export function encodingProblem(text: string, where: string): RouteImportError |
   if (head.startsWith('\ufffe')) return say('the file is UTF-16 read with its bytes swapped (a reversed byte-order mark)');
   if (/^(?:\ufffd\ufffd|\u00ff\u00fe|\u00fe\u00ff)/.test(head)) return say('the file is UTF-16 (it starts with a UTF-16 byte-order mark) but was read as 8-bit text');
   // '<\0?\0x\0' or '\0<\0?\0x': ASCII characters with NULs between them (other binary junk is not text at all).
+  // eslint-disable-next-line no-control-regex -- the NUL bytes are what this looks for
   if (/^(?:[\t\n\r\x20-\x7e]\u0000){3}|^(?:\u0000[\t\n\r\x20-\x7e]){3}/.test(head)) {
     return say('the file looks like UTF-16 (NUL bytes between its characters) read as 8-bit text');
   }

@@ -96,6 +96,7 @@ class Parser extends SaxesParser<ReaderOptions> {
 }
 
 /** NameChars that are not NameStartChars (XML 1.0 5th ed. [4], [4a]). */
+// eslint-disable-next-line no-misleading-character-class -- the combining marks U+0300–U+036F are name characters on their own here
 const NOT_NAME_START = /^[-.0-9\u00B7\u0300-\u036F\u203F\u2040]/;
 /** doctypedecl without '<!DOCTYPE' and '>' (XML 1.0 [28], [75]; the internal subset only bracketed). */
 const DOCTYPE = /^\s+[^\s[>]+(?:\s+(?:SYSTEM\s+(?:"[^"]*"|'[^']*')|PUBLIC\s+(?:"[- \r\na-zA-Z0-9'()+,./:=?;!*#@$_%]*"|'[- \r\na-zA-Z0-9()+,./:=?;!*#@$_%]*')\s+(?:"[^"]*"|'[^']*')))?\s*(?:\[[\s\S]*\]\s*)?$/;

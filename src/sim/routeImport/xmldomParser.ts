@@ -23,6 +23,6 @@ export function xmldomParser(text: string): Document {
     if (!doc.documentElement) throw new Error('no root element');
     return doc;
   } catch (e) {
-    throw new Error(first ?? (e instanceof Error ? e.message : String(e)));
+    throw new Error(first ?? (e instanceof Error ? e.message : String(e)), { cause: e });
   }
 }

@@ -46,7 +46,7 @@ const known = (id: unknown): id is string => typeof id === 'string' && (id === R
 
 export function loadStored(storage: Storage = localStorage): LoadedGraphs {
   const fallback: StoredGraphs = { selected: SHIPPED_GRAPHS[0].id };
-  let text: string | null = null;
+  let text: string | null;
   try {
     text = storage.getItem(KEY);
   } catch {
