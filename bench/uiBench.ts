@@ -74,9 +74,13 @@ if (stillRiding) await page.getByTestId('pause').click();
 // The virtual board at 1000×: 10,000 telemetry lines per wall second into the codec, the log view and IndexedDB.
 const boardSeconds = Math.max(5, Math.round(seconds / 2));
 await page.getByTestId('reset').click();
+// The board is a view of its own (src/ui/shell): its tab first; the bar's Play and Pause work from there.
+await page.getByTestId('nav-board').click();
 await page.getByTestId('transport-virtual').check();
 await page.getByTestId('board-connect').click();
+await page.getByTestId('nav-ride').click();
 await page.getByTestId('warp').selectOption('1000');
+await page.getByTestId('nav-board').click();
 await page.evaluate(() => ((window as unknown as { __longTasks: number[] }).__longTasks.length = 0));
 await page.getByTestId('run').click();
 await page.getByTestId('key-2').click();

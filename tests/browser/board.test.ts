@@ -20,7 +20,7 @@ import { ActuatorLoop } from '../../src/sim/actuatorLoop.ts';
 import { core } from '../helpers.ts';
 import { wheelSpeedText } from '../../src/ui/board/boardStatusView.ts';
 import { UNITS } from '../../src/ui/unitSystem.ts';
-import { browserTestsEnabled, root, startBrowserHarness, type BrowserHarness } from './harness.ts';
+import { browserTestsEnabled, root, startBrowserHarness, type BrowserHarness, showView } from './harness.ts';
 import { fakeSerialScript, NO_WEB_SERIAL_SCRIPT, type FakeBoardLines } from './helpers/fakeSerial.ts';
 
 /** One line of fw_script's output (tests/browser/helpers/fwScript.c). */
@@ -80,6 +80,7 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
   it('(a) the virtual board answers clicks and keys as the C firmware does', async () => {
     const { page, errors } = await harness.openPage();
     await page.getByTestId('warp').selectOption('10');
+    await showView(page, 'board');
     await page.getByTestId('transport-virtual').check();
     await page.getByTestId('board-connect').click();
     await expect.poll(() => badge(page), { timeout: 20_000 }).toBe('connected');
@@ -198,6 +199,7 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
   it('(b) a USB board through Web Serial: connect, LCD, key bytes, telemetry, unplug and replug', async () => {
     const { lines, telemetry } = fakeBoard('Fake USB board', ['Fake LCD row 0', 'USB  G4 y 412']);
     const { page, errors } = await harness.openPage({ initScript: fakeSerialScript(lines) });
+    await showView(page, 'board');
     expect(await page.getByTestId('transport-usb').isDisabled()).toBe(false);
     await page.getByTestId('transport-usb').check();
     await page.getByTestId('board-connect').click();
@@ -236,6 +238,7 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
     const ratio = 1.2 + ((412 / 4 - 50) / (250 - 50)) * (4.6 - 1.2);
     await expect.poll(() => text(page, 'board-cvt-ratio')).toBe(ratio.toFixed(2));
     await page.getByTestId('run').click();
+    await showView(page, 'ride');
     const measured = () =>
       page.getByTestId('plot-live').evaluate((el) => {
         // By name: the road model charts more channels than the thesis plant, so the indices move.
@@ -261,6 +264,7 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
     expect(await page.evaluate(() => (window as unknown as { __fakeSerial: { state: { opens: number } } }).__fakeSerial.state.opens)).toBe(opens + 1);
 
     // Disconnect: back to no board.
+    await showView(page, 'board');
     await page.getByTestId('board-disconnect').click();
     await expect.poll(() => badge(page)).toBe('not connected');
     expect(await text(page, 'board-source')).toBe('no board connected');
@@ -292,6 +296,7 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
     });
     const images = () => page.evaluate(() => document.querySelectorAll('img').length);
     const before = await images();
+    await showView(page, 'board');
     await page.getByTestId('transport-usb').check();
     await page.getByTestId('board-connect').click();
     await expect.poll(() => badge(page), { timeout: 20_000 }).toBe('connected');
@@ -321,13 +326,16 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
     const { page, errors } = await harness.openPage({ initScript: NO_WEB_SERIAL_SCRIPT });
     const expected = webSerialSupport({ navigator: {}, isSecureContext: true });
     expect(expected.ok).toBe(false);
+    await showView(page, 'board');
     expect(await page.getByTestId('transport-usb').isDisabled()).toBe(true);
     expect(await text(page, 'usb-support')).toBe(expected.ok ? '' : expected.message);
     expect(await page.getByTestId('transport-virtual').isDisabled()).toBe(false);
     expect(await page.getByTestId('transport-replay').isDisabled()).toBe(false);
+    await showView(page, 'ride');
     await page.getByTestId('to-end').click();
     await page.getByText('Ride ended').waitFor({ timeout: 60_000 });
     expect(Number((await text(page, 'readout-distance')).split(' ')[0])).toBeGreaterThan(0);
+    await showView(page, 'board');
     await page.getByTestId('transport-virtual').check();
     await page.getByTestId('board-connect').click();
     await expect.poll(() => badge(page), { timeout: 20_000 }).toBe('connected');
@@ -339,6 +347,7 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
   it('(f) the log survives a reload: the restored lines come first and the whole log stays in time order', async () => {
     const { page, errors } = await harness.openPage();
     const csvNow = async () => {
+      await showView(page, 'board');
       const [download] = await Promise.all([page.waitForEvent('download'), page.getByTestId('log-download').click()]);
       return fromCsv(readFileSync(await download.path(), 'utf8'));
     };
@@ -390,6 +399,7 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
       { id: 'p20i1d10', kp: 20, ki: 0.001, kd: 10 },
       { id: 'p32i2d4', kp: 32, ki: 0.002, kd: 4 },
     ];
+    await showView(page, 'board');
     await expect.poll(() => page.getByTestId('pid-table').locator('tbody tr').count(), { timeout: 20_000 }).toBe(6);
     for (const g of sets) {
       const r = loop.run({ ...g, ...thesis }, false).result;

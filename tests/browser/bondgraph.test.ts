@@ -15,7 +15,7 @@ import { buildRoadGraph, roadSettings } from '../../src/sim/bondgraph/roadGraph.
 import { MODELS } from '../../src/sim/models.ts';
 import { loadEbikeNode } from '../../src/sim/node/loadWasm.ts';
 import type { Settings } from '../../src/sim/plant.ts';
-import { browserTestsEnabled, root, startBrowserHarness, type BrowserHarness } from './harness.ts';
+import { browserTestsEnabled, root, startBrowserHarness, type BrowserHarness, showView } from './harness.ts';
 
 /** Why the committed wasm cannot run the road model yet, or undefined when it can. */
 function roadNotBuilt(): string | undefined {
@@ -81,6 +81,7 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel in Chromium, offline',
     const opened = await harness.openPage({ waitForReady: false });
     await opened.page.getByTestId('model-select').selectOption('thesis', { timeout: 60_000 });
     await opened.page.getByText('Ready').first().waitFor({ timeout: 60_000 });
+    await showView(opened.page, 'bondgraph');
     await bonds(opened.page).first().waitFor({ timeout: 20_000 });
     await expect.poll(() => opened.page.getByTestId('bg-graph-select').inputValue()).toBe('fig4-15');
     return opened;
@@ -211,17 +212,20 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel in Chromium, offline',
   it('live: the battery–motor bonds carry negative power while regenerating downhill and positive in battery mode on the flat', async () => {
     const { page, errors } = await open();
     // Battery mode (the default) on the flat scenario-1 road.
+    await showView(page, 'ride');
     expect(await page.getByTestId('mode-select').inputValue()).toBe('0');
     expect(await page.getByTestId('route-select').inputValue()).toBe('thesis-s1-flat');
     await page.getByTestId('warp').selectOption('100');
     await page.getByTestId('run').click();
     await expect.poll(() => readout(page, 'readout-distance'), { timeout: 30_000 }).toBeGreaterThan(0.05);
     await page.getByTestId('pause').click();
+    await showView(page, 'bondgraph');
     expect(await page.getByTestId('bg-live-status').getAttribute('data-live')).toBe('true');
     expect(await expectBatteryBondMatchesReadouts(page, 16, 1)).toBe(1);
     expect(Number(await bond(page, 14).getAttribute('data-sign'))).toBe(1);
 
     // Regeneration on scenario 3, which descends from 2 mi to 5 mi.
+    await showView(page, 'ride');
     await page.getByTestId('route-select').selectOption('thesis-s3');
     await page.getByText('Ready').first().waitFor();
     await page.getByTestId('mode-select').selectOption('1');
@@ -237,6 +241,7 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel in Chromium, offline',
     // The table shows the drawn values (4 significant figures).
     await expect
       .poll(async () => {
+        await showView(page, 'bondgraph');
         const cell = await page.locator('[data-testid=bg-live-table] tr[data-bond="16"] td').nth(3).innerText();
         const drawn = Number(await bond(page, 16).getAttribute('data-power-w'));
         return Number(cell.replace('−', '-').replace(' W', '')) === Number(drawn.toPrecision(4));
@@ -294,9 +299,11 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel in Chromium, offline',
     expect(await page.getByTestId('bg-graph-select').inputValue()).toBe('edited');
 
     await page.reload();
+    await showView(page, 'ride');
     await page.getByTestId('model-select').selectOption('thesis', { timeout: 60_000 });
     await page.getByText('Ready').first().waitFor({ timeout: 20_000 });
     await expect.poll(() => bonds(page).count()).toBe(fileGraph.bonds.length - 1);
+    await showView(page, 'bondgraph');
     expect(await page.getByTestId('bg-graph-select').inputValue()).toBe('edited');
     expect(await page.getByTestId('bg-message').innerText()).toContain(problemOf(r.err, exported));
 
@@ -367,7 +374,9 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel in Chromium, offline',
     const { page, errors } = await harness.openPage();
     // The road model is the dashboard's default: its graph is the live one.
     expect(await page.getByTestId('model-select').inputValue()).toBe('road');
+    await showView(page, 'bondgraph');
     await expect.poll(() => page.getByTestId('bg-graph-select').inputValue()).toBe('road');
+    await showView(page, 'ride');
     await page.getByTestId('units-select').selectOption('si');
     // Test drive 2 has stop signs (its first at 0.434 mi): the rider brakes for them.
     await page.getByTestId('route-select').selectOption('reconstructed-test-drive-2');
@@ -389,15 +398,18 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel in Chromium, offline',
       Object.fromEntries(
         await page.locator('[data-setting]').evaluateAll((els) => els.map((e) => [e.getAttribute('data-setting')!, Number((e as HTMLInputElement).value)])),
       ) as Settings;
+    await showView(page, 'bondgraph');
     const drawn = async () => (await page.locator('[data-testid=bg-svg] [data-element]').evaluateAll((els) => els.map((e) => e.getAttribute('data-element')!))).sort();
     const expected = async () => buildRoadGraph(roadSettings({ ...(await shown()), model_variant: 2 })).elements.map((e) => e.id).sort();
     await expect.poll(drawn, { timeout: 10_000 }).toContain('Se_rider');
     expect(await drawn()).toEqual(await expected());
 
+    await showView(page, 'ride');
     await page.getByTestId('warp').selectOption('100');
     await page.getByTestId('run').click();
     // Past the first stop sign (0.434 mi = 0.70 km; the readout is in km).
     await expect.poll(() => readout(page, 'readout-distance'), { timeout: 60_000 }).toBeGreaterThan(0.8);
+    await showView(page, 'bondgraph');
     await page.getByTestId('bg-svg').scrollIntoViewIfNeeded();
     expect(await page.getByTestId('bg-live-status').getAttribute('data-live')).toBe('true');
     // Live bonds update: the drag bond carries power, and the drawn values change as the ride goes on.
@@ -439,7 +451,9 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel in Chromium, offline',
     await page.getByTestId('bg-graph-select').selectOption('fig4-15');
     expect(await page.getByTestId('bg-live-status').innerText()).toContain('road model');
     await page.getByTestId('bg-graph-select').selectOption('road');
+    await showView(page, 'ride');
     await page.getByTestId('model-select').selectOption('thesis');
+    await showView(page, 'bondgraph');
     await expect.poll(() => page.getByTestId('bg-graph-select').inputValue(), { timeout: 20_000 }).toBe('fig4-15');
     expect(await page.getByTestId('bg-live-status').getAttribute('data-live')).toBe('true');
     expect(errors).toEqual([]);

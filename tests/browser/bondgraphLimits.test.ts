@@ -13,7 +13,7 @@ import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { BOND_GRAPH_LIMITS } from '../../src/sim/bondgraph/limits.ts';
 import { chainGraph } from '../fixtures/bondgraphs/generateChain.ts';
-import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from './harness.ts';
+import { browserTestsEnabled, startBrowserHarness, type BrowserHarness, showView } from './harness.ts';
 
 const L = BOND_GRAPH_LIMITS;
 const n = (x: number) => x.toLocaleString('en-US');
@@ -68,6 +68,7 @@ describe.runIf(browserTestsEnabled)('bond graphs at the limits in Chromium', () 
 
   it(`imports a ${n(L.elements)}-element graph and refuses a 3,000-element one, no main-thread task over 200 ms; a reload with the graph saved is as quick`, async () => {
     const { page, errors } = await harness.openPage({ initScript: OBSERVE_LONG_TASKS });
+    await showView(page, 'bondgraph');
     await page.getByTestId('bg-svg').locator('[data-element]').first().waitFor({ timeout: 30_000 });
     await settled(page);
     await page.locator('[data-testid=bg-editor] > summary').click();
@@ -139,6 +140,7 @@ describe.runIf(browserTestsEnabled)('bond graphs at the limits in Chromium', () 
 
   it('an analysis over 200 ms shows its progress and Cancel; Cancel keeps the graph shown, and the next import works', async () => {
     const { page, errors } = await harness.openPage();
+    await showView(page, 'bondgraph');
     await page.getByTestId('bg-svg').locator('[data-element]').first().waitFor({ timeout: 30_000 });
     const before = await elementsShown(page);
     // The worker's script is held back, so the analysis cannot finish within 200 ms.
@@ -175,6 +177,7 @@ describe.runIf(browserTestsEnabled)('bond graphs at the limits in Chromium', () 
     expect(await message(page)).toBe(
       `The saved edited graph: the graph has 3,000 elements; the limit is ${n(L.elements)} elements; it was dropped. The panel shows the default graph instead.`,
     );
+    await showView(page, 'bondgraph');
     expect(await page.getByTestId('bg-graph-select').inputValue()).not.toBe('edited');
     expect(await page.locator('[data-testid=bg-graph-select] option[value=edited]').count()).toBe(0);
     // The bad state is gone from storage: the next start is clean.

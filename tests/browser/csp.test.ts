@@ -15,7 +15,7 @@ import type { Page } from 'playwright-core';
 import { build, preview, type PreviewServer } from 'vite';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { CSP_HEADER, CSP_META } from '../../vite.csp.ts';
-import { browserTestsEnabled, root, startBrowserHarness, type BrowserHarness } from './harness.ts';
+import { browserTestsEnabled, root, startBrowserHarness, type BrowserHarness, showView } from './harness.ts';
 
 /** Collects violations in the page (document listener) and Chromium's CSP console reports (page and Workers). */
 const LISTEN = `window.__csp = [];
@@ -122,12 +122,14 @@ describe.runIf(browserTestsEnabled)('Content-Security-Policy in Chromium', () =>
     expect(Math.abs((await page.getByTestId('controls').boundingBox())!.width - before.width)).toBeLessThan(2);
 
     // The board panel with the virtual board.
+    await showView(page, 'board');
     await page.getByTestId('transport-virtual').check();
     await page.getByTestId('board-connect').click();
     await expect.poll(() => page.getByTestId('conn-badge').textContent(), { timeout: 30_000 }).toBe('connected');
     await page.getByTestId('board-disconnect').click();
 
     // The bond-graph panel: the causality walk and the inspector.
+    await showView(page, 'bondgraph');
     await page.getByTestId('bg-walk-restart').click();
     await page.getByTestId('bg-walk-next').click();
     await page.getByTestId('bg-walk-end').click();

@@ -10,7 +10,7 @@ import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { perfCurveSets } from '../../src/sim/perfCurves.ts';
 import { loadEbikeNode } from '../../src/sim/node/loadWasm.ts';
-import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from './harness.ts';
+import { browserTestsEnabled, startBrowserHarness, type BrowserHarness, showView } from './harness.ts';
 
 const MPH = 0.44704;
 
@@ -33,6 +33,7 @@ describe.runIf(browserTestsEnabled)('Explore: performance curves in Chromium, of
     await page.getByTestId('to-end').click();
     await expect.poll(() => page.locator('#status').innerText(), { timeout: 60_000 }).toMatch(/^Ride ended/);
     await page.getByTestId('keep').click();
+    await showView(page, 'explore');
     await page.getByTestId('explore-curves').evaluate((d) => ((d as HTMLDetailsElement).open = true));
     await expect.poll(() => page.getByTestId('curves-plot').getAttribute('data-setups'), { timeout: 30_000 }).toBe('2');
 
@@ -77,6 +78,7 @@ describe.runIf(browserTestsEnabled)('Explore: performance curves in Chromium, of
     expect(ride[0].x.length).toBeGreaterThan(30);
     expect(ride[1].x).toEqual(ride[0].x);
     // The same rows the dashboard's own CSV export has (one a simulated second), where the bike moves.
+    await showView(page, 'ride');
     const [dl] = await Promise.all([page.waitForEvent('download'), page.getByTestId('export-csv').click()]);
     const lines = readFileSync(await dl.path(), 'utf8').trim().split(/\r?\n/);
     const head = lines[0].split(',');
@@ -90,6 +92,7 @@ describe.runIf(browserTestsEnabled)('Explore: performance curves in Chromium, of
     ride[0].y.forEach((v, i) => expect(v).toBeCloseTo(csvCurrent[i], 9));
 
     // Up to four set-ups, then no more; a bad one is refused by name.
+    await showView(page, 'explore');
     await page.getByTestId('curves-add').click();
     await page.getByTestId('curves-add').click();
     await expect.poll(() => page.getByTestId('curves-plot').getAttribute('data-setups')).toBe('4');

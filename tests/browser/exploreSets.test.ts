@@ -14,7 +14,7 @@ import { rideRun } from '../../src/sim/scenarioSets/rideRun.ts';
 import { SCENARIO_SETS_FORMAT, SCENARIO_SETS_VERSION } from '../../src/sim/scenarioSets/schema.ts';
 import { loadEbikeNode } from '../../src/sim/node/loadWasm.ts';
 import { parseRouteText } from '../../src/sim/routes.ts';
-import { browserTestsEnabled, root, startBrowserHarness, type BrowserHarness } from './harness.ts';
+import { browserTestsEnabled, root, startBrowserHarness, type BrowserHarness, showView } from './harness.ts';
 import { openReportOffline } from './helpers/offlineReport.ts';
 
 const KEY = 'ebike-explorer/scenario-sets';
@@ -49,6 +49,7 @@ describe.runIf(browserTestsEnabled)('Explore: scenario sets in Chromium, offline
     const { page, errors } = await harness.openPage();
     await openSets(page);
     // One set of the user's own first, so "nothing changed" covers stored sets too.
+    await showView(page, 'explore');
     await page.getByTestId('sets-import').setInputFiles(file('good.json', JSON.stringify({ format: SCENARIO_SETS_FORMAT, version: 1, sets: [goodSet] })));
     await expect.poll(() => page.getByTestId('sets-message').innerText()).toContain('Imported 1 set');
     const names = await setNames(page);
@@ -88,6 +89,7 @@ describe.runIf(browserTestsEnabled)('Explore: scenario sets in Chromium, offline
   it('compares a built-in set against the same rides in Node, and its report opens offline with every chart', async () => {
     const { page, errors } = await harness.openPage();
     await openSets(page);
+    await showView(page, 'explore');
     await page.getByTestId('sets-select').selectOption('Thesis scenario 3 with and without regeneration');
     await page.getByTestId('sets-compare').click();
     await page.getByTestId('sets-diff').locator('tr').nth(2).waitFor({ timeout: 60_000 });

@@ -22,7 +22,7 @@ import { sweepRoadOfRoute } from '../../src/sim/sweep/roads.ts';
 import { runSweepPoint } from '../../src/sim/sweep/runPoint.ts';
 import { planSweep } from '../../src/sim/sweep/plan.ts';
 import type { SweepSpec } from '../../src/sim/sweep/types.ts';
-import { browserTestsEnabled, root, startBrowserHarness, type BrowserHarness } from './harness.ts';
+import { browserTestsEnabled, root, startBrowserHarness, type BrowserHarness, showView } from './harness.ts';
 import { openReportOffline } from './helpers/offlineReport.ts';
 
 /** Counts the pool's Workers (sweepWorker) alive, and when each was terminated; notes the Cancel click's time. */
@@ -75,6 +75,7 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
 
   it('stops every worker within 200 ms of Cancel, and nothing arrives after', async () => {
     const { page, errors } = await harness.openPage({ initScript: WORKER_PROBE });
+    await showView(page, 'explore');
     await page.getByTestId('explore-ride').selectOption('scenario:thesis-s3-regen');
     // Big enough that it is still running when Cancel is clicked on an idle machine (a thesis ride is ~0.3 ms).
     const gears = Array.from({ length: 18 }, (_, k) => (1.2 + 0.2 * k).toFixed(1)).join(', ');
@@ -106,6 +107,7 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
 
   it('runs a sweep whose points equal the engine\'s single runs, lists a failed point, and opens a clicked point in the ride', async () => {
     const { page, errors } = await harness.openPage();
+    await showView(page, 'explore');
     await page.getByTestId('explore-ride').selectOption('scenario:thesis-s3-regen');
     await setParams(page, [['gear_ratio', '1.4, 1.8, 9'], ['drive_mode', 'battery, regen']]);
     await page.getByTestId('explore-run').click();
@@ -148,6 +150,7 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
     expect(saved.routeId).toBe('thesis-s3');
     expect(saved.settings.thesis.gear_ratio).toBe(1.8);
     expect(saved.settings.thesis.drive_mode ?? 0).toBe(0);
+    await showView(page, 'ride');
     expect(await page.getByTestId('model-select').inputValue()).toBe('thesis');
     expect(errors).toEqual([]);
     await page.close();
@@ -156,6 +159,7 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
   it('makes a report that opens offline with every chart, and a share link that reproduces the view', async () => {
     const { page, errors } = await harness.openPage();
     // The form's own first sweep: scenario 3 by rider weight, with and without regeneration.
+    await showView(page, 'explore');
     await page.getByTestId('explore-run').click();
     await expect.poll(() => statusText(page), { timeout: 60_000 }).toMatch(/^Done: 12 runs/);
     await page.getByTestId('explore-chart').selectOption('heatmap');
@@ -184,6 +188,7 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
     const url = page.url();
     const { page: again } = await harness.openPage({ path: url.slice(harness.base.length) });
     await expect.poll(() => statusText(again), { timeout: 60_000 }).toMatch(/^Done: 12 runs/);
+    await showView(again, 'explore');
     expect(await again.getByTestId('explore-chart').inputValue()).toBe('heatmap');
     expect(await again.getByTestId('explore-x').inputValue()).toBe('rider_weight_n');
     await again.locator('[data-testid=explore-plot] .heatmaplayer').waitFor();
@@ -192,6 +197,7 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
     const tampered = url.replace(/explore=([A-Za-z0-9_-]{10})/, 'explore=$1zz');
     const { page: bad } = await harness.openPage({ path: tampered.slice(harness.base.length) });
     await expect.poll(() => statusText(bad)).toMatch(/^The share link was not used: /);
+    await showView(bad, 'explore');
     expect(await bad.getByTestId('explore-size').innerText()).toBe('12 runs');
     await bad.close();
     expect(errors).toEqual([]);
@@ -229,6 +235,7 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
 
   it('rides a custom rule as a strategy, and refuses a malformed one at its line and column', async () => {
     const { page, errors } = await harness.openPage();
+    await showView(page, 'explore');
     await page.getByTestId('explore-ride').selectOption('route:thesis-s3');
     await page.getByTestId('explore-model').selectOption('road');
     await setParams(page, [['rider_mass_kg', '70, 90']]);

@@ -7,7 +7,7 @@
  */
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from './harness.ts';
+import { browserTestsEnabled, startBrowserHarness, type BrowserHarness, showView } from './harness.ts';
 
 const VIEWPORTS = [
   { name: 'desktop 1400×900', width: 1400, height: 900 },
@@ -110,10 +110,12 @@ describe.runIf(browserTestsEnabled)('first use in Chromium, offline', () => {
       const { page, errors } = await open(width, height);
       await page.getByTestId('warp').selectOption('10');
       expect(await page.getByTestId('mode-select').isDisabled()).toBe(false);
+      await showView(page, 'board');
       await page.getByTestId('transport-virtual').check();
       await page.getByTestId('board-connect').click();
       await expect.poll(() => page.getByTestId('conn-badge').textContent(), { timeout: 20_000 }).toBe('connected');
       expect(await page.getByTestId('firmware-in-loop').isChecked()).toBe(true);
+      await showView(page, 'ride');
       await expect.poll(() => page.getByTestId('mode-select').isDisabled()).toBe(true);
       expect(await page.getByTestId('gear-input').isDisabled()).toBe(true);
       expect(await text(page, 'owner-drive_mode')).toMatch(/Set by the board: its relays choose the mode/);
@@ -124,8 +126,10 @@ describe.runIf(browserTestsEnabled)('first use in Chromium, offline', () => {
       await page.getByTestId('run').click();
       await expect.poll(() => page.getByTestId('mode-select').inputValue(), { timeout: 20_000 }).toBe('3');
       // Key 3 is REGEN on the main screen (LCD "1Gear 2Pwr 3Reg"): the field follows the board.
+      await showView(page, 'board');
       await page.getByTestId('key-3').scrollIntoViewIfNeeded();
       await page.getByTestId('key-3').click();
+      await showView(page, 'ride');
       await expect.poll(() => page.getByTestId('mode-select').inputValue(), { timeout: 20_000 }).toBe('1');
       await expect.poll(() => text(page, 'board-mode'), { timeout: 20_000 }).toBe('REGEN');
       const gear = Number(await page.getByTestId('gear-input').inputValue());
@@ -133,7 +137,9 @@ describe.runIf(browserTestsEnabled)('first use in Chromium, offline', () => {
       expect(gear).toBeLessThanOrEqual(4.6);
 
       // Handing the bike back to the page gives the fields back.
+      await showView(page, 'board');
       await page.getByTestId('firmware-in-loop').uncheck();
+      await showView(page, 'ride');
       await expect.poll(() => page.getByTestId('mode-select').isDisabled()).toBe(false);
       expect(await page.getByTestId('owner-drive_mode').isHidden()).toBe(true);
       expect(errors).toEqual([]);

@@ -50,3 +50,11 @@ export async function startBrowserHarness(): Promise<BrowserHarness> {
     },
   };
 }
+
+export type AppView = 'ride' | 'explore' | 'board' | 'bondgraph';
+
+/** Shows a view of the app shell by its tab, as a user would (src/ui/shell/nav.ts); nothing if it is shown. */
+export async function showView(page: Page, view: AppView): Promise<void> {
+  const tab = page.getByTestId(`nav-${view}`);
+  if ((await tab.getAttribute('aria-current')) !== 'page') await tab.click();
+}

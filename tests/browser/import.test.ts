@@ -63,7 +63,7 @@ const quiet = (page: Page) =>
  * - after_ms: the longest task from t0 (the file chosen, the route selected, the page
  *   navigated to) until the page is quiet after "Ready": the map, the profile, the Bike
  *   section, the live charts' reset and the ride's first snapshot, each in a task of its
- *   own (showRoad in src/ui/main.ts; its parts are performance measures, `route:*`);
+ *   own (showRoad in src/ui/ride/rideView.ts; its parts are performance measures, `route:*`);
  * - startup_ms, the longest task since the page loaded, for scale.
  */
 async function jobCost(page: Page, t0: number): Promise<{ job_ms: number; post_ms: number; after_ms: number; startup_ms: number; longest_parts: string }> {
