@@ -352,6 +352,7 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
       return fromCsv(readFileSync(await download.path(), 'utf8'));
     };
     const session = async () => {
+      await showView(page, 'board');
       await page.getByTestId('transport-virtual').check();
       await page.getByTestId('board-connect').click();
       await expect.poll(() => badge(page), { timeout: 20_000 }).toBe('connected');

@@ -189,7 +189,8 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel in Chromium, offline',
 
   /** Bond k's drawn power and sign agree with V·I from the dashboard's readouts (the plant's outputs). */
   async function expectBatteryBondMatchesReadouts(page: Page, k: number, sense: 1 | -1): Promise<number> {
-    // The panel draws only while it is in view.
+    // The panel draws only while it is in view (its tab shown, and scrolled to).
+    await showView(page, 'bondgraph');
     await page.getByTestId('bg-svg').scrollIntoViewIfNeeded();
     await expect
       .poll(
