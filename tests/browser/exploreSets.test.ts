@@ -20,6 +20,7 @@ import { openReportOffline } from './helpers/offlineReport.ts';
 const KEY = 'ebike-explorer/scenario-sets';
 
 async function openSets(page: Page): Promise<void> {
+  await showView(page, 'explore');
   await page.getByTestId('explore-sets').evaluate((d) => ((d as HTMLDetailsElement).open = true));
   await page.getByTestId('sets-select').waitFor();
 }

@@ -184,7 +184,8 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
 
     await page.context().grantPermissions(['clipboard-read', 'clipboard-write']).catch(() => undefined);
     await page.getByTestId('explore-share').click();
-    await expect.poll(() => page.url()).toContain('?explore=');
+    // Beside the shell's ?view=explore (src/ui/shell/viewUrl.ts).
+    await expect.poll(() => page.url()).toMatch(/[?&]explore=/);
     const url = page.url();
     const { page: again } = await harness.openPage({ path: url.slice(harness.base.length) });
     await expect.poll(() => statusText(again), { timeout: 60_000 }).toMatch(/^Done: 12 runs/);
