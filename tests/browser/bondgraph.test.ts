@@ -383,6 +383,8 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel in Chromium, offline',
     await page.getByTestId('route-select').selectOption('reconstructed-test-drive-2');
     await page.getByText('Ready').first().waitFor({ timeout: 30_000 });
     const field = async (name: string, value: string) => {
+      // The Bike section's fields are in the Ride view; the checks after a change show the Bond graph again.
+      await showView(page, 'ride');
       const f = page.locator(`[data-setting="${name}"]`).first();
       const group = f.locator('xpath=ancestor::details[1]');
       if ((await group.count()) && !(await group.evaluate((d) => (d as HTMLDetailsElement).open))) await group.locator('summary').first().click();
@@ -446,6 +448,7 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel in Chromium, offline',
 
     // An element switched off is no longer drawn.
     await field('rider_power_w', '0');
+    await showView(page, 'bondgraph');
     await expect.poll(drawn, { timeout: 10_000 }).not.toContain('Se_rider');
     expect(await drawn()).toEqual(await expected());
     // The thesis plant's graphs are not live on a road ride; back on the thesis model figure 4.15 is.
