@@ -1,5 +1,8 @@
 /**
- * npm run screenshots — the dashboard's main states, offline, into docs/screenshots/.
+ * npm run screenshots — the dashboard's main states, offline, into docs/screenshots/; then each
+ * view of the app shell (Ride, Explore, Board, Bond graph) at a desktop (1400 × 900) and a phone
+ * (390 × 844) size, a minute into a ride, as `<view>-desktop.png` and `<view>-phone.png`. Run by
+ * hand, not in `npm test`.
  */
 import type { AddressInfo } from 'node:net';
 import { fileURLToPath } from 'node:url';
@@ -20,6 +23,9 @@ async function open(width: number, height: number): Promise<Page> {
   await page.getByText('Ready').first().waitFor({ timeout: 20_000 });
   return page;
 }
+
+/** A view of the app shell, by its tab (src/ui/shell/nav.ts). */
+const showView = (page: Page, view: string) => page.getByTestId(`nav-${view}`).click();
 
 async function toEnd(page: Page): Promise<void> {
   await page.getByTestId('to-end').click();
@@ -89,6 +95,7 @@ page = await open(1300, 1500);
 // The thesis plant's graph, figure 4.15/4.16 with C16 the battery.
 await page.getByTestId('model-select').selectOption('thesis');
 await page.getByText('Ready').first().waitFor();
+await showView(page, 'bondgraph');
 const panel = page.getByTestId('bondgraph-panel');
 await panel.locator('[data-testid=bg-svg] g[data-bond]').first().waitFor();
 await page.getByTestId('bg-walk-restart').click();
@@ -98,6 +105,7 @@ for (let k = 0; k < 20 && !(await page.getByTestId('bg-walk-log').innerText()).i
 await panel.locator('[data-element=I7]').click();
 await panel.screenshot({ path: `${out}bondgraph-idle.png` });
 await page.getByTestId('bg-walk-end').click();
+await showView(page, 'ride');
 await page.getByTestId('route-select').selectOption('thesis-s3');
 await page.getByText('Ready').first().waitFor();
 await page.getByTestId('mode-select').selectOption('1');
@@ -105,6 +113,7 @@ await page.getByTestId('warp').selectOption('1000');
 await page.getByTestId('run').click();
 await page.waitForFunction(() => Number(document.querySelector('[data-testid=readout-distance]')!.textContent!.split(' ')[0]) > 3, undefined, { timeout: 60_000 });
 if (await page.getByTestId('pause').isEnabled()) await page.getByTestId('pause').click();
+await showView(page, 'bondgraph');
 await panel.locator('[data-element=C16]').click();
 await page.waitForTimeout(600);
 await panel.screenshot({ path: `${out}bondgraph-live.png` });
@@ -114,6 +123,7 @@ await panel.screenshot({ path: `${out}bondgraph-live.png` });
 page = await open(1300, 1500);
 const boardPanel = page.getByTestId('board-panel');
 await page.getByTestId('warp').selectOption('10');
+await showView(page, 'board');
 await page.getByTestId('transport-virtual').check();
 await page.getByTestId('board-connect').click();
 await page.waitForFunction(() => document.querySelector('[data-testid=conn-badge]')?.textContent === 'connected', undefined, { timeout: 20_000 });
@@ -128,6 +138,20 @@ if (await page.getByTestId('pause').isEnabled()) await page.getByTestId('pause')
 await page.mouse.move(0, 0);
 await page.waitForTimeout(600);
 await boardPanel.screenshot({ path: `${out}board-panel.png` });
+
+// 6. Each view at both sizes, a minute into a ride at 100×.
+for (const size of [{ name: 'desktop', width: 1400, height: 900 }, { name: 'phone', width: 390, height: 844 }]) {
+  page = await open(size.width, size.height);
+  await page.getByTestId('run').click();
+  await page.waitForFunction(() => Number.parseFloat(document.querySelector('[data-testid=readout-time]')?.textContent ?? '') >= 1, undefined, { timeout: 60_000 });
+  await page.getByTestId('pause').click();
+  for (const view of ['ride', 'explore', 'board', 'bondgraph']) {
+    await showView(page, view);
+    // Charts redraw after the resize the shell sends; the bond graph draws its file.
+    await page.waitForTimeout(view === 'bondgraph' ? 2500 : 1200);
+    await page.screenshot({ path: `${out}${view}-${size.name}.png` });
+  }
+}
 
 await browser.close();
 await server.close();

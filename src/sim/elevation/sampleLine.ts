@@ -21,7 +21,6 @@
  * (and at least 1 % larger each try), until it fits; the spacing used is returned. O(n) per
  * try, a handful of tries.
  */
-import { EARTH_RADIUS_M } from '../routeImport/geodesy.ts';
 
 /** About a third of a 90 m DEM cell: hills as small as a cell are seen. */
 export const SAMPLE_SPACING_M = 30;
