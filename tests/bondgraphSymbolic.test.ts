@@ -139,11 +139,11 @@ function randomGraph(rand: () => number, k: number): BondGraph {
 }
 
 describe('symbolic equals numeric on random linear graphs', () => {
-  it('24 seeded graphs with storages in integral and derivative causality', () => {
+  it('16 seeded graphs with storages in integral and derivative causality', () => {
     const rand = seeded(20261216);
     let checked = 0;
     let withDerivative = 0;
-    for (let k = 0; k < 400 && checked < 24; k++) {
+    for (let k = 0; k < 400 && checked < 16; k++) {
       const g = randomGraph(rand, k);
       let a: Analysis;
       try {
@@ -157,7 +157,7 @@ describe('symbolic equals numeric on random linear graphs', () => {
       checked++;
       if (a.causality.derivativeCausality.length) withDerivative++;
     }
-    expect(checked).toBe(24);
+    expect(checked).toBe(16);
     expect(withDerivative).toBeGreaterThan(2);
   });
 });

@@ -7,7 +7,8 @@
  * graph provides), by central differences with step hⱼ = 1e-6·max(|zⱼ|, scaleⱼ) — the error is
  * O(h²·f''') and the round-off O(ε·|f|/h), which balance near 1e-6 relative for smooth laws. A law
  * with a kink at the operating point (Coulomb friction at rest) has no derivative there: the two
- * one-sided slopes then differ, and the column is reported in `kinks`.
+ * one-sided slopes then differ, and a law with a jump there (sign(v)) has a slope that grows as the
+ * step shrinks; either way the column is reported in `kinks`.
  *
  * `steadyState` finds the operating point for a steady cruise: x₀ with f(x₀, u₀) = 0 for given
  * inputs, by Newton's method on this Jacobian (damped, at most 50 iterations, stopping when
@@ -77,11 +78,19 @@ export function linearise(model: NonlinearModel, x0: readonly number[], u0: read
     const [f0, g0] = [rate0, y0];
     const df = fp.map((v, i) => (v - fm[i]) / (2 * h));
     const dg = gp.map((v, i) => (v - gm[i]) / (2 * h));
-    const kinked = [...fp.map((v, i) => [v, fm[i], f0[i]]), ...gp.map((v, i) => [v, gm[i], g0[i]])].some(([p, q, c]) => {
-      const right = (p - c) / h;
-      const left = (c - q) / h;
-      return Math.abs(right - left) > 1e-3 * Math.max(Math.abs(right), Math.abs(left), 1e-9);
-    });
+    // A kink (|v|) shows as unequal one-sided slopes; a jump (sign(v), Coulomb friction at rest) as
+    // a central slope that grows as the step shrinks, so the step is also tried an eighth as long.
+    const zp8 = [...z];
+    const zm8 = [...z];
+    zp8[j] += h / 8;
+    zm8[j] -= h / 8;
+    const [fp8, gp8] = at(zp8);
+    const [fm8, gm8] = at(zm8);
+    const differs = (a: number, b: number) => Math.abs(a - b) > 1e-3 * Math.max(Math.abs(a), Math.abs(b), 1e-9);
+    const kinked =
+      [...fp.map((v, i) => [v, fm[i], f0[i]]), ...gp.map((v, i) => [v, gm[i], g0[i]])].some(([p, q, c]) => differs((p - c) / h, (c - q) / h)) ||
+      fp8.some((v, i) => differs((v - fm8[i]) / (h / 4), df[i])) ||
+      gp8.some((v, i) => differs((v - gm8[i]) / (h / 4), dg[i]));
     if (kinked) kinks.push(name);
     return { df: finite(df, `d(dx/dt)/d${name}`), dg: finite(dg, `dy/d${name}`) };
   };
@@ -193,12 +202,20 @@ export function namedModes(
   carried: ReadonlyMap<string, string[]> = new Map(),
 ): NamedMode[] {
   const byId = new Map(elements.map((e) => [e.id, e]));
+  const scale = Math.max(0, ...A.flat().map(Math.abs));
   return modes(A).map((mode) => {
     const k = mode.dominantState;
     const el = byId.get(stateElements[k]);
     const domain = el ? storageDomain(el) : 'mechanical';
     const oscillates = Math.abs(mode.eigenvalue.im) > 1e-12 * Math.max(1, Math.abs(mode.eigenvalue.re));
-    const kind = mode.eigenvalue.re >= 0 && !oscillates ? `${domain} free mode (does not decay)` : oscillates ? `${domain} oscillation` : `${domain} time constant`;
+    const neutral = mode.naturalFrequency_radps <= 1e-9 * scale;
+    const kind = neutral
+      ? `${domain} free mode (λ = 0 within round-off: a combination of states that nothing restores)`
+      : mode.eigenvalue.re >= 0 && !oscillates
+        ? `${domain} unstable mode (grows)`
+        : oscillates
+          ? `${domain} oscillation`
+          : `${domain} time constant`;
     const what = el ? `${el.id}${el.label ? `: ${el.label}` : ''}` : stateElements[k];
     return { ...mode, kind, state: `${states[k]} (${what})`, carries: carried.get(stateElements[k]) ?? [] };
   });
