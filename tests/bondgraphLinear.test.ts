@@ -14,7 +14,7 @@ import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { modes } from '../src/sim/bondgraph/eigen.ts';
 import { analyseBondGraph } from '../src/sim/bondgraph/index.ts';
-import { linearise, linearModel, namedModes, steadyState, type NonlinearModel } from '../src/sim/bondgraph/linearise.ts';
+import { carriedStorages, linearise, linearModel, namedModes, steadyState, type NonlinearModel } from '../src/sim/bondgraph/linearise.ts';
 import { frequencyResponse, logspace, polyAt, stepResponse, transferFunction } from '../src/sim/bondgraph/transfer.ts';
 
 const root = fileURLToPath(new URL('..', import.meta.url));
@@ -129,7 +129,7 @@ describe('figure 4.15', () => {
   it("the slow mode is the bike's mechanical time constant on p3, carrying I7 and I11", () => {
     const a = figure('fig4-15');
     const s = a.stateSpace!;
-    const ms = namedModes(s.A, s.states, s.stateElements, a.graph.elements, new Map([['I3', ['I7', 'I11']]]));
+    const ms = namedModes(s.A, s.states, s.stateElements, a.graph.elements, carriedStorages(a.graph, a.causality));
     const mech = ms.find((m) => m.state.startsWith('p3'))!;
     expect(mech.kind).toBe('mechanical time constant');
     expect(mech.carries).toEqual(['I7', 'I11']);

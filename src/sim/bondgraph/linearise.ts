@@ -21,7 +21,9 @@
 import { modes, type Mode } from './eigen.ts';
 import type { Matrix } from './linalg.ts';
 import { solve, SingularMatrixError } from './linalg.ts';
-import type { BondElement } from './types.ts';
+import type { Causality } from './causality.ts';
+import { deriveStateSpace } from './derive.ts';
+import type { BondElement, BondGraph } from './types.ts';
 
 /** ẋ = f(x, u): the right-hand side of the state equations. */
 export type RightHandSide = (x: readonly number[], u: readonly number[]) => number[];
@@ -219,4 +221,29 @@ export function namedModes(
     const what = el ? `${el.id}${el.label ? `: ${el.label}` : ''}` : stateElements[k];
     return { ...mode, kind, state: `${states[k]} (${what})`, carries: carried.get(stateElements[k]) ?? [] };
   });
+}
+
+/**
+ * Which state each storage in derivative causality rides on: its co-energy variable (an I's flow,
+ * a C's effort) is a fixed combination of the states (derive.ts's Y), taken here as an output row;
+ * the state with the largest coefficient carries it. Owner element id → dependent element ids.
+ */
+export function carriedStorages(graph: BondGraph, causality: Causality): Map<string, string[]> {
+  const out = new Map<string, string[]>();
+  const deps = graph.elements.filter((e) => causality.derivativeCausality.includes(e.id));
+  if (!deps.length) return out;
+  const bondOf = (id: string) => graph.bonds.filter((b) => b.from === id || b.to === id).sort((a, b) => a.number - b.number)[0];
+  const outputs = deps.map((e) => `${e.type === 'I' ? 'f' : 'e'}${bondOf(e.id).number}`);
+  const ss = deriveStateSpace({ ...graph, outputs }, causality);
+  deps.forEach((e, i) => {
+    const row = ss.C[i];
+    let best = -1;
+    row.forEach((c, j) => {
+      if (c !== 0 && (best < 0 || Math.abs(c) > Math.abs(row[best]))) best = j;
+    });
+    if (best < 0) return;
+    const owner = ss.stateElements[best];
+    out.set(owner, [...(out.get(owner) ?? []), e.id]);
+  });
+  return out;
 }

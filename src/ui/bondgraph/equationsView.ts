@@ -1,15 +1,40 @@
 /**
  * The derived equations on the page in MathML: the causal equations with parameter symbols
  * (what the derivation solves, in the direction the strokes give), the parameter values, and
- * ẋ = A·x + B·u, y = C·x + D·u with their numbers, as matrices and row by row.
+ * ẋ = A·x + B·u, y = C·x + D·u with their numbers, as matrices and row by row, and beside them the
+ * same equations in symbols (computed in the symbolic worker when that section is opened).
+ * Entries that are round-off of an exact 0 are shown as 0 (symbolic/snap.ts states the tolerance).
+ * Each render is announced on the container (EQUATIONS_RENDERED) for the analysis view.
  */
+import { docToJson } from '../../sim/bondgraph/editableGraph.ts';
+import type { StateSpace } from '../../sim/bondgraph/derive.ts';
 import { variable, type Equation } from '../../sim/bondgraph/equationTerms.ts';
+import { deriveSymbolicInWorker } from '../../sim/bondgraph/symbolic/client.ts';
+import { reviveSpace } from '../../sim/bondgraph/symbolic/protocol.ts';
+import { ROUND_OFF_TOLERANCE, snapRoundOff } from '../../sim/bondgraph/symbolic/snap.ts';
+import { SYMBOLIC_LIMITS } from '../../sim/bondgraph/symbolic/stateSpace.ts';
 import { causalEquations } from '../../sim/bondgraph/laws.ts';
 import { outputEquationRows, stateEquationRows } from '../../sim/bondgraph/stateRows.ts';
 import type { ViewAnalysis } from '../../sim/bondgraph/viewAnalysis.ts';
 import { appendInChunks } from './chunked.ts';
-import { h, m } from './dom.ts';
-import { columnMath, equationRow, exprMath, math, matrixMath, numberMath } from './mathml.ts';
+import { fmt, h, m } from './dom.ts';
+import { columnMath, equationRow, exprMath, math, matrixMath, numberMath, treeMath } from './mathml.ts';
+
+/** Dispatched on the equations container after each render, detail: the ViewAnalysis shown. */
+export const EQUATIONS_RENDERED = 'bg-equations-rendered';
+
+/** A, B, C, D with round-off zeros snapped, and how many entries that touched. */
+function snapped(ss: StateSpace): { ss: StateSpace; count: number; largest: number } {
+  let count = 0;
+  let largest = 0;
+  const fix = (a: number[][]) => {
+    const r = snapRoundOff(a);
+    count += r.snapped.length;
+    for (const x of r.snapped) largest = Math.max(largest, Math.abs(x.value));
+    return r.matrix;
+  };
+  return { ss: { ...ss, A: fix(ss.A), B: fix(ss.B), C: fix(ss.C), D: fix(ss.D), effectiveInertia: fix(ss.effectiveInertia) }, count, largest };
+}
 
 const isIdentity = (a: number[][]) => a.every((r, i) => r.every((v, j) => v === (i === j ? 1 : 0)));
 function nonzeros(a: number[][]): number {
@@ -53,7 +78,13 @@ function whenOpened(details: HTMLDetailsElement, build: () => void): void {
 }
 
 export function renderEquations(container: HTMLElement, view: ViewAnalysis): void {
-  const ss = view.stateSpace;
+  renderInto(container, view);
+  container.dispatchEvent(new CustomEvent(EQUATIONS_RENDERED, { detail: view }));
+}
+
+function renderInto(container: HTMLElement, view: ViewAnalysis): void {
+  const snap = view.stateSpace ? snapped(view.stateSpace) : undefined;
+  const ss = snap?.ss;
   const parts: Node[] = [h('h3', {}, 'State equations')];
   if (!ss || !view.graph || !view.causality) {
     parts.push(h('p', { class: 'error' }, `No equations: ${view.problem?.message ?? 'the graph could not be derived'}`));
@@ -92,6 +123,17 @@ export function renderEquations(container: HTMLElement, view: ViewAnalysis): voi
   }
   const rows = h('div', { class: 'bg-math-rows', 'data-testid': 'bg-state-rows' });
   parts.push(rows, ...shownInPages(rows, stateEquationRows(ss), 'state equations'));
+  if (snap && snap.count) {
+    parts.push(
+      h(
+        'p',
+        { class: 'hint', 'data-testid': 'bg-snapped' },
+        `${snap.count} ${snap.count === 1 ? 'entry' : 'entries'} (at most ${fmt(snap.largest, 2)}) within ${ROUND_OFF_TOLERANCE.toExponential(0)} of their matrix's largest ` +
+          'entry are shown as 0: round-off of the elimination, not physics.',
+      ),
+    );
+  }
+  parts.push(symbolicSection(view, ss));
   if (!isIdentity(ss.effectiveInertia)) {
     parts.push(
       typeset
@@ -136,4 +178,53 @@ export function renderEquations(container: HTMLElement, view: ViewAnalysis): voi
   });
   parts.push(causal);
   container.replaceChildren(...parts);
+}
+
+/**
+ * ẋ = A(θ)·x + B(θ)·u in the parameter symbols, each row beside its numbers, from the symbolic
+ * worker (mathjs; the cost of simplification is why it is off the main thread and only on request).
+ */
+function symbolicSection(view: ViewAnalysis, ss: StateSpace): HTMLElement {
+  const details = h(
+    'details',
+    { 'data-testid': 'bg-symbolic' },
+    h('summary', {}, 'State equations in symbols (mathjs), with the numbers beside them'),
+  );
+  const status = h('p', { class: 'hint', 'data-testid': 'bg-symbolic-status' }, 'Deriving in the background…');
+  details.append(status);
+  whenOpened(details, () => {
+    if (ss.states.length > SYMBOLIC_LIMITS.states || (view.graph?.elements.length ?? 0) > SYMBOLIC_LIMITS.elements) {
+      status.textContent = `Symbolic equations are written for up to ${SYMBOLIC_LIMITS.states} states and ${SYMBOLIC_LIMITS.elements} elements; this graph has ${ss.states.length} and ${view.graph?.elements.length}. The numeric form above stands.`;
+      return;
+    }
+    void deriveSymbolicInWorker(docToJson(view.doc), view.graph!.fileName, []).then((reply) => {
+      if (!reply.ok) {
+        if (reply.error !== 'superseded') status.textContent = `No symbolic form: ${reply.error}`;
+        return;
+      }
+      const sym = reviveSpace(reply);
+      const names = new Map(sym.parameters.map((p) => [p.name, p.symbol]));
+      const symbolOf = (k: string) => names.get(k);
+      const table = h('table', { class: 'bg-symbolic-rows', 'data-testid': 'bg-symbolic-rows' });
+      const isZero = (c: (typeof sym.A)[number][number]) => c.type === 'ConstantNode' && Number(c.toString()) === 0;
+      sym.states.forEach((s, i) => {
+        const row = m('mrow', {}, exprMath(variable(s, true)), m('mo', {}, '='));
+        let first = true;
+        const terms: [typeof sym.A[number][number], string][] = [...sym.A[i].map((c, j): [typeof c, string] => [c, sym.states[j]]), ...sym.B[i].map((c, j): [typeof c, string] => [c, sym.inputs[j]])];
+        for (const [c, x] of terms) {
+          if (isZero(c)) continue;
+          if (!first) row.append(m('mo', {}, '+'));
+          first = false;
+          row.append(m('mrow', {}, m('mo', {}, '('), treeMath(c as never, symbolOf), m('mo', {}, ')')), m('mo', {}, '·'), exprMath(variable(x)));
+        }
+        if (first) row.append(m('mn', {}, '0'));
+        table.append(h('tr', {}, h('td', {}, math(row, 'block')), h('td', { class: 'hint' }, math(equationRow(stateEquationRows(ss)[i])))));
+      });
+      const legend = sym.parameters.map((p) => `${p.symbol.base}${p.symbol.sub ? `_${p.symbol.sub}` : ''} = ${fmt(p.value)} (${p.element})`).join('; ');
+      status.textContent = `Simplified by mathjs (rationalize) in the worker in ${fmt(reply.cpu_ms ?? 0, 3)} ms. Parameters: ${legend}.`;
+      details.append(table);
+      details.dataset.ready = 'true';
+    });
+  });
+  return details;
 }

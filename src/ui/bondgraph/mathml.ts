@@ -85,3 +85,73 @@ export function columnMath(items: Expr[]): MathMLElement {
   for (const x of items) table.append(m('mtr', {}, m('mtd', {}, exprMath(x))));
   return bracket(table);
 }
+
+/** The parts of a mathjs tree the symbolic derivation produces (numbers, names, + − · / ^, parentheses). */
+interface TreeNode {
+  type: string;
+  op?: string;
+  fn?: string;
+  args?: TreeNode[];
+  value?: unknown;
+  name?: string;
+  content?: TreeNode;
+}
+
+const isSumNode = (n: TreeNode) => n.type === 'OperatorNode' && (n.fn === 'add' || n.fn === 'subtract');
+
+/**
+ * A symbolic coefficient (a mathjs tree, src/sim/bondgraph/symbolic) as MathML: a / b as a
+ * fraction, x ^ 2 as a superscript, products with a centred dot. `symbolOf` maps the tree's
+ * internal names (k0, k1 …) to the graph's parameter symbols (RA, Jr, R₁₅).
+ */
+export function treeMath(node: TreeNode, symbolOf: (name: string) => { base: string; sub?: string } | undefined): MathMLElement {
+  const wrap = (n: TreeNode, when: boolean) => (when ? m('mrow', {}, m('mo', {}, '('), treeMath(n, symbolOf), m('mo', {}, ')')) : treeMath(n, symbolOf));
+  switch (node.type) {
+    case 'ParenthesisNode':
+      return treeMath(node.content!, symbolOf);
+    case 'ConstantNode':
+      return numberMath(Number(node.value));
+    case 'SymbolNode': {
+      const s = symbolOf(node.name!);
+      return s ? exprMath({ kind: 'id', base: s.base, ...(s.sub ? { sub: s.sub } : {}) }) : m('mi', {}, node.name!);
+    }
+    case 'OperatorNode': {
+      const [a, b] = node.args ?? [];
+      switch (node.fn) {
+        case 'unaryMinus':
+          return m('mrow', {}, m('mo', { form: 'prefix' }, '−'), wrap(a, isSumNode(a)));
+        case 'unaryPlus':
+          return treeMath(a, symbolOf);
+        case 'add':
+        case 'subtract':
+          return m('mrow', {}, treeMath(a, symbolOf), m('mo', {}, node.fn === 'add' ? '+' : '−'), wrap(b, node.fn === 'subtract' && isSumNode(b)));
+        case 'multiply':
+          return m('mrow', {}, wrap(a, isSumNode(a)), m('mo', {}, '·'), wrap(b, isSumNode(b)));
+        case 'divide':
+          return m('mfrac', {}, treeMath(a, symbolOf), treeMath(b, symbolOf));
+        case 'pow':
+          return m('msup', {}, wrap(a, a.type === 'OperatorNode'), treeMath(b, symbolOf));
+      }
+    }
+  }
+  return m('mtext', {}, String((node as { toString(): string }).toString()));
+}
+
+/** Σ cₖ·sᵏ, highest power first, each coefficient typeset by `coef` (numbers or trees). */
+export function polynomialMath<T>(coefficients: T[], coef: (c: T) => MathMLElement | undefined, variable = 's'): MathMLElement {
+  const row = m('mrow');
+  const n = coefficients.length - 1;
+  let first = true;
+  coefficients.forEach((c, k) => {
+    const body = coef(c);
+    if (!body) return;
+    const power = n - k;
+    if (!first) row.append(m('mo', {}, '+'));
+    first = false;
+    const term = m('mrow', {}, power === 0 ? body : m('mrow', {}, m('mo', {}, '('), body, m('mo', {}, ')')));
+    if (power >= 1) term.append(m('mo', {}, '·'), power === 1 ? m('mi', {}, variable) : m('msup', {}, m('mi', {}, variable), m('mn', {}, String(power))));
+    row.append(term);
+  });
+  if (first) row.append(m('mn', {}, '0'));
+  return row;
+}

@@ -23,6 +23,7 @@ import type { StatusEvent } from '../../sim/schedulerProtocol.ts';
 import { observeSnapshots, observeStatus } from '../snapshotBus.ts';
 import { h } from './dom.ts';
 import { GraphEditor } from './editor.ts';
+import { mountAnalysisView } from './analysisView.ts';
 import { renderEquations } from './equationsView.ts';
 import { dropStoredEdit, EDITED, fetchShipped, loadStored, ROAD, ROAD_LABEL, saveStored, SHIPPED_GRAPHS, type StoredGraphs } from './graphStore.ts';
 import { Inspector } from './inspector.ts';
@@ -80,6 +81,7 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
     editor.el,
   );
   void ledger.init();
+  mountAnalysisView(equations);
   // While the panel is scrolled out of view it draws nothing (a ride at 1000× streams snapshots at
   // frame rate and the page's other views need the main thread); the latest snapshot is drawn as
   // soon as any of it is visible again.

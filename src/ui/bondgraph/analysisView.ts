@@ -1,0 +1,261 @@
+/**
+ * Linear analysis of the graph on screen: its modes (eigenvalues, time constants named by the
+ * state each mostly moves), the transfer function from a chosen source to a chosen output as a
+ * ratio of polynomials in s (numeric at once, symbolic from the symbolic worker), and its Bode
+ * plot, unit-step response and pole-zero map (Plotly). A linear graph's A, B, C, D hold at every
+ * operating point; the steady state for the sources' nominal values ("value" parameters: e.g. a
+ * steady cruise) is shown when A is invertible.
+ *
+ * It only observes: the equations view announces each analysis on its container
+ * (EQUATIONS_RENDERED), and nothing is computed while the section is closed. Bounds (stated on the
+ * page): modes and plots for up to TRANSFER_LIMITS.responseStates states (O(n³) per frequency,
+ * 120 frequencies), polynomials for up to leverrierStates, symbols for SYMBOLIC_LIMITS (in a worker).
+ */
+import Plotly from 'plotly.js-basic-dist-min';
+import type { NamedMode } from '../../sim/bondgraph/linearise.ts';
+import { carriedStorages, namedModes } from '../../sim/bondgraph/linearise.ts';
+import { eigenvalues } from '../../sim/bondgraph/eigen.ts';
+import { docToJson } from '../../sim/bondgraph/editableGraph.ts';
+import { solve, SingularMatrixError } from '../../sim/bondgraph/linalg.ts';
+import { deriveSymbolicInWorker } from '../../sim/bondgraph/symbolic/client.ts';
+import { reviveTransfer } from '../../sim/bondgraph/symbolic/protocol.ts';
+import { frequencyResponse, logspace, stepHorizon, stepResponse, transferFunction, TRANSFER_LIMITS } from '../../sim/bondgraph/transfer.ts';
+import type { ViewAnalysis } from '../../sim/bondgraph/viewAnalysis.ts';
+import { fmt, h, m, minus } from './dom.ts';
+import { EQUATIONS_RENDERED } from './equationsView.ts';
+import { math, numberMath, polynomialMath, treeMath } from './mathml.ts';
+
+const PLOT_CONFIG = { displaylogo: false, responsive: true };
+const FREQUENCIES = 120;
+
+/** Companion-matrix roots of a polynomial (highest power first), by eigen.ts. */
+function roots(p: number[]): { re: number; im: number }[] {
+  let k = 0;
+  while (k < p.length - 1 && p[k] === 0) k++;
+  const q = p.slice(k);
+  const n = q.length - 1;
+  if (n < 1) return [];
+  const C = Array.from({ length: n }, (_, i) => Array.from({ length: n }, (_, j) => (i === 0 ? -q[j + 1] / q[0] : j === i - 1 ? 1 : 0)));
+  return eigenvalues(C);
+}
+
+const complexText = (z: { re: number; im: number }) => (z.im === 0 ? minus(fmt(z.re, 5)) : `${minus(fmt(z.re, 5))} ${z.im < 0 ? '−' : '+'} ${fmt(Math.abs(z.im), 5)}j`);
+
+export function mountAnalysisView(equations: HTMLElement): void {
+  const body = h('div', { class: 'bg-analysis-body' });
+  const details = h('details', { class: 'bg-analysis', 'data-testid': 'bg-analysis' }, h('summary', {}, 'Linear analysis: modes, transfer function, Bode, step response, poles and zeros'), body);
+  equations.after(details);
+  let view: ViewAnalysis | undefined;
+  let drawnFor: ViewAnalysis | undefined;
+  equations.addEventListener(EQUATIONS_RENDERED, (ev) => {
+    view = (ev as CustomEvent<ViewAnalysis>).detail;
+    if (details.open) draw();
+  });
+  details.addEventListener('toggle', () => details.open && draw());
+
+  function draw(): void {
+    if (!view || view === drawnFor) return;
+    drawnFor = view;
+    const ss = view.stateSpace;
+    if (!ss || !view.graph) {
+      body.replaceChildren(h('p', { class: 'error' }, `No linear analysis: ${view.problem?.message ?? 'the graph has no equations'}`));
+      return;
+    }
+    const n = ss.states.length;
+    if (n > TRANSFER_LIMITS.responseStates) {
+      body.replaceChildren(h('p', { 'data-testid': 'bg-analysis-limit' }, `${n} states: the linear analysis is drawn for up to ${TRANSFER_LIMITS.responseStates} states (each frequency costs an n×n complex solve).`));
+      return;
+    }
+    const graph = view.graph;
+    let carried = new Map<string, string[]>();
+    try {
+      carried = view.causality ? carriedStorages(graph, view.causality) : carried;
+    } catch {
+      // Only the mode names lose the note; the analysis stands.
+    }
+    const modes = n ? namedModes(ss.A, ss.states, ss.stateElements, graph.elements, carried) : [];
+    const inputSel = h('select', { 'data-testid': 'bg-analysis-input', 'aria-label': 'Input' });
+    ss.inputs.forEach((u, j) => inputSel.append(h('option', { value: j }, `${u} (${ss.inputElements[j]})`)));
+    const outputSel = h('select', { 'data-testid': 'bg-analysis-output', 'aria-label': 'Output' });
+    ss.outputs.forEach((y, i) => outputSel.append(h('option', { value: i }, y)));
+    // The speed (a flow of the mass) is the natural first output of the plant's graphs.
+    const preferred = ss.outputs.indexOf('f7');
+    if (preferred >= 0) outputSel.value = String(preferred);
+    const tfBox = h('div', { class: 'bg-math-block', 'data-testid': 'bg-tf' });
+    const symBox = h('div', { class: 'bg-math-block', 'data-testid': 'bg-tf-symbolic' });
+    const bode = h('div', { class: 'bg-plot', 'data-testid': 'bg-bode' });
+    const step = h('div', { class: 'bg-plot', 'data-testid': 'bg-step' });
+    const pz = h('div', { class: 'bg-plot', 'data-testid': 'bg-pz' });
+    const status = h('p', { class: 'hint', 'data-testid': 'bg-analysis-status' });
+    body.replaceChildren(
+      modesTable(modes),
+      operatingPoint(view),
+      h('p', {}, h('label', { class: 'inline' }, 'From ', inputSel), ' ', h('label', { class: 'inline' }, 'to ', outputSel)),
+      tfBox,
+      symBox,
+      bode,
+      step,
+      pz,
+      status,
+    );
+    const shown = view;
+    const update = () => void plots(shown, Number(inputSel.value), Number(outputSel.value), modes, { tfBox, symBox, bode, step, pz, status });
+    inputSel.addEventListener('change', update);
+    outputSel.addEventListener('change', update);
+    if (ss.inputs.length && ss.outputs.length) update();
+    else status.textContent = 'The graph has no sources or no outputs: no transfer function.';
+  }
+
+  async function plots(
+    v: ViewAnalysis,
+    input: number,
+    output: number,
+    modes: NamedMode[],
+    el: { tfBox: HTMLElement; symBox: HTMLElement; bode: HTMLElement; step: HTMLElement; pz: HTMLElement; status: HTMLElement },
+  ): Promise<void> {
+    const ss = v.stateSpace!;
+    const n = ss.states.length;
+    const yName = ss.outputs[output];
+    const uName = ss.inputs[input];
+    let zeros: { re: number; im: number }[] = [];
+    el.symBox.replaceChildren();
+    if (n <= TRANSFER_LIMITS.leverrierStates) {
+      const tf = transferFunction(ss.A, ss.B, ss.C, ss.D, input, output);
+      zeros = roots(tf.numerator);
+      el.tfBox.replaceChildren(
+        math(
+          m('mrow', {}, m('mfrac', {}, m('mi', {}, yName), m('mi', {}, uName)), m('mo', {}, '='), m('mfrac', {}, polynomialMath(tf.numerator, numberTerm), polynomialMath(tf.denominator, numberTerm))),
+          'block',
+          `${yName}/${uName} numeric transfer function`,
+        ),
+      );
+      el.symBox.textContent = 'Symbolic transfer function: deriving in the background…';
+      void symbolic(v, input, output, el.symBox);
+    } else {
+      el.tfBox.replaceChildren(h('p', {}, `${n} states: the polynomial form is given for up to ${TRANSFER_LIMITS.leverrierStates} states; the plots below are exact.`));
+    }
+    const slow = Math.min(...modes.map((mo) => mo.naturalFrequency_radps).filter((w) => w > 0), Infinity);
+    const fast = Math.max(...modes.map((mo) => mo.naturalFrequency_radps), 0);
+    const lo = Number.isFinite(slow) ? slow / 100 : 1e-3;
+    const hi = fast > 0 ? fast * 100 : 1e3;
+    const omegas = logspace(lo, Math.max(hi, lo * 10), FREQUENCIES);
+    let fr;
+    try {
+      fr = frequencyResponse(ss.A, ss.B, ss.C, ss.D, input, output, omegas);
+    } catch (e) {
+      el.status.textContent = (e as Error).message;
+      return;
+    }
+    const horizon = stepHorizon(modes.map((mo) => mo.timeConstant_s));
+    const sr = stepResponse(ss.A, ss.B, ss.C, ss.D, input, horizon, 300);
+    el.status.textContent =
+      `Bode over ${fmt(lo, 3)}–${fmt(omegas.at(-1)!, 3)} rad/s; unit step on ${uName} over ${fmt(horizon, 3)} s ` +
+      (modes.some((mo) => !Number.isFinite(mo.timeConstant_s)) ? '(a mode does not decay, so a fixed 10 s).' : '(5 slowest time constants).');
+    const font = { size: 11 };
+    await Plotly.react(
+      el.bode,
+      [
+        { x: omegas, y: fr.map((p) => p.magnitude_db), name: '|G| (dB)', type: 'scatter', mode: 'lines', yaxis: 'y' },
+        { x: omegas, y: fr.map((p) => p.phase_deg), name: 'phase (°)', type: 'scatter', mode: 'lines', yaxis: 'y2' },
+      ],
+      {
+        title: { text: `Bode: ${yName}/${uName}`, font },
+        xaxis: { type: 'log', title: { text: 'ω (rad/s)' } },
+        yaxis: { title: { text: 'magnitude (dB)' }, domain: [0.55, 1] },
+        yaxis2: { title: { text: 'phase (°)' }, domain: [0, 0.45], anchor: 'x' },
+        height: 360,
+        margin: { l: 60, r: 20, t: 30, b: 40 },
+        showlegend: false,
+      },
+      PLOT_CONFIG,
+    );
+    await Plotly.react(
+      el.step,
+      [{ x: sr.t_s, y: sr.y[output], name: `${yName} (linear model)`, type: 'scatter', mode: 'lines' }],
+      { title: { text: `Unit step on ${uName}: ${yName}(t) from rest`, font }, xaxis: { title: { text: 't (s)' } }, yaxis: { title: { text: yName } }, height: 300, margin: { l: 60, r: 20, t: 30, b: 40 } },
+      PLOT_CONFIG,
+    );
+    const poles = modes.map((mo) => mo.eigenvalue);
+    await Plotly.react(
+      el.pz,
+      [
+        { x: poles.map((p) => p.re), y: poles.map((p) => p.im), name: 'poles', type: 'scatter', mode: 'markers', marker: { symbol: 'x', size: 11 }, text: modes.map((mo) => mo.kind) },
+        { x: zeros.map((z) => z.re), y: zeros.map((z) => z.im), name: 'zeros', type: 'scatter', mode: 'markers', marker: { symbol: 'circle-open', size: 11 } },
+      ],
+      { title: { text: `Poles and zeros of ${yName}/${uName}`, font }, xaxis: { title: { text: 'Re s (1/s)' }, zeroline: true }, yaxis: { title: { text: 'Im s (rad/s)' }, zeroline: true }, height: 300, margin: { l: 60, r: 20, t: 30, b: 40 } },
+      PLOT_CONFIG,
+    );
+    el.bode.dataset.drawn = el.step.dataset.drawn = el.pz.dataset.drawn = `${input}:${output}`;
+  }
+
+  async function symbolic(v: ViewAnalysis, input: number, output: number, box: HTMLElement): Promise<void> {
+    const reply = await deriveSymbolicInWorker(docToJson(v.doc), v.graph!.fileName, [[input, output]]);
+    if (view !== v && drawnFor !== v) return;
+    if (!reply.ok) {
+      if (reply.error !== 'superseded') box.textContent = `No symbolic transfer function: ${reply.error}`;
+      return;
+    }
+    const t = reply.transfers?.[0];
+    if (!t || t.error) {
+      box.textContent = `No symbolic transfer function: ${t?.error ?? 'not computed'}`;
+      return;
+    }
+    const tf = reviveTransfer(t);
+    const names = new Map((reply.parameters ?? []).map((p) => [p.name, p.symbol]));
+    const coef = (c: (typeof tf.numerator)[number]) => (c.type === 'ConstantNode' && Number(c.toString()) === 0 ? undefined : treeMath(c as never, (k) => names.get(k)));
+    const ss = v.stateSpace!;
+    box.replaceChildren(
+      math(
+        m('mrow', {}, m('mfrac', {}, m('mi', {}, ss.outputs[output]), m('mi', {}, ss.inputs[input])), m('mo', {}, '='), m('mfrac', {}, polynomialMath(tf.numerator, coef), polynomialMath(tf.denominator, coef))),
+        'block',
+        'symbolic transfer function',
+      ),
+      h('span', { class: 'hint' }, ` in symbols (mathjs rationalize), ${fmt(reply.cpu_ms ?? 0, 3)} ms in the worker`),
+    );
+    box.dataset.ready = 'true';
+  }
+}
+
+const numberTerm = (c: number) => (c === 0 ? undefined : numberMath(c));
+
+function modesTable(modes: NamedMode[]): HTMLElement {
+  if (!modes.length) return h('p', {}, 'No states: the graph is purely algebraic, it has no modes.');
+  const table = h(
+    'table',
+    { class: 'bg-modes', 'data-testid': 'bg-modes' },
+    h('thead', {}, h('tr', {}, h('th', {}, 'eigenvalue λ (1/s)'), h('th', {}, 'time constant τ'), h('th', {}, 'ωn (rad/s)'), h('th', {}, 'ζ'), h('th', {}, 'what it is'))),
+  );
+  const tbody = h('tbody');
+  for (const mo of modes) {
+    tbody.append(
+      h(
+        'tr',
+        {},
+        h('td', {}, complexText(mo.eigenvalue)),
+        h('td', {}, Number.isFinite(mo.timeConstant_s) ? `${fmt(mo.timeConstant_s, 4)} s` : '—'),
+        h('td', {}, fmt(mo.naturalFrequency_radps, 4)),
+        h('td', {}, Number.isFinite(mo.dampingRatio) ? fmt(mo.dampingRatio, 3) : '—'),
+        h('td', {}, `${mo.kind}, mostly ${mo.state}${mo.carries.length ? `, carrying ${mo.carries.join(', ')} (derivative causality)` : ''}`),
+      ),
+    );
+  }
+  table.append(tbody);
+  return table;
+}
+
+/** The steady state for the sources' nominal values, when A is invertible (a linear graph is its own linearisation). */
+function operatingPoint(v: ViewAnalysis): HTMLElement {
+  const ss = v.stateSpace!;
+  const graph = v.graph!;
+  const u = ss.inputElements.map((id) => graph.elements.find((e) => e.id === id)?.parameters.value ?? 0);
+  const p = h('p', { class: 'hint', 'data-testid': 'bg-operating-point' }, 'The graph is linear, so A, B, C, D are its linearisation about every operating point. ');
+  if (!ss.states.length) return p;
+  try {
+    const x = solve(ss.A, ss.B.map((row) => [-row.reduce((s, b, j) => s + b * u[j], 0)]), 1).map((r) => r[0]);
+    p.append(`Steady state for the sources' nominal values (${ss.inputs.map((n, j) => `${n} = ${fmt(u[j], 4)}`).join(', ') || 'none'}): ${ss.states.map((s, i) => `${s} = ${fmt(x[i], 5)}`).join(', ')}.`);
+  } catch (e) {
+    if (!(e instanceof SingularMatrixError)) throw e;
+    p.append('A is singular (a free mode, λ = 0), so the steady state is not unique: it depends on where the run starts.');
+  }
+  return p;
+}

@@ -1,0 +1,86 @@
+/**
+ * The bond-graph panel's linear analysis and symbolic equations in real Chromium under the
+ * project's Content-Security-Policy: for figure 4.11's DC motor the Bode, step and pole-zero plots
+ * are drawn (Plotly), the Bode magnitude the page plots equals the closed form α/Δ(jω) to 1e-6,
+ * the modes table names the electrical and mechanical time constants, the symbolic worker answers
+ * with the transfer function and state equations in the graph's symbols, and no CSP violation is
+ * reported by the page or the workers (the listener of csp.test.ts).
+ */
+import type { Page } from 'playwright-core';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from './harness.ts';
+
+const LISTEN = `window.__csp = [];
+document.addEventListener('securitypolicyviolation', (e) => window.__csp.push(e.violatedDirective + ' ' + e.blockedURI));`;
+
+function watchConsole(page: Page): string[] {
+  const reports: string[] = [];
+  const take = (text: string) => {
+    if (/Content Security Policy|Content-Security-Policy/.test(text)) reports.push(text);
+  };
+  page.on('console', (m) => take(m.text()));
+  page.on('worker', (w) => w.on('console', (m) => take(m.text())));
+  return reports;
+}
+
+describe.runIf(browserTestsEnabled)('bond-graph linear analysis in Chromium', () => {
+  let harness: BrowserHarness;
+  beforeAll(async () => {
+    harness = await startBrowserHarness();
+  }, 120_000);
+  afterAll(async () => {
+    await harness?.close();
+  });
+
+  it("draws figure 4.11's Bode, step and pole-zero plots and its symbolic equations without a CSP violation", async () => {
+    const { page, errors } = await harness.openPage({ initScript: LISTEN });
+    const reports = watchConsole(page);
+    await page.getByTestId('bg-graph-select').selectOption('fig4-11', { timeout: 60_000 });
+    await expect.poll(() => page.getByTestId('bg-notes').innerText(), { timeout: 30_000 }).toContain('DC motor');
+    await page.getByTestId('bg-analysis').locator('summary').click();
+    const bode = page.getByTestId('bg-bode');
+    await expect.poll(() => bode.getAttribute('data-drawn'), { timeout: 60_000 }).not.toBeNull();
+    for (const id of ['bg-bode', 'bg-step', 'bg-pz']) {
+      expect(await page.getByTestId(id).locator('.main-svg').count()).toBeGreaterThan(0);
+      expect(await page.getByTestId(id).locator('.scatterlayer .trace').count()).toBeGreaterThan(0);
+    }
+    const modes = await page.getByTestId('bg-modes').innerText();
+    expect(modes).toContain('electrical time constant, mostly p2');
+    expect(modes).toContain('mechanical time constant, mostly p6');
+
+    // Choose ω = f6 from Vin and read back what Plotly was given.
+    const outputs = await page.getByTestId('bg-analysis-output').locator('option').allInnerTexts();
+    await page.getByTestId('bg-analysis-output').selectOption(String(outputs.indexOf('f6')));
+    await expect.poll(() => bode.getAttribute('data-drawn')).toBe(`0:${outputs.indexOf('f6')}`);
+    const trace = await bode.evaluate((el) => {
+      const d = (el as unknown as { data: { x: number[]; y: number[] }[] }).data[0];
+      return { x: d.x, y: d.y };
+    });
+    const [LA, RA, alpha, J, Rb] = [0.01, 20.0853, 4.971, 0.1012, 0.01];
+    let worst = 0;
+    trace.x.forEach((w, k) => {
+      const re = RA * Rb - LA * J * w * w + alpha * alpha;
+      const im = w * (LA * Rb + RA * J);
+      const db = 20 * Math.log10(alpha / Math.hypot(re, im));
+      worst = Math.max(worst, Math.abs(trace.y[k] - db) / Math.abs(db || 1));
+    });
+    expect(trace.x.length).toBeGreaterThan(50);
+    expect(worst).toBeLessThan(1e-6);
+
+    // The symbolic worker's transfer function, in the graph's own symbols.
+    const sym = page.getByTestId('bg-tf-symbolic');
+    await expect.poll(() => sym.getAttribute('data-ready'), { timeout: 60_000 }).toBe('true');
+    const symText = await sym.innerText();
+    for (const s of ['α', 'LA', 'RA']) expect(symText).toContain(s);
+
+    // The state equations in symbols beside the numbers.
+    await page.getByTestId('bg-symbolic').locator('summary').click();
+    await expect.poll(() => page.getByTestId('bg-symbolic').getAttribute('data-ready'), { timeout: 60_000 }).toBe('true');
+    expect(await page.getByTestId('bg-symbolic-rows').locator('tr').count()).toBe(2);
+
+    expect(await page.evaluate(() => (window as unknown as { __csp: string[] }).__csp)).toEqual([]);
+    expect(reports).toEqual([]);
+    expect(errors).toEqual([]);
+    await page.close();
+  }, 240_000);
+});
