@@ -14,6 +14,8 @@ import { analyseBondGraph, type Analysis, type BondGraph } from '../src/sim/bond
 import { parameterSymbols } from '../src/sim/bondgraph/symbols.ts';
 import { deriveSymbolic, SymbolicLimitError, type SymbolicStateSpace } from '../src/sim/bondgraph/symbolic/stateSpace.ts';
 import { symbolicText } from '../src/sim/bondgraph/symbolic/text.ts';
+import { symbolicTransfer } from '../src/sim/bondgraph/symbolic/transfer.ts';
+import { transferFunction } from '../src/sim/bondgraph/transfer.ts';
 import { snapRoundOff, ROUND_OFF_TOLERANCE } from '../src/sim/bondgraph/symbolic/snap.ts';
 import { seeded } from './seeded.ts';
 
@@ -159,6 +161,21 @@ describe('symbolic equals numeric on random linear graphs', () => {
     }
     expect(checked).toBe(16);
     expect(withDerivative).toBeGreaterThan(2);
+  });
+});
+
+describe('symbolic transfer functions', () => {
+  it("the DC motor's ω/Vin is α/(LA·J) over s² + (LA·Rb + J·RA)/(LA·J)·s + (RA·Rb + α²)/(LA·J), and equals the numeric one", () => {
+    const a = figure('fig4-11');
+    const sym = symbolicOf(a);
+    const ss = a.stateSpace!;
+    const out = ss.outputs.indexOf('f6');
+    const tf = symbolicTransfer(sym, 0, out);
+    const num = transferFunction(ss.A, ss.B, ss.C, ss.D, 0, out);
+    expect(tf.numerator.map((c) => symbolicText(c, sym))).toEqual(['α / J / LA']);
+    expect(tf.denominator.map((c) => symbolicText(c, sym))).toEqual(['1', '(LA * Rb + J * RA) / LA / J', '(RA * Rb + α ^ 2) / LA / J']);
+    tf.denominator.forEach((c, k) => expect(Math.abs(exactly(c, sym) - num.denominator[k])).toBeLessThanOrEqual(1e-12 * Math.abs(num.denominator[k])));
+    tf.numerator.forEach((c, k) => expect(Math.abs(exactly(c, sym) - num.numerator[k])).toBeLessThanOrEqual(1e-12 * Math.abs(num.numerator[k])));
   });
 });
 

@@ -36,7 +36,7 @@ describe.runIf(browserTestsEnabled)('bond-graph linear analysis in Chromium', ()
     const { page, errors } = await harness.openPage({ initScript: LISTEN });
     const reports = watchConsole(page);
     await page.getByTestId('bg-graph-select').selectOption('fig4-11', { timeout: 60_000 });
-    await expect.poll(() => page.getByTestId('bg-notes').innerText(), { timeout: 30_000 }).toContain('DC motor');
+    await expect.poll(() => page.getByTestId('bg-notes').innerText(), { timeout: 30_000 }).toContain('Armature loop');
     await page.getByTestId('bg-analysis').locator('summary').click();
     const bode = page.getByTestId('bg-bode');
     await expect.poll(() => bode.getAttribute('data-drawn'), { timeout: 60_000 }).not.toBeNull();

@@ -44,7 +44,8 @@ const complexText = (z: { re: number; im: number }) => (z.im === 0 ? minus(fmt(z
 export function mountAnalysisView(equations: HTMLElement): void {
   const body = h('div', { class: 'bg-analysis-body' });
   const details = h('details', { class: 'bg-analysis', 'data-testid': 'bg-analysis' }, h('summary', {}, 'Linear analysis: modes, transfer function, Bode, step response, poles and zeros'), body);
-  equations.after(details);
+  // Full width below the panel's grid: the plots need the room, and a grid cell would sit under the ledger's legend.
+  (equations.closest('.bg-grid') ?? equations).after(details);
   let view: ViewAnalysis | undefined;
   let drawnFor: ViewAnalysis | undefined;
   equations.addEventListener(EQUATIONS_RENDERED, (ev) => {

@@ -1,13 +1,13 @@
 /**
- * Transfer functions in symbols, G(s) = C(sI − A)⁻¹B + D = N(s)/Δ(s), by Faddeev–LeVerrier on the
- * symbolic A (the same recurrence as ../transfer.ts, on mathjs trees): M₁ = 1, cₖ = −tr(A·Mₖ)/k,
- * Mₖ₊₁ = A·Mₖ + cₖ·1; Δ(s) = sⁿ + c₁sⁿ⁻¹ + … + cₙ and N's coefficient of sⁿ⁻ᵏ is C·Mₖ·B + D·cₖ
- * (D alone for sⁿ). Each coefficient is simplified by mathjs `rationalize`. The expressions grow
- * with every power of n, so this is done for up to SYMBOLIC_TRANSFER_STATES states; beyond, the
- * numeric polynomial stands alone.
+ * Transfer functions in symbols, G(s) = C(sI − A)⁻¹B + D = N(s)/Δ(s), from determinants of
+ * polynomial matrices in s (see symbolicTransfer), each coefficient simplified by mathjs
+ * `rationalize`. (LeVerrier's recurrence, which ../transfer.ts uses on numbers, divides by k at
+ * each step and left mathjs with nested fractions it could not reduce.) Laplace expansion is n!
+ * products, so this is done for up to SYMBOLIC_TRANSFER_STATES states; beyond, the numeric
+ * polynomial stands alone. Δ is monic only after dividing by nothing: its leading coefficient is 1.
  */
 import { ConstantNode, rationalize, simplify, type MathNode } from 'mathjs';
-import { nodeCount, over, plus, times, constant, type Coef } from './linearForm.ts';
+import { nodeCount, plus, times, constant, type Coef } from './linearForm.ts';
 import type { SymbolicStateSpace } from './stateSpace.ts';
 
 export const SYMBOLIC_TRANSFER_STATES = 4;
@@ -20,10 +20,11 @@ export interface SymbolicTransfer {
 
 const isZero = (c: Coef) => c.type === 'ConstantNode' && Number((c as ConstantNode).value) === 0;
 
+/** rationalize puts the coefficient over one denominator; simplify then collects the like monomials it leaves (LA²·Rb·J − Rb·LA²·J). */
 function tidy(c: Coef): MathNode {
   if (nodeCount(c) > 4000) return c;
   try {
-    return rationalize(c);
+    return simplify(rationalize(c));
   } catch {
     return simplify(c);
   }
@@ -40,24 +41,56 @@ function mul(a: Coef, b: Coef): Coef {
   return times(a, b);
 }
 
+type Poly = Coef[]; // lowest power of s first
+
+const ZERO = (): Coef => new ConstantNode(0);
+function polyAdd(a: Poly, b: Poly, sign: 1 | -1 = 1): Poly {
+  return Array.from({ length: Math.max(a.length, b.length) }, (_, k) => {
+    const x = a[k] ?? ZERO();
+    const y = b[k] ?? ZERO();
+    return sign > 0 ? add(x, y) : add(x, mul(constant(-1), y));
+  });
+}
+function polyMul(a: Poly, b: Poly): Poly {
+  const out: Poly = Array.from({ length: a.length + b.length - 1 }, ZERO);
+  a.forEach((x, i) => b.forEach((y, j) => (out[i + j] = add(out[i + j], mul(x, y)))));
+  return out;
+}
+
+/** det of a matrix of polynomials by Laplace expansion along the first row (n ≤ 4: at most 24 products). */
+function det(m: Poly[][]): Poly {
+  const n = m.length;
+  if (n === 0) return [constant(1)];
+  if (n === 1) return m[0][0];
+  let total: Poly = [ZERO()];
+  for (let j = 0; j < n; j++) {
+    const minor = m.slice(1).map((row) => row.filter((_, c) => c !== j));
+    total = polyAdd(total, polyMul(m[0][j], det(minor)), j % 2 === 0 ? 1 : -1);
+  }
+  return total;
+}
+
+/**
+ * Δ(s) = det(sI − A) and N(s) = det(sI − A + b·c) − Δ(s) + d·Δ(s) (the matrix determinant lemma:
+ * det(sI − A + b c) = Δ(s)·(1 + c(sI − A)⁻¹b)), with b = B's column, c = C's row, d = D's entry,
+ * expanded as polynomials in s whose coefficients are trees in the parameters, each rationalized.
+ */
 export function symbolicTransfer(sym: SymbolicStateSpace, input: number, output: number): SymbolicTransfer {
   const n = sym.A.length;
   if (n > SYMBOLIC_TRANSFER_STATES) throw new Error(`${n} states: symbolic transfer functions are written for up to ${SYMBOLIC_TRANSFER_STATES}`);
-  const A = sym.A;
-  const c: Coef[] = [constant(1)];
-  const num: Coef[] = [sym.D[output][input]];
-  let M: Coef[][] = Array.from({ length: n }, (_, i) => Array.from({ length: n }, (_, j) => constant(i === j ? 1 : 0)));
-  for (let k = 1; k <= n; k++) {
-    const AM = A.map((row, i) => M[0].map((_, j) => tidy(row.reduce<Coef>((s, a, l) => add(s, mul(a, M[l][j])), new ConstantNode(0)))));
-    let tr: Coef = new ConstantNode(0);
-    for (let i = 0; i < n; i++) tr = add(tr, AM[i][i]);
-    const ck = tidy(mul(constant(-1), over(tr, constant(k))));
-    // C·Mₖ·B + D·cₖ₋₁ pairs with sⁿ⁻ᵏ; here M is Mₖ and c[k−1] its partner from the step before.
-    let v: Coef = mul(sym.D[output][input], ck);
-    for (let i = 0; i < n; i++) for (let l = 0; l < n; l++) v = add(v, mul(mul(sym.C[output][i], M[i][l]), sym.B[l][input]));
-    num.push(tidy(v));
-    c.push(ck);
-    M = AM.map((row, i) => row.map((x, j) => (i === j ? tidy(add(x, ck)) : x)));
-  }
-  return { numerator: num.map(tidy), denominator: c };
+  const entry = (i: number, j: number, extra?: Coef): Poly => {
+    let c0: Coef = mul(constant(-1), sym.A[i][j]);
+    if (extra) c0 = add(c0, extra);
+    return i === j ? [c0, constant(1)] : [c0];
+  };
+  const sIA = sym.A.map((row, i) => row.map((_, j) => entry(i, j)));
+  const coupled = sym.A.map((row, i) => row.map((_, j) => entry(i, j, mul(sym.B[i][input], sym.C[output][j]))));
+  const delta = det(sIA);
+  const num = polyAdd(polyAdd(det(coupled), delta, -1), delta.map((c) => mul(sym.D[output][input], c)));
+  const high = (p: Poly) => {
+    const t = p.map(tidy).reverse();
+    while (t.length > 1 && isZero(t[0])) t.shift();
+    return t;
+  };
+  return { numerator: high(num), denominator: high(delta) };
 }
