@@ -69,8 +69,8 @@ describe.runIf(browserTestsEnabled)('bond-graph linear analysis in Chromium', ()
 
     // The symbolic worker's transfer function, in the graph's own symbols.
     const sym = page.getByTestId('bg-tf-symbolic');
-    await expect.poll(() => sym.getAttribute('data-ready'), { timeout: 60_000 }).toBe('true');
-    const symText = await sym.innerText();
+    await expect.poll(() => sym.getAttribute('data-ready'), { timeout: 60_000 }).toBe(`0:${outputs.indexOf('f6')}`);
+    const symText = (await sym.textContent()) ?? '';
     for (const s of ['α', 'LA', 'RA']) expect(symText).toContain(s);
 
     // The state equations in symbols beside the numbers.

@@ -120,12 +120,14 @@ export function mountAnalysisView(equations: HTMLElement): void {
     const uName = ss.inputs[input];
     let zeros: { re: number; im: number }[] = [];
     el.symBox.replaceChildren();
+    delete el.symBox.dataset.ready;
+    delete el.bode.dataset.drawn;
     if (n <= TRANSFER_LIMITS.leverrierStates) {
       const tf = transferFunction(ss.A, ss.B, ss.C, ss.D, input, output);
       zeros = roots(tf.numerator);
       el.tfBox.replaceChildren(
         math(
-          m('mrow', {}, m('mfrac', {}, m('mi', {}, yName), m('mi', {}, uName)), m('mo', {}, '='), m('mfrac', {}, polynomialMath(tf.numerator, numberTerm), polynomialMath(tf.denominator, numberTerm))),
+          m('mrow', {}, m('mfrac', {}, m('mi', {}, yName), m('mi', {}, uName)), m('mo', {}, '='), m('mfrac', {}, polynomialMath(tf.numerator, numberTerm, (c) => c === 1), polynomialMath(tf.denominator, numberTerm, (c) => c === 1))),
           'block',
           `${yName}/${uName} numeric transfer function`,
         ),
@@ -207,17 +209,18 @@ export function mountAnalysisView(equations: HTMLElement): void {
     const ss = v.stateSpace!;
     box.replaceChildren(
       math(
-        m('mrow', {}, m('mfrac', {}, m('mi', {}, ss.outputs[output]), m('mi', {}, ss.inputs[input])), m('mo', {}, '='), m('mfrac', {}, polynomialMath(tf.numerator, coef), polynomialMath(tf.denominator, coef))),
+        m('mrow', {}, m('mfrac', {}, m('mi', {}, ss.outputs[output]), m('mi', {}, ss.inputs[input])), m('mo', {}, '='), m('mfrac', {}, polynomialMath(tf.numerator, coef, oneNode), polynomialMath(tf.denominator, coef, oneNode))),
         'block',
         'symbolic transfer function',
       ),
       h('span', { class: 'hint' }, ` in symbols (mathjs rationalize), ${fmt(reply.cpu_ms ?? 0, 3)} ms in the worker`),
     );
-    box.dataset.ready = 'true';
+    box.dataset.ready = `${input}:${output}`;
   }
 }
 
 const numberTerm = (c: number) => (c === 0 ? undefined : numberMath(c));
+const oneNode = (c: { type: string; toString(): string }) => c.type === 'ConstantNode' && c.toString() === '1';
 
 function modesTable(modes: NamedMode[]): HTMLElement {
   if (!modes.length) return h('p', {}, 'No states: the graph is purely algebraic, it has no modes.');

@@ -138,7 +138,7 @@ export function treeMath(node: TreeNode, symbolOf: (name: string) => { base: str
 }
 
 /** Σ cₖ·sᵏ, highest power first, each coefficient typeset by `coef` (numbers or trees). */
-export function polynomialMath<T>(coefficients: T[], coef: (c: T) => MathMLElement | undefined, variable = 's'): MathMLElement {
+export function polynomialMath<T>(coefficients: T[], coef: (c: T) => MathMLElement | undefined, isOne: (c: T) => boolean = () => false, variable = 's'): MathMLElement {
   const row = m('mrow');
   const n = coefficients.length - 1;
   let first = true;
@@ -148,8 +148,13 @@ export function polynomialMath<T>(coefficients: T[], coef: (c: T) => MathMLEleme
     const power = n - k;
     if (!first) row.append(m('mo', {}, '+'));
     first = false;
+    const sPower = power === 1 ? m('mi', {}, variable) : m('msup', {}, m('mi', {}, variable), m('mn', {}, String(power)));
+    if (power >= 1 && isOne(c)) {
+      row.append(sPower);
+      return;
+    }
     const term = m('mrow', {}, power === 0 ? body : m('mrow', {}, m('mo', {}, '('), body, m('mo', {}, ')')));
-    if (power >= 1) term.append(m('mo', {}, '·'), power === 1 ? m('mi', {}, variable) : m('msup', {}, m('mi', {}, variable), m('mn', {}, String(power))));
+    if (power >= 1) term.append(m('mo', {}, '·'), sPower);
     row.append(term);
   });
   if (first) row.append(m('mn', {}, '0'));
