@@ -18,8 +18,12 @@ import type { Matrix } from './linalg.ts';
 export const TRANSFER_LIMITS = {
   /** States for which the polynomial coefficients are computed (LeVerrier loses digits beyond). */
   leverrierStates: 12,
-  /** States for the Bode and step plots on the page (a 200-element graph has at most ~200). */
-  responseStates: 250,
+  /**
+   * States for the Bode and step plots, computed on the page: 120 complex n×n solves cost about
+   * 120·(4/3)·n³ flops, some 35 million at 60 states, well inside a 200 ms task on a slow machine;
+   * a 200-element graph with more states is told so instead of freezing the page.
+   */
+  responseStates: 60,
 } as const;
 
 /** Polynomials with the highest power first: [1, a1, a0] is s² + a1·s + a0. */
