@@ -13,23 +13,35 @@
  */
 import Plotly from 'plotly.js-basic-dist-min';
 import type { NamedMode } from '../../sim/bondgraph/linearise.ts';
-import { carriedStorages, namedModes } from '../../sim/bondgraph/linearise.ts';
-import { eigenvalues } from '../../sim/bondgraph/eigen.ts';
 import { docToJson } from '../../sim/bondgraph/editableGraph.ts';
 import { solve, SingularMatrixError } from '../../sim/bondgraph/linalg.ts';
 import { deriveSymbolicInWorker } from '../../sim/bondgraph/symbolic/client.ts';
-import { reviveTransfer } from '../../sim/bondgraph/symbolic/protocol.ts';
-import { frequencyResponse, logspace, stepHorizon, stepResponse, transferFunction, TRANSFER_LIMITS } from '../../sim/bondgraph/transfer.ts';
 import type { ViewAnalysis } from '../../sim/bondgraph/viewAnalysis.ts';
 import { fmt, h, m, minus } from './dom.ts';
-import { EQUATIONS_RENDERED } from './equationsView.ts';
+import { EQUATIONS_RENDERED, renderedView } from './equationsView.ts';
 import { math, numberMath, polynomialMath, treeMath } from './mathml.ts';
+
+/**
+ * The mathjs-based modules, fetched when the section is first opened: loaded with the panel they
+ * would put mathjs's parse and set-up on the main thread while the page starts.
+ */
+async function loadAnalysis() {
+  const [lin, tr, eig, proto] = await Promise.all([
+    import('../../sim/bondgraph/linearise.ts'),
+    import('../../sim/bondgraph/transfer.ts'),
+    import('../../sim/bondgraph/eigen.ts'),
+    import('../../sim/bondgraph/symbolic/protocol.ts'),
+  ]);
+  return { ...lin, ...tr, ...eig, ...proto };
+}
+type Analysis = Awaited<ReturnType<typeof loadAnalysis>>;
+let loaded: Promise<Analysis> | undefined;
 
 const PLOT_CONFIG = { displaylogo: false, responsive: true };
 const FREQUENCIES = 120;
 
 /** Companion-matrix roots of a polynomial (highest power first), by eigen.ts. */
-function roots(p: number[]): { re: number; im: number }[] {
+function roots(eigenvalues: Analysis['eigenvalues'], p: number[]): { re: number; im: number }[] {
   let k = 0;
   while (k < p.length - 1 && p[k] === 0) k++;
   const q = p.slice(k);
@@ -46,17 +58,27 @@ export function mountAnalysisView(equations: HTMLElement): void {
   const details = h('details', { class: 'bg-analysis', 'data-testid': 'bg-analysis' }, h('summary', {}, 'Linear analysis: modes, transfer function, Bode, step response, poles and zeros'), body);
   // Full width below the panel's grid: the plots need the room, and a grid cell would sit under the ledger's legend.
   (equations.closest('.bg-grid') ?? equations).after(details);
-  let view: ViewAnalysis | undefined;
+  let view: ViewAnalysis | undefined = renderedView(equations);
   let drawnFor: ViewAnalysis | undefined;
   equations.addEventListener(EQUATIONS_RENDERED, (ev) => {
     view = (ev as CustomEvent<ViewAnalysis>).detail;
     if (details.open) draw();
   });
-  details.addEventListener('toggle', () => details.open && draw());
+  let A: Analysis | undefined;
+  details.addEventListener('toggle', () => {
+    if (!details.open) return;
+    if (A) return draw();
+    body.textContent = 'Loading the analysis…';
+    void (loaded ??= loadAnalysis()).then((mod) => {
+      A = mod;
+      draw();
+    });
+  });
 
   function draw(): void {
-    if (!view || view === drawnFor) return;
+    if (!view || view === drawnFor || !A) return;
     drawnFor = view;
+    const { carriedStorages, namedModes, TRANSFER_LIMITS } = A;
     const ss = view.stateSpace;
     if (!ss || !view.graph) {
       body.replaceChildren(h('p', { class: 'error' }, `No linear analysis: ${view.problem?.message ?? 'the graph has no equations'}`));
@@ -114,6 +136,7 @@ export function mountAnalysisView(equations: HTMLElement): void {
     modes: NamedMode[],
     el: { tfBox: HTMLElement; symBox: HTMLElement; bode: HTMLElement; step: HTMLElement; pz: HTMLElement; status: HTMLElement },
   ): Promise<void> {
+    const { TRANSFER_LIMITS, transferFunction, logspace, frequencyResponse, stepHorizon, stepResponse, eigenvalues } = A!;
     const ss = v.stateSpace!;
     const n = ss.states.length;
     const yName = ss.outputs[output];
@@ -124,7 +147,7 @@ export function mountAnalysisView(equations: HTMLElement): void {
     delete el.bode.dataset.drawn;
     if (n <= TRANSFER_LIMITS.leverrierStates) {
       const tf = transferFunction(ss.A, ss.B, ss.C, ss.D, input, output);
-      zeros = roots(tf.numerator);
+      zeros = roots(eigenvalues, tf.numerator);
       el.tfBox.replaceChildren(
         math(
           m('mrow', {}, m('mfrac', {}, m('mi', {}, yName), m('mi', {}, uName)), m('mo', {}, '='), m('mfrac', {}, polynomialMath(tf.numerator, numberTerm, (c) => c === 1), polynomialMath(tf.denominator, numberTerm, (c) => c === 1))),
@@ -203,7 +226,7 @@ export function mountAnalysisView(equations: HTMLElement): void {
       box.textContent = `No symbolic transfer function: ${t?.error ?? 'not computed'}`;
       return;
     }
-    const tf = reviveTransfer(t);
+    const tf = A!.reviveTransfer(t);
     const names = new Map((reply.parameters ?? []).map((p) => [p.name, p.symbol]));
     const coef = (c: (typeof tf.numerator)[number]) => (c.type === 'ConstantNode' && Number(c.toString()) === 0 ? undefined : treeMath(c as never, (k) => names.get(k)));
     const ss = v.stateSpace!;

@@ -10,9 +10,8 @@ import { docToJson } from '../../sim/bondgraph/editableGraph.ts';
 import type { StateSpace } from '../../sim/bondgraph/derive.ts';
 import { variable, type Equation } from '../../sim/bondgraph/equationTerms.ts';
 import { deriveSymbolicInWorker } from '../../sim/bondgraph/symbolic/client.ts';
-import { reviveSpace } from '../../sim/bondgraph/symbolic/protocol.ts';
 import { ROUND_OFF_TOLERANCE, snapRoundOff } from '../../sim/bondgraph/symbolic/snap.ts';
-import { SYMBOLIC_LIMITS } from '../../sim/bondgraph/symbolic/stateSpace.ts';
+import { SYMBOLIC_LIMITS } from '../../sim/bondgraph/symbolic/limits.ts';
 import { causalEquations } from '../../sim/bondgraph/laws.ts';
 import { outputEquationRows, stateEquationRows } from '../../sim/bondgraph/stateRows.ts';
 import type { ViewAnalysis } from '../../sim/bondgraph/viewAnalysis.ts';
@@ -77,8 +76,14 @@ function whenOpened(details: HTMLDetailsElement, build: () => void): void {
   });
 }
 
+const lastRendered = new WeakMap<HTMLElement, ViewAnalysis>();
+
+/** The analysis the container shows now (for a view mounted after the first render). */
+export const renderedView = (container: HTMLElement): ViewAnalysis | undefined => lastRendered.get(container);
+
 export function renderEquations(container: HTMLElement, view: ViewAnalysis): void {
   renderInto(container, view);
+  lastRendered.set(container, view);
   container.dispatchEvent(new CustomEvent(EQUATIONS_RENDERED, { detail: view }));
 }
 
@@ -197,7 +202,8 @@ function symbolicSection(view: ViewAnalysis, ss: StateSpace): HTMLElement {
       status.textContent = `Symbolic equations are written for up to ${SYMBOLIC_LIMITS.states} states and ${SYMBOLIC_LIMITS.elements} elements; this graph has ${ss.states.length} and ${view.graph?.elements.length}. The numeric form above stands.`;
       return;
     }
-    void deriveSymbolicInWorker(docToJson(view.doc), view.graph!.fileName, []).then((reply) => {
+    // mathjs (to read the worker's trees back) is fetched only now, not with the page.
+    void Promise.all([deriveSymbolicInWorker(docToJson(view.doc), view.graph!.fileName, []), import('../../sim/bondgraph/symbolic/protocol.ts')]).then(([reply, { reviveSpace }]) => {
       if (!reply.ok) {
         if (reply.error !== 'superseded') status.textContent = `No symbolic form: ${reply.error}`;
         return;

@@ -23,18 +23,10 @@ import type { StateSpace } from '../derive.ts';
 import { BondGraphError } from '../errors.ts';
 import type { MathSymbol } from '../symbols.ts';
 import type { Bond, BondElement, BondGraph } from '../types.ts';
+import { SYMBOLIC_LIMITS } from './limits.ts';
 import { combine, neg, nodeCount, one, over, scaled, term, times, type Coef, type LinearForm } from './linearForm.ts';
 
-export const SYMBOLIC_LIMITS = {
-  /** Elements of a graph written symbolically. */
-  elements: 60,
-  /** States (rows of A). */
-  states: 10,
-  /** Dependent storages solved by symbolic elimination. */
-  dependentStorages: 6,
-  /** Nodes of one coefficient before simplify; larger ones are not simplified (still exact). */
-  simplifyNodes: 4000,
-} as const;
+export { SYMBOLIC_LIMITS };
 
 export class SymbolicLimitError extends BondGraphError {
   override name = 'SymbolicLimitError';
