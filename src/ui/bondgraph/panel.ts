@@ -25,6 +25,7 @@ import type { RideObservers } from '../snapshotBus.ts';
 import { downloadText } from '../dom.ts';
 import { h } from './dom.ts';
 import { GraphEditor } from './editor.ts';
+import { mountAnalysisView } from './analysisView.ts';
 import { renderEquations } from './equationsView.ts';
 import { dropStoredEdit, EDITED, fetchShipped, loadStored, ROAD, ROAD_LABEL, saveStored, SHIPPED_GRAPHS, type StoredGraphs } from './graphStore.ts';
 import { Inspector } from './inspector.ts';
@@ -94,6 +95,7 @@ async function mountInto(section: HTMLElement, bus: RideObservers, cleanup: (() 
     editor.el,
   );
   void ledger.init();
+  mountAnalysisView(equations);
   // While the panel is scrolled out of view it draws nothing (a ride at 1000× streams snapshots at
   // frame rate and the page's other views need the main thread); the latest snapshot is drawn as
   // soon as any of it is visible again.
