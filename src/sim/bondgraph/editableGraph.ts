@@ -15,6 +15,16 @@ export interface EditableDoc {
   elements: BondElement[];
   bonds: Bond[];
   outputs?: string[];
+  simulation?: BondGraph['simulation'];
+}
+
+/** The simulation fields of an element (law, lawOf, source), kept as they are: the parser checks them. */
+function simulationFields(e: Record<string, unknown>): Partial<BondElement> {
+  return {
+    ...(typeof e.law === 'string' ? { law: e.law } : {}),
+    ...(e.lawOf === 'e' || e.lawOf === 'f' ? { lawOf: e.lawOf } : {}),
+    ...(isObject(e.source) ? { source: e.source as unknown as BondElement['source'] } : {}),
+  };
 }
 
 export function docFromGraph(g: BondGraph): EditableDoc {
@@ -25,6 +35,7 @@ export function docFromGraph(g: BondGraph): EditableDoc {
     elements: g.elements.map((e) => ({ ...e, parameters: { ...e.parameters }, position: { ...e.position } })),
     bonds: g.bonds.map((b) => ({ ...b })),
     ...(g.outputs ? { outputs: [...g.outputs] } : {}),
+    ...(g.simulation ? { simulation: g.simulation } : {}),
   };
 }
 
@@ -34,9 +45,17 @@ export function docToJson(doc: EditableDoc): string {
     format: doc.format,
     name: doc.name,
     notes: doc.notes,
-    elements: doc.elements.map((e) => ({ id: e.id, type: e.type, parameters: e.parameters, position: e.position, ...(e.label !== undefined ? { label: e.label } : {}) })),
+    elements: doc.elements.map((e) => ({
+      id: e.id,
+      type: e.type,
+      parameters: e.parameters,
+      position: e.position,
+      ...(e.label !== undefined ? { label: e.label } : {}),
+      ...simulationFields(e as unknown as Record<string, unknown>),
+    })),
     bonds: doc.bonds.map((b) => ({ number: b.number, from: b.from, to: b.to })),
     ...(doc.outputs ? { outputs: doc.outputs } : {}),
+    ...(doc.simulation ? { simulation: doc.simulation } : {}),
   };
   return `${JSON.stringify(out, null, 2)}\n`;
 }
@@ -58,7 +77,7 @@ export function toEditable(raw: unknown): EditableDoc | undefined {
     const params = isObject(e.parameters) ? e.parameters : {};
     if (!Object.values(params).every(finite)) return undefined;
     if (e.label !== undefined && typeof e.label !== 'string') return undefined;
-    elements.push({ id: e.id, type: e.type as ElementType, parameters: params as Record<string, number>, position: { x: pos.x, y: pos.y }, ...(e.label !== undefined ? { label: e.label as string } : {}) });
+    elements.push({ id: e.id, type: e.type as ElementType, parameters: params as Record<string, number>, position: { x: pos.x, y: pos.y }, ...(e.label !== undefined ? { label: e.label as string } : {}), ...simulationFields(e) });
   }
   const ids = new Set(elements.map((e) => e.id));
   if (ids.size !== elements.length) return undefined;
@@ -76,6 +95,7 @@ export function toEditable(raw: unknown): EditableDoc | undefined {
     elements,
     bonds,
     ...(outputs ? { outputs } : {}),
+    ...(isObject(raw.simulation) ? { simulation: raw.simulation as EditableDoc['simulation'] } : {}),
   };
 }
 

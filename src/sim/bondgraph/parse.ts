@@ -4,12 +4,21 @@
  * element type allows — so that causality assignment and derivation can assume a well-formed
  * graph. Every problem is a BondGraphError naming the element or bond; nothing else is thrown.
  * The size limits (limits.ts) are checked first, before any per-element work, so a huge file is
- * refused in time proportional to reading it. Everything here is O(elements + bonds) with maps.
+ * refused in time proportional to reading it. Everything here is O(elements + bonds) with maps,
+ * plus O(bonds) per element that has a law (the names it may read).
+ *
+ * The simulation fields (law, lawOf, source, simulation: docs/bondgraph.md, "Simulation") are
+ * checked here too, so a law that does not parse is refused on import, with the element named.
  */
 import { BondGraphError } from './errors.ts';
+import { RuleError } from '../rules/index.ts';
 import { BOND_GRAPH_LIMITS, checkDocumentCounts, checkElementSizes, checkJsonSize, overLimit, shortText } from './limits.ts';
+import { lawContext, parseLaw } from './simulate/lawNames.ts';
+import { SIMULATION_LIMITS } from './simulate/limits.ts';
 import {
   ELEMENT_TYPES,
+  SOURCE_KINDS,
+  SOURCES,
   JUNCTIONS,
   ONE_PORTS,
   REQUIRED_PARAMETER,
@@ -18,6 +27,8 @@ import {
   type BondElement,
   type BondGraph,
   type ElementType,
+  type SimulationSpec,
+  type SourceSignal,
 } from './types.ts';
 
 function isObject(v: unknown): v is Record<string, unknown> {
@@ -73,7 +84,94 @@ function parseElement(raw: unknown, k: number, where: string): BondElement {
     if (typeof raw.label !== 'string') throw new BondGraphError(`${where}: element ${id}: "label" must be a string`, id);
     element.label = raw.label;
   }
+  if (raw.law !== undefined) {
+    if (typeof raw.law !== 'string' || raw.law.trim() === '') throw new BondGraphError(`${where}: element ${id}: "law" must be a non-empty expression string`, id);
+    if (raw.law.length > SIMULATION_LIMITS.lawChars) {
+      throw new BondGraphError(`${where}: element ${id}: the law has ${raw.law.length} characters; the limit is ${SIMULATION_LIMITS.lawChars}`, id);
+    }
+    if (['0', '1'].includes(element.type)) throw new BondGraphError(`${where}: element ${id}: a ${element.type}-junction has no law`, id);
+    element.law = raw.law;
+  }
+  if (raw.lawOf !== undefined) {
+    if (element.type !== 'R' || (raw.lawOf !== 'e' && raw.lawOf !== 'f')) {
+      throw new BondGraphError(`${where}: element ${id}: "lawOf" is "e" or "f" and only for an R`, id);
+    }
+    element.lawOf = raw.lawOf;
+  }
+  if (raw.source !== undefined) {
+    if (!SOURCES.includes(element.type)) throw new BondGraphError(`${where}: element ${id}: only a source (Se, MSe, Sf) has a "source"`, id);
+    element.source = parseSource(raw.source, `${where}: element ${id}`, id);
+  }
   return element;
+}
+
+function num(raw: Record<string, unknown>, key: string, what: string, id: string, fallback?: number): number {
+  const v = raw[key] ?? fallback;
+  if (!finite(v)) throw new BondGraphError(`${what}: source field "${key}" must be a finite number`, id);
+  return v;
+}
+
+function parseSource(raw: unknown, what: string, id: string): SourceSignal {
+  if (!isObject(raw) || typeof raw.kind !== 'string' || !SOURCE_KINDS.includes(raw.kind as SourceSignal['kind'])) {
+    throw new BondGraphError(`${what}: "source" needs a "kind" (${SOURCE_KINDS.join(', ')})`, id);
+  }
+  switch (raw.kind) {
+    case 'constant':
+      return { kind: 'constant', value: num(raw, 'value', what, id) };
+    case 'step':
+      return { kind: 'step', at_s: num(raw, 'at_s', what, id, 0), before: num(raw, 'before', what, id, 0), after: num(raw, 'after', what, id) };
+    case 'ramp':
+      return { kind: 'ramp', at_s: num(raw, 'at_s', what, id, 0), start: num(raw, 'start', what, id, 0), slope_per_s: num(raw, 'slope_per_s', what, id) };
+    case 'sine': {
+      const f = num(raw, 'frequency_hz', what, id);
+      if (f < 0) throw new BondGraphError(`${what}: source frequency_hz = ${f} must be ≥ 0`, id);
+      return { kind: 'sine', amplitude: num(raw, 'amplitude', what, id), frequency_hz: f, phase_rad: num(raw, 'phase_rad', what, id, 0), offset: num(raw, 'offset', what, id, 0) };
+    }
+    case 'table': {
+      const t = raw.t_s;
+      const v = raw.values;
+      if (!Array.isArray(t) || !Array.isArray(v) || t.length !== v.length || t.length === 0) {
+        throw new BondGraphError(`${what}: a table source needs "t_s" and "values", arrays of one length ≥ 1`, id);
+      }
+      if (t.length > SIMULATION_LIMITS.tablePoints) {
+        throw new BondGraphError(`${what}: the table has ${t.length} points; the limit is ${SIMULATION_LIMITS.tablePoints}`, id);
+      }
+      for (let k = 0; k < t.length; k++) {
+        if (!finite(t[k]) || !finite(v[k])) throw new BondGraphError(`${what}: table point ${k} is not a pair of finite numbers`, id);
+        if (k > 0 && !((t[k] as number) > (t[k - 1] as number))) throw new BondGraphError(`${what}: table times must increase (point ${k})`, id);
+      }
+      const interpolation = raw.interpolation ?? 'linear';
+      if (interpolation !== 'linear' && interpolation !== 'hold') throw new BondGraphError(`${what}: table interpolation is "linear" or "hold"`, id);
+      return { kind: 'table', t_s: t as number[], values: v as number[], interpolation };
+    }
+    default: {
+      if (typeof raw.output !== 'string' || !/^[a-z0-9_]{1,64}$/.test(raw.output)) {
+        throw new BondGraphError(`${what}: a plant source needs "output", the name of a plant output such as "rear_friction_torque_nm"`, id);
+      }
+      return { kind: 'plant', output: raw.output, scale: num(raw, 'scale', what, id, 1) };
+    }
+  }
+}
+
+function parseSimulation(raw: unknown, where: string): SimulationSpec {
+  if (!isObject(raw)) throw new BondGraphError(`${where}: "simulation" must be an object`);
+  const spec: SimulationSpec = {};
+  if (raw.t_end_s !== undefined) {
+    if (!finite(raw.t_end_s) || raw.t_end_s <= 0 || raw.t_end_s > SIMULATION_LIMITS.tEnd_s) {
+      throw new BondGraphError(`${where}: simulation.t_end_s must be a number in (0, ${SIMULATION_LIMITS.tEnd_s}] s`);
+    }
+    spec.t_end_s = raw.t_end_s;
+  }
+  if (raw.initial !== undefined) {
+    if (!isObject(raw.initial)) throw new BondGraphError(`${where}: simulation.initial must map state names ("p3") to numbers`);
+    const initial: Record<string, number> = {};
+    for (const [k, v] of Object.entries(raw.initial)) {
+      if (!/^[pq]\d+$/.test(k) || !finite(v)) throw new BondGraphError(`${where}: simulation.initial.${shortText(k)} must be a state name p<k>/q<k> with a finite number`, shortText(k));
+      initial[k] = v;
+    }
+    spec.initial = initial;
+  }
+  return spec;
 }
 
 function parseBond(raw: unknown, k: number, where: string): Bond {
@@ -172,6 +270,21 @@ export function parseBondGraph(json: unknown, fileName: string): BondGraph {
     }
   }
 
+  const lawful = elements.filter((e) => e.law !== undefined);
+  if (lawful.length > 0) {
+    const ctx = lawContext(elements, bonds);
+    for (const e of lawful) {
+      try {
+        parseLaw(e, ctx);
+      } catch (err) {
+        if (!(err instanceof RuleError)) throw err;
+        const at = err.column > 0 ? ` (column ${err.column})` : '';
+        throw new BondGraphError(`${fileName}: element ${e.id}: its law "${shortText(e.law!, 60)}" does not parse: ${err.problem}${at}`, e.id);
+      }
+    }
+  }
+  const simulation = doc.simulation !== undefined ? parseSimulation(doc.simulation, fileName) : undefined;
+
   return {
     fileName,
     name: typeof doc.name === 'string' ? doc.name : fileName,
@@ -179,5 +292,6 @@ export function parseBondGraph(json: unknown, fileName: string): BondGraph {
     elements,
     bonds,
     outputs,
+    ...(simulation ? { simulation } : {}),
   };
 }
