@@ -12,7 +12,7 @@ import type { BondGraph, SourceSignal } from '../types.ts';
 import type { PlantColumns } from './signals.ts';
 
 /** The plant's outputs `names` at t = 0, dt, 2·dt, … up to t_end (or until the plant stops). */
-export function plantColumns(core: EbikeCore, settings: Settings, grade: { distance_m: number[]; angle_rad: number[] }, t_end_s: number, dt_s: number, names: readonly string[]): PlantColumns {
+export function plantColumns(core: EbikeCore, settings: Settings, grade: { distance_m: number[]; angle_rad: number[] }, t_end_s: number, dt_s: number, names: readonly string[]): PlantColumns & { t_s: number[]; columns: Record<string, number[]> } {
   for (const n of names) if (!(OUTPUTS as readonly string[]).includes(n)) throw new Error(`the plant has no output "${n}"`);
   const plant = new Plant(core, settings);
   try {
