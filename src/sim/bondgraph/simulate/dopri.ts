@@ -65,6 +65,11 @@ export class Dopri {
     this.ynew = new Float64Array(this.n);
   }
 
+  /** Forgets the stored first stage: the right-hand side jumps at the current time (an input's step). */
+  restart(): void {
+    this.fsal = false;
+  }
+
   /** Hairer's starting step from the first derivative (ODEs I, §II.4). */
   private initialStep(span: number): number {
     const { y, n, opt } = this;

@@ -131,8 +131,8 @@ export interface SimModel {
   breaks: number[];
   /** ẋ for the states (the first states.length entries of x). */
   rhs(t: number, x: Float64Array, dx: Float64Array): void;
-  /** ẋ and every bond's effort and flow, with the inputs evaluated once. */
-  evaluate(t: number, x: Float64Array, dx: Float64Array, e: Float64Array, f: Float64Array): void;
+  /** ẋ and every bond's effort and flow, with the inputs evaluated once (`left`: their left limits at t). */
+  evaluate(t: number, x: Float64Array, dx: Float64Array, e: Float64Array, f: Float64Array, left?: boolean): void;
   /** Every bond's effort and flow at (t, x): e[k], f[k] for bondNumbers[k]. */
   bondValues(t: number, x: Float64Array, e: Float64Array, f: Float64Array): void;
 }
@@ -286,7 +286,7 @@ export function compileModel(graph: BondGraph, opt: CompileOptions = {}): SimMod
   };
 
   // 3. Providers of each input column: signals first, then law nodes in dependency order.
-  const signals: { col: number; fn: (t: number) => number }[] = [];
+  const signals: { col: number; fn: (t: number, left?: boolean) => number }[] = [];
   const breaks: number[] = [];
   const nodes: Node[] = [];
   const lawNodeOf = new Map<string, number>();
@@ -451,8 +451,8 @@ export function compileModel(graph: BondGraph, opt: CompileOptions = {}): SimMod
   });
 
   const u = new Float64Array(m);
-  const inputsAt = (t: number, x: Float64Array): Float64Array => {
-    for (const s of signals) u[s.col] = s.fn(t);
+  const inputsAt = (t: number, x: Float64Array, left = false): Float64Array => {
+    for (const s of signals) u[s.col] = s.fn(t, left);
     for (const node of plan) {
       if (node.kind === 'law') {
         const env = new Map<string, number>();
@@ -497,8 +497,8 @@ export function compileModel(graph: BondGraph, opt: CompileOptions = {}): SimMod
     rhs(t, x, dx) {
       derivatives(t, x, dx, inputsAt(t, x));
     },
-    evaluate(t, x, dx, e, f) {
-      const uu = inputsAt(t, x);
+    evaluate(t, x, dx, e, f, left) {
+      const uu = inputsAt(t, x, left);
       derivatives(t, x, dx, uu);
       bonds(x, uu, e, f);
     },

@@ -144,9 +144,12 @@ export function simulateBondGraph(graph: BondGraph, opt: SimulateOptions = {}): 
   const f = new Float64Array(N);
   const dx = new Float64Array(n);
   let rhsCalls = 0;
+  // Inputs are taken from the left at the end of a segment, so a step that lands on a source's
+  // discontinuity never sees the jump (which would wreck its error estimate).
+  let segmentEnd = Infinity;
   const rhs = (t: number, yy: Float64Array, dy: Float64Array) => {
     rhsCalls++;
-    model.evaluate(t, yy, dx, e, f);
+    model.evaluate(t, yy, dx, e, f, t >= segmentEnd);
     for (let i = 0; i < n; i++) dy[i] = dx[i];
     for (let k = 0; k < N; k++) dy[n + k] = f[k];
     let o = n + N;
@@ -185,8 +188,12 @@ export function simulateBondGraph(graph: BondGraph, opt: SimulateOptions = {}): 
     const stops = [...new Set([...Array.from({ length: samples }, (_, k) => (tEnd * (k + 1)) / samples), ...model.breaks.filter((b) => b > 0 && b < tEnd)])].sort((a, b) => a - b);
     let nextSample = 1;
     const every = Math.max(1, Math.floor(samples / 100));
+    const breaks = new Set(model.breaks);
     for (const stop of stops) {
+      segmentEnd = stop;
       integ.advanceTo(stop, opt.check);
+      segmentEnd = Infinity;
+      if (breaks.has(stop)) integ.restart();
       if (nextSample <= samples && stop >= (tEnd * nextSample) / samples * (1 - 1e-12)) {
         record(stop);
         if (opt.onProgress && (nextSample % every === 0 || nextSample === samples)) {

@@ -5,7 +5,8 @@
  */
 import type { SourceSignal } from '../types.ts';
 
-export type Signal = (t: number) => number;
+/** u(t); `left` asks for the limit from the left, for a step that ends on a discontinuity. */
+export type Signal = (t: number, left?: boolean) => number;
 
 /** A plant run's columns, for sources of kind "plant": times (s) and one array per output name. */
 export interface PlantColumns {
@@ -15,8 +16,8 @@ export interface PlantColumns {
 
 function tableSignal(ts: ArrayLike<number>, vs: ArrayLike<number>, hold: boolean, scale = 1): Signal {
   const n = ts.length;
-  return (t) => {
-    if (t <= ts[0]) return scale * vs[0];
+  return (t, left) => {
+    if (t < ts[0] || (t === ts[0] && left)) return scale * vs[0];
     if (t >= ts[n - 1]) return scale * vs[n - 1];
     let lo = 0, hi = n - 1;
     while (hi - lo > 1) {
@@ -24,7 +25,7 @@ function tableSignal(ts: ArrayLike<number>, vs: ArrayLike<number>, hold: boolean
       if (ts[mid] <= t) lo = mid;
       else hi = mid;
     }
-    if (hold) return scale * vs[lo];
+    if (hold) return scale * (left && t === ts[lo] && lo > 0 ? vs[lo - 1] : vs[lo]);
     const w = (t - ts[lo]) / (ts[hi] - ts[lo]);
     return scale * (vs[lo] + w * (vs[hi] - vs[lo]));
   };
@@ -36,7 +37,7 @@ export function compileSignal(s: SourceSignal, plant: PlantColumns | undefined):
     case 'constant':
       return { signal: () => s.value, breaks: [] };
     case 'step':
-      return { signal: (t) => (t < s.at_s ? s.before : s.after), breaks: [s.at_s] };
+      return { signal: (t, left) => (t < s.at_s || (left && t === s.at_s) ? s.before : s.after), breaks: [s.at_s] };
     case 'ramp':
       return { signal: (t) => (t < s.at_s ? s.start : s.start + s.slope_per_s * (t - s.at_s)), breaks: [s.at_s] };
     case 'sine': {
