@@ -30,7 +30,7 @@ import { evaluateExpression, RuleError, type Expression } from '../../rules/inde
 import { assignCausality } from '../causality.ts';
 import { deriveStateSpace, type StateSpace } from '../derive.ts';
 import { BondGraphError } from '../errors.ts';
-import type { Bond, BondElement, BondGraph, CausalBond } from '../types.ts';
+import type { Bond, BondElement, BondGraph, CausalBond, SourceSignal } from '../types.ts';
 import { lawContext, ownNames, parseLaw } from './lawNames.ts';
 import { compileSignal, type PlantColumns } from './signals.ts';
 
@@ -73,10 +73,20 @@ function dot(r: SparseVec, x: ArrayLike<number>, off = 0): number {
 /** Where a law's name reads its value. */
 type Getter = (t: number, x: Float64Array, u: Float64Array) => number;
 
+/**
+ * Where a value comes from, as data (for the exported scripts): time, a state, a constant, or
+ * scale × (row `row` of C·x + D·u), the rows being e, f of bond k at 2k, 2k + 1.
+ */
+export type Ref = { kind: 't' } | { kind: 'state'; index: number } | { kind: 'const'; value: number } | { kind: 'row'; row: number; scale: number };
+
+/** u[col] from the law's value L and the extra variable X. */
+export type ColumnMap = 'L' | '-L' | 'L*X' | 'X/L' | '-X/L';
+
 interface LawNode {
   kind: 'law';
   element: string;
   expr: Expression;
+  reads: [string, Ref][];
   getters: [string, Getter][];
   value: number;
   deps: Set<number>;
@@ -88,6 +98,8 @@ interface ColumnNode {
   /** u[col] = map(law value, extra variable) */
   law: number;
   extra?: Getter;
+  extraRef?: Ref;
+  mapKind: ColumnMap;
   map: (L: number, extra: number) => number;
   deps: Set<number>;
 }
@@ -129,6 +141,7 @@ export interface SimModel {
   resistors: OnePortInfo[];
   /** Times the integrator must step to exactly (input discontinuities). */
   breaks: number[];
+  program: SimProgram;
   /** ẋ for the states (the first states.length entries of x). */
   rhs(t: number, x: Float64Array, dx: Float64Array): void;
   /** ẋ and every bond's effort and flow, with the inputs evaluated once (`left`: their left limits at t). */
@@ -137,13 +150,49 @@ export interface SimModel {
   bondValues(t: number, x: Float64Array, e: Float64Array, f: Float64Array): void;
 }
 
+/** The compiled model as data: what the exported scripts (../export) transcribe. */
+export interface SimProgram {
+  nLin: number;
+  states: string[];
+  inputs: string[];
+  /** The skeleton's matrices; rows 2k and 2k + 1 of C and D are e and f of bondNumbers[k]. */
+  A: number[][];
+  B: number[][];
+  C: number[][];
+  D: number[][];
+  signals: { col: number; element: string; signal: SourceSignal }[];
+  /** Evaluation order: each law's value, then the input columns it drives. */
+  plan: ({ kind: 'law'; node: number; element: string; expr: Expression; reads: [string, Ref][] } | { kind: 'column'; col: number; element: string; law: number; extra?: Ref; map: ColumnMap })[];
+  /** ẋ of the nonlinear storages' states (nLin onwards). */
+  lawStates: Ref[];
+}
+
 export interface CompileOptions {
   plant?: PlantColumns;
   /** Source signals by element id, replacing the file's (the panel's and CLI's choices). */
-  sources?: Readonly<Record<string, import('../types.ts').SourceSignal>>;
+  sources?: Readonly<Record<string, SourceSignal>>;
 }
 
 const into = (el: BondElement, b: Bond) => (b.to === el.id ? 1 : -1);
+
+function columnMap(kind: ColumnMap, id: string): (L: number, X: number) => number {
+  const div = (L: number, X: number) => {
+    if (L === 0) throw new SimulationError(`${id}'s modulus is 0, and its causality divides by it`, id);
+    return X / L;
+  };
+  switch (kind) {
+    case 'L':
+      return (L) => L;
+    case '-L':
+      return (L) => -L;
+    case 'L*X':
+      return (L, X) => L * X;
+    case 'X/L':
+      return div;
+    default:
+      return (L, X) => -div(L, X);
+  }
+}
 
 export function compileModel(graph: BondGraph, opt: CompileOptions = {}): SimModel {
   const where = graph.fileName;
@@ -177,7 +226,7 @@ export function compileModel(graph: BondGraph, opt: CompileOptions = {}): SimMod
   const skelBonds = bondsSorted.map((b) => ({ ...b }));
   const skelBond = new Map(skelBonds.map((b) => [b.number, b]));
   /** Pseudo-source id → what drives it. */
-  type Pseudo = { element: BondElement; role: 'one' | 'in' | 'out'; extra?: { kind: 'e' | 'f'; bond: number }; map: (L: number, x: number) => number };
+  type Pseudo = { element: BondElement; role: 'one' | 'in' | 'out'; extra?: { kind: 'e' | 'f'; bond: number }; mapKind: ColumnMap };
   const pseudo = new Map<string, Pseudo>();
   const lawStorages: BondElement[] = [];
   const pos = (el: BondElement) => ({ ...el.position });
@@ -201,14 +250,14 @@ export function compileModel(graph: BondGraph, opt: CompileOptions = {}): SimMod
           );
         }
         skelElements.push({ id: el.id, type: lawOf === 'f' ? 'Se' : 'Sf', parameters: {}, position: pos(el) });
-        pseudo.set(el.id, { element: el, role: 'one', map: lawOf === 'f' ? (L) => L : (L) => -L });
+        pseudo.set(el.id, { element: el, role: 'one', mapKind: lawOf === 'f' ? 'L' : '-L' });
       } else {
         if (dependent.has(el.id)) {
           throw new SimulationError(`${where}: ${el.id} has a nonlinear law but is in derivative causality: its state is not independent, and a nonlinear dependent storage is not supported`, el.id);
         }
         lawStorages.push(el);
         skelElements.push({ id: el.id, type: el.type === 'I' ? 'Sf' : 'Se', parameters: {}, position: pos(el) });
-        pseudo.set(el.id, { element: el, role: 'one', map: el.type === 'I' ? (L) => -L : (L) => L });
+        pseudo.set(el.id, { element: el, role: 'one', mapKind: el.type === 'I' ? '-L' : 'L' });
       }
       continue;
     }
@@ -221,30 +270,26 @@ export function compileModel(graph: BondGraph, opt: CompileOptions = {}): SimMod
     skelBond.get(b.number)!.from = outId;
     const atIn = strokeAt.get(a.number) === el.id;
     const atOut = strokeAt.get(b.number) === el.id;
-    const div = (L: number, v: number) => {
-      if (L === 0) throw new SimulationError(`${el.id}'s modulus is 0, and its causality divides by it`, el.id);
-      return v / L;
-    };
     if (el.type === 'GY') {
       if (!atIn && !atOut) {
         skelElements.push({ id: inId, type: 'Se', parameters: {}, position: pos(el) }, { id: outId, type: 'Se', parameters: {}, position: pos(el) });
-        pseudo.set(inId, { element: el, role: 'in', extra: { kind: 'f', bond: b.number }, map: (L, f) => L * f });
-        pseudo.set(outId, { element: el, role: 'out', extra: { kind: 'f', bond: a.number }, map: (L, f) => L * f });
+        pseudo.set(inId, { element: el, role: 'in', extra: { kind: 'f', bond: b.number }, mapKind: 'L*X' });
+        pseudo.set(outId, { element: el, role: 'out', extra: { kind: 'f', bond: a.number }, mapKind: 'L*X' });
       } else {
         // both efforts received: f_in = e_out/α (Sf with the bond into it: −f_in = z), f_out = e_in/α (bond out: f_out = z)
         skelElements.push({ id: inId, type: 'Sf', parameters: {}, position: pos(el) }, { id: outId, type: 'Sf', parameters: {}, position: pos(el) });
-        pseudo.set(inId, { element: el, role: 'in', extra: { kind: 'e', bond: b.number }, map: (L, e) => -div(L, e) });
-        pseudo.set(outId, { element: el, role: 'out', extra: { kind: 'e', bond: a.number }, map: (L, e) => div(L, e) });
+        pseudo.set(inId, { element: el, role: 'in', extra: { kind: 'e', bond: b.number }, mapKind: '-X/L' });
+        pseudo.set(outId, { element: el, role: 'out', extra: { kind: 'e', bond: a.number }, mapKind: 'X/L' });
       }
     } else if (!atIn) {
       // receives f_in (gives e_in) and e_out (gives f_out)
       skelElements.push({ id: inId, type: 'Se', parameters: {}, position: pos(el) }, { id: outId, type: 'Sf', parameters: {}, position: pos(el) });
-      pseudo.set(inId, { element: el, role: 'in', extra: { kind: 'e', bond: b.number }, map: (L, e) => L * e });
-      pseudo.set(outId, { element: el, role: 'out', extra: { kind: 'f', bond: a.number }, map: (L, f) => L * f });
+      pseudo.set(inId, { element: el, role: 'in', extra: { kind: 'e', bond: b.number }, mapKind: 'L*X' });
+      pseudo.set(outId, { element: el, role: 'out', extra: { kind: 'f', bond: a.number }, mapKind: 'L*X' });
     } else {
       skelElements.push({ id: inId, type: 'Sf', parameters: {}, position: pos(el) }, { id: outId, type: 'Se', parameters: {}, position: pos(el) });
-      pseudo.set(inId, { element: el, role: 'in', extra: { kind: 'f', bond: b.number }, map: (L, f) => -div(L, f) });
-      pseudo.set(outId, { element: el, role: 'out', extra: { kind: 'e', bond: a.number }, map: (L, e) => div(L, e) });
+      pseudo.set(inId, { element: el, role: 'in', extra: { kind: 'f', bond: b.number }, mapKind: '-X/L' });
+      pseudo.set(outId, { element: el, role: 'out', extra: { kind: 'e', bond: a.number }, mapKind: 'X/L' });
     }
   }
   const outputs = bondsSorted.flatMap((b) => [`e${b.number}`, `f${b.number}`]);
@@ -284,9 +329,25 @@ export function compileModel(graph: BondGraph, opt: CompileOptions = {}): SimMod
     const d = Dr[row];
     return (_t, x, u) => dot(c, x) + dot(d, u);
   };
+  const getterOf = (r: Ref): Getter => {
+    switch (r.kind) {
+      case 't':
+        return (t) => t;
+      case 'state':
+        return (_t, x) => x[r.index];
+      case 'const':
+        return () => r.value;
+      default: {
+        const g = rowValue(r.row);
+        const sc = r.scale;
+        return sc === 1 ? g : (t, x, u) => sc * g(t, x, u);
+      }
+    }
+  };
 
   // 3. Providers of each input column: signals first, then law nodes in dependency order.
   const signals: { col: number; fn: (t: number, left?: boolean) => number }[] = [];
+  const signalData: SimProgram['signals'] = [];
   const breaks: number[] = [];
   const nodes: Node[] = [];
   const lawNodeOf = new Map<string, number>();
@@ -297,41 +358,31 @@ export function compileModel(graph: BondGraph, opt: CompileOptions = {}): SimMod
     const expr = parseLaw(el, ctx);
     const own = ownNames(el);
     const b1 = bondsOf.get(el.id)![0];
-    const getters: [string, Getter][] = expr.names.map((name): [string, Getter] => {
-      if (name === 't') return [name, (t) => t];
+    const reads: [string, Ref][] = expr.names.map((name): [string, Ref] => {
+      if (name === 't') return [name, { kind: 't' }];
       if (own.includes(name)) {
-        if (name === 'e') return [name, rowValue(eRow(b1.number))];
-        if (name === 'f') {
-          const g = rowValue(fRow(b1.number));
-          const s = into(el, b1);
-          return [name, (t, x, u) => s * g(t, x, u)];
-        }
+        if (name === 'e') return [name, { kind: 'row', row: eRow(b1.number), scale: 1 }];
+        if (name === 'f') return [name, { kind: 'row', row: fRow(b1.number), scale: into(el, b1) }];
         const k = lawStateIndex.get(el.id) ?? stateIndexByName.get(`${name}${b1.number}`);
-        if (k !== undefined) return [name, (_t, x) => x[k]];
+        if (k !== undefined) return [name, { kind: 'state', index: k }];
       }
       const mm = /^([efpq])(\d+)$/.exec(name);
       if (mm) {
         const num = Number(mm[2]);
-        if (mm[1] === 'e') return [name, rowValue(eRow(num))];
-        if (mm[1] === 'f') return [name, rowValue(fRow(num))];
+        if (mm[1] === 'e') return [name, { kind: 'row', row: eRow(num), scale: 1 }];
+        if (mm[1] === 'f') return [name, { kind: 'row', row: fRow(num), scale: 1 }];
         const k = stateIndexByName.get(name);
-        if (k !== undefined) return [name, (_t, x) => x[k]];
+        if (k !== undefined) return [name, { kind: 'state', index: k }];
         // a dependent storage's p = I·(s·f), q = C·e
         const sb = ctx.bonds.find((b) => b.number === num)!;
         const st = [byId.get(sb.from)!, byId.get(sb.to)!].find((x) => x.type === (mm[1] === 'p' ? 'I' : 'C'))!;
-        if (mm[1] === 'p') {
-          const g = rowValue(fRow(num));
-          const c = st.parameters.inertance * into(st, sb);
-          return [name, (t, x, u) => c * g(t, x, u)];
-        }
-        const g = rowValue(eRow(num));
-        const c = st.parameters.capacitance;
-        return [name, (t, x, u) => c * g(t, x, u)];
+        if (mm[1] === 'p') return [name, { kind: 'row', row: fRow(num), scale: st.parameters.inertance * into(st, sb) }];
+        return [name, { kind: 'row', row: eRow(num), scale: st.parameters.capacitance }];
       }
-      const v = el.parameters[name];
-      return [name, () => v];
+      return [name, { kind: 'const', value: el.parameters[name] }];
     });
-    const node: LawNode = { kind: 'law', element: el.id, expr, getters, value: 0, deps: new Set() };
+    const getters: [string, Getter][] = reads.map(([name, r]) => [name, getterOf(r)]);
+    const node: LawNode = { kind: 'law', element: el.id, expr, reads, getters, value: 0, deps: new Set() };
     nodes.push(node);
     lawNodeOf.set(el.id, nodes.length - 1);
     return nodes.length - 1;
@@ -342,8 +393,8 @@ export function compileModel(graph: BondGraph, opt: CompileOptions = {}): SimMod
     const p = pseudo.get(id);
     if (p) {
       const li = lawNode(p.element);
-      const extra = p.extra ? rowValue(p.extra.kind === 'e' ? eRow(p.extra.bond) : fRow(p.extra.bond)) : undefined;
-      nodes.push({ kind: 'column', element: p.element.id, col, law: li, extra, map: p.map, deps: new Set([li]) });
+      const extraRef: Ref | undefined = p.extra ? { kind: 'row', row: p.extra.kind === 'e' ? eRow(p.extra.bond) : fRow(p.extra.bond), scale: 1 } : undefined;
+      nodes.push({ kind: 'column', element: p.element.id, col, law: li, extra: extraRef && getterOf(extraRef), extraRef, mapKind: p.mapKind, map: columnMap(p.mapKind, p.element.id), deps: new Set([li]) });
       colNode.set(col, nodes.length - 1);
       continue;
     }
@@ -351,19 +402,25 @@ export function compileModel(graph: BondGraph, opt: CompileOptions = {}): SimMod
     const signal = sourceOverride[id] ?? el.source;
     if (el.law !== undefined && sourceOverride[id] === undefined) {
       const li = lawNode(el);
-      nodes.push({ kind: 'column', element: el.id, col, law: li, map: (L) => L, deps: new Set([li]) });
+      nodes.push({ kind: 'column', element: el.id, col, law: li, mapKind: 'L', map: columnMap('L', el.id), deps: new Set([li]) });
       colNode.set(col, nodes.length - 1);
     } else if (signal) {
       try {
         const c = compileSignal(signal, opt.plant);
         signals.push({ col, fn: c.signal });
         breaks.push(...c.breaks);
+        const data: SourceSignal =
+          signal.kind === 'plant'
+            ? { kind: 'table', t_s: Array.from(opt.plant!.t_s), values: Array.from(opt.plant!.columns[signal.output], (v) => v * (signal.scale ?? 1)) }
+            : signal;
+        signalData.push({ col, element: id, signal: data });
       } catch (e) {
         throw new SimulationError(`${where}: source ${id} ${(e as Error).message}`, id);
       }
     } else {
       const v = el.parameters.value ?? 0;
       signals.push({ col, fn: () => v });
+      signalData.push({ col, element: id, signal: { kind: 'constant', value: v } });
     }
   }
   // Dependencies of law nodes: the pseudo columns the rows they read depend on.
@@ -443,12 +500,11 @@ export function compileModel(graph: BondGraph, opt: CompileOptions = {}): SimMod
       });
     }
   }
-  const lawDeriv = lawStorages.map((el) => {
+  const lawStateRefs: Ref[] = lawStorages.map((el) => {
     const b = bondOf(el);
-    const g = rowValue(el.type === 'I' ? eRow(b.number) : fRow(b.number));
-    const s = el.type === 'I' ? 1 : into(el, b);
-    return (t: number, x: Float64Array, u: Float64Array) => s * g(t, x, u);
+    return el.type === 'I' ? { kind: 'row', row: eRow(b.number), scale: 1 } : { kind: 'row', row: fRow(b.number), scale: into(el, b) };
   });
+  const lawDeriv = lawStateRefs.map(getterOf);
 
   const u = new Float64Array(m);
   const inputsAt = (t: number, x: Float64Array, left = false): Float64Array => {
@@ -494,6 +550,22 @@ export function compileModel(graph: BondGraph, opt: CompileOptions = {}): SimMod
     sources,
     resistors,
     breaks: [...new Set(breaks)].sort((a, b) => a - b),
+    program: {
+      nLin,
+      states,
+      inputs: ss.inputElements,
+      A: ss.A,
+      B: ss.B,
+      C: ss.C,
+      D: ss.D.map((r) => r.map((c) => (Math.abs(c) > tol ? c : 0))),
+      signals: signalData,
+      plan: plan.map((n) =>
+        n.kind === 'law'
+          ? { kind: 'law' as const, node: nodes.indexOf(n), element: n.element, expr: n.expr, reads: n.reads }
+          : { kind: 'column' as const, col: n.col, element: n.element, law: n.law, extra: n.extraRef, map: n.mapKind },
+      ),
+      lawStates: lawStateRefs,
+    },
     rhs(t, x, dx) {
       derivatives(t, x, dx, inputsAt(t, x));
     },
