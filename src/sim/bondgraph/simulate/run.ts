@@ -113,7 +113,8 @@ function outputGetter(name: string, model: SimModel, where: string): (x: Float64
   return (_x, e) => s.value * e[bi];
 }
 
-function defaultOutputs(model: SimModel): string[] {
+/** Every source's and storage's bond flow, in bond order (as the derivation's default outputs). */
+export function defaultOutputs(model: SimModel): string[] {
   const named = [...model.sources, ...model.storages].sort((a, b) => a.bondIndex - b.bondIndex);
   return named.map((s) => `f${model.bondNumbers[s.bondIndex]}`);
 }
