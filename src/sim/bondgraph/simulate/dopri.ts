@@ -101,6 +101,11 @@ export class Dopri {
     }
     const minRel = opt.minStepRel ?? 1e-14;
     while (this.t < tStop) {
+      if (tStop - this.t <= 1e-13 * Math.max(1, Math.abs(tStop))) {
+        // closer than rounding: the state at t is the state at tStop
+        this.t = tStop;
+        break;
+      }
       if (this.accepted + this.rejected >= opt.maxSteps) {
         throw new StepLimitError(`the integrator took ${opt.maxSteps.toLocaleString('en-US')} steps by t = ${this.t.toPrecision(6)} s (the limit): the graph is stiff there, or a law switches abruptly`, this.t);
       }

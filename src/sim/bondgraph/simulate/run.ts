@@ -186,16 +186,28 @@ export function simulateBondGraph(graph: BondGraph, opt: SimulateOptions = {}): 
   const run = () => {
     const e0 = energy(y);
     record(0);
-    const stops = [...new Set([...Array.from({ length: samples }, (_, k) => (tEnd * (k + 1)) / samples), ...model.breaks.filter((b) => b > 0 && b < tEnd)])].sort((a, b) => a - b);
+    // Sample times and breaks closer than rounding (3·0.6 against 1.8) are one stop, so no step is
+    // asked to be 1e-16 s long.
+    const near = (a: number, b: number) => Math.abs(a - b) <= 1e-12 * Math.max(1, Math.abs(a), Math.abs(b));
+    const sampleTimes = Array.from({ length: samples }, (_, k) => (tEnd * (k + 1)) / samples);
+    const raw = [...sampleTimes.map((t) => ({ t, sample: true })), ...model.breaks.filter((b) => b > 0 && b < tEnd && !near(b, tEnd)).map((t) => ({ t, sample: false }))].sort((a, b) => a.t - b.t);
+    const stops: { t: number; sample: boolean; jump: boolean }[] = [];
+    for (const r of raw) {
+      const last = stops[stops.length - 1];
+      if (last && near(last.t, r.t)) {
+        last.sample ||= r.sample;
+        last.jump ||= !r.sample;
+        if (r.sample) last.t = r.t;
+      } else stops.push({ t: r.t, sample: r.sample, jump: !r.sample });
+    }
     let nextSample = 1;
     const every = Math.max(1, Math.floor(samples / 100));
-    const breaks = new Set(model.breaks);
-    for (const stop of stops) {
+    for (const { t: stop, sample, jump } of stops) {
       segmentEnd = stop;
       integ.advanceTo(stop, opt.check);
       segmentEnd = Infinity;
-      if (breaks.has(stop)) integ.restart();
-      if (nextSample <= samples && stop >= (tEnd * nextSample) / samples * (1 - 1e-12)) {
+      if (jump) integ.restart();
+      if (sample) {
         record(stop);
         if (opt.onProgress && (nextSample % every === 0 || nextSample === samples)) {
           opt.onProgress({ t_s: stop, t_end_s: tEnd, steps: integ.accepted + integ.rejected, effort: e.slice(), flow: f.slice() });
