@@ -29,7 +29,7 @@ describe('bond-graph worker service', () => {
     const done = events.at(-1)!;
     expect(done.kind).toBe('done');
     expect(events.filter((e) => e.kind === 'progress').map((e) => (e as { stage: string }).stage)).toContain('elimination');
-    if (done.kind !== 'done') return;
+    if (done.kind !== 'done' || done.request !== 'analyse') return;
     // The large parts come ahead of done, one message each; reassembled and unpacked they are
     // what deriving directly gives.
     const parts = events.filter((e) => e.kind === 'part');
@@ -65,7 +65,7 @@ describe('bond-graph worker service', () => {
     doc.bonds[2].to = 'nowhere';
     const done = run({ source: doc, fileName: 'bad.json', budget_ms: 60_000 }).at(-1)!;
     expect(done.kind).toBe('done');
-    if (done.kind === 'done') {
+    if (done.kind === 'done' && done.request === 'analyse') {
       expect(done.analysis.problem).toMatchObject({ kind: 'parse', subject: 'bond 3' });
       expect(done.analysis.doc!.bonds[2].to).toBe('nowhere');
     }

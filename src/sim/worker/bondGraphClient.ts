@@ -7,11 +7,22 @@
  * reason 'budget', so the page never waits forever.
  */
 import type { GraphAnalysis } from '../bondgraph/viewAnalysis.ts';
-import { unpackAnalysis, type BondGraphEvent, type BondGraphRequest, type FailureReason, type WireAnalysis } from './bondGraphProtocol.ts';
+import {
+  unpackAnalysis,
+  type BondGraphEvent,
+  type BondGraphRequest,
+  type FailureReason,
+  type SimulateProgressEvent,
+  type WireAnalysis,
+  type WireSimulateOptions,
+  type WireSimulation,
+} from './bondGraphProtocol.ts';
 import { budgetMessage } from './bondGraphService.ts';
 
 /** Default time allowed for one analysis: a graph at every limit takes well under a second. */
 export const ANALYSIS_BUDGET_MS = 5_000;
+/** Default time allowed for one simulation. */
+export const SIMULATION_BUDGET_MS = 60_000;
 /** How long past its budget a silent worker is given before it is terminated. */
 const GRACE_MS = 2_000;
 
@@ -21,6 +32,8 @@ export class BondGraphRequestFailed extends Error {
     message: string,
     readonly reason: FailureReason | 'cancelled' | 'superseded',
     readonly limit?: string,
+    /** The element or bond the refusal names, when there is one. */
+    readonly subject?: string,
   ) {
     super(message);
   }
@@ -39,7 +52,8 @@ interface Pending {
   id: number;
   fileName: string;
   budget_ms: number;
-  resolve(a: GraphAnalysis): void;
+  resolve(a: never): void;
+  onSimProgress?: (e: SimulateProgressEvent) => void;
   reject(e: BondGraphRequestFailed): void;
   onProgress?: Progress;
   stage: string;
@@ -70,8 +84,24 @@ export class BondGraphClient {
         if (this.pending?.id !== id) return;
         this.stop('budget', budgetMessage(fileName, budget_ms, this.pending.stage));
       }, budget_ms + GRACE_MS);
-      this.pending = { id, fileName, budget_ms, resolve, reject, onProgress: options.onProgress, stage: 'starting the worker', timer, parts: {} };
+      this.pending = { id, fileName, budget_ms, resolve: resolve as (a: never) => void, reject, onProgress: options.onProgress, stage: 'starting the worker', timer, parts: {} };
       worker.postMessage({ kind: 'analyse', id, source, fileName, budget_ms });
+    });
+  }
+
+  /** Simulates a graph (its file text or document) in the worker; progress carries the latest bond values. */
+  simulate(source: string | unknown, fileName: string, options: WireSimulateOptions, on: { onProgress?: (e: SimulateProgressEvent) => void; budget_ms?: number } = {}): Promise<WireSimulation> {
+    if (this.pending) this.stop('superseded', 'superseded by a newer request');
+    const worker = this.ensureWorker();
+    const id = this.nextId++;
+    const budget_ms = on.budget_ms ?? SIMULATION_BUDGET_MS;
+    return new Promise<WireSimulation>((resolve, reject) => {
+      const timer = setTimeout(() => {
+        if (this.pending?.id !== id) return;
+        this.stop('budget', `${fileName}: the simulation did not answer within ${(budget_ms / 1000).toFixed(0)} s and was stopped`);
+      }, budget_ms + GRACE_MS);
+      this.pending = { id, fileName, budget_ms, resolve: resolve as (a: never) => void, reject, onSimProgress: on.onProgress, stage: 'starting the worker', timer, parts: {} };
+      worker.postMessage({ kind: 'simulate', id, source, fileName, budget_ms, options });
     });
   }
 
@@ -122,16 +152,24 @@ export class BondGraphClient {
       p.parts[e.name] = e.value;
       return;
     }
+    if (e.kind === 'sim-progress') {
+      p.stage = `integrating (t = ${e.t_s.toPrecision(4)} of ${e.t_end_s} s)`;
+      p.onSimProgress?.(e);
+      return;
+    }
     this.pending = undefined;
     clearTimeout(p.timer);
-    if (e.kind === 'done') {
+    if (e.kind === 'done' && e.request === 'simulate') {
+      const r = e.result;
+      setTimeout(() => (p.resolve as (r: WireSimulation) => void)(r), 0);
+    } else if (e.kind === 'done') {
       // Unpacking and whatever the caller does with the result each get a task of their own,
       // apart from the one that deserialized the message: three short tasks, not one long one.
       const wire = { ...e.analysis, ...p.parts } as WireAnalysis;
       setTimeout(() => {
         const a = unpackAnalysis(wire);
-        setTimeout(() => p.resolve(a), 0);
+        setTimeout(() => (p.resolve as (a: GraphAnalysis) => void)(a), 0);
       }, 0);
-    } else p.reject(new BondGraphRequestFailed(e.message, e.reason, e.limit));
+    } else p.reject(new BondGraphRequestFailed(e.message, e.reason, e.limit, e.subject));
   }
 }

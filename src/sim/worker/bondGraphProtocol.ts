@@ -1,14 +1,16 @@
 /**
  * Messages between the page and the bond-graph worker (bondGraphWorker.ts). Every request has a
  * `kind` and an `id`; the worker answers with progress events and exactly one `done` or `failed`
- * carrying the same id. Only `analyse` exists now; issue 13's simulation of any graph, symbolic
- * equations and Bode plots are meant to be further request kinds with their own result types,
- * answered the same way (and cancelled the same way: the page terminates the worker).
+ * carrying the same id. `analyse` derives a graph; `simulate` runs it (src/sim/bondgraph/simulate),
+ * with `sim-progress` events carrying the latest bond values for the live drawing, and the sampled
+ * series sent as transferable Float64Arrays. Further kinds (symbolic equations, Bode plots) are
+ * answered the same way, and cancelled the same way: the page terminates the worker.
  */
 import type { StateSpace } from '../bondgraph/derive.ts';
 import { docFromGraph } from '../bondgraph/editableGraph.ts';
 import type { Matrix } from '../bondgraph/linalg.ts';
 import type { GraphAnalysis } from '../bondgraph/viewAnalysis.ts';
+import type { SimulateOptions, SimulationResult } from '../bondgraph/simulate/run.ts';
 
 export interface AnalyseRequest {
   kind: 'analyse';
@@ -20,7 +22,52 @@ export interface AnalyseRequest {
   budget_ms: number;
 }
 
-export type BondGraphRequest = AnalyseRequest;
+/** What a simulation request may set: everything but the callbacks (those are the worker's). */
+export type WireSimulateOptions = Omit<SimulateOptions, 'onProgress' | 'check'>;
+
+export interface SimulateRequest {
+  kind: 'simulate';
+  id: number;
+  source: string | unknown;
+  fileName: string;
+  budget_ms: number;
+  options: WireSimulateOptions;
+}
+
+export type BondGraphRequest = AnalyseRequest | SimulateRequest;
+
+export interface SimulateProgressEvent {
+  kind: 'sim-progress';
+  id: number;
+  t_s: number;
+  t_end_s: number;
+  steps: number;
+  bondNumbers: number[];
+  effort: Float64Array;
+  flow: Float64Array;
+}
+
+/** A simulation as sent: the sampled series as typed arrays (transferred, not cloned). */
+export type WireSimulation = Omit<SimulationResult, 't_s' | 'stateSeries' | 'outputSeries'> & {
+  t_s: Float64Array;
+  stateSeries: Float64Array[];
+  outputSeries: Float64Array[];
+};
+
+export interface SimulateDone {
+  kind: 'done';
+  request: 'simulate';
+  id: number;
+  result: WireSimulation;
+  elapsed_ms: number;
+}
+
+export function packSimulation(r: SimulationResult): { wire: WireSimulation; transfer: ArrayBuffer[] } {
+  const t_s = Float64Array.from(r.t_s);
+  const stateSeries = r.stateSeries.map((s) => Float64Array.from(s));
+  const outputSeries = r.outputSeries.map((s) => Float64Array.from(s));
+  return { wire: { ...r, t_s, stateSeries, outputSeries }, transfer: [t_s, ...stateSeries, ...outputSeries].map((a) => a.buffer as ArrayBuffer) };
+}
 
 export interface ProgressEvent {
   kind: 'progress';
@@ -98,6 +145,8 @@ export interface FailedEvent {
   message: string;
   /** For reason 'limit': which limit (limits.ts key). */
   limit?: string;
+  /** The element or bond the problem is about (a BondGraphError's subject), for marking it. */
+  subject?: string;
 }
 
 /**
@@ -114,4 +163,4 @@ export interface PartEvent {
 export const WIRE_PARTS = ['graph', 'causality', 'steps', 'stateSpace'] as const;
 export type WirePart = (typeof WIRE_PARTS)[number];
 
-export type BondGraphEvent = ProgressEvent | PartEvent | AnalyseDone | FailedEvent;
+export type BondGraphEvent = ProgressEvent | PartEvent | AnalyseDone | FailedEvent | SimulateProgressEvent | SimulateDone;

@@ -4,9 +4,12 @@
  * most every 50 ms, and answer with the result or a failure that says why (a limit, the budget, or
  * an unexpected error). Nothing escapes as an exception.
  */
+import { BondGraphError } from '../bondgraph/errors.ts';
 import { BondGraphLimitError } from '../bondgraph/limits.ts';
 import { analyseGraph } from '../bondgraph/viewAnalysis.ts';
-import { packAnalysis, WIRE_PARTS, type BondGraphEvent, type BondGraphRequest, type WireAnalysis } from './bondGraphProtocol.ts';
+import { parseBondGraph } from '../bondgraph/parse.ts';
+import { simulateBondGraph } from '../bondgraph/simulate/run.ts';
+import { packAnalysis, packSimulation, WIRE_PARTS, type BondGraphEvent, type BondGraphRequest, type WireAnalysis } from './bondGraphProtocol.ts';
 
 export class BudgetExceeded extends Error {
   override name = 'BudgetExceeded';
@@ -23,7 +26,13 @@ export function handleBondGraphRequest(req: BondGraphRequest, post: (e: BondGrap
   let stage = 'reading the graph';
   let lastPost = -Infinity;
   const check = () => {
-    if (now() - start > req.budget_ms) throw new BudgetExceeded(budgetMessage(req.fileName, req.budget_ms, stage));
+    if (now() - start > req.budget_ms) {
+      throw new BudgetExceeded(
+        req.kind === 'simulate'
+          ? `${req.fileName}: the simulation stopped after ${(req.budget_ms / 1000).toFixed(1)} s while ${stage}, the time allowed for one run; try a shorter end time`
+          : budgetMessage(req.fileName, req.budget_ms, stage),
+      );
+    }
   };
   const onProgress = (s: string, done: number, total: number) => {
     stage = s;
@@ -47,9 +56,30 @@ export function handleBondGraphRequest(req: BondGraphRequest, post: (e: BondGrap
         post({ kind: 'done', request: 'analyse', id: req.id, analysis: rest as WireAnalysis, elapsed_ms: now() - start });
         return;
       }
+      case 'simulate': {
+        stage = 'compiling the graph';
+        const graph = parseBondGraph(req.source, req.fileName);
+        stage = 'integrating';
+        let lastSim = -Infinity;
+        const result = simulateBondGraph(graph, {
+          ...req.options,
+          check,
+          onProgress: (p) => {
+            const t = now();
+            if (t - lastSim < PROGRESS_EVERY_MS && p.t_s < p.t_end_s) return;
+            lastSim = t;
+            stage = `integrating (t = ${p.t_s.toPrecision(4)} of ${p.t_end_s} s)`;
+            post({ kind: 'sim-progress', id: req.id, t_s: p.t_s, t_end_s: p.t_end_s, steps: p.steps, bondNumbers: graph.bonds.map((b) => b.number).sort((a, b) => a - b), effort: p.effort, flow: p.flow }, [p.effort.buffer as ArrayBuffer, p.flow.buffer as ArrayBuffer]);
+          },
+        });
+        const { wire, transfer } = packSimulation(result);
+        post({ kind: 'done', request: 'simulate', id: req.id, result: wire, elapsed_ms: now() - start }, transfer);
+        return;
+      }
     }
   } catch (e) {
-    if (e instanceof BondGraphLimitError) post({ kind: 'failed', id: req.id, reason: 'limit', message: e.message, limit: e.limit });
+    if (e instanceof BondGraphError && !(e instanceof BondGraphLimitError)) post({ kind: 'failed', id: req.id, reason: 'error', message: e.message, ...(e.subject ? { subject: e.subject } : {}) });
+    else if (e instanceof BondGraphLimitError) post({ kind: 'failed', id: req.id, reason: 'limit', message: e.message, limit: e.limit });
     else if (e instanceof BudgetExceeded) post({ kind: 'failed', id: req.id, reason: 'budget', message: e.message });
     else post({ kind: 'failed', id: req.id, reason: 'error', message: `${req.fileName}: ${(e as Error).message ?? String(e)}` });
   }
