@@ -89,6 +89,19 @@ export class BondGraphClient {
     });
   }
 
+  /** The graph's model as a Python or Octave script, written in the worker. */
+  exportScript(source: string | unknown, fileName: string, format: 'python' | 'octave', options: WireSimulateOptions): Promise<string> {
+    if (this.pending) this.stop('superseded', 'superseded by a newer request');
+    const worker = this.ensureWorker();
+    const id = this.nextId++;
+    const budget_ms = ANALYSIS_BUDGET_MS;
+    return new Promise<string>((resolve, reject) => {
+      const timer = setTimeout(() => this.pending?.id === id && this.stop('budget', `${fileName}: the export did not answer in time`), budget_ms + GRACE_MS);
+      this.pending = { id, fileName, budget_ms, resolve: resolve as (a: never) => void, reject, stage: 'writing the script', timer, parts: {} };
+      worker.postMessage({ kind: 'export', id, source, fileName, budget_ms, format, options });
+    });
+  }
+
   /** Simulates a graph (its file text or document) in the worker; progress carries the latest bond values. */
   simulate(source: string | unknown, fileName: string, options: WireSimulateOptions, on: { onProgress?: (e: SimulateProgressEvent) => void; budget_ms?: number } = {}): Promise<WireSimulation> {
     if (this.pending) this.stop('superseded', 'superseded by a newer request');
@@ -159,7 +172,9 @@ export class BondGraphClient {
     }
     this.pending = undefined;
     clearTimeout(p.timer);
-    if (e.kind === 'done' && e.request === 'simulate') {
+    if (e.kind === 'done' && e.request === 'export') {
+      (p.resolve as (t: string) => void)(e.text);
+    } else if (e.kind === 'done' && e.request === 'simulate') {
       const r = e.result;
       setTimeout(() => (p.resolve as (r: WireSimulation) => void)(r), 0);
     } else if (e.kind === 'done') {

@@ -34,7 +34,26 @@ export interface SimulateRequest {
   options: WireSimulateOptions;
 }
 
-export type BondGraphRequest = AnalyseRequest | SimulateRequest;
+/** The graph's model as a script (src/sim/bondgraph/export) for the same options as a simulation. */
+export interface ExportRequest {
+  kind: 'export';
+  id: number;
+  source: string | unknown;
+  fileName: string;
+  budget_ms: number;
+  format: 'python' | 'octave';
+  options: WireSimulateOptions;
+}
+
+export interface ExportDone {
+  kind: 'done';
+  request: 'export';
+  id: number;
+  text: string;
+  elapsed_ms: number;
+}
+
+export type BondGraphRequest = AnalyseRequest | SimulateRequest | ExportRequest;
 
 export interface SimulateProgressEvent {
   kind: 'sim-progress';
@@ -163,4 +182,4 @@ export interface PartEvent {
 export const WIRE_PARTS = ['graph', 'causality', 'steps', 'stateSpace'] as const;
 export type WirePart = (typeof WIRE_PARTS)[number];
 
-export type BondGraphEvent = ProgressEvent | PartEvent | AnalyseDone | FailedEvent | SimulateProgressEvent | SimulateDone;
+export type BondGraphEvent = ProgressEvent | PartEvent | AnalyseDone | FailedEvent | SimulateProgressEvent | SimulateDone | ExportDone;

@@ -9,6 +9,7 @@ import { BondGraphLimitError } from '../bondgraph/limits.ts';
 import { analyseGraph } from '../bondgraph/viewAnalysis.ts';
 import { parseBondGraph } from '../bondgraph/parse.ts';
 import { simulateBondGraph } from '../bondgraph/simulate/run.ts';
+import { exportScript } from '../bondgraph/export/scripts.ts';
 import { packAnalysis, packSimulation, WIRE_PARTS, type BondGraphEvent, type BondGraphRequest, type WireAnalysis } from './bondGraphProtocol.ts';
 
 export class BudgetExceeded extends Error {
@@ -54,6 +55,12 @@ export function handleBondGraphRequest(req: BondGraphRequest, post: (e: BondGrap
           delete rest[name];
         }
         post({ kind: 'done', request: 'analyse', id: req.id, analysis: rest as WireAnalysis, elapsed_ms: now() - start });
+        return;
+      }
+      case 'export': {
+        const graph = parseBondGraph(req.source, req.fileName);
+        const text = exportScript(graph, req.format, req.options);
+        post({ kind: 'done', request: 'export', id: req.id, text, elapsed_ms: now() - start });
         return;
       }
       case 'simulate': {

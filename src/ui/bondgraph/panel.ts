@@ -31,6 +31,7 @@ import { LiveOverlay } from './liveOverlay.ts';
 import { ProgressView } from './progressView.ts';
 import { BondGraphSvg } from './svgView.ts';
 import { WalkthroughController } from './walkthroughController.ts';
+import { mountSimulateView } from './simulateView.ts';
 
 function download(name: string, text: string): void {
   const a = h('a', { href: URL.createObjectURL(new Blob([text], { type: 'application/json' })), download: name });
@@ -362,4 +363,5 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
   // so the two do not add up to one slow start; the shipped graphs are shown at once.
   if (stored.selected === EDITED && typeof requestIdleCallback === 'function') requestIdleCallback(start, { timeout: 1000 });
   else start();
+  mountSimulateView(section, { graph: () => (current ? { doc: current.doc, fileName: fileNameFor(current.key) } : undefined), svg });
 }

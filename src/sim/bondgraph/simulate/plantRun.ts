@@ -39,7 +39,7 @@ export function plantColumns(core: EbikeCore, settings: Settings, grade: { dista
 }
 
 /** True for the plant's graphs: Se1, Se4, Se8, Se12 as the inputs and C:Cb on bond 16. */
-export function isPlantGraph(graph: BondGraph): boolean {
+export function isPlantGraph(graph: Pick<BondGraph, 'elements'>): boolean {
   const ids = new Map(graph.elements.map((e) => [e.id, e.type]));
   return ['Se1', 'Se4', 'Se8', 'Se12'].every((id) => ids.get(id) === 'Se') && ids.get('C16') === 'C';
 }
