@@ -34,6 +34,7 @@ import { LiveOverlay } from './liveOverlay.ts';
 import { ProgressView } from './progressView.ts';
 import { BondGraphSvg } from './svgView.ts';
 import { WalkthroughController } from './walkthroughController.ts';
+import { mountSimulateView } from './simulateView.ts';
 
 const download = (name: string, text: string) => downloadText(name, 'application/json', text);
 
@@ -380,4 +381,5 @@ async function mountInto(section: HTMLElement, bus: RideObservers, cleanup: (() 
   // so the two do not add up to one slow start; the shipped graphs are shown at once.
   if (stored.selected === EDITED && typeof requestIdleCallback === 'function') requestIdleCallback(start, { timeout: 1000 });
   else start();
+  mountSimulateView(section, { graph: () => (current ? { doc: current.doc, fileName: fileNameFor(current.key) } : undefined), svg });
 }
