@@ -23,7 +23,7 @@ import { assignCausality, deriveStateSpace, parseBondGraph, type BondGraph } fro
 import { causalEquations, elementLaw } from '../src/sim/bondgraph/laws.ts';
 import { bondGeometry, causalStroke, elementBox, exitPoint, parallelOffsets } from '../src/sim/bondgraph/layout.ts';
 import { LEDGER_BY_PLANT_BOND, ledgerBars } from '../src/sim/bondgraph/ledger.ts';
-import { parameterUnit } from '../src/sim/bondgraph/parameterUnits.ts';
+import { DIMENSIONLESS, parameterUnit, parameterUnitNote } from '../src/sim/bondgraph/parameterUnits.ts';
 import { bondValues, mapToPlant, PLANT_BOND_DOMAIN, PLANT_BONDS } from '../src/sim/bondgraph/plantBonds.ts';
 import { stateEquationRows } from '../src/sim/bondgraph/stateRows.ts';
 import { elementGlyph, parameterSymbols } from '../src/sim/bondgraph/symbols.ts';
@@ -301,8 +301,16 @@ describe('laws and equations', () => {
       GY_alpha: 'alpha_nm_per_a',
       MTF_g: 'gear_ratio',
     };
-    for (const [id, name] of Object.entries(setting)) expect(units.get(id), id).toBe(settingInfo(name).unit);
+    // The settings table writes a dimensionless unit as "1"; the inspector shows none (issue 12).
+    for (const [id, name] of Object.entries(setting)) expect(units.get(id), id).toBe(settingInfo(name).unit === '1' ? DIMENSIONLESS : settingInfo(name).unit);
+    expect(units.get('MTF_g')).toBe('');
     expect(units.get('I7')).toBe('kg');
+    // For the thesis plant I7 holds the weight in N (Appendix B.2: M = 1094.92 = (40.257 kg + 71.36 kg)·9.81).
+    const i7 = fig415.elements.find((e) => e.id === 'I7')!;
+    expect(parameterUnit(fig415, i7, (k) => PLANT_BOND_DOMAIN[k], { thesisPlant: true })).toBe('N');
+    expect(parameterUnitNote(i7, { thesisPlant: true })).toContain(`${((40.257 * 9.81 + 700) / 9.81).toFixed(2)} kg`);
+    expect(parameterUnitNote(i7)).toBeUndefined();
+    expect(parameterUnit(fig415, fig415.elements.find((e) => e.id === 'I3')!, (k) => PLANT_BOND_DOMAIN[k], { thesisPlant: true })).toBe('kg·m²');
     expect(units.get('TF_inv_r')).toBe('1/m');
     expect(parameterUnit(load('fig4-11'), load('fig4-11').elements[2], () => undefined)).toBeUndefined();
   });

@@ -89,6 +89,11 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel in Chromium, offline',
   it('walks through the causality of figure 4.15 to the end: every bond stroked as the CLI assigns it', async () => {
     const { page, errors } = await open();
     expect(await bonds(page).count()).toBe(fileGraph.bonds.length);
+    // It opens at step 1 (issue 12), not at the end: the first stroke and why it is there.
+    await expect.poll(() => page.getByTestId('bg-walk-position').innerText()).toBe(`step 1 of ${derive.log.filter((e) => e.step !== 'storage-derivative' && e.step !== 'conflict').length}`);
+    expect(await strokes(page).count()).toBe(1);
+    expect(await bond(page, derive.log[0].bond).locator('.bg-causal-stroke').count()).toBe(1);
+    expect(await page.getByTestId('bg-walk-log').innerText()).toContain(derive.log[0].explanation);
     await page.getByTestId('bg-walk-restart').click();
     expect(await strokes(page).count()).toBe(0);
     await page.getByTestId('bg-walk-next').click();
@@ -182,6 +187,41 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel in Chromium, offline',
     await page.locator('[data-testid=bg-svg] [data-element=GY_alpha]').click();
     expect(await ins.getByTestId('bg-parameter-unit').innerText()).toBe('N·m/A');
     expect(await ins.getByTestId('bg-inspector-ledger').innerText()).toContain('Conserves power');
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('units are honest: the thesis I7 is a weight in N, the gear ratio has no unit, and before any step the live values are "—"', async () => {
+    const { page, errors } = await open();
+    const ins = page.getByTestId('bg-inspector');
+    await page.locator('[data-testid=bg-svg] [data-element=I7]').click();
+    const weight_n = fileGraph.elements.find((e) => e.id === 'I7')!.parameters.inertance;
+    expect(await ins.getByTestId('bg-parameter-value').innerText()).toBe(String(weight_n));
+    expect(await ins.getByTestId('bg-parameter-unit').innerText()).toBe('N');
+    // The mass it stands for: the thesis's 40.257 kg bike and 700 N rider.
+    expect(await ins.getByTestId('bg-parameter-note').innerText()).toContain(`${(weight_n / 9.81).toFixed(2)} kg`);
+    expect((weight_n / 9.81).toFixed(2)).toBe(((40.257 * 9.81 + 700) / 9.81).toFixed(2));
+    await page.locator('[data-testid=bg-svg] [data-element=MTF_g]').click();
+    expect(await ins.getByTestId('bg-parameter-value').innerText()).toBe('1.4');
+    expect(await ins.getByTestId('bg-parameter-unit').innerText()).toBe('');
+    expect(await ins.getByTestId('bg-parameter-dimensionless').innerText()).toContain('dimensionless');
+    expect(await ins.getByTestId('bg-inspector-parameter').innerText()).not.toMatch(/1\.4\s+1\b/);
+
+    // Before anything is pressed the plant's outputs are its algebra at rest (V/Re through R:Re):
+    // the overlay shows "—", as the readouts do, and no power.
+    await page.getByTestId('bg-svg').scrollIntoViewIfNeeded();
+    expect(await page.getByTestId('readout-current').innerText()).toBe('—');
+    await expect.poll(() => bond(page, 15).locator('.bg-bond-value').textContent()).toBe('—');
+    expect(await bond(page, 15).getAttribute('data-power-w')).toBeNull();
+    expect(await page.locator('[data-testid=bg-svg] [data-power-w]').count()).toBe(0);
+    await expect.poll(() => page.locator('[data-testid=bg-live-table] tr[data-bond="15"][data-state=none] td').nth(3).innerText()).toBe('—');
+    await page.locator('[data-testid=bg-svg] [data-element=R15]').click();
+    expect(await ins.getByTestId('bg-inspector-ledger').innerText()).toContain('re_loss_j: —');
+    // One step: now the ride has state and every live bond has a value again.
+    await page.getByTestId('step').click();
+    await expect.poll(() => page.locator('[data-testid=bg-svg] [data-power-w]').count(), { timeout: 20_000 }).toBe(fileGraph.bonds.length);
+    expect(await bond(page, 15).locator('.bg-bond-value').textContent()).toMatch(/^[\d.]+ W$/);
+    expect(await page.locator('[data-testid=bg-live-table] tr[data-state=none]').count()).toBe(0);
     expect(errors).toEqual([]);
     await page.close();
   });
@@ -304,6 +344,9 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel in Chromium, offline',
     await page.locator('[data-testid=bg-editor] > summary').click();
     await page.getByTestId('bg-remove-element-R15').click();
     expect(await page.getByTestId('bg-message').innerText()).toMatch(/causality re-run/);
+    // A new graph opens its walkthrough at step 1; at the end every remaining bond is stroked.
+    expect(await strokes(page).count()).toBe(1);
+    await page.getByTestId('bg-walk-end').click();
     expect(await strokes(page).count()).toBe(fileGraph.bonds.length - 1);
     await page.getByTestId('bg-revert').click();
     expect(await bonds(page).count()).toBe(fileGraph.bonds.length);

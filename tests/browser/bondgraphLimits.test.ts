@@ -82,7 +82,8 @@ describe.runIf(browserTestsEnabled)('bond graphs at the limits in Chromium', () 
     expect(await page.locator('[data-testid=bg-svg] [data-element]').count()).toBe(L.elements);
     const doc = JSON.parse(atLimit) as ReturnType<typeof chainGraph>;
     expect(await page.locator('[data-testid=bg-svg] g[data-bond]').count()).toBe(doc.bonds.length);
-    // Every bond has its causal stroke, and the dependent inertias are marked.
+    // Every bond has its causal stroke, and the dependent inertias are marked (at the walkthrough's end: it opens at step 1).
+    await page.getByTestId('bg-walk-end').click();
     expect(await page.locator('[data-testid=bg-svg] .bg-causal-stroke').count()).toBe(doc.bonds.length);
     expect(await page.locator('[data-testid=bg-svg] [data-derivative=true]').count()).toBe(doc.elements.filter((e) => e.id.startsWith('Ib_')).length);
     const states = doc.elements.filter((e) => e.type === 'I' || e.type === 'C').length - doc.elements.filter((e) => e.id.startsWith('Ib_')).length;

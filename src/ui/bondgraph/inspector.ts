@@ -7,13 +7,14 @@
 import { LEDGER_BY_PLANT_BOND, ledgerBars, ledgerValue } from '../../sim/bondgraph/ledger.ts';
 import { roadLedgerBars } from '../../sim/bondgraph/roadLedger.ts';
 import { elementLaw, generalLaw } from '../../sim/bondgraph/laws.ts';
-import { parameterUnit } from '../../sim/bondgraph/parameterUnits.ts';
+import { DIMENSIONLESS, parameterUnit, parameterUnitNote } from '../../sim/bondgraph/parameterUnits.ts';
 import { DOMAIN_UNITS, liveBondValues, mappingDomain } from '../../sim/bondgraph/plantBonds.ts';
 import { TYPE_NAMES } from '../../sim/bondgraph/symbols.ts';
 import { REQUIRED_PARAMETER, type BondElement } from '../../sim/bondgraph/types.ts';
 import type { ViewAnalysis } from '../../sim/bondgraph/viewAnalysis.ts';
 import { fmt, h, minus } from './dom.ts';
 import { equationRow, exprMath, math } from './mathml.ts';
+import { hasRideState, NO_STATE } from './liveOverlay.ts';
 import { Throttle } from './throttle.ts';
 
 const J_PER_WH = 3600;
@@ -50,7 +51,8 @@ export class Inspector {
   }
 
   onSnapshot(outputs: Float64Array): void {
-    this.latest = outputs;
+    // Before the ride's first step there is no state to show (liveOverlay.ts).
+    this.latest = hasRideState(outputs) ? outputs : undefined;
     if (this.element) this.throttle.request();
   }
 
@@ -85,7 +87,11 @@ export class Inspector {
     const value = el.parameters[name];
     const g = this.view?.graph;
     const live = this.view?.mapping?.live;
-    const unit = g && live ? parameterUnit(g, el, (k) => mappingDomain(this.view?.mapping, k)) : undefined;
+    // The thesis plant's mapping is the one without its own domains (the road model brings its own).
+    const mapping = this.view?.mapping;
+    const opt = { thesisPlant: !!(mapping?.live && !mapping.domainOf) };
+    const unit = g && live ? parameterUnit(g, el, (k) => mappingDomain(mapping, k), opt) : undefined;
+    const note = g && live ? parameterUnitNote(el, opt) : undefined;
     const symbol = this.view?.symbols.get(el.id);
     block.append(
       h(
@@ -97,9 +103,11 @@ export class Inspector {
         h('span', { class: 'bg-value', 'data-testid': 'bg-parameter-value' }, value === undefined ? 'missing' : minus(String(value))),
         ' ',
         h('span', { 'data-testid': 'bg-parameter-unit' }, unit ?? ''),
+        unit === DIMENSIONLESS ? h('span', { class: 'hint', 'data-testid': 'bg-parameter-dimensionless' }, ' (dimensionless)') : '',
       ),
     );
-    if (!unit) block.append(h('p', { class: 'hint' }, 'The file gives numbers only; the unit follows from the bond domains, known for the plant’s graphs (see the label).'));
+    if (note) block.append(h('p', { class: 'hint', 'data-testid': 'bg-parameter-note' }, note));
+    if (unit === undefined) block.append(h('p', { class: 'hint' }, 'The file gives numbers only; the unit follows from the bond domains, known for the plant’s graphs (see the label).'));
     return block;
   }
 
@@ -148,7 +156,7 @@ export class Inspector {
         const v = this.latest ? ledgerValue(this.latest, key) : undefined;
         const share = v !== undefined && totals && totals.sources_j > 0 ? ` (${((100 * Math.abs(v)) / totals.sources_j).toFixed(1)} % of the energy supplied)` : '';
         ledgerP.append(
-          h('p', { 'data-ledger': key }, h('code', {}, key), v === undefined ? ': waiting for the ride' : `: ${minus(fmt(v / 1000, 4))} kJ = ${minus(fmt(v / J_PER_WH, 4))} Wh${share}`),
+          h('p', { 'data-ledger': key }, h('code', {}, key), v === undefined ? `: ${NO_STATE} (no ride yet)` : `: ${minus(fmt(v / 1000, 4))} kJ = ${minus(fmt(v / J_PER_WH, 4))} Wh${share}`),
         );
       }
     }

@@ -4,6 +4,10 @@
  * Thickness follows |power|, colour its sign against the half-arrow, and a chevron points the way
  * power actually flows, so regeneration visibly turns the battery–motor bonds around. Values are
  * also data attributes (data-effort, data-flow, data-power-w, data-sign) and a table.
+ *
+ * Before the ride's first step the plant's outputs are its algebra at rest (the thesis plant's stall
+ * current V/Re through R:Re, 124.5 W), a state no ride has: like the readouts (src/ui/readouts.ts),
+ * the overlay then shows "—" on each live bond until a snapshot with time > 0 arrives.
  */
 import { DOMAIN_UNITS, liveBondValues, mappingDomain, type BondLive, type LiveMapping } from '../../sim/bondgraph/plantBonds.ts';
 import { outputId } from '../../sim/plant.ts';
@@ -17,6 +21,13 @@ const MIN_FULL_SCALE_W = 20;
 const MIN_WIDTH_PX = 1.5;
 const EXTRA_WIDTH_PX = 6;
 const TABLE_INTERVAL_MS = 250;
+
+/** Whether a snapshot is a state the ride reached (time > 0), not the plant's algebra at rest. */
+export function hasRideState(outputs: ArrayLike<number>): boolean {
+  return outputs[outputId('time_s')] > 0;
+}
+
+export const NO_STATE = '—';
 
 const short = (x: number) => minus(Math.abs(x) >= 100 ? x.toFixed(0) : Math.abs(x) >= 10 ? x.toFixed(1) : x.toFixed(2));
 
@@ -44,7 +55,7 @@ export class LiveOverlay {
   }
 
   onSnapshot(outputs: Float64Array): void {
-    this.latest = outputs;
+    this.latest = hasRideState(outputs) ? outputs : undefined;
     if (!this.frame) this.frame = requestAnimationFrame(() => this.paint());
   }
 
@@ -71,11 +82,13 @@ export class LiveOverlay {
     const m = this.mapping;
     const live = m?.live && this.latest;
     this.values = live ? liveBondValues(m, this.latest!) : [];
-    if (!live && !this.liveShown) {
+    // The running plant's graph before the ride has state: every bond it computes says "—".
+    const waiting = m?.live ? m.signs : undefined;
+    if (!live && !waiting && !this.liveShown) {
       this.tableThrottle.request();
       return;
     }
-    this.liveShown = !!live;
+    this.liveShown = true;
     if (live) this.status.dataset.timeS = String(this.latest![outputId('time_s')]);
     const byBond = new Map(this.values.map((v) => [v.bond, v]));
     const full_w = Math.max(MIN_FULL_SCALE_W, ...this.values.map((v) => Math.abs(v.power_w)));
@@ -86,7 +99,9 @@ export class LiveOverlay {
         for (const a of ['data-effort', 'data-flow', 'data-power-w', 'data-sign']) g.removeAttribute(a);
         g.classList.remove('bg-pos', 'bg-neg', 'bg-zero');
         d.line.style.strokeWidth = '';
-        d.value.textContent = '';
+        const none = !live && waiting?.has(k);
+        d.value.textContent = none ? NO_STATE : '';
+        if (none) d.title.textContent = `bond ${k}: ${d.bond.from} → ${d.bond.to}; no ride yet (press Play, Step or To the end)`;
         d.arrow.setAttribute('d', '');
         continue;
       }
@@ -103,7 +118,7 @@ export class LiveOverlay {
       d.arrow.setAttribute('d', v.sign === 0 ? '' : chevron(d.geometry.mid, d.geometry.dir, d.geometry.normal, v.sign, 4 + width_px / 2));
       d.title.textContent = `bond ${k}: ${d.bond.from} → ${d.bond.to}; e = ${fmt(v.effort, 4)}, f = ${fmt(v.flow, 4)}, e·f = ${fmt(v.power_w, 4)} W`;
     }
-    if (live) this.describe();
+    if (m?.live) this.describe();
     // The table shows what was just drawn; throttled, with a last call, so it ends on the final values.
     this.tableThrottle.request();
   }
@@ -114,9 +129,12 @@ export class LiveOverlay {
       return d ? DOMAIN_UNITS[d] : undefined;
     };
     const head = h('tr', {}, h('th', {}, 'bond'), h('th', {}, 'effort e'), h('th', {}, 'flow f'), h('th', {}, 'power e·f'));
+    const m = this.mapping;
+    const waiting = m?.live && !this.values.length ? [...m.signs.keys()].sort((a, b) => a - b) : [];
     this.table.replaceChildren(
-      h('caption', {}, this.values.length ? 'Live bond values' : this.mapping?.live ? 'Live bond values: waiting for the ride' : 'Live bond values: none (not the running plant)'),
+      h('caption', {}, this.values.length ? 'Live bond values' : m?.live ? 'Live bond values: no ride yet (press Play, Step or To the end)' : 'Live bond values: none (not the running plant)'),
       head,
+      ...waiting.map((k) => h('tr', { 'data-bond': k, 'data-state': 'none' }, h('td', {}, String(k)), h('td', {}, NO_STATE), h('td', {}, NO_STATE), h('td', {}, NO_STATE))),
       ...this.values.map((v) =>
         h(
           'tr',

@@ -1,8 +1,10 @@
 /**
  * The causality walkthrough: Restart / Back / Next / To the end over the steps of the SCAP log
  * (src/sim/bondgraph/walkthrough.ts), one bond per step, with that step's log lines. It only tells
- * the drawing which strokes to show; the assignment itself is the core's. A freshly loaded graph
- * starts at the end, with its complete causality.
+ * the drawing which strokes to show; the assignment itself is the core's. A loaded graph opens
+ * at step 1 (issue 12: opening at "step 16 of 16" skipped the lesson): the first stroke and why,
+ * with To the end one click away. The same steps loaded again (the ride's model changed, the graph
+ * did not) keep the student's place.
  */
 import { shownAfter, type WalkStep } from '../../sim/bondgraph/walkthrough.ts';
 import { h } from './dom.ts';
@@ -18,6 +20,15 @@ const KIND_WORDS: Record<string, string> = {
   arbitrary: 'arbitrary',
   conflict: 'causal conflict',
 };
+
+/** The step a loaded graph opens at (clamped to the steps there are). */
+export const FIRST_STEP = 1;
+
+/** Same bonds, strokes and log lines, in order: a re-analysis of an unchanged graph. */
+function sameSteps(a: WalkStep[], b: WalkStep[]): boolean {
+  if (a.length !== b.length || a.length === 0) return false;
+  return a.every((s, i) => s.bond === b[i].bond && s.strokeAt === b[i].strokeAt && s.entries.length === b[i].entries.length && s.entries.every((e, j) => e.explanation === b[i].entries[j].explanation));
+}
 
 export class WalkthroughController {
   readonly el: HTMLElement;
@@ -51,8 +62,14 @@ export class WalkthroughController {
   }
 
   load(steps: WalkStep[]): void {
+    const same = sameSteps(this.steps, steps);
     this.steps = steps;
-    this.go(steps.length);
+    this.go(same ? this.position : FIRST_STEP);
+  }
+
+  /** Where the walkthrough stands: 0 before the first step, steps.length at the end. */
+  get at(): { position: number; of: number } {
+    return { position: this.position, of: this.steps.length };
   }
 
   private go(k: number): void {
