@@ -278,14 +278,13 @@ export function checkTimeConstant(ss: StateSpace, state: string | undefined, tol
   return { correct: false, feedback: `Not within ${100 * tolerance} %: ${fmt(v)} s is ${pct} too ${off > 0 ? 'long' : 'short'}.` };
 }
 
-/** How the mode's time constant follows from A, with the state's own (uncoupled) rate beside it. */
+/** How the mode's time constant follows from A (not its value: that is the answer). */
 export function timeConstantHint(ss: StateSpace, c: Causality, state: string | undefined, extra?: string): Hint {
   const target = timeConstantTarget(ss, state);
-  const i = target ? ss.states.indexOf(target.state) : -1;
   const from = c.log.filter((s) => s.step === 'storage-integral');
-  const own = i >= 0 && ss.A[i][i] < 0 ? ` On its own (no coupling), ${target!.state} would decay with −1/A(${target!.state},${target!.state}) = ${fmt(-1 / ss.A[i][i])} s; the coupling to the other states changes that.` : '';
   const text =
-    `The states are ${ss.states.join(', ')} (${from.map((s) => s.element).join(', ')} in integral causality). τ = −1/Re λ for the eigenvalue λ of A whose mode ${target?.state ?? 'the state'} dominates.${own}` +
+    `The states are ${ss.states.join(', ')} (${from.map((s) => s.element).join(', ')} in integral causality, so A is ${ss.states.length}×${ss.states.length}). ` +
+    `τ = −1/Re λ for the eigenvalue λ of A whose mode ${target?.state ?? 'the state'} dominates; a state's own entry of A is only its rate without the coupling to the others.` +
     (extra ? ` ${extra}` : '');
   return { text, from };
 }
