@@ -11,7 +11,8 @@ import { describe, expect, it } from 'vitest';
 import { parseBondGraph } from '../src/sim/bondgraph/parse.ts';
 import { assignCausality } from '../src/sim/bondgraph/causality.ts';
 import type { BondGraph } from '../src/sim/bondgraph/types.ts';
-import { parseSeconds } from '../src/sim/bondgraph/exercises/checks.ts';
+import { textbookGraph } from '../src/sim/bondgraph/textbook/index.ts';
+import { parseSeconds, timeConstantTarget } from '../src/sim/bondgraph/exercises/checks.ts';
 import {
   BACKUP_KEY,
   EXERCISES,
@@ -26,9 +27,11 @@ import {
 } from '../src/sim/bondgraph/exercises/index.ts';
 
 const load = (id: string): BondGraph => parseBondGraph(JSON.parse(readFileSync(join(__dirname, '..', 'public/bondgraphs', `${id}.json`), 'utf8')), `${id}.json`);
+const graphOf = (ex: (typeof EXERCISES)[number]): BondGraph =>
+  ex.source === 'textbook' ? parseBondGraph(textbookGraph(ex.graph)!.json, `${ex.graph}.json`) : load(ex.graph);
 const prepared = (id: string): PreparedExercise => {
   const ex = EXERCISES.find((e) => e.id === id)!;
-  return prepareExercise(ex, load(ex.graph));
+  return prepareExercise(ex, graphOf(ex));
 };
 const task = (p: PreparedExercise, id: string) => p.tasks.find((t) => t.id === id)!;
 
@@ -38,7 +41,7 @@ const LA = 0.01, RA = 20.0853, ALPHA = 4.971, J = 0.1012, RB = 0.01;
 describe('exercise catalogue', () => {
   it('every exercise prepares on its graph, with unique task ids and a mode for every time constant asked', () => {
     for (const ex of EXERCISES) {
-      const p = prepareExercise(ex, load(ex.graph));
+      const p = prepareExercise(ex, graphOf(ex));
       const ids = p.tasks.map((t) => t.id);
       expect(new Set(ids).size, ex.id).toBe(ids.length);
       expect(p.tasks.filter((t) => t.kind === 'causality').length, ex.id).toBe(p.graph.bonds.length);
@@ -251,5 +254,99 @@ describe('progress store', () => {
     expect(loaded.progress.get('dc-motor')!.get('states')!.done).toBe(true);
     expect(s.data.get(BACKUP_KEY)).toBe(text);
     expect(progressToJson(loaded.progress)).toBe(JSON.stringify({ version: 1, exercises: { 'dc-motor': { states: { done: true, attempts: 1, hints: 0 } } } }));
+  });
+});
+
+describe('textbook exercises (graphs from src/sim/bondgraph/textbook)', () => {
+  /** Eigenvalues of a small real matrix, independent of eigen.ts: Faddeev–LeVerrier, then Durand–Kerner. */
+  function eigenvaluesByHand(A: number[][]): { re: number; im: number }[] {
+    const n = A.length;
+    const mul = (X: number[][], Y: number[][]) => X.map((r) => Y[0].map((_, j) => r.reduce((s, x, k) => s + x * Y[k][j], 0)));
+    const c = [1];
+    let M = A.map((r) => r.map(() => 0));
+    for (let k = 1; k <= n; k++) {
+      M = mul(A, M).map((r, i) => r.map((x, j) => x + (i === j ? c[k - 1] : 0)));
+      const AM = mul(A, M);
+      c.push(-AM.reduce((s, r, i) => s + r[i], 0) / k);
+    }
+    type C = { re: number; im: number };
+    const cm = (a: C, b: C): C => ({ re: a.re * b.re - a.im * b.im, im: a.re * b.im + a.im * b.re });
+    const cd = (a: C, b: C): C => {
+      const d = b.re * b.re + b.im * b.im;
+      return { re: (a.re * b.re + a.im * b.im) / d, im: (a.im * b.re - a.re * b.im) / d };
+    };
+    const poly = (z: C) => c.reduce<C>((acc, ck) => ({ re: cm(acc, z).re + ck, im: cm(acc, z).im }), { re: 0, im: 0 });
+    const scale = Math.max(...c.map((x, k) => (k ? Math.abs(x) ** (1 / k) : 0)));
+    let roots: C[] = Array.from({ length: n }, (_, k) => ({ re: scale * 0.4 * Math.cos(2.3 * k + 0.4), im: scale * 0.9 * Math.sin(2.3 * k + 0.4) }));
+    for (let it = 0; it < 2000; it++) {
+      roots = roots.map((r, i) => {
+        let den: C = { re: 1, im: 0 };
+        roots.forEach((s, j) => {
+          if (j !== i) den = cm(den, { re: r.re - s.re, im: r.im - s.im });
+        });
+        const step = cd(poly(r), den);
+        return { re: r.re - step.re, im: r.im - step.im };
+      });
+    }
+    return roots;
+  }
+
+  it('quarter-car: four states, the body equation from the spring and damper, the bounce decay within 20 %', () => {
+    const p = prepared('quarter-car');
+    expect(task(p, 'states').check('q2 p4 q7 p10').correct).toBe(true);
+    expect(task(p, 'states').check('p4 p10').feedback).toContain('2 states are missing');
+    // J_body: the suspension force e9 = q7/cs + bs·(v_wheel − v_body) drives the body.
+    expect(task(p, 'equation-p10').check('q7/cs + bs*(p4/mu - p10/ms)').correct).toBe(true);
+    expect(task(p, 'equation-p10').check('q7/cs - bs*(p4/mu - p10/ms)').correct).toBe(false);
+    const v = (id: string) => Object.values(p.graph.elements.find((e) => e.id === id)!.parameters)[0];
+    const [ct, mu, cs, bs, ms] = ['C2', 'I4', 'C7', 'R8', 'I10'].map(v);
+    // The same equations by hand, states (q2, p4, q7, p10).
+    const A = [
+      [0, -1 / mu, 0, 0],
+      [1 / ct, -bs / mu, -1 / cs, bs / ms],
+      [0, 1 / mu, 0, -1 / ms],
+      [0, bs / mu, 1 / cs, -bs / ms],
+    ];
+    const body = eigenvaluesByHand(A).sort((a, b) => Math.hypot(a.re, a.im) - Math.hypot(b.re, b.im))[0];
+    const tau = -1 / body.re;
+    // The engine's own τ (eigen.ts) and the hand-computed one agree closely, not just within the task's 20 %.
+    expect(Math.abs(timeConstantTarget(p.stateSpace, 'p10')!.tau_s - tau) / tau).toBeLessThan(1e-6);
+    const t = task(p, 'tau-p10');
+    expect(t.check(String(tau)).correct).toBe(true);
+    // The one-mass estimate 2·ms/bs (0.5 s) is inside the stated 20 %; 1.25 τ is not.
+    expect(t.check(String((2 * ms) / bs)).correct).toBe(true);
+    expect(t.check(String(1.25 * tau)).correct).toBe(false);
+  });
+
+  it('DC motor with a gear: the load in derivative causality, the reflected inertia Jm + n²·JL', () => {
+    const p = prepared('dc-motor-gear');
+    expect(task(p, 'states').check('p2 p6').correct).toBe(true);
+    expect(task(p, 'states').check('p2 p6 p10').feedback).toContain('p10 is not a state: I10 is in derivative causality');
+    const law = 'Jm*(Ke*p2/La - (bm + n^2*bL)*p6/Jm - n*e12)/(Jm + n^2*JL)';
+    expect(task(p, 'equation-p6').check(law).correct).toBe(true);
+    expect(task(p, 'equation-p6').check('Ke*p2/La - bm*p6/Jm - n*e12').correct).toBe(false);
+    const v = (id: string) => Object.values(p.graph.elements.find((e) => e.id === id)!.parameters)[0];
+    const [La, Ra, Ke, Jm, bm, n, JL, bL] = ['I2', 'R3', 'GY_ke', 'I6', 'R7', 'TF_gear', 'I10', 'R11'].map(v);
+    const jEff = Jm + n * n * JL;
+    const A = [
+      [-Ra / La, -Ke / Jm],
+      [(Jm * Ke) / (La * jEff), -(bm + n * n * bL) / jEff],
+    ];
+    const tr = A[0][0] + A[1][1];
+    const det = A[0][0] * A[1][1] - A[0][1] * A[1][0];
+    const slow = (tr + Math.sqrt(tr * tr - 4 * det)) / 2;
+    const t = task(p, 'tau-p6');
+    expect(t.check(String(-1 / slow)).correct).toBe(true);
+    expect(t.check(String((jEff * Ra) / (Ke * Ke))).correct).toBe(true);
+    // Forgetting the load (Jm alone) is off by a factor of two.
+    expect(t.check(String((Jm * Ra) / (Ke * Ke))).correct).toBe(false);
+  });
+
+  it('hydraulic line: four states and the orifice volume’s equation', () => {
+    const p = prepared('hydraulic-line');
+    expect(task(p, 'states').check('p3, q5, p8, q10').correct).toBe(true);
+    // J_d: the flow in (p8/I8) less the orifice's, whose pressure is q10/C10.
+    expect(task(p, 'equation-q10').check('p8/I8 - q10/(C10*R11)').correct).toBe(true);
+    expect(task(p, 'equation-q10').check('p8/I8 - q10*R11/C10').correct).toBe(false);
   });
 });

@@ -1,0 +1,28 @@
+/**
+ * Textbook bond graphs beside the thesis's figures (public/bondgraphs): small, standard systems a
+ * student meets first, each with its closed form in its notes and a test against it
+ * (tests/bondgraphSimulate*.test.ts). Files in the graph format (docs/bondgraph.md), with the
+ * simulation fields where a graph needs them (a nonlinear law, a source signal, initial states).
+ */
+import coulombMass from './coulomb-mass.json';
+import dcMotorGear from './dc-motor-gear.json';
+import hydraulicLine from './hydraulic-line.json';
+import quarterCar from './quarter-car.json';
+
+export interface TextbookGraph {
+  id: string;
+  label: string;
+  /** The file's JSON, to be parsed with parseBondGraph. */
+  json: unknown;
+}
+
+export const TEXTBOOK_GRAPHS: readonly TextbookGraph[] = [
+  { id: 'quarter-car', label: 'Quarter-car suspension', json: quarterCar },
+  { id: 'dc-motor-gear', label: 'DC motor with a gear train', json: dcMotorGear },
+  { id: 'hydraulic-line', label: 'Hydraulic line with an orifice', json: hydraulicLine },
+  { id: 'coulomb-mass', label: 'Mass with Coulomb friction', json: coulombMass },
+];
+
+export function textbookGraph(id: string): TextbookGraph | undefined {
+  return TEXTBOOK_GRAPHS.find((g) => g.id === id);
+}
