@@ -24,6 +24,7 @@ import { observeSnapshots, observeStatus } from '../snapshotBus.ts';
 import { h } from './dom.ts';
 import { GraphEditor } from './editor.ts';
 import { renderEquations } from './equationsView.ts';
+import { mountExercisesView } from './exercisesView.ts';
 import { dropStoredEdit, EDITED, fetchShipped, loadStored, ROAD, ROAD_LABEL, saveStored, SHIPPED_GRAPHS, type StoredGraphs } from './graphStore.ts';
 import { Inspector } from './inspector.ts';
 import { LedgerChart } from './ledgerChart.ts';
@@ -79,6 +80,7 @@ export async function mountBondGraphPanel(section: HTMLElement): Promise<void> {
     h('div', { class: 'bg-grid' }, walkthrough.el, inspector.el, h('div', { class: 'bg-live' }, overlay.table), ledger.el, equations),
     editor.el,
   );
+  mountExercisesView(section);
   void ledger.init();
   // While the panel is scrolled out of view it draws nothing (a ride at 1000× streams snapshots at
   // frame rate and the page's other views need the main thread); the latest snapshot is drawn as

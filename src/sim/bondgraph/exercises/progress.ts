@@ -1,6 +1,6 @@
 /**
- * Exercise progress kept in the browser (localStorage), versioned: {"version": 1, "exercises":
- * {exerciseId: {taskId: {done, attempts, hints, answer?}}}}. Reading never throws and never loses
+ * Exercise progress kept in the browser (localStorage), versioned: {"version": 1, "selected"?:
+ * exerciseId, "exercises": {exerciseId: {taskId: {done, attempts, hints, answer?}}}}. Reading never throws and never loses
  * what was there: a store that is not JSON, has the wrong shape, or was written by a newer version
  * is copied, unchanged, to BACKUP_KEY before anything new is written, and `notice` says so. If that
  * copy cannot be made (storage full or blocked) the progress of this visit is not saved at all
@@ -30,6 +30,8 @@ export type Progress = Map<string, Map<string, TaskProgress>>;
 
 export interface LoadedProgress {
   progress: Progress;
+  /** The exercise open last time. */
+  selected?: string;
   /** What was wrong with the stored progress and where it was kept; undefined when all was well. */
   notice?: string;
   /** Saving is off for this visit: the unreadable store could not be backed up. */
@@ -52,7 +54,7 @@ function readTask(raw: unknown): TaskProgress | undefined {
 const ownEntries = (o: object) => Object.keys(o).map((k) => [k, (o as Record<string, unknown>)[k]] as const);
 
 /** Parses stored text; a string says why it cannot be used at all. */
-function parse(text: string): { progress: Progress; dropped: string[] } | string {
+function parse(text: string): { progress: Progress; dropped: string[]; selected?: string } | string {
   if (text.length > MAX_STORED_CHARS) return `it is ${text.length.toLocaleString('en-US')} characters, over the ${MAX_STORED_CHARS.toLocaleString('en-US')} this store can be`;
   let raw: unknown;
   try {
@@ -81,7 +83,9 @@ function parse(text: string): { progress: Progress; dropped: string[] } | string
     }
     progress.set(exercise, m);
   }
-  return { progress, dropped };
+  const selected = typeof r.selected === 'string' && r.selected.length <= 100 ? r.selected : undefined;
+  if (r.selected !== undefined && selected === undefined) dropped.push('the selected exercise');
+  return { progress, dropped, ...(selected !== undefined ? { selected } : {}) };
 }
 
 export function loadProgress(storage: ProgressStorage): LoadedProgress {
@@ -93,40 +97,43 @@ export function loadProgress(storage: ProgressStorage): LoadedProgress {
   }
   if (text === null) return { progress: new Map(), readOnly: false };
   const parsed = parse(text);
-  if (typeof parsed !== 'string' && parsed.dropped.length === 0) return { progress: parsed.progress, readOnly: false };
+  if (typeof parsed !== 'string' && parsed.dropped.length === 0) return { progress: parsed.progress, readOnly: false, ...(parsed.selected !== undefined ? { selected: parsed.selected } : {}) };
   const why = typeof parsed === 'string' ? parsed : `${parsed.dropped.length} entr${parsed.dropped.length > 1 ? 'ies were' : 'y was'} malformed (${parsed.dropped.slice(0, 5).join(', ')}${parsed.dropped.length > 5 ? ', …' : ''})`;
   const progress = typeof parsed === 'string' ? new Map() : parsed.progress;
+  const kept = typeof parsed !== 'string' && parsed.selected !== undefined ? { selected: parsed.selected } : {};
   const what = typeof parsed === 'string' ? 'The saved exercise progress could not be read' : 'Part of the saved exercise progress could not be read';
   try {
     storage.setItem(BACKUP_KEY, text);
   } catch (e) {
     return {
       progress,
+      ...kept,
       readOnly: true,
       notice: `${what}: ${why}. It could not be backed up (${(e as Error).message}), so it is left untouched under "${PROGRESS_KEY}" and progress made now will not be saved.`,
     };
   }
   return {
     progress,
+    ...kept,
     readOnly: false,
     notice: `${what}: ${why}. The stored text is kept unchanged under "${BACKUP_KEY}" in this site's local storage; ${typeof parsed === 'string' ? 'progress starts afresh' : 'the readable entries are kept'}.`,
   };
 }
 
-export function progressToJson(progress: Progress): string {
+export function progressToJson(progress: Progress, selected?: string): string {
   const exercises: Record<string, Record<string, TaskProgress>> = {};
   for (const [id, tasks] of progress) {
     // defineProperty: an id "__proto__" must stay an ordinary key.
     Object.defineProperty(exercises, id, { value: Object.fromEntries(tasks), enumerable: true, writable: true, configurable: true });
   }
-  return JSON.stringify({ version: PROGRESS_VERSION, exercises });
+  return JSON.stringify({ version: PROGRESS_VERSION, ...(selected !== undefined ? { selected } : {}), exercises });
 }
 
 /** Writes the progress; returns why it could not be, or undefined. */
-export function saveProgress(storage: ProgressStorage, loaded: Pick<LoadedProgress, 'progress' | 'readOnly'>): string | undefined {
+export function saveProgress(storage: ProgressStorage, loaded: Pick<LoadedProgress, 'progress' | 'readOnly' | 'selected'>): string | undefined {
   if (loaded.readOnly) return 'progress is not being saved in this visit (see the notice above)';
   try {
-    storage.setItem(PROGRESS_KEY, progressToJson(loaded.progress));
+    storage.setItem(PROGRESS_KEY, progressToJson(loaded.progress, loaded.selected));
     return undefined;
   } catch (e) {
     return `progress could not be saved: ${(e as Error).message}`;
