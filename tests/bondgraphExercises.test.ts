@@ -213,9 +213,10 @@ describe('progress store', () => {
     record(loaded.progress, 'dc-motor', 'causality-1', 'hint');
     record(loaded.progress, 'dc-motor', 'causality-1', { answer: 'J_i', correct: true });
     record(loaded.progress, '__proto__', 'x', { answer: 'a', correct: true });
-    expect(saveProgress(s, loaded)).toBeUndefined();
+    expect(saveProgress(s, { ...loaded, selected: 'quarter-car' })).toBeUndefined();
     const again = loadProgress(s);
     expect(again.notice).toBeUndefined();
+    expect(again.selected).toBe('quarter-car');
     expect(again.progress.get('dc-motor')!.get('causality-1')).toEqual({ done: true, attempts: 2, hints: 1, answer: 'J_i' });
     expect(again.progress.get('__proto__')!.get('x')!.done).toBe(true);
     expect(JSON.parse(s.data.get(PROGRESS_KEY)!).version).toBe(1);

@@ -31,6 +31,7 @@ async function openExercises(page: Page): Promise<void> {
   await ex.scrollIntoViewIfNeeded();
   if (!(await ex.evaluate((d) => (d as HTMLDetailsElement).open))) await ex.locator('> summary').click();
   await page.getByTestId('bg-ex-answer-causality-1').waitFor({ timeout: 20_000 });
+  await page.locator('[data-testid=bg-ex-svg] g[data-bond]').first().waitFor({ timeout: 20_000 });
 }
 
 describe.runIf(browserTestsEnabled)('bond-graph exercises in Chromium, offline', () => {
@@ -116,7 +117,7 @@ describe.runIf(browserTestsEnabled)('bond-graph exercises in Chromium, offline',
     // Another exercise keeps its own progress; the textbook quarter-car opens with its graph drawn.
     await page.getByTestId('bg-ex-select').selectOption('quarter-car');
     await expect.poll(() => page.getByTestId('bg-ex-progress').getAttribute('data-total')).toBe(String(10 + 1 + 1 + 1));
-    expect(await page.locator('[data-testid=bg-ex-svg] g[data-bond]').count()).toBe(10);
+    await expect.poll(() => page.locator('[data-testid=bg-ex-svg] g[data-bond]').count()).toBe(10);
     expect(await page.getByTestId('bg-ex-progress').getAttribute('data-done')).toBe('0');
     expect(errors).toEqual([]);
     await page.close();

@@ -9,25 +9,22 @@
  * Graph files and answers are text: everything goes into the DOM as text nodes (dom.ts).
  */
 import { docFromGraph } from '../../sim/bondgraph/editableGraph.ts';
-import {
-  EXERCISES,
-  loadProgress,
-  prepareExercise,
-  record,
-  saveProgress,
-  type Exercise,
-  type LoadedProgress,
-  type PreparedExercise,
-  type PreparedTask,
-  type ProgressStorage,
-  type TaskProgress,
-} from '../../sim/bondgraph/exercises/index.ts';
+import { EXERCISES, type Exercise } from '../../sim/bondgraph/exercises/catalogue.ts';
+import type { PreparedExercise, PreparedTask } from '../../sim/bondgraph/exercises/prepare.ts';
+import { loadProgress, record, saveProgress, type LoadedProgress, type ProgressStorage, type TaskProgress } from '../../sim/bondgraph/exercises/progress.ts';
 import { parseBondGraph } from '../../sim/bondgraph/parse.ts';
-import { textbookGraph } from '../../sim/bondgraph/textbook/index.ts';
 import type { BondGraph } from '../../sim/bondgraph/types.ts';
 import { h } from './dom.ts';
 import { fetchShipped } from './graphStore.ts';
 import { BondGraphSvg } from './svgView.ts';
+
+/**
+ * The checking engine (with mathjs for the eigenvalues) and the textbook graphs load when the
+ * exercises are first opened, not with the page: the page's start-up and the panel's long-task
+ * budget do not pay for a view most visits never open.
+ */
+let engine: Promise<typeof import('../../sim/bondgraph/exercises/prepare.ts')> | undefined;
+const loadEngine = () => (engine ??= import('../../sim/bondgraph/exercises/prepare.ts'));
 
 const TASK_GROUPS: Record<PreparedTask['kind'], string> = {
   causality: 'Causality, bond by bond',
@@ -38,7 +35,7 @@ const TASK_GROUPS: Record<PreparedTask['kind'], string> = {
 
 async function graphFor(ex: Exercise): Promise<BondGraph> {
   if (ex.source === 'textbook') {
-    const t = textbookGraph(ex.graph);
+    const t = (await import('../../sim/bondgraph/textbook/index.ts')).textbookGraph(ex.graph);
     if (!t) throw new Error(`textbook graph ${ex.graph} is not there`);
     return parseBondGraph(t.json, `${ex.graph}.json`);
   }
@@ -196,7 +193,8 @@ export function mountExercisesView(parent: HTMLElement, storage: ProgressStorage
     const mine = ++generation;
     let prepared: PreparedExercise;
     try {
-      prepared = prepareExercise(ex, await graphFor(ex));
+      const [{ prepareExercise }, graph] = await Promise.all([loadEngine(), graphFor(ex)]);
+      prepared = prepareExercise(ex, graph);
     } catch (e) {
       if (mine !== generation || disposed) return;
       messages.push(`${ex.title} could not be opened: ${(e as Error).message}.`);
@@ -211,8 +209,18 @@ export function mountExercisesView(parent: HTMLElement, storage: ProgressStorage
     render(prepared);
   }
 
-  const onChange = () => void open(select.value);
+  const onChange = () => {
+    if (root.open) void open(select.value);
+    else {
+      loaded.selected = select.value;
+      save();
+    }
+  };
+  const onToggle = () => {
+    if (root.open && current?.exercise.id !== select.value) void open(select.value);
+  };
   select.addEventListener('change', onChange);
+  root.addEventListener('toggle', onToggle);
   reset.addEventListener('click', () => {
     if (!current) return;
     loaded.progress.delete(current.exercise.id);
@@ -220,11 +228,12 @@ export function mountExercisesView(parent: HTMLElement, storage: ProgressStorage
     render(current);
   });
   fillSelect();
-  void open(select.value);
+  summary.textContent = 'Loading the exercise…';
 
   return () => {
     disposed = true;
     select.removeEventListener('change', onChange);
+    root.removeEventListener('toggle', onToggle);
     root.remove();
   };
 }
