@@ -82,10 +82,9 @@ describe.runIf(browserTestsEnabled)('bond graphs at the limits in Chromium', () 
     expect(await page.locator('[data-testid=bg-svg] [data-element]').count()).toBe(L.elements);
     const doc = JSON.parse(atLimit) as ReturnType<typeof chainGraph>;
     expect(await page.locator('[data-testid=bg-svg] g[data-bond]').count()).toBe(doc.bonds.length);
-    // Every bond has its causal stroke, and the dependent inertias are marked (at the walkthrough's end: it opens at step 1).
-    await page.getByTestId('bg-walk-end').click();
-    expect(await page.locator('[data-testid=bg-svg] .bg-causal-stroke').count()).toBe(doc.bonds.length);
-    expect(await page.locator('[data-testid=bg-svg] [data-derivative=true]').count()).toBe(doc.elements.filter((e) => e.id.startsWith('Ib_')).length);
+    // Every bond has its causal stroke assigned (drawn step by step: the walkthrough opens at step 1;
+    // the drawn strokes and the dependent inertias are checked at its end, after the timed windows).
+    expect(await page.locator('[data-testid=bg-svg] g[data-bond][data-stroke-at]').count()).toBe(doc.bonds.length);
     const states = doc.elements.filter((e) => e.type === 'I' || e.type === 'C').length - doc.elements.filter((e) => e.id.startsWith('Ib_')).length;
     // The first 100 rows, then "Show more" adds the next.
     expect(await page.getByTestId('bg-state-rows').locator('math').count()).toBe(Math.min(states, 100));
@@ -134,6 +133,9 @@ describe.runIf(browserTestsEnabled)('bond graphs at the limits in Chromium', () 
     expect(longest(editorTasks)).toBeLessThan(200);
     expect(longest(refusalTasks)).toBeLessThan(200);
     expect(longest(reloadTasks)).toBeLessThan(200);
+    await page.getByTestId('bg-walk-end').click();
+    expect(await page.locator('[data-testid=bg-svg] .bg-causal-stroke').count()).toBe(doc.bonds.length);
+    expect(await page.locator('[data-testid=bg-svg] [data-derivative=true]').count()).toBe(doc.elements.filter((e) => e.id.startsWith('Ib_')).length);
     expect(errors).toEqual([]);
     await page.close();
   });
