@@ -166,6 +166,11 @@ export function mountExercisesView(parent: HTMLElement, storage: ProgressStorage
       save();
       paintProgress();
     });
+    if (input instanceof HTMLInputElement) {
+      input.addEventListener('keydown', (e) => {
+        if (e.key === 'Enter') check.click();
+      });
+    }
     hintButton.addEventListener('click', () => {
       hint.textContent = task.hint().text;
       hint.hidden = false;

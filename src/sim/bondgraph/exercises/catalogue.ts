@@ -79,7 +79,7 @@ export const EXERCISES: readonly Exercise[] = [
     source: 'shipped',
     names: { TF_inv_r: 'rinv' },
     intro:
-      'The thesis plant: pedals through the gear, three rigidly coupled inertias, the hub motor and the battery. Three inertias but how many states? Then the battery equation and the bike’s speed time constant.',
+      'The thesis plant: pedals through the gear, three rigidly coupled inertias, the hub motor and the battery. Three inertias but how many states? Then the battery equation and the bike’s speed time constant. (I7 holds the thesis’s weight in N where a mass belongs, as the thesis plant does, so this is the thesis model’s time constant.)',
     tasks: [
       { kind: 'causality' },
       { kind: 'states' },
