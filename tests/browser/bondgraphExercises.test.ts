@@ -125,9 +125,12 @@ describe.runIf(browserTestsEnabled)('bond-graph exercises in Chromium, offline',
 
   it('a corrupt progress store is named in a notice and kept under a backup key, not lost', async () => {
     const { page, errors } = await harness.openPage({ waitForReady: false, initScript: `if (!sessionStorage.getItem('seeded')) { sessionStorage.setItem('seeded', '1'); localStorage.setItem('${KEY}', '{"version":1,"exercises":{"dc-motor":'); }` });
-    await openExercises(page);
+    // Said before the exercises are even opened.
     const notice = page.getByTestId('bg-ex-notice');
+    await page.getByTestId('bg-exercises').waitFor({ timeout: 60_000 });
+    await notice.scrollIntoViewIfNeeded();
     expect(await notice.isVisible()).toBe(true);
+    await openExercises(page);
     expect(await notice.innerText()).toMatch(/The saved exercise progress could not be read: it is not valid JSON .*kept unchanged under "ebike-bondgraph-exercises.unreadable"/);
     expect(await page.evaluate((k) => localStorage.getItem(k), BACKUP)).toBe('{"version":1,"exercises":{"dc-motor":');
     expect(await page.getByTestId('bg-ex-progress').getAttribute('data-done')).toBe('0');

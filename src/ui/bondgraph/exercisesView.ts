@@ -60,14 +60,14 @@ export function mountExercisesView(parent: HTMLElement, storage: ProgressStorage
     'details',
     { class: 'bg-exercises', 'data-testid': 'bg-exercises' },
     h('summary', {}, h('strong', {}, 'Exercises'), ' — assign causality, name the states, write an equation, predict a time constant; each answer is checked by the engine'),
-    notice,
     h('div', { class: 'bg-head' }, h('label', { class: 'inline' }, 'Exercise ', select), reset),
     intro,
     summary,
     diagram,
     tasksEl,
   );
-  parent.append(root);
+  // The notice sits outside the folded exercises: a store that could not be read is said at once.
+  parent.append(notice, root);
 
   const messages: string[] = loaded.notice ? [loaded.notice] : [];
   const showNotice = () => {
@@ -240,5 +240,6 @@ export function mountExercisesView(parent: HTMLElement, storage: ProgressStorage
     select.removeEventListener('change', onChange);
     root.removeEventListener('toggle', onToggle);
     root.remove();
+    notice.remove();
   };
 }
