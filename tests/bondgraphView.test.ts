@@ -29,6 +29,7 @@ import { stateEquationRows } from '../src/sim/bondgraph/stateRows.ts';
 import { elementGlyph, parameterSymbols } from '../src/sim/bondgraph/symbols.ts';
 import { analyseForView } from '../src/sim/bondgraph/viewAnalysis.ts';
 import { shownAfter, walkthroughSteps } from '../src/sim/bondgraph/walkthrough.ts';
+import { hasRideState } from '../src/ui/bondgraph/liveOverlay.ts';
 import { loadLibraryRoute } from '../src/sim/node/routeFiles.ts';
 import { outputId, Plant, settingInfo, type OutputName, type SettingName } from '../src/sim/plant.ts';
 import { OUTPUTS } from '../src/sim/plantLayout.generated.ts';
@@ -108,6 +109,24 @@ describe('walkthrough steps', () => {
     const steps = walkthroughSteps(assignCausality(fig415));
     const marking = steps.filter((s) => s.derivative.length).map((s) => [s.bond, s.derivative]);
     expect(marking).toEqual([[7, ['I7']], [11, ['I11']]]);
+  });
+});
+
+describe('before the ride has state', () => {
+  it('the plant at rest burns V²/Re in R:Re at time 0, a state no ride has; one step later the ride has state', () => {
+    const plant = new Plant(core, { rider_weight_n: 700, gear_ratio: 1.4, drive_mode: 0 });
+    plant.reset();
+    const rest = Float64Array.from(OUTPUTS, (name) => plant.read(name));
+    // The 124.5 W issue 12 saw: e15·f15 = Re·i² with i = V/Re at standstill.
+    const p15 = read(rest, 'e15') * read(rest, 'f15');
+    expect(p15).toBeCloseTo(read(rest, 'voltage_v') ** 2 / fig415.elements.find((e) => e.id === 'R15')!.parameters.resistance, 6);
+    expect(p15).toBeGreaterThan(100);
+    expect(read(rest, 'time_s')).toBe(0);
+    expect(hasRideState(rest)).toBe(false);
+    plant.advanceAdaptive(0.1);
+    const moved = Float64Array.from(OUTPUTS, (name) => plant.read(name));
+    plant.destroy();
+    expect(hasRideState(moved)).toBe(true);
   });
 });
 
