@@ -88,7 +88,7 @@ export class LiveOverlay {
       this.tableThrottle.request();
       return;
     }
-    this.liveShown = true;
+    this.liveShown = !!live || !!waiting;
     if (live) this.status.dataset.timeS = String(this.latest![outputId('time_s')]);
     const byBond = new Map(this.values.map((v) => [v.bond, v]));
     const full_w = Math.max(MIN_FULL_SCALE_W, ...this.values.map((v) => Math.abs(v.power_w)));
