@@ -119,6 +119,16 @@ describe.runIf(browserTestsEnabled)('bond-graph exercises in Chromium, offline',
     await expect.poll(() => page.getByTestId('bg-ex-progress').getAttribute('data-total')).toBe(String(10 + 1 + 1 + 1));
     await expect.poll(() => page.locator('[data-testid=bg-ex-svg] g[data-bond]').count()).toBe(10);
     expect(await page.getByTestId('bg-ex-progress').getAttribute('data-done')).toBe('0');
+
+    // Back on the DC motor, its two tasks are still done; starting it again takes two clicks.
+    await page.getByTestId('bg-ex-select').selectOption('dc-motor');
+    await expect.poll(() => page.getByTestId('bg-ex-progress').getAttribute('data-done')).toBe('2');
+    await page.getByTestId('bg-ex-reset').click();
+    expect(await page.getByTestId('bg-ex-progress').getAttribute('data-done')).toBe('2');
+    expect(await page.getByTestId('bg-ex-reset').innerText()).toContain('Click again');
+    await page.getByTestId('bg-ex-reset').click();
+    await expect.poll(() => page.getByTestId('bg-ex-progress').getAttribute('data-done')).toBe('0');
+    expect(JSON.parse((await page.evaluate((k) => localStorage.getItem(k), KEY))!).exercises['dc-motor']).toBeUndefined();
     expect(errors).toEqual([]);
     await page.close();
   });

@@ -226,8 +226,21 @@ export function mountExercisesView(parent: HTMLElement, storage: ProgressStorage
   };
   select.addEventListener('change', onChange);
   root.addEventListener('toggle', onToggle);
+  // Two clicks, so one stray click does not clear an exercise's answers.
+  let armed: ReturnType<typeof setTimeout> | undefined;
+  const disarm = () => {
+    clearTimeout(armed);
+    armed = undefined;
+    reset.textContent = 'Start this exercise again';
+  };
   reset.addEventListener('click', () => {
     if (!current) return;
+    if (!armed) {
+      reset.textContent = 'Click again to clear this exercise’s answers';
+      armed = setTimeout(disarm, 4000);
+      return;
+    }
+    disarm();
     loaded.progress.delete(current.exercise.id);
     save();
     render(current);
@@ -237,6 +250,7 @@ export function mountExercisesView(parent: HTMLElement, storage: ProgressStorage
 
   return () => {
     disposed = true;
+    clearTimeout(armed);
     select.removeEventListener('change', onChange);
     root.removeEventListener('toggle', onToggle);
     root.remove();
