@@ -23,12 +23,13 @@ import { assignCausality, deriveStateSpace, parseBondGraph, type BondGraph } fro
 import { causalEquations, elementLaw } from '../src/sim/bondgraph/laws.ts';
 import { bondGeometry, causalStroke, elementBox, exitPoint, parallelOffsets } from '../src/sim/bondgraph/layout.ts';
 import { LEDGER_BY_PLANT_BOND, ledgerBars } from '../src/sim/bondgraph/ledger.ts';
-import { parameterUnit } from '../src/sim/bondgraph/parameterUnits.ts';
+import { DIMENSIONLESS, parameterUnit, parameterUnitNote } from '../src/sim/bondgraph/parameterUnits.ts';
 import { bondValues, mapToPlant, PLANT_BOND_DOMAIN, PLANT_BONDS } from '../src/sim/bondgraph/plantBonds.ts';
 import { stateEquationRows } from '../src/sim/bondgraph/stateRows.ts';
 import { elementGlyph, parameterSymbols } from '../src/sim/bondgraph/symbols.ts';
 import { analyseForView } from '../src/sim/bondgraph/viewAnalysis.ts';
 import { shownAfter, walkthroughSteps } from '../src/sim/bondgraph/walkthrough.ts';
+import { hasRideState } from '../src/ui/bondgraph/liveOverlay.ts';
 import { loadLibraryRoute } from '../src/sim/node/routeFiles.ts';
 import { outputId, Plant, settingInfo, type OutputName, type SettingName } from '../src/sim/plant.ts';
 import { OUTPUTS } from '../src/sim/plantLayout.generated.ts';
@@ -108,6 +109,24 @@ describe('walkthrough steps', () => {
     const steps = walkthroughSteps(assignCausality(fig415));
     const marking = steps.filter((s) => s.derivative.length).map((s) => [s.bond, s.derivative]);
     expect(marking).toEqual([[7, ['I7']], [11, ['I11']]]);
+  });
+});
+
+describe('before the ride has state', () => {
+  it('the plant at rest burns V²/Re in R:Re at time 0, a state no ride has; one step later the ride has state', () => {
+    const plant = new Plant(core, { rider_weight_n: 700, gear_ratio: 1.4, drive_mode: 0 });
+    plant.reset();
+    const rest = Float64Array.from(OUTPUTS, (name) => plant.read(name));
+    // The 124.5 W issue 12 saw: e15·f15 = Re·i² with i = V/Re at standstill.
+    const p15 = read(rest, 'e15') * read(rest, 'f15');
+    expect(p15).toBeCloseTo(read(rest, 'voltage_v') ** 2 / fig415.elements.find((e) => e.id === 'R15')!.parameters.resistance, 6);
+    expect(p15).toBeGreaterThan(100);
+    expect(read(rest, 'time_s')).toBe(0);
+    expect(hasRideState(rest)).toBe(false);
+    plant.advanceAdaptive(0.1);
+    const moved = Float64Array.from(OUTPUTS, (name) => plant.read(name));
+    plant.destroy();
+    expect(hasRideState(moved)).toBe(true);
   });
 });
 
@@ -301,8 +320,16 @@ describe('laws and equations', () => {
       GY_alpha: 'alpha_nm_per_a',
       MTF_g: 'gear_ratio',
     };
-    for (const [id, name] of Object.entries(setting)) expect(units.get(id), id).toBe(settingInfo(name).unit);
+    // The settings table writes a dimensionless unit as "1"; the inspector shows none (issue 12).
+    for (const [id, name] of Object.entries(setting)) expect(units.get(id), id).toBe(settingInfo(name).unit === '1' ? DIMENSIONLESS : settingInfo(name).unit);
+    expect(units.get('MTF_g')).toBe('');
     expect(units.get('I7')).toBe('kg');
+    // For the thesis plant I7 holds the weight in N (Appendix B.2: M = 1094.92 = (40.257 kg + 71.36 kg)·9.81).
+    const i7 = fig415.elements.find((e) => e.id === 'I7')!;
+    expect(parameterUnit(fig415, i7, (k) => PLANT_BOND_DOMAIN[k], { thesisPlant: true })).toBe('N');
+    expect(parameterUnitNote(i7, { thesisPlant: true })).toContain(`${((40.257 * 9.81 + 700) / 9.81).toFixed(2)} kg`);
+    expect(parameterUnitNote(i7)).toBeUndefined();
+    expect(parameterUnit(fig415, fig415.elements.find((e) => e.id === 'I3')!, (k) => PLANT_BOND_DOMAIN[k], { thesisPlant: true })).toBe('kg·m²');
     expect(units.get('TF_inv_r')).toBe('1/m');
     expect(parameterUnit(load('fig4-11'), load('fig4-11').elements[2], () => undefined)).toBeUndefined();
   });

@@ -27,6 +27,7 @@ import { h } from './dom.ts';
 import { GraphEditor } from './editor.ts';
 import { mountAnalysisView } from './analysisView.ts';
 import { renderEquations } from './equationsView.ts';
+import { mountExercisesView } from './exercisesView.ts';
 import { dropStoredEdit, EDITED, fetchShipped, loadStored, ROAD, ROAD_LABEL, saveStored, SHIPPED_GRAPHS, type StoredGraphs } from './graphStore.ts';
 import { Inspector } from './inspector.ts';
 import { LedgerChart } from './ledgerChart.ts';
@@ -95,6 +96,7 @@ async function mountInto(section: HTMLElement, bus: RideObservers, cleanup: (() 
     h('div', { class: 'bg-grid' }, walkthrough.el, inspector.el, h('div', { class: 'bg-live' }, overlay.table), ledger.el, equations),
     editor.el,
   );
+  mountExercisesView(section);
   void ledger.init();
   mountAnalysisView(equations);
   // While the panel is scrolled out of view it draws nothing (a ride at 1000× streams snapshots at
@@ -381,5 +383,5 @@ async function mountInto(section: HTMLElement, bus: RideObservers, cleanup: (() 
   // so the two do not add up to one slow start; the shipped graphs are shown at once.
   if (stored.selected === EDITED && typeof requestIdleCallback === 'function') requestIdleCallback(start, { timeout: 1000 });
   else start();
-  mountSimulateView(section, { graph: () => (current ? { doc: current.doc, fileName: fileNameFor(current.key) } : undefined), svg });
+  cleanup.push(mountSimulateView(section, { graph: () => (current ? { doc: current.doc, fileName: fileNameFor(current.key) } : undefined), svg, bus }));
 }

@@ -19,7 +19,7 @@ import { OUTPUTS } from '../../sim/plantLayout.generated.ts';
 import { outputId } from '../../sim/plant.ts';
 import { BondGraphClient, BondGraphRequestFailed } from '../../sim/worker/bondGraphClient.ts';
 import type { WireSimulateOptions, WireSimulation } from '../../sim/worker/bondGraphProtocol.ts';
-import { observeSnapshots } from '../snapshotBus.ts';
+import type { RideObservers } from '../snapshotBus.ts';
 import { fmt, h, minus } from './dom.ts';
 import { LiveOverlay } from './liveOverlay.ts';
 import type { BondGraphSvg } from './svgView.ts';
@@ -28,6 +28,8 @@ export interface SimulateHost {
   /** The graph on screen and the name to report it by; undefined before one is shown. */
   graph(): { doc: EditableDoc; fileName: string } | undefined;
   svg: BondGraphSvg;
+  /** The page's ride, for plant-output sources. */
+  bus: RideObservers;
 }
 
 const KINDS = ['constant', 'step', 'ramp', 'sine', 'table', 'plant'] as const;
@@ -51,7 +53,8 @@ const SAMPLES = 1_000;
 /** Plant outputs a source may replay: every bond effort and flow of the thesis plant. */
 const PLANT_COLUMNS = (OUTPUTS as readonly string[]).filter((o) => /^[ef]\d+$/.test(o));
 
-export function mountSimulateView(section: HTMLElement, host: SimulateHost): void {
+/** Mounts the Simulate section; the returned function stops its worker and observers. */
+export function mountSimulateView(section: HTMLElement, host: SimulateHost): () => void {
   const client = new BondGraphClient();
   const tEnd = h('input', { type: 'number', min: '0', step: 'any', value: '10', 'data-testid': 'bg-sim-tend', 'aria-label': 'End time (s)' });
   const initial = h('input', { type: 'text', size: 28, placeholder: 'p3=0, q16=43200', 'data-testid': 'bg-sim-initial', 'aria-label': 'Initial states' });
@@ -93,7 +96,7 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): voi
   const ride = { t_s: [] as number[], columns: Object.fromEntries(PLANT_COLUMNS.map((c) => [c, [] as number[]])) as Record<string, number[]> };
   const timeId = outputId('time_s');
   const colIds = PLANT_COLUMNS.map((c) => outputId(c as never));
-  observeSnapshots((snap) => {
+  const offSnapshots = host.bus.observeSnapshots((snap) => {
     const t = snap.outputs[timeId];
     const last = ride.t_s[ride.t_s.length - 1];
     if (last !== undefined && !(t > last)) {
@@ -183,7 +186,8 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): voi
     );
   }
   // The panel redraws when it shows another graph or an edit: the source rows follow.
-  new MutationObserver(() => refresh()).observe(section, { childList: true, subtree: true });
+  const sectionChanges = new MutationObserver(() => refresh());
+  sectionChanges.observe(section, { childList: true, subtree: true });
   refresh();
 
   /** The run's options from the form, or a message naming the field that is wrong. */
@@ -357,6 +361,11 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): voi
   }
   exportPy.addEventListener('click', () => void doExport('python'));
   exportM.addEventListener('click', () => void doExport('octave'));
+  return () => {
+    offSnapshots();
+    sectionChanges.disconnect();
+    client.dispose();
+  };
 }
 
 const isPlant = (doc: EditableDoc) => isPlantGraph(doc);
