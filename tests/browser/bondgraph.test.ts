@@ -218,8 +218,11 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel in Chromium, offline',
     await expect.poll(() => page.locator('[data-testid=bg-live-table] tr[data-bond="15"][data-state=none] td').nth(3).innerText()).toBe('—');
     await page.locator('[data-testid=bg-svg] [data-element=R15]').click();
     expect(await ins.getByTestId('bg-inspector-ledger').innerText()).toContain('re_loss_j: —');
-    // One step: now the ride has state and every live bond has a value again.
+    // One step (Step sits in the Ride view): now the ride has state and every live bond has a value again.
+    await showView(page, 'ride');
     await page.getByTestId('step').click();
+    await showView(page, 'bondgraph');
+    await page.getByTestId('bg-svg').scrollIntoViewIfNeeded();
     await expect.poll(() => page.locator('[data-testid=bg-svg] [data-power-w]').count(), { timeout: 20_000 }).toBe(fileGraph.bonds.length);
     expect(await bond(page, 15).locator('.bg-bond-value').textContent()).toMatch(/^[\d.]+ W$/);
     expect(await page.locator('[data-testid=bg-live-table] tr[data-state=none]').count()).toBe(0);

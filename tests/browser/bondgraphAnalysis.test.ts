@@ -33,7 +33,7 @@ describe.runIf(browserTestsEnabled)('bond-graph linear analysis in Chromium', ()
   });
 
   it("draws figure 4.11's Bode, step and pole-zero plots and its symbolic equations without a CSP violation", async () => {
-    const { page, errors } = await harness.openPage({ initScript: LISTEN });
+    const { page, errors } = await harness.openPage({ initScript: LISTEN, path: '/?view=bondgraph' });
     const reports = watchConsole(page);
     await page.getByTestId('bg-graph-select').selectOption('fig4-11', { timeout: 60_000 });
     await expect.poll(() => page.getByTestId('bg-notes').innerText(), { timeout: 30_000 }).toContain('Armature loop');

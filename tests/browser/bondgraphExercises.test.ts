@@ -47,7 +47,7 @@ describe.runIf(browserTestsEnabled)('bond-graph exercises in Chromium, offline',
   });
 
   it('an exercise answered wrongly then rightly, with the SCAP hint, and its progress kept after a reload', async () => {
-    const { page, errors } = await harness.openPage({ waitForReady: false });
+    const { page, errors } = await harness.openPage({ waitForReady: false, path: '/?view=bondgraph' });
     await openExercises(page);
     expect(await page.getByTestId('bg-ex-select').inputValue()).toBe('dc-motor');
     const total = Number(await page.getByTestId('bg-ex-progress').getAttribute('data-total'));
@@ -134,7 +134,7 @@ describe.runIf(browserTestsEnabled)('bond-graph exercises in Chromium, offline',
   });
 
   it('a corrupt progress store is named in a notice and kept under a backup key, not lost', async () => {
-    const { page, errors } = await harness.openPage({ waitForReady: false, initScript: `if (!sessionStorage.getItem('seeded')) { sessionStorage.setItem('seeded', '1'); localStorage.setItem('${KEY}', '{"version":1,"exercises":{"dc-motor":'); }` });
+    const { page, errors } = await harness.openPage({ waitForReady: false, path: '/?view=bondgraph', initScript: `if (!sessionStorage.getItem('seeded')) { sessionStorage.setItem('seeded', '1'); localStorage.setItem('${KEY}', '{"version":1,"exercises":{"dc-motor":'); }` });
     // Said before the exercises are even opened.
     const notice = page.getByTestId('bg-ex-notice');
     await page.getByTestId('bg-exercises').waitFor({ timeout: 60_000 });

@@ -68,7 +68,7 @@ describe.runIf(browserTestsEnabled)('simulating bond graphs in the panel (Chromi
   });
 
   async function open() {
-    const opened = await harness.openPage({ initScript: OBSERVE_LONG_TASKS });
+    const opened = await harness.openPage({ initScript: OBSERVE_LONG_TASKS, path: '/?view=bondgraph' });
     await opened.page.getByTestId('bg-svg').locator('[data-element]').first().waitFor({ timeout: 30_000 });
     await opened.page.getByTestId('bg-simulate').scrollIntoViewIfNeeded();
     return opened;
