@@ -12,7 +12,8 @@
  *
  * `steadyState` finds the operating point for a steady cruise: x₀ with f(x₀, u₀) = 0 for given
  * inputs, by Newton's method on this Jacobian (damped, at most 50 iterations, stopping when
- * |f| ≤ 1e-12·(1 + |f(x_start)|)); a state with no restoring law (a free integrator, e.g. the charge
+ * |f| ≤ 1e-12·(1 + |f(x_start)|), or when the Newton step is under 1e-13 of each state's size, which
+ * is round-off); a state with no restoring law (a free integrator, e.g. the charge
  * of a battery that is only discharged) makes A singular, and such states are held at their start.
  *
  * A linear graph needs none of this: its derived A, B, C, D are the linearisation everywhere, and
@@ -148,11 +149,20 @@ export function steadyState(model: NonlinearModel, u0: readonly number[], xStart
     const rowsUsed = rowsOfRank(A, keep);
     let dx: number[];
     try {
-      const sub = rowsUsed.map((i) => keep.map((j) => A[i][j]));
-      dx = solve(sub, rowsUsed.map((i) => [-f[i]]), 1).map((r) => r[0]);
+      // Scaled by each state's typical size and each row's largest entry: a hydraulic line's
+      // momenta and volumes differ by 1e16, which unscaled pivots would take for singular.
+      const colScale = keep.map((j) => Math.max(Math.abs(x[j]), model.stateScale?.[j] ?? 1));
+      const sub = rowsUsed.map((i) => keep.map((j, k) => A[i][j] * colScale[k]));
+      const rowMax = sub.map((row) => Math.max(...row.map(Math.abs), 1e-300));
+      dx = solve(sub.map((row, r) => row.map((a) => a / rowMax[r])), rowsUsed.map((i, r) => [-f[i] / rowMax[r]]), 1).map((r, k) => r[0] * colScale[k]);
     } catch (e) {
       if (!(e instanceof SingularMatrixError)) throw e;
       return { x, residual: r, iterations: it, held, converged: false };
+    }
+    // A Newton step beneath round-off is convergence too: |f| cannot fall below ε times its
+    // largest term (1e7 Pa pumps give |ṗ| ≈ 2e-9 at the exact root).
+    if (dx.every((d, k) => Math.abs(d) <= 1e-13 * Math.max(Math.abs(x[keep[k]]), model.stateScale?.[keep[k]] ?? 1))) {
+      return { x, residual: r, iterations: it, held, converged: true };
     }
     let step = 1;
     for (; step > 1e-4; step /= 2) {
