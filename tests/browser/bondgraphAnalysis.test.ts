@@ -6,6 +6,7 @@
  * with the transfer function and state equations in the graph's symbols, and no CSP violation is
  * reported by the page or the workers (the listener of csp.test.ts).
  */
+import { fileURLToPath } from 'node:url';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from './harness.ts';
@@ -83,4 +84,43 @@ describe.runIf(browserTestsEnabled)('bond-graph linear analysis in Chromium', ()
     expect(errors).toEqual([]);
     await page.close();
   }, 240_000);
+
+  it('linearises the hydraulic line about its steady state (orifice law) and re-linearises where the user says', async () => {
+    const { page, errors } = await harness.openPage({ initScript: LISTEN });
+    await page.getByTestId('bg-graph-select').selectOption('fig4-11', { timeout: 60_000 });
+    const editor = page.locator('[data-testid=bg-editor]');
+    if ((await editor.getAttribute('open')) === null) await page.locator('[data-testid=bg-editor] > summary').click();
+    await page.getByTestId('bg-import').setInputFiles(fileURLToPath(new URL('../../src/sim/bondgraph/textbook/hydraulic-line.json', import.meta.url)));
+    await page.getByTestId('bg-analysis').locator('summary').click();
+    const about = page.getByTestId('bg-linearised-about');
+    await expect.poll(() => about.count(), { timeout: 60_000 }).toBe(1);
+    const aboutText = await about.innerText();
+    expect(aboutText).toContain('linearisation about x0 = (p3 = ');
+    expect(aboutText).toContain("the steady state for the file's sources at t = 0.5 s (Se1 = ");
+    // Steady state: Ps = (R2 + R7)·Q + Δp with the orifice's Q(Δp), by bisection here; q10 = C10·Δp.
+    const [K, pt, Rtot, C10, Ps] = [5e14, 1e3, 2 * 611154981.4728781, 2.617993878e-13, 1e7];
+    const Q = (dp: number) => dp / Math.sqrt(K * Math.sqrt(dp * dp + pt * pt));
+    let [lo, hi] = [0, Ps];
+    for (let k = 0; k < 200; k++) {
+      const mid = (lo + hi) / 2;
+      if (Rtot * Q(mid) + mid > Ps) hi = mid;
+      else lo = mid;
+    }
+    const x0 = (await page.getByTestId('bg-x0').inputValue()).split(',').map(Number);
+    expect(x0).toHaveLength(4);
+    expect(Math.abs(x0[3] - C10 * lo) / (C10 * lo)).toBeLessThan(1e-9);
+    expect(await page.getByTestId('bg-modes').locator('tbody tr').count()).toBe(4);
+    await expect.poll(() => page.getByTestId('bg-bode').getAttribute('data-drawn'), { timeout: 60_000 }).not.toBeNull();
+    expect(await page.getByTestId('bg-tf-symbolic').innerText()).toContain('nonlinear laws');
+
+    // A wrong x0 is named and changes nothing; a right one re-linearises there.
+    await page.getByTestId('bg-x0').fill('1, 2');
+    await page.getByRole('button', { name: 'Linearise here' }).click();
+    expect(await page.getByTestId('bg-x0-error').innerText()).toContain('Give 4 numbers');
+    await page.getByTestId('bg-x0').fill(`0, 0, 0, ${C10 * 1e5}`);
+    await page.getByRole('button', { name: 'Linearise here' }).click();
+    await expect.poll(() => about.innerText()).toContain('the state you gave');
+    expect(errors).toEqual([]);
+    await page.close();
+  }, 180_000);
 });

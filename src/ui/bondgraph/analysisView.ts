@@ -13,6 +13,8 @@
  */
 import Plotly from 'plotly.js-basic-dist-min';
 import type { NamedMode } from '../../sim/bondgraph/linearise.ts';
+import type { StateSpace } from '../../sim/bondgraph/derive.ts';
+import type { LinearisedGraph } from '../../sim/bondgraph/simulate/nonlinearModel.ts';
 import { docToJson } from '../../sim/bondgraph/editableGraph.ts';
 import { solve, SingularMatrixError } from '../../sim/bondgraph/linalg.ts';
 import { deriveSymbolicInWorker } from '../../sim/bondgraph/symbolic/client.ts';
@@ -26,13 +28,14 @@ import { math, numberMath, polynomialMath, treeMath } from './mathml.ts';
  * would put mathjs's parse and set-up on the main thread while the page starts.
  */
 async function loadAnalysis() {
-  const [lin, tr, eig, proto] = await Promise.all([
+  const [lin, tr, eig, proto, nl] = await Promise.all([
     import('../../sim/bondgraph/linearise.ts'),
     import('../../sim/bondgraph/transfer.ts'),
     import('../../sim/bondgraph/eigen.ts'),
     import('../../sim/bondgraph/symbolic/protocol.ts'),
+    import('../../sim/bondgraph/simulate/nonlinearModel.ts'),
   ]);
-  return { ...lin, ...tr, ...eig, ...proto };
+  return { ...lin, ...tr, ...eig, ...proto, ...nl };
 }
 type Analysis = Awaited<ReturnType<typeof loadAnalysis>>;
 let loaded: Promise<Analysis> | undefined;
@@ -65,6 +68,20 @@ export function mountAnalysisView(equations: HTMLElement): void {
     if (details.open) draw();
   });
   let A: Analysis | undefined;
+  // The operating point the user typed, for the graph on screen (a new graph forgets it).
+  let userX0: number[] | undefined;
+  let userX0For: ViewAnalysis['graph'];
+  function linearised(v: ViewAnalysis, x0: number[] | undefined): { ok: true; value: LinearisedGraph } | { ok: false; message: string } {
+    if (userX0For !== v.graph) {
+      userX0For = v.graph;
+      userX0 = x0 = undefined;
+    }
+    try {
+      return { ok: true, value: A!.lineariseGraph(v.graph!, v.stateSpace!, { x0 }) };
+    } catch (e) {
+      return { ok: false, message: (e as Error).message };
+    }
+  }
   details.addEventListener('toggle', () => {
     if (!details.open) return;
     if (A) return draw();
@@ -78,18 +95,33 @@ export function mountAnalysisView(equations: HTMLElement): void {
   function draw(): void {
     if (!view || view === drawnFor || !A) return;
     drawnFor = view;
-    const { carriedStorages, namedModes, TRANSFER_LIMITS } = A;
-    const ss = view.stateSpace;
-    if (!ss || !view.graph) {
+    const { carriedStorages, namedModes, TRANSFER_LIMITS, hasLaws } = A;
+    const derived = view.stateSpace;
+    if (!derived || !view.graph) {
       body.replaceChildren(h('p', { class: 'error' }, `No linear analysis: ${view.problem?.message ?? 'the graph has no equations'}`));
       return;
     }
-    const n = ss.states.length;
+    const n = derived.states.length;
     if (n > TRANSFER_LIMITS.responseStates) {
       body.replaceChildren(h('p', { 'data-testid': 'bg-analysis-limit' }, `${n} states: the linear analysis is drawn for up to ${TRANSFER_LIMITS.responseStates} states (each frequency costs an n×n complex solve).`));
       return;
     }
     const graph = view.graph;
+    let ss = derived;
+    let about: HTMLElement;
+    if (hasLaws(graph)) {
+      const lin = linearised(view, userX0);
+      if (!lin.ok) {
+        body.replaceChildren(h('p', { class: 'error', 'data-testid': 'bg-operating-point' }, `No linearisation: ${lin.message}`));
+        return;
+      }
+      ss = lin.value.stateSpace;
+      about = linearisedNote(lin.value, (x0) => {
+        userX0 = x0;
+        drawnFor = undefined;
+        draw();
+      });
+    } else about = operatingPoint(view);
     let carried = new Map<string, string[]>();
     try {
       carried = view.causality ? carriedStorages(graph, view.causality) : carried;
@@ -102,7 +134,7 @@ export function mountAnalysisView(equations: HTMLElement): void {
     const outputSel = h('select', { 'data-testid': 'bg-analysis-output', 'aria-label': 'Output' });
     ss.outputs.forEach((y, i) => outputSel.append(h('option', { value: i }, y)));
     // The speed (a flow of the mass) is the natural first output of the plant's graphs.
-    const preferred = ss.outputs.indexOf('f7');
+    const preferred = ss.outputs.indexOf(ss === derived ? 'f7' : (derived.outputs.find((y) => ss.outputs.includes(y)) ?? 'f7'));
     if (preferred >= 0) outputSel.value = String(preferred);
     const tfBox = h('div', { class: 'bg-math-block', 'data-testid': 'bg-tf' });
     const symBox = h('div', { class: 'bg-math-block', 'data-testid': 'bg-tf-symbolic' });
@@ -112,7 +144,7 @@ export function mountAnalysisView(equations: HTMLElement): void {
     const status = h('p', { class: 'hint', 'data-testid': 'bg-analysis-status' });
     body.replaceChildren(
       modesTable(modes),
-      operatingPoint(view),
+      about,
       h('p', {}, h('label', { class: 'inline' }, 'From ', inputSel), ' ', h('label', { class: 'inline' }, 'to ', outputSel)),
       tfBox,
       symBox,
@@ -122,7 +154,8 @@ export function mountAnalysisView(equations: HTMLElement): void {
       status,
     );
     const shown = view;
-    const update = () => void plots(shown, Number(inputSel.value), Number(outputSel.value), modes, { tfBox, symBox, bode, step, pz, status });
+    const linearisedSpace = ss === derived ? undefined : ss;
+    const update = () => void plots(shown, linearisedSpace, Number(inputSel.value), Number(outputSel.value), modes, { tfBox, symBox, bode, step, pz, status });
     inputSel.addEventListener('change', update);
     outputSel.addEventListener('change', update);
     if (ss.inputs.length && ss.outputs.length) update();
@@ -131,13 +164,14 @@ export function mountAnalysisView(equations: HTMLElement): void {
 
   async function plots(
     v: ViewAnalysis,
+    linearisedSpace: StateSpace | undefined,
     input: number,
     output: number,
     modes: NamedMode[],
     el: { tfBox: HTMLElement; symBox: HTMLElement; bode: HTMLElement; step: HTMLElement; pz: HTMLElement; status: HTMLElement },
   ): Promise<void> {
     const { TRANSFER_LIMITS, transferFunction, logspace, frequencyResponse, stepHorizon, stepResponse, eigenvalues } = A!;
-    const ss = v.stateSpace!;
+    const ss = linearisedSpace ?? v.stateSpace!;
     const n = ss.states.length;
     const yName = ss.outputs[output];
     const uName = ss.inputs[input];
@@ -155,8 +189,11 @@ export function mountAnalysisView(equations: HTMLElement): void {
           `${yName}/${uName} numeric transfer function`,
         ),
       );
-      el.symBox.textContent = 'Symbolic transfer function: deriving in the background…';
-      void symbolic(v, input, output, el.symBox);
+      if (linearisedSpace) el.symBox.textContent = 'No symbolic transfer function: the graph has nonlinear laws, and its linearisation is numeric (it holds about x₀ only).';
+      else {
+        el.symBox.textContent = 'Symbolic transfer function: deriving in the background…';
+        void symbolic(v, input, output, el.symBox);
+      }
     } else {
       el.tfBox.replaceChildren(h('p', {}, `${n} states: the polynomial form is given for up to ${TRANSFER_LIMITS.leverrierStates} states; the plots below are exact.`));
     }
@@ -284,5 +321,45 @@ function operatingPoint(v: ViewAnalysis): HTMLElement {
     if (!(e instanceof SingularMatrixError)) throw e;
     p.append('A is singular (a free mode, λ = 0), so the steady state is not unique: it depends on where the run starts.');
   }
+  return p;
+}
+
+/**
+ * "Linearised about x0 = ...": where the operating point came from (steady state for the file's
+ * sources at t0, or the user's), the kinks, and a field to give another x0.
+ */
+function linearisedNote(lin: LinearisedGraph, relinearise: (x0: number[] | undefined) => void): HTMLElement {
+  const ss = lin.stateSpace;
+  const pairs = (names: string[], values: number[]) => names.map((s, i) => `${s} = ${minus(fmt(values[i], 6))}`).join(', ');
+  const p = h('div', { class: 'hint', 'data-testid': 'bg-operating-point' });
+  const where = lin.steady
+    ? lin.steady.converged
+      ? `the steady state for the file's sources at t = ${fmt(lin.t0_s, 4)} s (${pairs(ss.inputElements, lin.u0) || 'no sources'}), found in ${lin.steady.iterations} Newton steps`
+      : `the file's initial state: no steady state was found for the sources at t = ${fmt(lin.t0_s, 4)} s (residual ${fmt(lin.steady.residual, 3)}${lin.steady.held.length ? `; ${lin.steady.held.join(', ')} held, nothing restores them` : ''}), so A, B describe the motion through this point`
+    : `the state you gave, with the sources at t = ${fmt(lin.t0_s, 4)} s (${pairs(ss.inputElements, lin.u0) || 'no sources'})`;
+  p.append(
+    h('p', { 'data-testid': 'bg-linearised-about' }, `The graph has nonlinear laws: modes, transfer functions and plots are of its linearisation about x0 = (${pairs(ss.states, lin.x0)}), ${where}.`),
+  );
+  if (lin.kinks.length) {
+    p.append(
+      h('p', { class: 'warning', 'data-testid': 'bg-kinks' }, `A law has a kink or jump at x0 in ${lin.kinks.join(', ')}: the slopes there are central differences across it, not derivatives, and the linear model holds on neither side.`),
+    );
+  }
+  if (lin.steady?.held.length && lin.steady.converged) p.append(h('p', {}, `${lin.steady.held.join(', ')}: nothing restores them, so they are held at their start.`));
+  const input = h('input', { type: 'text', size: 40, 'aria-label': 'Operating point x0', 'data-testid': 'bg-x0', value: lin.x0.map((v) => String(v)).join(', ') }) as HTMLInputElement;
+  const message = h('span', { class: 'error', 'data-testid': 'bg-x0-error' });
+  const apply = h('button', { type: 'button' }, 'Linearise here');
+  const steady = h('button', { type: 'button' }, 'Steady state');
+  apply.addEventListener('click', () => {
+    const parts = input.value.split(/[,\s]+/).filter((t) => t !== '');
+    const x = parts.map(Number);
+    if (parts.length !== ss.states.length || x.some((v) => !Number.isFinite(v))) {
+      message.textContent = ` Give ${ss.states.length} numbers (${ss.states.join(', ')}), separated by commas.`;
+      return;
+    }
+    relinearise(x);
+  });
+  steady.addEventListener('click', () => relinearise(undefined));
+  p.append(h('p', {}, h('label', { class: 'inline' }, `x0 (${ss.states.join(', ')}) `, input), ' ', apply, ' ', steady, message));
   return p;
 }

@@ -14,9 +14,9 @@
  * Differences step each state by 1e-6 of its value, or of its storage's parameter when it is 0.
  */
 import type { BondGraph, SourceSignal } from '../types.ts';
-import { steadyState, type NonlinearModel, type SteadyState } from '../linearise.ts';
+import { linearise, steadyState, type NonlinearModel, type SteadyState } from '../linearise.ts';
 import { assignCausality } from '../causality.ts';
-import { deriveStateSpace } from '../derive.ts';
+import { deriveStateSpace, type StateSpace } from '../derive.ts';
 import { solve, SingularMatrixError } from '../linalg.ts';
 import { compileModel, type CompileOptions, type SimModel } from './model.ts';
 import { compileSignal, type PlantColumns } from './signals.ts';
@@ -132,4 +132,60 @@ export function graphSteadyState(graph: BondGraph, model: GraphNonlinearModel, u
     }
   }
   return steadyState(model, u, start);
+}
+
+/** A graph with laws linearised for the analysis view: the derived state space's shape, the Jacobian's numbers. */
+export interface LinearisedGraph {
+  /** As the derivation's, with A, B, C, D from the linearisation and the outputs every bond's e, f and the states. */
+  stateSpace: StateSpace;
+  x0: number[];
+  u0: number[];
+  t0_s: number;
+  /** Set when x₀ is the steady state (not the caller's). */
+  steady?: SteadyState;
+  /** States and inputs at which a law has a kink or jump at x₀: their columns are one-sided guesses. */
+  kinks: string[];
+  /** f(x₀, u₀): zero at a steady state. */
+  rate0: number[];
+}
+
+export const hasLaws = (graph: BondGraph) => graph.elements.some((e) => e.law !== undefined);
+
+/**
+ * Linearise a graph with laws about x₀: the caller's, or the steady state for the file's sources at
+ * t₀ (default the run's end time, where the file's steps have happened), or — where no steady state
+ * is found — the file's initial state. Cost: the Newton solve's ≤ 50 Jacobians of 2n + 4m + 1
+ * right-hand sides each, the view allows it only for graphs within TRANSFER_LIMITS.responseStates.
+ */
+export function lineariseGraph(graph: BondGraph, derived: StateSpace, opt: { x0?: readonly number[]; t0_s?: number; plant?: PlantColumns } = {}): LinearisedGraph {
+  const t0 = opt.t0_s ?? graph.simulation?.t_end_s ?? 0;
+  const model = graphNonlinearModel(graph, { t0_s: t0, plant: opt.plant });
+  let steady: SteadyState | undefined;
+  let x0: number[];
+  if (opt.x0) {
+    if (opt.x0.length !== model.states.length) throw new Error(`x0 has ${opt.x0.length} values; the graph has ${model.states.length} states (${model.states.join(', ')})`);
+    x0 = [...opt.x0];
+  } else {
+    steady = graphSteadyState(graph, model);
+    const initial = graph.simulation?.initial ?? {};
+    x0 = steady.converged ? steady.x : model.states.map((s) => initial[s] ?? 0);
+  }
+  const lin = linearise(model, x0, model.u0);
+  const inputName = (id: string) => {
+    const j = derived.inputElements.indexOf(id);
+    return j >= 0 ? derived.inputs[j] : id;
+  };
+  const stateSpace: StateSpace = {
+    ...derived,
+    states: model.states,
+    stateElements: model.base.stateElements,
+    inputs: model.inputs.map(inputName),
+    inputElements: model.inputs,
+    outputs: model.outputs,
+    A: lin.A,
+    B: lin.B,
+    C: lin.C,
+    D: lin.D,
+  };
+  return { stateSpace, x0, u0: model.u0, t0_s: t0, steady, kinks: lin.kinks, rate0: lin.rate0 };
 }
