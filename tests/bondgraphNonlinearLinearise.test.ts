@@ -13,7 +13,9 @@ import { describe, expect, it } from 'vitest';
 import { analyseBondGraph } from '../src/sim/bondgraph/index.ts';
 import { linearise } from '../src/sim/bondgraph/linearise.ts';
 import { parseBondGraph } from '../src/sim/bondgraph/parse.ts';
-import { graphNonlinearModel, graphSteadyState } from '../src/sim/bondgraph/simulate/nonlinearModel.ts';
+import { assignCausality } from '../src/sim/bondgraph/causality.ts';
+import { deriveStateSpace } from '../src/sim/bondgraph/derive.ts';
+import { graphNonlinearModel, graphSteadyState, lineariseGraph } from '../src/sim/bondgraph/simulate/nonlinearModel.ts';
 import { textbookGraph } from '../src/sim/bondgraph/textbook/index.ts';
 import type { BondGraph } from '../src/sim/bondgraph/types.ts';
 
@@ -117,5 +119,34 @@ describe('a Coulomb block', () => {
     expect(moving.kinks).toEqual([]);
     expect(moving.A[0][0]).toBeCloseTo(0, 12);
     expect(moving.rate0[0]).toBeCloseTo(-param(g, 'R3', 'Fc'), 9);
+  });
+});
+
+describe('lineariseGraph (what the analysis view shows)', () => {
+  it("linearises the hydraulic line about its steady state at the run's end, not with the derivation's linear orifice", () => {
+    const g = textbook('hydraulic-line');
+    const derived = deriveStateSpace(g, assignCausality(g));
+    const lin = lineariseGraph(g, derived);
+    expect(lin.t0_s).toBe(0.5);
+    expect(lin.steady?.converged).toBe(true);
+    const [K, pt, C10] = [param(g, 'R11', 'K'), param(g, 'R11', 'pt'), param(g, 'C10', 'capacitance')];
+    const dp = lin.x0[3] / C10;
+    const s = Math.sqrt(dp * dp + pt * pt);
+    const slope = (1 - (dp * dp) / (2 * s * s)) / Math.sqrt(K * s);
+    expect(rel(lin.stateSpace.A[3][3], -slope / C10)).toBeLessThan(1e-6);
+    // The derivation's orifice is the file's linear 1e11 Pa·s/m³: a different pole.
+    expect(rel(derived.A[3][3], lin.stateSpace.A[3][3])).toBeGreaterThan(0.01);
+    expect(lin.stateSpace.inputs).toEqual(derived.inputs);
+    expect(lin.kinks).toEqual([]);
+  });
+
+  it('names the Coulomb kink at rest and refuses an x0 of the wrong length', () => {
+    const g = textbook('coulomb-mass');
+    g.elements.find((e) => e.id === 'R3')!.law = 'Fc * sign(f)';
+    const derived = deriveStateSpace(g, assignCausality(g));
+    const lin = lineariseGraph(g, derived);
+    expect(lin.x0).toEqual([0]);
+    expect(lin.kinks).toContain('p2');
+    expect(() => lineariseGraph(g, derived, { x0: [1, 2] })).toThrow(/x0 has 2 values; the graph has 1 states \(p2\)/);
   });
 });
