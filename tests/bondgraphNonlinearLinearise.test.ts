@@ -11,7 +11,9 @@ import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { analyseBondGraph } from '../src/sim/bondgraph/index.ts';
-import { linearise } from '../src/sim/bondgraph/linearise.ts';
+import { balanced, linearise } from '../src/sim/bondgraph/linearise.ts';
+import { modes } from '../src/sim/bondgraph/eigen.ts';
+import { frequencyResponse, logspace, stepResponse } from '../src/sim/bondgraph/transfer.ts';
 import { parseBondGraph } from '../src/sim/bondgraph/parse.ts';
 import { assignCausality } from '../src/sim/bondgraph/causality.ts';
 import { deriveStateSpace } from '../src/sim/bondgraph/derive.ts';
@@ -148,5 +150,22 @@ describe('lineariseGraph (what the analysis view shows)', () => {
     expect(lin.x0).toEqual([0]);
     expect(lin.kinks).toContain('p2');
     expect(() => lineariseGraph(g, derived, { x0: [1, 2] })).toThrow(/x0 has 2 values; the graph has 1 states \(p2\)/);
+  });
+});
+
+describe('balanced (the step plot of a badly scaled linearisation)', () => {
+  it("keeps the hydraulic line's frequency response and lets its step response settle to the DC gain", () => {
+    const g = textbook('hydraulic-line');
+    const ss = lineariseGraph(g, deriveStateSpace(g, assignCausality(g))).stateSpace;
+    const out = ss.outputs.indexOf('e10');
+    const b = balanced(ss);
+    const ws = logspace(1e-2, 1e4, 30);
+    const before = frequencyResponse(ss.A, ss.B, ss.C, ss.D, 0, out, ws);
+    const after = frequencyResponse(b.A, b.B, b.C, ss.D, 0, out, ws);
+    before.forEach((p, k) => expect(rel(after[k].magnitude, p.magnitude)).toBeLessThan(1e-9));
+    const dc = before[0].magnitude;
+    const sr = stepResponse(b.A, b.B, b.C, ss.D, 0, 20 * Math.max(...modes(ss.A).map((m) => m.timeConstant_s)), 400);
+    expect(rel(sr.y[out].at(-1)!, dc)).toBeLessThan(1e-6);
+    expect(Math.max(...b.A.flat().map(Math.abs)) / Math.max(...ss.A.flat().map(Math.abs))).toBeLessThan(1e-3);
   });
 });

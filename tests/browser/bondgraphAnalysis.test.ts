@@ -9,7 +9,7 @@
 import { fileURLToPath } from 'node:url';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from './harness.ts';
+import { browserTestsEnabled, showView, startBrowserHarness, type BrowserHarness } from './harness.ts';
 
 const LISTEN = `window.__csp = [];
 document.addEventListener('securitypolicyviolation', (e) => window.__csp.push(e.violatedDirective + ' ' + e.blockedURI));`;
@@ -35,6 +35,7 @@ describe.runIf(browserTestsEnabled)('bond-graph linear analysis in Chromium', ()
 
   it("draws figure 4.11's Bode, step and pole-zero plots and its symbolic equations without a CSP violation", async () => {
     const { page, errors } = await harness.openPage({ initScript: LISTEN });
+    await showView(page, 'bondgraph');
     const reports = watchConsole(page);
     await page.getByTestId('bg-graph-select').selectOption('fig4-11', { timeout: 60_000 });
     await expect.poll(() => page.getByTestId('bg-notes').innerText(), { timeout: 30_000 }).toContain('Armature loop');
@@ -87,6 +88,7 @@ describe.runIf(browserTestsEnabled)('bond-graph linear analysis in Chromium', ()
 
   it('linearises the hydraulic line about its steady state (orifice law) and re-linearises where the user says', async () => {
     const { page, errors } = await harness.openPage({ initScript: LISTEN });
+    await showView(page, 'bondgraph');
     await page.getByTestId('bg-graph-select').selectOption('fig4-11', { timeout: 60_000 });
     const editor = page.locator('[data-testid=bg-editor]');
     if ((await editor.getAttribute('open')) === null) await page.locator('[data-testid=bg-editor] > summary').click();

@@ -257,3 +257,39 @@ export function carriedStorages(graph: BondGraph, causality: Causality): Map<str
   });
   return out;
 }
+
+/**
+ * A similarity transform x = S·z (S diagonal, Osborne's balancing: each state's row and column
+ * sums made equal) that leaves poles, zeros and responses unchanged: a hydraulic line's A mixes
+ * 1e12 and 1e-8, which the matrix exponential of the step response cannot scale for otherwise.
+ */
+export function balanced(ss: { A: number[][]; B: number[][]; C: number[][] }): { A: number[][]; B: number[][]; C: number[][] } {
+  const n = ss.A.length;
+  const d = new Array<number>(n).fill(1);
+  let A = ss.A.map((r) => [...r]);
+  for (let sweep = 0; sweep < 20; sweep++) {
+    let changed = false;
+    for (let i = 0; i < n; i++) {
+      let r = 0;
+      let c = 0;
+      for (let k = 0; k < n; k++) {
+        if (k === i) continue;
+        r += Math.abs(A[i][k]);
+        c += Math.abs(A[k][i]);
+      }
+      if (r === 0 || c === 0) continue;
+      const f = Math.sqrt(r / c);
+      if (Math.abs(Math.log(f)) < 1e-3) continue;
+      changed = true;
+      d[i] *= f;
+      // z_i = x_i / d_i: row i divided by f, column i multiplied by f.
+      for (let k = 0; k < n; k++) {
+        A[i][k] /= f;
+        A[k][i] *= f;
+      }
+    }
+    if (!changed) break;
+  }
+  A = A.map((r) => [...r]);
+  return { A, B: ss.B.map((row, i) => row.map((b) => b / d[i])), C: ss.C.map((row) => row.map((c, j) => c * d[j])) };
+}

@@ -210,7 +210,14 @@ export function mountAnalysisView(equations: HTMLElement): void {
       return;
     }
     const horizon = stepHorizon(modes.map((mo) => mo.timeConstant_s));
-    const sr = stepResponse(ss.A, ss.B, ss.C, ss.D, input, horizon, 300);
+    let sr: ReturnType<typeof stepResponse>;
+    try {
+      const bal = A!.balanced(ss);
+      sr = stepResponse(bal.A, bal.B, bal.C, ss.D, input, horizon, 300);
+    } catch (e) {
+      el.status.textContent = `No step response: ${(e as Error).message}`;
+      return;
+    }
     el.status.textContent =
       `Bode over ${fmt(lo, 3)}–${fmt(omegas.at(-1)!, 3)} rad/s; unit step on ${uName} over ${fmt(horizon, 3)} s ` +
       (modes.some((mo) => !Number.isFinite(mo.timeConstant_s)) ? '(a mode does not decay, so a fixed 10 s).' : '(5 slowest time constants).');
@@ -363,3 +370,4 @@ function linearisedNote(lin: LinearisedGraph, relinearise: (x0: number[] | undef
   p.append(h('p', {}, h('label', { class: 'inline' }, `x0 (${ss.states.join(', ')}) `, input), ' ', apply, ' ', steady, message));
   return p;
 }
+
