@@ -12,7 +12,8 @@
  *
  * `steadyState` finds the operating point for a steady cruise: x₀ with f(x₀, u₀) = 0 for given
  * inputs, by Newton's method on this Jacobian (damped, at most 50 iterations, stopping when
- * |f| ≤ 1e-12·(1 + |f(x_start)|)); a state with no restoring law (a free integrator, e.g. the charge
+ * |f| ≤ 1e-12·(1 + |f(x_start)|), or when the Newton step is under 1e-13 of each state's size, which
+ * is round-off); a state with no restoring law (a free integrator, e.g. the charge
  * of a battery that is only discharged) makes A singular, and such states are held at their start.
  *
  * A linear graph needs none of this: its derived A, B, C, D are the linearisation everywhere, and
@@ -148,11 +149,20 @@ export function steadyState(model: NonlinearModel, u0: readonly number[], xStart
     const rowsUsed = rowsOfRank(A, keep);
     let dx: number[];
     try {
-      const sub = rowsUsed.map((i) => keep.map((j) => A[i][j]));
-      dx = solve(sub, rowsUsed.map((i) => [-f[i]]), 1).map((r) => r[0]);
+      // Scaled by each state's typical size and each row's largest entry: a hydraulic line's
+      // momenta and volumes differ by 1e16, which unscaled pivots would take for singular.
+      const colScale = keep.map((j) => Math.max(Math.abs(x[j]), model.stateScale?.[j] ?? 1));
+      const sub = rowsUsed.map((i) => keep.map((j, k) => A[i][j] * colScale[k]));
+      const rowMax = sub.map((row) => Math.max(...row.map(Math.abs), 1e-300));
+      dx = solve(sub.map((row, r) => row.map((a) => a / rowMax[r])), rowsUsed.map((i, r) => [-f[i] / rowMax[r]]), 1).map((r, k) => r[0] * colScale[k]);
     } catch (e) {
       if (!(e instanceof SingularMatrixError)) throw e;
       return { x, residual: r, iterations: it, held, converged: false };
+    }
+    // A Newton step beneath round-off is convergence too: |f| cannot fall below ε times its
+    // largest term (1e7 Pa pumps give |ṗ| ≈ 2e-9 at the exact root).
+    if (dx.every((d, k) => Math.abs(d) <= 1e-13 * Math.max(Math.abs(x[keep[k]]), model.stateScale?.[keep[k]] ?? 1))) {
+      return { x, residual: r, iterations: it, held, converged: true };
     }
     let step = 1;
     for (; step > 1e-4; step /= 2) {
@@ -246,4 +256,40 @@ export function carriedStorages(graph: BondGraph, causality: Causality): Map<str
     out.set(owner, [...(out.get(owner) ?? []), e.id]);
   });
   return out;
+}
+
+/**
+ * A similarity transform x = S·z (S diagonal, Osborne's balancing: each state's row and column
+ * sums made equal) that leaves poles, zeros and responses unchanged: a hydraulic line's A mixes
+ * 1e12 and 1e-8, which the matrix exponential of the step response cannot scale for otherwise.
+ */
+export function balanced(ss: { A: number[][]; B: number[][]; C: number[][] }): { A: number[][]; B: number[][]; C: number[][] } {
+  const n = ss.A.length;
+  const d = new Array<number>(n).fill(1);
+  let A = ss.A.map((r) => [...r]);
+  for (let sweep = 0; sweep < 20; sweep++) {
+    let changed = false;
+    for (let i = 0; i < n; i++) {
+      let r = 0;
+      let c = 0;
+      for (let k = 0; k < n; k++) {
+        if (k === i) continue;
+        r += Math.abs(A[i][k]);
+        c += Math.abs(A[k][i]);
+      }
+      if (r === 0 || c === 0) continue;
+      const f = Math.sqrt(r / c);
+      if (Math.abs(Math.log(f)) < 1e-3) continue;
+      changed = true;
+      d[i] *= f;
+      // z_i = x_i / d_i: row i divided by f, column i multiplied by f.
+      for (let k = 0; k < n; k++) {
+        A[i][k] /= f;
+        A[k][i] *= f;
+      }
+    }
+    if (!changed) break;
+  }
+  A = A.map((r) => [...r]);
+  return { A, B: ss.B.map((row, i) => row.map((b) => b / d[i])), C: ss.C.map((row) => row.map((c, j) => c * d[j])) };
 }
