@@ -146,7 +146,7 @@ describe.runIf(browserTestsEnabled)('the app shell in Chromium, offline', () => 
       const zoom = async () => Number(await svg.getAttribute('data-zoom'));
       const full = await viewBox();
       const box = (await svg.boundingBox())!;
-      const diagram = (await page.locator('.bg-diagram').boundingBox())!;
+      const diagram = (await page.locator('.bg-diagram', { has: svg }).boundingBox())!;
       // The whole graph, no wider than its box on the page, and its box within the page's width.
       expect(await zoom()).toBe(1);
       expect(box.width).toBeLessThanOrEqual(diagram.width);
