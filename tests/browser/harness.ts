@@ -9,6 +9,7 @@ import type { AddressInfo } from 'node:net';
 import { fileURLToPath } from 'node:url';
 import { chromium, type Browser, type BrowserContext, type Page } from 'playwright-core';
 import { createServer, type ViteDevServer } from 'vite';
+import { inject } from 'vitest';
 
 export const CHROMIUM = '/usr/bin/chromium';
 export const root = fileURLToPath(new URL('../..', import.meta.url));
@@ -23,9 +24,14 @@ export interface BrowserHarness {
 }
 
 export async function startBrowserHarness(): Promise<BrowserHarness> {
-  const server: ViteDevServer = await createServer({ root, logLevel: 'error', server: { host: '127.0.0.1', port: 0, hmr: false } });
-  await server.listen();
-  const base = `http://127.0.0.1:${(server.httpServer!.address() as AddressInfo).port}`;
+  // The run's shared server (tests/browser/sharedServer.ts) when there is one; else one of this file's own.
+  const shared = inject('browserBase');
+  let server: ViteDevServer | undefined;
+  if (!shared) {
+    server = await createServer({ root, logLevel: 'error', server: { host: '127.0.0.1', port: 0, hmr: false } });
+    await server.listen();
+  }
+  const base = shared || `http://127.0.0.1:${(server!.httpServer!.address() as AddressInfo).port}`;
   const browser = await chromium.launch({
     executablePath: CHROMIUM,
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
@@ -46,7 +52,7 @@ export async function startBrowserHarness(): Promise<BrowserHarness> {
     },
     async close() {
       await browser.close();
-      await server.close();
+      await server?.close();
     },
   };
 }
