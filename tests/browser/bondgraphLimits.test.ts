@@ -14,21 +14,11 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { BOND_GRAPH_LIMITS } from '../../src/sim/bondgraph/limits.ts';
 import { chainGraph } from '../fixtures/bondgraphs/generateChain.ts';
 import { browserTestsEnabled, startBrowserHarness, type BrowserHarness, showView } from './harness.ts';
+import { clearLongTasks, longest, longTasksSince, OBSERVE_LONG_TASKS, pageNow } from './helpers/longTasks.ts';
 
 const L = BOND_GRAPH_LIMITS;
 const n = (x: number) => x.toLocaleString('en-US');
 
-/** Collects long tasks from the start of the page (buffered) in window.__longtasks. */
-const OBSERVE_LONG_TASKS = `
-  window.__longtasks = [];
-  new PerformanceObserver((list) => {
-    for (const e of list.getEntries()) window.__longtasks.push({ start: e.startTime, duration: e.duration });
-  }).observe({ type: 'longtask', buffered: true });
-`;
-
-type Task = { start: number; duration: number };
-const tasksSince = (page: Page, t0: number) => page.evaluate((t) => (window as unknown as { __longtasks: Task[] }).__longtasks.filter((x) => x.start + x.duration >= t), t0);
-const now = (page: Page) => page.evaluate(() => performance.now());
 /** Two frames after everything the panel queued (sliced rows, the drawing's layout) is done. */
 const settled = (page: Page) =>
   page.evaluate(
@@ -73,12 +63,12 @@ describe.runIf(browserTestsEnabled)('bond graphs at the limits in Chromium', () 
     await settled(page);
     await page.locator('[data-testid=bg-editor] > summary').click();
 
-    const t0 = await now(page);
+    const t0 = await pageNow(page);
     // Files by path: a buffer would be decoded by script in the page, a long task of the test's own.
     await page.getByTestId('bg-import').setInputFiles(atLimitFile);
     await expect.poll(() => elementsShown(page), { timeout: 30_000 }).toBe(String(L.elements));
     await settled(page);
-    const importTasks = await tasksSince(page, t0);
+    const importTasks = await longTasksSince(page, t0);
     expect(await message(page)).toBe('Imported ladder-at-limit.json.');
     expect(await page.locator('[data-testid=bg-svg] [data-element]').count()).toBe(L.elements);
     const doc = JSON.parse(atLimit) as ReturnType<typeof chainGraph>;
@@ -105,18 +95,18 @@ describe.runIf(browserTestsEnabled)('bond graphs at the limits in Chromium', () 
     await page.getByTestId('bg-page-elements-next').dispatchEvent('click');
     await expect.poll(() => rows.first().getAttribute('data-element-row')).toBe(doc.elements[50].id);
     await settled(page);
-    const editorTasks = await tasksSince(page, t0);
+    const editorTasks = await longTasksSince(page, t0);
 
-    const t1 = await now(page);
+    const t1 = await pageNow(page);
     await page.getByTestId('bg-import').setInputFiles(overFile);
     await expect.poll(() => message(page), { timeout: 30_000 }).toContain('Import failed');
     expect(await message(page)).toBe(`Import failed: ladder-3000.json: the graph has 3,000 elements; the limit is ${n(L.elements)} elements. The graph shown is unchanged.`);
     expect(await elementsShown(page)).toBe(String(L.elements));
     await settled(page);
-    const refusalTasks = await tasksSince(page, t1);
+    const refusalTasks = await longTasksSince(page, t1);
 
     // The reload: the edited graph at the limit comes back from localStorage through the worker.
-    await page.evaluate(() => ((window as unknown as { __longtasks: Task[] }).__longtasks = []));
+    await clearLongTasks(page);
     await page.reload();
     await expect.poll(() => elementsShown(page), { timeout: 60_000 }).toBe(String(L.elements));
     await settled(page);
@@ -124,9 +114,8 @@ describe.runIf(browserTestsEnabled)('bond graphs at the limits in Chromium', () 
     // From the panel's restore on (the page's own start-up before it is not the graph's work).
     const restoreAt = await page.evaluate(() => performance.getEntriesByName('bondgraph-restore')[0]?.startTime ?? 0);
     expect(restoreAt).toBeGreaterThan(0);
-    const reloadTasks = await tasksSince(page, restoreAt);
+    const reloadTasks = await longTasksSince(page, restoreAt);
 
-    const longest = (t: Task[]) => Math.max(0, ...t.map((x) => x.duration));
     console.log(
       `longest main-thread task: import ${longest(importTasks).toFixed(0)} ms, editor ${longest(editorTasks).toFixed(0)} ms, refusal ${longest(refusalTasks).toFixed(0)} ms, reload ${longest(reloadTasks).toFixed(0)} ms`,
     );

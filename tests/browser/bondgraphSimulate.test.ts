@@ -15,16 +15,8 @@ import { parseBondGraph } from '../../src/sim/bondgraph/parse.ts';
 import { simulateBondGraph } from '../../src/sim/bondgraph/simulate/index.ts';
 import { chainGraph } from '../fixtures/bondgraphs/generateChain.ts';
 import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from './harness.ts';
+import { longTasksSince, OBSERVE_LONG_TASKS, pageNow } from './helpers/longTasks.ts';
 
-const OBSERVE_LONG_TASKS = `
-  window.__longtasks = [];
-  new PerformanceObserver((list) => {
-    for (const e of list.getEntries()) window.__longtasks.push({ start: e.startTime, duration: e.duration });
-  }).observe({ type: 'longtask', buffered: true });
-`;
-type Task = { start: number; duration: number };
-const tasksSince = (page: Page, t0: number) => page.evaluate((t) => (window as unknown as { __longtasks: Task[] }).__longtasks.filter((x) => x.start + x.duration >= t), t0);
-const now = (page: Page) => page.evaluate(() => performance.now());
 /** Two frames after everything the panel queued (sliced rows, the drawing's layout) is done. */
 const settled = (page: Page) =>
   page.evaluate(
@@ -155,12 +147,12 @@ describe.runIf(browserTestsEnabled)('simulating bond graphs in the panel (Chromi
     await settled(page);
     await page.getByTestId('bg-sim-Se-value').fill('1');
     await page.getByTestId('bg-sim-tend').fill('200');
-    const t0 = await now(page);
+    const t0 = await pageNow(page);
     await page.getByTestId('bg-sim-run').click();
     // progress arrives while it runs: the live time moves before the run is done
     await expect.poll(async () => (await page.getByTestId('bg-simulate').getAttribute('data-live-time-s')) !== null || (await state(page)) !== 'running', { timeout: 60_000 }).toBe(true);
     await finished(page, 120_000);
-    const tasks = await tasksSince(page, t0);
+    const tasks = await longTasksSince(page, t0);
     expect(tasks.filter((t) => t.duration >= 200), JSON.stringify(tasks)).toEqual([]);
     expect(Number(await page.getByTestId('bg-sim-ledger').getAttribute('data-residual-rel'))).toBeLessThan(1e-6);
 

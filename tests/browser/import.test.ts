@@ -14,22 +14,11 @@ import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { CORPUS, corpusText } from '../corpus/generators.ts';
 import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from './harness.ts';
+import { longest, longTasksSince, OBSERVE_LONG_TASKS, pageNow, type LongTask } from './helpers/longTasks.ts';
 
 const MAX_TASK_MS = 200;
 const STORAGE_KEY = 'ebike-dashboard/v2';
 
-/** Every long task from page start, and the time each import or reload began. */
-const OBSERVE_LONG_TASKS = `
-  window.__longtasks = [];
-  new PerformanceObserver((list) => {
-    for (const e of list.getEntries()) window.__longtasks.push({ start: e.startTime, duration: e.duration });
-  }).observe({ type: 'longtask', buffered: true });
-`;
-
-type Task = { start: number; duration: number };
-const tasksSince = (page: Page, t0: number) =>
-  page.evaluate((t) => ((window as unknown as { __longtasks: Task[] }).__longtasks ?? []).filter((e) => e.start + e.duration >= t), t0);
-const longest = (tasks: Task[]) => Math.max(0, ...tasks.map((t) => t.duration));
 const routeInfo = (page: Page) => page.locator('#route-info').innerText();
 /**
  * Waits for "Ready: <name>" by reading one element a few times a second: Playwright's
@@ -38,7 +27,6 @@ const routeInfo = (page: Page) => page.locator('#route-info').innerText();
 const ready = (page: Page, name: string) =>
   page.waitForFunction((n) => document.getElementById('status')?.textContent?.startsWith(`Ready: ${n}`), name, { polling: 250, timeout: 60_000 });
 
-const now = (page: Page) => page.evaluate(() => performance.now());
 /** When the page's first route job started: a restore's, after the page's own start-up task. */
 const firstJob = (page: Page) => page.evaluate(() => performance.getEntriesByName('route-work-start')[0]?.startTime ?? 0);
 
@@ -46,7 +34,7 @@ const firstJob = (page: Page) => page.evaluate(() => performance.getEntriesByNam
 const quiet = (page: Page) =>
   page.waitForFunction(
     () => {
-      const lt = (window as unknown as { __longtasks: Task[] }).__longtasks;
+      const lt = (window as unknown as { __longtasks: LongTask[] }).__longtasks;
       const last = lt.length ? lt[lt.length - 1].start + lt[lt.length - 1].duration : 0;
       return performance.now() - last > 1000;
     },
@@ -73,10 +61,10 @@ async function jobCost(page: Page, t0: number): Promise<{ job_ms: number; post_m
     done: performance.getEntriesByName('route-work-done').at(-1)?.startTime ?? Infinity,
     post: performance.getEntriesByName('route-work-post').at(-1)?.duration ?? Infinity,
   }));
-  const all = await tasksSince(page, 0);
+  const all = await longTasksSince(page, 0);
   const during = all.filter((t) => t.start >= start && t.start < done);
   const after = all.filter((t) => t.start + t.duration >= t0);
-  const worst = after.reduce<Task | undefined>((a, t) => (!a || t.duration > a.duration ? t : a), undefined);
+  const worst = after.reduce<LongTask | undefined>((a, t) => (!a || t.duration > a.duration ? t : a), undefined);
   // What the page's own measures (route:*, charts:*, snapshot…) say the longest task was made of.
   const longest_parts = worst
     ? await page.evaluate(
@@ -126,7 +114,7 @@ describe.runIf(browserTestsEnabled)('route imports off the main thread, in Chrom
     const { page, errors } = await harness.openPage({ initScript: OBSERVE_LONG_TASKS });
     // What any route change costs the page (the same redraws), for scale: a library route.
     await quiet(page);
-    const libraryFrom = await now(page);
+    const libraryFrom = await pageNow(page);
     await page.getByTestId('route-select').selectOption('reconstructed-test-drive-1');
     await ready(page, 'Thesis test drive 1');
     const library = await jobCost(page, libraryFrom);
@@ -135,7 +123,7 @@ describe.runIf(browserTestsEnabled)('route imports off the main thread, in Chrom
     /** One import, file chosen → quiet after Ready; its long tasks. */
     const importOnce = async (name: string) => {
       await quiet(page);
-      const chosen = await now(page);
+      const chosen = await pageNow(page);
       if (name.startsWith('1000000')) {
         // Over 200 ms of work: the progress line with its Cancel button shows while it runs.
         await page.getByTestId('route-import').setInputFiles(files.get(name)!);
