@@ -7,22 +7,9 @@
  * reported by the page or the workers (the listener of csp.test.ts).
  */
 import { fileURLToPath } from 'node:url';
-import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { browserTestsEnabled, showView, startBrowserHarness, type BrowserHarness } from './harness.ts';
-
-const LISTEN = `window.__csp = [];
-document.addEventListener('securitypolicyviolation', (e) => window.__csp.push(e.violatedDirective + ' ' + e.blockedURI));`;
-
-function watchConsole(page: Page): string[] {
-  const reports: string[] = [];
-  const take = (text: string) => {
-    if (/Content Security Policy|Content-Security-Policy/.test(text)) reports.push(text);
-  };
-  page.on('console', (m) => take(m.text()));
-  page.on('worker', (w) => w.on('console', (m) => take(m.text())));
-  return reports;
-}
+import { cspViolations, RECORD_CSP_VIOLATIONS, watchCspConsole } from './helpers/csp.ts';
 
 describe.runIf(browserTestsEnabled)('bond-graph linear analysis in Chromium', () => {
   let harness: BrowserHarness;
@@ -34,9 +21,9 @@ describe.runIf(browserTestsEnabled)('bond-graph linear analysis in Chromium', ()
   });
 
   it("draws figure 4.11's Bode, step and pole-zero plots and its symbolic equations without a CSP violation", async () => {
-    const { page, errors } = await harness.openPage({ initScript: LISTEN });
+    const { page, errors } = await harness.openPage({ initScript: RECORD_CSP_VIOLATIONS });
     await showView(page, 'bondgraph');
-    const reports = watchConsole(page);
+    const reports = watchCspConsole(page);
     await page.getByTestId('bg-graph-select').selectOption('fig4-11', { timeout: 60_000 });
     await expect.poll(() => page.getByTestId('bg-notes').innerText(), { timeout: 30_000 }).toContain('Armature loop');
     await page.getByTestId('bg-analysis').locator('summary').click();
@@ -80,14 +67,14 @@ describe.runIf(browserTestsEnabled)('bond-graph linear analysis in Chromium', ()
     await expect.poll(() => page.getByTestId('bg-symbolic').getAttribute('data-ready'), { timeout: 60_000 }).toBe('true');
     expect(await page.getByTestId('bg-symbolic-rows').locator('tr').count()).toBe(2);
 
-    expect(await page.evaluate(() => (window as unknown as { __csp: string[] }).__csp)).toEqual([]);
+    expect(await cspViolations(page)).toEqual([]);
     expect(reports).toEqual([]);
     expect(errors).toEqual([]);
     await page.close();
   }, 240_000);
 
   it('linearises the hydraulic line about its steady state (orifice law) and re-linearises where the user says', async () => {
-    const { page, errors } = await harness.openPage({ initScript: LISTEN });
+    const { page, errors } = await harness.openPage({ initScript: RECORD_CSP_VIOLATIONS });
     await showView(page, 'bondgraph');
     await page.getByTestId('bg-graph-select').selectOption('fig4-11', { timeout: 60_000 });
     const editor = page.locator('[data-testid=bg-editor]');

@@ -11,29 +11,13 @@ import type { AddressInfo } from 'node:net';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import type { Page } from 'playwright-core';
 import { build, preview, type PreviewServer } from 'vite';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { CSP_HEADER, CSP_META } from '../../vite.csp.ts';
 import { browserTestsEnabled, root, startBrowserHarness, type BrowserHarness, showView } from './harness.ts';
-
-/** Collects violations in the page (document listener) and Chromium's CSP console reports (page and Workers). */
-const LISTEN = `window.__csp = [];
-document.addEventListener('securitypolicyviolation', (e) => window.__csp.push(e.violatedDirective + ' ' + e.blockedURI));`;
+import { cspViolations, RECORD_CSP_VIOLATIONS, watchCspConsole } from './helpers/csp.ts';
 
 const fixture = (name: string) => fileURLToPath(new URL(`../fixtures/routes/${name}`, import.meta.url));
-
-function watchConsole(page: Page): string[] {
-  const reports: string[] = [];
-  const take = (text: string) => {
-    if (/Content Security Policy|Content-Security-Policy/.test(text)) reports.push(text);
-  };
-  page.on('console', (m) => take(m.text()));
-  page.on('worker', (w) => w.on('console', (m) => take(m.text())));
-  return reports;
-}
-
-const violations = (page: Page) => page.evaluate(() => (window as unknown as { __csp: string[] }).__csp);
 
 function utf16le(text: string): Buffer {
   return Buffer.concat([Buffer.from([0xff, 0xfe]), Buffer.from(text, 'utf16le')]);
@@ -63,7 +47,7 @@ describe.runIf(browserTestsEnabled)('Content-Security-Policy in Chromium', () =>
   });
 
   it('the control: what the policy refuses is refused and reported', async () => {
-    const { page } = await harness.openPage({ initScript: LISTEN });
+    const { page } = await harness.openPage({ initScript: RECORD_CSP_VIOLATIONS });
     // Playwright's own evaluate is exempt from the page's CSP; these run as the page's code would.
     await page.evaluate(() => {
       const inline = document.createElement('script');
@@ -78,13 +62,13 @@ describe.runIf(browserTestsEnabled)('Content-Security-Policy in Chromium', () =>
       img.src = 'https://tiles.example.com/1/2/3.png';
       document.body.append(img);
     });
-    await expect.poll(() => violations(page)).toEqual(expect.arrayContaining([expect.stringMatching(/^script-src-elem inline/), expect.stringMatching(/^script-src eval/), 'img-src https://tiles.example.com/1/2/3.png']));
+    await expect.poll(() => cspViolations(page)).toEqual(expect.arrayContaining([expect.stringMatching(/^script-src-elem inline/), expect.stringMatching(/^script-src eval/), 'img-src https://tiles.example.com/1/2/3.png']));
     await page.close();
   });
 
   it('no violation while the whole app is used: ride, imports, a 5 MB name, the virtual board, the bond-graph panel', async () => {
-    const { page, errors } = await harness.openPage({ initScript: LISTEN });
-    const reports = watchConsole(page);
+    const { page, errors } = await harness.openPage({ initScript: RECORD_CSP_VIOLATIONS });
+    const reports = watchCspConsole(page);
 
     // A ride to the end on the thesis plant.
     await page.getByTestId('model-select').selectOption('thesis');
@@ -136,7 +120,7 @@ describe.runIf(browserTestsEnabled)('Content-Security-Policy in Chromium', () =>
     await page.locator('[data-testid=bg-svg] [data-element]').first().click();
     await page.getByTestId('bg-inspector').waitFor();
 
-    expect(await violations(page)).toEqual([]);
+    expect(await cspViolations(page)).toEqual([]);
     expect(reports).toEqual([]);
     expect(errors).toEqual([]);
     await page.close();
@@ -168,9 +152,9 @@ describe.runIf(browserTestsEnabled)('Content-Security-Policy in Chromium', () =>
       const page = await harness.browser.newPage({ viewport: { width: 1300, height: 1400 } });
       const errors: string[] = [];
       page.on('pageerror', (e) => errors.push(e.message));
-      const reports = watchConsole(page);
+      const reports = watchCspConsole(page);
       await page.route('**/*', (route) => (route.request().url().startsWith(base) ? route.continue() : route.abort()));
-      await page.addInitScript(LISTEN);
+      await page.addInitScript(RECORD_CSP_VIOLATIONS);
       const response = await page.goto(`${base}/`);
       expect(response?.headers()['content-security-policy']).toBe(CSP_HEADER); // vite preview sends it too
       await page.getByText('Ready').first().waitFor({ timeout: 60_000 });
@@ -179,7 +163,7 @@ describe.runIf(browserTestsEnabled)('Content-Security-Policy in Chromium', () =>
       await page.getByTestId('pause').click();
       await page.getByTestId('route-import').setInputFiles(fixture('euclid.kml'));
       await expect.poll(() => page.locator('#route-info').innerText()).toContain('Imported from euclid.kml');
-      expect(await violations(page)).toEqual([]);
+      expect(await cspViolations(page)).toEqual([]);
       expect(reports).toEqual([]);
       expect(errors).toEqual([]);
       await page.close();

@@ -9,9 +9,7 @@ import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { hostAllowed, templateHost, tilesFromQuery } from '../../src/ui/tileSource.ts';
 import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from './harness.ts';
-
-const LISTEN = `window.__csp = [];
-document.addEventListener('securitypolicyviolation', (e) => window.__csp.push(e.violatedDirective + ' ' + e.blockedURI));`;
+import { cspViolations, RECORD_CSP_VIOLATIONS } from './helpers/csp.ts';
 
 describe('tileSource: which ?tiles= templates are taken', () => {
   it('https only, with {z}/{x}/{y}; listed hosts without a question, others only when confirmed', () => {
@@ -63,7 +61,7 @@ describe.runIf(browserTestsEnabled)('a ?tiles= attack in Chromium', () => {
         void (accept ? d.accept() : d.dismiss());
       }),
     );
-    const { page, errors } = await harness.openPage({ context, path: `/?tiles=${encodeURIComponent(template)}`, initScript: LISTEN });
+    const { page, errors } = await harness.openPage({ context, path: `/?tiles=${encodeURIComponent(template)}`, initScript: RECORD_CSP_VIOLATIONS });
     await page.waitForTimeout(1500); // tiles are asked for as the map draws
     return { page, questions, hosts, errors };
   }
@@ -91,7 +89,7 @@ describe.runIf(browserTestsEnabled)('a ?tiles= attack in Chromium', () => {
     expect(accepted.questions).toHaveLength(1);
     expect(await accepted.page.locator('.leaflet-tile-pane img').first().getAttribute('src')).toMatch(/^https:\/\/tiles\.example\.com\/\d+\/\d+\/\d+\.png$/);
     // img-src names only the listed hosts: the page's policy still refuses the confirmed host's images.
-    await expect.poll(() => accepted.page.evaluate(() => (window as unknown as { __csp: string[] }).__csp.some((v) => v.startsWith('img-src https://tiles.example.com/')))).toBe(true);
+    await expect.poll(async () => (await cspViolations(accepted.page)).some((v) => v.startsWith('img-src https://tiles.example.com/'))).toBe(true);
     await accepted.page.context().close();
     const listed = await open('https://{s}.tile.opentopomap.org/{z}/{x}/{y}.png', true);
     expect(listed.questions).toEqual([]);
