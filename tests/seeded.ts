@@ -1,11 +1,2 @@
-/** Mulberry32: a small seeded generator, so "random" tests run (and fail) the same way every time. */
-export function seeded(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
+/** The tests' seeded generator, so "random" tests run (and fail) the same way every time: src/sim's one (Mulberry32), by the name the tests use. */
+export { mulberry32 as seeded } from '../src/sim/seededRandom.ts';

@@ -21,6 +21,7 @@ import { modes } from '../eigen.ts';
 import type { BondGraph } from '../types.ts';
 import { walkthroughSteps } from '../walkthrough.ts';
 import { evaluateExpression, parseExpression, RuleError, type Expression } from '../../rules/index.ts';
+import { mulberry32 as random } from '../../seededRandom.ts';
 import type { ExerciseNames } from './names.ts';
 
 export interface CheckResult {
@@ -120,18 +121,6 @@ export function statesHint(graph: BondGraph, c: Causality): Hint {
 
 /** The typographic signs a student may type, one character each. */
 export const normaliseTyped = (s: string) => s.replace(/[·×]/g, '*').replace(/[−–]/g, '-');
-
-/** A small deterministic generator (mulberry32), so a check can be repeated exactly. */
-function random(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
 /** The graph with its parameters replaced, named as the exercise names them. */
 function withParameters(graph: BondGraph, names: ExerciseNames, values: Map<string, number>): BondGraph {
