@@ -13,7 +13,7 @@ import { buildReportHtml, escapeHtml, scriptJson, type ReportInput } from '../sr
 import { decodeShareState, encodeShareState, MAX_SHARED_POINTS, ShareLinkError, type ExploreShare } from '../src/sim/report/shareState.ts';
 import { grid2d, metricOf, regenGain, slice, varyingInputs } from '../src/sim/report/sweepTable.ts';
 import type { SweepMetrics, SweepOutcome, SweepSpec } from '../src/sim/sweep/types.ts';
-import { mulberry32 } from '../src/sim/sweep/plan.ts';
+import { mulberry32 } from '../src/sim/seededRandom.ts';
 
 const metrics = (distance_mi: number, extra: Partial<SweepMetrics> = {}): SweepMetrics => ({
   distance_mi, time_s: 100 * distance_mi, energy_wh: 20 * distance_mi, wh_per_mi: 20, regenerated_wh: 1, final_voltage_v: 40, stop_reason: 'voltage-low', ...extra,

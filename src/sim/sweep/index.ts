@@ -5,7 +5,7 @@
  * and nodePool.ts (worker_threads) each export startSweep. docs/sweeps.md.
  */
 export * from './types.ts';
-export { planSweep, sweepSize, SweepSpecError, MAX_SWEEP_POINTS, isSweepInputName, mulberry32 } from './plan.ts';
+export { planSweep, sweepSize, SweepSpecError, MAX_SWEEP_POINTS, isSweepInputName } from './plan.ts';
 export { runSweepPoint, sweepMetrics } from './runPoint.ts';
 export { pointRide, pointInputs, SweepInputError, type PointRide } from './pointRide.ts';
 export { sweepRouteIds, sweepRoadOfRoute } from './roads.ts';

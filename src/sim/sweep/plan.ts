@@ -1,7 +1,7 @@
 /**
  * A sweep's points, in a fixed order that every host and every shard agrees on:
  * a grid is the product of its axes, the first axis varying slowest; a random or
- * Latin-hypercube sample draws `count` points from a seeded generator (mulberry32),
+ * Latin-hypercube sample draws `count` points from the seeded generator (src/sim/seededRandom.ts),
  * each crossed with the grid of its fixed axes (the fixed axes varying fastest, so the
  * same sampled bike is ridden with every strategy side by side). A shard i/n keeps the
  * points whose index ≡ i − 1 (mod n), so n shards together are the whole sweep, each
@@ -11,6 +11,7 @@
  * cannot ask for a billion runs.
  */
 import { SETTINGS } from '../plantLayout.generated.ts';
+import { mulberry32 } from '../seededRandom.ts';
 import { SPECIAL_AXES, type SweepAxis, type SweepPoint, type SweepShard, type SweepSpec, type SweepValue } from './types.ts';
 
 export const MAX_SWEEP_POINTS = 1_000_000;
@@ -75,18 +76,6 @@ function gridPoint(axes: SweepAxis[], k: number, into: Record<string, SweepValue
     k = Math.floor(k / len);
   }
   axes.forEach((axis, a) => (into[axis.name] = axis.values[at[a]]));
-}
-
-/** mulberry32: a small, well-mixed 32-bit generator, identical in every JS engine. */
-export function mulberry32(seed: number): () => number {
-  let s = seed >>> 0;
-  return () => {
-    s = (s + 0x6d2b79f5) >>> 0;
-    let t = s;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
 }
 
 /** Unit-cube samples, count × dims: independent uniforms, or a Latin hypercube (one per stratum in every dimension). */
