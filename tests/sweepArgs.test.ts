@@ -59,6 +59,9 @@ describe('sweep options', () => {
     expect(refusal('--route', 'x', '--param', 'gear=1', '--lhs', '0')).toMatch(/--lhs: "0" is not a whole number ≥ 1/);
     expect(refusal('--route', 'x', '--param', 'gear=1', 'extra')).toMatch(/unexpected "extra"/);
     expect(refusal('--route', 'x', '--param', 'gear=1', '--bogus')).toMatch(/Unknown option '--bogus'/);
+    // A negative number after an option is its value (as in the sim CLI), so the check names what is wrong with it.
+    expect(refusal('--route', 'x', '--param', 'gear=1', '--timeout-ms', '-5')).toBe('--timeout-ms: -5 must be positive');
+    expect(refusal('--route', 'x', '--param', 'gear=1', '--workers', '-2')).toBe('--workers: "-2" is not a whole number ≥ 1');
   });
 
   it('gives the single-run options that reproduce a point', () => {

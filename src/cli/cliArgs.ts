@@ -1,7 +1,7 @@
 /**
  * What every CLI here shares: strict option parsing (node:util) where a negative
- * number is a value, not an option, and number parsing whose refusal names the
- * option. A UsageError means exit code 2.
+ * number is a value, not an option, and number parsing and checks whose refusals
+ * name the option. A UsageError means exit code 2.
  */
 import { parseArgs, type ParseArgsConfig } from 'node:util';
 
@@ -11,7 +11,8 @@ export class UsageError extends Error {
 
 type Options = NonNullable<ParseArgsConfig['options']>;
 
-export function parseStrictArgs<T extends Options>(argv: string[], options: T) {
+/** node:util's strict parse; positionals (a subcommand and its files) only where the command takes them. */
+export function parseStrictArgs<T extends Options, P extends boolean = false>(argv: string[], options: T, { allowPositionals }: { allowPositionals?: P } = {}) {
   // "--gear -1" should reach the range check, not read as an option named "-1".
   const joined: string[] = [];
   for (let i = 0; i < argv.length; i++) {
@@ -23,7 +24,7 @@ export function parseStrictArgs<T extends Options>(argv: string[], options: T) {
     } else joined.push(argv[i]);
   }
   try {
-    return parseArgs({ args: joined, options, strict: true, allowPositionals: false });
+    return parseArgs({ args: joined, options, strict: true, allowPositionals: (allowPositionals ?? false) as P });
   } catch (e) {
     throw new UsageError((e as Error).message);
   }
@@ -33,6 +34,18 @@ export function parseNumber(option: string, text: string): number {
   const value = text.trim() === '' ? NaN : Number(text);
   if (!Number.isFinite(value)) throw new UsageError(`--${option}: "${text}" is not a finite number`);
   return value;
+}
+
+/** A number that must be above 0, as --OPTION gave it. */
+export function parsePositive(option: string, text: string): number {
+  const value = parseNumber(option, text);
+  if (!(value > 0)) throw new UsageError(`--${option}: ${value} must be positive`);
+  return value;
+}
+
+/** Refuses two options that say the same thing in different ways, when both are given. */
+export function refuseBoth(values: Record<string, unknown>, a: string, b: string): void {
+  if (values[a] !== undefined && values[b] !== undefined) throw new UsageError(`--${a} and --${b}: give one or the other`);
 }
 
 /**

@@ -4,20 +4,14 @@
  * cda_m2), checked against its range and against the model that reads it. Pure: no I/O,
  * so the tests can check every refusal message directly.
  */
-import { parseNumber, parseStrictArgs, UsageError } from './cliArgs.ts';
+import { parseNumber, parsePositive, parseStrictArgs, refuseBoth, UsageError } from './cliArgs.ts';
+import { HAND_WRITTEN_OPTIONS, optionOf, settingOfOption } from './settingOptions.ts';
 import { DEFAULT_MODEL_ID, isModelId, MODEL_IDS, MODELS, modelReads, type ModelDescription, type ModelId } from '../sim/models.ts';
 import { DRIVE_MODES, settingInfo, type SettingName, type Settings } from '../sim/plant.ts';
 import { SETTINGS } from '../sim/plantLayout.generated.ts';
 import { isPresetId, PRESET_IDS } from '../sim/presets.ts';
 import type { Integrator } from '../sim/run.ts';
 
-/** Settings whose CLI option predates the table, under another name or with more to it. */
-const HAND_WRITTEN: Partial<Record<SettingName, string>> = {
-  gear_ratio: 'gear',
-  drive_mode: 'mode',
-  model_variant: 'model',
-  rider_mass_kg: 'rider-mass-kg',
-};
 /** Choices by name as well as by number. */
 const ENUM_NAMES: Partial<Record<SettingName, readonly string[]>> = {
   drive_mode: DRIVE_MODES,
@@ -37,16 +31,13 @@ const GROUP_TITLES: Record<string, string> = {
   thesis: 'Thesis model only',
 };
 
-export const optionOf = (name: SettingName): string => HAND_WRITTEN[name] ?? name.replace(/_/g, '-');
-const settingOfOption = new Map<string, SettingName>(SETTINGS.map((s) => [optionOf(s.name), s.name]));
-
 const modelsReading = (name: SettingName): string =>
   MODEL_IDS.filter((id) => modelReads(MODELS[id], name)).join(', ');
 
 function settingHelp(): string {
   const groups = new Map<string, string[]>();
   for (const s of SETTINGS) {
-    if (HAND_WRITTEN[s.name]) continue;
+    if (HAND_WRITTEN_OPTIONS[s.name]) continue;
     const names = ENUM_NAMES[s.name];
     const range = s.unit === 'bool' ? '0|1' : names ? `${names.join('|')} or ${s.min}–${s.max}` : `${s.min}–${s.max} ${s.unit === '1' ? '' : s.unit}`.trim();
     const line = `  --${optionOf(s.name).padEnd(28)} ${range}; default ${s.default} [${modelsReading(s.name)}]\n      ${s.description}`;
@@ -198,9 +189,7 @@ export function parseSimArgs(argv: string[]): SimArgs | 'help' {
     if (model.id !== 'road') throw new UsageError(`--preset: presets are bikes for the road model, not ${model.id} (add --model road)`);
   }
 
-  if (v['rider-weight-n'] !== undefined && v['rider-mass-kg'] !== undefined) {
-    throw new UsageError('--rider-weight-n and --rider-mass-kg: give one or the other');
-  }
+  refuseBoth(v, 'rider-weight-n', 'rider-mass-kg');
   const mass = num('rider-mass-kg');
   if (mass !== undefined) {
     if (mass < 0) throw new UsageError(`--rider-mass-kg: ${mass} is negative`);
@@ -223,13 +212,13 @@ export function parseSimArgs(argv: string[]): SimArgs | 'help' {
 
   let startRestVoltage_v: number | undefined;
   if (model.id === 'road' && v['start-voltage-v'] !== undefined) {
-    if (v['start-soc'] !== undefined) throw new UsageError('--start-voltage-v and --start-soc: give one or the other');
+    refuseBoth(v, 'start-voltage-v', 'start-soc');
     startRestVoltage_v = setting('start-voltage-v', 'start_voltage_v', parseNumber('start-voltage-v', str('start-voltage-v')!));
   }
 
   // Every other setting, from the table, in table order.
   for (const [option, name] of settingOfOption) {
-    if (HAND_WRITTEN[name] || v[option] === undefined) continue;
+    if (HAND_WRITTEN_OPTIONS[name] || v[option] === undefined) continue;
     if (name === 'start_voltage_v' && startRestVoltage_v !== undefined) continue;
     needsModel(option, name, model);
     o[name] = settingValue(option, name, v[option] as string);
@@ -240,8 +229,7 @@ export function parseSimArgs(argv: string[]): SimArgs | 'help' {
 
   const dt = num('dt-s') ?? 0.05;
   if (!(dt > 0 && dt <= 5)) throw new UsageError(`--dt-s: ${dt} is outside the allowed range (0, 5] seconds`);
-  const interval = num('csv-interval-s') ?? 10;
-  if (!(interval > 0)) throw new UsageError(`--csv-interval-s: ${interval} must be positive`);
+  const interval = str('csv-interval-s') === undefined ? 10 : parsePositive('csv-interval-s', str('csv-interval-s')!);
   if (v.route !== undefined && v['grade-csv'] !== undefined) {
     throw new UsageError('--route and --grade-csv: give one road or the other');
   }

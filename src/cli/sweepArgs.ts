@@ -11,13 +11,11 @@
  *   --set NAME=VALUE                       a base setting (repeat)
  *   --spec FILE                            the whole spec as JSON (then no --param)
  */
-import { parseArgs } from 'node:util';
-import { SETTINGS } from '../sim/plantLayout.generated.ts';
 import type { SettingName } from '../sim/plant.ts';
 import { parseStrategy, StrategyError } from '../sim/strategies/index.ts';
 import type { SweepAxis, SweepPoint, SweepRange, SweepShard, SweepSpec, SweepValue } from '../sim/sweep/types.ts';
-import { parseNumber, UsageError } from './cliArgs.ts';
-import { optionOf } from './simArgs.ts';
+import { parseNumber, parsePositive, parseStrictArgs, refuseBoth, UsageError } from './cliArgs.ts';
+import { optionOf, settingNamed } from './settingOptions.ts';
 
 /** Grid steps beyond this many per axis are surely a typo. */
 export const MAX_AXIS_VALUES = 10_000;
@@ -30,7 +28,6 @@ const SPECIAL_OPTIONS: Record<string, string> = {
   strategy: 'strategy',
   'start-voltage-v': 'start_rest_voltage_v',
 };
-const settingOfOption = new Map<string, SettingName>(SETTINGS.map((s) => [optionOf(s.name), s.name]));
 
 export const SWEEP_USAGE = `usage: npm run --silent sim -- sweep --param NAME=VALUES ... [options]
        npm run --silent sim -- sweep merge [the same options] FILE.jsonl ...
@@ -74,7 +71,7 @@ export interface SweepArgs {
 /** A name on the command line as a sweep input name. */
 export function inputName(option: string, what: string): string {
   if (SPECIAL_OPTIONS[option]) return SPECIAL_OPTIONS[option];
-  const setting = settingOfOption.get(option) ?? (SETTINGS.some((s) => s.name === option) ? (option as SettingName) : undefined);
+  const setting = settingNamed(option);
   if (!setting) throw new UsageError(`${what}: "${option}" is not a sim option or setting (see sim --help)`);
   return setting;
 }
@@ -98,11 +95,44 @@ function listValues(text: string): SweepValue[] {
 
 type Param = { name: string; axis?: SweepAxis; range?: SweepRange };
 
-function parseParam(text: string): Param {
+/** NAME=VALUE split at the first "=", refused (as --OPTION's) where there is no NAME. */
+function nameAndValue(option: string, text: string, shape: string): [string, string] {
   const eq = text.indexOf('=');
-  if (eq <= 0) throw new UsageError(`--param: "${text}" is not NAME=VALUES`);
-  const option = text.slice(0, eq).trim();
-  const values = text.slice(eq + 1).trim();
+  if (eq <= 0) throw new UsageError(`--${option}: "${text}" is not ${shape}`);
+  return [text.slice(0, eq).trim(), text.slice(eq + 1)];
+}
+
+/** A count of 1 or more, as --OPTION gave it. */
+function wholeAtLeastOne(option: string, text: string): number {
+  const n = Number(text);
+  if (!Number.isInteger(n) || n < 1) throw new UsageError(`--${option}: "${text}" is not a whole number ≥ 1`);
+  return n;
+}
+
+const OPTIONS = {
+  help: { type: 'boolean' },
+  param: { type: 'string', multiple: true },
+  set: { type: 'string', multiple: true },
+  random: { type: 'string' },
+  lhs: { type: 'string' },
+  seed: { type: 'string' },
+  scenario: { type: 'string' },
+  route: { type: 'string' },
+  model: { type: 'string' },
+  preset: { type: 'string' },
+  strategy: { type: 'string' },
+  spec: { type: 'string' },
+  'print-spec': { type: 'boolean' },
+  shard: { type: 'string' },
+  workers: { type: 'string' },
+  'timeout-ms': { type: 'string' },
+  jsonl: { type: 'boolean' },
+  csv: { type: 'boolean' },
+} as const;
+
+function parseParam(text: string): Param {
+  const [option, rawValues] = nameAndValue('param', text, 'NAME=VALUES');
+  const values = rawValues.trim();
   const name = inputName(option, '--param');
   const what = `param ${option}`;
   if (values === '') throw new UsageError(`--param ${option}: no values`);
@@ -117,36 +147,7 @@ function parseParam(text: string): Param {
 }
 
 export function parseSweepArgs(argv: string[], readFile: (path: string) => string): SweepArgs | 'help' {
-  let parsed;
-  try {
-    parsed = parseArgs({
-      args: argv,
-      strict: true,
-      allowPositionals: true,
-      options: {
-        help: { type: 'boolean' },
-        param: { type: 'string', multiple: true },
-        set: { type: 'string', multiple: true },
-        random: { type: 'string' },
-        lhs: { type: 'string' },
-        seed: { type: 'string' },
-        scenario: { type: 'string' },
-        route: { type: 'string' },
-        model: { type: 'string' },
-        preset: { type: 'string' },
-        strategy: { type: 'string' },
-        spec: { type: 'string' },
-        'print-spec': { type: 'boolean' },
-        shard: { type: 'string' },
-        workers: { type: 'string' },
-        'timeout-ms': { type: 'string' },
-        jsonl: { type: 'boolean' },
-        csv: { type: 'boolean' },
-      },
-    });
-  } catch (e) {
-    throw new UsageError((e as Error).message);
-  }
+  const parsed = parseStrictArgs(argv, OPTIONS, { allowPositionals: true });
   const v = parsed.values;
   if (v.help) return 'help';
   let merge: string[] | undefined;
@@ -185,13 +186,12 @@ export function parseSweepArgs(argv: string[], readFile: (path: string) => strin
       seen.add(p.name);
     }
     const sample = v.random !== undefined ? 'random' : v.lhs !== undefined ? 'lhs' : undefined;
-    if (v.random !== undefined && v.lhs !== undefined) throw new UsageError('--random and --lhs: give one or the other');
+    refuseBoth(v, 'random', 'lhs');
     const settings: Record<string, number> = {};
     for (const s of v.set ?? []) {
-      const eq = s.indexOf('=');
-      if (eq <= 0) throw new UsageError(`--set: "${s}" is not NAME=VALUE`);
-      const name = inputName(s.slice(0, eq).trim(), '--set');
-      settings[name] = parseNumber(`set ${name}`, s.slice(eq + 1));
+      const [option, value] = nameAndValue('set', s, 'NAME=VALUE');
+      const name = inputName(option, '--set');
+      settings[name] = parseNumber(`set ${name}`, value);
     }
     const base = {
       ...(v.scenario !== undefined ? { scenario: v.scenario } : {}),
@@ -205,8 +205,7 @@ export function parseSweepArgs(argv: string[], readFile: (path: string) => strin
       throw new UsageError('sweep: give --scenario ID or --route ID (or sweep one of them with --param)');
     }
     if (sample) {
-      const count = Number(v.random ?? v.lhs);
-      if (!Number.isInteger(count) || count < 1) throw new UsageError(`--${sample}: "${v.random ?? v.lhs}" is not a whole number ≥ 1`);
+      const count = wholeAtLeastOne(sample, (v.random ?? v.lhs)!);
       const seed = v.seed === undefined ? 1 : Number(v.seed);
       if (!Number.isInteger(seed)) throw new UsageError(`--seed: "${v.seed}" is not a whole number`);
       const ranges = params.flatMap((p) => (p.range ? [p.range] : []));
@@ -222,11 +221,7 @@ export function parseSweepArgs(argv: string[], readFile: (path: string) => strin
     for (const p of params) if (p.name === 'strategy') p.axis!.values.forEach(strategyRules);
     if (Object.keys(rules).length) spec.rules = rules;
   }
-  if (v['timeout-ms'] !== undefined) {
-    const t = parseNumber('timeout-ms', v['timeout-ms']);
-    if (!(t > 0)) throw new UsageError(`--timeout-ms: ${t} must be positive`);
-    spec.timeout_ms = t;
-  }
+  if (v['timeout-ms'] !== undefined) spec.timeout_ms = parsePositive('timeout-ms', v['timeout-ms']);
   let shard: SweepShard | undefined;
   if (v.shard !== undefined) {
     const m = /^(\d+)\/(\d+)$/.exec(v.shard.trim());
@@ -235,11 +230,7 @@ export function parseSweepArgs(argv: string[], readFile: (path: string) => strin
     if (!m || n < 1 || i < 1 || i > n) throw new UsageError(`--shard: "${v.shard}" is not I/N with 1 ≤ I ≤ N`);
     shard = { i, n };
   }
-  let workers: number | undefined;
-  if (v.workers !== undefined) {
-    workers = Number(v.workers);
-    if (!Number.isInteger(workers) || workers < 1) throw new UsageError(`--workers: "${v.workers}" is not a whole number ≥ 1`);
-  }
+  const workers = v.workers === undefined ? undefined : wholeAtLeastOne('workers', v.workers);
   return {
     spec,
     ...(shard ? { shard } : {}),
