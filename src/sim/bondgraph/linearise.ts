@@ -198,6 +198,8 @@ export interface NamedMode extends Mode {
   state: string;
   /** Dependent storages that move with the dominant one (derivative causality on the same path). */
   carries: string[];
+  /** λ = 0 within round-off (relative to the largest entry of A): a free integrator. */
+  neutral: boolean;
 }
 
 /**
@@ -229,7 +231,7 @@ export function namedModes(
           ? `${domain} oscillation`
           : `${domain} time constant`;
     const what = el ? `${el.id}${el.label ? `: ${el.label}` : ''}` : stateElements[k];
-    return { ...mode, kind, state: `${states[k]} (${what})`, carries: carried.get(stateElements[k]) ?? [] };
+    return { ...mode, kind, state: `${states[k]} (${what})`, carries: carried.get(stateElements[k]) ?? [], neutral };
   });
 }
 

@@ -195,10 +195,16 @@ export function stepResponse(A: Matrix, B: Matrix, C: Matrix, D: Matrix, input: 
   return { t_s, y };
 }
 
-/** A plot horizon: 5 of the slowest stable time constants, or `fallback_s` when a mode does not decay. */
-export function stepHorizon(timeConstants_s: number[], fallback_s = 10): number {
-  const finite = timeConstants_s.filter((t) => Number.isFinite(t) && t > 0);
-  if (finite.length === 0 || finite.length < timeConstants_s.length) return fallback_s;
+/**
+ * A plot horizon: 5 of the slowest stable time constants, or `fallback_s` when a mode does not
+ * decay. Modes marked `neutral` (λ = 0: a free integrator, such as the charge figure 4.15 conserves)
+ * are left out: their response is a ramp at every horizon, and the others set how long it takes
+ * to settle into it; only when no mode decays is the fallback used.
+ */
+export function stepHorizon(timeConstants_s: number[], fallback_s = 10, neutral: readonly boolean[] = []): number {
+  const kept = timeConstants_s.filter((_, i) => !neutral[i]);
+  const finite = kept.filter((t) => Number.isFinite(t) && t > 0);
+  if (finite.length === 0 || finite.length < kept.length) return fallback_s;
   return 5 * Math.max(...finite);
 }
 

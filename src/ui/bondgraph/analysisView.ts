@@ -2,9 +2,11 @@
  * Linear analysis of the graph on screen: its modes (eigenvalues, time constants named by the
  * state each mostly moves), the transfer function from a chosen source to a chosen output as a
  * ratio of polynomials in s (numeric at once, symbolic from the symbolic worker), and its Bode
- * plot, unit-step response and pole-zero map (Plotly). A linear graph's A, B, C, D hold at every
- * operating point; the steady state for the sources' nominal values ("value" parameters: e.g. a
- * steady cruise) is shown when A is invertible.
+ * plot, unit-step response and pole-zero map (Plotly). On the plant's graphs (figures 4.15, 4.16)
+ * the step plot also shows the C plant's own response to the same step, from two plant runs in a
+ * worker (src/sim/bondgraph/simulate/plantStep.ts); elsewhere a line says why it is absent. A
+ * linear graph's A, B, C, D hold at every operating point; the steady state for the sources'
+ * nominal values ("value" parameters: e.g. a steady cruise) is shown when A is invertible.
  *
  * It only observes: the equations view announces each analysis on its container
  * (EQUATIONS_RENDERED), and nothing is computed while the section is closed. Bounds (stated on the
@@ -18,6 +20,9 @@ import type { LinearisedGraph } from '../../sim/bondgraph/simulate/nonlinearMode
 import { docToJson } from '../../sim/bondgraph/editableGraph.ts';
 import { solve, SingularMatrixError } from '../../sim/bondgraph/linalg.ts';
 import { deriveSymbolicInWorker } from '../../sim/bondgraph/symbolic/client.ts';
+import { isPlantGraph } from '../../sim/bondgraph/simulate/plantRun.ts';
+import { plantStepInWorker } from '../../sim/bondgraph/simulate/plantStepClient.ts';
+import type { PlantStepReply } from '../../sim/bondgraph/simulate/plantStepProtocol.ts';
 import type { ViewAnalysis } from '../../sim/bondgraph/viewAnalysis.ts';
 import { fmt, h, m, minus } from './dom.ts';
 import { EQUATIONS_RENDERED, renderedView } from './equationsView.ts';
@@ -68,6 +73,9 @@ export function mountAnalysisView(equations: HTMLElement): void {
     if (details.open) draw();
   });
   let A: Analysis | undefined;
+  // Each call of plots() numbers its drawing, so an answer for a superseded choice is dropped.
+  let plotSeq = 0;
+  let plantCache: { view: ViewAnalysis; key: string; reply: PlantStepReply } | undefined;
   // The operating point the user typed, for the graph on screen (a new graph forgets it).
   let userX0: number[] | undefined;
   let userX0For: ViewAnalysis['graph'];
@@ -142,6 +150,7 @@ export function mountAnalysisView(equations: HTMLElement): void {
     const step = h('div', { class: 'bg-plot', 'data-testid': 'bg-step' });
     const pz = h('div', { class: 'bg-plot', 'data-testid': 'bg-pz' });
     const status = h('p', { class: 'hint', 'data-testid': 'bg-analysis-status' });
+    const plantLine = h('p', { class: 'hint', 'data-testid': 'bg-plant-step' });
     body.replaceChildren(
       modesTable(modes),
       about,
@@ -150,12 +159,13 @@ export function mountAnalysisView(equations: HTMLElement): void {
       symBox,
       bode,
       step,
+      plantLine,
       pz,
       status,
     );
     const shown = view;
     const linearisedSpace = ss === derived ? undefined : ss;
-    const update = () => void plots(shown, linearisedSpace, Number(inputSel.value), Number(outputSel.value), modes, { tfBox, symBox, bode, step, pz, status });
+    const update = () => void plots(shown, linearisedSpace, Number(inputSel.value), Number(outputSel.value), modes, { tfBox, symBox, bode, step, pz, status, plantLine });
     inputSel.addEventListener('change', update);
     outputSel.addEventListener('change', update);
     if (ss.inputs.length && ss.outputs.length) update();
@@ -168,8 +178,9 @@ export function mountAnalysisView(equations: HTMLElement): void {
     input: number,
     output: number,
     modes: NamedMode[],
-    el: { tfBox: HTMLElement; symBox: HTMLElement; bode: HTMLElement; step: HTMLElement; pz: HTMLElement; status: HTMLElement },
+    el: { tfBox: HTMLElement; symBox: HTMLElement; bode: HTMLElement; step: HTMLElement; pz: HTMLElement; status: HTMLElement; plantLine: HTMLElement },
   ): Promise<void> {
+    const seq = ++plotSeq;
     const { TRANSFER_LIMITS, transferFunction, logspace, frequencyResponse, stepHorizon, stepResponse, eigenvalues } = A!;
     const ss = linearisedSpace ?? v.stateSpace!;
     const n = ss.states.length;
@@ -179,6 +190,8 @@ export function mountAnalysisView(equations: HTMLElement): void {
     el.symBox.replaceChildren();
     delete el.symBox.dataset.ready;
     delete el.bode.dataset.drawn;
+    delete el.step.dataset.plant;
+    el.plantLine.textContent = '';
     if (n <= TRANSFER_LIMITS.leverrierStates) {
       const tf = transferFunction(ss.A, ss.B, ss.C, ss.D, input, output);
       zeros = roots(eigenvalues, tf.numerator);
@@ -209,7 +222,10 @@ export function mountAnalysisView(equations: HTMLElement): void {
       el.status.textContent = (e as Error).message;
       return;
     }
-    const horizon = stepHorizon(modes.map((mo) => mo.timeConstant_s));
+    // A free mode (λ = 0 within round-off, as namedModes decides) ramps; the decaying ones set the horizon.
+    const neutral = modes.map((mo) => mo.neutral);
+    const horizon = stepHorizon(modes.map((mo) => mo.timeConstant_s), 10, neutral);
+    const stalled = modes.some((mo, i) => !neutral[i] && !Number.isFinite(mo.timeConstant_s));
     let sr: ReturnType<typeof stepResponse>;
     try {
       const bal = A!.balanced(ss);
@@ -220,7 +236,7 @@ export function mountAnalysisView(equations: HTMLElement): void {
     }
     el.status.textContent =
       `Bode over ${fmt(lo, 3)}–${fmt(omegas.at(-1)!, 3)} rad/s; unit step on ${uName} over ${fmt(horizon, 3)} s ` +
-      (modes.some((mo) => !Number.isFinite(mo.timeConstant_s)) ? '(a mode does not decay, so a fixed 10 s).' : '(5 slowest time constants).');
+      (stalled || neutral.every((x) => x) ? '(a mode does not decay, so a fixed 10 s).' : neutral.some((x) => x) ? '(5 slowest decaying time constants; the free mode, λ = 0, ramps).' : '(5 slowest time constants).');
     const font = { size: 11 };
     await Plotly.react(
       el.bode,
@@ -239,12 +255,17 @@ export function mountAnalysisView(equations: HTMLElement): void {
       },
       PLOT_CONFIG,
     );
-    await Plotly.react(
-      el.step,
-      [{ x: sr.t_s, y: sr.y[output], name: `${yName} (linear model)`, type: 'scatter', mode: 'lines' }],
-      { title: { text: `Unit step on ${uName}: ${yName}(t) from rest`, font }, xaxis: { title: { text: 't (s)' } }, yaxis: { title: { text: yName } }, height: 300, margin: { l: 60, r: 20, t: 30, b: 40 } },
-      PLOT_CONFIG,
-    );
+    const linearTrace = { x: sr.t_s, y: sr.y[output], name: `${yName} (linear model)`, type: 'scatter', mode: 'lines' } as const;
+    const stepLayout = {
+      title: { text: `Unit step on ${uName}: ${yName}(t) from rest`, font },
+      xaxis: { title: { text: 't (s)' } },
+      yaxis: { title: { text: yName } },
+      height: 300,
+      margin: { l: 60, r: 20, t: 30, b: 40 },
+      legend: { orientation: 'h', y: -0.25 },
+    } as const;
+    await Plotly.react(el.step, [linearTrace], stepLayout, PLOT_CONFIG);
+    void plantOverlay(v, linearisedSpace, input, output, sr.t_s, seq, el.step, el.plantLine, linearTrace, stepLayout);
     const poles = modes.map((mo) => mo.eigenvalue);
     await Plotly.react(
       el.pz,
@@ -256,6 +277,61 @@ export function mountAnalysisView(equations: HTMLElement): void {
       PLOT_CONFIG,
     );
     el.bode.dataset.drawn = el.step.dataset.drawn = el.pz.dataset.drawn = `${input}:${output}`;
+  }
+
+  /**
+   * The C plant's own response to the same step, over the linear model's (plantStep.ts, in a
+   * worker), where the graph is the plant's; otherwise the line says why there is none.
+   */
+  async function plantOverlay(
+    v: ViewAnalysis,
+    linearisedSpace: StateSpace | undefined,
+    input: number,
+    output: number,
+    t_s: number[],
+    seq: number,
+    stepPlot: HTMLElement,
+    line: HTMLElement,
+    linearTrace: object,
+    layout: object,
+  ): Promise<void> {
+    const ss = v.stateSpace!;
+    const none = (why: string) => {
+      line.textContent = `No C-plant overlay: ${why}.`;
+      stepPlot.dataset.plant = 'none';
+    };
+    if (!isPlantGraph(v.graph!)) return none("the graph is not the plant's (figures 4.15 and 4.16: sources Se1, Se4, Se8, Se12 and the battery C16)");
+    if (linearisedSpace) return none('the graph has nonlinear laws of its own, which the C plant does not have');
+    const element = ss.inputElements[input];
+    const yName = ss.outputs[output];
+    line.textContent = `Running the C plant twice (with and without the step on ${element})…`;
+    let reply: PlantStepReply;
+    const key = `${element}`;
+    if (plantCache?.view === v && plantCache.key === key) reply = plantCache.reply;
+    else {
+      reply = await plantStepInWorker(docToJson(v.doc), v.graph!.fileName, element, t_s);
+      if (!reply.ok && reply.reason === 'superseded') return;
+      plantCache = { view: v, key, reply };
+    }
+    if (seq !== plotSeq) return;
+    if (!reply.ok) return none(reply.reason);
+    const r = reply.result;
+    const y = r.y[yName];
+    if (!y) return none(`the plant has no output matching ${yName}`);
+    await Plotly.react(
+      stepPlot,
+      [linearTrace, { x: r.t_s, y, name: `${yName} (C plant: Δ${yName}/δ)`, type: 'scatter', mode: 'lines', line: { dash: 'dot', width: 3 } }],
+      layout,
+      PLOT_CONFIG,
+    );
+    if (seq !== plotSeq) return;
+    stepPlot.dataset.plant = 'drawn';
+    line.textContent =
+      `Dotted: the C plant (thesis variant, this graph's parameters) run from ${r.operatingPoint}, once as it is and once with ${element} raised by δ = ${fmt(r.size, 3)} ${r.unit} (${r.posed}); ` +
+      `plotted is the difference over δ. Linear while the bike moves forward with the current unclamped, so it lies on the linear model's curve.` +
+      (r.leftLinear ? ` Warning: at t = ${fmt(r.leftLinear.t_s, 4)} s ${r.leftLinear.why}, so from there the plant is not linear in this step and the curves part.` : '') +
+      ` ${fmt(reply.cpu_ms, 3)} ms in a worker.`;
+    line.classList.toggle('warning', r.leftLinear !== undefined);
   }
 
   async function symbolic(v: ViewAnalysis, input: number, output: number, box: HTMLElement): Promise<void> {
