@@ -4,7 +4,9 @@
  * are drawn (Plotly), the Bode magnitude the page plots equals the closed form α/Δ(jω) to 1e-6,
  * the modes table names the electrical and mechanical time constants, the symbolic worker answers
  * with the transfer function and state equations in the graph's symbols, and no CSP violation is
- * reported by the page or the workers (the listener of csp.test.ts).
+ * reported by the page or the workers (the listener of csp.test.ts). On figure 4.15 the step plot
+ * carries the C plant's own response (plant-step worker) on the linear model's curve to 1e-9, for
+ * the pedal torque and for −Fh; on figure 4.11 there is no such trace and the page says why.
  */
 import { fileURLToPath } from 'node:url';
 import type { Page } from 'playwright-core';
@@ -79,6 +81,58 @@ describe.runIf(browserTestsEnabled)('bond-graph linear analysis in Chromium', ()
     await page.getByTestId('bg-symbolic').locator('summary').click();
     await expect.poll(() => page.getByTestId('bg-symbolic').getAttribute('data-ready'), { timeout: 60_000 }).toBe('true');
     expect(await page.getByTestId('bg-symbolic-rows').locator('tr').count()).toBe(2);
+
+    expect(await page.evaluate(() => (window as unknown as { __csp: string[] }).__csp)).toEqual([]);
+    expect(reports).toEqual([]);
+    expect(errors).toEqual([]);
+    await page.close();
+  }, 240_000);
+
+  it("overlays the C plant's own step response on figure 4.15, and on figure 4.11 says why there is none", async () => {
+    const { page, errors } = await harness.openPage({ initScript: LISTEN });
+    await showView(page, 'bondgraph');
+    const reports = watchConsole(page);
+    await page.getByTestId('bg-graph-select').selectOption('fig4-15', { timeout: 60_000 });
+    await expect.poll(() => page.getByTestId('bg-notes').innerText(), { timeout: 30_000 }).toContain('I7');
+    await page.getByTestId('bg-analysis').locator('summary').click();
+    const step = page.getByTestId('bg-step');
+    const traces = () =>
+      step.evaluate((el) => ((el as unknown as { data?: { name: string; x: number[]; y: number[] }[] }).data ?? []).map((d) => ({ name: d.name, x: [...d.x], y: [...d.y] })));
+    // The plant's curve against the linear model's, sample by sample, relative to the peak.
+    const agreement = async () => {
+      const [linear, plant] = await traces();
+      expect(plant.name).toContain('C plant');
+      expect(plant.x).toEqual(linear.x);
+      const peak = Math.max(...linear.y.map(Math.abs));
+      expect(peak).toBeGreaterThan(0);
+      return Math.max(...plant.y.map((v, k) => Math.abs(v - linear.y[k]))) / peak;
+    };
+    await expect.poll(() => step.getAttribute('data-plant'), { timeout: 60_000 }).toBe('drawn');
+    expect((await traces()).length).toBe(2);
+    expect(await agreement()).toBeLessThan(1e-9);
+    const line = await page.getByTestId('bg-plant-step').innerText();
+    expect(line).toContain('thesis-s1-battery-70');
+    expect(line).toContain('pedal torque 0 → 1 N·m');
+    // The 99 s mechanical time constant sets the horizon, not the free mode's 10 s fallback.
+    expect(await page.getByTestId('bg-analysis-status').innerText()).toContain('free mode');
+    expect((await traces())[0].x.at(-1)).toBeGreaterThan(400);
+
+    // −Fh (Se8, posed as a road angle) to the battery current f16.
+    const inputs = await page.getByTestId('bg-analysis-input').locator('option').allInnerTexts();
+    const outputs = await page.getByTestId('bg-analysis-output').locator('option').allInnerTexts();
+    const se8 = inputs.findIndex((t) => t.includes('Se8'));
+    await page.getByTestId('bg-analysis-input').selectOption(String(se8));
+    await page.getByTestId('bg-analysis-output').selectOption(String(outputs.indexOf('f16')));
+    await expect.poll(() => step.getAttribute('data-drawn'), { timeout: 60_000 }).toBe(`${se8}:${outputs.indexOf('f16')}`);
+    await expect.poll(() => step.getAttribute('data-plant'), { timeout: 60_000 }).toBe('drawn');
+    expect(await page.getByTestId('bg-plant-step').innerText()).toContain('road angle');
+    expect(await agreement()).toBeLessThan(1e-9);
+
+    // Figure 4.11 is a DC motor, not the plant: one trace, and the line says why.
+    await page.getByTestId('bg-graph-select').selectOption('fig4-11');
+    await expect.poll(() => step.getAttribute('data-plant'), { timeout: 60_000 }).toBe('none');
+    expect(await page.getByTestId('bg-plant-step').innerText()).toMatch(/No C-plant overlay: the graph is not the plant's/);
+    expect((await traces()).length).toBe(1);
 
     expect(await page.evaluate(() => (window as unknown as { __csp: string[] }).__csp)).toEqual([]);
     expect(reports).toEqual([]);

@@ -210,7 +210,8 @@ export function mountAnalysisView(equations: HTMLElement): void {
     } else {
       el.tfBox.replaceChildren(h('p', {}, `${n} states: the polynomial form is given for up to ${TRANSFER_LIMITS.leverrierStates} states; the plots below are exact.`));
     }
-    const slow = Math.min(...modes.map((mo) => mo.naturalFrequency_radps).filter((w) => w > 0), Infinity);
+    // A free mode's |λ| is round-off (1e-18 on figure 4.15), not a frequency to plot down to.
+    const slow = Math.min(...modes.filter((mo) => !mo.neutral).map((mo) => mo.naturalFrequency_radps).filter((w) => w > 0), Infinity);
     const fast = Math.max(...modes.map((mo) => mo.naturalFrequency_radps), 0);
     const lo = Number.isFinite(slow) ? slow / 100 : 1e-3;
     const hi = fast > 0 ? fast * 100 : 1e3;
