@@ -140,6 +140,37 @@ describe.runIf(browserTestsEnabled)('bond-graph linear analysis in Chromium', ()
     await page.close();
   }, 240_000);
 
+  it('offers the textbook graphs in the selector, labelled; the quarter-car derives, and the choice survives a reload', async () => {
+    const { page, errors } = await harness.openPage({ initScript: LISTEN });
+    await showView(page, 'bondgraph');
+    const select = page.getByTestId('bg-graph-select');
+    await expect.poll(() => select.locator('optgroup[label="Textbook graphs"] option').count(), { timeout: 60_000 }).toBe(4);
+    const labels = await select.locator('optgroup[label="Textbook graphs"] option').allInnerTexts();
+    expect(labels).toEqual(['Textbook: Quarter-car suspension', 'Textbook: DC motor with a gear train', 'Textbook: Hydraulic line with an orifice', 'Textbook: Mass with Coulomb friction']);
+    for (const [id, phrase] of [['dc-motor-gear', 'TF_gear'], ['hydraulic-line', 'orifice'], ['coulomb-mass', 'Coulomb friction'], ['quarter-car', 'wheel hop']]) {
+      await select.selectOption(id);
+      await expect.poll(() => page.getByTestId('bg-notes').innerText(), { timeout: 30_000 }).toContain(phrase);
+    }
+    // The quarter-car's four eigenvalues: two damped pairs whose ωn² multiply to ks·kt/(ms·mu)
+    // (Vieta on ms·mu·s⁴ + … + ks·kt), to the table's four digits.
+    await page.getByTestId('bg-analysis').locator('summary').click();
+    const rows = page.getByTestId('bg-modes').locator('tbody tr');
+    await expect.poll(() => rows.count(), { timeout: 60_000 }).toBe(4);
+    const wn = (await rows.evaluateAll((trs) => trs.map((tr) => tr.children[2].textContent ?? ''))).map(Number);
+    expect((await rows.allInnerTexts()).every((t) => t.includes('oscillation'))).toBe(true);
+    const [ms, mu, ks, kt] = [250, 35, 16e3, 160e3];
+    // Each pair's ωn appears twice, so the product of the four is ωa²·ωb², the product of the roots.
+    const product = wn.reduce((p, w) => p * w, 1);
+    expect(Math.abs(product - (ks * kt) / (ms * mu)) / ((ks * kt) / (ms * mu))).toBeLessThan(1e-3);
+
+    await page.reload();
+    await showView(page, 'bondgraph');
+    await expect.poll(() => page.getByTestId('bg-graph-select').inputValue(), { timeout: 60_000 }).toBe('quarter-car');
+    expect(await page.getByTestId('bg-notes').innerText()).toContain('wheel hop');
+    expect(errors).toEqual([]);
+    await page.close();
+  }, 180_000);
+
   it('linearises the hydraulic line about its steady state (orifice law) and re-linearises where the user says', async () => {
     const { page, errors } = await harness.openPage({ initScript: LISTEN });
     await showView(page, 'bondgraph');

@@ -6,6 +6,7 @@
  * `dropped` says what and why, so a saved graph can never stop the page from starting.
  */
 import { toEditable, type EditableDoc } from '../../sim/bondgraph/editableGraph.ts';
+import { TEXTBOOK_CATALOGUE } from '../../sim/bondgraph/textbook/catalogue.ts';
 import { BOND_GRAPH_LIMITS, BondGraphLimitError, checkDocumentCounts, checkElementSizes } from '../../sim/bondgraph/limits.ts';
 
 export const SHIPPED_GRAPHS = [
@@ -14,6 +15,9 @@ export const SHIPPED_GRAPHS = [
   { id: 'fig4-11', label: 'Figure 4.11: DC motor' },
   { id: 'fig4-3', label: 'Figure 4.3: wheel on a slope' },
 ] as const;
+
+/** The textbook graphs (src/sim/bondgraph/textbook), bundled rather than fetched, after the figures. */
+export const TEXTBOOK_OPTIONS = TEXTBOOK_CATALOGUE.map((g) => ({ id: g.id, label: `Textbook: ${g.label}` }));
 
 /** Built from the ride's settings (src/sim/bondgraph/roadGraph.ts), not fetched. */
 export const ROAD = 'road';
@@ -42,7 +46,7 @@ export async function fetchShipped(id: string): Promise<string> {
   return response.text();
 }
 
-const known = (id: unknown): id is string => typeof id === 'string' && (id === ROAD || SHIPPED_GRAPHS.some((g) => g.id === id));
+const known = (id: unknown): id is string => typeof id === 'string' && (id === ROAD || [...SHIPPED_GRAPHS, ...TEXTBOOK_OPTIONS].some((g) => g.id === id));
 
 export function loadStored(storage: Storage = localStorage): LoadedGraphs {
   const fallback: StoredGraphs = { selected: SHIPPED_GRAPHS[0].id };

@@ -28,7 +28,7 @@ import { GraphEditor } from './editor.ts';
 import { mountAnalysisView } from './analysisView.ts';
 import { renderEquations } from './equationsView.ts';
 import { mountExercisesView } from './exercisesView.ts';
-import { dropStoredEdit, EDITED, fetchShipped, loadStored, ROAD, ROAD_LABEL, saveStored, SHIPPED_GRAPHS, type StoredGraphs } from './graphStore.ts';
+import { dropStoredEdit, EDITED, fetchShipped, loadStored, ROAD, ROAD_LABEL, saveStored, SHIPPED_GRAPHS, TEXTBOOK_OPTIONS, type StoredGraphs } from './graphStore.ts';
 import { Inspector } from './inspector.ts';
 import { LedgerChart } from './ledgerChart.ts';
 import { LiveOverlay } from './liveOverlay.ts';
@@ -170,6 +170,9 @@ async function mountInto(section: HTMLElement, bus: RideObservers, cleanup: (() 
   const shipped = new Map<string, BondGraph>();
   try {
     for (const g of SHIPPED_GRAPHS) shipped.set(g.id, parseBondGraph(await fetchShipped(g.id), `${g.id}.json`));
+    // The textbook files come with their module (a separate chunk, shared with the exercises).
+    const { TEXTBOOK_GRAPHS } = await import('../../sim/bondgraph/textbook/index.ts');
+    for (const g of TEXTBOOK_GRAPHS) shipped.set(g.id, parseBondGraph(g.json, `${g.id}.json`));
   } catch (e) {
     say(`The bond graphs could not be loaded: ${(e as Error).message}`, true);
     return;
@@ -196,7 +199,11 @@ async function mountInto(section: HTMLElement, bus: RideObservers, cleanup: (() 
   }
 
   function fillSelect(): void {
-    select.replaceChildren(...SHIPPED_GRAPHS.map((g) => h('option', { value: g.id }, g.label)), h('option', { value: ROAD }, ROAD_LABEL));
+    select.replaceChildren(
+      h('optgroup', { label: 'Thesis figures' }, ...SHIPPED_GRAPHS.map((g) => h('option', { value: g.id }, g.label))),
+      h('optgroup', { label: 'Road model' }, h('option', { value: ROAD }, ROAD_LABEL)),
+      h('optgroup', { label: 'Textbook graphs' }, ...TEXTBOOK_OPTIONS.map((g) => h('option', { value: g.id }, g.label))),
+    );
     if (stored.edited) select.append(h('option', { value: EDITED }, `Edited: ${stored.edited.doc.name}`));
     select.value = current?.key ?? stored.selected;
   }

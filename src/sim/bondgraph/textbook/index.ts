@@ -8,6 +8,7 @@ import coulombMass from './coulomb-mass.json';
 import dcMotorGear from './dc-motor-gear.json';
 import hydraulicLine from './hydraulic-line.json';
 import quarterCar from './quarter-car.json';
+import { TEXTBOOK_CATALOGUE, type TextbookId } from './catalogue.ts';
 
 export interface TextbookGraph {
   id: string;
@@ -16,12 +17,9 @@ export interface TextbookGraph {
   json: unknown;
 }
 
-export const TEXTBOOK_GRAPHS: readonly TextbookGraph[] = [
-  { id: 'quarter-car', label: 'Quarter-car suspension', json: quarterCar },
-  { id: 'dc-motor-gear', label: 'DC motor with a gear train', json: dcMotorGear },
-  { id: 'hydraulic-line', label: 'Hydraulic line with an orifice', json: hydraulicLine },
-  { id: 'coulomb-mass', label: 'Mass with Coulomb friction', json: coulombMass },
-];
+const FILES: Record<TextbookId, unknown> = { 'quarter-car': quarterCar, 'dc-motor-gear': dcMotorGear, 'hydraulic-line': hydraulicLine, 'coulomb-mass': coulombMass };
+
+export const TEXTBOOK_GRAPHS: readonly TextbookGraph[] = TEXTBOOK_CATALOGUE.map((g) => ({ ...g, json: FILES[g.id] }));
 
 export function textbookGraph(id: string): TextbookGraph | undefined {
   return TEXTBOOK_GRAPHS.find((g) => g.id === id);
