@@ -86,6 +86,40 @@ describe.skipIf(!haveOctave)('the Octave export reproduces the page run (where G
   }
 });
 
+describe('the Octave script is also a MATLAB script (R2016b+)', () => {
+  // MATLAB refuses a script whose functions come before its code, and Octave one whose functions
+  // come after it; so the script has none, only anonymous functions. MATLAB is not installed here:
+  // this checks the constructs that are Octave-only, the run itself is checked in Octave above.
+  for (const [what, graph, opt] of cases()) {
+    it(`${what}: no function blocks and no Octave-only syntax`, () => {
+      const m = exportScript(graph, 'octave', opt);
+      const code = m.split('\n').filter((l) => !/^\s*%/.test(l)).join('\n');
+      expect(code).not.toMatch(/^\s*function\b/m);
+      expect(code).not.toMatch(/^1;$/m);
+      expect(code).not.toMatch(/(?<!f)printf\(/);
+      expect(code).not.toMatch(/\bend(if|for|while|function)\b|!=|\+=|\+\+|^\s*#|\bglobal\b|"/m);
+      // every anonymous function is defined before the line that first calls it
+      const defined = new Map([...code.matchAll(/^(\w+) = @/gm)].map((d) => [d[1], code.slice(0, d.index).split('\n').length]));
+      for (const [name, line] of defined) {
+        const first = code.split('\n').findIndex((l) => new RegExp(`\\b${name}\\(`).test(l) && !l.startsWith(`${name} = `));
+        if (first >= 0) expect(first + 1, `${what}: ${name} used before it is defined`).toBeGreaterThan(line);
+      }
+    });
+  }
+});
+
+describe.skipIf(!haveOctave)('the Octave script names a modulus that its causality divides by when it is 0', () => {
+  it("figure 4.15 with MTF_g's modulus law 0: the run stops with MTF_g named", () => {
+    const fig415 = shipped('fig4-15.json');
+    const zero: BondGraph = { ...fig415, elements: fig415.elements.map((e) => (e.id === 'MTF_g' ? { ...e, law: '0 * t' } : e)) };
+    const file = join(dir, 'zero_modulus.m');
+    writeFileSync(file, exportScript(zero, 'octave', { t_end_s: 1, initial: { q16: 43200 }, sources: { Se1: { kind: 'constant', value: 10 } } }));
+    const r = spawnSync('octave', ['--no-gui', '--quiet', '--no-window-system', file], { encoding: 'utf8', timeout: 120_000 });
+    expect(r.stdout).not.toMatch(/^p3 = /m);
+    expect(r.stderr).toContain("MTF_g's modulus is 0, and its causality divides by it");
+  }, 130_000);
+});
+
 describe('the scripts say what they are', () => {
   it('the Octave script states A, B, C, D as Appendix B.2 does, and both name the states and outputs', () => {
     const g = shipped('fig4-15.json');

@@ -404,7 +404,8 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel in Chromium, offline',
     g.elements.find((e: { id: string }) => e.id === 'I3').label = payload;
     await page.locator('[data-testid=bg-editor] > summary').click();
     await page.getByTestId('bg-import').setInputFiles({ name: 'hostile.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(g)) });
-    await expect.poll(() => page.getByTestId('bg-graph-select').inputValue()).toBe('edited');
+    // An import is analysed in the worker: 0.7 s at a load average of 12 on two cores, so not the poll's default 1 s.
+    await expect.poll(() => page.getByTestId('bg-graph-select').inputValue(), { timeout: 30_000 }).toBe('edited');
     expect(await page.getByTestId('bg-notes').textContent()).toBe(payload);
     await page.locator('[data-testid=bg-svg] [data-element=I3]').click();
     expect(await page.getByTestId('bg-inspector-label').textContent()).toBe(payload);

@@ -4,7 +4,7 @@
  * efforts, flows and powers live on the drawing as the run advances (a LiveOverlay fed by the
  * worker's progress instead of the plant), then the states over time (Plotly), the final values,
  * and whether the energy ledger closes. A refusal names the element and marks it on the drawing.
- * Export writes the same run as a Python (SciPy) or GNU Octave script.
+ * Export writes the same run as a Python (SciPy) or GNU Octave / MATLAB script (one .m file runs in both).
  *
  * Sources: each of the graph's sources gets a signal (constant, step, ramp, sine, table, or a plant
  * output recorded from the ride on the dashboard). Initial states and the end time are inputs too.
@@ -62,7 +62,7 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
   const run = h('button', { type: 'button', 'data-testid': 'bg-sim-run' }, 'Run');
   const cancel = h('button', { type: 'button', class: 'secondary', 'data-testid': 'bg-sim-cancel', disabled: '' }, 'Cancel');
   const exportPy = h('button', { type: 'button', class: 'secondary', 'data-testid': 'bg-sim-export-python' }, 'Export Python');
-  const exportM = h('button', { type: 'button', class: 'secondary', 'data-testid': 'bg-sim-export-octave' }, 'Export Octave');
+  const exportM = h('button', { type: 'button', class: 'secondary', 'data-testid': 'bg-sim-export-octave', title: 'A .m script for GNU Octave or MATLAB (R2016b+)' }, 'Export Octave / MATLAB');
   const bar = h('progress', { max: '1', value: '0', 'data-testid': 'bg-sim-bar' });
   const progress = h('span', { 'data-testid': 'bg-sim-progress', role: 'status' });
   const message = h('p', { class: 'bg-message', 'data-testid': 'bg-sim-message', role: 'alert' });

@@ -1,7 +1,8 @@
 /**
  * The compiled model (simulate/model.ts) as a runnable script, in the spirit of the thesis's
  * Appendix B.2 (its MATLAB script states A, B, C, D and simulates them): a Python script with
- * NumPy/SciPy (solve_ivp, DOP853, rtol 1e-12) and a GNU Octave script (ode45, RelTol 1e-10). Each holds
+ * NumPy/SciPy (solve_ivp, DOP853, rtol 1e-12) and a GNU Octave / MATLAB script (ode45, RelTol 1e-10;
+ * anonymous functions only, so one file runs in both). Each holds
  * the matrices of ẋ = A·x + B·u, v = C·x + D·u (v: every bond's e and f), the sources' signals, the
  * nonlinear laws transcribed from their syntax trees (exprCode.ts) in the simulator's evaluation
  * order, and integrates segment by segment between the inputs' discontinuities, taking the inputs
@@ -151,7 +152,7 @@ function tables(p: Prepared, lang: Language): string[] {
     const T = s.signal.t_s.map(lit).join(', ');
     const V = s.signal.values.map(lit).join(', ');
     if (lang === 'python') out.push(`SIG${k}_T = np.array([${T}])`, `SIG${k}_V = np.array([${V}])`);
-    else out.push(`global SIG${k}_T SIG${k}_V`, `SIG${k}_T = [${T}];`, `SIG${k}_V = [${V}];`);
+    else out.push(`SIG${k}_T = [${T}];`, `SIG${k}_V = [${V}];`);
   });
   return out;
 }
@@ -260,84 +261,58 @@ function python(p: Prepared, graph: BondGraph): string {
   ].join('\n');
 }
 
+/**
+ * The inputs u(t, x, left) as one anonymous function: the signals fill the starting vector
+ * w = [u; L] (L: the laws' values), then each law and column step of the plan is a function
+ * w → w, applied in order (nested calls; the depth is the number of steps).
+ */
+function octaveInputs(p: Prepared): string[] {
+  const m = p.prog.inputs.length;
+  const laws = new Map<number, number>();
+  for (const step of p.prog.plan) if (step.kind === 'law') laws.set(step.node, m + laws.size + 1);
+  const size = m + laws.size;
+  const start = new Array<string>(size).fill('0');
+  p.prog.signals.forEach((sg, k) => (start[sg.col] = signalCode(sg.signal, 'octave', `SIG${k}`)));
+  const lines = [`W0_ = @(t, left) [${start.join('; ')}];`];
+  const names: string[] = [];
+  p.prog.plan.forEach((step, k) => {
+    const name = `U${k + 1}_`;
+    names.push(name);
+    if (step.kind === 'law') {
+      const params = step.reads.map(([n]) => varName(n)).join(', ');
+      const args = step.reads.map(([, r]) => refCode(r, 'octave')).join(', ');
+      lines.push(`% law of ${step.element}: ${step.expr.source.replace(/\s+/g, ' ')}`);
+      lines.push(`${name} = @(t, x, left, w, u) set_(w, ${laws.get(step.node)}, feval(@(${params}) ${exprCode(step.expr.root, 'octave')}${args ? `, ${args}` : ''}));`);
+    } else {
+      const X = step.extra ? refCode(step.extra, 'octave') : '0';
+      lines.push(`${name} = @(t, x, left, w, u) set_(w, ${step.col + 1}, ${mapCode(step.map, `w(${laws.get(step.law)})`, X, step.element, 'octave')});  % ${step.element}`);
+    }
+  });
+  const chain = names.reduce((acc, n) => `step_(${n}, t, x, left, ${acc})`, 'W0_(t, left)');
+  lines.push(`inputs = @(t, x, left) pick_(${chain}, 1:M_);`);
+  return lines;
+}
+
+/**
+ * GNU Octave wants a script's functions defined before their use and MATLAB (R2016b+) after the
+ * script's code, so the script defines none: every helper is an anonymous function, defined after
+ * the values it captures (A, B, C, D, the tables) and before its use.
+ */
 function octave(p: Prepared, graph: BondGraph): string {
   const n = p.model.states.length;
   const outputs = p.outputs.map((name, j) => {
     const s = p.outputSources[j];
-    return `printf('%s = %.17g\\n', '${name}', ${'disp' in s ? `x(${n + s.disp + 1})` : refCode(s.ref, 'octave')});`;
+    return `fprintf('%s = %.17g\\n', '${name}', ${'disp' in s ? `x(${n + s.disp + 1})` : refCode(s.ref, 'octave')});`;
   });
-  const tableGlobals = p.prog.signals.flatMap((s, k) => (s.signal.kind === 'table' ? [`SIG${k}_T`, `SIG${k}_V`] : []));
+  const extraRows = [...p.prog.lawStates.map((r) => refCode(r, 'octave')), ...p.dispRows.map((row) => `bond_row_(C, D, ${row + 1}, x, u, NLIN)`)];
   return [
     ...header(p, graph, 'octave'),
-    '% GNU Octave: the functions come first, so the file starts with "1;" (MATLAB: move them to the end).',
-    '1;',
-    '',
-    'function r = ifelse_(c, a, b)',
-    '  if c',
-    '    r = a;',
-    '  else',
-    '    r = b;',
-    '  end',
-    'end',
-    '',
-    'function r = modulus_div_(m, v, element)',
-    '  if m == 0',
-    "    error('%s''s modulus is 0, and its causality divides by it', element);",
-    '  end',
-    '  r = v / m;',
-    'end',
-    '',
-    'function r = table_value(ts, vs, hold, t, left)',
-    '  if t < ts(1) || (t == ts(1) && left)',
-    '    r = vs(1);',
-    '  elseif t >= ts(end)',
-    '    r = vs(end);',
-    '  else',
-    "    lo = find(ts <= t, 1, 'last');",
-    '    if hold',
-    '      if left && t == ts(lo) && lo > 1',
-    '        r = vs(lo - 1);',
-    '      else',
-    '        r = vs(lo);',
-    '      end',
-    '    else',
-    '      w = (t - ts(lo)) / (ts(lo + 1) - ts(lo));',
-    '      r = vs(lo) + w * (vs(lo + 1) - vs(lo));',
-    '    end',
-    '  end',
-    'end',
-    '',
-    'function r = bond_row_(C, D, row, x, u, NLIN)',
-    '  r = 0;',
-    '  if NLIN > 0',
-    '    r = C(row, :) * x(1:NLIN);',
-    '  end',
-    '  if numel(u) > 0',
-    '    r = r + D(row, :) * u;',
-    '  end',
-    'end',
-    '',
-    'function u = inputs(t, x, left, C, D, NLIN)',
-    ...(tableGlobals.length ? [`  global ${tableGlobals.join(' ')}`] : []),
-    `  u = zeros(${p.prog.inputs.length}, 1);`,
-    ...inputsBody(p, 'octave', '  '),
-    'end',
-    '',
-    'function dx = rhs(t, x, seg_end, A, B, C, D, NLIN)',
-    '  u = inputs(t, x, t >= seg_end, C, D, NLIN);',
-    '  dx = zeros(size(x));',
-    '  if NLIN > 0',
-    '    dx(1:NLIN) = A * x(1:NLIN);',
-    '    if numel(u) > 0',
-    '      dx(1:NLIN) = dx(1:NLIN) + B * u;',
-    '    end',
-    '  end',
-    ...p.prog.lawStates.map((r, k) => `  dx(${p.prog.nLin + k + 1}) = ${refCode(r, 'octave')};`),
-    ...p.dispRows.map((row, j) => `  dx(${n + j + 1}) = bond_row_(C, D, ${row + 1}, x, u, NLIN);`),
-    'end',
+    '% Runs in GNU Octave and in MATLAB (R2016b+): it defines no functions, only anonymous ones, since',
+    '% Octave needs a script\'s functions before their use and MATLAB after the code.',
     '',
     `T_END = ${lit(p.tEnd)};`,
     `NLIN = ${p.prog.nLin};`,
+    `M_ = ${p.prog.inputs.length};`,
     `A = reshape(${matrix(p.prog.A, 'octave', '')}, ${p.prog.nLin}, ${p.prog.nLin});`,
     `B = reshape(${matrix(p.prog.B, 'octave', '')}, ${p.prog.nLin}, ${p.prog.inputs.length});`,
     `C = reshape(${matrix(p.prog.C, 'octave', '')}, ${p.prog.C.length}, ${p.prog.nLin});`,
@@ -345,17 +320,35 @@ function octave(p: Prepared, graph: BondGraph): string {
     `x = [${[...p.x0, ...p.dispRows.map(() => 0)].map(lit).join('; ')}];`,
     `edges = [0, ${p.breaks.map(lit).join(', ')}${p.breaks.length ? ', ' : ''}T_END];`,
     ...tables(p, 'octave'),
+    '',
+    '% Helpers. ifelse_ evaluates both branches (the rules language is total where it is used);',
+    '% lazy_ calls only the chosen one (a table lookup outside its range would fail).',
+    'pick_ = @(v, k) v(k);',
+    'pickc_ = @(c, k) c{k};',
+    'ifelse_ = @(c, a, b) pick_([b, a], double(logical(c)) + 1);',
+    'lazy_ = @(c, fa, fb) feval(pickc_({fb, fa}, double(logical(c)) + 1));',
+    "modulus_div_ = @(m, v, element) lazy_(m == 0, @() error('bondgraph:modulus', '%s''s modulus is 0, and its causality divides by it', element), @() v / m);",
+    'set_ = @(w, k, v) [w(1:k - 1); v; w(k + 1:end)];',
+    'step_ = @(f, t, x, left, w) f(t, x, left, w, w(1:M_));',
+    'table_in_ = @(ts, vs, hold, t, left, lo) ifelse_(hold, vs(lo - double(left && t == ts(lo) && lo > 1)), vs(lo) + (t - ts(lo)) / (ts(lo + 1) - ts(lo)) * (vs(lo + 1) - vs(lo)));',
+    "table_value = @(ts, vs, hold, t, left) lazy_(t < ts(1) || (t == ts(1) && left), @() vs(1), @() lazy_(t >= ts(end), @() vs(end), @() table_in_(ts, vs, hold, t, left, find(ts <= t, 1, 'last'))));",
+    'bond_row_ = @(C, D, row, x, u, NLIN) C(row, :) * x(1:NLIN) + D(row, :) * u;',
+    '',
+    ...octaveInputs(p),
+    `rhs_u_ = @(t, x, u) [A * x(1:NLIN) + B * u${extraRows.map((r) => `; ${r}`).join('')}];`,
+    'rhs = @(t, x, seg_end) rhs_u_(t, x, inputs(t, x, t >= seg_end));',
+    '',
     "opts = odeset('RelTol', 1e-10, 'AbsTol', 1e-13);",
     'for k = 1:numel(edges) - 1',
     '  b = edges(k + 1);',
-    '  [~, y] = ode45(@(t, x) rhs(t, x, b, A, B, C, D, NLIN), [edges(k), b], x, opts);',
+    '  [~, y] = ode45(@(t, x) rhs(t, x, b), [edges(k), b], x, opts);',
     "  x = y(end, :)';",
     'end',
     't = T_END;',
-    'u = inputs(t, x, false, C, D, NLIN);',
+    'u = inputs(t, x, false);',
     `states = {${p.model.states.map((s) => `'${s}'`).join(', ')}};`,
     'for k = 1:numel(states)',
-    "  printf('%s = %.17g\\n', states{k}, x(k));",
+    "  fprintf('%s = %.17g\\n', states{k}, x(k));",
     'end',
     ...outputs,
     '',
