@@ -15,7 +15,7 @@ import { describe, expect, it } from 'vitest';
 import { modes } from '../src/sim/bondgraph/eigen.ts';
 import { analyseBondGraph } from '../src/sim/bondgraph/index.ts';
 import { carriedStorages, linearise, linearModel, namedModes, steadyState, type NonlinearModel } from '../src/sim/bondgraph/linearise.ts';
-import { frequencyResponse, logspace, polyAt, stepResponse, transferFunction } from '../src/sim/bondgraph/transfer.ts';
+import { frequencyResponse, logspace, polyAt, stepHorizon, stepResponse, transferFunction } from '../src/sim/bondgraph/transfer.ts';
 
 const root = fileURLToPath(new URL('..', import.meta.url));
 const figure = (name: string) => analyseBondGraph(readFileSync(`${root}public/bondgraphs/${name}.json`, 'utf8'), name);
@@ -141,6 +141,15 @@ describe('figure 4.15', () => {
     expect(free.kind).toMatch(/free mode \(λ = 0/);
     expect(mech.timeConstant_s).toBeCloseTo(-1 / (s.A[0][0] + s.A[1][1]), 6);
     expect(eigSum(ms)).toBeCloseTo(s.A[0][0] + s.A[1][1], 12);
+    // The step plot's horizon: the free mode ramps at any length, so 5 mechanical time constants
+    // (−5/trace A), not the 10 s kept for graphs where a mode grows or none decays.
+    expect(free.neutral).toBe(true);
+    expect(mech.neutral).toBe(false);
+    const taus = ms.map((m) => m.timeConstant_s);
+    expect(stepHorizon(taus, 10, ms.map((m) => m.neutral))).toBeCloseTo(-5 / (s.A[0][0] + s.A[1][1]), 6);
+    expect(stepHorizon(taus)).toBe(10);
+    expect(stepHorizon([Infinity, 99], 10, [false, false])).toBe(10);
+    expect(stepHorizon([Infinity], 10, [true])).toBe(10);
   });
 });
 
