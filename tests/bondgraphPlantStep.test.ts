@@ -40,7 +40,7 @@ function analysed(name: string, edit?: (doc: { elements: { id: string; parameter
 }
 
 function setupOf(a: ReturnType<typeof analysed>): PlantStepSetup {
-  const plan = planPlantStep(a.graph!, plantGraph);
+  const plan = planPlantStep(a.graph!, plantGraph, a.stateSpace!.outputs);
   if (!plan.ok) throw new Error(plan.reason);
   return plan;
 }
@@ -86,6 +86,12 @@ describe("the C plant's step response on the plant's graphs", () => {
       set('I7', 'inertance', 900);
       set('GY_alpha', 'modulus', 3);
     });
+    agreesWithLinearModel(a);
+  });
+
+  it("a figure 4.15 that names no outputs: the derivation's defaults (the sources' and storages' flows) are matched too", () => {
+    const a = analysed('fig4-15.json', (doc) => delete (doc as { outputs?: string[] }).outputs);
+    expect(a.stateSpace!.outputs).toEqual(expect.arrayContaining(['f1', 'f4', 'f8', 'f12', 'f3', 'f7', 'f11', 'f16']));
     agreesWithLinearModel(a);
   });
 

@@ -310,7 +310,7 @@ export function mountAnalysisView(equations: HTMLElement): void {
     const key = `${element}`;
     if (plantCache?.view === v && plantCache.key === key) reply = plantCache.reply;
     else {
-      reply = await plantStepInWorker(docToJson(v.doc), v.graph!.fileName, element, t_s);
+      reply = await plantStepInWorker(docToJson(v.doc), v.graph!.fileName, element, t_s, ss.outputs);
       if (!reply.ok && reply.reason === 'superseded') return;
       plantCache = { view: v, key, reply };
     }

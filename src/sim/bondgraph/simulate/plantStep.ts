@@ -90,8 +90,9 @@ function inRange(name: SettingName, value: number, from: string): string | undef
 /**
  * Whether the graph is the plant's, and how to pose its sources and read its outputs in the plant.
  * plantGraph: figure 4.15 as shipped (public/bondgraphs/fig4-15.json), the plant's own directions.
+ * outputNames: the outputs to map (the derivation's, which default when the file names none).
  */
-export function planPlantStep(graph: BondGraph, plantGraph: BondGraph): PlantStepPlan {
+export function planPlantStep(graph: BondGraph, plantGraph: BondGraph, outputNames: readonly string[] = graph.outputs ?? []): PlantStepPlan {
   if (hasLaws(graph)) return { ok: false, reason: 'the graph has nonlinear laws of its own, and the C plant has none of them' };
   const mapping = mapToPlant(graph, plantGraph);
   if (!mapping.live) return { ok: false, reason: `the graph is not the plant's: ${mapping.reason}` };
@@ -170,7 +171,7 @@ export function planPlantStep(graph: BondGraph, plantGraph: BondGraph): PlantSte
     }
   }
   const outputs = new Map<string, OutputMap>();
-  for (const o of graph.outputs ?? []) {
+  for (const o of outputNames) {
     const m = /^([efpq])(\d+)$/.exec(o);
     if (!m) continue;
     const k = Number(m[2]);

@@ -42,11 +42,11 @@ function finish(reason: string, kill: boolean): void {
 }
 
 /** The plant's response to a unit step on `element` at the times t_s, or why there is none. */
-export function plantStepInWorker(json: string, fileName: string, element: string, t_s: number[]): Promise<PlantStepReply> {
+export function plantStepInWorker(json: string, fileName: string, element: string, t_s: number[], outputs: string[]): Promise<PlantStepReply> {
   if (waiting) finish('superseded', true);
   worker ??= spawn();
   const id = next++;
-  const req: PlantStepRequest = { id, json, fileName, element, t_s };
+  const req: PlantStepRequest = { id, json, fileName, element, t_s, outputs };
   return new Promise((resolve) => {
     const timer = setTimeout(() => finish(`the plant did not answer within ${PLANT_STEP_BUDGET_MS / 1000} s (a very stiff graph?) and was stopped`, true), PLANT_STEP_BUDGET_MS);
     waiting = { id, done: resolve, timer };

@@ -12,6 +12,8 @@ export interface PlantStepRequest {
   /** The stepped source's element id (Se1, Se4, Se8, Se12). */
   element: string;
   t_s: number[];
+  /** The linear model's output names (StateSpace.outputs), to be matched to the plant's. */
+  outputs: string[];
 }
 
 export type PlantStepReply = { id: number; ok: true; result: PlantStepResult; cpu_ms: number } | { id: number; ok: false; reason: string };

@@ -20,13 +20,13 @@ const ready = Promise.all([
 const scope = self as unknown as { onmessage: ((e: MessageEvent<PlantStepRequest>) => void) | null; postMessage(r: PlantStepReply): void };
 
 scope.onmessage = (ev) => {
-  const { id, json, fileName, element, t_s } = ev.data;
+  const { id, json, fileName, element, t_s, outputs } = ev.data;
   void ready.then(
     ([core, plantGraph]) => {
       const t0 = performance.now();
       let reply: PlantStepReply;
       try {
-        const plan = planPlantStep(parseBondGraph(json, fileName), plantGraph);
+        const plan = planPlantStep(parseBondGraph(json, fileName), plantGraph, outputs);
         if (!plan.ok) reply = { id, ok: false, reason: plan.reason };
         else if (!plan.inputs.has(element)) reply = { id, ok: false, reason: `the plant has no counterpart of the source ${element}` };
         else reply = { id, ok: true, result: plantStepResponse(core, plan, element, t_s), cpu_ms: performance.now() - t0 };
