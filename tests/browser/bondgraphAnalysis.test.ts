@@ -131,7 +131,7 @@ describe.runIf(browserTestsEnabled)('bond-graph linear analysis in Chromium', ()
     // Figure 4.11 is a DC motor, not the plant: one trace, and the line says why.
     await page.getByTestId('bg-graph-select').selectOption('fig4-11');
     await expect.poll(() => step.getAttribute('data-plant'), { timeout: 60_000 }).toBe('none');
-    expect(await page.getByTestId('bg-plant-step').innerText()).toMatch(/No C-plant overlay: the graph is not the plant's/);
+    expect(await page.getByTestId('bg-plant-step').innerText()).toMatch(/No C-plant overlay: the graph is not the thesis plant's/);
     expect((await traces()).length).toBe(1);
 
     expect(await page.evaluate(() => (window as unknown as { __csp: string[] }).__csp)).toEqual([]);

@@ -301,7 +301,7 @@ export function mountAnalysisView(equations: HTMLElement): void {
       line.textContent = `No C-plant overlay: ${why}.`;
       stepPlot.dataset.plant = 'none';
     };
-    if (!isPlantGraph(v.graph!)) return none("the graph is not the plant's (figures 4.15 and 4.16: sources Se1, Se4, Se8, Se12 and the battery C16)");
+    if (!isPlantGraph(v.graph!)) return none("the graph is not the thesis plant's (figures 4.15 and 4.16: sources Se1, Se4, Se8, Se12 and the battery C16), the only plant run for it");
     if (linearisedSpace) return none('the graph has nonlinear laws of its own, which the C plant does not have');
     const element = ss.inputElements[input];
     const yName = ss.outputs[output];
