@@ -76,9 +76,9 @@ describe.runIf(browserTestsEnabled)('bond-graph linear analysis in Chromium', ()
   }, 240_000);
 
   it("overlays the C plant's own step response on figure 4.15, and on figure 4.11 says why there is none", async () => {
-    const { page, errors } = await harness.openPage({ initScript: LISTEN });
+    const { page, errors } = await harness.openPage({ initScript: RECORD_CSP_VIOLATIONS });
     await showView(page, 'bondgraph');
-    const reports = watchConsole(page);
+    const reports = watchCspConsole(page);
     await page.getByTestId('bg-graph-select').selectOption('fig4-15', { timeout: 60_000 });
     await expect.poll(() => page.getByTestId('bg-notes').innerText(), { timeout: 30_000 }).toContain('I7');
     await page.getByTestId('bg-analysis').locator('summary').click();
@@ -128,7 +128,7 @@ describe.runIf(browserTestsEnabled)('bond-graph linear analysis in Chromium', ()
   }, 240_000);
 
   it('offers the textbook graphs in the selector, labelled; the quarter-car derives, and the choice survives a reload', async () => {
-    const { page, errors } = await harness.openPage({ initScript: LISTEN });
+    const { page, errors } = await harness.openPage({ initScript: RECORD_CSP_VIOLATIONS });
     await showView(page, 'bondgraph');
     const select = page.getByTestId('bg-graph-select');
     await expect.poll(() => select.locator('optgroup[label="Textbook graphs"] option').count(), { timeout: 60_000 }).toBe(4);
