@@ -1,10 +1,21 @@
 /**
- * CPU time (process.cpuUsage, user + system) of each stage of a GPX route job, for one
- * file of the route corpus: the machine running it may be loaded, so wall time says
- * little. Run: npx tsx bench/importStages.ts [points] [length_km].
+ * CPU time (process.cpuUsage, user + system) of a GPX route job, in two parts:
+ *
+ * 1. each stage, for one file of the route corpus (1 000 000 points over 20 000 km by
+ *    default);
+ * 2. the whole route job (src/sim/worker/routeJob.ts, as tests/corpus/corpus.test.ts
+ *    runs it) for every corpus file, each flagged if over the 2 s target of issue 11,
+ *    and for the large files the ratio of the job to saxes alone reading the same text
+ *    (saxes is the floor of any strict reading; the ratio moves far less with the
+ *    machine's load than the milliseconds do).
+ *
+ * The machine running it may be loaded, so wall time says little; the load average is
+ * printed with the table. Not a test: nothing fails.
+ * Run: npx tsx bench/importStages.ts [points] [length_km] (part 2 always covers the corpus).
  */
 import { SaxesParser } from 'saxes';
-import { CORPUS, corpusText } from '../tests/corpus/generators.ts';
+import { availableParallelism, loadavg } from 'node:os';
+import { CORPUS, corpusText, type CorpusSpec } from '../tests/corpus/generators.ts';
 import { flatElevation } from '../src/sim/elevation/applyElevations.ts';
 import { gradeProfile } from '../src/sim/gradeProfile.ts';
 import { checkTrack, routeOfTrack } from '../src/sim/routeImport/buildRoute.ts';
@@ -14,7 +25,8 @@ import { importRoute } from '../src/sim/routeImport/importRoute.ts';
 import { joinLines } from '../src/sim/routeImport/lines.ts';
 import { thinTrack } from '../src/sim/routeImport/thinRoute.ts';
 import { readXml } from '../src/sim/routeImport/xmlReader.ts';
-import { runRouteJob } from '../src/sim/worker/routeJob.ts';
+import { xmldomParser } from '../src/sim/routeImport/xmldomParser.ts';
+import { runRouteJob, type JobContext } from '../src/sim/worker/routeJob.ts';
 import type { GeoRoute } from '../src/sim/routeImport/geoRoute.ts';
 
 function cpu<T>(label: string, run: () => T): T {
@@ -60,6 +72,43 @@ async function main(): Promise<void> {
   await runRouteJob({ kind: 'import', fileName: 'x.gpx', text, window_m: 200 }, ctx);
   const used = process.cpuUsage(before);
   console.log(`${'runRouteJob (the corpus test\'s measure)'.padEnd(44)} ${((used.user + used.system) / 1000).toFixed(0).padStart(6)} ms CPU`);
+  await corpusJobs();
+}
+
+const TARGET_MS = 2000;
+const cpuMs = (before: NodeJS.CpuUsage): number => {
+  const used = process.cpuUsage(before);
+  return (used.user + used.system) / 1000;
+};
+const fileName = (spec: CorpusSpec) => `corpus.${spec.format === 'geojson' ? 'geojson' : spec.format ?? 'gpx'}`;
+
+/** Part 2: every corpus file once through the whole job, as the corpus test runs it (after the files before it). */
+async function corpusJobs(): Promise<void> {
+  const ctx: JobContext = { xml: xmldomParser, progress() {}, fillElevation: async (route) => ({ route: flatElevation(route), notes: ['flat'] }) };
+  console.log(`\nwhole route job per corpus file (CPU ms, one run each; load average ${loadavg().map((l) => l.toFixed(1)).join(' ')} on ${availableParallelism()} cores)`);
+  console.log(`${'file'.padEnd(52)}${'job'.padStart(8)}${'saxes'.padStart(8)}${'ratio'.padStart(7)}`);
+  let worst = 0;
+  let over = 0;
+  for (const spec of CORPUS) {
+    const text = corpusText(spec);
+    // saxes alone on the same text, for the files big enough to time it: the job's floor.
+    let saxes_ms: number | undefined;
+    if (spec.points >= 100_000 && spec.format !== 'geojson') {
+      const b = process.cpuUsage();
+      new SaxesParser({ position: false }).write(text).close();
+      saxes_ms = cpuMs(b);
+    }
+    const before = process.cpuUsage();
+    await runRouteJob({ kind: 'import', fileName: fileName(spec), text, window_m: 200 }, ctx);
+    const job_ms = cpuMs(before);
+    worst = Math.max(worst, job_ms);
+    if (job_ms > TARGET_MS) over++;
+    const ratio = saxes_ms === undefined ? '' : (job_ms / saxes_ms).toFixed(2);
+    console.log(
+      `${spec.name.padEnd(52)}${job_ms.toFixed(0).padStart(8)}${(saxes_ms === undefined ? '' : saxes_ms.toFixed(0)).padStart(8)}${ratio.padStart(7)}${job_ms > TARGET_MS ? `  OVER the ${TARGET_MS} ms target` : ''}`,
+    );
+  }
+  console.log(`worst file: ${worst.toFixed(0)} ms CPU; ${over === 0 ? `none over ${TARGET_MS} ms` : `${over} over ${TARGET_MS} ms`}`);
 }
 
 void main();

@@ -19,6 +19,7 @@
  */
 import { SaxesParser, type SaxesTagPlain } from 'saxes';
 import { RouteImportError } from './geoRoute.ts';
+import { installSaxesScans } from './saxesScan.ts';
 
 export interface XmlTag {
   /** The qualified name as written (prefix:local). */
@@ -95,6 +96,8 @@ class Parser extends SaxesParser<ReaderOptions> {
     (this as unknown as HandlerSlots).textHandler = handler;
   }
 }
+// Names, attribute values and text are skimmed ahead of saxes's per-character loops (saxesScan.ts).
+installSaxesScans(Parser.prototype);
 
 /** NameChars that are not NameStartChars (XML 1.0 5th ed. [4], [4a]). */
 // eslint-disable-next-line no-misleading-character-class -- the combining marks U+0300–U+036F are name characters on their own here

@@ -1,0 +1,104 @@
+/**
+ * The run-aheads of src/sim/routeImport/saxesScan.ts against saxes as shipped: a parser
+ * with them and a plain SaxesParser read the same text, and must emit the same events
+ * (every payload), the same errors (saxes's messages, with line and column) and report
+ * the same line, column and position at each, on
+ *
+ * - 4 000 seeded mutants of the differential corpus (tests/fixtures/xml/corpus.ts),
+ * - 8 000 seeded "token soups": markup fragments, line ends, tabs, "]]>", controls,
+ *   surrogates and non-ASCII name characters, glued at random,
+ *
+ * each fed whole and in random chunks (saxes's end-of-chunk paths), with a text handler
+ * and without (readXml switches it off outside <ele> and <name>). The error handler does
+ * not throw, so saxes's recovery after an error is compared too.
+ */
+import { SaxesParser, type SaxesOptions } from 'saxes';
+import { readFileSync } from 'node:fs';
+import { createRequire } from 'node:module';
+import { describe, expect, it } from 'vitest';
+import { installSaxesScans, SAXES_SCANNED_FIELDS, SAXES_SCANNED_METHODS, S_ATTRIB_VALUE_CLOSED, S_OPEN_WAKA } from '../src/sim/routeImport/saxesScan.ts';
+import { mutate, seeds } from './fixtures/xml/corpus.ts';
+import { seeded } from './seeded.ts';
+
+class Scanned extends SaxesParser {}
+installSaxesScans(Scanned.prototype);
+
+const OPTIONS: SaxesOptions = { xmlns: false, position: true, defaultXMLVersion: '1.0', forceXMLVersion: true };
+
+function events(P: typeof SaxesParser, chunks: string[], withText: boolean): string[] {
+  const p = new P(OPTIONS);
+  const log: string[] = [];
+  const at = () => `@${p.line}:${p.column}:${p.position}:${p.columnIndex}`;
+  p.on('error', (e) => log.push(`error ${e.message} ${at()}`));
+  p.on('opentag', (t) => log.push(`open ${t.name} ${JSON.stringify(Object.entries(t.attributes))} ${t.isSelfClosing} ${at()}`));
+  p.on('closetag', (t) => log.push(`close ${t.name} ${at()}`));
+  if (withText) p.on('text', (t) => log.push(`text ${JSON.stringify(t)} ${at()}`));
+  p.on('cdata', (t) => log.push(`cdata ${JSON.stringify(t)} ${at()}`));
+  p.on('comment', (t) => log.push(`comment ${JSON.stringify(t)} ${at()}`));
+  p.on('processinginstruction', (t) => log.push(`pi ${JSON.stringify(t)} ${at()}`));
+  p.on('doctype', (t) => log.push(`doctype ${JSON.stringify(t)} ${at()}`));
+  p.on('xmldecl', (t) => log.push(`xmldecl ${JSON.stringify(t)} ${at()}`));
+  for (const c of chunks) p.write(c);
+  p.close();
+  log.push(`end ${at()}`);
+  return log;
+}
+
+const FRAGMENTS = [
+  '<', '>', '</', '/>', '<a', '<trkpt', '</trkpt>', '<ele>', '</ele>', ' lat="', ' lon=\'', '"', "'", '=', ' ', '  ', '\n', '\r', '\r\n', '\t',
+  'x', 'lat', '41.5', '-81.7', ':', 'p:q', '.', '-', '_', '0', 'é', '·', '\u0301', '\u203f', '😀', '\uD800', '\uDC00', '\u0001', '\uFFFE',
+  ']', ']]', ']]>', '&', '&amp;', '&#x41;', '&lt;', ';', '<!-- c -->', '<![CDATA[d]]>', '<?pi x?>', '<!DOCTYPE a>', '<?xml version="1.0"?>',
+];
+
+function soup(rand: () => number): string {
+  const n = 1 + Math.floor(rand() * 40);
+  let s = rand() < 0.7 ? '<r>' : '';
+  for (let k = 0; k < n; k++) s += FRAGMENTS[Math.floor(rand() * FRAGMENTS.length)];
+  return rand() < 0.7 ? `${s}</r>` : s;
+}
+
+function chunked(text: string, rand: () => number): string[] {
+  const out: string[] = [];
+  for (let at = 0; at < text.length; ) {
+    const len = 1 + Math.floor(rand() * 12);
+    out.push(text.slice(at, at + len));
+    at += len;
+  }
+  return out;
+}
+
+describe('saxesScan run-aheads give exactly what saxes gives', () => {
+  it('relies only on saxes methods, fields and state numbers that exist', () => {
+    const p = new SaxesParser(OPTIONS) as unknown as Record<string, unknown>;
+    for (const m of SAXES_SCANNED_METHODS) expect(typeof p[m], m).toBe('function');
+    (p as unknown as SaxesParser).write('<a b="c">');
+    for (const f of SAXES_SCANNED_FIELDS) expect(f in p, f).toBe(true);
+    const source = readFileSync(createRequire(import.meta.url).resolve('saxes'), 'utf8');
+    expect(source).toContain(`const S_OPEN_WAKA = ${S_OPEN_WAKA};`);
+    expect(source).toContain(`const S_ATTRIB_VALUE_CLOSED = ${S_ATTRIB_VALUE_CLOSED};`);
+    expect(source).toContain('const FORBIDDEN_START = 0;');
+  });
+
+  it('on 4 000 corpus mutants and 8 000 token soups, whole and chunked, with and without a text handler', () => {
+    const rand = seeded(20_261_217);
+    const pool = seeds();
+    const problems: string[] = [];
+    let compared = 0;
+    for (let i = 0; i < 12_000 && problems.length < 3; i++) {
+      const text = i % 3 === 0 ? mutate(rand, pool) : soup(rand);
+      const withText = rand() < 0.5;
+      for (const chunks of [[text], chunked(text, rand)]) {
+        const mine = events(Scanned, chunks, withText);
+        const theirs = events(SaxesParser, chunks, withText);
+        compared++;
+        if (mine.join('\n') !== theirs.join('\n')) {
+          const k = mine.findIndex((e, j) => e !== theirs[j]);
+          problems.push(`#${i} (${chunks.length} chunks): event ${k}\n  scanned ${mine[k]}\n  saxes   ${theirs[k]}\n  text ${JSON.stringify(text.slice(0, 400))}`);
+        }
+      }
+    }
+    expect(problems).toEqual([]);
+    expect(compared).toBe(24_000);
+  }, 120_000);
+
+});
