@@ -16,7 +16,8 @@ import { SaxesParser, type SaxesOptions } from 'saxes';
 import { readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { describe, expect, it } from 'vitest';
-import { installSaxesScans, SAXES_SCANNED_FIELDS, SAXES_SCANNED_METHODS, S_ATTRIB_VALUE_CLOSED, S_OPEN_WAKA } from '../src/sim/routeImport/saxesScan.ts';
+import * as scan from '../src/sim/routeImport/saxesScan.ts';
+import { installSaxesScans, SAXES_SCANNED_FIELDS, SAXES_SCANNED_METHODS } from '../src/sim/routeImport/saxesScan.ts';
 import { mutate, seeds } from './fixtures/xml/corpus.ts';
 import { seeded } from './seeded.ts';
 
@@ -74,8 +75,9 @@ describe('saxesScan run-aheads give exactly what saxes gives', () => {
     (p as unknown as SaxesParser).write('<a b="c">');
     for (const f of SAXES_SCANNED_FIELDS) expect(f in p, f).toBe(true);
     const source = readFileSync(createRequire(import.meta.url).resolve('saxes'), 'utf8');
-    expect(source).toContain(`const S_OPEN_WAKA = ${S_OPEN_WAKA};`);
-    expect(source).toContain(`const S_ATTRIB_VALUE_CLOSED = ${S_ATTRIB_VALUE_CLOSED};`);
+    const states = Object.entries(scan).filter(([name]) => name.startsWith('S_'));
+    expect(states.length).toBeGreaterThanOrEqual(9);
+    for (const [name, value] of states) expect(source, name).toContain(`const ${name} = ${value as number};`);
     expect(source).toContain('const FORBIDDEN_START = 0;');
   });
 

@@ -4,7 +4,8 @@
  * thinning. From 1 m to 20 000 km and from 2 to 1 000 000 points.
  *
  * Time is not asserted here: the 2 s target (issue 11) lives in the benchmarks,
- * bench/importStages.ts (each stage's CPU time) and bench/routeScaling.ts (the curve),
+ * bench/importStages.ts (each stage's CPU time, then this corpus file by file through
+ * the same job, each flagged if over 2 s) and bench/routeScaling.ts (the curve),
  * because CPU time inflates with contention on a shared runner while the code does no
  * more work (a run at 3 002 ms against a 3 000 ms bound failed CI once). What this test
  * guards is the shape: a quadratic step at a million points takes hours, so the

@@ -1,23 +1,32 @@
 /**
- * Faster inner loops for saxes 6.0.0, the one XML parser of route import (xmlReader.ts):
- * not a second parser, but a run-ahead in front of three of saxes's own scanning
- * methods (and its attribute list reused, not remade, at every start tag). Each run-ahead skips only characters that the saxes method would itself pass
- * over without effect but to advance i and column (and line at a \n): ASCII name
- * characters in a name, plain characters in an attribute value, plain characters and
- * line feeds in text. It records what it skipped exactly as saxes would (the slice in
- * name or text; i, column, line, positionAtNewLine), then calls saxes's method, which
- * reads on from there and meets the character that ends the run, so every decision,
- * event and error message (with its line and column) is saxes's own.
+ * Faster inner loops for saxes 6.0.0, the one XML parser of route import (xmlReader.ts).
+ * Not a second parser: saxes's own state machine, with five of its methods given a fast
+ * path for the common case and saxes's method itself for everything else.
  *
- * Why: saxes reads every character through getCode() and a switch; on a 1 000 000-point
- * GPX its name, attribute-value and text loops were ~40 % of the parse. The run-ahead is
- * a charCodeAt loop with one comparison per character.
+ * - captureNameChars (names), sAttribValueQuoted (attribute values), handleTextInRoot
+ *   (character data): a charCodeAt loop over the characters saxes's per-character
+ *   getCode() and switch would pass over with no effect but to advance i and column
+ *   (and line at a \n in text): ASCII name characters; plain characters; plain
+ *   characters and line feeds. If the run ends on the character saxes's loop would
+ *   end on in the common case (a plain ASCII non-name character; the closing quote;
+ *   '<'), the fast path does exactly what saxes does there (the same slice, the same
+ *   i, prevI, column, line, positionAtNewLine, state and handler call). Anything else
+ *   ('&', CR, ']', '>', a control character, a surrogate, the chunk's end) hands the
+ *   call to saxes's method from the start, as nothing has been changed yet: every
+ *   error, entity and line end is saxes's own work, with its message and position.
+ * - write: saxes's, but its loop calls the nine states markup spends its time in
+ *   directly (the rest through saxes's state table), so V8 can inline them; saxes's
+ *   one call site for ~45 state functions could not be.
+ * - processAttribsPlain: an indexed loop for saxes's for-of over destructured entries.
  *
- * The fields touched are saxes's private ones (saxes.d.ts marks them private), so this
- * is tied to saxes 6.0.0, pinned exactly in package.json: tests/xmlDifferentialSaxes
- * .test.ts checks that a parser with the run-aheads gives the same events and errors as
- * saxes as shipped, on every mutant of the differential corpus, and fails if a saxes
- * update renames a method or field used here (it checks they exist).
+ * Why: on a 1 000 000-point GPX, saxes's name, attribute-value and text loops and its
+ * state dispatch were ~60 % of the parse (CPU profile).
+ *
+ * The fields and state numbers used are saxes's private ones, so this is tied to saxes
+ * 6.0.0, pinned exactly in package.json. tests/xmlDifferentialSaxes.test.ts checks
+ * that a parser with these paths gives the same events, errors, lines, columns and
+ * positions as saxes as shipped, on seeded mutants and token soups, whole and in
+ * chunks, and that every method, field and state number used here exists in saxes.
  */
 import { SaxesParser } from 'saxes';
 
@@ -43,12 +52,29 @@ interface SaxesInternals {
   tag: { attributes: Record<string, string> };
   attribList: { name: string; value: string }[];
   fail(message: string): void;
+  readonly closed: boolean;
+  carriedFromPrevious: string | undefined;
+  stateTable: ((this: SaxesInternals) => void)[];
+  end(): SaxesInternals;
+  write(chunk: string | object | null): SaxesInternals;
+  sText(): void;
+  sOpenWaka(): void;
+  sOpenTag(): void;
+  sAttrib(): void;
+  sAttribName(): void;
+  sAttribValue(): void;
+  sAttribValueClosed(): void;
+  sCloseTag(): void;
 }
 
 /** saxes's own method names and fields this file relies on (the test checks each exists on a parser). */
-export const SAXES_SCANNED_METHODS = ['captureNameChars', 'sAttribValueQuoted', 'handleTextInRoot', 'processAttribsPlain', 'fail'] as const;
+export const SAXES_SCANNED_METHODS = [
+  'captureNameChars', 'sAttribValueQuoted', 'handleTextInRoot', 'processAttribsPlain', 'fail', 'end', 'write',
+  'sText', 'sOpenWaka', 'sOpenTag', 'sAttrib', 'sAttribName', 'sAttribValue', 'sAttribValueClosed', 'sCloseTag',
+] as const;
 export const SAXES_SCANNED_FIELDS = [
   'chunk', 'chunkPosition', 'i', 'prevI', 'column', 'line', 'positionAtNewLine', 'name', 'text', 'q', 'forbiddenState', 'state', 'pushAttrib', 'tag', 'attribList',
+  'carriedFromPrevious', 'stateTable',
 ] as const;
 
 /** saxes's FORBIDDEN_START: no "]" or "]]" just read, so a ">" is plain text. */
@@ -59,8 +85,16 @@ const LESS = 0x3c;
 const GREATER = 0x3e;
 const CLOSE_BRACKET = 0x5d;
 /** saxes's state numbers (saxes.js: S_OPEN_WAKA, S_ATTRIB_VALUE_CLOSED). */
+export const S_TEXT = 13;
 export const S_OPEN_WAKA = 15;
+export const S_OPEN_TAG = 34;
+export const S_ATTRIB = 36;
+export const S_ATTRIB_NAME = 37;
+export const S_ATTRIB_VALUE = 39;
+export const S_ATTRIB_VALUE_QUOTED = 40;
 export const S_ATTRIB_VALUE_CLOSED = 41;
+export const S_CLOSE_TAG = 43;
+const CR = 0x0d;
 /** getCode10 returns every code in [0x20, 0xD800) as itself: the plain characters. */
 const FIRST_PLAIN = 0x20;
 const FIRST_SURROGATE = 0xd800;
@@ -80,8 +114,9 @@ export function installSaxesScans(proto: SaxesParser): void {
   const sAttribValueQuoted = base.sAttribValueQuoted;
   const handleTextInRoot = base.handleTextInRoot;
 
-  // saxes's processAttribsPlain with an indexed loop and the attribute list emptied for
-  // reuse rather than replaced (a new array every start tag, a million at a million points).
+  // saxes's processAttribsPlain with an indexed loop for its for-of over destructured
+  // entries. (Emptying the list for reuse, list.length = 0, cost more than a new array:
+  // V8 runs that store in its runtime.)
   (own as unknown as { processAttribsPlain(this: SaxesInternals): void }).processAttribsPlain = function (this: SaxesInternals): void {
     const list = this.attribList;
     const attributes = this.tag.attributes;
@@ -90,7 +125,73 @@ export function installSaxesScans(proto: SaxesParser): void {
       if (attributes[name] !== undefined) this.fail(`duplicate attribute: ${name}.`);
       attributes[name] = value;
     }
-    list.length = 0;
+    this.attribList = [];
+  };
+
+  // saxes's write, but for its loop: saxes calls stateTable[state] for every state it
+  // enters, ~20 a GPX point, one call site for ~45 functions that V8 cannot inline. The
+  // states markup spends its time in are called directly here (the same methods), the
+  // rest through saxes's table.
+  own.write = function (this: SaxesInternals, input: string | object | null): SaxesInternals {
+    if (this.closed) {
+      this.fail('cannot write after close; assign an onready handler.');
+      return this;
+    }
+    let end = false;
+    let chunk: string;
+    if (input === null) {
+      end = true;
+      chunk = '';
+    } else chunk = typeof input === 'object' ? input.toString() : input;
+    if (this.carriedFromPrevious !== undefined) {
+      chunk = `${this.carriedFromPrevious}${chunk}`;
+      this.carriedFromPrevious = undefined;
+    }
+    let limit = chunk.length;
+    const lastCode = chunk.charCodeAt(limit - 1);
+    if (!end && (lastCode === CR || (lastCode >= 0xd800 && lastCode <= 0xdbff))) {
+      this.carriedFromPrevious = chunk[limit - 1];
+      limit--;
+      chunk = chunk.slice(0, limit);
+    }
+    const stateTable = this.stateTable;
+    this.chunk = chunk;
+    this.i = 0;
+    while (this.i < limit) {
+      switch (this.state) {
+        case S_TEXT:
+          this.sText();
+          break;
+        case S_OPEN_WAKA:
+          this.sOpenWaka();
+          break;
+        case S_OPEN_TAG:
+          this.sOpenTag();
+          break;
+        case S_ATTRIB:
+          this.sAttrib();
+          break;
+        case S_ATTRIB_NAME:
+          this.sAttribName();
+          break;
+        case S_ATTRIB_VALUE:
+          this.sAttribValue();
+          break;
+        case S_ATTRIB_VALUE_QUOTED:
+          this.sAttribValueQuoted();
+          break;
+        case S_ATTRIB_VALUE_CLOSED:
+          this.sAttribValueClosed();
+          break;
+        case S_CLOSE_TAG:
+          this.sCloseTag();
+          break;
+        default:
+          stateTable[this.state].call(this);
+      }
+    }
+    this.chunkPosition += limit;
+    return end ? this.end() : this;
   };
 
   own.captureNameChars = function (this: SaxesInternals): number {
