@@ -1,17 +1,18 @@
 /**
  * CPU time (process.cpuUsage, user + system) of a GPX route job, in two parts:
  *
- * 1. each stage, for one file of the route corpus (1 000 000 points over 20 000 km by
- *    default);
- * 2. the whole route job (src/sim/worker/routeJob.ts, as tests/corpus/corpus.test.ts
- *    runs it) for every corpus file, each flagged if over the 2 s target of issue 11,
- *    and for the large files the ratio of the job to saxes alone reading the same text
- *    (saxes is the floor of any strict reading; the ratio moves far less with the
- *    machine's load than the milliseconds do).
+ * 1. the whole route job (src/sim/worker/routeJob.ts, as tests/corpus/corpus.test.ts
+ *    runs it: every corpus file once, in order, in a fresh process) for every corpus
+ *    file, each flagged if over the 2 s target of issue 11, and for the large files the
+ *    ratio of the job to saxes alone reading the same text (saxes is the floor of any
+ *    strict reading; the ratio moves far less with the machine's load than the
+ *    milliseconds do);
+ * 2. each stage, for one file of the route corpus (1 000 000 points over 20 000 km by
+ *    default).
  *
  * The machine running it may be loaded, so wall time says little; the load average is
  * printed with the table. Not a test: nothing fails.
- * Run: npx tsx bench/importStages.ts [points] [length_km] (part 2 always covers the corpus).
+ * Run: npx tsx bench/importStages.ts [points] [length_km] (for part 2; part 1 always covers the corpus).
  */
 import { SaxesParser } from 'saxes';
 import { availableParallelism, loadavg } from 'node:os';
@@ -38,12 +39,13 @@ function cpu<T>(label: string, run: () => T): T {
 }
 
 async function main(): Promise<void> {
+  await corpusJobs();
   const points = Number(process.argv[2] ?? 1_000_000);
   const length_m = Number(process.argv[3] ?? 20_000) * 1000;
   const spec = { ...(CORPUS.find((s) => s.points === points) ?? CORPUS[CORPUS.length - 1]), points, length_m, name: 'stages' };
   const text = corpusText(spec);
   const bytes = new TextEncoder().encode(text);
-  console.log(`GPX of ${points} points over ${length_m / 1000} km, ${(text.length / 1e6).toFixed(1)} MB`);
+  console.log(`\nstages of one GPX of ${points} points over ${length_m / 1000} km, ${(text.length / 1e6).toFixed(1)} MB`);
   cpu('decode (TextDecoder, UTF-8)', () => new TextDecoder('utf-8', { fatal: true }).decode(bytes));
   cpu('saxes alone, no handlers', () => new SaxesParser({ position: false }).write(text).close());
   cpu('saxes with opentag/closetag/text handlers', () => {
@@ -72,7 +74,6 @@ async function main(): Promise<void> {
   await runRouteJob({ kind: 'import', fileName: 'x.gpx', text, window_m: 200 }, ctx);
   const used = process.cpuUsage(before);
   console.log(`${'runRouteJob (the corpus test\'s measure)'.padEnd(44)} ${((used.user + used.system) / 1000).toFixed(0).padStart(6)} ms CPU`);
-  await corpusJobs();
 }
 
 const TARGET_MS = 2000;
@@ -82,25 +83,35 @@ const cpuMs = (before: NodeJS.CpuUsage): number => {
 };
 const fileName = (spec: CorpusSpec) => `corpus.${spec.format === 'geojson' ? 'geojson' : spec.format ?? 'gpx'}`;
 
-/** Part 2: every corpus file once through the whole job, as the corpus test runs it (after the files before it). */
+/**
+ * Part 1: every corpus file once through the whole job, in the corpus test's order (each
+ * after the files before it), then saxes alone on the large files. saxes alone comes
+ * last: a plain SaxesParser beside readXml's subclass makes saxes's shared methods see
+ * two object shapes, which slows the job's parser, so it must not run before a job.
+ */
 async function corpusJobs(): Promise<void> {
   const ctx: JobContext = { xml: xmldomParser, progress() {}, fillElevation: async (route) => ({ route: flatElevation(route), notes: ['flat'] }) };
-  console.log(`\nwhole route job per corpus file (CPU ms, one run each; load average ${loadavg().map((l) => l.toFixed(1)).join(' ')} on ${availableParallelism()} cores)`);
+  const load = loadavg().map((l) => l.toFixed(1)).join(' ');
+  const jobs: { spec: CorpusSpec; job_ms: number }[] = [];
+  for (const spec of CORPUS) {
+    const text = corpusText(spec);
+    const before = process.cpuUsage();
+    await runRouteJob({ kind: 'import', fileName: fileName(spec), text, window_m: 200 }, ctx);
+    jobs.push({ spec, job_ms: cpuMs(before) });
+  }
+  console.log(`whole route job per corpus file (CPU ms, one run each; load average ${load} at the start on ${availableParallelism()} cores)`);
   console.log(`${'file'.padEnd(52)}${'job'.padStart(8)}${'saxes'.padStart(8)}${'ratio'.padStart(7)}`);
   let worst = 0;
   let over = 0;
-  for (const spec of CORPUS) {
-    const text = corpusText(spec);
-    // saxes alone on the same text, for the files big enough to time it: the job's floor.
+  for (const { spec, job_ms } of jobs) {
+    // saxes alone on the same text, for the large XML files: the job's floor.
     let saxes_ms: number | undefined;
     if (spec.points >= 100_000 && spec.format !== 'geojson') {
+      const text = corpusText(spec);
       const b = process.cpuUsage();
       new SaxesParser({ position: false }).write(text).close();
       saxes_ms = cpuMs(b);
     }
-    const before = process.cpuUsage();
-    await runRouteJob({ kind: 'import', fileName: fileName(spec), text, window_m: 200 }, ctx);
-    const job_ms = cpuMs(before);
     worst = Math.max(worst, job_ms);
     if (job_ms > TARGET_MS) over++;
     const ratio = saxes_ms === undefined ? '' : (job_ms / saxes_ms).toFixed(2);
@@ -108,7 +119,7 @@ async function corpusJobs(): Promise<void> {
       `${spec.name.padEnd(52)}${job_ms.toFixed(0).padStart(8)}${(saxes_ms === undefined ? '' : saxes_ms.toFixed(0)).padStart(8)}${ratio.padStart(7)}${job_ms > TARGET_MS ? `  OVER the ${TARGET_MS} ms target` : ''}`,
     );
   }
-  console.log(`worst file: ${worst.toFixed(0)} ms CPU; ${over === 0 ? `none over ${TARGET_MS} ms` : `${over} over ${TARGET_MS} ms`}`);
+  console.log(`worst file: ${worst.toFixed(0)} ms CPU; ${over === 0 ? `none over ${TARGET_MS} ms` : `${over} over ${TARGET_MS} ms`}; load average now ${loadavg().map((l) => l.toFixed(1)).join(' ')}`);
 }
 
 void main();
