@@ -1,5 +1,5 @@
 /**
- * The run-aheads of src/sim/routeImport/saxesScan.ts against saxes as shipped: a parser
+ * The fast paths of src/sim/routeImport/saxesScan.ts against saxes as shipped: a parser
  * with them and a plain SaxesParser read the same text, and must emit the same events
  * (every payload), the same errors (saxes's messages, with line and column) and report
  * the same line, column and position at each, on
@@ -7,6 +7,7 @@
  * - 4 000 seeded mutants of the differential corpus (tests/fixtures/xml/corpus.ts),
  * - 8 000 seeded "token soups": markup fragments, line ends, tabs, "]]>", controls,
  *   surrogates and non-ASCII name characters, glued at random,
+ * - every character below U+0100 (and a few beyond) in a name, an attribute value and text,
  *
  * each fed whole and in random chunks (saxes's end-of-chunk paths), with a text handler
  * and without (readXml switches it off outside <ele> and <name>). The error handler does
@@ -68,7 +69,7 @@ function chunked(text: string, rand: () => number): string[] {
   return out;
 }
 
-describe('saxesScan run-aheads give exactly what saxes gives', () => {
+describe('saxesScan fast paths give exactly what saxes gives', () => {
   it('relies only on saxes methods, fields and state numbers that exist', () => {
     const p = new SaxesParser(OPTIONS) as unknown as Record<string, unknown>;
     for (const m of SAXES_SCANNED_METHODS) expect(typeof p[m], m).toBe('function');
@@ -79,6 +80,17 @@ describe('saxesScan run-aheads give exactly what saxes gives', () => {
     expect(states.length).toBeGreaterThanOrEqual(9);
     for (const [name, value] of states) expect(source, name).toContain(`const ${name} = ${value as number};`);
     expect(source).toContain('const FORBIDDEN_START = 0;');
+  });
+
+  it('for every character below U+0100 and a few beyond, in a name, an attribute value and text', () => {
+    const extra = [0x203f, 0x2040, 0x0300, 0x036f, 0xd800, 0xdbff, 0xdc00, 0xe000, 0xfffd, 0xfffe];
+    const codes = [...Array.from({ length: 0x100 }, (_, c) => c), ...extra];
+    for (const c of codes) {
+      const ch = String.fromCharCode(c);
+      for (const text of [`<r${ch}x a${ch}="v${ch}w" b='${ch}'>t${ch}u</r${ch}x>`, `<r>\n${ch}\n</r${ch}>`, `<r a="${ch}"/>`]) {
+        for (const withText of [true, false]) expect(events(Scanned, [text], withText), `U+${c.toString(16)} ${JSON.stringify(text)}`).toEqual(events(SaxesParser, [text], withText));
+      }
+    }
   });
 
   it('on 4 000 corpus mutants and 8 000 token soups, whole and chunked, with and without a text handler', () => {

@@ -30,7 +30,7 @@
  */
 import { SaxesParser } from 'saxes';
 
-/** The private state of a saxes parser the run-aheads read and keep up to date. */
+/** The private state and methods of a saxes parser the fast paths read, keep up to date or call. */
 interface SaxesInternals {
   chunk: string;
   chunkPosition: number;
@@ -84,7 +84,7 @@ const AMP = 0x26;
 const LESS = 0x3c;
 const GREATER = 0x3e;
 const CLOSE_BRACKET = 0x5d;
-/** saxes's state numbers (saxes.js: S_OPEN_WAKA, S_ATTRIB_VALUE_CLOSED). */
+/** saxes's state numbers (saxes.js's S_* constants; the test checks each against saxes.js). */
 export const S_TEXT = 13;
 export const S_OPEN_WAKA = 15;
 export const S_OPEN_TAG = 34;
@@ -106,7 +106,7 @@ for (let c = 0; c < 128; c++) {
   ASCII_NAME_CHAR[c] = /[A-Za-z0-9_:.-]/.test(ch) ? 1 : 0;
 }
 
-/** Makes proto (a SaxesParser subclass's prototype) run ahead in names, attribute values and text. */
+/** Gives proto (a SaxesParser subclass's prototype) the fast paths of the header. */
 export function installSaxesScans(proto: SaxesParser): void {
   const base = SaxesParser.prototype as unknown as SaxesInternals;
   const own = proto as unknown as SaxesInternals;
