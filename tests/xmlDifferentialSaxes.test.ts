@@ -8,6 +8,7 @@
  * - 8 000 seeded "token soups": markup fragments, line ends, tabs, "]]>", controls,
  *   surrogates and non-ASCII name characters, glued at random,
  * - every character below U+0100 (and a few beyond) in a name, an attribute value and text,
+ * - tags of 1 to 12 attributes with random duplicates,
  *
  * each fed whole and in random chunks (saxes's end-of-chunk paths), with a text handler
  * and without (readXml switches it off outside <ele> and <name>). The error handler does
@@ -18,7 +19,7 @@ import { readFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { describe, expect, it } from 'vitest';
 import * as scan from '../src/sim/routeImport/saxesScan.ts';
-import { installSaxesScans, SAXES_SCANNED_FIELDS, SAXES_SCANNED_METHODS } from '../src/sim/routeImport/saxesScan.ts';
+import { DUPLICATE_SCAN_MAX, installSaxesScans, SAXES_SCANNED_FIELDS, SAXES_SCANNED_METHODS } from '../src/sim/routeImport/saxesScan.ts';
 import { mutate, seeds } from './fixtures/xml/corpus.ts';
 import { seeded } from './seeded.ts';
 
@@ -91,6 +92,18 @@ describe('saxesScan fast paths give exactly what saxes gives', () => {
         for (const withText of [true, false]) expect(events(Scanned, [text], withText), `U+${c.toString(16)} ${JSON.stringify(text)}`).toEqual(events(SaxesParser, [text], withText));
       }
     }
+  });
+
+  it('finds duplicate attributes as saxes does, on tags of 1 to 12 attributes (names compared up to DUPLICATE_SCAN_MAX, looked up beyond)', () => {
+    const rand = seeded(11);
+    for (let n = 1; n <= 12; n++) {
+      for (let trial = 0; trial < 50; trial++) {
+        const names = Array.from({ length: n }, () => ['a', 'b', 'lat', 'lon', 'la', 'c:d', 'e'][Math.floor(rand() * 7)]);
+        const text = `<r ${names.map((a, k) => `${a}="${k}"`).join(' ')}/>`;
+        expect(events(Scanned, [text], false), text).toEqual(events(SaxesParser, [text], false));
+      }
+    }
+    expect(DUPLICATE_SCAN_MAX).toBeLessThan(12);
   });
 
   it('on 4 000 corpus mutants and 8 000 token soups, whole and chunked, with and without a text handler', () => {

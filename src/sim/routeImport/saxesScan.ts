@@ -17,7 +17,8 @@
  * - write: saxes's, but its loop calls the nine states markup spends its time in
  *   directly (the rest through saxes's state table), so V8 can inline them; saxes's
  *   one call site for ~45 state functions could not be.
- * - processAttribsPlain: an indexed loop for saxes's for-of over destructured entries.
+ * - processAttribsPlain: duplicate attributes found by comparing a tag's few names,
+ *   not by a look-up of each in its attribute object.
  *
  * Why: on a 1 000 000-point GPX, saxes's name, attribute-value and text loops and its
  * state dispatch were ~60 % of the parse (CPU profile).
@@ -98,6 +99,8 @@ const CR = 0x0d;
 /** getCode10 returns every code in [0x20, 0xD800) as itself: the plain characters. */
 const FIRST_PLAIN = 0x20;
 const FIRST_SURROGATE = 0xd800;
+/** Up to this many attributes on a tag, duplicates are found by comparing names (processAttribsPlain). */
+export const DUPLICATE_SCAN_MAX = 8;
 
 /** XML 1.0 NameChar in ASCII: [A-Za-z0-9_:.-] (xmlchars's isNameChar, restricted to c < 128). */
 const ASCII_NAME_CHAR = new Uint8Array(128);
@@ -114,15 +117,31 @@ export function installSaxesScans(proto: SaxesParser): void {
   const sAttribValueQuoted = base.sAttribValueQuoted;
   const handleTextInRoot = base.handleTextInRoot;
 
-  // saxes's processAttribsPlain with an indexed loop for its for-of over destructured
-  // entries. (Emptying the list for reuse, list.length = 0, cost more than a new array:
-  // V8 runs that store in its runtime.)
+  // saxes's processAttribsPlain, which asks the tag's (empty, null-prototype) attribute
+  // object whether each name is there yet: a keyed look-up of a freshly sliced string,
+  // which V8 hashes and looks up in its string table first, a fifth of the parse of a
+  // large GPX. The object is empty when saxes calls this (sOpenTag makes it; readXml sets
+  // no opentagstart handler that could fill it), so a name is a duplicate exactly when
+  // an earlier attribute of the same tag has it, and up to DUPLICATE_SCAN_MAX attributes the names are compared directly
+  // (short strings, mostly of different lengths); beyond that, saxes's look-up. Either
+  // way a duplicate fails at the same attribute, in the same order, and the store is
+  // saxes's. (Emptying the list for reuse, list.length = 0, cost more than a new array.)
   (own as unknown as { processAttribsPlain(this: SaxesInternals): void }).processAttribsPlain = function (this: SaxesInternals): void {
     const list = this.attribList;
     const attributes = this.tag.attributes;
-    for (let k = 0; k < list.length; k++) {
+    const n = list.length;
+    for (let k = 0; k < n; k++) {
       const { name, value } = list[k];
-      if (attributes[name] !== undefined) this.fail(`duplicate attribute: ${name}.`);
+      let duplicate = false;
+      if (n <= DUPLICATE_SCAN_MAX) {
+        for (let j = 0; j < k; j++) {
+          if (list[j].name === name) {
+            duplicate = true;
+            break;
+          }
+        }
+      } else duplicate = attributes[name] !== undefined;
+      if (duplicate) this.fail(`duplicate attribute: ${name}.`);
       attributes[name] = value;
     }
     this.attribList = [];
