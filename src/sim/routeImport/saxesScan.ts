@@ -1,0 +1,293 @@
+/**
+ * Faster inner loops for saxes 6.0.0, the one XML parser of route import (xmlReader.ts).
+ * Not a second parser: saxes's own state machine, with five of its methods given a fast
+ * path for the common case and saxes's method itself for everything else.
+ *
+ * - captureNameChars (names), sAttribValueQuoted (attribute values), handleTextInRoot
+ *   (character data): a charCodeAt loop over the characters saxes's per-character
+ *   getCode() and switch would pass over with no effect but to advance i and column
+ *   (and line at a \n in text): ASCII name characters; plain characters; plain
+ *   characters and line feeds. If the run ends on the character saxes's loop would
+ *   end on in the common case (a plain ASCII non-name character; the closing quote;
+ *   '<'), the fast path does exactly what saxes does there (the same slice, the same
+ *   i, prevI, column, line, positionAtNewLine, state and handler call). Anything else
+ *   ('&', CR, ']', '>', a control character, a surrogate, the chunk's end) hands the
+ *   call to saxes's method from the start, as nothing has been changed yet: every
+ *   error, entity and line end is saxes's own work, with its message and position.
+ * - write: saxes's, but its loop calls the nine states markup spends its time in
+ *   directly (the rest through saxes's state table), so V8 can inline them; saxes's
+ *   one call site for ~45 state functions could not be.
+ * - processAttribsPlain: duplicate attributes found by comparing a tag's few names,
+ *   not by a look-up of each in its attribute object.
+ *
+ * Why: on a 1 000 000-point GPX, saxes's name, attribute-value and text loops and its
+ * state dispatch were ~60 % of the parse (CPU profile).
+ *
+ * The fields and state numbers used are saxes's private ones, so this is tied to saxes
+ * 6.0.0, pinned exactly in package.json. tests/xmlDifferentialSaxes.test.ts checks
+ * that a parser with these paths gives the same events, errors, lines, columns and
+ * positions as saxes as shipped, on seeded mutants and token soups, whole and in
+ * chunks, and that every method, field and state number used here exists in saxes.
+ */
+import { SaxesParser } from 'saxes';
+
+/** The private state and methods of a saxes parser the fast paths read, keep up to date or call. */
+interface SaxesInternals {
+  chunk: string;
+  chunkPosition: number;
+  i: number;
+  column: number;
+  line: number;
+  positionAtNewLine: number;
+  name: string;
+  text: string;
+  q: number | null;
+  forbiddenState: number;
+  prevI: number;
+  state: number;
+  pushAttrib(name: string, value: string): void;
+  textHandler: ((text: string) => void) | undefined;
+  captureNameChars(): number;
+  sAttribValueQuoted(): void;
+  handleTextInRoot(): void;
+  tag: { attributes: Record<string, string> };
+  attribList: { name: string; value: string }[];
+  fail(message: string): void;
+  readonly closed: boolean;
+  carriedFromPrevious: string | undefined;
+  stateTable: ((this: SaxesInternals) => void)[];
+  end(): SaxesInternals;
+  write(chunk: string | object | null): SaxesInternals;
+  sText(): void;
+  sOpenWaka(): void;
+  sOpenTag(): void;
+  sAttrib(): void;
+  sAttribName(): void;
+  sAttribValue(): void;
+  sAttribValueClosed(): void;
+  sCloseTag(): void;
+}
+
+/** saxes's own method names and fields this file relies on (the test checks each exists on a parser). */
+export const SAXES_SCANNED_METHODS = [
+  'captureNameChars', 'sAttribValueQuoted', 'handleTextInRoot', 'processAttribsPlain', 'fail', 'end', 'write',
+  'sText', 'sOpenWaka', 'sOpenTag', 'sAttrib', 'sAttribName', 'sAttribValue', 'sAttribValueClosed', 'sCloseTag',
+] as const;
+export const SAXES_SCANNED_FIELDS = [
+  'chunk', 'chunkPosition', 'i', 'prevI', 'column', 'line', 'positionAtNewLine', 'name', 'text', 'q', 'forbiddenState', 'state', 'pushAttrib', 'tag', 'attribList',
+  'carriedFromPrevious', 'stateTable',
+] as const;
+
+/** saxes's FORBIDDEN_START: no "]" or "]]" just read, so a ">" is plain text. */
+const FORBIDDEN_START = 0;
+const NL = 0x0a;
+const AMP = 0x26;
+const LESS = 0x3c;
+const GREATER = 0x3e;
+const CLOSE_BRACKET = 0x5d;
+/** saxes's state numbers (saxes.js's S_* constants; the test checks each against saxes.js). */
+export const S_TEXT = 13;
+export const S_OPEN_WAKA = 15;
+export const S_OPEN_TAG = 34;
+export const S_ATTRIB = 36;
+export const S_ATTRIB_NAME = 37;
+export const S_ATTRIB_VALUE = 39;
+export const S_ATTRIB_VALUE_QUOTED = 40;
+export const S_ATTRIB_VALUE_CLOSED = 41;
+export const S_CLOSE_TAG = 43;
+const CR = 0x0d;
+/** getCode10 returns every code in [0x20, 0xD800) as itself: the plain characters. */
+const FIRST_PLAIN = 0x20;
+const FIRST_SURROGATE = 0xd800;
+/** Up to this many attributes on a tag, duplicates are found by comparing names (processAttribsPlain). */
+export const DUPLICATE_SCAN_MAX = 8;
+
+/** XML 1.0 NameChar in ASCII: [A-Za-z0-9_:.-] (xmlchars's isNameChar, restricted to c < 128). */
+const ASCII_NAME_CHAR = new Uint8Array(128);
+for (let c = 0; c < 128; c++) {
+  const ch = String.fromCharCode(c);
+  ASCII_NAME_CHAR[c] = /[A-Za-z0-9_:.-]/.test(ch) ? 1 : 0;
+}
+
+/** Gives proto (a SaxesParser subclass's prototype) the fast paths of the header. */
+export function installSaxesScans(proto: SaxesParser): void {
+  const base = SaxesParser.prototype as unknown as SaxesInternals;
+  const own = proto as unknown as SaxesInternals;
+  const captureNameChars = base.captureNameChars;
+  const sAttribValueQuoted = base.sAttribValueQuoted;
+  const handleTextInRoot = base.handleTextInRoot;
+
+  // saxes's processAttribsPlain, which asks the tag's (empty, null-prototype) attribute
+  // object whether each name is there yet: a keyed look-up of a freshly sliced string,
+  // which V8 hashes and looks up in its string table first, a fifth of the parse of a
+  // large GPX. The object is empty when saxes calls this (sOpenTag makes it; readXml sets
+  // no opentagstart handler that could fill it), so a name is a duplicate exactly when
+  // an earlier attribute of the same tag has it, and up to DUPLICATE_SCAN_MAX attributes the names are compared directly
+  // (short strings, mostly of different lengths); beyond that, saxes's look-up. Either
+  // way a duplicate fails at the same attribute, in the same order, and the store is
+  // saxes's. (Emptying the list for reuse, list.length = 0, cost more than a new array.)
+  (own as unknown as { processAttribsPlain(this: SaxesInternals): void }).processAttribsPlain = function (this: SaxesInternals): void {
+    const list = this.attribList;
+    const attributes = this.tag.attributes;
+    const n = list.length;
+    for (let k = 0; k < n; k++) {
+      const { name, value } = list[k];
+      let duplicate = false;
+      if (n <= DUPLICATE_SCAN_MAX) {
+        for (let j = 0; j < k; j++) {
+          if (list[j].name === name) {
+            duplicate = true;
+            break;
+          }
+        }
+      } else duplicate = attributes[name] !== undefined;
+      if (duplicate) this.fail(`duplicate attribute: ${name}.`);
+      attributes[name] = value;
+    }
+    this.attribList = [];
+  };
+
+  // saxes's write, but for its loop: saxes calls stateTable[state] for every state it
+  // enters, ~20 a GPX point, one call site for ~45 functions that V8 cannot inline. The
+  // states markup spends its time in are called directly here (the same methods), the
+  // rest through saxes's table.
+  own.write = function (this: SaxesInternals, input: string | object | null): SaxesInternals {
+    if (this.closed) {
+      this.fail('cannot write after close; assign an onready handler.');
+      return this;
+    }
+    let end = false;
+    let chunk: string;
+    if (input === null) {
+      end = true;
+      chunk = '';
+    } else chunk = typeof input === 'object' ? input.toString() : input;
+    if (this.carriedFromPrevious !== undefined) {
+      chunk = `${this.carriedFromPrevious}${chunk}`;
+      this.carriedFromPrevious = undefined;
+    }
+    let limit = chunk.length;
+    const lastCode = chunk.charCodeAt(limit - 1);
+    if (!end && (lastCode === CR || (lastCode >= 0xd800 && lastCode <= 0xdbff))) {
+      this.carriedFromPrevious = chunk[limit - 1];
+      limit--;
+      chunk = chunk.slice(0, limit);
+    }
+    const stateTable = this.stateTable;
+    this.chunk = chunk;
+    this.i = 0;
+    while (this.i < limit) {
+      switch (this.state) {
+        case S_TEXT:
+          this.sText();
+          break;
+        case S_OPEN_WAKA:
+          this.sOpenWaka();
+          break;
+        case S_OPEN_TAG:
+          this.sOpenTag();
+          break;
+        case S_ATTRIB:
+          this.sAttrib();
+          break;
+        case S_ATTRIB_NAME:
+          this.sAttribName();
+          break;
+        case S_ATTRIB_VALUE:
+          this.sAttribValue();
+          break;
+        case S_ATTRIB_VALUE_QUOTED:
+          this.sAttribValueQuoted();
+          break;
+        case S_ATTRIB_VALUE_CLOSED:
+          this.sAttribValueClosed();
+          break;
+        case S_CLOSE_TAG:
+          this.sCloseTag();
+          break;
+        default:
+          stateTable[this.state].call(this);
+      }
+    }
+    this.chunkPosition += limit;
+    return end ? this.end() : this;
+  };
+
+  own.captureNameChars = function (this: SaxesInternals): number {
+    const chunk = this.chunk;
+    const start = this.i;
+    let i = start;
+    let c = chunk.charCodeAt(i);
+    while (c < 128 && ASCII_NAME_CHAR[c] === 1) c = chunk.charCodeAt(++i);
+    // Ended by a plain ASCII character (not a name character): saxes's getCode reads it
+    // as itself and captureNameChars returns it. Anything else (the chunk's end, a control
+    // character, non-ASCII) goes to saxes from the start, as nothing has been changed yet.
+    if (!(c >= FIRST_PLAIN && c < 128)) return captureNameChars.call(this);
+    this.name += chunk.slice(start, i);
+    this.prevI = i;
+    this.i = i + 1;
+    this.column += i - start + 1;
+    return c;
+  };
+
+  own.sAttribValueQuoted = function (this: SaxesInternals): void {
+    const chunk = this.chunk;
+    const q = this.q;
+    const start = this.i;
+    let i = start;
+    let c = chunk.charCodeAt(i);
+    while (c >= FIRST_PLAIN && c < FIRST_SURROGATE && c !== q && c !== AMP && c !== LESS) c = chunk.charCodeAt(++i);
+    // Ended by the closing quote: saxes's case q. Anything else ('&', '<', white space
+    // other than ' ', the chunk's end, what getCode checks) goes to saxes from the start.
+    if (c !== q) return sAttribValueQuoted.call(this);
+    this.prevI = i;
+    this.i = i + 1;
+    this.column += i - start + 1;
+    this.pushAttrib(this.name, this.text + chunk.slice(start, i));
+    this.name = this.text = '';
+    this.q = null;
+    this.state = S_ATTRIB_VALUE_CLOSED;
+  };
+
+  own.handleTextInRoot = function (this: SaxesInternals): void {
+    const chunk = this.chunk;
+    const start = this.i;
+    let i = start;
+    let line = this.line;
+    let column = this.column;
+    let lineStart = -1;
+    let c = chunk.charCodeAt(i);
+    for (; ; c = chunk.charCodeAt(++i)) {
+      if (c >= FIRST_PLAIN && c < FIRST_SURROGATE) {
+        if (c === LESS || c === AMP || c === CLOSE_BRACKET || c === GREATER) break;
+        column++;
+      } else if (c === NL) {
+        line++;
+        column = 0;
+        lineStart = i + 1;
+      } else break;
+    }
+    // Ended by '<': saxes's case LESS, after only plain characters and line feeds (each
+    // of which resets its "]]>" watch). Anything else ('&', ']', '>', CR, the chunk's
+    // end, what getCode checks) goes to saxes from the start.
+    if (c !== LESS) return handleTextInRoot.call(this);
+    this.prevI = i;
+    this.i = i + 1;
+    this.column = column + 1;
+    this.line = line;
+    if (lineStart >= 0) this.positionAtNewLine = this.chunkPosition + lineStart;
+    this.state = S_OPEN_WAKA;
+    const handler = this.textHandler;
+    if (handler !== undefined) {
+      const text = this.text;
+      const slice = chunk.slice(start, i);
+      if (text.length !== 0) {
+        handler(text + slice);
+        this.text = '';
+      } else if (slice.length !== 0) {
+        handler(slice);
+      }
+    }
+    this.forbiddenState = FORBIDDEN_START;
+  };
+}
