@@ -14,26 +14,12 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { BOND_GRAPH_LIMITS } from '../../src/sim/bondgraph/limits.ts';
 import { chainGraph } from '../fixtures/bondgraphs/generateChain.ts';
 import { browserTestsEnabled, startBrowserHarness, type BrowserHarness, showView } from './harness.ts';
+import { settled } from './helpers/bondgraphPanel.ts';
 import { clearLongTasks, longest, longTasksSince, OBSERVE_LONG_TASKS, pageNow } from './helpers/longTasks.ts';
 
 const L = BOND_GRAPH_LIMITS;
 const n = (x: number) => x.toLocaleString('en-US');
 
-/** Two frames after everything the panel queued (sliced rows, the drawing's layout) is done. */
-const settled = (page: Page) =>
-  page.evaluate(
-    () =>
-      new Promise<void>((resolve) => {
-        const wait = () => {
-          const pending = document.querySelector(
-            '#bondgraph-panel [data-testid=bg-state-rows]:not([data-complete]), #bondgraph-panel [data-testid=bg-svg]:not([data-complete])',
-          );
-          if (pending) return setTimeout(wait, 50);
-          requestAnimationFrame(() => requestAnimationFrame(() => setTimeout(resolve, 100)));
-        };
-        wait();
-      }),
-  );
 const elementsShown = (page: Page) => page.getByTestId('bondgraph-panel').getAttribute('data-graph-elements');
 const message = (page: Page) => page.getByTestId('bg-message').innerText();
 

@@ -15,23 +15,9 @@ import { parseBondGraph } from '../../src/sim/bondgraph/parse.ts';
 import { simulateBondGraph } from '../../src/sim/bondgraph/simulate/index.ts';
 import { chainGraph } from '../fixtures/bondgraphs/generateChain.ts';
 import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from './harness.ts';
+import { settled } from './helpers/bondgraphPanel.ts';
 import { longTasksSince, OBSERVE_LONG_TASKS, pageNow } from './helpers/longTasks.ts';
 
-/** Two frames after everything the panel queued (sliced rows, the drawing's layout) is done. */
-const settled = (page: Page) =>
-  page.evaluate(
-    () =>
-      new Promise<void>((resolve) => {
-        const wait = () => {
-          const pending = document.querySelector(
-            '#bondgraph-panel [data-testid=bg-state-rows]:not([data-complete]), #bondgraph-panel [data-testid=bg-svg]:not([data-complete])',
-          );
-          if (pending) return setTimeout(wait, 50);
-          requestAnimationFrame(() => requestAnimationFrame(() => setTimeout(resolve, 100)));
-        };
-        wait();
-      }),
-  );
 const state = (page: Page) => page.getByTestId('bg-simulate').getAttribute('data-state');
 /** Waits for the run to end; a failure is reported with the panel's message. */
 async function finished(page: Page, timeout: number): Promise<void> {
