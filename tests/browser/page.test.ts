@@ -209,4 +209,33 @@ describe.runIf(browserTestsEnabled)('the dashboard in Chromium, offline', () => 
     expect(await page.getByTestId('mass-input').inputValue()).toBe('800');
     await context.close();
   });
+
+  it('keeps what is being typed in a field when a route finishes loading and re-renders the section', async () => {
+    const context = await browser.newContext();
+    const page = await context.newPage();
+    await page.route('**/*', (route) => (route.request().url().startsWith(base) ? route.continue() : route.abort()));
+    await page.goto(base);
+    await chooseThesis(page);
+    await page.getByText('Ready').first().waitFor({ timeout: 60_000 });
+    const gear = page.getByTestId('gear-input');
+    const info = page.locator('#route-info');
+    const before = await info.innerText();
+    await gear.fill('2.2');
+    // The route changes under the typing, without taking the focus (a load that was already on its way).
+    await page.evaluate(() => {
+      const route = document.querySelector<HTMLSelectElement>('[data-testid=route-select]')!;
+      route.value = 'thesis-s2';
+      route.dispatchEvent(new Event('change'));
+    });
+    await expect.poll(() => info.innerText(), { timeout: 30_000 }).not.toBe(before);
+    await page.getByText('Ready').first().waitFor({ timeout: 60_000 });
+    expect(await gear.inputValue()).toBe('2.2');
+    expect(await gear.evaluate((el) => el === document.activeElement)).toBe(true);
+    await gear.press('Tab');
+    await page.reload();
+    await page.getByText('Ready').first().waitFor({ timeout: 60_000 });
+    expect(await page.getByTestId('route-select').inputValue()).toBe('thesis-s2');
+    expect(await page.getByTestId('gear-input').inputValue()).toBe('2.2');
+    await context.close();
+  });
 });

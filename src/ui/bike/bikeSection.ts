@@ -70,6 +70,11 @@ export class BikeSection {
   constructor(private readonly root: HTMLElement, private readonly on: BikeSectionHandlers) {}
 
   render(state: DashboardState, units: UnitSystem): void {
+    // A route that finishes loading re-renders the section: a field being typed in keeps its text,
+    // focus and caret, or the half-typed value would vanish and its change event read the old one.
+    const typing = [...this.fields].find(([, f]) => f.input === document.activeElement && f.input instanceof HTMLInputElement);
+    const typed = typing && { name: typing[0], input: typing[1].input as HTMLInputElement };
+    const carried = typed && { name: typed.name, text: typed.input.value, start: typed.input.selectionStart, end: typed.input.selectionEnd };
     this.fields.clear();
     const model = modelById(state.model);
     const modelSelect = h('select', { id: 'model', 'data-testid': 'model-select', 'aria-describedby': 'model-caveat' });
@@ -117,6 +122,12 @@ export class BikeSection {
       parts.push(details);
     }
     this.root.replaceChildren(...parts);
+    const again = carried && this.fields.get(carried.name)?.input;
+    if (carried && again instanceof HTMLInputElement) {
+      again.value = carried.text;
+      again.focus();
+      again.setSelectionRange(carried.start, carried.end);
+    }
     for (const [n, reason] of this.owned) {
       const f = this.fields.get(n);
       f?.setOwner(reason);
