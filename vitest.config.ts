@@ -1,4 +1,4 @@
-import { defineConfig } from 'vitest/config';
+import { configDefaults, defineConfig } from 'vitest/config';
 
 /**
  * Two groups, one after the other. The files that time something against a wall-clock bound
@@ -18,6 +18,16 @@ const TIMED = [
   'tests/serial/*.e2e.test.ts',
 ];
 
+/** `--exclude PATTERN` from the command line: a project that sets its own exclude list does not get it from vitest. */
+function cliExcludes(): string[] {
+  const out: string[] = [];
+  process.argv.forEach((a, k) => {
+    if (a === '--exclude' && process.argv[k + 1]) out.push(process.argv[k + 1]);
+    else if (a.startsWith('--exclude=')) out.push(a.slice('--exclude='.length));
+  });
+  return out;
+}
+
 export default defineConfig({
   test: {
     globalSetup: ['tests/browser/sharedServer.ts'],
@@ -26,7 +36,7 @@ export default defineConfig({
     projects: [
       {
         extends: true,
-        test: { name: 'parallel', include: ['tests/**/*.test.ts'], exclude: TIMED, maxWorkers: 2, sequence: { groupOrder: 0 } },
+        test: { name: 'parallel', include: ['tests/**/*.test.ts'], exclude: [...configDefaults.exclude, ...TIMED, ...cliExcludes()], maxWorkers: 2, sequence: { groupOrder: 0 } },
       },
       {
         extends: true,
