@@ -186,13 +186,19 @@ describe.runIf(browserTestsEnabled)('the dashboard in Chromium, offline', () => 
     await page.close();
   });
 
-  it('keeps the settings across a reload', async () => {
+  /** A page in a context of its own (its own localStorage, so a reload sees only this test's settings), offline, on the thesis model. */
+  const thesisInOwnContext = async () => {
     const context = await browser.newContext();
     const page = await context.newPage();
     await page.route('**/*', (route) => (route.request().url().startsWith(base) ? route.continue() : route.abort()));
     await page.goto(base);
     await chooseThesis(page);
     await page.getByText('Ready').first().waitFor({ timeout: 60_000 });
+    return { context, page };
+  };
+
+  it('keeps the settings across a reload', async () => {
+    const { context, page } = await thesisInOwnContext();
     await page.getByTestId('route-select').selectOption('thesis-s2');
     await page.getByTestId('mode-select').selectOption('1');
     await page.getByTestId('gear-input').fill('2.2');
@@ -211,12 +217,7 @@ describe.runIf(browserTestsEnabled)('the dashboard in Chromium, offline', () => 
   });
 
   it('keeps what is being typed in a field when a route finishes loading and re-renders the section', async () => {
-    const context = await browser.newContext();
-    const page = await context.newPage();
-    await page.route('**/*', (route) => (route.request().url().startsWith(base) ? route.continue() : route.abort()));
-    await page.goto(base);
-    await chooseThesis(page);
-    await page.getByText('Ready').first().waitFor({ timeout: 60_000 });
+    const { context, page } = await thesisInOwnContext();
     const gear = page.getByTestId('gear-input');
     const info = page.locator('#route-info');
     const before = await info.innerText();
