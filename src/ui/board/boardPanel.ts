@@ -40,6 +40,7 @@ import { twinInputs, type TwinInputs } from './twinInputs.ts';
 import { TwinToggle } from './twinToggle.ts';
 import { virtualBoardLink } from './virtualBoardLink.ts';
 import type { Units } from '../unitSystem.ts';
+import type { MountView } from '../shell/context.ts';
 
 export interface BoardPanelDeps {
   client: SimClient;
@@ -63,10 +64,10 @@ const TWIN_OVERLAY_INTERVAL_MS = 250;
 const SOURCE_TEXT: Record<TransportChoice, string> = { virtual: 'virtual board (in this page)', usb: 'USB board (Web Serial)', replay: 'replay' };
 
 /** The view contract (src/ui/shell/context.ts): mount, and the function that takes it all down again. */
-export function mountBoardPanel(el: HTMLElement, deps: BoardPanelDeps): () => void {
-  const panel = new BoardPanel(el, deps);
+export const mountBoardPanel: MountView = (el, ctx) => {
+  const panel = new BoardPanel(el, { client: ctx.client, bus: ctx.bus, charts: ctx.ride.charts, units: ctx.units });
   return () => panel.dispose();
-}
+};
 
 export class BoardPanel {
   private readonly client: SimClient;

@@ -22,6 +22,7 @@ import { BondGraphClient, BondGraphRequestFailed } from '../../sim/worker/bondGr
 import type { Settings } from '../../sim/plant.ts';
 import type { StatusEvent } from '../../sim/schedulerProtocol.ts';
 import type { RideObservers } from '../snapshotBus.ts';
+import type { MountView } from '../shell/context.ts';
 import { downloadText } from '../dom.ts';
 import { h } from './dom.ts';
 import { GraphEditor } from './editor.ts';
@@ -43,7 +44,7 @@ const download = (name: string, text: string) => downloadText(name, 'application
  * The view contract (src/ui/shell/context.ts): mounts at once (the shipped graphs load after), and
  * the returned function stops every observer and the analysis worker.
  */
-export function mountBondGraphPanel(section: HTMLElement, ctx: { bus: RideObservers }): () => void {
+export const mountBondGraphPanel: MountView = (section, ctx) => {
   const cleanup: (() => void)[] = [];
   void mountInto(section, ctx.bus, cleanup);
   return () => {
@@ -52,7 +53,7 @@ export function mountBondGraphPanel(section: HTMLElement, ctx: { bus: RideObserv
     for (const plot of section.querySelectorAll<HTMLElement>('.js-plotly-plot')) Plotly.purge(plot);
     section.replaceChildren();
   };
-}
+};
 
 async function mountInto(section: HTMLElement, bus: RideObservers, cleanup: (() => void)[]): Promise<void> {
   const select = h('select', { 'data-testid': 'bg-graph-select', 'aria-label': 'Bond graph' });

@@ -13,12 +13,31 @@ import { mountExplorePanel } from '../explore/panel.ts';
 import { mountRideView } from '../ride/rideView.ts';
 import { SnapshotBus } from '../snapshotBus.ts';
 import { UNITS } from '../unitSystem.ts';
-import { VIEWS, type RideLink, type ViewContext, type ViewName } from './context.ts';
+import { VIEWS, type MountView, type RideLink, type ViewContext, type ViewName } from './context.ts';
 import { mountNav } from './nav.ts';
 import { mountRideBar } from './rideBar.ts';
 import { urlForView, viewFromUrl } from './viewUrl.ts';
 
 const VIEW_LABEL: Record<ViewName, string> = Object.fromEntries(VIEWS.map((v) => [v.name, v.label])) as Record<ViewName, string>;
+
+/** The explorer takes only what it reads of the context (src/ui/explore/panel.ts). */
+const mountExploreView: MountView = (el, ctx) =>
+  mountExplorePanel(el, {
+    bus: ctx.bus,
+    dashboard: { state: () => ctx.ride.state!(), open: (next, notes) => ctx.ride.open?.(next, notes) },
+    keepButton: ctx.ride.keepButton,
+  });
+
+/**
+ * Every view by the one contract, in mounting order: the ride first, since the others borrow its
+ * charts, state and Keep button (ctx.ride) when they mount.
+ */
+const MOUNT: Record<ViewName, MountView> = {
+  ride: mountRideView,
+  board: mountBoardPanel,
+  bondgraph: mountBondGraphPanel,
+  explore: mountExploreView,
+};
 
 export interface App {
   bus: SnapshotBus;
@@ -72,18 +91,8 @@ export function mountApp(root: HTMLElement, client?: SimClient): App {
     dispatchEvent(new Event('resize'));
   }
 
-  // The ride first: the others borrow its charts, state and Keep button (ctx.ride).
-  const disposers = [
-    mountRideView(views.ride, ctx),
-    mountRideBar(bar, ctx),
-    mountBoardPanel(views.board, { client: sim, bus, charts: ride.charts, units: ctx.units }),
-    mountBondGraphPanel(views.bondgraph, { bus }),
-    mountExplorePanel(views.explore, {
-      bus,
-      dashboard: { state: () => ride.state!(), open: (next, notes) => ride.open?.(next, notes) },
-      keepButton: ride.keepButton,
-    }),
-  ];
+  const disposers = (Object.keys(MOUNT) as ViewName[]).map((view) => MOUNT[view](views[view], ctx));
+  disposers.push(mountRideBar(bar, ctx));
   show(current);
 
   return {
