@@ -3,8 +3,10 @@
  * combination means nothing physically, refused before a ride starts (by the page at the field, by the CLI
  * naming the option) instead of ending the ride at once or dividing by nearly nothing.
  *
- * Each rule names the field to fix and says why, in SI (views convert the numbers they show). Rules the plant
- * itself enforces (the cadence band's order, the boost converter's input window) stay there, stated once.
+ * Each rule names the field to fix and says why. Its values are shown by `show`: in the settings table's own
+ * (SI) units by default, as the CLI's options take them; the page passes its field units, so a rider typed in
+ * lb is refused in lb. Rules the plant itself enforces (the cadence band's order, the boost converter's input
+ * window) stay there, stated once.
  */
 import { SETTINGS } from './plantLayout.generated.ts';
 import { modelReads, type ModelDescription } from './models.ts';
@@ -17,25 +19,37 @@ export interface SettingViolation {
 }
 
 const defaults = Object.fromEntries(SETTINGS.map((s) => [s.name, s.default])) as Record<string, number>;
+const tableUnit = Object.fromEntries(SETTINGS.map((s) => [s.name, s.unit])) as Record<string, string>;
+
+/** A setting's value (SI) as a rule's message shows it, with its unit. */
+export type ShowSetting = (name: string, value_si: number) => string;
+
+/** The settings table's unit, the number as it is. */
+export const inTableUnits: ShowSetting = (name, value_si) => {
+  const unit = tableUnit[name];
+  return unit && unit !== '1' ? `${value_si} ${unit}` : String(value_si);
+};
 
 /** The smallest rider the models mean: below it the "rider" is a rounding error, not a person (or a missing one). */
 export const MIN_RIDER_MASS_KG = 1;
 
-export function checkSettingRules(model: ModelDescription, settings: Settings): SettingViolation[] {
+export function checkSettingRules(model: ModelDescription, settings: Settings, show: ShowSetting = inTableUnits): SettingViolation[] {
   const v = (name: string) => (settings as Record<string, number | undefined>)[name] ?? defaults[name];
+  /** A setting's value as the user reads it; `at` another value of the same quantity. */
+  const q = (name: string, at = v(name)) => show(name, at);
   const out: SettingViolation[] = [];
   const reads = (name: string) => modelReads(model, name);
 
   if (reads('rider_mass_kg') && v('rider_mass_kg') < MIN_RIDER_MASS_KG) {
     out.push({
       field: 'rider_mass_kg',
-      message: `a rider of ${v('rider_mass_kg')} kg: the road model's rider pedals, brakes and balances the bike, so give a mass of at least ${MIN_RIDER_MASS_KG} kg (the road tests' riders: about 70–80 kg)`,
+      message: `a rider of ${q('rider_mass_kg')}: the road model's rider pedals, brakes and balances the bike, so give a mass of at least ${q('rider_mass_kg', MIN_RIDER_MASS_KG)} (the road tests' riders: about ${q('rider_mass_kg', 70)} to ${q('rider_mass_kg', 80)})`,
     });
   }
   if (reads('rider_weight_n') && v('rider_weight_n') < MIN_RIDER_MASS_KG * v('gravity_mps2')) {
     out.push({
       field: 'rider_weight_n',
-      message: `a rider weighing ${v('rider_weight_n')} N: give at least ${MIN_RIDER_MASS_KG * v('gravity_mps2')} N (${MIN_RIDER_MASS_KG} kg); the thesis's riders are 700 N and 800 N`,
+      message: `a rider weighing ${q('rider_weight_n')}: give at least ${q('rider_weight_n', MIN_RIDER_MASS_KG * v('gravity_mps2'))} (${MIN_RIDER_MASS_KG} kg); the thesis's riders are ${q('rider_weight_n', 700)} and ${q('rider_weight_n', 800)}`,
     });
   }
   if (reads('start_voltage_v')) {
@@ -43,13 +57,13 @@ export function checkSettingRules(model: ModelDescription, settings: Settings): 
     if (v('stop_below_on') === 1 && start <= v('stop_below_v')) {
       out.push({
         field: 'start_voltage_v',
-        message: `the start voltage ${start} V is at or below the stop voltage ${v('stop_below_v')} V, so the ride would end before it began: raise the start voltage, or lower the stop voltage (stop_below_v) or turn its rule off (stop_below_on)`,
+        message: `the start voltage ${q('start_voltage_v')} is at or below the stop voltage ${q('stop_below_v')}, so the ride would end before it began: raise the start voltage, or lower the stop voltage (stop_below_v) or turn its rule off (stop_below_on)`,
       });
     }
     if (v('stop_above_on') === 1 && start >= v('stop_above_v')) {
       out.push({
         field: 'start_voltage_v',
-        message: `the start voltage ${start} V is at or above the charging runs' stop voltage ${v('stop_above_v')} V, so the ride would end before it began: lower the start voltage, or raise that stop voltage (stop_above_v)`,
+        message: `the start voltage ${q('start_voltage_v')} is at or above the charging runs' stop voltage ${q('stop_above_v')}, so the ride would end before it began: lower the start voltage, or raise that stop voltage (stop_above_v)`,
       });
     }
   }

@@ -19,7 +19,7 @@ export interface RunRecord {
   route: string;
   /** Every setting the plant was loaded with, by name. */
   settings: Record<string, number>;
-  /** Mid-ride changes, in order ("3.2 min: drive_mode 0 → 1"). */
+  /** Mid-ride changes, in order ("3.2 min: Drive mode: battery → regeneration"). */
   changes: string[];
   road: boolean;
 }

@@ -1,9 +1,10 @@
 /**
  * Issue 12 as a newcomer meets it, at a desktop and a phone width: readouts say "—" until a ride has
- * state; a refused value keeps its message beside its field and blocks Play, Step and To the end; a
- * physically meaningless combination (a 0 kg rider, a start at the stop voltage) is refused at the field
- * with the reason; while the board owns drive mode and gear their fields show the board's values and are
- * read-only; a mid-ride mode change is marked on the chart and listed in the summary.
+ * state; a refused value keeps its message beside its field and blocks Play, Step and To the end (Play
+ * in the bar from another view brings the Ride view back with that field focused); a physically
+ * meaningless combination (a 0 lb rider, a start at the stop voltage) is refused at the field with the
+ * reason, in the field's unit; while the board owns drive mode and gear their fields show the board's values and are
+ * read-only; a mid-ride mode change is marked on the chart and listed in the summary in the field's words.
  */
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
@@ -44,13 +45,16 @@ describe.runIf(browserTestsEnabled)('first use in Chromium, offline', () => {
   }
 
   describe.each(VIEWPORTS)('$name', ({ width, height }) => {
-    it('readouts say — until the ride has state; a 0 kg rider is refused at the field and blocks Play, Step and To the end', async () => {
+    it('readouts say — until the ride has state; a 0 lb rider is refused at the field, in lb, and blocks Play, Step and To the end, from any view', async () => {
       const { page, errors } = await open(width, height);
       for (const id of ['readout-speed', 'readout-current', 'readout-voltage', 'readout-power', 'readout-time']) {
         expect(await text(page, id), id).toBe('—');
       }
+      // The imperial page's field is in lb, and so is its refusal (1 kg = 1 / 0.45359237 lb).
+      expect(await page.locator('label[for=setting-rider_mass_kg]').innerText()).toBe('Rider mass (lb)');
       await typeInto(page, 'mass-input', '0');
-      await expect.poll(() => text(page, 'error-rider_mass_kg')).toMatch(/a rider of 0 kg/);
+      await expect.poll(() => text(page, 'error-rider_mass_kg')).toMatch(new RegExp(`^a rider of 0 lb: .*at least ${(1 / 0.45359237).toPrecision(6)} lb`));
+      expect(await text(page, 'error-rider_mass_kg')).not.toMatch(/\bkg\b/);
       expect(await page.getByTestId('mass-input').getAttribute('aria-invalid')).toBe('true');
       // The message sits in the field's own block, beside it, and the field points to it.
       const described = await page.getByTestId('mass-input').getAttribute('aria-describedby');
@@ -61,9 +65,18 @@ describe.runIf(browserTestsEnabled)('first use in Chromium, offline', () => {
         await page.getByTestId('warp').focus();
         await page.getByTestId(button).scrollIntoViewIfNeeded();
         await page.getByTestId(button).click();
-        await expect.poll(() => status(page)).toMatch(/Not started: fix rider_mass_kg first/);
+        await expect.poll(() => status(page)).toMatch(/Not started: fix “Rider mass \(lb\)” first/);
         expect(await activeTestId(page), `${button} moves focus to the bad field`).toBe('mass-input');
       }
+      // Play in the bar from another view: the Ride view comes back with the bad field focused, its message beside it.
+      await showView(page, 'bondgraph');
+      expect(await page.getByTestId('mass-input').isVisible()).toBe(false);
+      await page.getByTestId('run').click();
+      await expect.poll(() => page.getByTestId('view-ride').isVisible()).toBe(true);
+      expect(new URL(page.url()).searchParams.get('view')).toBeNull();
+      expect(await activeTestId(page)).toBe('mass-input');
+      expect(await page.getByTestId('error-rider_mass_kg').isVisible()).toBe(true);
+      expect(await status(page)).toMatch(/Not started: fix “Rider mass \(lb\)” first/);
       await page.waitForTimeout(500);
       expect(await text(page, 'readout-time')).toBe('—');
 
@@ -100,7 +113,9 @@ describe.runIf(browserTestsEnabled)('first use in Chromium, offline', () => {
       await expect.poll(() => text(page, 'error-start_voltage_v')).toMatch(/at or below the stop voltage 40 V/);
       await page.getByTestId('run').scrollIntoViewIfNeeded();
       await page.getByTestId('run').click();
-      await expect.poll(() => status(page)).toMatch(/Not started: fix start_voltage_v first/);
+      const label = await page.locator('label[for=setting-start_voltage_v]').innerText();
+      expect(label).toMatch(/\(V\)$/);
+      await expect.poll(() => status(page)).toBe(`Not started: fix “${label}” first (its message is beside the field).`);
       expect(await activeTestId(page)).toBe('voltage-input');
       expect(errors).toEqual([]);
       await page.close();
@@ -156,10 +171,13 @@ describe.runIf(browserTestsEnabled)('first use in Chromium, offline', () => {
       await page.getByTestId('mode-select').selectOption('1');
       await page.getByTestId('run').scrollIntoViewIfNeeded();
       await page.getByTestId('run').click();
-      await expect.poll(() => page.getByTestId('summary').innerText(), { timeout: 20_000 }).toMatch(/drive_mode 0 → 1/);
+      // Listed in the field's words, when it was made.
+      await expect.poll(() => page.getByTestId('summary').innerText(), { timeout: 20_000 }).toMatch(/\d+\.\d min: Drive mode: battery → regeneration/);
       await expect
         .poll(() => page.evaluate(() => ((document.getElementById('plot-live') as unknown as { layout?: { shapes?: unknown[] } }).layout?.shapes ?? []).length), { timeout: 20_000 })
         .toBeGreaterThanOrEqual(1);
+      const labels = await page.evaluate(() => ((document.getElementById('plot-live') as unknown as { layout?: { annotations?: { text?: string }[] } }).layout?.annotations ?? []).map((a) => a.text ?? ''));
+      expect(labels.some((t) => t.includes('Drive mode → regeneration')), labels.join(' | ')).toBe(true);
       expect(errors).toEqual([]);
       await page.close();
     });

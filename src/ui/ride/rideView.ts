@@ -34,11 +34,11 @@ import { RouteFeaturesView } from '../bike/routeFeaturesView.ts';
 import { simRoadOf } from '../bike/simRoad.ts';
 import { boardOwned } from '../bike/boardOwnership.ts';
 import { checkSettingRules, type SettingViolation } from '../../sim/settingRules.ts';
-import { shown } from '../bike/settingUnits.ts';
 import type { ViewContext } from '../shell/context.ts';
 import { findControls, readNumber, writeControls } from './controls.ts';
 import { RIDE_MARKUP } from './rideMarkup.ts';
 import { stepNote } from '../rideTime.ts';
+import { changeText, valueText } from './changeText.ts';
 import { nearestByDistance, pointAt, samplesOf } from './rideRows.ts';
 
 export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
@@ -114,6 +114,9 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
     showRuleViolations();
   }
 
+  /** A setting's value as its field shows it (a rider in lb on an imperial page), for the rules' messages. */
+  const inFieldUnits = (name: string, value_si: number) => valueText(name, value_si, state.units);
+
   /** The last load was refused by a cross-field rule: the worker holds no ride for these settings. */
   let rideBlocked = false;
 
@@ -122,7 +125,7 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
 
   /** What the settings as they stand would make meaningless, shown at each field to fix. */
   function showRuleViolations(): SettingViolation[] {
-    const found = checkSettingRules(modelById(state.model), plantSettings(state, road?.length_m));
+    const found = checkSettingRules(modelById(state.model), plantSettings(state, road?.length_m), inFieldUnits);
     const next = new Set(found.map((v) => v.field));
     for (const f of ruleFields) if (!next.has(f)) bike.fieldError(f, '');
     for (const v of found) bike.fieldError(v.field, `${v.message}; the ride cannot start until this is changed`);
@@ -132,7 +135,9 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
 
   /**
    * Play, Step and To the end start nothing while a field holds a refused value: the field would show one
-   * value and the ride use another. Focus goes to the first bad field, and the status line says why.
+   * value and the ride use another. Focus goes to the first bad field, and the status line names it as
+   * its label does. Play may come from the bar on another view: the Ride view is shown first, since a
+   * field in a hidden view can take no focus and its message would be nowhere on screen.
    */
   function refuseWhileInvalid(): boolean {
     const rules = showRuleViolations();
@@ -141,11 +146,13 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
     if (!field && !gradeBad && rules.length === 0) return false;
     const target = field?.input ?? (gradeBad ? controls.gradeWindow : undefined);
     if (target) {
+      if (el.hidden) ctx.show('ride');
       const group = target.closest('details');
       if (group) group.open = true;
       target.focus();
     }
-    const what = field ? field.input.getAttribute('name') ?? 'a setting' : gradeBad ? 'the grade smoothing window' : rules[0].field;
+    const label = target?.labels?.[0]?.textContent?.trim();
+    const what = label ? `“${label}”` : gradeBad ? 'the grade smoothing window' : rules[0].field;
     say(`Not started: fix ${what} first (its message is beside the field).`, true);
     return true;
   }
@@ -439,9 +446,9 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
     if (snap.restart) rideChanges = [];
     // A change before the ride has started is the ride's setting, not a change made mid-ride.
     const changes: ChartMark[] = (snap.marks ?? []).filter((m) => m.time_s > 0).map((m) => {
-      const v = (x: number | string) => (typeof x === 'number' ? shown(x) : x);
-      rideChanges.push(`${(m.time_s / 60).toFixed(1)} min: ${m.name} ${v(m.from)} → ${v(m.to)}`);
-      return { time_s: m.time_s, distance_m: m.distance_m, label: `${m.name} → ${v(m.to)}`, kind: 'change' };
+      const text = changeText(m, state.units);
+      rideChanges.push(text.entry);
+      return { time_s: m.time_s, distance_m: m.distance_m, label: text.mark, kind: 'change' };
     });
     latest = record(snap.outputs);
     const ended = latest.summary.stop_reason !== 'running';

@@ -1,0 +1,51 @@
+/**
+ * What the page says about a ride's settings, in the words and units of its fields (issue 12, items 3
+ * and 4): a mid-ride change names the field and its choices ("Drive mode: battery → regeneration", not
+ * "drive_mode 0 → 1"), numbers in the page's units; and a cross-field refusal speaks of the rider in the
+ * lb the imperial field was typed in, not in kg.
+ */
+import { describe, expect, it } from 'vitest';
+import { MODELS } from '../src/sim/models.ts';
+import { checkSettingRules } from '../src/sim/settingRules.ts';
+import { changeText, valueText } from '../src/ui/ride/changeText.ts';
+
+const KG_PER_LB = 0.45359237;
+
+describe('mid-ride changes as the summary lists them and the chart marks them', () => {
+  it('a choice by its name, with the field label', () => {
+    expect(changeText({ time_s: 72, name: 'drive_mode', from: 0, to: 1 }, 'imperial')).toEqual({
+      entry: '1.2 min: Drive mode: battery → regeneration',
+      mark: 'Drive mode → regeneration',
+    });
+    expect(changeText({ time_s: 6, name: 'drive_mode', from: 1, to: 3 }, 'si').mark).toBe('Drive mode → open circuit');
+  });
+
+  it('a number in the page units: kg on an SI page, lb on an imperial one; a ratio with no unit', () => {
+    expect(changeText({ time_s: 0, name: 'rider_mass_kg', from: 80, to: 90 }, 'si').entry).toBe('0.0 min: Rider mass: 80 kg → 90 kg');
+    const lb = (kg: number) => String(Number((kg / KG_PER_LB).toPrecision(6)));
+    expect(changeText({ time_s: 0, name: 'rider_mass_kg', from: 80, to: 90 }, 'imperial').entry).toBe(`0.0 min: Rider mass: ${lb(80)} lb → ${lb(90)} lb`);
+    expect(lb(80)).toBe('176.37');
+    expect(valueText('gear_ratio', 2, 'imperial')).toBe('2');
+  });
+
+  it('a preset change keeps its names', () => {
+    expect(changeText({ time_s: 120, name: 'preset', from: 'a', to: 'b' }, 'si').entry).toBe('2.0 min: Preset: a → b');
+  });
+});
+
+describe('cross-field refusals in the field units', () => {
+  const inPage = (system: 'si' | 'imperial') => (name: string, v: number) => valueText(name, v, system);
+
+  it('a 1 lb rider on an imperial page is refused in lb, the least allowed in lb too', () => {
+    const [v] = checkSettingRules(MODELS.road, { rider_mass_kg: KG_PER_LB }, inPage('imperial'));
+    expect(v.field).toBe('rider_mass_kg');
+    expect(v.message).toMatch(/^a rider of 1 lb: /);
+    expect(v.message).toContain(`at least ${(1 / KG_PER_LB).toPrecision(6)} lb`);
+    expect(v.message).not.toMatch(/\bkg\b/);
+  });
+
+  it('without a formatter the table units, as the CLI takes them', () => {
+    expect(checkSettingRules(MODELS.road, { rider_mass_kg: 0 })[0].message).toMatch(/^a rider of 0 kg: .*at least 1 kg/);
+    expect(checkSettingRules(MODELS.thesis, { start_voltage_v: 40, stop_below_v: 40, stop_below_on: 1 })[0].message).toMatch(/start voltage 40 V is at or below the stop voltage 40 V/);
+  });
+});
