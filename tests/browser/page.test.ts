@@ -75,7 +75,7 @@ describe.runIf(browserTestsEnabled)('the dashboard in Chromium, offline', () => 
     await page.getByTestId('run').click();
     await expect.poll(() => readAmps(page), { timeout: 10_000 }).toBeLessThan(-0.3);
     // The change is a mark on the charts and a line of the summary.
-    await expect.poll(() => page.getByTestId('summary').innerText()).toMatch(/drive_mode 0 → 1/);
+    await expect.poll(() => page.getByTestId('summary').innerText()).toMatch(/Drive mode: battery → regeneration/);
     const marks = await page.evaluate(() => ((document.getElementById('plot-live') as unknown as { layout: { shapes?: { x0: number }[] } }).layout.shapes ?? []).length);
     expect(marks).toBeGreaterThanOrEqual(1);
     expect(errors).toEqual([]);
