@@ -53,8 +53,24 @@ describe.concurrent('CLI --help and refusals', () => {
   it('a rider mass out of range on the thesis model is refused in kg, not in newtons', async () => {
     const r = await run('sim', '--scenario', 'thesis-s1-battery-70', '--rider-mass-kg', '600');
     expect(r.code).toBe(2);
-    expect(r.err).toMatch(/--rider-mass-kg: 600 kg is outside the allowed range 0 to 509\.6 kg/);
+    // 5000 N / 9.81 m/s² = 509.68 kg, rounded down so the end shown is allowed; 1 kg the least (settingRules).
+    expect(r.err).toMatch(/--rider-mass-kg: 600 kg is outside the allowed range 1 to 509\.6 kg/);
     expect(r.err).not.toMatch(/5886/);
+  });
+
+  it('a rider mass of 0 kg on the thesis model is refused under the option given, in kg, not as a weight in N', async () => {
+    const r = await run('sim', '--scenario', 'thesis-s1-battery-70', '--rider-mass-kg', '0');
+    expect(r.code).toBe(2);
+    expect(r.err).toMatch(/^sim: --rider-mass-kg: 0 kg is outside the allowed range 1 to 509\.6 kg/);
+    expect(r.err).not.toMatch(/--rider-weight-n|weighing 0 N/);
+    expect(r.out).toBe('');
+  });
+
+  it('a decimal comma is refused with the point spelled out, not read as another number', async () => {
+    const r = await run('sim', '--scenario', 'thesis-s1-battery-70', '--rider-mass-kg', '70,5');
+    expect(r.code).toBe(2);
+    expect(r.err).toMatch(/--rider-mass-kg: "70,5" is not a number: use a point for decimals, e\.g\. 70\.5/);
+    expect(r.out).toBe('');
   });
 
   it('the table rounds to six figures and ends with a newline; --json keeps every digit', async () => {

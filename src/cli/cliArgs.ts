@@ -32,6 +32,8 @@ export function parseStrictArgs<T extends Options, P extends boolean = false>(ar
 
 export function parseNumber(option: string, text: string): number {
   const value = text.trim() === '' ? NaN : Number(text);
+  // A decimal comma is refused, not misread (Number("70,5") is NaN; a lenient parser would give 705).
+  if (/^\s*[-+]?\d*,\d+\s*$/.test(text)) throw new UsageError(`--${option}: "${text}" is not a number: use a point for decimals, e.g. ${text.trim().replace(',', '.')}`);
   if (!Number.isFinite(value)) throw new UsageError(`--${option}: "${text}" is not a finite number`);
   return value;
 }

@@ -11,6 +11,7 @@ import { DRIVE_MODES, settingInfo, type SettingName, type Settings } from '../si
 import { SETTINGS } from '../sim/plantLayout.generated.ts';
 import { isPresetId, PRESET_IDS } from '../sim/presets.ts';
 import type { Integrator } from '../sim/run.ts';
+import { MIN_RIDER_MASS_KG } from '../sim/settingRules.ts';
 
 /** Choices by name as well as by number. */
 const ENUM_NAMES: Partial<Record<SettingName, readonly string[]>> = {
@@ -195,12 +196,13 @@ export function parseSimArgs(argv: string[]): SimArgs | 'help' {
     if (mass < 0) throw new UsageError(`--rider-mass-kg: ${mass} is negative`);
     if (model.id === 'road') o.rider_mass_kg = setting('rider-mass-kg', 'rider_mass_kg', mass);
     else {
-      // The thesis variants read a weight; the refusal speaks of the mass the user gave, in kg.
+      // The thesis variants read a weight; the refusal speaks of the mass the user gave, in kg, and its
+      // lower end is the one checkSettingRules holds the weight to (MIN_RIDER_MASS_KG).
       const w = settingInfo('rider_weight_n');
-      if (mass * GRAVITY_MPS2 > w.max) {
+      if (mass < MIN_RIDER_MASS_KG || mass * GRAVITY_MPS2 > w.max) {
         const maxKg = Math.floor((w.max / GRAVITY_MPS2) * 10) / 10;
         throw new UsageError(
-          `--rider-mass-kg: ${mass} kg is outside the allowed range 0 to ${maxKg} kg (the ${model.id} model reads the rider's weight, mass × ${GRAVITY_MPS2} m/s², at most ${w.max} N)`,
+          `--rider-mass-kg: ${mass} kg is outside the allowed range ${MIN_RIDER_MASS_KG} to ${maxKg} kg (the ${model.id} model reads the rider's weight, mass × ${GRAVITY_MPS2} m/s², at most ${w.max} N)`,
         );
       }
       o.rider_weight_n = setting('rider-mass-kg', 'rider_weight_n', mass * GRAVITY_MPS2);
