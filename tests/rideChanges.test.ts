@@ -7,7 +7,9 @@
 import { describe, expect, it } from 'vitest';
 import { MODELS } from '../src/sim/models.ts';
 import { checkSettingRules } from '../src/sim/settingRules.ts';
-import { changeText, valueText } from '../src/ui/ride/changeText.ts';
+import { changeText } from '../src/ui/ride/changeText.ts';
+import { valueText } from '../src/ui/settingText.ts';
+import { compareInputs, type RunRecord } from '../src/ui/summaryView.ts';
 
 const KG_PER_LB = 0.45359237;
 
@@ -47,5 +49,29 @@ describe('cross-field refusals in the field units', () => {
   it('without a formatter the table units, as the CLI takes them', () => {
     expect(checkSettingRules(MODELS.road, { rider_mass_kg: 0 })[0].message).toMatch(/^a rider of 0 kg: .*at least 1 kg/);
     expect(checkSettingRules(MODELS.thesis, { start_voltage_v: 40, stop_below_v: 40, stop_below_on: 1 })[0].message).toMatch(/start voltage 40 V is at or below the stop voltage 40 V/);
+  });
+});
+
+describe('the compare table lists both runs\' inputs', () => {
+  const run = (settings: Record<string, number>): RunRecord =>
+    ({ summary: {} as RunRecord['summary'], outputs: new Float64Array(0), model: 'road', route: 'Flat', settings, changes: [], road: true }) as RunRecord;
+
+  it('every setting either run used: the differing ones with both values, the rest once, none dropped', () => {
+    const kept = run({ drive_mode: 0, pedal_torque_nm: 0, rider_mass_kg: 80, gear_ratio: 1.4 });
+    const now = run({ drive_mode: 1, pedal_torque_nm: 0, rider_mass_kg: 80, gear_ratio: 2, cda_m2: 0.5 });
+    const { differing, same } = compareInputs(kept, now, 'si');
+    expect(differing).toEqual([
+      [expect.stringMatching(/^Drive mode \(drive_mode\)$/), 'battery', 'regeneration'],
+      [expect.stringContaining('(gear_ratio)'), '1.4', '2'],
+      [expect.stringContaining('(cda_m2)'), 'not read', expect.stringMatching(/^0\.5\b/)],
+    ]);
+    // Pedal torque, the same in both, is still in the table (issue 12: the header omitted it).
+    expect(same).toEqual([expect.stringMatching(/\(pedal_torque_nm\) = 0 N·m$/), expect.stringMatching(/^Rider mass \(rider_mass_kg\) = 80 kg$/)]);
+    expect(differing.length + same.length).toBe(new Set([...Object.keys(kept.settings), ...Object.keys(now.settings)]).size);
+  });
+
+  it('in the page units', () => {
+    const { same } = compareInputs(run({ rider_mass_kg: 80 }), run({ rider_mass_kg: 80 }), 'imperial');
+    expect(same).toEqual(['Rider mass (rider_mass_kg) = 176.37 lb']);
   });
 });

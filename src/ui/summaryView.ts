@@ -6,8 +6,8 @@
  */
 import { OUTPUTS } from '../sim/plantLayout.generated.ts';
 import type { RunSummary } from '../sim/run.ts';
-import { shown } from './bike/settingUnits.ts';
-import type { Units } from './unitSystem.ts';
+import { settingLabel, valueText } from './settingText.ts';
+import { UNITS, type Units, type UnitSystem } from './unitSystem.ts';
 
 export interface RunRecord {
   summary: RunSummary;
@@ -90,22 +90,48 @@ function row(cells: (string | Node)[], header = false): HTMLTableRowElement {
   return tr;
 }
 
+/** A label, then one cell across the value columns (what both runs share). */
+function spanning(label: string, content: Node): HTMLTableRowElement {
+  const tr = row([label, content]);
+  tr.cells[1].colSpan = 3;
+  return tr;
+}
+
 /** "-0.0" is a rounding artefact, not a sign. */
 const fixed = (v: number, digits: number) => (Math.abs(v) < 0.5 * 10 ** -digits ? (0).toFixed(digits) : v.toFixed(digits));
 const fmt = (v: number | undefined, digits: number) => (v === undefined ? TOO_SHORT : fixed(v, digits));
 const linesFor = (r: RunRecord) => SUMMARY_LINES.filter((l) => !l.road || r.road);
 const withUnit = (text: string, unit: string) => (unit ? `${text} ${unit}` : text);
 
-/** A run's settings as one collapsed list. */
-function settingsList(settings: Record<string, number>): HTMLElement {
+const systemOf = (u: Units): UnitSystem => (u === UNITS.si ? 'si' : 'imperial');
+
+/** "Rider mass (rider_mass_kg) = 176.37 lb": the field's words, and the plant's name for scripts and the CLI. */
+const settingEntry = (name: string, v: number, system: UnitSystem) => `${settingLabel(name)} (${name}) = ${valueText(name, v, system)}`;
+
+/** Settings as one collapsed list, titled `what`. */
+function settingsList(entries: string[], what: string, testid: string): HTMLElement {
   const d = document.createElement('details');
   const s = document.createElement('summary');
-  s.textContent = `${Object.keys(settings).length} settings`;
+  s.textContent = `${entries.length} ${what}`;
   const p = document.createElement('p');
   p.className = 'settings-used';
-  p.textContent = Object.entries(settings).map(([k, v]) => `${k} = ${shown(v)}`).join(', ');
+  p.dataset.testid = testid;
+  p.textContent = entries.join('; ');
   d.append(s, p);
   return d;
+}
+
+/**
+ * Both runs' inputs, as the compare table lists them: each setting either run was loaded with, by its
+ * field's label and in the page's units, split into those that differ (a row each, both values) and
+ * those the two share (one value), so nothing either run used is left out of the table.
+ */
+export function compareInputs(kept: RunRecord, now: RunRecord, system: UnitSystem): { differing: [label: string, kept: string, now: string][]; same: string[] } {
+  const names = [...new Set([...Object.keys(kept.settings), ...Object.keys(now.settings)])];
+  const v = (name: string, x: number | undefined) => (x === undefined ? 'not read' : valueText(name, x, system));
+  const differing = names.filter((n) => kept.settings[n] !== now.settings[n]).map((n): [string, string, string] => [`${settingLabel(n)} (${n})`, v(n, kept.settings[n]), v(n, now.settings[n])]);
+  const same = names.filter((n) => kept.settings[n] === now.settings[n]).map((n) => settingEntry(n, kept.settings[n], system));
+  return { differing, same };
 }
 
 export function renderSummary(table: HTMLTableElement, r: RunRecord | undefined, u: Units): void {
@@ -130,7 +156,7 @@ export function renderSummary(table: HTMLTableElement, r: RunRecord | undefined,
       return row([l.label, cell]);
     }),
     row(['changed mid-ride', r.changes.length ? r.changes.join('; ') : 'nothing']),
-    row(['settings used', settingsList(r.settings)]),
+    row(['settings used', settingsList(Object.entries(r.settings).map(([n, v]) => settingEntry(n, v, systemOf(u))), 'settings', 'settings-used')]),
   );
 }
 
@@ -150,9 +176,7 @@ export function renderCompare(table: HTMLTableElement, kept: RunRecord | undefin
     table.replaceChildren(row(['Keep a run, then ride again to compare.']));
     return;
   }
-  const names = [...new Set([...Object.keys(kept.settings), ...Object.keys(now.settings)])];
-  const differing = names.filter((n) => kept.settings[n] !== now.settings[n]);
-  const v = (x: number | undefined) => (x === undefined ? 'not read' : shown(x));
+  const inputs = compareInputs(kept, now, systemOf(u));
   table.replaceChildren(
     row(['', keptLabel, nowLabel, 'difference'], true),
     row(['model', kept.model, now.model, kept.model === now.model ? 'same' : 'differs']),
@@ -160,7 +184,8 @@ export function renderCompare(table: HTMLTableElement, kept: RunRecord | undefin
     row(['route', kept.route, now.route, kept.route === now.route ? 'same' : 'differs']),
     row(['ended by', kept.summary.stop_reason, now.summary.stop_reason, kept.summary.stop_reason === now.summary.stop_reason ? 'same' : 'differs']),
     row(['changed mid-ride', kept.changes.join('; ') || 'nothing', now.changes.join('; ') || 'nothing', '']),
-    ...differing.map((n) => row([`setting ${n}`, v(kept.settings[n]), v(now.settings[n]), ''])),
+    ...inputs.differing.map(([label, a, b]) => row([label, a, b, 'differs'])),
+    ...(inputs.same.length ? [spanning('settings the same in both', settingsList(inputs.same, 'the same in both', 'compare-same'))] : []),
     ...SUMMARY_LINES.filter((l) => !l.road || (kept.road && now.road)).map((l) => {
       const a = l.value(kept, u), b = l.value(now, u);
       const label = l.unit(u) ? `${l.label} (${l.unit(u)})` : l.label;

@@ -4,7 +4,8 @@
  * in the bar from another view brings the Ride view back with that field focused); a physically
  * meaningless combination (a 0 lb rider, a start at the stop voltage) is refused at the field with the
  * reason, in the field's unit; while the board owns drive mode and gear their fields show the board's values and are
- * read-only; a mid-ride mode change is marked on the chart and listed in the summary in the field's words.
+ * read-only; a mid-ride mode change is marked on the chart and listed in the summary in the field's words;
+ * the compare table lists both runs' inputs, the differing ones side by side and the shared ones once.
  */
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
@@ -160,6 +161,33 @@ describe.runIf(browserTestsEnabled)('first use in Chromium, offline', () => {
       expect(errors).toEqual([]);
       await page.close();
     });
+
+    it('the compare table shows both runs\' inputs: model, route, the setting that differs, and the ones they share', async () => {
+      const { page, errors } = await open(width, height);
+      await page.getByTestId('route-select').selectOption('thesis-s3');
+      await page.getByText('Ready').first().waitFor({ timeout: 30_000 });
+      const toEnd = async () => {
+        await page.getByTestId('to-end').scrollIntoViewIfNeeded();
+        await page.getByTestId('to-end').click();
+        await expect.poll(() => status(page), { timeout: 60_000 }).toMatch(/^Ride ended/);
+      };
+      await toEnd();
+      await page.getByTestId('keep').click();
+      await page.getByTestId('mode-select').selectOption('1');
+      await page.getByTestId('reset').click();
+      await page.getByText('Ready').first().waitFor({ timeout: 30_000 });
+      await toEnd();
+      const compare = page.getByTestId('compare');
+      await expect.poll(() => compare.innerText(), { timeout: 20_000 }).toMatch(/Drive mode \(drive_mode\)\s+battery\s+regeneration\s+differs/);
+      const rows = await compare.locator('tr').allInnerTexts();
+      expect(rows.find((r) => r.startsWith('model'))).toMatch(/road\s+road\s+same/);
+      expect(rows.find((r) => r.startsWith('route'))).toMatch(/scenario 3.*scenario 3.*same/is);
+      // What the runs share is listed too, the rider's effort among it (issue 12: the header left out the pedal torque).
+      expect(await page.getByTestId('compare-same').textContent()).toMatch(/\(rider_power_w\) = 0 W/);
+      expect(await page.getByTestId('compare-same').textContent()).toMatch(/Rider mass \(rider_mass_kg\) = [\d.]+ lb/);
+      expect(errors).toEqual([]);
+      await page.close();
+    }, 180_000);
 
     it('a mid-ride mode change is marked on the chart and listed in the summary', async () => {
       const { page, errors } = await open(width, height);

@@ -38,7 +38,8 @@ import type { ViewContext } from '../shell/context.ts';
 import { findControls, readNumber, writeControls } from './controls.ts';
 import { RIDE_MARKUP } from './rideMarkup.ts';
 import { stepNote } from '../rideTime.ts';
-import { changeText, valueText } from './changeText.ts';
+import { changeText } from './changeText.ts';
+import { valueText } from '../settingText.ts';
 import { nearestByDistance, pointAt, samplesOf } from './rideRows.ts';
 
 export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
