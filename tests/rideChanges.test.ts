@@ -9,7 +9,7 @@ import { MODELS } from '../src/sim/models.ts';
 import { checkSettingRules } from '../src/sim/settingRules.ts';
 import { changeText } from '../src/ui/ride/changeText.ts';
 import { valueText } from '../src/ui/settingText.ts';
-import { compareInputs, type RunRecord } from '../src/ui/summaryView.ts';
+import { compareInputs, difference, type RunRecord } from '../src/ui/summaryView.ts';
 
 const KG_PER_LB = 0.45359237;
 
@@ -73,5 +73,15 @@ describe('the compare table lists both runs\' inputs', () => {
   it('in the page units', () => {
     const { same } = compareInputs(run({ rider_mass_kg: 80 }), run({ rider_mass_kg: 80 }), 'imperial');
     expect(same).toEqual(['Rider mass (rider_mass_kg) = 176.37 lb']);
+  });
+});
+
+describe('compare differences that round to zero', () => {
+  it('carry no sign: 43.598 V against 43.600 V is 0.00 (0.0 %), not -0.00 (-0.0 %)', () => {
+    expect(difference(43.6, 43.598, 2)).toBe('0.00 (0.0 %)');
+    expect(difference(0.02, 0.017, 2)).toBe('0.00');
+    // A real difference keeps its sign; its percentage, under 0.05 %, rounds to an unsigned 0.0.
+    expect(difference(43.6, 43.59, 2)).toBe('-0.01 (0.0 %)');
+    expect(difference(20.1, 6.1, 2)).toBe('-14.00 (-69.7 %)');
   });
 });

@@ -166,9 +166,10 @@ export function renderSummary(table: HTMLTableElement, r: RunRecord | undefined,
  * says nothing (issue 12's "−5829.7 %").
  */
 export function difference(a: number, b: number, digits: number): string {
-  const d = (b - a).toFixed(digits);
+  // fixed(), not toFixed(): a difference that rounds to zero has no sign ("-0.00 (-0.0 %)").
+  const d = fixed(b - a, digits);
   const unitOfLastDigit = 10 ** -digits;
-  return Math.abs(a) >= 100 * unitOfLastDigit ? `${d} (${(((b - a) / Math.abs(a)) * 100).toFixed(1)} %)` : d;
+  return Math.abs(a) >= 100 * unitOfLastDigit ? `${d} (${fixed(((b - a) / Math.abs(a)) * 100, 1)} %)` : d;
 }
 
 export function renderCompare(table: HTMLTableElement, kept: RunRecord | undefined, now: RunRecord | undefined, u: Units, keptLabel: string, nowLabel: string): void {
