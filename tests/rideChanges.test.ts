@@ -8,7 +8,8 @@ import { describe, expect, it } from 'vitest';
 import { MODELS } from '../src/sim/models.ts';
 import { checkSettingRules } from '../src/sim/settingRules.ts';
 import { changeText } from '../src/ui/ride/changeText.ts';
-import { valueText } from '../src/ui/settingText.ts';
+import { settingLabel, valueText } from '../src/ui/settingText.ts';
+import { SETTINGS } from '../src/sim/plantLayout.generated.ts';
 import { compareInputs, difference, type RunRecord } from '../src/ui/summaryView.ts';
 
 const KG_PER_LB = 0.45359237;
@@ -83,5 +84,17 @@ describe('compare differences that round to zero', () => {
     // A real difference keeps its sign; its percentage, under 0.05 %, rounds to an unsigned 0.0.
     expect(difference(43.6, 43.59, 2)).toBe('-0.01 (0.0 %)');
     expect(difference(20.1, 6.1, 2)).toBe('-14.00 (-69.7 %)');
+  });
+});
+
+describe('field labels the summary, compare table and fields share', () => {
+  it('a name cut short by its parenthesis keeps its words; a measured value after the name is left off', () => {
+    expect(settingLabel('ctrl_phase_current_max_a')).toBe('Motor (phase) current limit');
+    expect(settingLabel('jf_kgm2')).toBe('Front-wheel inertia Jf');
+    expect(settingLabel('tff_nm')).toBe('Front hub friction torque Tff');
+    expect(settingLabel('gravity_mps2')).toBe('Gravity');
+  });
+  it('no label of the settings table ends in "=" or is empty', () => {
+    for (const s of SETTINGS) expect(settingLabel(s.name), s.name).toMatch(/[^=\s]$/);
   });
 });

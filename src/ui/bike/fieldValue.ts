@@ -14,7 +14,11 @@ export function fieldLabel(row: SettingRow): string {
     const words = row.name.replace(/_(mps2|mps|kg|m|s|v|a|w|c|nm|deg|rpm|pct)$/, '').replace(/_/g, ' ');
     return words[0].toUpperCase() + words.slice(1);
   }
-  return row.description.split(/ \(|; | — /)[0];
+  const first = row.description.split(/ \(|; | — /)[0];
+  // One word is a parenthesis cut short ("Motor (phase) current limit"): keep the words after it.
+  const whole = /^\S+ \([^()]*\) [^(;—]+/.exec(row.description);
+  // A measured value after the name ("Jf = (0.1014+0.1010)/2") is the default's source, not the name.
+  return (!first.includes(' ') && whole ? whole[0] : first).replace(/\s*=\s*$/, '').trim();
 }
 
 export function rangeText(row: SettingRow, unit: FieldUnit): string {
