@@ -141,7 +141,8 @@ export function renderSummary(table: HTMLTableElement, r: RunRecord | undefined,
   }
   table.replaceChildren(
     row(['ended by', r.summary.stop_reason]),
-    row(['model / mode', `${r.model} / ${r.summary.mode}`]),
+    // After a mid-ride change the mode and the settings are the ride's last ones; the changes say what came before.
+    row([r.changes.length ? 'model / mode at the end' : 'model / mode', `${r.model} / ${r.summary.mode}`]),
     ...(r.preset ? [row(['preset', r.preset])] : []),
     row(['route', r.route]),
     ...linesFor(r).map((l) => {
@@ -156,7 +157,7 @@ export function renderSummary(table: HTMLTableElement, r: RunRecord | undefined,
       return row([l.label, cell]);
     }),
     row(['changed mid-ride', r.changes.length ? r.changes.join('; ') : 'nothing']),
-    row(['settings used', settingsList(Object.entries(r.settings).map(([n, v]) => settingEntry(n, v, systemOf(u))), 'settings', 'settings-used')]),
+    row([r.changes.length ? 'settings at the end' : 'settings used', settingsList(Object.entries(r.settings).map(([n, v]) => settingEntry(n, v, systemOf(u))), 'settings', 'settings-used')]),
   );
 }
 
