@@ -98,6 +98,11 @@ export class RouteImportClient {
     if (this.running) this.stop(`${this.running.label} was cancelled; the route you had stays`, 'cancelled');
   }
 
+  /** Ends the worker and any job (superseded: the view that asked is gone). */
+  dispose(): void {
+    this.stop(`${this.running?.label ?? 'Route work'} was stopped: the view closed`, 'superseded');
+  }
+
   private ensureWorker(): WorkerLike {
     if (this.worker) return this.worker;
     const worker = this.createWorker();

@@ -54,6 +54,11 @@ export class RouteProgressView {
     if (!this.el.hidden) this.render();
   }
 
+  dispose(): void {
+    this.update(undefined);
+    this.el.remove();
+  }
+
   private render(): void {
     const p = this.progress;
     if (!p) return;

@@ -5,7 +5,8 @@
  * the first screen and Play and Pause work from there without scrolling, and stay on screen
  * (sticky) when the page is scrolled; the bond graph fits the width and zooms and pans by buttons,
  * wheel and drag; and a mounted app, disposed, leaves no bus observer, window or document
- * listener, interval or IntersectionObserver behind.
+ * listener, interval, IntersectionObserver or Worker behind (its route work included: each app has
+ * its own route worker and progress line, not a module's).
  */
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
@@ -231,13 +232,26 @@ describe.runIf(browserTestsEnabled)('the app shell in Chromium, offline', () => 
         watched.delete(this);
         return disconnect.call(this);
       };
-      (window as unknown as { __probe: object }).__probe = { live, intervals, observing: () => observing };
+      // Every Worker started from here on, until it is terminated.
+      const workers = new Set<Worker>();
+      const BaseWorker = window.Worker;
+      window.Worker = class extends BaseWorker {
+        constructor(url: string | URL, options?: WorkerOptions) {
+          super(url, options);
+          workers.add(this);
+        }
+        override terminate() {
+          workers.delete(this);
+          super.terminate();
+        }
+      };
+      (window as unknown as { __probe: object }).__probe = { live, intervals, observing: () => observing, workers };
     });
     // A string, so the test runner does not rewrite the page's dynamic import.
     await page.evaluate("import('/src/ui/shell/app.ts').then((m) => { window.__shell = m; })");
     const result = await page.evaluate(async () => {
-      type Probe = { live: Set<string>; intervals: Set<number>; observing: () => number };
-      const { live, intervals, observing: observers } = (window as unknown as { __probe: Probe }).__probe;
+      type Probe = { live: Set<string>; intervals: Set<number>; observing: () => number; workers: Set<Worker> };
+      const { live, intervals, observing: observers, workers } = (window as unknown as { __probe: Probe }).__probe;
       const { mountApp } = (window as unknown as { __shell: typeof import('../../src/ui/shell/app.ts') }).__shell;
       const root = document.createElement('div');
       document.body.append(root);
@@ -247,16 +261,23 @@ describe.runIf(browserTestsEnabled)('the app shell in Chromium, offline', () => 
         return ok();
       };
       const ready = await until(() => app.bus.lastLine.text.startsWith('Ready') && !!root.querySelector('[data-testid=bg-svg][data-complete]'));
-      const mounted = { bus: app.bus.listenerCount(), listeners: live.size, intervals: intervals.size, observers: observers() };
+      const mounted = {
+        bus: app.bus.listenerCount(), listeners: live.size, intervals: intervals.size, observers: observers(), workers: workers.size,
+        // The app's own route work shows its progress in its own bar (not in the first app's).
+        routeProgress: root.querySelectorAll('[data-testid=ride-bar] [data-testid=route-progress]').length,
+      };
       app.dispose();
-      return { ready, mounted, disposed: { bus: app.bus.listenerCount(), listeners: [...live], intervals: intervals.size, observers: observers(), children: root.childElementCount } };
+      return { ready, mounted, disposed: { bus: app.bus.listenerCount(), listeners: [...live], intervals: intervals.size, observers: observers(), workers: workers.size, children: root.childElementCount } };
     });
     expect(result.ready).toBe(true);
     // Mounted, the views observe the bus and the page (else the counts below would prove nothing).
     expect(result.mounted.bus).toBeGreaterThanOrEqual(8);
     expect(result.mounted.listeners).toBeGreaterThan(0);
     expect(result.mounted.observers).toBeGreaterThan(0);
-    expect(result.disposed).toEqual({ bus: 0, listeners: [], intervals: 0, observers: 0, children: 0 });
+    // Its own ride worker and route worker at least (the route one was the page's, shared, before).
+    expect(result.mounted.workers).toBeGreaterThanOrEqual(2);
+    expect(result.mounted.routeProgress).toBe(1);
+    expect(result.disposed).toEqual({ bus: 0, listeners: [], intervals: 0, observers: 0, workers: 0, children: 0 });
     expect(errors).toEqual([]);
     await context.close();
   }, 120_000);

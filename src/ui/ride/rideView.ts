@@ -23,7 +23,7 @@ import { MapView } from '../mapView.ts';
 import { ProfileView } from '../profileView.ts';
 import { renderCompare, renderSummary, type RunRecord } from '../summaryView.ts';
 import { UNITS } from '../unitSystem.ts';
-import { draggedRoad, geoToStored, importedRoad, libraryRoad, pointsRoad, regradedRoad, type RideRoad } from '../routeSource.ts';
+import { geoToStored, RouteSource, type RideRoad } from '../routeSource.ts';
 import { isSuperseded, RESTORE_BUDGET_MS } from '../routeImportClient.ts';
 import { BikeSection } from '../bike/bikeSection.ts';
 import { baseValue, modelById, presetById, type ModelId } from '../bike/catalog.ts';
@@ -51,6 +51,10 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
   /** Unsubscribers of the bus, run by dispose. */
   const off: (() => void)[] = [];
   let disposed = false;
+
+  /** This view's route work (its own worker and progress line); the bar shows the progress under its status. */
+  const routes = new RouteSource();
+  ctx.ride.showRouteProgress = (after) => routes.showProgressAfter(after);
 
   const loaded = loadStateWithNotes(location.hash);
   let state: DashboardState = loaded.state;
@@ -82,7 +86,7 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
   if (tiles.note) controls.stateNotes.textContent = [controls.stateNotes.textContent, tiles.note].filter(Boolean).join(' ');
   const map = new MapView(controls.map, controls.mapNote, {
     onHover: (k) => profile.highlight(k < 0 || !road ? -1 : nearestByDistance(road.profile.distance_m, road.geometry[k].distance_m)),
-    onRouteChanged: (points) => void useCustom(pointsRoad({ name: 'Drawn route', points: points.map((p) => [p.lat_deg, p.lon_deg, null]) }, 'drawn on the map', state.grade_window_m)).catch(routeFailed),
+    onRouteChanged: (points) => void useCustom(routes.pointsRoad({ name: 'Drawn route', points: points.map((p) => [p.lat_deg, p.lon_deg, null]) }, 'drawn on the map', state.grade_window_m)).catch(routeFailed),
     onRouteClick: (k) => {
       if (road && k >= 0) features.placeAt(road.geometry[k].distance_m);
     },
@@ -336,10 +340,10 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
     const saved = state.routeId === 'custom' ? state.custom : undefined;
     try {
       if (saved) {
-        await useCustom(pointsRoad(saved, 'saved custom route', state.grade_window_m, RESTORE_BUDGET_MS), true);
+        await useCustom(routes.pointsRoad(saved, 'saved custom route', state.grade_window_m, RESTORE_BUDGET_MS), true);
       } else {
         say('Loading the route…');
-        await showRoad(await libraryRoad(state.routeId));
+        await showRoad(await routes.libraryRoad(state.routeId));
       }
     } catch (e) {
       if (isSuperseded(e)) return;
@@ -378,7 +382,7 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
     say(`Importing ${file.name}…`);
     const t0 = performance.now();
     try {
-      await useCustom(importedRoad(file, state.grade_window_m));
+      await useCustom(routes.importedRoad(file, state.grade_window_m));
       // Read by npm run bench:ui: file chosen → route, profile and plant ready.
       controls.routeInfo.dataset.importMs = String(performance.now() - t0);
     } catch (e) {
@@ -608,7 +612,7 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
     controls.gradeWindow.removeAttribute('aria-invalid');
     state = { ...state, grade_window_m: v };
     remember();
-    if (road?.geo) void regradedRoad(road.geo, road.notes.slice(0, 1), v).then(showRoad, routeFailed);
+    if (road?.geo) void routes.regradedRoad(road.geo, road.notes.slice(0, 1), v).then(showRoad, routeFailed);
   });
 
   const profileEdit = controls.profileEdit;
@@ -620,7 +624,7 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
     }
     profile.enableDrag(profileEdit.checked, (edit) => {
       if (!road?.geo) return;
-      void draggedRoad(road.geo, road.notes.slice(0, 1), state.grade_window_m, edit).then((next) => {
+      void routes.draggedRoad(road.geo, road.notes.slice(0, 1), state.grade_window_m, edit).then((next) => {
         state = { ...state, routeId: 'custom', custom: geoToStored(next.geo!) };
         controls.route.value = 'custom';
         remember();
@@ -644,7 +648,8 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
     disposed = true;
     clearTimeout(firstRoute);
     for (const stop of off.splice(0)) stop();
-    for (const k of ['state', 'open', 'charts', 'keepButton'] as const) delete ctx.ride[k];
+    routes.dispose();
+    for (const k of ['state', 'open', 'charts', 'keepButton', 'showRouteProgress'] as const) delete ctx.ride[k];
     map.dispose();
     Plotly.purge(controls.plotLive);
     Plotly.purge(controls.plotElevation);

@@ -21,6 +21,8 @@ export interface RideLink {
   charts?: LiveCharts;
   /** "Keep run for compare": the explorer's curves keep the same run. */
   keepButton?: HTMLElement;
+  /** Puts the ride's route-work progress line (with Cancel) after this element (the bar's status line). */
+  showRouteProgress?: (after: HTMLElement) => void;
 }
 
 export interface ViewContext {

@@ -4,7 +4,6 @@
  * Pause are commands on the bus, which the ride view carries out (it checks its fields first);
  * their enabled state follows the ride's status.
  */
-import { showRouteProgressAfter } from '../routeSource.ts';
 import { showReadouts } from '../readouts.ts';
 import type { ViewContext } from './context.ts';
 
@@ -35,7 +34,7 @@ export function mountRideBar(el: HTMLElement, ctx: ViewContext): () => void {
   };
   sayLine(ctx.bus.lastLine);
   // Route work longer than 200 ms shows its progress and Cancel under the status line.
-  showRouteProgressAfter(status);
+  ctx.ride.showRouteProgress?.(status);
   const onRun = () => ctx.bus.command('play');
   const onPause = () => ctx.bus.command('pause');
   run.addEventListener('click', onRun);
