@@ -53,7 +53,7 @@ $(B)/test_actuator_loop: ../tests/native/test_actuator_loop.c $(LOOP) $(LOOP_HDR
 $(B)/loop_host: host/loop_host.c $(LOOP) $(LOOP_HDRS) | $(B)
 	$(CC) $(CFLAGS) -o $@ host/loop_host.c $(LOOP) -lm
 
-$(B)/bench_plant: host/bench_plant.c $(BOARD) $(BOARD_HDRS) | $(B)
+$(B)/bench_plant: host/bench_plant.c host/bench_road_setup.h $(BOARD) $(BOARD_HDRS) | $(B)
 	$(CC) $(CFLAGS) -o $@ host/bench_plant.c $(BOARD) -lm
 
 # Performance curves (road_steady.c).
@@ -105,7 +105,19 @@ test-board: $(B)/test_board $(B)/vboard $(B)/rig_host
 
 bench: $(B)/bench_plant
 
+# The bench ride's accuracy over the whole ride (worst and mean of the 100 s checks) and its
+# instruction count: how integrator changes are judged (docs/model.md).
+$(B)/road_checks: host/road_checks.c host/bench_road_setup.h $(CORE) $(HDRS) | $(B)
+	$(CC) $(CFLAGS) -o $@ host/road_checks.c $(CORE) -lm
+
+road-checks: $(B)/road_checks
+	./$(B)/road_checks ../tests/fixtures/road/test-drive-1.txt $(or $(RTOL),3e-5) $(or $(VERBOSE),0)
+
+road-callgrind: $(B)/road_checks
+	valgrind --tool=callgrind --toggle-collect=plant_reset --toggle-collect=plant_advance_adaptive --callgrind-out-file=$(B)/callgrind.road ./$(B)/road_checks \
+	  ../tests/fixtures/road/test-drive-1.txt $(or $(RTOL),3e-5) 2 2>&1 | grep -E "rtol|refs"
+
 clean:
 	rm -rf $(B)
 
-.PHONY: all test bench clean
+.PHONY: all test bench clean road-checks road-callgrind
