@@ -69,6 +69,9 @@ enum { BR_NONE = 0, BR_STOP = 1 };
 #define EMPTY_RESUME_SOC 0.01 /* a pack cut off empty serves again once recharged to 1 % */
 #define FULL_RESUME_SOC 0.995 /* a full pack takes charge again once below 99.5 % */
 #define STOP_OVERRUN_M 0.05   /* past a stop sign by this much, the bike has arrived */
+/* The first adaptive step after a dwell: 1/16 s, what the integrated dwell handed on (five times
+ * the sliver its located end left); 1e-3 s, 0.01, 0.03, 0.1, 0.2 s measured no better (docs/model.md). */
+#define PULL_AWAY_STEP_S 0.0625
 
 typedef struct {
   int rstate, brake, motion;
@@ -1263,6 +1266,45 @@ int road_set_stops(road *r, const double *x_m, int n) {
 
 
 /*
+ * Events whose time is known before the step (adaptive steps only): the step is cut to land on
+ * the first of them, which then counts as crossed at the step's end, with no crossing attempt,
+ * root-finding or re-step. Braking to a stop sign at the planned deceleration (v̇ = −a exactly,
+ * checked on the step's first stage), v falls linearly, so the bike comes to rest at t + v/a and
+ * the chain leaves its input window, V_oc = Ke·v/r − 2V_d = V_in,min, at t + (V_oc − V_in,min)·r/(Ke·a);
+ * the time limit is a time. Returns the time to it (s) and the guard, or INFINITY and −1.
+ */
+static double landing_dt(road *r, int *guard) {
+  const road_modes *m = &r->m;
+  const hy_state *y = &r->y;
+  double dt = INFINITY;
+  *guard = -1;
+  if (m->rstate == RS_RIDE && m->motion > 0 && m->brake == BR_STOP) {
+    const double a = m->a_brake, v = y->x[XV];
+    if (a > 0.0 && v > 0.0 && fabs(y->st.k[0][XV] + a) <= 1e-12 * a) {
+      dt = v / a;
+      *guard = G_MOTION;
+      if (chain_usable(r) && m->chain) {
+        const double kr = r->d.mot.ke * r->d.veh.inv_r;
+        const double voc = rg_open_v(&r->d.chn, r->d.mot.ke * (v * r->d.veh.inv_r));
+        const double lo = voc - r->d.chn.vin_min, hi = r->d.chn.vin_max - voc;
+        if (lo > 0.0 && lo < hi && lo / (kr * a) < dt) dt = lo / (kr * a), *guard = G_CHAIN;
+      }
+    }
+  }
+  const double dtt = r->set[PLANT_S_MAX_TIME] - y->t;
+  if (dtt > 0.0 && dtt < dt) dt = dtt, *guard = G_TMAX;
+  if (!(dt > 1e-9 * (1.0 + fabs(y->t)))) dt = INFINITY, *guard = -1;
+  return dt;
+}
+
+/* The landed guard is within rounding of zero at the step's end: the prediction held. */
+static int landed(const road *r, int guard, const double *x0, const double *g1) {
+  if (guard == G_MOTION) return fabs(g1[G_MOTION]) <= 1e-9 * x0[XV];
+  if (guard == G_CHAIN) return fabs(g1[G_CHAIN]) <= 1e-9 * (r->d.chn.vin_min + 1.0);
+  return guard == G_TMAX && fabs(g1[G_TMAX]) <= 1e-9 * (1.0 + fabs(r->y.t));
+}
+
+/*
  * One step of at most h (hybrid.h's hy_attempt, but events are located on the step's
  * continuous extension instead of by re-stepping: a route has stop signs, walks and chain
  * switches by the dozen, and each Illinois probe then costs one guard evaluation, not six
@@ -1279,6 +1321,14 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
     r->prof.restarts++;
     rhs_cb(r, y->x, st->k[0]);
     y->k1_valid = 1;
+  }
+  int land = -1;
+  if (adaptive) {
+    const double dt_land = landing_dt(r, &land);
+    if (land >= 0 && dt_land <= h)
+      h = dt_land;
+    else
+      land = -1;
   }
   hy_dp_step(s, r, y, st, h, x1, 1, adaptive ? &err : NULL);
   if (adaptive) {
@@ -1302,6 +1352,7 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
   else
     guards_cb(r, y->t, y->x, g0);
   guards_cb(r, y->t + h, x1, g1);
+  if (land >= 0 && g0[land] >= 0.0 && landed(r, land, y->x, g1) && !(g1[land] < 0.0)) g1[land] = -0.0 - 1e-300;
   /* The live guards hold at the start; those of them below zero at the end crossed. Only
    * these enter the root-finding: a guard that stays positive would flatten the minimum and
    * stall the secant. */
@@ -1343,6 +1394,10 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
    * is taken at the located time whatever it is, so this only moves the switch a little, and
    * a kink moved by δt changes the state by O(δt²). */
   const double tol = (4.0 * DBL_EPSILON * fabs(y->t + h) + 1e-12 + 0.1 * y->rtol) / h;
+  /* Only the landed guard crossed: its event is the step's end. */
+  int only_land = land >= 0 && hunt[land];
+  for (int j = 0; only_land && j < NG; ++j) only_land = j == land || !hunt[j];
+  if (only_land) lo = hi;
   for (int it = 0; it < 200 && hi - lo > tol; ++it) {
     double th = hi - ghi * (hi - lo) / (ghi - glo);
     if (th != th) th = 0.5 * (lo + hi);
@@ -1389,6 +1444,80 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
   return HY_EVENT;
 }
 
+/*
+ * Standing at a stop sign, in closed form: the drive is off and the bike at rest, so no current
+ * flows (I_b = 0) and every ledger rate is zero; what evolves is linear with constant
+ * coefficients, v̇_rc = −v_rc/τ and C_th·Ṫ_w = −(T_w − T_air)/R_th. One exact exponential jump
+ * to the first of the dwell's end, t_end and the time limit (or to where the relaxing terminal
+ * voltage V_e = OCV − v_rc crosses a voltage limit), instead of integration steps and a located
+ * dwell end. Returns 1 when it moved the run (the caller then goes on with the next step).
+ */
+static double stand_vrc(const road *r, double vrc0, double dt) { return vrc0 * det_exp(-dt * r->d.bat.inv_tau); }
+static double stand_tw(const road *r, double tw0, double dt) {
+  const rm_params *mp = &r->d.mot;
+  return mp->t_air + (tw0 - mp->t_air) * det_exp(-dt * mp->rth_inv * mp->cth_inv);
+}
+
+static void stand_state(const road *r, const double *x0, double dt, double *x1) {
+  hy_copy(x1, x0, NX);
+  x1[XVRC] = stand_vrc(r, x0[XVRC], dt);
+  x1[XTW] = stand_tw(r, x0[XTW], dt);
+}
+
+static int road_stand(road *r, double t_end) {
+  if (r->m.rstate != RS_STAND || r->status != PLANT_RUNNING) return 0;
+  hy_state *y = &r->y;
+  const double *s = r->set;
+  int crossed[NG];
+  for (int j = 0; j < NG; ++j) crossed[j] = 0;
+  double t1 = r->m.t_go;
+  int which = G_STOP;
+  if (t_end < t1) t1 = t_end, which = -1;
+  if (s[PLANT_S_MAX_TIME] <= t1) t1 = s[PLANT_S_MAX_TIME], which = G_TMAX;
+  if (!(t1 > y->t)) t1 = y->t;
+  double x0[HY_MAX_STATES], x1[HY_MAX_STATES];
+  hy_copy(x0, y->x, NX);
+  const double t0 = y->t;
+  /* V_e = OCV − v_rc is monotone here (soc holds): a limit is crossed at most once. */
+  const double ocv = rb_ocv(&r->d.bat, x0[XSOC]);
+  const double vrc_end = stand_vrc(r, x0[XVRC], t1 - t0), ve_end = ocv - vrc_end;
+  int vg = -1;
+  double lim = 0.0;
+  if (s[PLANT_S_STOP_LOW_ON] != 0.0 && ve_end < s[PLANT_S_STOP_LOW] && ocv - x0[XVRC] >= s[PLANT_S_STOP_LOW])
+    vg = G_VLOW, lim = s[PLANT_S_STOP_LOW];
+  else if (s[PLANT_S_STOP_HIGH_ON] != 0.0 && ve_end > s[PLANT_S_STOP_HIGH] && ocv - x0[XVRC] <= s[PLANT_S_STOP_HIGH])
+    vg = G_VHIGH, lim = s[PLANT_S_STOP_HIGH];
+  if (vg >= 0) {
+    /* ocv − v_rc0·e^{−dt/τ} = lim. */
+    const double dt = -r->d.bat.tau * det_log((ocv - lim) / x0[XVRC]);
+    if (dt < t1 - t0) t1 = t0 + (dt > 0.0 ? dt : 0.0), which = vg;
+  }
+  stand_state(r, x0, t1 - t0, x1);
+  hy_copy(y->x, x1, NX);
+  y->t = t1;
+  y->steps++;
+  r->prof.stand_jumps++;
+  sample_stats(r, y->x, y->t);
+  /* Rows due in (t0, t1], each at its own time from the same closed form. */
+  while (r->sinterval > 0.0 && r->snext <= t1) {
+    double xs[HY_MAX_STATES];
+    stand_state(r, x0, r->snext - t0 > 0.0 ? r->snext - t0 : 0.0, xs);
+    if (series_append(r, r->snext, xs) != 0) {
+      r->sinterval = 0.0;
+      snprintf(r->err, sizeof r->err, "series: out of memory after %d rows; recording stopped", r->srows);
+      break;
+    }
+    r->snext_k += 1.0;
+    r->snext = r->snext_k * r->sinterval;
+  }
+  hy_invalidate(y);
+  if (which >= 0) {
+    crossed[which] = 1;
+    on_events_cb(r, y, crossed);
+  }
+  return 1;
+}
+
 static void numeric_error(road *r, const char *what) {
   r->status = PLANT_NUMERIC_ERROR;
   snprintf(r->err, sizeof r->err, "numeric error at t = %g s: %s", r->y.t, what);
@@ -1409,6 +1538,10 @@ int road_advance_fixed(road *r, double dt_s, int n) {
     for (int j = 1; j <= nsub && r->status == PLANT_RUNNING; ++j) {
       const double t_end = j == nsub ? t_start + dt_s : t_start + dt_s * ((double)j / nsub);
       for (int ev = 0; ev < MAX_EVENTS_PER_STEP && r->status == PLANT_RUNNING; ++ev) {
+        if (road_stand(r, t_end)) {
+          if (r->y.t >= t_end) break;
+          continue;
+        }
         const double h = t_end - r->y.t;
         double taken = 0.0, sug = 0.0;
         if (h <= 4.0 * DBL_EPSILON * fabs(t_end)) break;
@@ -1437,6 +1570,12 @@ int road_advance_adaptive(road *r, double t_end_s) {
     if (--budget < 0) {
       numeric_error(r, "adaptive integrator: too many steps (stiff settings?)");
       break;
+    }
+    if (road_stand(r, t_end_s)) {
+      /* The dwell over, the pull-away starts from a fixed first step, not from the step
+       * before the stop (~10 s, rejected again and again at the pull-away's kinks). */
+      if (r->m.rstate != RS_STAND) y->h_next = PULL_AWAY_STEP_S;
+      continue;
     }
     const double rest = t_end_s - y->t;
     const int clipped = y->h_next >= rest;

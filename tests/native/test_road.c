@@ -5,6 +5,7 @@
  * Prints "N passed, N failed" and exits non-zero on any failure.
  */
 #include "detmath.h"
+#include "hybrid.h"
 #include "plant.h"
 
 #include <math.h>
@@ -364,6 +365,106 @@ static void test_chain_figures(void) {
   plant_destroy(p);
 }
 
+/* ---- the dwell in closed form ------------------------------------------------------------------ */
+
+/* Standing, the drive off: v̇_rc = −v_rc/τ and C_th·Ṫ_w = −(T_w − T_air)/R_th, integrated here
+ * independently (hybrid.h, rtol 1e-13) for the plant's closed-form jump to compare with. */
+typedef struct {
+  double inv_tau, inv_tth, t_air;
+} stand_ode;
+static void stand_rhs(void *ctx, const double *x, double *dx) {
+  const stand_ode *o = (const stand_ode *)ctx;
+  dx[0] = -x[0] * o->inv_tau;
+  dx[1] = -(x[1] - o->t_air) * o->inv_tth;
+}
+static void stand_guards(void *ctx, double t, const double *x, double *g) { (void)ctx, (void)t, (void)x, (void)g; }
+static int stand_running(void *ctx) { return ctx != NULL; }
+static void stand_events(void *ctx, hy_state *y, const int *c) { (void)ctx, (void)y, (void)c; }
+static const hy_system STAND_SYSTEM = {2, 0, 2, stand_rhs, stand_guards, NULL, NULL, stand_running, stand_events, 0};
+
+static void stand_integrated(const plant *p, double vrc0, double tw0, double dt, double *vrc, double *tw) {
+  stand_ode o = {1.0 / plant_get(p, plant_setting_by_name("battery_rc_tau_s")),
+                 1.0 / (plant_get(p, plant_setting_by_name("motor_rth_kpw")) *
+                        plant_get(p, plant_setting_by_name("motor_cth_jpk"))),
+                 plant_get(p, plant_setting_by_name("air_temp_c"))};
+  hy_state y;
+  memset(&y, 0, sizeof y);
+  y.x[0] = vrc0;
+  y.x[1] = tw0;
+  y.rtol = 1e-13;
+  y.atol[0] = y.atol[1] = 1e-15;
+  hy_advance_adaptive(&STAND_SYSTEM, &o, &y, dt, 1e300, 1000000L);
+  *vrc = y.x[0];
+  *tw = y.x[1];
+}
+
+/* Rides adaptively until the bike stands at its first sign (within 0.25 s of arriving). */
+static int ride_to_stand(plant *p) {
+  for (double t = 0.25; t < 2000.0; t += 0.25) {
+    plant_advance_adaptive(p, t);
+    if (out(p, PLANT_O_RIDER_STATE) == 2.0) return 1;
+  }
+  return 0;
+}
+
+static void test_stand_closed_form(void) {
+  plant *p = road_plant();
+  const double st[] = {600.0};
+  plant_set_stops(p, st, 1);
+  set(p, "max_distance_m", 1500.0);
+  set(p, "rider_stop_dwell_s", 40.0);
+  set(p, "battery_rc_tau_s", 15.0); /* relaxing visibly within the dwell */
+  plant_reset(p);
+  CHECK(ride_to_stand(p), "the bike stands at its sign");
+  const double t0 = out(p, PLANT_O_TIME), vrc0 = out(p, PLANT_O_BATT_RC_V), tw0 = out(p, PLANT_O_MOTOR_TEMP);
+  const double soc0 = out(p, PLANT_O_SOC), x0 = out(p, PLANT_O_DISTANCE), e0 = out(p, PLANT_O_BATT_OUT),
+               cu0 = out(p, PLANT_O_COPPER_LOSS), steps0 = out(p, PLANT_O_STEPS);
+  CHECK(vrc0 > 0.1 && tw0 > plant_get(p, plant_setting_by_name("air_temp_c")) + 0.01,
+        "standing after a ride: v_rc %.4g V, T_w %.4g °C", vrc0, tw0);
+  /* Mid-dwell (a run that ends inside it) and at its end, against the integrated dwell. */
+  plant_advance_adaptive(p, t0 + 5.0);
+  double vrc, tw;
+  stand_integrated(p, vrc0, tw0, 5.0, &vrc, &tw);
+  CHECK(out(p, PLANT_O_RIDER_STATE) == 2.0 && out(p, PLANT_O_TIME) == t0 + 5.0, "still standing 5 s on");
+  CHECK(fabs(out(p, PLANT_O_BATT_RC_V) - vrc) <= 1e-12 * fabs(vrc0), "v_rc %.15g V, integrated %.15g V",
+        out(p, PLANT_O_BATT_RC_V), vrc);
+  CHECK(fabs(out(p, PLANT_O_MOTOR_TEMP) - tw) <= 1e-12 * fabs(tw0), "T_w %.15g °C, integrated %.15g °C",
+        out(p, PLANT_O_MOTOR_TEMP), tw);
+  CHECK(out(p, PLANT_O_SOC) == soc0 && out(p, PLANT_O_DISTANCE) == x0 && out(p, PLANT_O_BATT_OUT) == e0 &&
+            out(p, PLANT_O_COPPER_LOSS) == cu0 && out(p, PLANT_O_SPEED) == 0.0,
+        "standing: no charge, distance, energy or speed moves");
+  CHECK(out(p, PLANT_O_STEPS) == steps0 + 1.0, "one exact step for the 5 s (%g)", out(p, PLANT_O_STEPS) - steps0);
+  /* Ride on past the dwell's end: where the pull-away starts, the state is the 40 s closed form
+   * (t_stand ≤ t0 is when the bike came to rest). */
+  for (double t = t0 + 5.25; out(p, PLANT_O_RIDER_STATE) == 2.0 && t < t0 + 60.0; t += 0.25) plant_advance_adaptive(p, t);
+  CHECK(out(p, PLANT_O_RIDER_STATE) == 0.0 && out(p, PLANT_O_TIME) > t0 + 39.0 - 0.25,
+        "riding again after the 40 s dwell (t %.3f, came to rest by %.3f)", out(p, PLANT_O_TIME), t0);
+  CHECK(out(p, PLANT_O_BALANCE) < 1e-9, "dwell ledger closes (%g)", out(p, PLANT_O_BALANCE));
+  plant_destroy(p);
+
+  /* The relaxing terminal voltage crossing a limit during the dwell ends the run there. */
+  p = road_plant();
+  plant_set_stops(p, st, 1);
+  set(p, "max_distance_m", 1500.0);
+  set(p, "rider_stop_dwell_s", 40.0);
+  set(p, "battery_rc_tau_s", 15.0);
+  plant_reset(p);
+  ride_to_stand(p);
+  const double t1 = out(p, PLANT_O_TIME), vrc1 = out(p, PLANT_O_BATT_RC_V), ocv = out(p, PLANT_O_BATT_OCV);
+  const double lim = ocv - 0.5 * vrc1; /* halfway: v_rc has halved, τ·ln 2 after t1 */
+  set(p, "stop_above_v", lim);
+  set(p, "stop_above_on", 1.0);
+  CHECK(plant_status_of(p) == PLANT_RUNNING, "the limit is above the terminal voltage now (%g < %g V)",
+        out(p, PLANT_O_VOLTAGE), lim);
+  plant_advance_adaptive(p, t1 + 60.0);
+  CHECK(plant_status_of(p) == PLANT_STOP_VOLTAGE_HIGH, "the dwell ends the run at the upper limit (status %d)",
+        plant_status_of(p));
+  CHECK(fabs(out(p, PLANT_O_TIME) - (t1 + 15.0 * log(2.0))) < 1e-9 * t1, "at %.12g s, closed form %.12g s",
+        out(p, PLANT_O_TIME), t1 + 15.0 * log(2.0));
+  CHECK(fabs(out(p, PLANT_O_VOLTAGE) - lim) < 1e-9, "at %.12g V (limit %.12g V)", out(p, PLANT_O_VOLTAGE), lim);
+  plant_destroy(p);
+}
+
 /* ---- stops, walking, rollback, stalls ---------------------------------------------------------- */
 
 static void test_stops(void) {
@@ -648,6 +749,7 @@ int main(int argc, char **argv) {
   test_knee_cutoff();
   test_chain_figures();
   test_stops();
+  test_stand_closed_form();
   test_walk_and_rollback();
   test_elements();
   test_refusals();
