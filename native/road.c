@@ -1265,6 +1265,28 @@ int road_set_stops(road *r, const double *x_m, int n) {
 /* ---- stepping -------------------------------------------------------------------------------- */
 
 
+/* hy_illinois_update with Anderson and Björck's factor: the end kept twice in a row has its value
+ * scaled by 1 − g_new/g_replaced (0.5 where that is not in (0, 1)). */
+static inline void road_ab_update(double p, double gm, double *lo, double *hi, double *glo, double *ghi, int *side) {
+  if (gm < 0.0) {
+    if (*side == -1) {
+      const double m = 1.0 - gm / *ghi;
+      *glo *= (m > 0.0 && m < 1.0) ? m : 0.5;
+    }
+    *hi = p;
+    *ghi = gm;
+    *side = -1;
+  } else {
+    if (*side == 1) {
+      const double m = 1.0 - gm / *glo;
+      *ghi *= (m > 0.0 && m < 1.0) ? m : 0.5;
+    }
+    *lo = p;
+    *glo = gm;
+    *side = 1;
+  }
+}
+
 /*
  * Events whose time is known before the step (adaptive steps only): the step is cut to land on
  * the first of them, which then counts as crossed at the step's end, with no crossing attempt,
@@ -1307,7 +1329,7 @@ static int landed(const road *r, int guard, const double *x0, const double *g1) 
 /*
  * One step of at most h (hybrid.h's hy_attempt, but events are located on the step's
  * continuous extension instead of by re-stepping: a route has stop signs, walks and chain
- * switches by the dozen, and each Illinois probe then costs one guard evaluation, not six
+ * switches by the dozen, and each probe then costs one guard evaluation, not six
  * stages). The event state is the 4th-order extension at the root, as accurate as the step.
  * Returns HY_REJECTED, HY_STEP, HY_EVENT (crossed[] set) or HY_NONFINITE.
  */
@@ -1380,7 +1402,8 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
     y->k1_valid = 2;
     return HY_STEP;
   }
-  /* Illinois on the step fraction for F = min of the live guards along the extension. */
+  /* Regula falsi with Anderson and Björck's factor (road_ab_update) on the step fraction for
+   * F = min of the live guards along the extension. */
   double xs[HY_MAX_STATES], gs[NG], xh[HY_MAX_STATES], gh[NG];
   hy_copy(xh, x1, NX);
   hy_copy(gh, g1, NG);
@@ -1413,7 +1436,7 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
     double gm = 1e300;
     for (int j = 0; j < NG; ++j)
       if (hunt[j] && gs[j] < gm) gm = gs[j];
-    hy_illinois_update(th, gm, &lo, &hi, &glo, &ghi, &side);
+    road_ab_update(th, gm, &lo, &hi, &glo, &ghi, &side);
     if (gm < 0.0) {
       hy_copy(xh, xs, NXC); /* the rest comes from the re-step below */
       hy_copy(gh, gs, NG);
