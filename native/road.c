@@ -131,6 +131,7 @@ struct road {
   road_profile prof;
   /* The right-hand side's last evaluation: the guards at a step's end reuse f(x1)'s. */
   road_eval cache_e;
+  double soc_rate_i, soc_rate; /* rhs_cb's last battery current and its d soc/dt */
   double cache_x[NXC], cache_v;
   unsigned cache_gen, mode_gen;
   double stops_made, walk_time, walk_dist, walk_count;
@@ -170,6 +171,7 @@ static void derive(road *r) {
   if (tm < tf) tf = tm;
   if ((d->rid.v_target > 0.0 || d->rid.v_limit > 0.0) && 1.0 / RR_TRACK_RATE_PER_S < tf) tf = 1.0 / RR_TRACK_RATE_PER_S;
   d->tau_fast_s = tf;
+  r->soc_rate_i = NAN; /* the battery's constants may have changed: nothing reused */
 }
 
 /* ---- the elements together ------------------------------------------------------------- */
@@ -459,7 +461,13 @@ static void rhs_cb(void *ctx, const double *x, double *dx) {
   dx[XV] = e->accel;
   dx[XX] = v;
   dx[XH] = v * e->sin_t;
-  dx[XSOC] = rb_soc_rate(&d->bat, e->i_b);
+  /* Peukert's exp/log only for a current not seen last time (held at the battery limit, the
+   * current is the same at every stage): the same value, reused. */
+  if (e->i_b != r->soc_rate_i) {
+    r->soc_rate_i = e->i_b;
+    r->soc_rate = rb_soc_rate(&d->bat, e->i_b);
+  }
+  dx[XSOC] = r->soc_rate;
   dx[XVRC] = (d->bat.r1 * e->i_b - x[XVRC]) * d->bat.inv_tau;
   dx[XTW] = (e->p_cu + e->p_iron - (x[XTW] - d->mot.t_air) * d->mot.rth_inv) * d->mot.cth_inv;
   dx[LBOUT] = e->p_chem > 0.0 ? e->p_chem : 0.0;
@@ -1365,7 +1373,7 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
       return HY_REJECTED;
     }
   }
-  if (!hy_all_finite(x1, NX)) {
+  if (!adaptive && !hy_all_finite(x1, NX)) { /* (adaptive: checked with the error above) */
     *h_taken = 0.0;
     return HY_NONFINITE;
   }
