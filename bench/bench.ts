@@ -26,6 +26,9 @@ const ROAD_MID_S = 2400;
  * the relative distance error at one time depends on where it falls (a stop puts both runs back
  * on the sign; a pull-away shows the lag), so the worst and the mean over the ride are printed. */
 const ROAD_CHECK_S = 100;
+/** A second tolerance whose checks and time are printed: the loosest measured to keep every check
+ * within 1e-6 (docs/model.md, "The closed-form dwell and the landed events"). */
+const ROAD_ACCURATE_RTOL = Number(process.env.ROAD_ACCURATE_RTOL ?? 1e-5);
 const ROAD_FIXTURE = fileURLToPath(new URL('../tests/fixtures/road/test-drive-1.txt', import.meta.url));
 const FIXED_STEPS = 300_000;
 /** Rig steps (the board in the loop, one 50 ms pass per step) per measurement. */
@@ -171,6 +174,7 @@ roadPlant.reset();
 roadPlant.advanceAdaptive(ROAD_MID_S);
 const roadMidRel = Math.abs(roadPlant.read('distance_m') - roadTightMid) / roadTightMid;
 const roadChecks: { t_s: number; rel: number }[] = [];
+const roadChecksAccurate: { t_s: number; rel: number }[] = [];
 for (let t = ROAD_CHECK_S; t < roadTightTime; t += ROAD_CHECK_S) {
   setRoadTol(1e-13);
   roadPlant.reset();
@@ -180,9 +184,32 @@ for (let t = ROAD_CHECK_S; t < roadTightTime; t += ROAD_CHECK_S) {
   roadPlant.reset();
   roadPlant.advanceAdaptive(t);
   roadChecks.push({ t_s: t, rel: Math.abs(roadPlant.read('distance_m') - tight) / tight });
+  setRoadTol(ROAD_ACCURATE_RTOL);
+  roadPlant.reset();
+  roadPlant.advanceAdaptive(t);
+  roadChecksAccurate.push({ t_s: t, rel: Math.abs(roadPlant.read('distance_m') - tight) / tight });
 }
-const roadCheckWorst = roadChecks.reduce((a, b) => (b.rel > a.rel ? b : a), { t_s: 0, rel: 0 });
-const roadCheckMean = roadChecks.reduce((a, b) => a + b.rel, 0) / Math.max(1, roadChecks.length);
+const worstOf = (c: { t_s: number; rel: number }[]) => c.reduce((a, b) => (b.rel > a.rel ? b : a), { t_s: 0, rel: 0 });
+const meanOf = (c: { t_s: number; rel: number }[]) => c.reduce((a, b) => a + b.rel, 0) / Math.max(1, c.length);
+// The same ride at the accurate tolerance: CPU time and work (after the main measurement's warm-up below).
+const timeRoad = (): number => {
+  let best = Infinity;
+  for (let rep = 0; rep < 5; rep++) {
+    const c0 = process.cpuUsage();
+    for (let k = 0; k < 100; k++) {
+      roadPlant.reset();
+      roadPlant.advanceAdaptive();
+    }
+    const c = process.cpuUsage(c0);
+    best = Math.min(best, (c.user + c.system) / 100);
+  }
+  return best;
+};
+setRoadTol(ROAD_RTOL);
+const roadCheckWorst = worstOf(roadChecks);
+const roadCheckMean = meanOf(roadChecks);
+const roadAccWorst = worstOf(roadChecksAccurate);
+const roadAccMean = meanOf(roadChecksAccurate);
 for (let k = 0; k < 200; k++) {
   roadPlant.reset();
   roadPlant.advanceAdaptive();
@@ -208,6 +235,9 @@ const roadTimeRel = Math.abs(roadTime - roadTightTime) / roadTightTime;
 const roadSteps = roadPlant.read('steps');
 const roadEvals = roadPlant.read('rhs_evals');
 const roadEvents = roadPlant.read('events');
+setRoadTol(ROAD_ACCURATE_RTOL);
+const roadAccUs = timeRoad();
+const roadAccEvals = roadPlant.read('rhs_evals');
 roadPlant.destroy();
 const prof = native.road_profile ?? {};
 
@@ -244,6 +274,10 @@ const rows: [string, string][] = [
     `road distance every ${ROAD_CHECK_S} s (a run ending there) vs rtol 1e-13: worst / mean`,
     `${roadCheckWorst.rel.toExponential(2)} at ${roadCheckWorst.t_s} s / ${roadCheckMean.toExponential(2)}`,
   ],
+  [
+    `road at rtol ${ROAD_ACCURATE_RTOL}, wasm: CPU/run, right-hand sides, checks worst / mean`,
+    `${roadAccUs.toFixed(1)} µs, ${roadAccEvals}, ${roadAccWorst.rel.toExponential(2)} at ${roadAccWorst.t_s} s / ${roadAccMean.toExponential(2)}`,
+  ],
   ...roadSweep.map((r): [string, string] => [
     `road at rtol ${r.rtol}: end distance / end time error, evaluations`,
     `${r.distance_rel_error.toExponential(2)} / ${r.time_rel_error.toExponential(2)}, ${r.rhs_evals}`,
@@ -278,6 +312,11 @@ console.log(
     road_checkpoint_distance_rel_error_worst: roadCheckWorst.rel,
     road_checkpoint_distance_rel_error_worst_t_s: roadCheckWorst.t_s,
     road_checkpoint_distance_rel_error_mean: roadCheckMean,
+    road_accurate_rtol: ROAD_ACCURATE_RTOL,
+    road_accurate_run_us_wasm: roadAccUs,
+    road_accurate_rhs_evals: roadAccEvals,
+    road_accurate_checkpoint_worst: roadAccWorst.rel,
+    road_accurate_checkpoint_mean: roadAccMean,
     road_sweep: roadSweep,
     road_steps: roadSteps,
     road_rhs_evals: roadEvals,
