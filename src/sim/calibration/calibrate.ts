@@ -109,6 +109,12 @@ export interface CalibrationJson {
   after_fit: RideOutcome;
   /** The fitted pack ridden with the cut-off on and the road going on: where the 43.6 V signal comes. */
   after_fit_to_cutoff: RideOutcome;
+  /** The same ride stopped where the loaded voltage first comes within CUTOFF_NEAR_V of the cut-off: the
+   * fitted ride touches 43.6 V only at its lowest point, so whether the plant's own (strictly below)
+   * cut-off trips there turns on the fit's last digits, and this distance does not. */
+  after_fit_near_cutoff: RideOutcome;
+  /** Volts within which "at the cut-off" is read for after_fit_near_cutoff. */
+  cutoff_near_v: number;
   test1_facts: typeof ROAD_TEST_1_FACTS & { stops: number; dwell_s: number };
   variants: VariantFit[];
   predictions: PredictedTest[];
@@ -120,6 +126,9 @@ export interface CalibrationJson {
 }
 
 const base = (): Settings => uncalibratedPrototype();
+
+/** 1 mV: far above what the fit leaves of the voltage residual (~1e-7 of its 0.3 V σ), far below σ. */
+const CUTOFF_NEAR_V = 1e-3;
 
 /** Test 1 as fitted: the first 12 mi with the cut-off off, so that its lowest loaded voltage can be read. */
 export function test1Ride(core: EbikeCore, route: Route, variant: RouteVariant): (values: number[]) => RideOutcome {
@@ -272,6 +281,17 @@ export function calibrate(core: EbikeCore, log: (line: string) => void = () => {
     before_fit: before,
     after_fit: fit.outcome,
     after_fit_to_cutoff: rideOutcome(core, { ...base(), ...test1Settings(route1, nominal.road), ...fitted(fit.values) }, withoutEnd(nominal.road)),
+    after_fit_near_cutoff: rideOutcome(
+      core,
+      {
+        ...base(),
+        ...test1Settings(route1, nominal.road),
+        ...fitted(fit.values),
+        stop_below_v: ROAD_TEST_1_FACTS.cutoff_voltage_v + CUTOFF_NEAR_V,
+      },
+      withoutEnd(nominal.road),
+    ),
+    cutoff_near_v: CUTOFF_NEAR_V,
     test1_facts: { ...ROAD_TEST_1_FACTS, stops: nominal.stops, dwell_s },
     variants: variantFits,
     predictions: [test2, test3],

@@ -115,8 +115,10 @@ Residuals at the fit:
 |---|---|---|---|---|
 ${resRows.join('\n')}
 
-At the fit the 12 mi last ${f(a.duration_min, 1)} min (measured 78 min); ridden on with the cut-off on, the signal comes
-at ${f(c.after_fit_to_cutoff.distance_mi, 2)} mi (stop: ${c.after_fit_to_cutoff.stop_reason}; measured 12 mi, given to the whole mile);${Math.abs(c.after_fit_to_cutoff.distance_mi - c.observables.distance_mi.value) > 1 ? ` the fitted 12 mi only touch 43.6 V at their lowest point (a pull-away at the current limit), the plant stops strictly below it, and past the reconstructed route's end the road goes on flat without stop signs, so the signal next comes only there: the distance to the cut-off is a knife edge, which is why the fit reads the voltage;` : ''} the battery gave ${f(a.battery_out_wh, 1)} Wh; the motor's winding peaked at ${f(a.max_motor_temp_c, 1)} °C.
+At the fit the 12 mi last ${f(a.duration_min, 1)} min (measured 78 min); ridden on with the cut-off on, the loaded voltage
+first comes within ${f(c.cutoff_near_v * 1000, 3)} mV of 43.6 V at ${f(c.after_fit_near_cutoff.distance_mi, 2)} mi (measured 12 mi, given to the whole mile;
+the fitted 12 mi's lowest loaded voltage is ${Math.abs(a.min_voltage_v - c.observables.cutoff_v.value).toExponential(1)} V ${a.min_voltage_v >= c.observables.cutoff_v.value ? 'above' : 'below'} 43.6 V, against a σ of ${c.observables.cutoff_v.sigma} V), and the plant's own
+cut-off, strictly below 43.6 V, comes at ${f(c.after_fit_to_cutoff.distance_mi, 2)} mi (stop: ${c.after_fit_to_cutoff.stop_reason});${Math.abs(c.after_fit_to_cutoff.distance_mi - c.observables.distance_mi.value) > 1 ? ` the fitted 12 mi only touch 43.6 V at their lowest point (a pull-away at the current limit), the plant stops strictly below it, and past the reconstructed route's end the road goes on flat without stop signs, so the signal next comes only there: the distance to the cut-off is a knife edge, which is why the fit reads the voltage;` : ''} the battery gave ${f(a.battery_out_wh, 1)} Wh; the motor's winding peaked at ${f(a.max_motor_temp_c, 1)} °C.
 
 Correlation of the fitted parameters:
 
