@@ -23,7 +23,8 @@
  * continuous min/max in the right-hand side; where those of the drive change branch (a kink
  * in v̇, which a step straddling it integrates badly, its error estimate blind to it) is an
  * event guard (road_eval.sw, K_*), so steps end on them; the rest are left to step-size
- * control. The grade's kinks
+ * control. Standing at a stop sign is advanced in closed form (road_stand), and events whose
+ * time is known before a step are landed on (landing_dt). The grade's kinks
  * (a row every ~10 m) are continuous and get no event; its steps do. docs/model.md lists
  * every rule and which kind it is.
  *
@@ -1505,7 +1506,10 @@ static int road_stand(road *r, double t_end) {
   int which = G_STOP;
   if (t_end < t1) t1 = t_end, which = -1;
   if (s[PLANT_S_MAX_TIME] <= t1) t1 = s[PLANT_S_MAX_TIME], which = G_TMAX;
-  if (!(t1 > y->t)) t1 = y->t;
+  if (!(t1 > y->t)) {
+    if (which < 0) return 0; /* nothing to advance */
+    t1 = y->t;
+  }
   double x0[HY_MAX_STATES], x1[HY_MAX_STATES];
   hy_copy(x0, y->x, NX);
   const double t0 = y->t;
