@@ -110,6 +110,8 @@ bench: $(B)/bench_plant
 $(B)/road_checks: host/road_checks.c host/bench_road_setup.h $(CORE) $(HDRS) | $(B)
 	$(CC) $(CFLAGS) -o $@ host/road_checks.c $(CORE) -lm
 
+all: $(B)/road_checks
+
 road-checks: $(B)/road_checks
 	./$(B)/road_checks ../tests/fixtures/road/test-drive-1.txt $(or $(RTOL),3e-5) $(or $(VERBOSE),0)
 
