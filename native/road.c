@@ -1430,6 +1430,18 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
   int only_land = land >= 0 && hunt[land];
   for (int j = 0; only_land && j < NG; ++j) only_land = j == land || !hunt[j];
   if (only_land) lo = hi;
+  /* One gear clamp alone crossed while the bike speeds up: its switching function is linear in v
+   * on its branch (ω/ω_hi, ω/ω_lo against g_set or the limits), so along the extension it is the
+   * linear interpolation in v of its two end values, and the probes need only the extension's v,
+   * not the elements. */
+  int vlin = -1, nhunt = 0;
+  for (int j = 0; j < NG; ++j)
+    if (hunt[j]) nhunt++, vlin = j;
+  if (nhunt != 1 || !(vlin >= G_K0 + K_GLO && vlin <= G_K0 + K_GMAX) || r->m.rstate != RS_RIDE || r->m.motion <= 0 ||
+      !(x0[XV] > 0.0 && x1[XV] > x0[XV]))
+    vlin = -1;
+  for (int k = 0; vlin >= 0 && k < 7; ++k)
+    if (!(st->k[k][XV] > 0.0)) vlin = -1;
   for (int it = 0; it < 200 && hi - lo > tol; ++it) {
     double th = hi - ghi * (hi - lo) / (ghi - glo);
     if (th != th) th = 0.5 * (lo + hi);
@@ -1438,10 +1450,16 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
      * and closes the bracket, where a bisection would crawl on for forty halvings. */
     if (th - lo < 0.5 * tol) th = lo + 0.5 * tol;
     if (hi - th < 0.5 * tol) th = hi - 0.5 * tol;
+    r->prof.probes++;
+    if (vlin >= 0) {
+      hy_dense_n(x0, x1, st, h, th, xs, XV + 1);
+      const double gm = g0[vlin] + (g1[vlin] - g0[vlin]) * ((xs[XV] - x0[XV]) / (x1[XV] - x0[XV]));
+      road_ab_update(th, gm, &lo, &hi, &glo, &ghi, &side);
+      continue; /* the event state and its guards come from the re-step (or are x1's) */
+    }
     hy_dense_n(x0, x1, st, h, th, xs, NXC); /* the guards read only the controlled states */
     project_cb(r, xs);
     guards_of(r, t0 + th * h, xs, gs, probe_eval);
-    r->prof.probes++;
     double gm = 1e300;
     for (int j = 0; j < NG; ++j)
       if (hunt[j] && gs[j] < gm) gm = gs[j];
