@@ -19,9 +19,14 @@
  *   one call site for ~45 state functions could not be.
  * - processAttribsPlain: duplicate attributes found by comparing a tag's few names,
  *   not by a look-up of each in its attribute object.
+ * - sOpenWaka: a whole start tag of the common form (ASCII names, name="value"
+ *   attributes separated by spaces or tabs, no line end, in this chunk) or end tag
+ *   "</name>" read at once, then saxes's effects replayed in its order with its
+ *   positions and states; its names handed out from a small cache of strings (nameAt).
  *
  * Why: on a 1 000 000-point GPX, saxes's name, attribute-value and text loops and its
- * state dispatch were ~60 % of the parse (CPU profile).
+ * state dispatch were ~60 % of the parse (CPU profile); then the ~12 state calls of a
+ * start tag and the fresh name strings (hashed at each attribute store) were ~20 %.
  *
  * The fields and state numbers used are saxes's private ones, so this is tied to saxes
  * 6.0.0, pinned exactly in package.json. tests/xmlDifferentialSaxes.test.ts checks
@@ -50,7 +55,7 @@ interface SaxesInternals {
   captureNameChars(): number;
   sAttribValueQuoted(): void;
   handleTextInRoot(): void;
-  tag: { attributes: Record<string, string> };
+  tag: SaxesTagShape | null;
   attribList: { name: string; value: string }[];
   fail(message: string): void;
   readonly closed: boolean;
@@ -66,16 +71,34 @@ interface SaxesInternals {
   sAttribValue(): void;
   sAttribValueClosed(): void;
   sCloseTag(): void;
+  tags: unknown[];
+  xmlnsOpt: boolean;
+  closedRoot: boolean;
+  sawRoot: boolean;
+  xmlDeclPossible: boolean;
+  openTagStartHandler: ((tag: SaxesTagShape) => void) | undefined;
+  openTag(): void;
+  openSelfClosingTag(): void;
+  closeTag(): void;
+}
+
+/** The tag object saxes's sOpenTag makes when not in xmlns mode (the same shape, in the same order). */
+interface SaxesTagShape {
+  name: string;
+  attributes: Record<string, string>;
+  isSelfClosing?: boolean;
 }
 
 /** saxes's own method names and fields this file relies on (the test checks each exists on a parser). */
 export const SAXES_SCANNED_METHODS = [
   'captureNameChars', 'sAttribValueQuoted', 'handleTextInRoot', 'processAttribsPlain', 'fail', 'end', 'write',
   'sText', 'sOpenWaka', 'sOpenTag', 'sAttrib', 'sAttribName', 'sAttribValue', 'sAttribValueClosed', 'sCloseTag',
+  'openTag', 'openSelfClosingTag', 'closeTag', 'pushAttribPlain', 'processAttribsPlain',
 ] as const;
 export const SAXES_SCANNED_FIELDS = [
   'chunk', 'chunkPosition', 'i', 'prevI', 'column', 'line', 'positionAtNewLine', 'name', 'text', 'q', 'forbiddenState', 'state', 'pushAttrib', 'tag', 'attribList',
-  'carriedFromPrevious', 'stateTable',
+  'carriedFromPrevious', 'stateTable', 'tags', 'xmlnsOpt', 'closedRoot', 'sawRoot', 'xmlDeclPossible',
+  'fragmentOpt',
 ] as const;
 
 /** saxes's FORBIDDEN_START: no "]" or "]]" just read, so a ">" is plain text. */
@@ -94,6 +117,7 @@ export const S_ATTRIB_NAME = 37;
 export const S_ATTRIB_VALUE = 39;
 export const S_ATTRIB_VALUE_QUOTED = 40;
 export const S_ATTRIB_VALUE_CLOSED = 41;
+export const S_OPEN_TAG_SLASH = 35;
 export const S_CLOSE_TAG = 43;
 const CR = 0x0d;
 /** getCode10 returns every code in [0x20, 0xD800) as itself: the plain characters. */
@@ -104,10 +128,44 @@ export const DUPLICATE_SCAN_MAX = 8;
 
 /** XML 1.0 NameChar in ASCII: [A-Za-z0-9_:.-] (xmlchars's isNameChar, restricted to c < 128). */
 const ASCII_NAME_CHAR = new Uint8Array(128);
+/** XML 1.0 NameStartChar in ASCII: [A-Za-z_:] (xmlchars's isNameStartChar, restricted to c < 128). */
+const ASCII_NAME_START = new Uint8Array(128);
 for (let c = 0; c < 128; c++) {
   const ch = String.fromCharCode(c);
   ASCII_NAME_CHAR[c] = /[A-Za-z0-9_:.-]/.test(ch) ? 1 : 0;
+  ASCII_NAME_START[c] = /[A-Za-z_:]/.test(ch) ? 1 : 0;
 }
+const SPACE = 0x20;
+const TAB = 0x09;
+const SLASH = 0x2f;
+const EQUAL = 0x3d;
+const DOUBLE_QUOTE = 0x22;
+const SINGLE_QUOTE = 0x27;
+/** Start tags of up to this many attributes are read whole by sOpenWaka's fast path; longer ones by saxes's states. */
+export const FAST_TAG_MAX_ATTRIBUTES = 8;
+/** Per attribute of the tag being read: name start, '=' offset, opening quote offset, closing quote offset. */
+const spans = new Int32Array(FAST_TAG_MAX_ATTRIBUTES * 4);
+/**
+ * The names the fast path last sliced, by length and first character: a name read again
+ * is handed the same string rather than a new slice. The same characters, so nothing any
+ * handler can see changes, but V8 then hashes and internalises each name once, not at
+ * every attribute store and tag-name comparison.
+ */
+const NAME_CACHE_SIZE = 256;
+const nameCache: string[] = new Array<string>(NAME_CACHE_SIZE).fill('');
+function nameAt(chunk: string, start: number, end: number): string {
+  const length = end - start;
+  const slot = (chunk.charCodeAt(start) * 7 + length * 31 + chunk.charCodeAt(end - 1)) & (NAME_CACHE_SIZE - 1);
+  const cached = nameCache[slot];
+  if (cached.length === length) {
+    let k = 0;
+    while (k < length && cached.charCodeAt(k) === chunk.charCodeAt(start + k)) k++;
+    if (k === length) return cached;
+  }
+  return (nameCache[slot] = chunk.slice(start, end));
+}
+/** sOpenWaka's fast path is running (a handler it calls may parse another text: that one takes saxes's path). */
+let replaying = false;
 
 /** Gives proto (a SaxesParser subclass's prototype) the fast paths of the header. */
 export function installSaxesScans(proto: SaxesParser): void {
@@ -128,7 +186,7 @@ export function installSaxesScans(proto: SaxesParser): void {
   // saxes's. (Emptying the list for reuse, list.length = 0, cost more than a new array.)
   (own as unknown as { processAttribsPlain(this: SaxesInternals): void }).processAttribsPlain = function (this: SaxesInternals): void {
     const list = this.attribList;
-    const attributes = this.tag.attributes;
+    const attributes = (this.tag as SaxesTagShape).attributes;
     const n = list.length;
     for (let k = 0; k < n; k++) {
       const { name, value } = list[k];
@@ -211,6 +269,125 @@ export function installSaxesScans(proto: SaxesParser): void {
     }
     this.chunkPosition += limit;
     return end ? this.end() : this;
+  };
+
+  const sOpenWaka = base.sOpenWaka;
+  // saxes reads a start tag in ~12 state calls (sOpenWaka, sOpenTag, then sAttrib,
+  // sAttribName, sAttribValue, sAttribValueQuoted, sAttribValueClosed per attribute), an
+  // end tag in two, each reading one character through getCode. Here a tag in the common
+  // form (ASCII names; attributes name="value" of plain characters, separated by spaces
+  // or tabs; no line end inside; all in this chunk) is first read without changing
+  // anything; if it is not of that form, saxes's sOpenWaka runs from the start. If it is,
+  // saxes's effects are replayed in saxes's order, each with the position, state, name
+  // and q saxes has at that moment: sOpenWaka's and sOpenTag's stores, opentagstart,
+  // each attribute through saxes's own pushAttrib (and attribute handler), then saxes's
+  // own openTag or openSelfClosingTag (attribute processing, duplicates, opentag). An
+  // end tag "</name>" sets saxes's name and position and calls saxes's own closeTag.
+  // With no line end inside, saxes's column advances by one per character read.
+  own.sOpenWaka = function (this: SaxesInternals): void {
+    const chunk = this.chunk;
+    const i0 = this.i;
+    let c = chunk.charCodeAt(i0);
+    if (replaying || this.name !== '' || this.xmlnsOpt) return sOpenWaka.call(this);
+    const column0 = this.column;
+    if (c === SLASH) {
+      let j = i0 + 1;
+      c = chunk.charCodeAt(j);
+      while (c < 128 && ASCII_NAME_CHAR[c] === 1) c = chunk.charCodeAt(++j);
+      if (c !== GREATER || j === i0 + 1) return sOpenWaka.call(this);
+      this.state = S_CLOSE_TAG;
+      this.xmlDeclPossible = false;
+      this.name = nameAt(chunk, i0 + 1, j);
+      this.prevI = j;
+      this.i = j + 1;
+      this.column = column0 + (j + 1 - i0);
+      this.closeTag();
+      return;
+    }
+    if (!(c < 128 && ASCII_NAME_START[c] === 1) || this.closedRoot || this.text !== '') return sOpenWaka.call(this);
+    let j = i0 + 1;
+    c = chunk.charCodeAt(j);
+    while (c < 128 && ASCII_NAME_CHAR[c] === 1) c = chunk.charCodeAt(++j);
+    const nameEnd = j;
+    // The state saxes is in when it reads the tag's last '>': after the name, after a
+    // value's closing quote, after white space, or after '/'.
+    let endState = S_OPEN_TAG;
+    let n = 0;
+    let at = j;
+    for (;;) {
+      c = chunk.charCodeAt(at);
+      if (c === GREATER) break;
+      if (c === SLASH) {
+        if (chunk.charCodeAt(at + 1) !== GREATER) return sOpenWaka.call(this);
+        endState = S_OPEN_TAG_SLASH;
+        at++;
+        break;
+      }
+      if (c !== SPACE && c !== TAB) return sOpenWaka.call(this);
+      let k = at + 1;
+      c = chunk.charCodeAt(k);
+      while (c === SPACE || c === TAB) c = chunk.charCodeAt(++k);
+      if (c === GREATER || c === SLASH) {
+        endState = S_ATTRIB;
+        at = k;
+        continue;
+      }
+      if (!(c < 128 && ASCII_NAME_START[c] === 1) || n === FAST_TAG_MAX_ATTRIBUTES) return sOpenWaka.call(this);
+      const nameStart = k;
+      c = chunk.charCodeAt(++k);
+      while (c < 128 && ASCII_NAME_CHAR[c] === 1) c = chunk.charCodeAt(++k);
+      if (c !== EQUAL) return sOpenWaka.call(this);
+      const equal = k;
+      const q = chunk.charCodeAt(++k);
+      if (q !== DOUBLE_QUOTE && q !== SINGLE_QUOTE) return sOpenWaka.call(this);
+      c = chunk.charCodeAt(++k);
+      while (c >= FIRST_PLAIN && c < FIRST_SURROGATE && c !== q && c !== AMP && c !== LESS) c = chunk.charCodeAt(++k);
+      if (c !== q) return sOpenWaka.call(this);
+      const s = n * 4;
+      spans[s] = nameStart;
+      spans[s + 1] = equal;
+      spans[s + 2] = equal + 1;
+      spans[s + 3] = k;
+      n++;
+      endState = S_ATTRIB_VALUE_CLOSED;
+      at = k + 1;
+    }
+    // The whole tag is of the common form, and ends at at ('>'). Replay saxes.
+    replaying = true;
+    try {
+      this.xmlDeclPossible = false;
+      this.state = S_OPEN_TAG;
+      this.prevI = nameEnd;
+      this.i = nameEnd + 1;
+      this.column = column0 + (nameEnd + 1 - i0);
+      const tag: SaxesTagShape = (this.tag = { name: nameAt(chunk, i0, nameEnd), attributes: Object.create(null) as Record<string, string> });
+      const start = this.openTagStartHandler;
+      if (start !== undefined) start.call(this, tag);
+      this.sawRoot = true;
+      for (let a = 0; a < n; a++) {
+        const s = a * 4;
+        const quote = spans[s + 2];
+        const close = spans[s + 3];
+        this.state = S_ATTRIB_VALUE_QUOTED;
+        this.name = nameAt(chunk, spans[s], spans[s + 1]);
+        this.q = chunk.charCodeAt(quote);
+        this.prevI = close;
+        this.i = close + 1;
+        this.column = column0 + (close + 1 - i0);
+        this.pushAttrib(this.name, chunk.slice(quote + 1, close));
+        this.name = this.text = '';
+        this.q = null;
+        this.state = S_ATTRIB_VALUE_CLOSED;
+      }
+      this.state = endState;
+      this.prevI = at;
+      this.i = at + 1;
+      this.column = column0 + (at + 1 - i0);
+      if (endState === S_OPEN_TAG_SLASH) this.openSelfClosingTag();
+      else this.openTag();
+    } finally {
+      replaying = false;
+    }
   };
 
   own.captureNameChars = function (this: SaxesInternals): number {
