@@ -22,7 +22,10 @@
  * - sOpenWaka: a whole start tag of the common form (ASCII names, name="value"
  *   attributes separated by spaces or tabs, no line end, in this chunk) or end tag
  *   "</name>" read at once, then saxes's effects replayed in its order with its
- *   positions and states; its names handed out from a small cache of strings (nameAt).
+ *   positions and states (pushAttribPlain, processAttribsPlain, openTag or
+ *   openSelfClosingTag done in place, attribList left empty as saxes leaves it; an end
+ *   tag through saxes's own closeTag); its names handed out from small caches of
+ *   strings (scanName).
  *
  * Why: on a 1 000 000-point GPX, saxes's name, attribute-value and text loops and its
  * state dispatch were ~60 % of the parse (CPU profile); then the ~12 state calls of a
@@ -77,6 +80,9 @@ interface SaxesInternals {
   sawRoot: boolean;
   xmlDeclPossible: boolean;
   openTagStartHandler: ((tag: SaxesTagShape) => void) | undefined;
+  attributeHandler: ((attribute: { name: string; value: string }) => void) | undefined;
+  openTagHandler: ((tag: SaxesTagShape) => void) | undefined;
+  closeTagHandler: ((tag: SaxesTagShape) => void) | undefined;
   openTag(): void;
   openSelfClosingTag(): void;
   closeTag(): void;
@@ -143,16 +149,53 @@ const DOUBLE_QUOTE = 0x22;
 const SINGLE_QUOTE = 0x27;
 /** Start tags of up to this many attributes are read whole by sOpenWaka's fast path; longer ones by saxes's states. */
 export const FAST_TAG_MAX_ATTRIBUTES = 8;
-/** Per attribute of the tag being read: name start, '=' offset, opening quote offset, closing quote offset. */
-const spans = new Int32Array(FAST_TAG_MAX_ATTRIBUTES * 4);
+/** Per attribute of the tag being read: the offsets of its opening and closing quotes. */
+const spans = new Int32Array(FAST_TAG_MAX_ATTRIBUTES * 2);
+/** The tag's attribute names and values, between reading them and storing them in the tag. */
+const names: string[] = new Array<string>(FAST_TAG_MAX_ATTRIBUTES).fill('');
+const values: string[] = new Array<string>(FAST_TAG_MAX_ATTRIBUTES).fill('');
 /**
- * The names the fast path last sliced, by length and first character: a name read again
- * is handed the same string rather than a new slice. The same characters, so nothing any
- * handler can see changes, but V8 then hashes and internalises each name once, not at
- * every attribute store and tag-name comparison.
+ * Names are handed out from two small caches of strings rather than sliced afresh: the
+ * same characters, so nothing any handler can see changes, but V8 then hashes and
+ * internalises each name once, not at every attribute store and tag-name comparison.
+ * scanName first tries a guess (for an end tag, the open element's name; else the last
+ * name that began with the same two characters) against the text, then reads the name
+ * character by character and looks it up by its length and first and last characters.
  */
 const NAME_CACHE_SIZE = 256;
 const nameCache: string[] = new Array<string>(NAME_CACHE_SIZE).fill('');
+const guessCache: string[] = new Array<string>(NAME_CACHE_SIZE).fill('');
+/** The name scanName last read. */
+let scanned = '';
+
+/**
+ * The end of the run of ASCII name characters starting at start (whose first character
+ * is one), exactly where a charCodeAt loop over ASCII_NAME_CHAR would stop; the run's
+ * string in scanned. guess may be '' (none).
+ */
+function scanName(chunk: string, start: number, guess: string): number {
+  const head = ((chunk.charCodeAt(start) << 5) ^ (chunk.charCodeAt(start + 1) | 0)) & (NAME_CACHE_SIZE - 1);
+  if (guess === '') guess = guessCache[head];
+  const length = guess.length;
+  if (length !== 0) {
+    let k = 0;
+    while (k < length && guess.charCodeAt(k) === chunk.charCodeAt(start + k)) k++;
+    if (k === length) {
+      // Every character of a guess is an ASCII name character; the run ends where the guess does if the next is none.
+      const c = chunk.charCodeAt(start + length);
+      if (!(c < 128 && ASCII_NAME_CHAR[c] === 1)) {
+        scanned = guess;
+        return start + length;
+      }
+    }
+  }
+  let end = start + 1;
+  let c = chunk.charCodeAt(end);
+  while (c < 128 && ASCII_NAME_CHAR[c] === 1) c = chunk.charCodeAt(++end);
+  scanned = guessCache[head] = nameAt(chunk, start, end);
+  return end;
+}
+
 function nameAt(chunk: string, start: number, end: number): string {
   const length = end - start;
   const slot = (chunk.charCodeAt(start) * 7 + length * 31 + chunk.charCodeAt(end - 1)) & (NAME_CACHE_SIZE - 1);
@@ -291,13 +334,15 @@ export function installSaxesScans(proto: SaxesParser): void {
     if (replaying || this.name !== '' || this.xmlnsOpt) return sOpenWaka.call(this);
     const column0 = this.column;
     if (c === SLASH) {
-      let j = i0 + 1;
-      c = chunk.charCodeAt(j);
-      while (c < 128 && ASCII_NAME_CHAR[c] === 1) c = chunk.charCodeAt(++j);
-      if (c !== GREATER || j === i0 + 1) return sOpenWaka.call(this);
+      c = chunk.charCodeAt(i0 + 1);
+      if (!(c < 128 && ASCII_NAME_CHAR[c] === 1)) return sOpenWaka.call(this);
+      const tags = this.tags;
+      const open = tags.length === 0 ? '' : (tags[tags.length - 1] as SaxesTagShape).name;
+      const j = scanName(chunk, i0 + 1, open);
+      if (chunk.charCodeAt(j) !== GREATER) return sOpenWaka.call(this);
       this.state = S_CLOSE_TAG;
       this.xmlDeclPossible = false;
-      this.name = nameAt(chunk, i0 + 1, j);
+      this.name = scanned;
       this.prevI = j;
       this.i = j + 1;
       this.column = column0 + (j + 1 - i0);
@@ -305,10 +350,9 @@ export function installSaxesScans(proto: SaxesParser): void {
       return;
     }
     if (!(c < 128 && ASCII_NAME_START[c] === 1) || this.closedRoot || this.text !== '') return sOpenWaka.call(this);
-    let j = i0 + 1;
-    c = chunk.charCodeAt(j);
-    while (c < 128 && ASCII_NAME_CHAR[c] === 1) c = chunk.charCodeAt(++j);
-    const nameEnd = j;
+    const nameEnd = scanName(chunk, i0, '');
+    const name = scanned;
+    const j = nameEnd;
     // The state saxes is in when it reads the tag's last '>': after the name, after a
     // value's closing quote, after white space, or after '/'.
     let endState = S_OPEN_TAG;
@@ -333,26 +377,32 @@ export function installSaxesScans(proto: SaxesParser): void {
         continue;
       }
       if (!(c < 128 && ASCII_NAME_START[c] === 1) || n === FAST_TAG_MAX_ATTRIBUTES) return sOpenWaka.call(this);
-      const nameStart = k;
-      c = chunk.charCodeAt(++k);
-      while (c < 128 && ASCII_NAME_CHAR[c] === 1) c = chunk.charCodeAt(++k);
-      if (c !== EQUAL) return sOpenWaka.call(this);
+      k = scanName(chunk, k, '');
+      if (chunk.charCodeAt(k) !== EQUAL) return sOpenWaka.call(this);
+      names[n] = scanned;
       const equal = k;
       const q = chunk.charCodeAt(++k);
       if (q !== DOUBLE_QUOTE && q !== SINGLE_QUOTE) return sOpenWaka.call(this);
       c = chunk.charCodeAt(++k);
       while (c >= FIRST_PLAIN && c < FIRST_SURROGATE && c !== q && c !== AMP && c !== LESS) c = chunk.charCodeAt(++k);
       if (c !== q) return sOpenWaka.call(this);
-      const s = n * 4;
-      spans[s] = nameStart;
-      spans[s + 1] = equal;
-      spans[s + 2] = equal + 1;
-      spans[s + 3] = k;
+      spans[2 * n] = equal + 1;
+      spans[2 * n + 1] = k;
       n++;
       endState = S_ATTRIB_VALUE_CLOSED;
       at = k + 1;
     }
-    // The whole tag is of the common form, and ends at at ('>'). Replay saxes.
+    // The whole tag is of the common form, and ends at at ('>'). Its names, and whether
+    // two attributes share one (saxes then fails at the '>': its path takes the tag).
+    for (let a = 1; a < n; a++) {
+      const attributeName = names[a];
+      for (let b = 0; b < a; b++) if (names[b] === attributeName) return sOpenWaka.call(this);
+    }
+    if (this.attribList.length !== 0) return sOpenWaka.call(this);
+    // Replay saxes: sOpenWaka, sOpenTag, per attribute pushAttribPlain at its closing
+    // quote, then openTag (processAttribsPlain: the attributes stored in order, none a
+    // duplicate; attribList, which saxes empties there, is left empty) or
+    // openSelfClosingTag.
     replaying = true;
     try {
       this.xmlDeclPossible = false;
@@ -360,21 +410,22 @@ export function installSaxesScans(proto: SaxesParser): void {
       this.prevI = nameEnd;
       this.i = nameEnd + 1;
       this.column = column0 + (nameEnd + 1 - i0);
-      const tag: SaxesTagShape = (this.tag = { name: nameAt(chunk, i0, nameEnd), attributes: Object.create(null) as Record<string, string> });
+      const tag: SaxesTagShape = (this.tag = { name, attributes: Object.create(null) as Record<string, string> });
       const start = this.openTagStartHandler;
       if (start !== undefined) start.call(this, tag);
       this.sawRoot = true;
       for (let a = 0; a < n; a++) {
-        const s = a * 4;
-        const quote = spans[s + 2];
-        const close = spans[s + 3];
+        const quote = spans[2 * a];
+        const close = spans[2 * a + 1];
         this.state = S_ATTRIB_VALUE_QUOTED;
-        this.name = nameAt(chunk, spans[s], spans[s + 1]);
+        const attributeName = (this.name = names[a]);
         this.q = chunk.charCodeAt(quote);
         this.prevI = close;
         this.i = close + 1;
         this.column = column0 + (close + 1 - i0);
-        this.pushAttrib(this.name, chunk.slice(quote + 1, close));
+        const value = (values[a] = chunk.slice(quote + 1, close));
+        const onAttribute = this.attributeHandler;
+        if (onAttribute !== undefined) onAttribute.call(this, { name: attributeName, value });
         this.name = this.text = '';
         this.q = null;
         this.state = S_ATTRIB_VALUE_CLOSED;
@@ -383,8 +434,24 @@ export function installSaxesScans(proto: SaxesParser): void {
       this.prevI = at;
       this.i = at + 1;
       this.column = column0 + (at + 1 - i0);
-      if (endState === S_OPEN_TAG_SLASH) this.openSelfClosingTag();
-      else this.openTag();
+      const attributes = tag.attributes;
+      for (let a = 0; a < n; a++) attributes[names[a]] = values[a];
+      const onOpen = this.openTagHandler;
+      const tags = this.tags;
+      if (endState === S_OPEN_TAG_SLASH) {
+        tag.isSelfClosing = true;
+        if (onOpen !== undefined) onOpen.call(this, tag);
+        const onClose = this.closeTagHandler;
+        if (onClose !== undefined) onClose.call(this, tag);
+        const top = (this.tag = (tags[tags.length - 1] as SaxesTagShape | undefined) ?? null);
+        if (top === null) this.closedRoot = true;
+      } else {
+        tag.isSelfClosing = false;
+        if (onOpen !== undefined) onOpen.call(this, tag);
+        tags.push(tag);
+      }
+      this.state = S_TEXT;
+      this.name = '';
     } finally {
       replaying = false;
     }
