@@ -53,7 +53,18 @@ export function corpusPoints(spec: CorpusSpec): { lat_deg: Float64Array; lon_deg
 
 const coord = (v: number) => String(v);
 
+/**
+ * The file's text as the page hands it to the route job: bytes decoded by TextDecoder
+ * (as decodeRouteFile does; File.text() and a Worker message also give one flat string).
+ * The template literals below make a rope (a V8 ConsString) around the 65 MB join, which
+ * the job's first read would copy into one string: 30-100 ms of a 1 000 000-point
+ * file's measured time that no user's import spends.
+ */
 export function corpusText(spec: CorpusSpec): string {
+  return new TextDecoder().decode(new TextEncoder().encode(corpusRope(spec)));
+}
+
+function corpusRope(spec: CorpusSpec): string {
   const { lat_deg, lon_deg, elevation_m } = corpusPoints(spec);
   const format = spec.format ?? 'gpx';
   const n = spec.points;
