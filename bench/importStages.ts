@@ -15,6 +15,7 @@
  * Run: npx tsx bench/importStages.ts [points] [length_km] (for part 2; part 1 always covers the corpus).
  */
 import { SaxesParser } from 'saxes';
+import { spawnSync } from 'node:child_process';
 import { availableParallelism, loadavg } from 'node:os';
 import { CORPUS, corpusText, type CorpusSpec } from '../tests/corpus/generators.ts';
 import { flatElevation } from '../src/sim/elevation/applyElevations.ts';
@@ -47,16 +48,6 @@ async function main(): Promise<void> {
   const bytes = new TextEncoder().encode(text);
   console.log(`\nstages of one GPX of ${points} points over ${length_m / 1000} km, ${(text.length / 1e6).toFixed(1)} MB`);
   cpu('decode (TextDecoder, UTF-8)', () => new TextDecoder('utf-8', { fatal: true }).decode(bytes));
-  cpu('saxes alone, no handlers', () => new SaxesParser({ position: false }).write(text).close());
-  cpu('saxes with opentag/closetag/text handlers', () => {
-    const p = new SaxesParser({ position: false });
-    let n = 0;
-    p.on('opentag', () => n++);
-    p.on('closetag', () => n++);
-    p.on('text', () => n++);
-    p.write(text).close();
-    return n;
-  });
   cpu('readXml (saxes + namespace checks), no-op handler', () => readXml(text, 'x', { open() {}, close() {} }));
   const gpx = cpu('readGpx (GPX events, point arrays)', () => readGpx(text, 'x'));
   const raw = cpu('joinLines', () => joinLines(gpx.tracks, 'segments', []));
@@ -74,6 +65,17 @@ async function main(): Promise<void> {
   await runRouteJob({ kind: 'import', fileName: 'x.gpx', text, window_m: 200 }, ctx);
   const used = process.cpuUsage(before);
   console.log(`${'runRouteJob (the corpus test\'s measure)'.padEnd(44)} ${((used.user + used.system) / 1000).toFixed(0).padStart(6)} ms CPU`);
+  // Plain saxes last: beside readXml's subclass it makes saxes's shared methods polymorphic (see saxesAlone_ms).
+  cpu('saxes alone, no handlers', () => new SaxesParser({ position: false }).write(text).close());
+  cpu('saxes with opentag/closetag/text handlers', () => {
+    const p = new SaxesParser({ position: false });
+    let n = 0;
+    p.on('opentag', () => n++);
+    p.on('closetag', () => n++);
+    p.on('text', () => n++);
+    p.write(text).close();
+    return n;
+  });
 }
 
 const TARGET_MS = 2000;
@@ -84,10 +86,23 @@ const cpuMs = (before: NodeJS.CpuUsage): number => {
 const fileName = (spec: CorpusSpec) => `corpus.${spec.format === 'geojson' ? 'geojson' : spec.format ?? 'gpx'}`;
 
 /**
+ * saxes alone (a plain SaxesParser, no handlers) reading text, in a process of its own:
+ * beside readXml's subclass in this one, saxes's shared methods see two object shapes and
+ * its time doubled (2.6-2.8 s against 0.8-1.2 s alone), which said nothing about the job.
+ */
+function saxesAlone_ms(text: string): number {
+  const script = `const { SaxesParser } = require('saxes'); const text = require('node:fs').readFileSync(0, 'utf8');
+    const b = process.cpuUsage(); new SaxesParser({ position: false }).write(text).close(); const u = process.cpuUsage(b);
+    process.stdout.write(String((u.user + u.system) / 1000));`;
+  const out = spawnSync(process.execPath, ['-e', script], { input: text, encoding: 'utf8', maxBuffer: 1 << 20 });
+  if (out.status !== 0) throw new Error(`saxes alone failed: ${out.stderr}`);
+  return Number(out.stdout);
+}
+
+/**
  * Part 1: every corpus file once through the whole job, in the corpus test's order (each
- * after the files before it), then saxes alone on the large files. saxes alone comes
- * last: a plain SaxesParser beside readXml's subclass makes saxes's shared methods see
- * two object shapes, which slows the job's parser, so it must not run before a job.
+ * after the files before it), then saxes alone on the large files, each in a process of
+ * its own (saxesAlone_ms).
  */
 async function corpusJobs(): Promise<void> {
   const ctx: JobContext = { xml: xmldomParser, progress() {}, fillElevation: async (route) => ({ route: flatElevation(route), notes: ['flat'] }) };
@@ -105,13 +120,7 @@ async function corpusJobs(): Promise<void> {
   let over = 0;
   for (const { spec, job_ms } of jobs) {
     // saxes alone on the same text, for the large XML files: the job's floor.
-    let saxes_ms: number | undefined;
-    if (spec.points >= 100_000 && spec.format !== 'geojson') {
-      const text = corpusText(spec);
-      const b = process.cpuUsage();
-      new SaxesParser({ position: false }).write(text).close();
-      saxes_ms = cpuMs(b);
-    }
+    const saxes_ms = spec.points >= 100_000 && spec.format !== 'geojson' ? saxesAlone_ms(corpusText(spec)) : undefined;
     worst = Math.max(worst, job_ms);
     if (job_ms > TARGET_MS) over++;
     const ratio = saxes_ms === undefined ? '' : (job_ms / saxes_ms).toFixed(2);
