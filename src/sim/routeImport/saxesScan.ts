@@ -95,7 +95,7 @@ interface SaxesTagShape {
   isSelfClosing?: boolean;
 }
 
-/** saxes's own method names and fields this file relies on (the test checks each exists on a parser). */
+/** saxes's own method names and fields this file calls, reads or replays (the test checks each exists on a parser). */
 export const SAXES_SCANNED_METHODS = [
   'captureNameChars', 'sAttribValueQuoted', 'handleTextInRoot', 'processAttribsPlain', 'fail', 'end', 'write',
   'sText', 'sOpenWaka', 'sOpenTag', 'sAttrib', 'sAttribName', 'sAttribValue', 'sAttribValueClosed', 'sCloseTag',
@@ -323,10 +323,11 @@ export function installSaxesScans(proto: SaxesParser): void {
   // anything; if it is not of that form, saxes's sOpenWaka runs from the start. If it is,
   // saxes's effects are replayed in saxes's order, each with the position, state, name
   // and q saxes has at that moment: sOpenWaka's and sOpenTag's stores, opentagstart,
-  // each attribute through saxes's own pushAttrib (and attribute handler), then saxes's
-  // own openTag or openSelfClosingTag (attribute processing, duplicates, opentag). An
-  // end tag "</name>" sets saxes's name and position and calls saxes's own closeTag.
-  // With no line end inside, saxes's column advances by one per character read.
+  // pushAttribPlain's attribute event per attribute, then what openTag (or
+  // openSelfClosingTag) does once processAttribsPlain has stored the attributes: a tag
+  // with a duplicate attribute, where saxes fails, is left to saxes. An end tag
+  // "</name>" sets saxes's name and position and calls saxes's own closeTag. With no
+  // line end inside, saxes's column advances by one per character read.
   own.sOpenWaka = function (this: SaxesInternals): void {
     const chunk = this.chunk;
     const i0 = this.i;
@@ -352,12 +353,11 @@ export function installSaxesScans(proto: SaxesParser): void {
     if (!(c < 128 && ASCII_NAME_START[c] === 1) || this.closedRoot || this.text !== '') return sOpenWaka.call(this);
     const nameEnd = scanName(chunk, i0, '');
     const name = scanned;
-    const j = nameEnd;
     // The state saxes is in when it reads the tag's last '>': after the name, after a
     // value's closing quote, after white space, or after '/'.
     let endState = S_OPEN_TAG;
     let n = 0;
-    let at = j;
+    let at = nameEnd;
     for (;;) {
       c = chunk.charCodeAt(at);
       if (c === GREATER) break;
