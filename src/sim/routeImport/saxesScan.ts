@@ -19,9 +19,17 @@
  *   one call site for ~45 state functions could not be.
  * - processAttribsPlain: duplicate attributes found by comparing a tag's few names,
  *   not by a look-up of each in its attribute object.
+ * - sOpenWaka: a whole start tag of the common form (ASCII names, name="value"
+ *   attributes separated by spaces or tabs, no line end, in this chunk) or end tag
+ *   "</name>" read at once, then saxes's effects replayed in its order with its
+ *   positions and states (pushAttribPlain, processAttribsPlain, openTag or
+ *   openSelfClosingTag done in place, attribList left empty as saxes leaves it; an end
+ *   tag through saxes's own closeTag); its names handed out from small caches of
+ *   strings (scanName).
  *
  * Why: on a 1 000 000-point GPX, saxes's name, attribute-value and text loops and its
- * state dispatch were ~60 % of the parse (CPU profile).
+ * state dispatch were ~60 % of the parse (CPU profile); then the ~12 state calls of a
+ * start tag and the fresh name strings (hashed at each attribute store) were ~20 %.
  *
  * The fields and state numbers used are saxes's private ones, so this is tied to saxes
  * 6.0.0, pinned exactly in package.json. tests/xmlDifferentialSaxes.test.ts checks
@@ -50,7 +58,7 @@ interface SaxesInternals {
   captureNameChars(): number;
   sAttribValueQuoted(): void;
   handleTextInRoot(): void;
-  tag: { attributes: Record<string, string> };
+  tag: SaxesTagShape | null;
   attribList: { name: string; value: string }[];
   fail(message: string): void;
   readonly closed: boolean;
@@ -66,16 +74,37 @@ interface SaxesInternals {
   sAttribValue(): void;
   sAttribValueClosed(): void;
   sCloseTag(): void;
+  tags: unknown[];
+  xmlnsOpt: boolean;
+  closedRoot: boolean;
+  sawRoot: boolean;
+  xmlDeclPossible: boolean;
+  openTagStartHandler: ((tag: SaxesTagShape) => void) | undefined;
+  attributeHandler: ((attribute: { name: string; value: string }) => void) | undefined;
+  openTagHandler: ((tag: SaxesTagShape) => void) | undefined;
+  closeTagHandler: ((tag: SaxesTagShape) => void) | undefined;
+  openTag(): void;
+  openSelfClosingTag(): void;
+  closeTag(): void;
 }
 
-/** saxes's own method names and fields this file relies on (the test checks each exists on a parser). */
+/** The tag object saxes's sOpenTag makes when not in xmlns mode (the same shape, in the same order). */
+interface SaxesTagShape {
+  name: string;
+  attributes: Record<string, string>;
+  isSelfClosing?: boolean;
+}
+
+/** saxes's own method names and fields this file calls, reads or replays (the test checks each exists on a parser). */
 export const SAXES_SCANNED_METHODS = [
   'captureNameChars', 'sAttribValueQuoted', 'handleTextInRoot', 'processAttribsPlain', 'fail', 'end', 'write',
   'sText', 'sOpenWaka', 'sOpenTag', 'sAttrib', 'sAttribName', 'sAttribValue', 'sAttribValueClosed', 'sCloseTag',
+  'openTag', 'openSelfClosingTag', 'closeTag', 'pushAttribPlain', 'processAttribsPlain',
 ] as const;
 export const SAXES_SCANNED_FIELDS = [
   'chunk', 'chunkPosition', 'i', 'prevI', 'column', 'line', 'positionAtNewLine', 'name', 'text', 'q', 'forbiddenState', 'state', 'pushAttrib', 'tag', 'attribList',
-  'carriedFromPrevious', 'stateTable',
+  'carriedFromPrevious', 'stateTable', 'tags', 'xmlnsOpt', 'closedRoot', 'sawRoot', 'xmlDeclPossible',
+  'fragmentOpt',
 ] as const;
 
 /** saxes's FORBIDDEN_START: no "]" or "]]" just read, so a ">" is plain text. */
@@ -94,6 +123,7 @@ export const S_ATTRIB_NAME = 37;
 export const S_ATTRIB_VALUE = 39;
 export const S_ATTRIB_VALUE_QUOTED = 40;
 export const S_ATTRIB_VALUE_CLOSED = 41;
+export const S_OPEN_TAG_SLASH = 35;
 export const S_CLOSE_TAG = 43;
 const CR = 0x0d;
 /** getCode10 returns every code in [0x20, 0xD800) as itself: the plain characters. */
@@ -104,10 +134,81 @@ export const DUPLICATE_SCAN_MAX = 8;
 
 /** XML 1.0 NameChar in ASCII: [A-Za-z0-9_:.-] (xmlchars's isNameChar, restricted to c < 128). */
 const ASCII_NAME_CHAR = new Uint8Array(128);
+/** XML 1.0 NameStartChar in ASCII: [A-Za-z_:] (xmlchars's isNameStartChar, restricted to c < 128). */
+const ASCII_NAME_START = new Uint8Array(128);
 for (let c = 0; c < 128; c++) {
   const ch = String.fromCharCode(c);
   ASCII_NAME_CHAR[c] = /[A-Za-z0-9_:.-]/.test(ch) ? 1 : 0;
+  ASCII_NAME_START[c] = /[A-Za-z_:]/.test(ch) ? 1 : 0;
 }
+const SPACE = 0x20;
+const TAB = 0x09;
+const SLASH = 0x2f;
+const EQUAL = 0x3d;
+const DOUBLE_QUOTE = 0x22;
+const SINGLE_QUOTE = 0x27;
+/** Start tags of up to this many attributes are read whole by sOpenWaka's fast path; longer ones by saxes's states. */
+export const FAST_TAG_MAX_ATTRIBUTES = 8;
+/** Per attribute of the tag being read: the offsets of its opening and closing quotes. */
+const spans = new Int32Array(FAST_TAG_MAX_ATTRIBUTES * 2);
+/** The tag's attribute names and values, between reading them and storing them in the tag. */
+const names: string[] = new Array<string>(FAST_TAG_MAX_ATTRIBUTES).fill('');
+const values: string[] = new Array<string>(FAST_TAG_MAX_ATTRIBUTES).fill('');
+/**
+ * Names are handed out from two small caches of strings rather than sliced afresh: the
+ * same characters, so nothing any handler can see changes, but V8 then hashes and
+ * internalises each name once, not at every attribute store and tag-name comparison.
+ * scanName first tries a guess (for an end tag, the open element's name; else the last
+ * name that began with the same two characters) against the text, then reads the name
+ * character by character and looks it up by its length and first and last characters.
+ */
+const NAME_CACHE_SIZE = 256;
+const nameCache: string[] = new Array<string>(NAME_CACHE_SIZE).fill('');
+const guessCache: string[] = new Array<string>(NAME_CACHE_SIZE).fill('');
+/** The name scanName last read. */
+let scanned = '';
+
+/**
+ * The end of the run of ASCII name characters starting at start (whose first character
+ * is one), exactly where a charCodeAt loop over ASCII_NAME_CHAR would stop; the run's
+ * string in scanned. guess may be '' (none).
+ */
+function scanName(chunk: string, start: number, guess: string): number {
+  const head = ((chunk.charCodeAt(start) << 5) ^ (chunk.charCodeAt(start + 1) | 0)) & (NAME_CACHE_SIZE - 1);
+  if (guess === '') guess = guessCache[head];
+  const length = guess.length;
+  if (length !== 0) {
+    let k = 0;
+    while (k < length && guess.charCodeAt(k) === chunk.charCodeAt(start + k)) k++;
+    if (k === length) {
+      // Every character of a guess is an ASCII name character; the run ends where the guess does if the next is none.
+      const c = chunk.charCodeAt(start + length);
+      if (!(c < 128 && ASCII_NAME_CHAR[c] === 1)) {
+        scanned = guess;
+        return start + length;
+      }
+    }
+  }
+  let end = start + 1;
+  let c = chunk.charCodeAt(end);
+  while (c < 128 && ASCII_NAME_CHAR[c] === 1) c = chunk.charCodeAt(++end);
+  scanned = guessCache[head] = nameAt(chunk, start, end);
+  return end;
+}
+
+function nameAt(chunk: string, start: number, end: number): string {
+  const length = end - start;
+  const slot = (chunk.charCodeAt(start) * 7 + length * 31 + chunk.charCodeAt(end - 1)) & (NAME_CACHE_SIZE - 1);
+  const cached = nameCache[slot];
+  if (cached.length === length) {
+    let k = 0;
+    while (k < length && cached.charCodeAt(k) === chunk.charCodeAt(start + k)) k++;
+    if (k === length) return cached;
+  }
+  return (nameCache[slot] = chunk.slice(start, end));
+}
+/** sOpenWaka's fast path is running (a handler it calls may parse another text: that one takes saxes's path). */
+let replaying = false;
 
 /** Gives proto (a SaxesParser subclass's prototype) the fast paths of the header. */
 export function installSaxesScans(proto: SaxesParser): void {
@@ -128,7 +229,7 @@ export function installSaxesScans(proto: SaxesParser): void {
   // saxes's. (Emptying the list for reuse, list.length = 0, cost more than a new array.)
   (own as unknown as { processAttribsPlain(this: SaxesInternals): void }).processAttribsPlain = function (this: SaxesInternals): void {
     const list = this.attribList;
-    const attributes = this.tag.attributes;
+    const attributes = (this.tag as SaxesTagShape).attributes;
     const n = list.length;
     for (let k = 0; k < n; k++) {
       const { name, value } = list[k];
@@ -211,6 +312,149 @@ export function installSaxesScans(proto: SaxesParser): void {
     }
     this.chunkPosition += limit;
     return end ? this.end() : this;
+  };
+
+  const sOpenWaka = base.sOpenWaka;
+  // saxes reads a start tag in ~12 state calls (sOpenWaka, sOpenTag, then sAttrib,
+  // sAttribName, sAttribValue, sAttribValueQuoted, sAttribValueClosed per attribute), an
+  // end tag in two, each reading one character through getCode. Here a tag in the common
+  // form (ASCII names; attributes name="value" of plain characters, separated by spaces
+  // or tabs; no line end inside; all in this chunk) is first read without changing
+  // anything; if it is not of that form, saxes's sOpenWaka runs from the start. If it is,
+  // saxes's effects are replayed in saxes's order, each with the position, state, name
+  // and q saxes has at that moment: sOpenWaka's and sOpenTag's stores, opentagstart,
+  // pushAttribPlain's attribute event per attribute, then what openTag (or
+  // openSelfClosingTag) does once processAttribsPlain has stored the attributes: a tag
+  // with a duplicate attribute, where saxes fails, is left to saxes. An end tag
+  // "</name>" sets saxes's name and position and calls saxes's own closeTag. With no
+  // line end inside, saxes's column advances by one per character read.
+  own.sOpenWaka = function (this: SaxesInternals): void {
+    const chunk = this.chunk;
+    const i0 = this.i;
+    let c = chunk.charCodeAt(i0);
+    if (replaying || this.name !== '' || this.xmlnsOpt) return sOpenWaka.call(this);
+    const column0 = this.column;
+    if (c === SLASH) {
+      c = chunk.charCodeAt(i0 + 1);
+      if (!(c < 128 && ASCII_NAME_CHAR[c] === 1)) return sOpenWaka.call(this);
+      const tags = this.tags;
+      const open = tags.length === 0 ? '' : (tags[tags.length - 1] as SaxesTagShape).name;
+      const j = scanName(chunk, i0 + 1, open);
+      if (chunk.charCodeAt(j) !== GREATER) return sOpenWaka.call(this);
+      this.state = S_CLOSE_TAG;
+      this.xmlDeclPossible = false;
+      this.name = scanned;
+      this.prevI = j;
+      this.i = j + 1;
+      this.column = column0 + (j + 1 - i0);
+      this.closeTag();
+      return;
+    }
+    if (!(c < 128 && ASCII_NAME_START[c] === 1) || this.closedRoot || this.text !== '') return sOpenWaka.call(this);
+    const nameEnd = scanName(chunk, i0, '');
+    const name = scanned;
+    // The state saxes is in when it reads the tag's last '>': after the name, after a
+    // value's closing quote, after white space, or after '/'.
+    let endState = S_OPEN_TAG;
+    let n = 0;
+    let at = nameEnd;
+    for (;;) {
+      c = chunk.charCodeAt(at);
+      if (c === GREATER) break;
+      if (c === SLASH) {
+        if (chunk.charCodeAt(at + 1) !== GREATER) return sOpenWaka.call(this);
+        endState = S_OPEN_TAG_SLASH;
+        at++;
+        break;
+      }
+      if (c !== SPACE && c !== TAB) return sOpenWaka.call(this);
+      let k = at + 1;
+      c = chunk.charCodeAt(k);
+      while (c === SPACE || c === TAB) c = chunk.charCodeAt(++k);
+      if (c === GREATER || c === SLASH) {
+        endState = S_ATTRIB;
+        at = k;
+        continue;
+      }
+      if (!(c < 128 && ASCII_NAME_START[c] === 1) || n === FAST_TAG_MAX_ATTRIBUTES) return sOpenWaka.call(this);
+      k = scanName(chunk, k, '');
+      if (chunk.charCodeAt(k) !== EQUAL) return sOpenWaka.call(this);
+      names[n] = scanned;
+      const equal = k;
+      const q = chunk.charCodeAt(++k);
+      if (q !== DOUBLE_QUOTE && q !== SINGLE_QUOTE) return sOpenWaka.call(this);
+      c = chunk.charCodeAt(++k);
+      while (c >= FIRST_PLAIN && c < FIRST_SURROGATE && c !== q && c !== AMP && c !== LESS) c = chunk.charCodeAt(++k);
+      if (c !== q) return sOpenWaka.call(this);
+      spans[2 * n] = equal + 1;
+      spans[2 * n + 1] = k;
+      n++;
+      endState = S_ATTRIB_VALUE_CLOSED;
+      at = k + 1;
+    }
+    // The whole tag is of the common form, and ends at at ('>'). Its names, and whether
+    // two attributes share one (saxes then fails at the '>': its path takes the tag).
+    for (let a = 1; a < n; a++) {
+      const attributeName = names[a];
+      for (let b = 0; b < a; b++) if (names[b] === attributeName) return sOpenWaka.call(this);
+    }
+    if (this.attribList.length !== 0) return sOpenWaka.call(this);
+    // Replay saxes: sOpenWaka, sOpenTag, per attribute pushAttribPlain at its closing
+    // quote, then openTag (processAttribsPlain: the attributes stored in order, none a
+    // duplicate; attribList, which saxes empties there, is left empty) or
+    // openSelfClosingTag.
+    replaying = true;
+    try {
+      this.xmlDeclPossible = false;
+      this.state = S_OPEN_TAG;
+      this.prevI = nameEnd;
+      this.i = nameEnd + 1;
+      this.column = column0 + (nameEnd + 1 - i0);
+      const tag: SaxesTagShape = (this.tag = { name, attributes: Object.create(null) as Record<string, string> });
+      const start = this.openTagStartHandler;
+      if (start !== undefined) start.call(this, tag);
+      this.sawRoot = true;
+      for (let a = 0; a < n; a++) {
+        const quote = spans[2 * a];
+        const close = spans[2 * a + 1];
+        this.state = S_ATTRIB_VALUE_QUOTED;
+        const attributeName = (this.name = names[a]);
+        this.q = chunk.charCodeAt(quote);
+        this.prevI = close;
+        this.i = close + 1;
+        this.column = column0 + (close + 1 - i0);
+        const value = (values[a] = chunk.slice(quote + 1, close));
+        const onAttribute = this.attributeHandler;
+        if (onAttribute !== undefined) onAttribute.call(this, { name: attributeName, value });
+        this.name = this.text = '';
+        this.q = null;
+        this.state = S_ATTRIB_VALUE_CLOSED;
+      }
+      this.state = endState;
+      this.prevI = at;
+      this.i = at + 1;
+      this.column = column0 + (at + 1 - i0);
+      const attributes = tag.attributes;
+      for (let a = 0; a < n; a++) attributes[names[a]] = values[a];
+      const onOpen = this.openTagHandler;
+      const tags = this.tags;
+      if (endState === S_OPEN_TAG_SLASH) {
+        tag.isSelfClosing = true;
+        if (onOpen !== undefined) onOpen.call(this, tag);
+        const onClose = this.closeTagHandler;
+        if (onClose !== undefined) onClose.call(this, tag);
+        const top = (this.tag = (tags[tags.length - 1] as SaxesTagShape | undefined) ?? null);
+        if (top === null) this.closedRoot = true;
+      } else {
+        tag.isSelfClosing = false;
+        if (onOpen !== undefined) onOpen.call(this, tag);
+        tags.push(tag);
+      }
+      this.state = S_TEXT;
+      this.name = '';
+    } finally {
+      replaying = false;
+    }
   };
 
   own.captureNameChars = function (this: SaxesInternals): number {
