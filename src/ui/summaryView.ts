@@ -5,6 +5,7 @@
  * and stalls), so two runs can be told apart from the table alone.
  */
 import { OUTPUTS } from '../sim/plantLayout.generated.ts';
+import { DRIVE_MODES } from '../sim/plant.ts';
 import type { RunSummary } from '../sim/run.ts';
 import { settingLabel, valueText } from './settingText.ts';
 import { UNITS, type Units, type UnitSystem } from './unitSystem.ts';
@@ -103,6 +104,12 @@ const fmt = (v: number | undefined, digits: number) => (v === undefined ? TOO_SH
 const linesFor = (r: RunRecord) => SUMMARY_LINES.filter((l) => !l.road || r.road);
 const withUnit = (text: string, unit: string) => (unit ? `${text} ${unit}` : text);
 
+/** The drive mode as the Drive mode field names it ("regeneration", not the plant's "regen"). */
+const modeText = (mode: string) => {
+  const k = DRIVE_MODES.indexOf(mode as (typeof DRIVE_MODES)[number]);
+  return k < 0 ? mode : valueText('drive_mode', k, 'si');
+};
+
 const systemOf = (u: Units): UnitSystem => (u === UNITS.si ? 'si' : 'imperial');
 
 /** "Rider mass (rider_mass_kg) = 176.37 lb": the field's words, and the plant's name for scripts and the CLI. */
@@ -142,7 +149,7 @@ export function renderSummary(table: HTMLTableElement, r: RunRecord | undefined,
   table.replaceChildren(
     row(['ended by', r.summary.stop_reason]),
     // After a mid-ride change the mode and the settings are the ride's last ones; the changes say what came before.
-    row([r.changes.length ? 'model / mode at the end' : 'model / mode', `${r.model} / ${r.summary.mode}`]),
+    row([r.changes.length ? 'model / mode at the end' : 'model / mode', `${r.model} / ${modeText(r.summary.mode)}`]),
     ...(r.preset ? [row(['preset', r.preset])] : []),
     row(['route', r.route]),
     ...linesFor(r).map((l) => {

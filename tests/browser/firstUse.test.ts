@@ -202,7 +202,7 @@ describe.runIf(browserTestsEnabled)('first use in Chromium, offline', () => {
       // Listed in the field's words, when it was made.
       await expect.poll(() => page.getByTestId('summary').innerText(), { timeout: 20_000 }).toMatch(/\d+\.\d min: Drive mode: battery → regeneration/);
       // The mode shown beside the model is the last one, and says so.
-      expect(await page.getByTestId('summary').innerText()).toMatch(/model \/ mode at the end\s+road \/ regen/);
+      expect(await page.getByTestId('summary').innerText()).toMatch(/model \/ mode at the end\s+road \/ regeneration\b/);
       await expect
         .poll(() => page.evaluate(() => ((document.getElementById('plot-live') as unknown as { layout?: { shapes?: unknown[] } }).layout?.shapes ?? []).length), { timeout: 20_000 })
         .toBeGreaterThanOrEqual(1);

@@ -37,7 +37,7 @@ export class BoardStatusView {
   private readonly wheel_mps: HTMLOutputElement;
 
   constructor(private readonly units: () => Units = () => UNITS.imperial) {
-    const out = (testid: string) => h('output', { 'data-testid': testid, text: '–' });
+    const out = (testid: string) => h('output', { 'data-testid': testid, text: '—' });
     this.mode = out('board-mode');
     this.screen = out('board-screen');
     this.gear = out('board-gear');
@@ -68,19 +68,19 @@ export class BoardStatusView {
       lamp.dataset.on = String(on);
       lamp.setAttribute('aria-label', `RB${bit} ${on ? 'on' : 'off'}`);
     }
-    this.mode.textContent = s.mode === undefined ? '–' : s.wait ? 'WAIT' : s.mode;
+    this.mode.textContent = s.mode === undefined ? '—' : s.wait ? 'WAIT' : s.mode;
     this.mode.dataset.mode = s.mode === undefined ? '' : s.wait ? 'WAIT' : s.mode;
-    this.screen.textContent = s.screen ?? '–';
-    this.gear.textContent = s.gear === undefined ? '–' : String(s.gear);
-    this.setpoint.textContent = s.setpoint_adc === undefined ? '–' : String(s.setpoint_adc);
+    this.screen.textContent = s.screen ?? '—';
+    this.gear.textContent = s.gear === undefined ? '—' : String(s.gear);
+    this.setpoint.textContent = s.setpoint_adc === undefined ? '—' : String(s.setpoint_adc);
     // Telemetry comes ten times a second; G only on a gear change, so the pot's live value is telemetry's.
     const pos = s.pot_adc ?? s.position_adc;
-    this.position.textContent = pos === undefined ? '–' : String(pos);
-    this.ratio.textContent = cvt_ratio === undefined ? '–' : cvt_ratio.toFixed(2);
+    this.position.textContent = pos === undefined ? '—' : String(pos);
+    this.ratio.textContent = cvt_ratio === undefined ? '—' : cvt_ratio.toFixed(2);
     const t = s.telemetry;
-    this.battery_v.textContent = t ? t.battery_v.toFixed(2) : '–';
-    this.battery_a.textContent = t ? t.battery_a.toFixed(2) : '–';
-    this.wheel_mps.textContent = t ? wheelSpeedText(t.wheel_speed_mps, this.units()) : '–';
+    this.battery_v.textContent = t ? t.battery_v.toFixed(2) : '—';
+    this.battery_a.textContent = t ? t.battery_a.toFixed(2) : '—';
+    this.wheel_mps.textContent = t ? wheelSpeedText(t.wheel_speed_mps, this.units()) : '—';
     this.wheel_mps.title = t ? `one Hall pulse a wheel turn; below ${wheelSpeedText(SLOWEST_SEEN_MPS, this.units()).slice(2)} (a turn in 2 s) the board reads the wheel as standing` : '';
   }
 }
