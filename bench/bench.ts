@@ -12,6 +12,7 @@ import { loadEbikeNode } from '../src/sim/node/loadWasm.ts';
 import { loadLibraryRoute } from '../src/sim/node/routeFiles.ts';
 import { Board, Rig } from '../src/sim/board.ts';
 import { Plant } from '../src/sim/plant.ts';
+import { roadBenchPlant } from './roadBenchRide.ts';
 import { runRide } from '../src/sim/run.ts';
 import { SCENARIOS } from '../src/sim/scenarios.ts';
 
@@ -119,34 +120,11 @@ rig.dispose();
 board.dispose();
 rigPlant.destroy();
 
-// The road model over reconstructed test drive 1 with every element on, as bench_plant.c's
-// bench_road_setup: regeneration through the chain at the 20 stop signs and on descents
-// (speed limit 8 m/s), a 100 W rider with pedal assist, CVT shifting and a target speed, wind
-// against a heading that turns through the compass, two surfaces. One run is the whole ride, to
-// where it ends (the route's end or a stop rule); its distance and time there are compared with
-// an rtol 1e-13 run, and so is the distance ROAD_MID_S into the ride, where a time lag shows.
-const road = loadLibraryRoute('reconstructed-test-drive-1');
-const roadLength = road.length_m ?? 19479.867290654223;
-const roadPlant = new Plant(core, {
-  model_variant: 2,
-  drive_mode: 1,
-  headwind_mps: 1,
-  wind_speed_mps: 3,
-  wind_from_deg: 250,
-  rider_power_w: 100,
-  pas_level: 1,
-  rider_shifts_cvt: 1,
-  rider_speed_limit_mps: 8,
-  rider_target_speed_mps: 8.5,
-  max_distance_m: roadLength,
-});
-{
-  const hx = Array.from({ length: 32 }, (_, k) => (roadLength * k) / 31);
-  roadPlant.setGradeTable(road.grade.distance_m, road.grade.angle_rad);
-  roadPlant.setStops(road.stops_m ?? []);
-  roadPlant.setHeadingTable(hx, hx.map((_, k) => 0.37 * k));
-  roadPlant.setSurfaceTable([3000, 9000, 12000], [0.009, 0.005, 0.012]);
-}
+// The road model's bench ride (roadBenchRide.ts, as bench_plant.c's bench_road_setup). One run is
+// the whole ride, to where it ends (the route's end or a stop rule); its distance and time there
+// are compared with an rtol 1e-13 run, and so is the distance ROAD_MID_S into the ride, where a
+// time lag shows.
+const roadPlant = roadBenchPlant(core, 1e-13);
 const setRoadTol = (rtol: number) => {
   roadPlant.set('rtol', rtol);
   roadPlant.set('atol_scale', rtol);
