@@ -7,7 +7,7 @@
  * energy ledger in Wh; for the road model also the battery, motor, stops and walks.
  */
 import { modelOfVariant, type ModelDescription } from './models.ts';
-import { DRIVE_MODES, outputId, Plant, STATUS, type OutputName, type PlantStatus, type Series, type Settings } from './plant.ts';
+import { DRIVE_MODES, outputId, Plant, settingId, STATUS, type OutputName, type PlantStatus, type Series, type Settings } from './plant.ts';
 import { applyRoad, type RideRoad } from './rideRoad.ts';
 import type { GradeTable } from './routes.ts';
 import { selectColumns } from './seriesColumns.ts';
@@ -121,7 +121,18 @@ export interface RunResult {
 
 /** Every setting the plant's model reads, by name, as the plant holds them now. */
 export function modelSettings(plant: Plant, model: ModelDescription = modelOfVariant(plant.get('model_variant'))): Record<string, number> {
-  return Object.fromEntries(model.settings.map((s) => [s.name, plant.get(s.name)]));
+  const values = plant.settingValues;
+  const out: Record<string, number> = {};
+  for (const [name, id] of settingIdsOf(model)) out[name] = values[id];
+  return out;
+}
+
+/** Each model's settings as [name, id] pairs, in table order, made once (a sweep summarises thousands of rides). */
+const settingIds = new WeakMap<ModelDescription, readonly (readonly [string, number])[]>();
+function settingIdsOf(model: ModelDescription): readonly (readonly [string, number])[] {
+  let ids = settingIds.get(model);
+  if (!ids) settingIds.set(model, (ids = model.settings.map((s) => [s.name, settingId(s.name)] as const)));
+  return ids;
 }
 
 export function summarize(plant: Plant, integrator: Integrator, context: RunContext = {}): RunSummary {

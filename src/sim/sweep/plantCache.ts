@@ -54,13 +54,13 @@ export class PlantCache implements PlantSource {
   }
 
   private bringTo(plant: Plant, settings: Settings, road: RideRoad): void {
-    const get = plant.core.exports.plant_get;
     for (let id = 0; id < SETTINGS.length; id++) {
       if (id === MODEL_VARIANT_ID) continue;
       const s = SETTINGS[id];
       const want = settings[s.name as SettingName] ?? s.default;
-      // Object.is: a -0 asked for is set, as a fresh plant would hold it.
-      if (!Object.is(get(plant.ptr, id), want)) plant.set(s.name as SettingName, want);
+      // Object.is: a -0 asked for is set, as a fresh plant would hold it. The values are
+      // re-read each time: a set may grow wasm memory and move the view.
+      if (!Object.is(plant.settingValues[id], want)) plant.set(s.name as SettingName, want);
     }
     // As applyRoad: the route's end lowers max_distance_m (the tables are this road's already).
     if (road.length_m !== undefined) plant.set('max_distance_m', Math.min(road.length_m, plant.get('max_distance_m')));
