@@ -15,12 +15,16 @@ import { FRESH_PLANTS, type PlantSource } from '../strategies/index.ts';
 import type { EbikeCore } from '../wasm/ebikeCore.ts';
 
 const MODEL_VARIANT_ID = SETTINGS.findIndex((s) => s.name === 'model_variant');
+const DEFAULTS = Float64Array.from(SETTINGS, (s) => s.default);
+const settingIds = new Map<string, number>(SETTINGS.map((s, id) => [s.name, id]));
 
 export class PlantCache implements PlantSource {
   private plant: Plant | undefined;
   private model: ModelDescription | undefined;
   private road: RideRoad | undefined;
   private inUse = false;
+  /** The next ride's settings by id, every one (bringTo's scratch). */
+  private readonly want = new Float64Array(SETTINGS.length);
 
   acquire(core: EbikeCore, model: ModelDescription, settings: Settings, road: RideRoad): Plant {
     if (this.plant && !this.inUse && this.model === model && this.road === road && this.plant.core === core) {
@@ -54,13 +58,20 @@ export class PlantCache implements PlantSource {
   }
 
   private bringTo(plant: Plant, settings: Settings, road: RideRoad): void {
-    for (let id = 0; id < SETTINGS.length; id++) {
+    const want = this.want;
+    want.set(DEFAULTS);
+    for (const name in settings) {
+      const value = settings[name as SettingName];
+      const id = settingIds.get(name);
+      // An unknown name goes to plant.set, which refuses it as a fresh plant's would.
+      if (id === undefined) plant.set(name as SettingName, value as number);
+      else if (value !== undefined) want[id] = value;
+    }
+    for (let id = 0; id < want.length; id++) {
       if (id === MODEL_VARIANT_ID) continue;
-      const s = SETTINGS[id];
-      const want = settings[s.name as SettingName] ?? s.default;
       // Object.is: a -0 asked for is set, as a fresh plant would hold it. The values are
       // re-read each time: a set may grow wasm memory and move the view.
-      if (!Object.is(plant.settingValues[id], want)) plant.set(s.name as SettingName, want);
+      if (!Object.is(plant.settingValues[id], want[id])) plant.set(SETTINGS[id].name as SettingName, want[id]);
     }
     // As applyRoad: the route's end lowers max_distance_m (the tables are this road's already).
     if (road.length_m !== undefined) plant.set('max_distance_m', Math.min(road.length_m, plant.get('max_distance_m')));
