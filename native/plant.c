@@ -205,6 +205,8 @@ int plant_set(plant *p, int id, double value) {
 }
 
 double plant_get(const plant *p, int id) { return valid_setting(id) ? p->set[id] : 0.0; }
+
+const double *plant_settings(const plant *p) { return p->set; }
 int plant_status_of(const plant *p) { return is_road(p) ? road_status(p->rd) : thesis_status(p->th); }
 const double *plant_outputs(const plant *p) { return is_road(p) ? road_outputs(p->rd) : thesis_outputs(p->th); }
 const char *plant_error(const plant *p) { return p->err; }

@@ -222,6 +222,9 @@ void plant_destroy(plant *p);
 /* Returns 0, or -1 with plant_error() naming the setting and the allowed range. */
 int plant_set(plant *p, int id, double value);
 double plant_get(const plant *p, int id);
+/* Every setting, PLANT_NSETTINGS doubles in id order, as plant_get gives them: read only, and
+ * valid for the plant's life (the array is the plant's own, so it moves only if memory does). */
+const double *plant_settings(const plant *p);
 
 /* Road angle θ (rad) against distance (m): piecewise linear, constant beyond the ends.
  * x must be non-decreasing; a repeated x makes a step. Returns 0 or -1 (see plant_error). */

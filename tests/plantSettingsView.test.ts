@@ -1,5 +1,5 @@
 /**
- * Plant.settingValues reads the C plant's settings array in place (struct plant opens with it):
+ * Plant.settingValues reads the C plant's settings array in place (plant_settings's pointer):
  * every value must be plant_get's, bit for bit, after sets, after a refused set, after the
  * model switches, and after wasm memory grows (which detaches the old view).
  */
@@ -24,7 +24,7 @@ describe('Plant.settingValues', () => {
     try {
       expectSameAsGet(p);
       expect(p.get('rider_mass_kg')).toBe(77.5);
-      // In place (the layout check passed), not the plant_get fallback.
+      // In place: a view over the plant's own array.
       expect(p.settingValues).toBeInstanceOf(Float64Array);
       p.set('gear_ratio', 2.25);
       expect(() => p.set('gear_ratio', 1e9)).toThrow(PlantInputError);

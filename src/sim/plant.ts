@@ -54,19 +54,17 @@ export class Plant {
   readonly ptr: number;
   private outView: Float64Array;
   /**
-   * The plant's settings array read in place: native/plant.c's struct plant opens with
-   * `double set[PLANT_NSETTINGS]`, so it lies at ptr. Reading it costs no wasm call (a sweep
-   * reads every setting twice a ride). Checked against plant_get once here; if the layout ever
-   * differs, undefined, and every read goes through plant_get.
+   * The plant's settings array read in place (plant_settings: PLANT_NSETTINGS doubles in id
+   * order), so reading one costs no wasm call: a sweep reads every setting twice a ride.
    */
-  private setView: Float64Array | undefined;
+  private setView: Float64Array;
 
   constructor(core: EbikeCore, settings: Settings = {}) {
     this.core = core;
     this.ptr = core.exports.plant_create();
     if (!this.ptr) throw new Error('plant_create failed: out of wasm memory');
     this.outView = this.core.f64(core.exports.plant_outputs(this.ptr), OUTPUTS.length);
-    this.setView = this.checkedSettingsView();
+    this.setView = this.core.f64(core.exports.plant_settings(this.ptr), SETTINGS.length);
     this.setMany(settings);
     this.reset();
   }
@@ -91,20 +89,9 @@ export class Plant {
    * a view over wasm memory, valid until the next call that may grow it. Read only.
    */
   get settingValues(): ArrayLike<number> {
-    const v = this.setView;
     // Growing wasm memory detaches the old buffer, which empties every view over it.
-    if (v && v.length !== 0) return v;
-    if (v) return (this.setView = this.core.f64(this.ptr, SETTINGS.length));
-    const get = this.core.exports.plant_get;
-    return Array.from({ length: SETTINGS.length }, (_, id) => get(this.ptr, id));
-  }
-
-  private checkedSettingsView(): Float64Array | undefined {
-    if (this.ptr % 8 !== 0) return undefined;
-    const view = this.core.f64(this.ptr, SETTINGS.length);
-    const get = this.core.exports.plant_get;
-    for (let id = 0; id < SETTINGS.length; id++) if (!Object.is(view[id], get(this.ptr, id))) return undefined;
-    return view;
+    if (this.setView.length === 0) this.setView = this.core.f64(this.core.exports.plant_settings(this.ptr), SETTINGS.length);
+    return this.setView;
   }
 
   /** Road angle θ (rad) against distance (m), piecewise linear; a repeated distance makes a step. */

@@ -18,6 +18,7 @@ export interface EbikeExports {
   plant_destroy(p: number): void;
   plant_set(p: number, id: number, value: number): number;
   plant_get(p: number, id: number): number;
+  plant_settings(p: number): number;
   plant_set_grade_table(p: number, xPtr: number, aPtr: number, n: number): number;
   plant_reset(p: number): void;
   plant_step_fixed(p: number, dt: number): number;
