@@ -64,14 +64,12 @@ static inline double det_pow_m1_5(double x) {
  * with libm). */
 #include <math.h>
 #include <stdint.h>
-#include <string.h>
 
 /* 2^k for −1022 ≤ k ≤ 1023, exactly. */
 static inline double det_pow2i(int k) {
-  const uint64_t bits = (uint64_t)(k + 1023) << 52;
-  double d;
-  memcpy(&d, &bits, sizeof d);
-  return d;
+  /* A union, not memcpy: build-wasm.sh's -fno-builtin-memcpy makes every memcpy a call. */
+  const union { uint64_t u; double d; } b = {.u = (uint64_t)(k + 1023) << 52};
+  return b.d;
 }
 
 /* Tables for det_exp and det_log, made with mpmath at 200 bits (each entry the double nearest):
@@ -202,12 +200,10 @@ static inline double det_log(double x) {
     x *= 18014398509481984.0; /* 2^54 */
     scale = -54.0;
   }
-  uint64_t bits;
-  memcpy(&bits, &x, sizeof bits);
-  const int e = (int)((bits >> 52) & 0x7ff) - 1023, j = (int)((bits >> 46) & 63);
-  bits = (bits & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL;
-  double m;
-  memcpy(&m, &bits, sizeof m);
+  union { double d; uint64_t u; } b = {.d = x};
+  const int e = (int)((b.u >> 52) & 0x7ff) - 1023, j = (int)((b.u >> 46) & 63);
+  b.u = (b.u & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL;
+  const double m = b.d;
   const double r = m * DET_LOG_INVC[j] - 1.0;
   /* ln(1 + r) to r^7/7 (the first omitted term < 2e-18), in Estrin's form. */
   const double r2 = r * r;
