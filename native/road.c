@@ -124,6 +124,8 @@ struct road {
   double *gslope; /* the grade table's segment slopes, rad/m (0 across a step) */
   double *wslope; /* the wind fraction's segment slopes, 1/m (set with the wind table) */
   int hint_grade, hint_wind;
+  int wind_fresh;        /* the wind table is the heading table's at wind_built_rad */
+  double wind_built_rad;
   double *gsteps; /* grade steps (repeated x), ascending */
   int ngsteps;
   double *stops;
@@ -1076,10 +1078,13 @@ static void set_tolerances(road *r) {
 /* The wind's head-on fraction cos(wind_from − heading) at each heading row. */
 static int rebuild_wind(road *r) {
   const int n = r->heading.n;
+  r->wind_fresh = 0;
   if (n == 0) {
     dist_table_free(&r->wind);
     free(r->wslope);
     r->wslope = NULL;
+    r->wind_fresh = 1;
+    r->wind_built_rad = r->d.veh.wind_from_rad;
     return 0;
   }
   double *c = (double *)malloc(sizeof(double) * (size_t)n);
@@ -1105,6 +1110,8 @@ static int rebuild_wind(road *r) {
       r->wslope[k] =
           (k + 1 < t->n && t->x[k + 1] > t->x[k]) ? (t->v[k + 1] - t->v[k]) / (t->x[k + 1] - t->x[k]) : 0.0;
   }
+  r->wind_fresh = rc == 0;
+  r->wind_built_rad = r->d.veh.wind_from_rad;
   return rc;
 }
 
@@ -1134,7 +1141,9 @@ void road_reset(road *r) {
   r->sclosed = 0;
   r->sinterval = 0.0;
   r->hint_grade = r->hint_wind = DIST_HINT_START;
-  rebuild_wind(r);
+  /* A sweep resets a plant per ride: the wind table is rebuilt only when stale (rebuild_wind
+   * runs as the heading table or the wind's direction is set; a failed one is redone here). */
+  if (!r->wind_fresh || r->wind_built_rad != r->d.veh.wind_from_rad) rebuild_wind(r);
   classify(r);
   r->ke0 = kinetic_j(r, state_speed(r, &r->m, r->y.x));
   /* A walk entered at reset: its kinetic energy is the walker's, counted from zero. */
@@ -1365,7 +1374,9 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
   if (adaptive) {
     double fac;
     if (!isfinite(err)) err = 1e10;
-    fac = (err <= 1e-30) ? 5.0 : 0.9 * det_pow_m1_5(err);
+    /* err^(−1/5) from the table-driven exp and log (hybrid.h's Newton iteration, eight
+     * dependent divisions, cost ~5 % of a ride; the two agree to about an ulp). */
+    fac = (err <= 1e-30) ? 5.0 : 0.9 * det_exp(-0.2 * det_log(err));
     if (fac > 5.0) fac = 5.0;
     if (fac < 0.2) fac = 0.2;
     *h_suggest = h * fac;
