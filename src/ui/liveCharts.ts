@@ -7,7 +7,7 @@
  * regeneration). A connected board's measured battery voltage and current can be
  * overlaid as markers (showMeasured/appendMeasured: the board panel's digital twin).
  */
-import Plotly from 'plotly.js-basic-dist-min';
+import { Plotly } from './plotly.ts';
 import type { Units } from './unitSystem.ts';
 
 /** One sample of a ride, SI. */

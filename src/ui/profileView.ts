@@ -3,7 +3,7 @@
  * marker that follows the ride, and the stop signs and surfaces placed along it (a
  * click on the plot reports its distance, for placing them).
  */
-import Plotly, { type PlotlyHTMLElement } from 'plotly.js-basic-dist-min';
+import { Plotly, type PlotlyHTMLElement } from './plotly.ts';
 import { drawnRows, type Profile } from './profileRows.ts';
 import { attachHandleDrag, editAt, elevationAxisRange, handleDistances_m, plotAreaPoint, profileElevationAt, type ElevationEdit } from './elevationEditor.ts';
 import type { Units } from './unitSystem.ts';

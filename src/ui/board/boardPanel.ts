@@ -6,7 +6,7 @@
  * link (src/serial/connection.ts) and to the ride (SimClient, the snapshot bus). It owns
  * no physics: the board, the firmware and the loop are C, in wasm.
  */
-import Plotly from 'plotly.js-basic-dist-min';
+import { Plotly } from '../plotly.ts';
 import { telemetryToSample } from '../../serial/codec.ts';
 import { Connection, type ConnectionOptions, type ConnectionState } from '../../serial/connection.ts';
 import type { BoardKey, TelemetrySample } from '../../serial/messages.ts';

@@ -3,7 +3,7 @@
  * point, and the ±2 % band of the step that the settling time is measured against.
  * Only draws what the wasm loop returned (src/sim/actuatorLoop.ts).
  */
-import Plotly from 'plotly.js-basic-dist-min';
+import { Plotly } from '../plotly.ts';
 import type { StepSeries } from '../../sim/actuatorLoop.ts';
 
 const CONFIG = { responsive: true, displaylogo: false };

@@ -4,7 +4,7 @@
  * chart because a USB board's clock has nothing to do with the ride's: the board
  * streams whether or not a ride is playing. Redraws at most CHART_HZ times a second.
  */
-import Plotly from 'plotly.js-basic-dist-min';
+import { Plotly } from '../plotly.ts';
 import type { TelemetrySample } from '../../serial/messages.ts';
 
 const CHANNELS = [

@@ -13,7 +13,7 @@
  * page): modes and plots for up to TRANSFER_LIMITS.responseStates states (O(n³) per frequency,
  * 120 frequencies), polynomials for up to leverrierStates, symbols for SYMBOLIC_LIMITS (in a worker).
  */
-import Plotly from 'plotly.js-basic-dist-min';
+import { Plotly } from '../plotly.ts';
 import type { NamedMode } from '../../sim/bondgraph/linearise.ts';
 import type { StateSpace } from '../../sim/bondgraph/derive.ts';
 import type { LinearisedGraph } from '../../sim/bondgraph/simulate/nonlinearModel.ts';

@@ -7,7 +7,7 @@
  * controller, rectifier, converter, battery internal, rider and walking work), with the
  * regenerated energy as a third bar beside the balance. Redrawn at most 4 times a second.
  */
-import Plotly from 'plotly.js-basic-dist-min';
+import { Plotly } from '../plotly.ts';
 import { ledgerBars, type LedgerBars } from '../../sim/bondgraph/ledger.ts';
 import type { RoadSettings } from '../../sim/bondgraph/roadGraph.ts';
 import { roadLedgerBars } from '../../sim/bondgraph/roadLedger.ts';

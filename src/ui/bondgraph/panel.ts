@@ -10,7 +10,7 @@
  * analysis is back: a refusal (a limit, the budget, Cancel) leaves the graph on screen as it was,
  * and a saved graph that is refused is dropped, the panel starting on figure 4.15 and saying why.
  */
-import Plotly from 'plotly.js-basic-dist-min';
+import { Plotly } from '../plotly.ts';
 import { docFromGraph, docToJson, type EditableDoc } from '../../sim/bondgraph/editableGraph.ts';
 import { parseBondGraph } from '../../sim/bondgraph/parse.ts';
 import type { BondGraph } from '../../sim/bondgraph/types.ts';

@@ -10,7 +10,7 @@
  * output recorded from the ride on the dashboard). Initial states and the end time are inputs too.
  * The view only observes: nothing here changes the graph or the ride.
  */
-import Plotly from 'plotly.js-basic-dist-min';
+import { Plotly } from '../plotly.ts';
 import type { EditableDoc } from '../../sim/bondgraph/editableGraph.ts';
 import { PLANT_BOND_DOMAIN, type LiveMapping } from '../../sim/bondgraph/plantBonds.ts';
 import { isPlantGraph } from '../../sim/bondgraph/simulate/plantRun.ts';

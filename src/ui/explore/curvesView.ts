@@ -17,7 +17,7 @@ import type { Figure } from '../../sim/report/figures.ts';
 import { loadEbikeBrowser } from '../../sim/wasm/loadBrowser.ts';
 import type { EbikeCore } from '../../sim/wasm/ebikeCore.ts';
 import { h } from '../board/dom.ts';
-import { loadPlotly, PLOT_CONFIG, withLoadedPlotly } from './plotly.ts';
+import { loadPlotly, PLOT_CONFIG, withLoadedPlotly } from '../plotly.ts';
 import { TRACE_COLUMNS, type RideTrace, type RideTraces } from './rideTraces.ts';
 
 const MPH = 0.44704;

@@ -17,7 +17,7 @@ import { downloadText } from '../dom.ts';
 import type { DashboardState } from '../dashboardState.ts';
 import { CurvesView } from './curvesView.ts';
 import { dashboardStateOf } from './openRun.ts';
-import { plotlySource } from './plotly.ts';
+import { plotlySource } from '../plotly.ts';
 import { reportModel } from './reportInputs.ts';
 import { RideTraces } from './rideTraces.ts';
 import { RunRider } from './rideRuns.ts';

@@ -11,7 +11,7 @@ import type { Figure } from '../../sim/report/figures.ts';
 import type { SweepMetrics, SweepOutcome } from '../../sim/sweep/types.ts';
 import { h } from '../board/dom.ts';
 import { downloadText } from '../dom.ts';
-import { loadPlotly, PLOT_CONFIG, withLoadedPlotly } from './plotly.ts';
+import { loadPlotly, PLOT_CONFIG, withLoadedPlotly } from '../plotly.ts';
 import { SetStore } from './setStore.ts';
 
 /** A ridden run: the sweep engine's outcome for it and, for the overlay, its series. */

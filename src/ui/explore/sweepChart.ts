@@ -9,7 +9,7 @@ import { METRICS, cellText, metricInfo } from '../../sim/scenarioSets/diffTable.
 import { CHART_KINDS, defaultView, fixedInputs, sweepFigure, type ExploreView, type Figure } from '../../sim/report/figures.ts';
 import { inputValues, varyingInputs } from '../../sim/report/sweepTable.ts';
 import { h } from '../board/dom.ts';
-import { loadPlotly, PLOT_CONFIG, withLoadedPlotly } from './plotly.ts';
+import { loadPlotly, PLOT_CONFIG, withLoadedPlotly } from '../plotly.ts';
 
 const CHART_LABEL: Record<ExploreView['chart'], string> = { lines: 'lines against one input', heatmap: 'heatmap against two', contour: 'contour against two', gain: 'regeneration gain (%)' };
 

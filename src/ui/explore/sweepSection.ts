@@ -12,7 +12,7 @@ import type { ExploreView } from '../../sim/report/figures.ts';
 import type { StartSweep, SweepHandle, SweepOutcome, SweepProgress, SweepSpec } from '../../sim/sweep/types.ts';
 import { h } from '../board/dom.ts';
 import { downloadText } from '../dom.ts';
-import { loadPlotly, plotlySource } from './plotly.ts';
+import { loadPlotly, plotlySource } from '../plotly.ts';
 import { loadStartSweep } from './pool.ts';
 import { reportModel, specInputs } from './reportInputs.ts';
 import { SweepChart } from './sweepChart.ts';

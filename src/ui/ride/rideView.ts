@@ -5,7 +5,7 @@
  * since only it knows whether its fields allow a start. It only observes the plant: every number
  * comes from snapshots on the context's bus.
  */
-import Plotly from 'plotly.js-basic-dist-min';
+import { Plotly } from '../plotly.ts';
 import { outputId, type SettingName } from '../../sim/plant.ts';
 import { LIBRARY_ROUTES } from '../../sim/routeLibrary.ts';
 import { summarizeOutputs } from '../../sim/run.ts';

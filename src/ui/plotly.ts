@@ -1,0 +1,83 @@
+/**
+ * The page's one Plotly: the cartesian bundle (heatmap and contour besides scatter, bar and
+ * pie), for the dashboard's charts, the board's and the bond graph's as well as the explorer's.
+ * main.ts starts loading it as the app mounts; views draw through `Plotly` below, whose calls made
+ * before the bundle has run wait for it, in order, and run directly once it has (so the page is
+ * interactive before 1.4 MB of chart code has been parsed).
+ *
+ * One copy serves every use: the bundle ships once as a file of the app's own origin. The page
+ * runs it as a classic script from that URL, which defines window.Plotly (an inline script would
+ * break the Content-Security-Policy, script-src 'self': docs/security.md), and a report inlines
+ * the text fetched from the same URL. Importing the bundle as a module as well would ship it
+ * twice (the dashboard used to import the basic bundle as a module, beside the explorer's: 0.37 MB
+ * of gzipped JavaScript shipped twice).
+ */
+import bundleUrl from 'plotly.js-cartesian-dist-min/plotly-cartesian.min.js?url';
+
+export type PlotlyModule = typeof import('plotly.js-cartesian-dist-min').default;
+export type { PlotlyHTMLElement } from 'plotly.js-cartesian-dist-min';
+
+let plotly: Promise<PlotlyModule> | undefined;
+let loaded: PlotlyModule | undefined;
+
+/** Now if the bundle has run, else once it has (in call order: the promise's callbacks run in order). */
+function whenLoaded<T>(call: (P: PlotlyModule) => Promise<T>): Promise<T> {
+  return loaded ? call(loaded) : loadPlotly().then(call);
+}
+
+/** The calls the views make, each as Plotly's own once the bundle has run. */
+export const Plotly: PlotlyModule = {
+  newPlot: (...a) => whenLoaded((P) => P.newPlot(...a)),
+  react: (...a) => whenLoaded((P) => P.react(...a)),
+  extendTraces: (...a) => whenLoaded((P) => P.extendTraces(...a)),
+  relayout: (...a) => whenLoaded((P) => P.relayout(...a)),
+  restyle: (...a) => whenLoaded((P) => P.restyle(...a)),
+  toImage: (...a) => whenLoaded((P) => P.toImage(...a)),
+  downloadImage: (...a) => whenLoaded((P) => P.downloadImage(...a)),
+  // A chart not drawn yet is purged after its queued draw; hover exists only on drawn charts.
+  purge: (el) => void whenLoaded(async (P) => P.purge(el)).catch(() => undefined),
+  Fx: {
+    hover: (el, points) => loaded?.Fx.hover(el, points),
+    unhover: (el) => loaded?.Fx.unhover(el),
+  },
+};
+let source: Promise<string> | undefined;
+
+export function plotlySource(): Promise<string> {
+  source ??= fetch(bundleUrl).then((r) => {
+    if (!r.ok) throw new Error(`the Plotly bundle could not be read for the report (HTTP ${r.status})`);
+    return r.text();
+  });
+  return source;
+}
+
+export function loadPlotly(): Promise<PlotlyModule> {
+  plotly ??= new Promise<PlotlyModule>((resolve, reject) => {
+    const w = window as unknown as { Plotly?: PlotlyModule & { newPlot?: unknown } };
+    const before = w.Plotly;
+    const script = document.createElement('script');
+    script.src = bundleUrl;
+    script.onload = () => {
+      script.remove();
+      const P = w.Plotly;
+      if (!P || P === before || typeof P.newPlot !== 'function') reject(new Error('the Plotly bundle did not define window.Plotly'));
+      else {
+        loaded = P;
+        resolve(P);
+      }
+    };
+    script.onerror = () => {
+      script.remove();
+      reject(new Error('the Plotly bundle could not be loaded'));
+    };
+    document.head.append(script);
+  });
+  return plotly;
+}
+
+/** Runs fn with Plotly only if it is loaded already (disposing a chart never drawn loads nothing). */
+export function withLoadedPlotly(fn: (P: PlotlyModule) => void): void {
+  void plotly?.then(fn, () => undefined);
+}
+
+export const PLOT_CONFIG = { responsive: true, displaylogo: false, modeBarButtonsToRemove: ['select2d', 'lasso2d'] };
