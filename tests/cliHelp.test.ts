@@ -36,6 +36,17 @@ describe.concurrent('CLI --help and refusals', () => {
     expect(r.err).toBe('');
   });
 
+  it('bondgraph derive --help is derive\'s own help; bondgraph --help names every command', async () => {
+    const derive = await run('bondgraph', 'derive', '--help');
+    expect(derive.code).toBe(0);
+    expect(derive.out).toMatch(/Assigns causality/);
+    expect(derive.out).not.toMatch(/simulate FILE/);
+    const all = await run('bondgraph', '--help');
+    expect(all.out).toMatch(/derive --help/);
+    expect(all.out).toMatch(/simulate FILE/);
+    expect(all.out).toMatch(/export FILE/);
+  });
+
   it.each([['validate'], ['calibrate']])('%s --help writes no file', async (script) => {
     const before = [mtime('docs/validation.md'), mtime('docs/calibration.json')];
     await run(script, '--help');

@@ -10,9 +10,14 @@ import { analyseBondGraph, BondGraphError } from '../sim/bondgraph/index.ts';
 import { BOND_GRAPH_LIMITS } from '../sim/bondgraph/limits.ts';
 import { runBondGraphCommand } from './bondgraphRun.ts';
 
-const USAGE = `usage: npm run --silent bondgraph -- derive FILE [--json]
+const USAGE = `usage: npm run --silent bondgraph -- derive FILE [--json]      (derive --help)
        npm run --silent bondgraph -- simulate FILE [--t-end S] [--json]   (simulate --help)
        npm run --silent bondgraph -- export FILE --format python|octave   (export --help)
+
+FILE is a bond graph (JSON, as public/bondgraphs/*.json or the panel's export). derive assigns
+causality and derives the state equations; simulate runs them; export writes them as a script.`;
+
+const DERIVE_USAGE = `usage: npm run --silent bondgraph -- derive FILE [--json]
 
 Assigns causality (SCAP, thesis §3.4) to the bond graph in FILE (JSON, as public/bondgraphs/*.json or
 the panel's export) and derives its state equations.
@@ -48,14 +53,14 @@ function readGraphFile(file: string): string {
 
 function derive(): void {
   if (args.includes('--help') || args.includes('-h')) {
-    process.stdout.write(`${USAGE}\n`);
+    process.stdout.write(`${args[0] === 'derive' ? DERIVE_USAGE : USAGE}\n`);
     process.exit(0);
   }
   const json = args.includes('--json');
   const positional = args.filter((a) => a !== '--json');
   const unknown = positional.find((a) => a.startsWith('--'));
-  if (unknown) fail(`unknown option ${unknown}\n${USAGE}`);
-  if (positional[0] !== 'derive' || positional.length !== 2) fail(USAGE);
+  if (unknown) fail(`unknown option ${unknown}\n${positional[0] === 'derive' ? DERIVE_USAGE : USAGE}`);
+  if (positional[0] !== 'derive' || positional.length !== 2) fail(positional[0] === 'derive' ? DERIVE_USAGE : USAGE);
   const file = positional[1];
 
   const text = readGraphFile(file);
