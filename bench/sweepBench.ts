@@ -91,7 +91,9 @@ function singleThreaded(spec: SweepSpec): { us: number; integrator_us: number; s
     acquire: (...a) => (last = cache.acquire(...a)),
     release: (p) => cache.release(p),
   };
-  for (const p of sample.slice(0, 10)) runSweepPoint(core, spec, p, roads, plants); // warm-up
+  // Warm-up: the JIT's tiers and the wasm's; with ten rides the first row read ~35 % high,
+  // above the same grid at a tighter tolerance measured after it.
+  for (let k = 0; k < 3; k++) for (const p of sample.slice(0, 40)) runSweepPoint(core, spec, p, roads, plants);
   let steps = 0;
   let events = 0;
   let rhs = 0;

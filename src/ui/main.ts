@@ -1,7 +1,8 @@
 /**
- * The page: the app shell (src/ui/shell/app.ts) mounted on <body>, with the page's one Plotly
- * (src/ui/plotly.ts) loading beside it: charts drawn before it has run wait for it. Everything
- * else is a view that mounts itself (src/ui/shell/context.ts).
+ * The page: the app shell (src/ui/shell/app.ts) mounted on <body>. The page's one Plotly
+ * (src/ui/plotly.ts) has run before this module (index.html's deferred script); if it failed, the
+ * charts say so and the rest works. Everything else is a view that mounts itself
+ * (src/ui/shell/context.ts).
  */
 import './style.css';
 import { loadPlotly } from './plotly.ts';

@@ -1,9 +1,9 @@
 /**
  * The page's one Plotly: the cartesian bundle (heatmap and contour besides scatter, bar and
  * pie), for the dashboard's charts, the board's and the bond graph's as well as the explorer's.
- * main.ts starts loading it as the app mounts; views draw through `Plotly` below, whose calls made
- * before the bundle has run wait for it, in order, and run directly once it has (so the page is
- * interactive before 1.4 MB of chart code has been parsed).
+ * index.html runs it as a deferred script ahead of the app's module (vite.config.ts, plotly-first),
+ * so it is there when the app mounts; views draw through `Plotly` below, whose calls wait for the
+ * bundle, in order, wherever it has not run yet (a page without that tag loads it on first use).
  *
  * One copy serves every use: the bundle ships once as a file of the app's own origin. The page
  * runs it as a classic script from that URL, which defines window.Plotly (an inline script would
@@ -54,6 +54,12 @@ export function plotlySource(): Promise<string> {
 export function loadPlotly(): Promise<PlotlyModule> {
   plotly ??= new Promise<PlotlyModule>((resolve, reject) => {
     const w = window as unknown as { Plotly?: PlotlyModule & { newPlot?: unknown } };
+    // index.html runs the bundle ahead of the app (vite.config.ts, plotly-first): it is there.
+    if (w.Plotly && typeof w.Plotly.newPlot === 'function') {
+      loaded = w.Plotly;
+      resolve(w.Plotly);
+      return;
+    }
     const before = w.Plotly;
     const script = document.createElement('script');
     script.src = bundleUrl;

@@ -40,9 +40,10 @@ export class ProfileView {
       margin: { l: 50, r: 50, t: 10, b: 40 },
       showlegend: true,
       legend: { orientation: 'h', y: 1.12 },
-      xaxis: { title: { text: `distance (${u.distanceLabel})` } },
-      yaxis: { title: { text: `elevation (${u.elevationLabel})` }, ...this.yRange() },
-      yaxis2: { title: { text: 'grade (%)' }, overlaying: 'y', side: 'right', zeroline: false },
+      // Labels stay inside the margins: Plotly's default overflow check measures every label on every draw.
+      xaxis: { title: { text: `distance (${u.distanceLabel})` }, ticklabeloverflow: 'allow' },
+      yaxis: { title: { text: `elevation (${u.elevationLabel})` }, ticklabeloverflow: 'allow', ...this.yRange() },
+      yaxis2: { title: { text: 'grade (%)' }, overlaying: 'y', side: 'right', zeroline: false, ticklabeloverflow: 'allow' },
       shapes: this.shapes(),
       annotations: this.featureLabels(),
       dragmode: this.dragOn ? false : 'zoom',

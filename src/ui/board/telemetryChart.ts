@@ -75,8 +75,8 @@ export class TelemetryChart {
       xaxis: 'x', yaxis: k === 0 ? 'y' : `y${k + 1}`, showlegend: false,
     }));
     const axes: Record<string, object> = {};
-    CHANNELS.forEach((c, k) => (axes[k === 0 ? 'yaxis' : `yaxis${k + 1}`] = { title: { text: c.label, font: { size: 11 } }, domain: [1 - (k + 1) * 0.25 + 0.04, 1 - k * 0.25] }));
-    await Plotly.react(this.el, data, { margin: { l: 55, r: 10, t: 8, b: 36 }, xaxis: { title: { text: 'board time (s)' }, anchor: 'y4' }, ...axes }, CONFIG);
+    CHANNELS.forEach((c, k) => (axes[k === 0 ? 'yaxis' : `yaxis${k + 1}`] = { title: { text: c.label, font: { size: 11 } }, domain: [1 - (k + 1) * 0.25 + 0.04, 1 - k * 0.25], nticks: 4, ticklabeloverflow: 'allow' }));
+    await Plotly.react(this.el, data, { margin: { l: 55, r: 10, t: 8, b: 36 }, xaxis: { title: { text: 'board time (s)' }, anchor: 'y4', ticklabeloverflow: 'allow' }, ...axes }, CONFIG);
   }
 
   private flush(): void {
