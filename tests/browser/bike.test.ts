@@ -116,10 +116,11 @@ describe.runIf(browserTestsEnabled)('the Bike section in Chromium', () => {
     await page.getByTestId('warp').selectOption('1000');
     await page.getByTestId('run').click();
     await expect.poll(() => number(page, 'readout-distance'), { timeout: 60_000 }).toBeGreaterThan(1);
+    // While it rides: the route has 20 stop signs, so a pause can fall on one, where the speed is 0.
+    await expect.poll(() => number(page, 'readout-speed'), { timeout: 20_000 }).toBeGreaterThan(0);
     await page.getByTestId('pause').click();
     expect(await number(page, 'readout-soc')).toBeLessThan(soc0);
     expect(await number(page, 'readout-motor-temp')).toBeGreaterThan(temp0);
-    expect(await number(page, 'readout-speed')).toBeGreaterThan(0);
     expect(errors).toEqual([]);
     await page.close();
   });
