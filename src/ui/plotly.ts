@@ -34,8 +34,9 @@ export const Plotly: PlotlyModule = {
   restyle: (...a) => whenLoaded((P) => P.restyle(...a)),
   toImage: (...a) => whenLoaded((P) => P.toImage(...a)),
   downloadImage: (...a) => whenLoaded((P) => P.downloadImage(...a)),
-  // A chart not drawn yet is purged after its queued draw; hover exists only on drawn charts.
-  purge: (el) => void whenLoaded(async (P) => P.purge(el)).catch(() => undefined),
+  // A chart not drawn yet is purged after its queued draw; purging never starts a load (a chart
+  // never drawn has nothing to purge), and hover exists only on drawn charts.
+  purge: (el) => (loaded ? loaded.purge(el) : void plotly?.then((P) => P.purge(el), () => undefined)),
   Fx: {
     hover: (el, points) => loaded?.Fx.hover(el, points),
     unhover: (el) => loaded?.Fx.unhover(el),
@@ -79,11 +80,6 @@ export function loadPlotly(): Promise<PlotlyModule> {
     document.head.append(script);
   });
   return plotly;
-}
-
-/** Runs fn with Plotly only if it is loaded already (disposing a chart never drawn loads nothing). */
-export function withLoadedPlotly(fn: (P: PlotlyModule) => void): void {
-  void plotly?.then(fn, () => undefined);
 }
 
 export const PLOT_CONFIG = { responsive: true, displaylogo: false, modeBarButtonsToRemove: ['select2d', 'lasso2d'] };

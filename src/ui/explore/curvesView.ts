@@ -17,7 +17,7 @@ import type { Figure } from '../../sim/report/figures.ts';
 import { loadEbikeBrowser } from '../../sim/wasm/loadBrowser.ts';
 import type { EbikeCore } from '../../sim/wasm/ebikeCore.ts';
 import { h } from '../board/dom.ts';
-import { loadPlotly, PLOT_CONFIG, withLoadedPlotly } from '../plotly.ts';
+import { Plotly, PLOT_CONFIG } from '../plotly.ts';
 import { TRACE_COLUMNS, type RideTrace, type RideTraces } from './rideTraces.ts';
 
 const MPH = 0.44704;
@@ -186,7 +186,6 @@ export class CurvesView {
   private async draw(): Promise<void> {
     if (!this.active || this.disposed) return;
     this.drawnVersion = this.traces.version;
-    const Plotly = await loadPlotly();
     const f = this.figure();
     await Plotly.react(this.plot, f.data, f.layout, PLOT_CONFIG);
     this.plot.dataset.setups = String(this.curves.length);
@@ -195,7 +194,7 @@ export class CurvesView {
   dispose(): void {
     this.disposed = true;
     this.setActive(false);
-    withLoadedPlotly((P) => P.purge(this.plot));
+    Plotly.purge(this.plot);
   }
 }
 

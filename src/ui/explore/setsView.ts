@@ -11,7 +11,7 @@ import type { Figure } from '../../sim/report/figures.ts';
 import type { SweepMetrics, SweepOutcome } from '../../sim/sweep/types.ts';
 import { h } from '../board/dom.ts';
 import { downloadText } from '../dom.ts';
-import { loadPlotly, PLOT_CONFIG, withLoadedPlotly } from '../plotly.ts';
+import { Plotly, PLOT_CONFIG } from '../plotly.ts';
 import { SetStore } from './setStore.ts';
 
 /** A ridden run: the sweep engine's outcome for it and, for the overlay, its series. */
@@ -209,7 +209,6 @@ export class SetsView {
       h('tr', {}, ...header.map((c) => h('th', { text: c }))),
       ...rows.map((r) => h('tr', {}, h('th', { text: r[0] }), ...r.slice(1).map((c) => h('td', { text: c })))),
     );
-    const Plotly = await loadPlotly();
     const f = compareFigure(okRuns);
     await Plotly.react(this.plot, f.data, f.layout, PLOT_CONFIG);
     this.reportBtn.hidden = okRuns.length === 0;
@@ -240,6 +239,6 @@ export class SetsView {
   }
 
   dispose(): void {
-    withLoadedPlotly((P) => P.purge(this.plot));
+    Plotly.purge(this.plot);
   }
 }

@@ -9,7 +9,7 @@ import { METRICS, cellText, metricInfo } from '../../sim/scenarioSets/diffTable.
 import { CHART_KINDS, defaultView, fixedInputs, sweepFigure, type ExploreView, type Figure } from '../../sim/report/figures.ts';
 import { inputValues, varyingInputs } from '../../sim/report/sweepTable.ts';
 import { h } from '../board/dom.ts';
-import { loadPlotly, PLOT_CONFIG, withLoadedPlotly } from '../plotly.ts';
+import { Plotly, PLOT_CONFIG } from '../plotly.ts';
 
 const CHART_LABEL: Record<ExploreView['chart'], string> = { lines: 'lines against one input', heatmap: 'heatmap against two', contour: 'contour against two', gain: 'regeneration gain (%)' };
 
@@ -128,7 +128,6 @@ export class SweepChart {
   private async draw(): Promise<void> {
     const f = this.figure();
     if (!f || this.disposed) return;
-    const Plotly = await loadPlotly();
     const el = await Plotly.react(this.plot, f.data, f.layout, PLOT_CONFIG);
     this.plot.dataset.points = String(this.outcomes.length);
     if (this.listening) return;
@@ -159,7 +158,7 @@ export class SweepChart {
   dispose(): void {
     this.disposed = true;
     if (this.frame) cancelAnimationFrame(this.frame);
-    withLoadedPlotly((P) => P.purge(this.plot));
+    Plotly.purge(this.plot);
   }
 }
 

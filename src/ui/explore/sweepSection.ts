@@ -12,7 +12,7 @@ import type { ExploreView } from '../../sim/report/figures.ts';
 import type { StartSweep, SweepHandle, SweepOutcome, SweepProgress, SweepSpec } from '../../sim/sweep/types.ts';
 import { h } from '../board/dom.ts';
 import { downloadText } from '../dom.ts';
-import { loadPlotly, plotlySource } from '../plotly.ts';
+import { Plotly, plotlySource } from '../plotly.ts';
 import { loadStartSweep } from './pool.ts';
 import { reportModel, specInputs } from './reportInputs.ts';
 import { SweepChart } from './sweepChart.ts';
@@ -193,7 +193,6 @@ export class SweepSection {
   }
 
   private async image(format: 'png' | 'svg'): Promise<void> {
-    const Plotly = await loadPlotly();
     await this.chart.settled();
     await Plotly.downloadImage(this.chart.plot, { format, filename: `sweep-${this.chart.view?.chart ?? 'chart'}`, width: 1100, height: this.chart.plot.clientHeight || 500 });
   }
