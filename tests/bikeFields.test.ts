@@ -29,6 +29,50 @@ describe('Bike section fields', () => {
     }
   });
 
+  it('a value outside the range is refused however close on a wide range, never snapped to the end (the walk-out\'s cases)', () => {
+    const rowOf = (name: string) => road.find((r) => r.name === name)!;
+    // The settings table's rows and what a tester typed; each slipped past a tolerance of 1e-5 of the range.
+    const cases: [name: string, typed: string][] = [
+      ['battery_capacity_ah', '0'], // 0.01 to 1000 A·h: became 0.01 and the ride ended at once
+      ['motor_cth_jpk', '5'], // 10 to 1e6 J/K
+      ['battery_rc_tau_s', '0'], // 0.1 to 1e5 s
+      ['max_time_s', '-5'], // 0 to 1e9 s
+      ['max_step_s', '0'], // 0.001 to 1e5 s
+      ['rtol', '0'], // 1e-14 to 0.001
+    ];
+    for (const system of ['si', 'imperial'] as const) {
+      for (const [name, typed] of cases) {
+        const row = rowOf(name);
+        const r = parseField(row, fieldUnit(row.unit, system, row.max), typed);
+        expect(r.ok, `${name} = ${typed}`).toBe(false);
+        if (!r.ok) expect(r.message).toMatch(new RegExp(`\\(${name}\\): ${typed} is outside .*; the ride keeps the old value`));
+      }
+    }
+    // Just beyond an end, in the end's own digits: still outside.
+    const cap = rowOf('battery_capacity_ah');
+    expect(parseField(cap, fieldUnit(cap.unit, 'si', cap.max), '0.00999').ok).toBe(false);
+    expect(parseField(cap, fieldUnit(cap.unit, 'si', cap.max), '1000.001').ok).toBe(false);
+  });
+
+  it('a range end shown rounded in other units and typed back is that end, exactly; one digit further is refused', () => {
+    const speed = road.find((r) => r.name === 'start_speed_mps')!; // -50 to 50 m/s
+    const mph = fieldUnit(speed.unit, 'imperial', speed.max);
+    // 50 m/s is 111.8468… mph; the range text rounds it up to 111.847, which as mph is above 50 m/s.
+    expect(shown(mph.toView(speed.max))).toBe('111.847');
+    expect(mph.fromView(111.847)).toBeGreaterThan(speed.max);
+    expect(parseField(speed, mph, '111.847')).toEqual({ ok: true, value: 50 });
+    expect(parseField(speed, mph, '-111.847')).toEqual({ ok: true, value: -50 });
+    expect(parseField(speed, mph, '111.8470')).toEqual({ ok: true, value: 50 });
+    expect(parseField(speed, mph, '111.848').ok).toBe(false);
+    expect(parseField(speed, mph, '111.85').ok).toBe(false);
+    // Inside the range a value is what was typed, not moved to an end.
+    const inside = parseField(speed, mph, '111.846');
+    expect(inside.ok && inside.value).toBeCloseTo(111.846 * 0.44704, 12);
+    // km/h on a metric page: 50 m/s is exactly 180 km/h.
+    expect(parseField(speed, fieldUnit(speed.unit, 'si', speed.max), '180')).toEqual({ ok: true, value: 50 });
+    expect(parseField(speed, fieldUnit(speed.unit, 'si', speed.max), '180.001').ok).toBe(false);
+  });
+
   it('imperial fields convert: 75 kg shows as 165.3 lb, 10 m/s as 22.37 mph, and back', () => {
     const kg = fieldUnit('kg', 'imperial', 300);
     expect(kg.label).toBe('lb');

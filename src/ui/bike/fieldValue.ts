@@ -36,12 +36,12 @@ export function parseField(row: SettingRow, unit: FieldUnit, text: string, local
     return { ok: false, message: `${name}: ${parsed.reason}; the ride keeps the old value` };
   }
   const si = unit.fromView(parsed.value);
-  // A range end shown in other units comes back with round-off; within it, it is the end.
-  const eps = 1e-5 * Math.max(Math.abs(row.min), Math.abs(row.max), 1e-9);
-  if (si < row.min - eps || si > row.max + eps) {
-    return { ok: false, message: `${name}: ${t} is outside ${rangeText(row, unit)}; the ride keeps the old value` };
-  }
-  return { ok: true, value: Math.min(row.max, Math.max(row.min, si)) };
+  if (si >= row.min && si <= row.max) return { ok: true, value: si };
+  // Outside: only a range end typed back as the range text shows it (a rounded mph, °F or lb figure)
+  // is that end; anything else, however close on a wide range, is a bad value and is refused.
+  const end = si < row.min ? row.min : row.max;
+  if (parsed.value === Number(shown(unit.toView(end)))) return { ok: true, value: end };
+  return { ok: false, message: `${name}: ${t} is outside ${rangeText(row, unit)}; the ride keeps the old value` };
 }
 
 /** "0 = battery (…), 1 = regeneration (…)" → [[0, 'battery (…)'], …] */
