@@ -36,7 +36,7 @@ describe('settings that act at reset', () => {
       expect(ride(model, v, {}), `${row.name} at reset`).not.toEqual(plain);
     }
     // A setting the plant reads all along changes the ride when set after the reset (so the check above can fail).
-    const live = model === 'road' ? { cargo_mass_kg: 40 } : { rider_weight_n: 900 };
+    const live: Record<string, number> = model === 'road' ? { cargo_mass_kg: 40 } : { rider_weight_n: 900 };
     expect(ride(model, {}, live)).not.toEqual(plain);
   });
 

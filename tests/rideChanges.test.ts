@@ -10,7 +10,8 @@ import { checkSettingRules } from '../src/sim/settingRules.ts';
 import { changeText } from '../src/ui/ride/changeText.ts';
 import { settingLabel, valueText } from '../src/ui/settingText.ts';
 import { SETTINGS } from '../src/sim/plantLayout.generated.ts';
-import { compareInputs, difference, type RunRecord } from '../src/ui/summaryView.ts';
+import { compareInputs, difference, notStarted, type RunRecord } from '../src/ui/summaryView.ts';
+import { OUTPUTS } from '../src/sim/plantLayout.generated.ts';
 
 const KG_PER_LB = 0.45359237;
 
@@ -75,6 +76,17 @@ describe('the compare table lists both runs\' inputs', () => {
     const { same } = compareInputs(run({ rider_mass_kg: 80 }), run({ rider_mass_kg: 80 }), 'imperial');
     expect(same).toEqual(['Rider mass (rider_mass_kg) = 176.37 lb']);
   });
+
+  it('a reset-time change made mid-ride is listed as pending beside the value the run started with, never as used', () => {
+    const kept = run({ start_soc: 1, rider_mass_kg: 80 });
+    const now = { ...run({ start_soc: 1, rider_mass_kg: 80 }), pending: { start_soc: 0.5 } };
+    const { differing, same } = compareInputs(kept, now, 'si');
+    // Both started full: not a difference between the runs.
+    expect(differing).toEqual([]);
+    expect(same[0]).toBe('State of charge at reset (start_soc) = 1 (pending in this run: 0.5 at the next reset, not used by it)');
+    const other = compareInputs(run({ start_soc: 0.8, rider_mass_kg: 80 }), now, 'si').differing;
+    expect(other).toEqual([[expect.stringContaining('(start_soc)'), '0.8', '1 (pending: 0.5 at the next reset; not used by this run)']]);
+  });
 });
 
 describe('compare differences that round to zero', () => {
@@ -96,5 +108,20 @@ describe('field labels the summary, compare table and fields share', () => {
   });
   it('no label of the settings table ends in "=" or is empty', () => {
     for (const s of SETTINGS) expect(settingLabel(s.name), s.name).toMatch(/[^=\s]$/);
+  });
+});
+
+describe('a ride that has not started', () => {
+  const at = (time_s: number, stop_reason: string): RunRecord => {
+    const outputs = new Float64Array(OUTPUTS.length);
+    outputs[OUTPUTS.indexOf('time_s')] = time_s;
+    // The start state of a climb too steep to ride: one walk, at walking speed.
+    outputs[OUTPUTS.indexOf('walk_count')] = 1;
+    return { summary: { stop_reason } as RunRecord['summary'], outputs, model: 'road', route: 'Hilly', settings: {}, changes: [], road: true };
+  };
+  it('has no statistics at t = 0 while running; one that ended at once, or has run, has', () => {
+    expect(notStarted(at(0, 'running'))).toBe(true);
+    expect(notStarted(at(0, 'voltage-low'))).toBe(false);
+    expect(notStarted(at(0.5, 'running'))).toBe(false);
   });
 });

@@ -18,8 +18,13 @@ export interface RunRecord {
   /** The preset's label, "(modified)" when values were changed; absent for the thesis variants. */
   preset?: string;
   route: string;
-  /** Every setting the plant was loaded with, by name. */
+  /** Every setting the plant was loaded with, by name (the values the ride started with, and mid-ride changes it took). */
   settings: Record<string, number>;
+  /**
+   * Reset-time settings (start charge, start speed …: src/ui/bike/resetSettings.ts) changed after the
+   * ride started: the value the next reset takes. The ride did not use them; `settings` has what it did.
+   */
+  pending?: Record<string, number>;
   /** Mid-ride changes, in order ("3.2 min: Drive mode: battery → regeneration"). */
   changes: string[];
   road: boolean;
@@ -110,6 +115,21 @@ const modeText = (mode: string) => {
   return k < 0 ? mode : valueText('drive_mode', k, 'si');
 };
 
+/**
+ * Before the first step the outputs are the start state, not anything the ride did (a start on a climb too
+ * steep to ride reads as one walk at walking speed): no statistics until the ride runs, as the readouts
+ * show none (src/ui/readouts.ts). A ride that ends at once has run.
+ */
+export const notStarted = (r: RunRecord): boolean => out(r, 'time_s') === 0 && r.summary.stop_reason === 'running';
+
+const NOT_STARTED = 'not started';
+
+/** " (pending: 50 % at the next reset)" for a reset-time change the ride has not used; else "". */
+const pendingNote = (r: RunRecord, name: string, system: UnitSystem) => {
+  const v = r.pending?.[name];
+  return v === undefined ? '' : ` (pending: ${valueText(name, v, system)} at the next reset; not used by this run)`;
+};
+
 const systemOf = (u: Units): UnitSystem => (u === UNITS.si ? 'si' : 'imperial');
 
 /** "Rider mass (rider_mass_kg) = 176.37 lb": the field's words, and the plant's name for scripts and the CLI. */
@@ -135,15 +155,40 @@ function settingsList(entries: string[], what: string, testid: string): HTMLElem
  */
 export function compareInputs(kept: RunRecord, now: RunRecord, system: UnitSystem): { differing: [label: string, kept: string, now: string][]; same: string[] } {
   const names = [...new Set([...Object.keys(kept.settings), ...Object.keys(now.settings)])];
-  const v = (name: string, x: number | undefined) => (x === undefined ? 'not read' : valueText(name, x, system));
-  const differing = names.filter((n) => kept.settings[n] !== now.settings[n]).map((n): [string, string, string] => [`${settingLabel(n)} (${n})`, v(n, kept.settings[n]), v(n, now.settings[n])]);
-  const same = names.filter((n) => kept.settings[n] === now.settings[n]).map((n) => settingEntry(n, kept.settings[n], system));
+  const v = (r: RunRecord, name: string) => (r.settings[name] === undefined ? 'not read' : valueText(name, r.settings[name], system) + pendingNote(r, name, system));
+  const differing = names.filter((n) => kept.settings[n] !== now.settings[n]).map((n): [string, string, string] => [`${settingLabel(n)} (${n})`, v(kept, n), v(now, n)]);
+  // What both started with; a change pending in either is said for that run.
+  const same = names.filter((n) => kept.settings[n] === now.settings[n]).map((n) => {
+    const notes = ([[kept, 'the kept run'], [now, 'this run']] as const).flatMap(([r, who]) => {
+      const p = r.pending?.[n];
+      return p === undefined ? [] : [`pending in ${who}: ${valueText(n, p, system)} at the next reset, not used by it`];
+    });
+    return settingEntry(n, kept.settings[n], system) + (notes.length ? ` (${notes.join('; ')})` : '');
+  });
   return { differing, same };
 }
 
 export function renderSummary(table: HTMLTableElement, r: RunRecord | undefined, u: Units): void {
   if (!r) {
     table.replaceChildren();
+    return;
+  }
+  const system = systemOf(u);
+  const settingsRow = (title: string) =>
+    row([title, settingsList(Object.entries(r.settings).map(([n, v]) => settingEntry(n, v, system) + pendingNote(r, n, system)), 'settings', 'settings-used')]);
+  const pending = Object.entries(r.pending ?? {});
+  const pendingRow = pending.length
+    ? [row(['pending until the next reset', pending.map(([n, v]) => `${settingLabel(n)} (${n}) = ${valueText(n, v, system)}`).join('; ')])]
+    : [];
+  if (notStarted(r)) {
+    table.replaceChildren(
+      row(['ended by', `${NOT_STARTED}: press Play, Step or To the end`]),
+      row(['model / mode', `${r.model} / ${modeText(r.summary.mode)}`]),
+      ...(r.preset ? [row(['preset', r.preset])] : []),
+      row(['route', r.route]),
+      ...pendingRow,
+      settingsRow('settings it starts with'),
+    );
     return;
   }
   table.replaceChildren(
@@ -164,7 +209,8 @@ export function renderSummary(table: HTMLTableElement, r: RunRecord | undefined,
       return row([l.label, cell]);
     }),
     row(['changed mid-ride', r.changes.length ? r.changes.join('; ') : 'nothing']),
-    row([r.changes.length ? 'settings at the end' : 'settings used', settingsList(Object.entries(r.settings).map(([n, v]) => settingEntry(n, v, systemOf(u))), 'settings', 'settings-used')]),
+    ...pendingRow,
+    settingsRow(r.changes.length ? 'settings at the end' : 'settings used'),
   );
 }
 
@@ -180,6 +226,8 @@ export function difference(a: number, b: number, digits: number): string {
   return Math.abs(a) >= 100 * unitOfLastDigit ? `${d} (${fixed(((b - a) / Math.abs(a)) * 100, 1)} %)` : d;
 }
 
+const endedBy = (r: RunRecord) => (notStarted(r) ? NOT_STARTED : r.summary.stop_reason);
+
 export function renderCompare(table: HTMLTableElement, kept: RunRecord | undefined, now: RunRecord | undefined, u: Units, keptLabel: string, nowLabel: string): void {
   if (!kept || !now) {
     table.replaceChildren(row(['Keep a run, then ride again to compare.']));
@@ -191,13 +239,14 @@ export function renderCompare(table: HTMLTableElement, kept: RunRecord | undefin
     row(['model', kept.model, now.model, kept.model === now.model ? 'same' : 'differs']),
     row(['preset', kept.preset ?? '—', now.preset ?? '—', kept.preset === now.preset ? 'same' : 'differs']),
     row(['route', kept.route, now.route, kept.route === now.route ? 'same' : 'differs']),
-    row(['ended by', kept.summary.stop_reason, now.summary.stop_reason, kept.summary.stop_reason === now.summary.stop_reason ? 'same' : 'differs']),
+    row(['ended by', endedBy(kept), endedBy(now), endedBy(kept) === endedBy(now) ? 'same' : 'differs']),
     row(['changed mid-ride', kept.changes.join('; ') || 'nothing', now.changes.join('; ') || 'nothing', '']),
     ...inputs.differing.map(([label, a, b]) => row([label, a, b, 'differs'])),
     ...(inputs.same.length ? [spanning('settings the same in both', settingsList(inputs.same, 'the same in both', 'compare-same'))] : []),
     ...SUMMARY_LINES.filter((l) => !l.road || (kept.road && now.road)).map((l) => {
-      const a = l.value(kept, u), b = l.value(now, u);
       const label = l.unit(u) ? `${l.label} (${l.unit(u)})` : l.label;
+      if (notStarted(kept) || notStarted(now)) return row([label, notStarted(kept) ? NOT_STARTED : fmt(l.value(kept, u), l.digits), notStarted(now) ? NOT_STARTED : fmt(l.value(now, u), l.digits), '—']);
+      const a = l.value(kept, u), b = l.value(now, u);
       if (a === undefined || b === undefined) return row([label, fmt(a, l.digits), fmt(b, l.digits), '—']);
       return row([label, fixed(a, l.digits), fixed(b, l.digits), difference(a, b, l.digits)]);
     }),

@@ -43,10 +43,11 @@ export interface BuildFieldOptions {
   units: UnitSystem;
   name: string;
   onCommit(name: SettingName, value_si: number): void;
+  onRefuse?(name: SettingName, text: string, message: string): void;
 }
 
 /** One of the present model's settings as a field (also used by the route section for wind). */
-export function buildField({ state, units, name, onCommit }: BuildFieldOptions): SettingField | undefined {
+export function buildField({ state, units, name, onCommit, onRefuse }: BuildFieldOptions): SettingField | undefined {
   const row = modelById(state.model).settings.find((s) => s.name === name);
   if (!row) return undefined;
   const values = effectiveValues(state);
@@ -57,6 +58,7 @@ export function buildField({ state, units, name, onCommit }: BuildFieldOptions):
     base: baseValue(state.model, state.preset, row),
     source: sourceOf(state.model, state.preset, row),
     onCommit,
+    onRefuse,
   });
 }
 
@@ -66,6 +68,15 @@ export class BikeSection {
   /** Settings another owner sets (the board in the loop), with the reason shown at each field. */
   private owned = new Map<string, string>();
   private ownedValues = new Map<string, number>();
+  /**
+   * Values refused at their field (by the table's range, or by the plant), with the user's text: a
+   * redraw of the section (a route loading, another field's edit) shows them again, never the old
+   * value in their place, and Play stays refused until they are fixed.
+   */
+  private readonly refused = new Map<string, { text: string; message: string }>();
+  /** Notes beside fields that are not errors: reset-time changes waiting for the next reset. */
+  private notes = new Map<string, string>();
+  private unitsDrawn: UnitSystem | undefined;
 
   constructor(private readonly root: HTMLElement, private readonly on: BikeSectionHandlers) {}
 
@@ -76,6 +87,9 @@ export class BikeSection {
     const typed = typing && { name: typing[0], input: typing[1].input as HTMLInputElement };
     const carried = typed && { name: typed.name, text: typed.input.value, start: typed.input.selectionStart, end: typed.input.selectionEnd };
     this.fields.clear();
+    // Text typed in other units would be read in the new ones: a unit change drops the refused texts.
+    if (this.unitsDrawn !== undefined && this.unitsDrawn !== units) this.refused.clear();
+    this.unitsDrawn = units;
     const model = modelById(state.model);
     const modelSelect = h('select', { id: 'model', 'data-testid': 'model-select', 'aria-describedby': 'model-caveat' });
     for (const m of MODELS) modelSelect.add(new Option(m.caveat && m.id !== 'road' ? `${m.label} — ${m.caveat}` : m.label, m.id));
@@ -103,7 +117,14 @@ export class BikeSection {
 
     const shownNames: string[] = model.settings.map((s) => s.name as string).filter((n) => !PAGE_OWNED.has(n) && !ROUTE_SECTION_SETTINGS.has(n));
     const add = (name: string, into: HTMLElement) => {
-      const f = buildField({ state, units, name, onCommit: (n, v) => this.on.setting(n, v) });
+      const f = buildField({
+        state, units, name,
+        onCommit: (n, v) => {
+          this.refused.delete(n);
+          this.on.setting(n, v);
+        },
+        onRefuse: (n, text, message) => void this.refused.set(n, { text, message }),
+      });
       if (!f) return;
       this.fields.set(name, f);
       into.append(f.el);
@@ -128,6 +149,13 @@ export class BikeSection {
       again.focus();
       again.setSelectionRange(carried.start, carried.end);
     }
+    for (const [n, { text, message }] of this.refused) {
+      const f = this.fields.get(n);
+      if (!f || this.owned.has(n)) continue;
+      f.input.value = text;
+      f.showError(message);
+    }
+    for (const [n, text] of this.notes) this.fields.get(n)?.showNote(text);
     for (const [n, reason] of this.owned) {
       const f = this.fields.get(n);
       f?.setOwner(reason);
@@ -152,6 +180,30 @@ export class BikeSection {
     if (!this.owned.has(name) || this.ownedValues.get(name) === value_si) return;
     this.ownedValues.set(name, value_si);
     this.fields.get(name)?.showValue(value_si);
+  }
+
+  /**
+   * A value the ride refused (the plant's own check) after the field accepted it: the field shows the
+   * user's text with the message, as a value its range refused would.
+   */
+  refuse(name: string, text: string, message: string): void {
+    this.refused.set(name, { text, message });
+    const f = this.fields.get(name);
+    if (!f) return;
+    f.input.value = text;
+    f.showError(message);
+  }
+
+  /** Forgets every refused text (a whole new state: the defaults, a run opened from elsewhere). */
+  clearRefused(): void {
+    this.refused.clear();
+  }
+
+  /** The notes beside fields (name → text), replacing the last ones. */
+  setNotes(notes: ReadonlyMap<string, string>): void {
+    for (const n of this.notes.keys()) if (!notes.has(n)) this.fields.get(n)?.showNote('');
+    for (const [n, text] of notes) this.fields.get(n)?.showNote(text);
+    this.notes = new Map(notes);
   }
 
   /** The first field (in page order) whose value was refused and still shows its message. */

@@ -27,6 +27,8 @@ export interface SettingFieldOptions {
   base: number;
   source: string;
   onCommit(name: SettingName, value_si: number): void;
+  /** A value the field refused: its text stays in the field with the message. */
+  onRefuse?(name: SettingName, text: string, message: string): void;
 }
 
 export interface SettingField {
@@ -40,9 +42,11 @@ export interface SettingField {
   setOwner(reason: string | undefined): void;
   /** Shows a value (SI) the owner set, without committing it. */
   showValue(value_si: number): void;
+  /** A note that is not an error (a reset-time change waiting for the next reset); empty hides it. */
+  showNote(text: string): void;
 }
 
-export function settingField({ row, unit, value, base, source, onCommit }: SettingFieldOptions): SettingField {
+export function settingField({ row, unit, value, base, source, onCommit, onRefuse }: SettingFieldOptions): SettingField {
   const name = row.name as SettingName;
   const id = `setting-${name}`;
   const testid = LEGACY_TESTID[name] ?? id;
@@ -53,7 +57,7 @@ export function settingField({ row, unit, value, base, source, onCommit }: Setti
   let baseText: string;
   if (isChoice) {
     const choices = row.unit === 'bool' ? ([[0, 'off'], [1, 'on']] as [number, string][]) : enumChoices(row);
-    const select = h('select', { id, name, 'data-testid': testid, 'data-setting': name, 'aria-describedby': `${id}-hint ${id}-error` });
+    const select = h('select', { id, name, 'data-testid': testid, 'data-setting': name, 'aria-describedby': `${id}-hint ${id}-note ${id}-error` });
     for (const [v, text] of choices) select.add(new Option(text, String(v)));
     select.value = String(value);
     input = select;
@@ -65,7 +69,7 @@ export function settingField({ row, unit, value, base, source, onCommit }: Setti
       'data-min': shown(unit.toView(row.min)), 'data-max': shown(unit.toView(row.max)),
       value: shown(unit.toView(value)),
       'data-testid': testid, 'data-setting': name, 'data-unit': unit.label,
-      'aria-describedby': `${id}-hint ${id}-error`,
+      'aria-describedby': `${id}-hint ${id}-note ${id}-error`,
     });
     baseText = `${shown(unit.toView(base))}${unit.label ? ` ${unit.label}` : ''}`;
   }
@@ -82,6 +86,12 @@ export function settingField({ row, unit, value, base, source, onCommit }: Setti
     if (message) input.setAttribute('aria-invalid', 'true');
     else input.removeAttribute('aria-invalid');
   };
+  const note = h('p', { class: 'hint pending', id: `${id}-note`, 'data-testid': `note-${name}`, 'aria-live': 'polite', hidden: '' });
+  el.insertBefore(note, error);
+  const showNote = (text: string) => {
+    note.textContent = text;
+    note.hidden = text === '';
+  };
   const owner = h('p', { class: 'hint owner', id: `${id}-owner`, 'data-testid': `owner-${name}`, hidden: '' });
   el.insertBefore(owner, hint);
   const setOwner = (reason: string | undefined) => {
@@ -89,11 +99,11 @@ export function settingField({ row, unit, value, base, source, onCommit }: Setti
     owner.hidden = reason === undefined;
     input.disabled = reason !== undefined;
     if (reason !== undefined) {
-      input.setAttribute('aria-describedby', `${id}-owner ${id}-hint ${id}-error`);
+      input.setAttribute('aria-describedby', `${id}-owner ${id}-hint ${id}-note ${id}-error`);
       el.dataset.owner = 'board';
       showError('');
     } else {
-      input.setAttribute('aria-describedby', `${id}-hint ${id}-error`);
+      input.setAttribute('aria-describedby', `${id}-hint ${id}-note ${id}-error`);
       delete el.dataset.owner;
     }
   };
@@ -111,9 +121,15 @@ export function settingField({ row, unit, value, base, source, onCommit }: Setti
   input.addEventListener('change', () => {
     const text = input.value;
     const r = parseField(row, unit, text, navigator.language);
-    if (!r.ok) return showError(r.message);
+    if (!r.ok) {
+      showError(r.message);
+      onRefuse?.(name, text, r.message);
+      return;
+    }
     showError('');
+    // A range end typed in rounded other units is the end: the field shows the end the ride gets.
+    if (input instanceof HTMLInputElement && (r.value === row.min || r.value === row.max)) input.value = shown(unit.toView(r.value));
     onCommit(name, r.value);
   });
-  return { el, input, showError, setOwner, showValue };
+  return { el, input, showError, setOwner, showValue, showNote };
 }

@@ -30,6 +30,7 @@ import { baseValue, modelById, presetById, type ModelId } from '../bike/catalog.
 import { effectiveValues, plantSettings, presetEdits, withPreset } from '../bike/rideSettings.ts';
 import { PRESET_SETTING_NAMES } from '../../sim/presets.ts';
 import { riderEvents } from '../bike/riderState.ts';
+import { actsAtReset, liveInputs, pendingAtReset } from '../bike/resetSettings.ts';
 import { RouteFeaturesView } from '../bike/routeFeaturesView.ts';
 import { simRoadOf } from '../bike/simRoad.ts';
 import { boardOwned } from '../bike/boardOwnership.ts';
@@ -71,6 +72,11 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
   let rideRouteName = '';
   let lastRow = { time_s: 0, distance_m: 0 };
   let lastRiderState = 0;
+  /** Play, Step or To the end went to this ride (or it has rows past t = 0): reset-time settings now wait for a reset. */
+  let rideStarted = false;
+  const hasStarted = () => rideStarted || lastRow.time_s > 0;
+  /** Rider events of the start state (a walk up a steep first metre): shown once the ride runs, not before. */
+  let heldMarks: ChartMark[] = [];
 
   for (const r of LIBRARY_ROUTES) controls.route.add(new Option(r.label, r.id));
   controls.route.add(new Option('Custom (drawn or imported)', 'custom'));
@@ -184,17 +190,19 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
     state = { ...state, preset: id, settings: { ...state.settings, road: withPreset(state.settings.road, 'road') } };
     remember();
     renderBike();
-    if (lastRow.time_s === 0) {
+    if (!hasStarted()) {
       void loadRide();
       return;
     }
-    // Mid-ride: the new bike's values at once, marked on the charts as one change.
+    // Mid-ride: the new bike's values at once, marked on the charts as one change; its start charge
+    // and winding temperature wait for the next reset.
     const values = effectiveValues(state);
-    const inputs = Object.fromEntries(PRESET_SETTING_NAMES.filter((n) => n in values).map((n) => [n, values[n]]));
+    const inputs = liveInputs(modelById(state.model).settings, Object.fromEntries(PRESET_SETTING_NAMES.filter((n) => n in values).map((n) => [n, values[n]])));
     void client.setInputs(inputs, id).then(
       () => Object.assign(rideSettings, inputs),
       (e: Error & { field?: string }) => showError(e.field, e.message),
     );
+    showPending();
   }
 
   /** The thesis's charging runs (chapter V) stop at 50 V instead of 40 V: choosing manual mode there sets that rule, visibly. */
@@ -227,16 +235,25 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
       rideBlocked = false;
       renderBike();
       // Not started yet: a fresh load with everything as it now stands. Mid-ride: whatever was held back.
-      if (lastRow.time_s === 0) {
+      if (!hasStarted()) {
         void loadRide();
         return;
       }
       const now = plantSettings(state, road?.length_m) as Record<string, number>;
-      const held = Object.fromEntries(Object.entries(now).filter(([n, v]) => rideSettings[n] !== v && n !== 'max_distance_m'));
+      const held = liveInputs(rows, Object.fromEntries(Object.entries(now).filter(([n, v]) => rideSettings[n] !== v && n !== 'max_distance_m')));
       void client.setInputs(held).then(
         () => Object.assign(rideSettings, held),
         (e: Error & { field?: string }) => showError(e.field, e.message),
       );
+      showPending();
+      return;
+    }
+    // The plant reads a reset-time setting (start charge, start speed …) only at a reset: before the
+    // ride has started the ride is reset with it, as Reset ride would; once it has, it waits for one.
+    if (rows.some((r) => r.name === name && actsAtReset(r))) {
+      if (!hasStarted()) void loadRide();
+      else showPending();
+      if (wasModified !== presetEdits(state).length > 0) renderBike();
       return;
     }
     const inputs = { [name]: value, ...extra };
@@ -247,12 +264,32 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
         if (Object.keys(extra).length || wasModified !== presetEdits(state).length > 0) renderBike();
       },
       (e: Error & { field?: string }) => {
+        // The user's text stays in the field with the plant's reason, not the old value in its place.
+        const text = bike.field(name)?.input.value;
         state = before;
         remember();
         renderBike();
-        showError(e.field ?? name, `${e.message}; the ride keeps the old value`);
+        const message = `${e.message}; the ride keeps the old value`;
+        if (text !== undefined) bike.refuse(name, text, message);
+        if (text === undefined || (e.field && e.field !== name)) showError(e.field ?? name, message);
       },
     );
+  }
+
+  /** Reset-time settings changed since this ride started (name → the value the next reset takes). */
+  const pendingNow = () => pendingAtReset(modelById(state.model).settings, rideSettings, effectiveValues(state));
+
+  /** Says at each field, and in the summary and compare table, which reset-time changes wait for a reset. */
+  function showPending(): void {
+    const pending = pendingNow();
+    bike.setNotes(new Map(Object.entries(pending).map(([n, v]) => [
+      n,
+      `Applies at the next reset (Reset ride): this ride started with ${inFieldUnits(n, rideSettings[n])}; ${inFieldUnits(n, v)} from the next reset.`,
+    ])));
+    if (!latest) return;
+    latest = { ...latest, pending };
+    renderSummary(controls.summary, latest, units());
+    renderCompare(controls.compare, kept?.record, latest, units(), kept?.label ?? '', 'this run');
   }
 
   function changeFeatures(f: RouteFeatures): void {
@@ -308,6 +345,8 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
     latest = undefined;
     lastRow = { time_s: 0, distance_m: 0 };
     lastRiderState = 0;
+    rideStarted = false;
+    heldMarks = [];
     renderSummary(controls.summary, undefined, units());
     const settings = plantSettings(state, road.length_m);
     if (showRuleViolations().length > 0) {
@@ -321,6 +360,7 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
       // Before the load: its first snapshot already belongs to this ride.
       rideSettings = { ...(settings as Record<string, number>) };
       rideRouteName = road.name;
+      bike.setNotes(new Map());
       await client.loadRide({
         ...ride,
         settings,
@@ -435,6 +475,7 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
       route: rideRouteName,
       // A copy: mid-ride changes update rideSettings, and a kept run must keep what it used.
       settings: { ...rideSettings },
+      pending: pendingNow(),
       changes: rideChanges.slice(),
       road: model.id === 'road',
     };
@@ -462,12 +503,20 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
       pendingMarks = [];
       rideRows = [];
       lastRiderState = 0;
+      heldMarks = [];
       chartQueue = chartQueue.then(() => charts.reset(units(), state.xAxis));
     }
     pending.push(...samples);
     const found = riderEvents(samples, lastRiderState);
     lastRiderState = found.last;
-    pendingMarks.push(...found.events, ...changes);
+    if (samples.length && samples[samples.length - 1].time_s > 0) rideStarted = true;
+    // The start state's own events (walking from the first metre) wait until the ride runs, as the readouts do.
+    if (!hasStarted() && !ended) heldMarks.push(...found.events);
+    else {
+      pendingMarks.push(...heldMarks, ...found.events);
+      heldMarks = [];
+    }
+    pendingMarks.push(...changes);
     if (ended && latest.summary.stop_reason === 'stalled') pendingMarks.push({ time_s: latest.summary.duration_s, distance_m: x, label: 'stalled', kind: 'stall' });
     if (samples.length) lastRow = { time_s: samples[samples.length - 1].time_s, distance_m: samples[samples.length - 1].distance_m };
     for (let r = 0; r < snap.rows; r++) {
@@ -530,16 +579,19 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
   off.push(ctx.bus.observeCommands((command) => {
     if (command === 'pause') return void client.pause();
     if (refuseWhileInvalid()) return;
+    rideStarted = true;
     void client.setWarp(state.warp).then(() => client.play());
   }));
   controls.step.addEventListener('click', () => {
     if (refuseWhileInvalid()) return;
+    rideStarted = true;
     void client.step().then((st) => say(stepNote(st)));
   });
   // A fresh ride with the settings as they are now (the scheduler's own reset replays the loaded ones).
   controls.reset.addEventListener('click', () => void loadRide());
   controls.toEnd.addEventListener('click', () => {
     if (refuseWhileInvalid()) return;
+    rideStarted = true;
     say('Running to the end…');
     void client.runToEnd();
   });
@@ -578,6 +630,7 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
   /** Another whole state: the defaults, or a run opened from the explorer. */
   function useState(next: DashboardState): void {
     state = next;
+    bike.clearRefused();
     controls.stateNotes.textContent = '';
     charts.setRoadChannels(state.model === 'road');
     history.replaceState(null, '', location.pathname + location.search);
