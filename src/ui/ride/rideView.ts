@@ -251,8 +251,10 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
     // The plant reads a reset-time setting (start charge, start speed …) only at a reset: before the
     // ride has started the ride is reset with it, as Reset ride would; once it has, it waits for one.
     if (rows.some((r) => r.name === name && actsAtReset(r))) {
-      if (!hasStarted()) void loadRide();
-      else showPending();
+      // The same value again (a field's change event on blur) is no new start: a reload would drop a Step in flight.
+      if (!hasStarted()) {
+        if (effectiveValues(before)[name] !== value) void loadRide();
+      } else showPending();
       if (wasModified !== presetEdits(state).length > 0) renderBike();
       return;
     }
@@ -511,6 +513,7 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
     lastRiderState = found.last;
     if (samples.length && samples[samples.length - 1].time_s > 0) rideStarted = true;
     // The start state's own events (walking from the first metre) wait until the ride runs, as the readouts do.
+    const released = heldMarks.length > 0 && (hasStarted() || ended);
     if (!hasStarted() && !ended) heldMarks.push(...found.events);
     else {
       pendingMarks.push(...heldMarks, ...found.events);
@@ -526,7 +529,8 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
     }
     // A "to the end" run arrives in one snapshot, already thinned by the scheduler.
     const whole = snap.integrator === 'adaptive';
-    flushCharts(x, snap.restart || ended || whole, !whole);
+    // Released start-state marks are drawn now: a single Step brings no later snapshot to carry them.
+    flushCharts(x, snap.restart || ended || whole || released, !whole);
     for (const name of ['drive_mode', 'gear_ratio'] as const) if (bike.isOwned(name)) bike.showOwnedValue(name, snap.outputs[outputId(name)]);
     map.showBike(bikeAt(x));
     const now = performance.now();
