@@ -60,6 +60,14 @@ describe.runIf(browserTestsEnabled)('Bike fields and the ride they start', () =>
     await type(page, 'battery_capacity_ah', '12');
     await expect.poll(() => error.innerText()).toBe('');
     expect(await stored(page, 'battery_capacity_ah')).toBe(12);
+    // The plant's own check (native/road.c: the cadence band's lower edge below its upper one): the text stays too.
+    await type(page, 'rider_cadence_lo_rpm', '95');
+    await expect.poll(() => page.getByTestId('error-rider_cadence_lo_rpm').innerText()).toBe('rider_cadence_lo_rpm: 95 rpm must be below rider_cadence_hi_rpm (90 rpm); the ride keeps the old value');
+    expect(await page.locator('#setting-rider_cadence_lo_rpm').inputValue()).toBe('95');
+    expect(await stored(page, 'rider_cadence_lo_rpm')).toBeUndefined();
+    await type(page, 'rider_cadence_lo_rpm', '70');
+    await expect.poll(() => page.getByTestId('error-rider_cadence_lo_rpm').innerText()).toBe('');
+    expect(await stored(page, 'rider_cadence_lo_rpm')).toBe(70);
     // End time -5 s: refused (it was kept in the field while the ride used 0 s).
     await type(page, 'max_time_s', '-5');
     await expect.poll(() => page.getByTestId('error-max_time_s').innerText()).toContain('-5 is outside 0 to 1.000e+9 s');
