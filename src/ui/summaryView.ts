@@ -124,7 +124,7 @@ export const notStarted = (r: RunRecord): boolean => out(r, 'time_s') === 0 && r
 
 const NOT_STARTED = 'not started';
 
-/** " (pending: 50 % at the next reset)" for a reset-time change the ride has not used; else "". */
+/** " (pending: 0.5 at the next reset; not used by this run)" for a reset-time change the ride has not used; else "". */
 const pendingNote = (r: RunRecord, name: string, system: UnitSystem) => {
   const v = r.pending?.[name];
   return v === undefined ? '' : ` (pending: ${valueText(name, v, system)} at the next reset; not used by this run)`;
