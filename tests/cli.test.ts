@@ -218,6 +218,22 @@ describe.concurrent('sim CLI', () => {
     expect(j.route.name).toBe('line');
     expect(j.energy_wh.potential_change).toBeGreaterThan(0);
   });
+
+  it('a GPX with no elevations gets one note: taken as flat, and how to give it elevations', async () => {
+    const file = join(dir, 'no-ele.gpx');
+    writeFileSync(file, files[0][1].replace(/<ele>[^<]*<\/ele>/g, ''));
+    const r = await sim('--model', 'thesis', '--route', file, '--json');
+    expect(r.code, r.err).toBe(0);
+    expect(r.err).toBe(
+      `sim: note: ${file}: no point has an elevation, so the route is taken as flat (grade 0 everywhere). ` +
+        'To ride its hills, give the points elevations: <ele> in GPX, a third coordinate in GeoJSON or KML, ' +
+        'or import the file on the dashboard (it fetches elevations) and save it with "Route as GPX".\n',
+    );
+    const j = JSON.parse(r.out);
+    expect(j.stop_reason).toBe('distance');
+    expect(j.distance_m).toBeCloseTo(length_m, 6);
+    expect(j.energy_wh.potential_change).toBe(0);
+  });
 });
 
 /** The road model end to end, once the wasm carries it (model_variant 2 answers errors before). */

@@ -6,6 +6,7 @@
  */
 import { flatElevation } from '../elevation/applyElevations.ts';
 import { roadOfPoints, roadOfRoute, type RideRoad } from '../rideRoad.ts';
+import { NEEDS_ELEVATION_WARNING } from '../routeImport/geoRoute.ts';
 import { importRoute } from '../routeImport/importRoute.ts';
 import { routeGradeTable } from '../routeImport/gradeTable.ts';
 import { parseRouteText } from '../routes.ts';
@@ -30,6 +31,12 @@ function isRouteJson(text: string): boolean {
   }
 }
 
+/** Why a route without elevations rides flat, and how to give it its hills (the CLI makes no network calls). */
+export const flatRouteNote = (path: string): string =>
+  `${path}: no point has an elevation, so the route is taken as flat (grade 0 everywhere). ` +
+  'To ride its hills, give the points elevations: <ele> in GPX, a third coordinate in GeoJSON or KML, ' +
+  'or import the file on the dashboard (it fetches elevations) and save it with "Route as GPX".';
+
 export function loadRoadFile(path: string): LoadedRoad {
   const text = readRoadFile(path);
   if (isRouteJson(text)) {
@@ -41,10 +48,11 @@ export function loadRoadFile(path: string): LoadedRoad {
     };
   }
   let geo = importRoute(text, { fileName: path });
-  const notes = [...geo.warnings];
+  // The importer's "needs elevation" is answered here by the flat fallback: one note says both, not two.
+  const notes = geo.warnings.filter((w) => w !== NEEDS_ELEVATION_WARNING);
   if (geo.needsElevation) {
     geo = flatElevation(geo);
-    notes.push(`${path}: no elevations in the file; taken as flat (the CLI does not fetch elevations)`);
+    notes.push(flatRouteNote(path));
   }
   const { grade, warnings } = routeGradeTable(geo);
   notes.push(...warnings);
