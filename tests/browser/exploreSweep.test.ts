@@ -105,25 +105,42 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
     await page.close();
   });
 
-  it('runs a sweep whose points equal the engine\'s single runs, lists a failed point, and opens a clicked point in the ride', async () => {
+  it('refuses a typed value no point could ride at its field, runs a sweep whose points equal the engine\'s single runs, lists a failed point, and opens a clicked point in the ride', async () => {
     const { page, errors } = await harness.openPage();
     await showView(page, 'explore');
     await page.getByTestId('explore-ride').selectOption('scenario:thesis-s3-regen');
+    // Values each point would refuse: named at the field with their position, and nothing can run.
     await setParams(page, [['gear_ratio', '1.4, 1.8, 9'], ['drive_mode', 'battery, regen']]);
+    for (const [typed, shown] of [
+      ['1.4, 1.8, 9', 'value 3 of 3 (9): gear_ratio: 9 is outside the allowed range 1.2 to 4.6'],
+      ['abc, 1.8', 'value 1 of 2 (abc): gear_ratio: "abc" is not a number'],
+      ['1.4, NaN', 'value 2 of 2 (NaN): gear_ratio: "NaN" is not a number'],
+      ['1.4, 1.8, 1e308', 'value 3 of 3 (1e+308): gear_ratio: 1e+308 is outside the allowed range 1.2 to 4.6'],
+    ]) {
+      await page.getByTestId('explore-param-values-0').fill(typed);
+      await expect.poll(() => page.getByTestId('explore-param-error-0').innerText()).toBe(shown);
+      expect(await page.getByTestId('explore-param-values-0').getAttribute('aria-invalid')).toBe('true');
+      expect(await page.getByTestId('explore-size').innerText()).toBe(`parameter 1 (gear_ratio): ${shown}`);
+      expect(await page.getByTestId('explore-run').isDisabled()).toBe(true);
+    }
+    // A rider of 5 N is inside the table's range but no rider (settingRules.ts): that depends on the whole point, so those points fail alone.
+    await setParams(page, [['rider_weight_n', '700, 800, 5'], ['drive_mode', 'battery, regen']]);
+    await expect.poll(() => page.getByTestId('explore-size').innerText()).toBe('6 runs');
+    expect(await page.getByTestId('explore-run').isDisabled()).toBe(false);
     await page.getByTestId('explore-run').click();
     await expect.poll(() => statusText(page), { timeout: 60_000 }).toMatch(/^Done: 6 runs in [\d.]+ s, 2 failed\./);
     const failures = await page.getByTestId('explore-failure-list').locator('li').allTextContents();
     expect(failures).toHaveLength(2);
-    for (const f of failures) expect(f).toMatch(/gear_ratio = 9.*gear_ratio: 9 is outside the allowed range 1\.2 to 4\.6/);
+    for (const f of failures) expect(f).toMatch(/rider_weight_n = 5.*rider_weight_n: a rider weighing 5 N/);
 
     // The CSV's numbers against the engine's runs of the same spec in Node.
-    const spec: SweepSpec = { version: 1, base: { scenario: 'thesis-s3-regen', model: 'thesis' }, sampling: { kind: 'grid', axes: [{ name: 'gear_ratio', values: [1.4, 1.8, 9] }, { name: 'drive_mode', values: ['battery', 'regen'] }] } };
+    const spec: SweepSpec = { version: 1, base: { scenario: 'thesis-s3-regen', model: 'thesis' }, sampling: { kind: 'grid', axes: [{ name: 'rider_weight_n', values: [700, 800, 5] }, { name: 'drive_mode', values: ['battery', 'regen'] }] } };
     const core = loadEbikeNode();
     const roads = { 'thesis-s3': sweepRoadOfRoute(parseRouteText(readFileSync(join(root, 'public/routes/thesis-s3.json'), 'utf8'), 'thesis-s3')) };
     const expected = planSweep(spec).map((p) => runSweepPoint(core, spec, p, roads));
     const [csvDl] = await Promise.all([page.waitForEvent('download'), page.getByTestId('explore-csv').click()]);
     const rows = readFileSync(await csvDl.path(), 'utf8').trim().split('\r\n').map((l) => l.split(','));
-    expect(rows[0].slice(0, 5)).toEqual(['index', 'gear_ratio', 'drive_mode', 'ok', 'distance_mi']);
+    expect(rows[0].slice(0, 5)).toEqual(['index', 'rider_weight_n', 'drive_mode', 'ok', 'distance_mi']);
     for (const o of expected) {
       const row = rows.find((r) => r[0] === String(o.index))!;
       expect(row[3]).toBe(String(o.ok));
@@ -133,22 +150,22 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
       }
     }
 
-    // Hover: a point's inputs. Lines of range against gear_ratio, one per drive mode.
+    // Hover: a point's inputs. Lines of range against rider_weight_n, one per drive mode.
     await page.locator('[data-testid=explore-plot] .main-svg').first().waitFor();
     const point = page.locator('[data-testid=explore-plot] .scatterlayer .trace').first().locator('.points path').nth(1);
     // Plotly's drag layer takes the pointer: move the mouse to the point's centre, as a user does.
     await point.scrollIntoViewIfNeeded();
     const box = (await point.boundingBox())!;
     await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
-    await expect.poll(() => page.locator('[data-testid=explore-plot] .hoverlayer').textContent()).toMatch(/gear_ratio = 1\.8[\s\S]*drive_mode = battery/);
+    await expect.poll(() => page.locator('[data-testid=explore-plot] .hoverlayer').textContent()).toMatch(/rider_weight_n = 800[\s\S]*drive_mode = battery/);
     await page.mouse.click(box.x + box.width / 2, box.y + box.height / 2);
-    await expect.poll(() => page.getByTestId('explore-picked').innerText()).toMatch(/Run #2: gear_ratio = 1\.8, drive_mode = battery/);
+    await expect.poll(() => page.getByTestId('explore-picked').innerText()).toMatch(/Run #2: rider_weight_n = 800, drive_mode = battery/);
     await page.getByTestId('explore-open-run').click();
     await expect.poll(() => page.locator('#status').innerText(), { timeout: 60_000 }).toMatch(/^Ready: Thesis scenario 3/);
     const saved = await page.evaluate(() => JSON.parse(localStorage.getItem('ebike-dashboard/v2')!));
     expect(saved.model).toBe('thesis');
     expect(saved.routeId).toBe('thesis-s3');
-    expect(saved.settings.thesis.gear_ratio).toBe(1.8);
+    expect(saved.settings.thesis.rider_weight_n).toBe(800);
     expect(saved.settings.thesis.drive_mode ?? 0).toBe(0);
     await showView(page, 'ride');
     expect(await page.getByTestId('model-select').inputValue()).toBe('thesis');

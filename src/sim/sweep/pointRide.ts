@@ -16,28 +16,19 @@
  * Every refusal is a SweepInputError naming the input, so the point fails and the sweep goes on.
  */
 import { checkSettingRules } from '../settingRules.ts';
-import { isModelId, MODEL_IDS, MODELS, modelReads, type ModelDescription } from '../models.ts';
-import { DRIVE_MODES, settingInfo, type SettingName, type Settings } from '../plant.ts';
+import { isModelId, MODEL_IDS, MODELS, type ModelDescription } from '../models.ts';
+import type { Settings } from '../plant.ts';
 import { isPresetId, PRESET_IDS, type PresetId } from '../presets.ts';
 import type { RideRoad } from '../rideRoad.ts';
 import type { RunContext } from '../run.ts';
 import { findScenario, type Scenario } from '../scenarios.ts';
 import { parseStrategy, strategyPlan, StrategyError, type StrategyPlan } from '../strategies/index.ts';
 import type { EbikeCore } from '../wasm/ebikeCore.ts';
-import { isSweepInputName } from './plan.ts';
+import { numberOf, settingOverride, SweepInputError } from './settingValue.ts';
 import { rideSettings, startSocForRestVoltage } from './rideSettings.ts';
 import { SPECIAL_AXES, type SweepPoint, type SweepRoads, type SweepSpec, type SweepValue } from './types.ts';
 
-/** An input a point cannot ride with; field is the input's name. */
-export class SweepInputError extends Error {
-  override name = 'SweepInputError';
-  constructor(
-    readonly field: string,
-    message: string,
-  ) {
-    super(message);
-  }
-}
+export { SweepInputError };
 
 export interface PointRide {
   model: ModelDescription;
@@ -48,23 +39,11 @@ export interface PointRide {
   scenario?: Scenario;
 }
 
-const GRAVITY_MPS2 = settingInfo('gravity_mps2').default;
-const ENUM_NAMES: Partial<Record<string, readonly string[]>> = { drive_mode: DRIVE_MODES, battery_chemistry: ['vrla', 'nmc', 'lifepo4'] };
 const SPECIAL = new Set<string>(SPECIAL_AXES.filter((a) => a !== 'drive_mode'));
 
 function text(name: string, v: SweepValue | undefined): string | undefined {
   if (v === undefined) return undefined;
   if (typeof v !== 'string') throw new SweepInputError(name, `${name}: ${JSON.stringify(v)} is not a name`);
-  return v;
-}
-
-function numberOf(name: string, v: SweepValue): number {
-  const names = ENUM_NAMES[name];
-  if (typeof v === 'string') {
-    if (names?.includes(v)) return names.indexOf(v);
-    throw new SweepInputError(name, `${name}: "${v}" is not ${names ? `one of ${names.join(', ')}` : 'a number'}`);
-  }
-  if (!Number.isFinite(v)) throw new SweepInputError(name, `${name}: ${v} is not a finite number`);
   return v;
 }
 
@@ -126,20 +105,7 @@ export function pointRide(core: EbikeCore, spec: SweepSpec, point: SweepPoint, r
 
   const overrides: Settings = {};
   for (const [name, v] of given) {
-    if (!isSweepInputName(name)) throw new SweepInputError(name, `${name}: not a plant setting (docs/parameters.md)`);
-    let target = name as SettingName;
-    let value = numberOf(name, v);
-    if (name === 'rider_mass_kg' && model.id !== 'road') {
-      if (value < 0) throw new SweepInputError(name, `rider_mass_kg: ${value} is negative`);
-      target = 'rider_weight_n';
-      value *= GRAVITY_MPS2;
-    } else if (!modelReads(model, name)) {
-      throw new SweepInputError(name, `${name}: not read by the ${model.id} model`);
-    }
-    const info = settingInfo(target);
-    if (value < info.min || value > info.max) {
-      throw new SweepInputError(name, `${name}: ${value} is outside the allowed range ${info.min} to ${info.max}${info.unit === '1' ? '' : ` ${info.unit}`}`);
-    }
+    const [target, value] = settingOverride(model, name, v);
     overrides[target] = value;
   }
   // As the CLI: a voltage limit given is a limit wanted.

@@ -3,13 +3,16 @@
  * model's preset, a regeneration strategy), the sampling (a grid, or a random or Latin-hypercube
  * sample with its count and seed), and the parameters with their values or ranges. It reads
  * itself into a SweepSpec, checked by the sweep engine's own planner, and says how many runs
- * that is; a mistake is shown at its row and nothing runs.
+ * that is; a mistake is shown at its row and nothing runs. Every value typed is checked as a point
+ * would check it (sim/sweep/valueCheck.ts: a number inside the settings table's range, a known
+ * name), the first bad one named with its position.
  */
-import { MODEL_IDS, MODELS } from '../../sim/models.ts';
+import { isModelId, MODEL_IDS, MODELS, type ModelId } from '../../sim/models.ts';
 import { PRESETS } from '../../sim/presets.ts';
 import { LIBRARY_ROUTES } from '../../sim/routeLibrary.ts';
 import { SCENARIOS } from '../../sim/scenarios.ts';
 import { sweepSize, SweepSpecError } from '../../sim/sweep/plan.ts';
+import { sweepRangeProblem, sweepValuesProblem, type SweepValueContext } from '../../sim/sweep/valueCheck.ts';
 import { SPECIAL_AXES, type SweepAxis, type SweepBase, type SweepRange, type SweepSpec } from '../../sim/sweep/types.ts';
 import { BUILTIN_STRATEGY_IDS, parseRule, RuleError } from '../../sim/rules/index.ts';
 import { parseStrategy } from '../../sim/strategies/strategySpec.ts';
@@ -74,7 +77,7 @@ export class SweepForm {
       this.strategyError,
       h('details', { class: 'explore-rule' }, h('summary', { text: `Custom rule (strategy rule:${FORM_RULE_NAME}; docs/rules.md)` }), this.rule, this.ruleError),
       h('div', { class: 'explore-base' }, h('label', {}, 'Sampling', this.kind), this.sampleFields),
-      h('p', { class: 'hint', text: 'Values: a list (60, 80, 100 or off, always) or from:to:step (50:120:5). Random and Latin-hypercube samples take lo:hi for numbers; lists are crossed with every sample.' }),
+      h('p', { class: 'hint', text: 'Values, in the setting\'s own units (the name ends in its unit: rider_weight_n in N, rider_mass_kg in kg): a list (60, 80, 100 or off, always) or from:to:step (50:120:5). Random and Latin-hypercube samples take lo:hi for numbers; lists are crossed with every sample.' }),
       this.rowsEl,
       add,
       this.size,
@@ -159,15 +162,25 @@ export class SweepForm {
     const kind = this.kind.value as Kind;
     const axes: SweepAxis[] = [];
     const ranges: SweepRange[] = [];
+    const parsedRows: (SweepAxis | SweepRange)[] = [];
     for (const [k, r] of this.rows.entries()) {
       const name = r.name.value;
       const sampled = kind !== 'grid' && !NON_NUMERIC.has(name) && name !== 'drive_mode' && /^\s*[^,]+:[^,:]+\s*$/.test(r.values.value);
       const parsed = sampled ? parseRange(r.values.value) : parseAxisValues(r.values.value);
       if (typeof parsed === 'string') return this.rowError(k, parsed);
-      if (Array.isArray(parsed)) axes.push({ name, values: parsed });
-      else ranges.push({ name, ...parsed });
+      parsedRows.push(Array.isArray(parsed) ? { name, values: parsed } : { name, ...parsed });
     }
     if (this.rows.length === 0) return 'add a parameter to sweep';
+    // Every value as a point would check it, before anything runs; a model axis's models are the ones ridden.
+    const modelAxis = parsedRows.find((p): p is SweepAxis => p.name === 'model' && 'values' in p);
+    const ridden = modelAxis ? modelAxis.values.filter((m): m is ModelId => typeof m === 'string' && isModelId(m)) : [this.model.value as ModelId];
+    const ctx: SweepValueContext = { models: ridden.map((m) => MODELS[m]), routeIds: LIBRARY_ROUTES.map((r) => r.id), ruleNames: Object.keys(rules) };
+    for (const [k, p] of parsedRows.entries()) {
+      const problem = 'values' in p ? sweepValuesProblem(p.name, p.values, ctx) : sweepRangeProblem(p.name, p.lo, p.hi, ctx);
+      if (problem) return this.rowError(k, problem);
+      if ('values' in p) axes.push(p);
+      else ranges.push(p);
+    }
     let sampling: SweepSpec['sampling'];
     if (kind === 'grid') sampling = { kind, axes };
     else {
