@@ -10,6 +10,7 @@ import { loadEbikeNode } from '../src/sim/node/loadWasm.ts';
 import { loadLibraryRoute, ROUTES_DIR } from '../src/sim/node/routeFiles.ts';
 import { SETTINGS } from '../src/sim/plantLayout.generated.ts';
 import { haversine_m } from '../src/sim/routeImport/geodesy.ts';
+import { cadenceFlag, durationFlag, MAX_BICYCLE_SPEED_MPS, speedFlag } from '../src/sim/plausibility.ts';
 import { SCENARIOS } from '../src/sim/scenarios.ts';
 
 const root = fileURLToPath(new URL('..', import.meta.url));
@@ -39,6 +40,8 @@ describe.concurrent('sim CLI', () => {
     expect(j.scenario).toBe('thesis-s1-battery-70');
     expect(j.model).toBe('thesis');
     expect(j.final_voltage_v).toBeCloseTo(40, 9);
+    // A ride a person rode: nothing out of a bicycle's bounds.
+    expect(j.plausibility_flags).toEqual([]);
   });
 
   it('options override the scenario, by the documented names', async () => {
@@ -255,6 +258,25 @@ function roadModelBuilt(): boolean {
 
 describe.skipIf(!roadModelBuilt()).concurrent('sim CLI, road model (skipped while the committed wasm has no road model)', () => {
   const shaker = `${ROUTES_DIR}reconstructed-shaker-to-downtown.json`;
+
+  it('--json lists the numbers no bicycle shows, each with its reason: a 30 m/s tailwind and cruise, a 1000-cell pack', async () => {
+    const r = await sim('--route', `${ROUTES_DIR}thesis-s3.json`, '--json', '--headwind-mps', '-29.95', '--rider-target-speed-mps', '29.95');
+    expect(r.code, r.err).toBe(0);
+    const j = JSON.parse(r.out);
+    expect(j.max_speed_mps).toBeGreaterThan(MAX_BICYCLE_SPEED_MPS);
+    expect(j.energy_wh.drag).toBeLessThan(0);
+    expect(j.plausibility_flags).toEqual([
+      { field: 'duration_s', value: j.duration_s, reason: durationFlag(j.duration_s) },
+      { field: 'max_speed_mps', value: j.max_speed_mps, reason: speedFlag(j.max_speed_mps) },
+      { field: 'max_pedal_rpm', value: j.max_pedal_rpm, reason: cadenceFlag(j.max_pedal_rpm) },
+      { field: 'energy_wh.drag', value: j.energy_wh.drag, reason: `negative: not a loss: a tailwind faster than the bike pushed it, doing ${(-j.energy_wh.drag).toFixed(1)} Wh of work on it` },
+    ]);
+    const pack = JSON.parse((await sim('--route', `${ROUTES_DIR}thesis-s3.json`, '--json', '--battery-series-cells', '1000', '--max-time-s', '600')).out);
+    expect(pack.plausibility_flags.filter((f: { field: string }) => f.field.endsWith('voltage_v'))).toEqual([
+      { field: 'final_voltage_v', value: pack.final_voltage_v, reason: 'above 100 V: no e-bike pack is this high (24–72 V nominal; a 72 V Li-ion pack is 84 V full)' },
+      { field: 'road.min_voltage_v', value: pack.road.min_voltage_v, reason: 'above 100 V: no e-bike pack is this high (24–72 V nominal; a 72 V Li-ion pack is 84 V full)' },
+    ]);
+  });
 
   it('--route alone rides the road model with the prototype preset to the route end, recording every setting', async () => {
     const r = await sim('--route', shaker, '--json');

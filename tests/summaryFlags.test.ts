@@ -1,16 +1,49 @@
-/** A number the summary shows that is not physically possible is flagged beside it (the road model has no thermal derating). */
+/**
+ * The summary and the compare table show the plausibility flags (src/sim/plausibility.ts, tested in
+ * tests/plausibility.test.ts) beside the very number each flag is about: each line's field is a number of the
+ * run's summary, and the line shows that number (in SI units here), so the flag cannot sit beside another.
+ */
 import { describe, expect, it } from 'vitest';
-import { MAX_WINDING_C, SUMMARY_LINES } from '../src/ui/summaryView.ts';
-import { SETTINGS } from '../src/sim/plantLayout.generated.ts';
+import { SUMMARY_LINES, type RunRecord } from '../src/ui/summaryView.ts';
+import { UNITS } from '../src/ui/unitSystem.ts';
+import { MODELS } from '../src/sim/models.ts';
+import { loadLibraryRoute } from '../src/sim/node/routeFiles.ts';
+import { plausibilityFlags } from '../src/sim/plausibility.ts';
+import { roadOfRoute } from '../src/sim/rideRoad.ts';
+import { runModelRide } from '../src/sim/run.ts';
+import { rideSettings } from '../src/sim/sweep/rideSettings.ts';
+import { core } from './helpers.ts';
+
+const at = (o: unknown, path: string) => path.split('.').reduce<unknown>((x, k) => (x as Record<string, unknown> | undefined)?.[k], o);
 
 describe('summary flags', () => {
-  const winding = SUMMARY_LINES.find((l) => l.label === 'hottest motor winding')!;
-  it('the winding ceiling is the settings table\'s own for a start temperature', () => {
-    expect(MAX_WINDING_C).toBe(SETTINGS.find((s) => s.name === 'motor_start_temp_c')!.max);
+  const model = MODELS.road;
+  const settings = rideSettings(model, 'prototype', undefined, { headwind_mps: -29.95, rider_target_speed_mps: 29.95 });
+  const { summary } = runModelRide(core, model, settings, roadOfRoute(loadLibraryRoute('thesis-s3')));
+  const record = { summary, road: true } as RunRecord;
+  /** What each line shows as a number from the summary alone (the lines that read the plant's outputs are checked against the summary's copy). */
+  const shown: Record<string, number> = {
+    duration_s: summary.duration_min * 60,
+    final_voltage_v: summary.final_voltage_v,
+    max_speed_mps: summary.max_speed_mps,
+    max_pedal_rpm: summary.max_pedal_rpm,
+  };
+
+  it('every flagged line names a number of the summary, and shows that number', () => {
+    const flagged = SUMMARY_LINES.filter((l) => l.field);
+    expect(flagged.map((l) => l.label)).toEqual(['time', 'final voltage', 'max speed', 'max cadence', 'hottest motor winding', 'air drag loss', 'friction brake loss']);
+    for (const l of flagged) {
+      const v = at(summary, l.field!);
+      expect(typeof v === 'number' && Number.isFinite(v), l.field).toBe(true);
+      if (l.field! in shown) {
+        const value = l.value(record, UNITS.si)!;
+        expect(l.field === 'duration_s' ? value * 60 : value, l.label).toBeCloseTo(v as number, 9);
+      }
+    }
   });
-  it('flags a winding above it, with the reason, and nothing at or below it', () => {
-    expect(winding.flag?.(MAX_WINDING_C)).toBeUndefined();
-    expect(winding.flag?.(95)).toBeUndefined();
-    expect(winding.flag?.(220)).toMatch(/above 150 °C.*no thermal derating/);
+
+  it('the tailwind ride\'s flags fall on lines the summary shows: max speed, cadence, time, air drag loss', () => {
+    const fields = new Set(SUMMARY_LINES.map((l) => l.field));
+    expect(plausibilityFlags(summary).map((f) => f.field).filter((f) => fields.has(f))).toEqual(['duration_s', 'max_speed_mps', 'max_pedal_rpm', 'energy_wh.drag']);
   });
 });

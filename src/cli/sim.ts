@@ -21,6 +21,7 @@ import { PRESETS, type PresetId } from '../sim/presets.ts';
 import { rideSettings, startSocForRestVoltage } from '../sim/sweep/rideSettings.ts';
 import { roadOfRoute, withStops, type RideRoad } from '../sim/rideRoad.ts';
 import { RouteFormatError } from '../sim/routes.ts';
+import { plausibilityFlags } from '../sim/plausibility.ts';
 import { stopReasonText, type RouteInfo } from '../sim/run.ts';
 import { parseStrategy, runStrategyRide, StrategyError, strategyPlan, type StrategyPlan } from '../sim/strategies/index.ts';
 import type { ModelDescription } from '../sim/models.ts';
@@ -122,6 +123,8 @@ function main(argv: string[]): number {
     ...(args.strategy !== undefined ? { strategy: args.strategy } : {}),
     ...result.summary,
     stop_reason_text: stopReasonText(result.summary),
+    // Numbers a bicycle cannot show, each with its reason (src/sim/plausibility.ts, docs/plausibility.md).
+    plausibility_flags: plausibilityFlags(result.summary),
   };
   if (args.json) {
     console.log(JSON.stringify(summary, null, 2));

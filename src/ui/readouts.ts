@@ -1,9 +1,11 @@
 /**
  * The present values in the readout bar (src/ui/shell/rideBar.ts), looked up under its element. The road model adds state of charge, motor
  * temperature and what the rider is doing; the thesis variants have none of these,
- * so their readouts say so instead of showing zeros.
+ * so their readouts say so instead of showing zeros. A value outside the plausibility bounds
+ * (sim/plausibility.ts) reads "… ⚠", its reason in the tooltip (the bar has room for a number, not a sentence).
  */
 import { outputId, type OutputName } from '../sim/plant.ts';
+import { cadenceFlag, packVoltageFlag, speedFlag, windingFlag } from '../sim/plausibility.ts';
 import { riderStateText } from './bike/riderState.ts';
 import { formatRideTime } from './rideTime.ts';
 import type { Units } from './unitSystem.ts';
@@ -23,16 +25,30 @@ export function showReadouts(root: ParentNode, o: Float64Array, u: Units, road: 
     }
     return;
   }
-  for (const id of IDS) $(`readout-${id}`).removeAttribute('title');
-  $('readout-speed').textContent = `${u.speed(get('speed_mps')).toFixed(2)} ${u.speedLabel}`;
-  $('readout-rpm').textContent = `${get('pedal_rpm').toFixed(0)} rpm`;
-  $('readout-voltage').textContent = `${get('voltage_v').toFixed(2)} V`;
+  for (const id of IDS) {
+    const el = $(`readout-${id}`);
+    el.removeAttribute('title');
+    el.classList.remove('flagged');
+    delete el.dataset.flag;
+  }
+  show($('readout-speed'), `${u.speed(get('speed_mps')).toFixed(2)} ${u.speedLabel}`, speedFlag(get('speed_mps')));
+  show($('readout-rpm'), `${get('pedal_rpm').toFixed(0)} rpm`, cadenceFlag(get('pedal_rpm')));
+  show($('readout-voltage'), `${get('voltage_v').toFixed(2)} V`, packVoltageFlag(get('voltage_v')));
   $('readout-current').textContent = `${get('current_a').toFixed(3)} A`;
   $('readout-power').textContent = `${(get('voltage_v') * get('current_a')).toFixed(0)} W`;
   $('readout-soc').textContent = road ? `${(get('soc') * 100).toFixed(1)} %` : '— (road model)';
-  $('readout-motor-temp').textContent = road ? `${get('motor_temp_c').toFixed(1)} °C` : '— (road model)';
+  if (road) show($('readout-motor-temp'), `${get('motor_temp_c').toFixed(1)} °C`, windingFlag(get('motor_temp_c')));
+  else $('readout-motor-temp').textContent = '— (road model)';
   const status = get('status');
   $('readout-rider').textContent = road ? (status === 5 ? 'stalled' : riderStateText(get('rider_state'))) : status === 5 ? 'stalled' : 'riding';
   $('readout-distance').textContent = `${u.distance(get('distance_m')).toFixed(3)} ${u.distanceLabel}`;
   $('readout-time').textContent = formatRideTime(get('time_s'));
+}
+
+function show(el: HTMLElement, text: string, flag: string | undefined): void {
+  el.textContent = flag ? `${text} ⚠` : text;
+  if (!flag) return;
+  el.title = flag;
+  el.classList.add('flagged');
+  el.dataset.flag = 'true';
 }

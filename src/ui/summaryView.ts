@@ -2,10 +2,12 @@
  * The ride summary and the compare table. Each run records what it used (model,
  * preset, route, every setting, the changes made mid-ride) beside what it did
  * (distance, time, energy, and for the road model charge, motor heat, stops, walks
- * and stalls), so two runs can be told apart from the table alone.
+ * and stalls), so two runs can be told apart from the table alone. A number outside the
+ * plausibility bounds (sim/plausibility.ts, docs/plausibility.md) carries a ⚠ and its reason.
  */
 import { OUTPUTS } from '../sim/plantLayout.generated.ts';
 import { DRIVE_MODES } from '../sim/plant.ts';
+import { flagOfField, plausibilityFlags, type PlausibilityFlag } from '../sim/plausibility.ts';
 import type { RunSummary } from '../sim/run.ts';
 import { settingLabel, valueText } from './settingText.ts';
 import { UNITS, type Units, type UnitSystem } from './unitSystem.ts';
@@ -32,12 +34,9 @@ interface Line {
   digits: number;
   /** Road model only. */
   road?: boolean;
-  /** A reason the value is not physically possible as shown (the summary flags it beside the number). */
-  flag?: (value: number) => string | undefined;
+  /** The summary field whose plausibility flag (sim/plausibility.ts) is shown beside the number. */
+  field?: string;
 }
-
-/** The hottest a winding may be shown without a flag: the settings table's ceiling for motor_start_temp_c, under class F insulation's 155 °C. */
-export const MAX_WINDING_C = 150;
 
 const out = (r: RunRecord, name: (typeof OUTPUTS)[number]) => r.outputs[OUTPUTS.indexOf(name)];
 const netWh = (s: RunSummary) => s.energy_wh.battery_out - s.energy_wh.battery_in;
@@ -46,7 +45,7 @@ const MIN_DISTANCE_FOR_RATE_M = 100;
 
 export const SUMMARY_LINES: Line[] = [
   { label: 'distance', value: (r, u) => u.distance(r.summary.distance_m), unit: (u) => u.distanceLabel, digits: 2 },
-  { label: 'time', value: (r) => r.summary.duration_min, unit: () => 'min', digits: 1 },
+  { label: 'time', value: (r) => r.summary.duration_min, unit: () => 'min', digits: 1, field: 'duration_s' },
   { label: 'energy out of the battery', value: (r) => r.summary.energy_wh.battery_out, unit: () => 'Wh', digits: 1 },
   { label: 'energy back into the battery', value: (r) => r.summary.energy_wh.battery_in, unit: () => 'Wh', digits: 1 },
   { label: 'pedal work', value: (r) => r.summary.energy_wh.pedal_work, unit: () => 'Wh', digits: 1 },
@@ -57,8 +56,9 @@ export const SUMMARY_LINES: Line[] = [
     digits: 2,
   },
   { label: 'mean current', value: (r) => r.summary.mean_current_a, unit: () => 'A', digits: 3 },
-  { label: 'final voltage', value: (r) => r.summary.final_voltage_v, unit: () => 'V', digits: 2 },
-  { label: 'max speed', value: (r, u) => u.speed(r.summary.max_speed_mps), unit: (u) => u.speedLabel, digits: 2 },
+  { label: 'final voltage', value: (r) => r.summary.final_voltage_v, unit: () => 'V', digits: 2, field: 'final_voltage_v' },
+  { label: 'max speed', value: (r, u) => u.speed(r.summary.max_speed_mps), unit: (u) => u.speedLabel, digits: 2, field: 'max_speed_mps' },
+  { label: 'max cadence', value: (r) => r.summary.max_pedal_rpm, unit: () => 'rpm', digits: 0, field: 'max_pedal_rpm' },
   { label: 'state of charge at the end', value: (r) => out(r, 'soc') * 100, unit: () => '%', digits: 1, road: true },
   {
     label: 'hottest motor winding',
@@ -66,18 +66,34 @@ export const SUMMARY_LINES: Line[] = [
     unit: () => '°C',
     digits: 1,
     road: true,
-    flag: (v) =>
-      v > MAX_WINDING_C
-        ? `above ${MAX_WINDING_C} °C: beyond what a hub motor's winding insulation survives (class F 155 °C); the road model has no thermal derating, so a real controller would have cut the power before this`
-        : undefined,
+    field: 'road.max_motor_temp_c',
   },
   { label: 'stop signs stopped at', value: (r) => out(r, 'stops_made'), unit: () => '', digits: 0, road: true },
   { label: 'walks', value: (r) => out(r, 'walk_count'), unit: () => '', digits: 0, road: true },
   { label: 'time walking', value: (r) => out(r, 'walk_time_s') / 60, unit: () => 'min', digits: 1, road: true },
-  { label: 'air drag loss', value: (r) => out(r, 'drag_loss_j') / 3600, unit: () => 'Wh', digits: 1, road: true },
-  { label: 'friction brake loss', value: (r) => out(r, 'brake_loss_j') / 3600, unit: () => 'Wh', digits: 1, road: true },
+  { label: 'air drag loss', value: (r) => out(r, 'drag_loss_j') / 3600, unit: () => 'Wh', digits: 1, road: true, field: 'energy_wh.drag' },
+  { label: 'friction brake loss', value: (r) => out(r, 'brake_loss_j') / 3600, unit: () => 'Wh', digits: 1, road: true, field: 'energy_wh.brakes' },
   { label: 'regenerated into the battery', value: (r) => out(r, 'regen_energy_j') / 3600, unit: () => 'Wh', digits: 1, road: true },
 ];
+
+/** Each run's flags, worked out once (a record is never changed after it is made). */
+const flagsOf = new WeakMap<RunRecord, PlausibilityFlag[]>();
+function flagOf(r: RunRecord, l: Line): string | undefined {
+  if (!l.field) return undefined;
+  let flags = flagsOf.get(r);
+  if (!flags) flagsOf.set(r, (flags = plausibilityFlags(r.summary)));
+  return flagOfField(flags, l.field);
+}
+
+/** The number as shown, and beside it a ⚠ with the reason when it is not physically possible as shown. */
+function flagged(text: string, flag: string | undefined): string | Node {
+  if (!flag) return text;
+  const cell = document.createElement('span');
+  cell.className = 'flagged';
+  cell.dataset.flag = 'true';
+  cell.textContent = `${text} ⚠ ${flag}`;
+  return cell;
+}
 
 const TOO_SHORT = `— (under ${MIN_DISTANCE_FOR_RATE_M} m)`;
 
@@ -154,14 +170,8 @@ export function renderSummary(table: HTMLTableElement, r: RunRecord | undefined,
     row(['route', r.route]),
     ...linesFor(r).map((l) => {
       const v = l.value(r, u);
-      const flag = v === undefined ? undefined : l.flag?.(v);
       const text = withUnit(fmt(v, l.digits), v === undefined ? '' : l.unit(u));
-      if (!flag) return row([l.label, text]);
-      const cell = document.createElement('span');
-      cell.className = 'flagged';
-      cell.dataset.flag = 'true';
-      cell.textContent = `${text} ⚠ ${flag}`;
-      return row([l.label, cell]);
+      return row([l.label, flagged(text, v === undefined ? undefined : flagOf(r, l))]);
     }),
     row(['changed mid-ride', r.changes.length ? r.changes.join('; ') : 'nothing']),
     row([r.changes.length ? 'settings at the end' : 'settings used', settingsList(Object.entries(r.settings).map(([n, v]) => settingEntry(n, v, systemOf(u))), 'settings', 'settings-used')]),
@@ -199,7 +209,7 @@ export function renderCompare(table: HTMLTableElement, kept: RunRecord | undefin
       const a = l.value(kept, u), b = l.value(now, u);
       const label = l.unit(u) ? `${l.label} (${l.unit(u)})` : l.label;
       if (a === undefined || b === undefined) return row([label, fmt(a, l.digits), fmt(b, l.digits), '—']);
-      return row([label, fixed(a, l.digits), fixed(b, l.digits), difference(a, b, l.digits)]);
+      return row([label, flagged(fixed(a, l.digits), flagOf(kept, l)), flagged(fixed(b, l.digits), flagOf(now, l)), difference(a, b, l.digits)]);
     }),
   );
 }

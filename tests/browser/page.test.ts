@@ -7,6 +7,7 @@ import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import type { Browser, Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { cadenceFlag, MAX_CADENCE_RPM } from '../../src/sim/plausibility.ts';
 import { runScenarioById } from '../helpers.ts';
 import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from './harness.ts';
 
@@ -53,6 +54,47 @@ describe.runIf(browserTestsEnabled)('the dashboard in Chromium, offline', () => 
     expect(summary).toContain(`${cli.energy_wh.battery_out.toFixed(1)} Wh`);
     expect(summary).toContain('voltage-low');
     await expect.poll(() => page.getByTestId('map').locator('xpath=..').innerText()).toContain('offline');
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('flags a number no bicycle shows, beside it, in the summary and the compare table (scenario 3\'s cadence in battery mode)', async () => {
+    const { page, errors } = await openThesisPage();
+    await page.getByTestId('route-select').selectOption('thesis-s3');
+    await page.getByText('Ready').first().waitFor();
+    const toEnd = async () => {
+      await page.getByTestId('to-end').click();
+      await expect.poll(() => page.locator('#status').innerText(), { timeout: 60_000 }).toMatch(/^Ride ended/);
+    };
+    /** The summary's value cell of a line: its text, and whether it carries the flag. */
+    const line = async (label: string) => {
+      const cell = page.getByTestId('summary').locator('tr', { has: page.locator('th', { hasText: new RegExp(`^${label}$`) }) }).locator('td');
+      return { text: await cell.innerText(), flagged: await cell.locator('[data-flag=true]').count() };
+    };
+    await toEnd();
+    // The CLI's own run of the same ride (the page's thesis defaults are scenario 1's, on scenario 3's road).
+    const cli = runScenarioById('thesis-s3-battery').summary;
+    const cadence = await line('max cadence');
+    expect(cli.max_pedal_rpm).toBeGreaterThan(MAX_CADENCE_RPM);
+    expect(cadence.text).toBe(`${cli.max_pedal_rpm.toFixed(0)} rpm ⚠ ${cadenceFlag(cli.max_pedal_rpm)}`);
+    expect(cadence.flagged).toBe(1);
+    // Numbers inside their bounds carry none.
+    for (const label of ['max speed', 'final voltage', 'time']) expect((await line(label)).flagged, label).toBe(0);
+
+    // Regeneration holds the descent's speed, so its cadence is a person's: one run flagged, the other not.
+    await page.getByTestId('keep').click();
+    await page.getByTestId('mode-select').selectOption('1');
+    await page.getByTestId('reset').click();
+    await page.getByText('Ready').first().waitFor();
+    await toEnd();
+    const regen = runScenarioById('thesis-s3-regen').summary;
+    expect(regen.max_pedal_rpm).toBeLessThan(MAX_CADENCE_RPM);
+    const row = page.getByTestId('compare').locator('tr', { has: page.locator('th', { hasText: /^max cadence \(rpm\)$/ }) });
+    const cells = row.locator('td');
+    await expect.poll(() => cells.count(), { timeout: 20_000 }).toBe(3);
+    expect(await cells.nth(0).innerText()).toBe(`${cli.max_pedal_rpm.toFixed(0)} ⚠ ${cadenceFlag(cli.max_pedal_rpm)}`);
+    expect(await cells.nth(1).innerText()).toBe(regen.max_pedal_rpm.toFixed(0));
+    expect(await row.locator('[data-flag=true]').count()).toBe(1);
     expect(errors).toEqual([]);
     await page.close();
   });
