@@ -271,6 +271,10 @@ describe.skipIf(!roadModelBuilt()).concurrent('sim CLI, road model (skipped whil
       { field: 'max_pedal_rpm', value: j.max_pedal_rpm, reason: cadenceFlag(j.max_pedal_rpm) },
       { field: 'energy_wh.drag', value: j.energy_wh.drag, reason: `negative: not a loss: a tailwind faster than the bike pushed it, doing ${(-j.energy_wh.drag).toFixed(1)} Wh of work on it` },
     ]);
+    // The text output: one line a flag, the value rounded as the table's numbers are.
+    const text = await sim('--route', `${ROUTES_DIR}thesis-s3.json`, '--headwind-mps', '-29.95', '--rider-target-speed-mps', '29.95');
+    const lines = text.out.split('\n').filter((l) => l.startsWith('plausibility_flags'));
+    expect(lines.map((l) => l.slice(37))).toEqual(j.plausibility_flags.map((f: { field: string; value: number; reason: string }) => `${f.field} = ${Number(f.value.toPrecision(6))} ⚠ ${f.reason}`));
     const pack = JSON.parse((await sim('--route', `${ROUTES_DIR}thesis-s3.json`, '--json', '--battery-series-cells', '1000', '--max-time-s', '600')).out);
     expect(pack.plausibility_flags.filter((f: { field: string }) => f.field.endsWith('voltage_v'))).toEqual([
       { field: 'final_voltage_v', value: pack.final_voltage_v, reason: 'above 100 V: no e-bike pack is this high (24–72 V nominal; a 72 V Li-ion pack is 84 V full)' },

@@ -129,7 +129,9 @@ function main(argv: string[]): number {
   if (args.json) {
     console.log(JSON.stringify(summary, null, 2));
   } else {
-    for (const [key, value] of Object.entries(summary)) printEntry(key, value);
+    // A flag reads as a line, its value rounded as the table rounds numbers.
+    const flags = summary.plausibility_flags.map((f) => `${f.field} = ${tableNumber(f.value)} ⚠ ${f.reason}`);
+    for (const [key, value] of Object.entries({ ...summary, plausibility_flags: flags })) printEntry(key, value);
   }
   return 0;
 }
@@ -137,7 +139,7 @@ function main(argv: string[]): number {
 function printEntry(key: string, value: unknown): void {
   if (Array.isArray(value)) {
     if (value.length === 0) console.log(`${key.padEnd(36)} (none)`);
-    value.forEach((x, i) => console.log(`${`${key}[${i}]`.padEnd(36)} ${JSON.stringify(x)}`));
+    value.forEach((x, i) => console.log(`${`${key}[${i}]`.padEnd(36)} ${typeof x === 'string' ? x : JSON.stringify(x)}`));
   } else if (typeof value === 'object' && value !== null) {
     for (const [k, x] of Object.entries(value)) printEntry(`${key}.${k}`, x);
   } else console.log(`${key.padEnd(36)} ${typeof value === 'number' ? tableNumber(value) : value}`);
