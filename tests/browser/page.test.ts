@@ -7,7 +7,7 @@ import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import type { Browser, Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { cadenceFlag, MAX_CADENCE_RPM } from '../../src/sim/plausibility.ts';
+import { cadenceFlag, MAX_BICYCLE_SPEED_MPS, MAX_CADENCE_RPM } from '../../src/sim/plausibility.ts';
 import { runScenarioById } from '../helpers.ts';
 import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from './harness.ts';
 
@@ -95,6 +95,44 @@ describe.runIf(browserTestsEnabled)('the dashboard in Chromium, offline', () => 
     expect(await cells.nth(0).innerText()).toBe(`${cli.max_pedal_rpm.toFixed(0)} ⚠ ${cadenceFlag(cli.max_pedal_rpm)}`);
     expect(await cells.nth(1).innerText()).toBe(regen.max_pedal_rpm.toFixed(0));
     expect(await row.locator('[data-flag=true]').count()).toBe(1);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('the tester\'s tailwind ride (headwind −67 mph, cruise 67 mph): speed, time and the negative drag "loss" are flagged in the summary, the cadence in its readout', async () => {
+    const { page, errors } = await harness.openPage();
+    await page.getByTestId('route-select').selectOption('thesis-s3');
+    await page.getByText('Ready').first().waitFor({ timeout: 20_000 });
+    for (const [group, name, value] of [['vehicle', 'headwind_mps', '-67'], ['rider', 'rider_target_speed_mps', '67']]) {
+      const details = page.locator(`[data-group=${group}]`);
+      if (!(await details.evaluate((d) => (d as HTMLDetailsElement).open))) await details.locator('summary').first().click();
+      const field = page.getByTestId(`setting-${name}`);
+      await field.fill(value);
+      await field.dispatchEvent('change');
+    }
+    await page.getByTestId('to-end').click();
+    await expect.poll(() => page.locator('#status').innerText(), { timeout: 60_000 }).toMatch(/^Ride ended/);
+    const cell = (label: string) => page.getByTestId('summary').locator('tr', { has: page.locator('th', { hasText: new RegExp(`^${label}$`) }) }).locator('td');
+    const speed = await cell('max speed').innerText();
+    expect(Number(speed.split(' ')[0]) * 0.44704).toBeGreaterThan(MAX_BICYCLE_SPEED_MPS);
+    expect(speed).toMatch(/^\d+\.\d\d mph ⚠ above 100 km\/h \(62 mph\): faster than a bicycle is ridden/);
+    expect(await cell('time').innerText()).toMatch(/ min ⚠ over 24 h: /);
+    const drag = await cell('air drag loss').innerText();
+    const wh = -Number(drag.split(' ')[0]);
+    expect(wh).toBeGreaterThan(0);
+    expect(drag).toBe(`${(-wh).toFixed(1)} Wh ⚠ negative: not a loss: a tailwind faster than the bike pushed it, doing ${wh.toFixed(1)} Wh of work on it`);
+    expect(await cell('friction brake loss').locator('[data-flag=true]').count()).toBe(0);
+    // The ride ends cruising with the wind at a speed a bicycle can have (its readout is plain) but a cadence no
+    // person pedals (the tester's 477 rpm): that readout says so beside the number, the reason in its tooltip.
+    const speedReadout = page.getByTestId('readout-speed');
+    expect(Number((await speedReadout.innerText()).split(' ')[0]) * 0.44704).toBeLessThan(MAX_BICYCLE_SPEED_MPS);
+    expect(await speedReadout.innerText()).toMatch(/^\d+\.\d\d mph$/);
+    expect(await speedReadout.getAttribute('title')).toBeNull();
+    const rpmReadout = page.getByTestId('readout-rpm');
+    const rpm = Number((await rpmReadout.innerText()).split(' ')[0]);
+    expect(rpm).toBeGreaterThan(MAX_CADENCE_RPM);
+    expect(await rpmReadout.innerText()).toBe(`${rpm} rpm ⚠`);
+    expect(await rpmReadout.getAttribute('title')).toBe(cadenceFlag(rpm));
     expect(errors).toEqual([]);
     await page.close();
   });
