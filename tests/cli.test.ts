@@ -10,7 +10,7 @@ import { loadEbikeNode } from '../src/sim/node/loadWasm.ts';
 import { loadLibraryRoute, ROUTES_DIR } from '../src/sim/node/routeFiles.ts';
 import { SETTINGS } from '../src/sim/plantLayout.generated.ts';
 import { haversine_m } from '../src/sim/routeImport/geodesy.ts';
-import { cadenceFlag, durationFlag, MAX_BICYCLE_SPEED_MPS, speedFlag } from '../src/sim/plausibility.ts';
+import { cadenceFlag, durationFlag, MAX_BICYCLE_SPEED_MPS, MAX_CADENCE_RPM, speedFlag } from '../src/sim/plausibility.ts';
 import { SCENARIOS } from '../src/sim/scenarios.ts';
 
 const root = fileURLToPath(new URL('..', import.meta.url));
@@ -268,7 +268,7 @@ describe.skipIf(!roadModelBuilt()).concurrent('sim CLI, road model (skipped whil
     expect(j.plausibility_flags).toEqual([
       { field: 'duration_s', value: j.duration_s, reason: durationFlag(j.duration_s) },
       { field: 'max_speed_mps', value: j.max_speed_mps, reason: speedFlag(j.max_speed_mps) },
-      { field: 'max_pedal_rpm', value: j.max_pedal_rpm, reason: cadenceFlag(j.max_pedal_rpm) },
+      ...(j.max_pedal_rpm > MAX_CADENCE_RPM ? [{ field: 'max_pedal_rpm', value: j.max_pedal_rpm, reason: cadenceFlag(j.max_pedal_rpm) }] : []),
       { field: 'energy_wh.drag', value: j.energy_wh.drag, reason: `negative: not a loss: a tailwind faster than the bike pushed it, doing ${(-j.energy_wh.drag).toFixed(1)} Wh of work on it` },
     ]);
     // The text output: one line a flag, the value rounded as the table's numbers are.

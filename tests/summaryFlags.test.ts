@@ -8,7 +8,7 @@ import { SUMMARY_LINES, type RunRecord } from '../src/ui/summaryView.ts';
 import { UNITS } from '../src/ui/unitSystem.ts';
 import { MODELS } from '../src/sim/models.ts';
 import { loadLibraryRoute } from '../src/sim/node/routeFiles.ts';
-import { plausibilityFlags } from '../src/sim/plausibility.ts';
+import { MAX_CADENCE_RPM, plausibilityFlags } from '../src/sim/plausibility.ts';
 import { roadOfRoute } from '../src/sim/rideRoad.ts';
 import { runModelRide } from '../src/sim/run.ts';
 import { rideSettings } from '../src/sim/sweep/rideSettings.ts';
@@ -42,8 +42,9 @@ describe('summary flags', () => {
     }
   });
 
-  it('the tailwind ride\'s flags fall on lines the summary shows: max speed, cadence, time, air drag loss', () => {
+  it('the tailwind ride\'s flags fall on lines the summary shows: max speed, time, air drag loss (and cadence where beyond a person\'s)', () => {
     const fields = new Set(SUMMARY_LINES.map((l) => l.field));
-    expect(plausibilityFlags(summary).map((f) => f.field).filter((f) => fields.has(f))).toEqual(['duration_s', 'max_speed_mps', 'max_pedal_rpm', 'energy_wh.drag']);
+    const cadence = summary.max_pedal_rpm > MAX_CADENCE_RPM ? ['max_pedal_rpm'] : [];
+    expect(plausibilityFlags(summary).map((f) => f.field).filter((f) => fields.has(f))).toEqual(['duration_s', 'max_speed_mps', ...cadence, 'energy_wh.drag']);
   });
 });

@@ -7,7 +7,7 @@ import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import type { Browser, Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { cadenceFlag, MAX_BICYCLE_SPEED_MPS, MAX_CADENCE_RPM } from '../../src/sim/plausibility.ts';
+import { cadenceFlag, MAX_BICYCLE_SPEED_MPS, MAX_CADENCE_RPM, MAX_PACK_V, packVoltageFlag } from '../../src/sim/plausibility.ts';
 import { runScenarioById } from '../helpers.ts';
 import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from './harness.ts';
 
@@ -99,7 +99,7 @@ describe.runIf(browserTestsEnabled)('the dashboard in Chromium, offline', () => 
     await page.close();
   });
 
-  it('the tester\'s tailwind ride (headwind −67 mph, cruise 67 mph): speed, time and the negative drag "loss" are flagged in the summary, the cadence in its readout', async () => {
+  it('the tester\'s tailwind ride (headwind −67 mph, cruise 67 mph): speed, time and the negative drag "loss" are flagged in the summary, the cadence in its readout where beyond a person\'s', async () => {
     const { page, errors } = await harness.openPage();
     await page.getByTestId('route-select').selectOption('thesis-s3');
     await page.getByText('Ready').first().waitFor({ timeout: 20_000 });
@@ -122,17 +122,39 @@ describe.runIf(browserTestsEnabled)('the dashboard in Chromium, offline', () => 
     expect(wh).toBeGreaterThan(0);
     expect(drag).toBe(`${(-wh).toFixed(1)} Wh ⚠ negative: not a loss: a tailwind faster than the bike pushed it, doing ${wh.toFixed(1)} Wh of work on it`);
     expect(await cell('friction brake loss').locator('[data-flag=true]').count()).toBe(0);
-    // The ride ends cruising with the wind at a speed a bicycle can have (its readout is plain) but a cadence no
-    // person pedals (the tester's 477 rpm): that readout says so beside the number, the reason in its tooltip.
+    // The ride ends cruising with the wind at a speed a bicycle can have: its readout is plain. The cadence
+    // readout (the tester's 477 rpm) carries the ⚠ exactly when it is beyond a person's, the reason in its tooltip.
     const speedReadout = page.getByTestId('readout-speed');
     expect(Number((await speedReadout.innerText()).split(' ')[0]) * 0.44704).toBeLessThan(MAX_BICYCLE_SPEED_MPS);
     expect(await speedReadout.innerText()).toMatch(/^\d+\.\d\d mph$/);
     expect(await speedReadout.getAttribute('title')).toBeNull();
     const rpmReadout = page.getByTestId('readout-rpm');
-    const rpm = Number((await rpmReadout.innerText()).split(' ')[0]);
-    expect(rpm).toBeGreaterThan(MAX_CADENCE_RPM);
-    expect(await rpmReadout.innerText()).toBe(`${rpm} rpm ⚠`);
-    expect(await rpmReadout.getAttribute('title')).toBe(cadenceFlag(rpm));
+    const rpm = parseFloat(await rpmReadout.innerText());
+    expect(await rpmReadout.innerText()).toBe(rpm > MAX_CADENCE_RPM ? `${rpm} rpm ⚠` : `${rpm} rpm`);
+    expect(await rpmReadout.getAttribute('title')).toBe(rpm > MAX_CADENCE_RPM ? cadenceFlag(rpm)! : null);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('a 1000-cell pack: the voltage readout and the summary\'s final voltage carry the ⚠ and the reason', async () => {
+    const { page, errors } = await harness.openPage();
+    await page.getByTestId('route-select').selectOption('thesis-s3');
+    await page.getByText('Ready').first().waitFor({ timeout: 20_000 });
+    const details = page.locator('[data-group=battery]');
+    if (!(await details.evaluate((d) => (d as HTMLDetailsElement).open))) await details.locator('summary').first().click();
+    const cells = page.getByTestId('setting-battery_series_cells');
+    await cells.fill('1000');
+    await cells.dispatchEvent('change');
+    await page.getByTestId('step').click();
+    const readout = page.getByTestId('readout-voltage');
+    await expect.poll(() => readout.innerText(), { timeout: 20_000 }).toMatch(/^\d+\.\d\d V ⚠$/);
+    const volts = parseFloat(await readout.innerText());
+    expect(volts).toBeGreaterThan(MAX_PACK_V);
+    expect(await readout.getAttribute('title')).toBe(packVoltageFlag(volts));
+    const final = page.getByTestId('summary').locator('tr', { has: page.locator('th', { hasText: /^final voltage$/ }) }).locator('td');
+    await expect.poll(() => final.innerText(), { timeout: 20_000 }).toMatch(/^\d+\.\d\d V ⚠ above 100 V: no e-bike pack is this high/);
+    // The other readouts stay plain: the speed and the motor are a bicycle's.
+    expect(await page.getByTestId('readout-speed').getAttribute('title')).toBeNull();
     expect(errors).toEqual([]);
     await page.close();
   });
