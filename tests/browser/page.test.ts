@@ -7,6 +7,7 @@ import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import type { Browser, Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { cadenceFlag, MAX_BICYCLE_SPEED_MPS, MAX_CADENCE_RPM, MAX_PACK_V, packVoltageFlag } from '../../src/sim/plausibility.ts';
 import { runScenarioById } from '../helpers.ts';
 import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from './harness.ts';
 
@@ -53,6 +54,107 @@ describe.runIf(browserTestsEnabled)('the dashboard in Chromium, offline', () => 
     expect(summary).toContain(`${cli.energy_wh.battery_out.toFixed(1)} Wh`);
     expect(summary).toContain('voltage-low');
     await expect.poll(() => page.getByTestId('map').locator('xpath=..').innerText()).toContain('offline');
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('flags a number no bicycle shows, beside it, in the summary and the compare table (scenario 3\'s cadence in battery mode)', async () => {
+    const { page, errors } = await openThesisPage();
+    await page.getByTestId('route-select').selectOption('thesis-s3');
+    await page.getByText('Ready').first().waitFor();
+    const toEnd = async () => {
+      await page.getByTestId('to-end').click();
+      await expect.poll(() => page.locator('#status').innerText(), { timeout: 60_000 }).toMatch(/^Ride ended/);
+    };
+    /** The summary's value cell of a line: its text, and whether it carries the flag. */
+    const line = async (label: string) => {
+      const cell = page.getByTestId('summary').locator('tr', { has: page.locator('th', { hasText: new RegExp(`^${label}$`) }) }).locator('td');
+      return { text: await cell.innerText(), flagged: await cell.locator('[data-flag=true]').count() };
+    };
+    await toEnd();
+    // The CLI's own run of the same ride (the page's thesis defaults are scenario 1's, on scenario 3's road).
+    const cli = runScenarioById('thesis-s3-battery').summary;
+    const cadence = await line('max cadence');
+    expect(cli.max_pedal_rpm).toBeGreaterThan(MAX_CADENCE_RPM);
+    expect(cadence.text).toBe(`${cli.max_pedal_rpm.toFixed(0)} rpm ⚠ ${cadenceFlag(cli.max_pedal_rpm)}`);
+    expect(cadence.flagged).toBe(1);
+    // Numbers inside their bounds carry none.
+    for (const label of ['max speed', 'final voltage', 'time']) expect((await line(label)).flagged, label).toBe(0);
+
+    // Regeneration holds the descent's speed, so its cadence is a person's: one run flagged, the other not.
+    await page.getByTestId('keep').click();
+    await page.getByTestId('mode-select').selectOption('1');
+    await page.getByTestId('reset').click();
+    await page.getByText('Ready').first().waitFor();
+    await toEnd();
+    const regen = runScenarioById('thesis-s3-regen').summary;
+    expect(regen.max_pedal_rpm).toBeLessThan(MAX_CADENCE_RPM);
+    const row = page.getByTestId('compare').locator('tr', { has: page.locator('th', { hasText: /^max cadence \(rpm\)$/ }) });
+    const cells = row.locator('td');
+    await expect.poll(() => cells.count(), { timeout: 20_000 }).toBe(3);
+    expect(await cells.nth(0).innerText()).toBe(`${cli.max_pedal_rpm.toFixed(0)} ⚠ ${cadenceFlag(cli.max_pedal_rpm)}`);
+    expect(await cells.nth(1).innerText()).toBe(regen.max_pedal_rpm.toFixed(0));
+    expect(await row.locator('[data-flag=true]').count()).toBe(1);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('the tester\'s tailwind ride (headwind −67 mph, cruise 67 mph): speed, time and the negative drag "loss" are flagged in the summary, the cadence in its readout where beyond a person\'s', async () => {
+    const { page, errors } = await harness.openPage();
+    await page.getByTestId('route-select').selectOption('thesis-s3');
+    await page.getByText('Ready').first().waitFor({ timeout: 20_000 });
+    for (const [group, name, value] of [['vehicle', 'headwind_mps', '-67'], ['rider', 'rider_target_speed_mps', '67']]) {
+      const details = page.locator(`[data-group=${group}]`);
+      if (!(await details.evaluate((d) => (d as HTMLDetailsElement).open))) await details.locator('summary').first().click();
+      const field = page.getByTestId(`setting-${name}`);
+      await field.fill(value);
+      await field.dispatchEvent('change');
+    }
+    await page.getByTestId('to-end').click();
+    await expect.poll(() => page.locator('#status').innerText(), { timeout: 60_000 }).toMatch(/^Ride ended/);
+    const cell = (label: string) => page.getByTestId('summary').locator('tr', { has: page.locator('th', { hasText: new RegExp(`^${label}$`) }) }).locator('td');
+    const speed = await cell('max speed').innerText();
+    expect(Number(speed.split(' ')[0]) * 0.44704).toBeGreaterThan(MAX_BICYCLE_SPEED_MPS);
+    expect(speed).toMatch(/^\d+\.\d\d mph ⚠ above 100 km\/h \(62 mph\): faster than a bicycle is ridden/);
+    expect(await cell('time').innerText()).toMatch(/ min ⚠ over 24 h: /);
+    const drag = await cell('air drag loss').innerText();
+    const wh = -Number(drag.split(' ')[0]);
+    expect(wh).toBeGreaterThan(0);
+    expect(drag).toBe(`${(-wh).toFixed(1)} Wh ⚠ negative: not a loss: a tailwind faster than the bike pushed it, doing ${wh.toFixed(1)} Wh of work on it`);
+    expect(await cell('friction brake loss').locator('[data-flag=true]').count()).toBe(0);
+    // The ride ends cruising with the wind at a speed a bicycle can have: its readout is plain. The cadence
+    // readout (the tester's 477 rpm) carries the ⚠ exactly when it is beyond a person's, the reason in its tooltip.
+    const speedReadout = page.getByTestId('readout-speed');
+    expect(Number((await speedReadout.innerText()).split(' ')[0]) * 0.44704).toBeLessThan(MAX_BICYCLE_SPEED_MPS);
+    expect(await speedReadout.innerText()).toMatch(/^\d+\.\d\d mph$/);
+    expect(await speedReadout.getAttribute('title')).toBeNull();
+    const rpmReadout = page.getByTestId('readout-rpm');
+    const rpm = parseFloat(await rpmReadout.innerText());
+    expect(await rpmReadout.innerText()).toBe(rpm > MAX_CADENCE_RPM ? `${rpm} rpm ⚠` : `${rpm} rpm`);
+    expect(await rpmReadout.getAttribute('title')).toBe(rpm > MAX_CADENCE_RPM ? cadenceFlag(rpm)! : null);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('a 1000-cell pack: the voltage readout and the summary\'s final voltage carry the ⚠ and the reason', async () => {
+    const { page, errors } = await harness.openPage();
+    await page.getByTestId('route-select').selectOption('thesis-s3');
+    await page.getByText('Ready').first().waitFor({ timeout: 20_000 });
+    const details = page.locator('[data-group=battery]');
+    if (!(await details.evaluate((d) => (d as HTMLDetailsElement).open))) await details.locator('summary').first().click();
+    const cells = page.getByTestId('setting-battery_series_cells');
+    await cells.fill('1000');
+    await cells.dispatchEvent('change');
+    await page.getByTestId('step').click();
+    const readout = page.getByTestId('readout-voltage');
+    await expect.poll(() => readout.innerText(), { timeout: 20_000 }).toMatch(/^\d+\.\d\d V ⚠$/);
+    const volts = parseFloat(await readout.innerText());
+    expect(volts).toBeGreaterThan(MAX_PACK_V);
+    expect(await readout.getAttribute('title')).toBe(packVoltageFlag(volts));
+    const final = page.getByTestId('summary').locator('tr', { has: page.locator('th', { hasText: /^final voltage$/ }) }).locator('td');
+    await expect.poll(() => final.innerText(), { timeout: 20_000 }).toMatch(/^\d+\.\d\d V ⚠ above 100 V: no e-bike pack is this high/);
+    // The other readouts stay plain: the speed and the motor are a bicycle's.
+    expect(await page.getByTestId('readout-speed').getAttribute('title')).toBeNull();
     expect(errors).toEqual([]);
     await page.close();
   });
