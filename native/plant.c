@@ -152,7 +152,8 @@ void plant_reset(plant *p) {
   }
 }
 
-int plant_set(plant *p, int id, double value) {
+/* One value against its own range and kind: 0, or −1 with p->err naming the setting. */
+static int check_value(plant *p, int id, double value) {
   if (!valid_setting(id)) {
     snprintf(p->err, sizeof p->err, "setting id %d does not exist (0..%d)", id, PLANT_NSETTINGS - 1);
     return -1;
@@ -177,17 +178,38 @@ int plant_set(plant *p, int id, double value) {
       snprintf(p->err, sizeof p->err, "%s: %g is not a whole number", name, value);
     return -1;
   }
-  const int was_road = is_road(p);
-  const int now_road = id == PLANT_S_MODEL ? value == PLANT_MODEL_ROAD : was_road;
-  /* The road model's cross-field checks, on the settings as they would be. */
-  if (now_road && (setting_models[id] & PLANT_MODELS_ROAD)) {
-    double trial[PLANT_NSETTINGS];
-    memcpy(trial, p->set, sizeof trial);
-    trial[id] = value;
-    if (road_check_settings(trial, p->err, sizeof p->err) != 0) return -1;
+  return 0;
+}
+
+int plant_set(plant *p, int id, double value) { return plant_set_many(p, &id, &value, 1); }
+
+/*
+ * Every value is checked, and the road model's cross-field rules are checked on the settings as
+ * they will be once all are stored, before any is stored; then the model that runs sees one
+ * change. So nothing (a stop rule, a classification) ever sees part of the old combination with
+ * part of the new: a preset that changes the chemistry, the cell count and the cut-off together
+ * is judged as the new bike.
+ */
+int plant_set_many(plant *p, const int *ids, const double *values, int n) {
+  if (n < 0 || (n > 0 && (!ids || !values))) {
+    snprintf(p->err, sizeof p->err, "settings batch: %d settings without their ids and values", n);
+    return -1;
   }
-  const double old = p->set[id];
-  p->set[id] = value;
+  if (n == 0) return 0;
+  int touches_road = 0;
+  for (int k = 0; k < n; ++k) {
+    if (check_value(p, ids[k], values[k]) != 0) return -1;
+    touches_road |= (setting_models[ids[k]] & PLANT_MODELS_ROAD) != 0;
+  }
+  double trial[PLANT_NSETTINGS];
+  memcpy(trial, p->set, sizeof trial);
+  for (int k = 0; k < n; ++k) trial[ids[k]] = values[k];
+  const int was_road = is_road(p);
+  const int now_road = trial[PLANT_S_MODEL] == PLANT_MODEL_ROAD;
+  /* The road model's cross-field checks, on the settings as they would be. */
+  if (now_road && touches_road && road_check_settings(trial, p->err, sizeof p->err) != 0) return -1;
+  const double jr_old = p->set[PLANT_S_JR];
+  memcpy(p->set, trial, sizeof trial);
   if (was_road != now_road) {
     if (now_road) {
       road_reset(p->rd);
@@ -196,10 +218,12 @@ int plant_set(plant *p, int id, double value) {
       thesis_reset(p->th);
     }
   } else if (now_road) {
-    road_setting_changed(p->rd, id, old);
+    int wind = 0;
+    for (int k = 0; k < n; ++k) wind |= ids[k] == PLANT_S_WIND_FROM;
+    road_settings_changed(p->rd, wind);
     take_road_error(p);
   } else {
-    thesis_setting_changed(p->th, id, old);
+    thesis_settings_changed(p->th, jr_old);
   }
   return 0;
 }

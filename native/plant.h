@@ -221,6 +221,13 @@ void plant_destroy(plant *p);
 
 /* Returns 0, or -1 with plant_error() naming the setting and the allowed range. */
 int plant_set(plant *p, int id, double value);
+/* Several settings as one change (a preset, a mode with its stop rules): all or nothing. Every
+ * value is checked as plant_set checks it, and the cross-field rules on the settings as they will
+ * be, before any is stored; the model then sees the change once, so no stop rule or mode is
+ * judged on a half-changed combination. A later repeat of an id wins. Returns 0, or -1 with
+ * plant_error() naming the first refused setting (then nothing is stored). plant_set is
+ * plant_set_many of one. */
+int plant_set_many(plant *p, const int *ids, const double *values, int n);
 double plant_get(const plant *p, int id);
 /* Every setting, PLANT_NSETTINGS doubles in id order, as plant_get gives them: read only, and
  * valid for the plant's life (the array is the plant's own, so it moves only if memory does). */

@@ -1174,8 +1174,7 @@ int road_check_settings(const double *s, char *err, size_t errlen) {
   return 0;
 }
 
-void road_setting_changed(road *r, int id, double old) {
-  (void)old;
+void road_settings_changed(road *r, int wind_from_changed) {
   const double m_old = r->d.veh.m_eff_kg, c1_old = r->d.bat.c1;
   derive(r);
   r->mode_gen++;
@@ -1185,7 +1184,7 @@ void road_setting_changed(road *r, int id, double old) {
    * ledger stays a balance of powers (as the thesis plant does). Likewise the RC pair's C1. */
   r->ke0 += 0.5 * (r->d.veh.m_eff_kg - m_old) * v * v;
   r->ec0 += 0.5 * (r->d.bat.c1 - c1_old) * r->y.x[XVRC] * r->y.x[XVRC];
-  if (id == PLANT_S_WIND_FROM) rebuild_wind(r);
+  if (wind_from_changed) rebuild_wind(r);
   if (r->status == PLANT_STALLED) r->status = PLANT_RUNNING;
   if (r->m.rstate == RS_HELD) r->m.rstate = RS_RIDE;
   classify(r);

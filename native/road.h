@@ -4,7 +4,8 @@
  * Internal interface between plant.c (which owns the settings table, validates every value
  * against its range and dispatches the public plant_* API by model_variant) and road.c.
  * The road model reads the plant's settings array live: `set` stays valid for the road's
- * lifetime, and plant.c calls road_setting_changed after every accepted plant_set.
+ * lifetime, and plant.c calls road_settings_changed after every accepted plant_set or
+ * plant_set_many (a batch is one call, so nothing is judged on a half-changed combination).
  *
  * Equations, states and units: see road.c and docs/model.md ("The road model").
  */
@@ -21,8 +22,10 @@ void road_destroy(road *r);
 /* Cross-field checks a single range cannot make (e.g. cadence band lo < hi); 0, or −1 with
  * a message naming the field. Called by plant.c before it accepts a value. */
 int road_check_settings(const double *set, char *err, size_t errlen);
-/* After plant.c has stored set[id] (old value `old`): mid-ride changes take effect here. */
-void road_setting_changed(road *r, int id, double old);
+/* After plant.c has stored one or several settings as one change (wind_from_changed: the wind's
+ * direction among them): mid-ride changes take effect here, and the stop rules are checked once,
+ * on the new combination. */
+void road_settings_changed(road *r, int wind_from_changed);
 
 void road_reset(road *r);
 int road_set_grade_table(road *r, const double *x_m, const double *angle_rad, int n);

@@ -536,12 +536,13 @@ void thesis_reset(thesis *p) {
   refresh_outputs(p);
 }
 
-/* After plant.c stored set[id] (it was `old`). A mass change mid-ride keeps the wheel speed
- * (how the rider's momentum changes is outside this model); the kinetic-energy baseline
- * takes the jump, so the ledger stays a balance of bond powers. */
-void thesis_setting_changed(thesis *p, int id, double old) {
+/* After plant.c stored one or several settings together (jr_before: Jr before them). A mass
+ * change mid-ride keeps the wheel speed (how the rider's momentum changes is outside this
+ * model); the kinetic-energy baseline takes the jump, so the ledger stays a balance of bond
+ * powers. The stop rules see the new settings only as a whole. */
+void thesis_settings_changed(thesis *p, double jr_before) {
   const double old_j = p->dv.j_total;
-  const double jr = id == PLANT_S_JR ? old : p->set[PLANT_S_JR];
+  const double jr = jr_before;
   const double omega = (p->m.motion == 0) ? 0.0 : p->y.x[XP3] / jr;
   derive(p);
   p->ke0 += 0.5 * (p->dv.j_total - old_j) * omega * omega;

@@ -5,8 +5,8 @@
  * plant.h and thesis.c.
  *
  * `set` and `err` stay plant.c's and must outlive the thesis; plant.c calls
- * thesis_setting_changed after every accepted plant_set while a thesis variant is active,
- * and clears err before thesis_reset.
+ * thesis_settings_changed after every accepted plant_set or plant_set_many while a thesis
+ * variant is active, and clears err before thesis_reset.
  */
 #ifndef EBIKE_THESIS_H
 #define EBIKE_THESIS_H
@@ -18,8 +18,9 @@ typedef struct thesis thesis;
 thesis *thesis_create(const double *set, char *err, size_t errlen);
 void thesis_destroy(thesis *p);
 void thesis_reset(thesis *p);
-/* After plant.c has stored set[id] (old value `old`): mid-ride changes take effect here. */
-void thesis_setting_changed(thesis *p, int id, double old);
+/* After plant.c has stored one or several settings as one change (Jr was jr_before): mid-ride
+ * changes take effect here. */
+void thesis_settings_changed(thesis *p, double jr_before);
 int thesis_set_grade_table(thesis *p, const double *x_m, const double *angle_rad, int n);
 
 int thesis_advance_fixed(thesis *p, double dt_s, int n);

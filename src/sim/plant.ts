@@ -76,8 +76,30 @@ export class Plant {
     if (this.core.exports.plant_set(this.ptr, id, value) !== 0) throw new PlantInputError(this.error());
   }
 
+  /**
+   * Several settings as one change (plant_set_many): all or nothing, the cross-field rules judged on
+   * the new combination, and the model sees it once, so no stop rule fires on a half-changed bike.
+   */
   setMany(settings: Settings): void {
-    for (const [name, value] of Object.entries(settings)) this.set(name as SettingName, value as number);
+    const entries = Object.entries(settings);
+    const ids = entries.map(([name]) => {
+      const id = settingIndex.get(name);
+      if (id === undefined) throw new PlantInputError(`unknown setting "${name}"`);
+      return id;
+    });
+    const n = ids.length;
+    if (n === 0) return;
+    const x = this.core.exports;
+    // Values first (8-byte aligned as malloc returns), the int ids after them.
+    const ptr = x.malloc(n * 12);
+    if (!ptr) throw new Error('plant_set_many: out of wasm memory');
+    try {
+      this.core.f64(ptr, n).set(entries.map(([, v]) => v as number));
+      new Int32Array(this.core.memory, ptr + n * 8, n).set(ids);
+      if (x.plant_set_many(this.ptr, ptr + n * 8, ptr, n) !== 0) throw new PlantInputError(this.error());
+    } finally {
+      x.free(ptr);
+    }
   }
 
   get(name: SettingName): number {

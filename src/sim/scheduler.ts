@@ -124,11 +124,21 @@ function wholeCount(field: string, value: number | undefined, fallback: number):
   return v;
 }
 
-function setOrExplain(plant: Plant, name: SettingName, value: number): void {
+const SETTING_NAMES = new Set<string>(SETTINGS.map((s) => s.name));
+
+/**
+ * Settings written as one change (plant_set_many): a preset, a mode with its stop rules, whatever
+ * one setInputs queued. All or nothing; a refusal names the field the plant's message starts with.
+ */
+function setOrExplain(plant: Plant, entries: readonly (readonly [SettingName, number])[]): void {
+  if (entries.length === 0) return;
   try {
-    plant.set(name, value);
+    plant.setMany(Object.fromEntries(entries));
   } catch (e) {
-    if (e instanceof PlantInputError) throw new SchedulerInputError(name, e.message);
+    if (e instanceof PlantInputError) {
+      const named = /^([a-z0-9_]+):/.exec(e.message)?.[1];
+      throw new SchedulerInputError(named && SETTING_NAMES.has(named) ? named : entries[0][0], e.message);
+    }
     throw e;
   }
 }
@@ -199,7 +209,7 @@ export class RideScheduler {
     let plant: Plant | undefined;
     try {
       plant = this.model.create(core);
-      for (const [name, value] of entries) if (name !== 'model_variant') setOrExplain(plant, name, value);
+      setOrExplain(plant, entries.filter(([name]) => name !== 'model_variant'));
       this.startSettings = Object.fromEntries(SETTINGS.map((s) => [s.name, plant!.get(s.name)]));
       plant.destroy();
       plant = undefined;
@@ -362,7 +372,8 @@ export class RideScheduler {
         );
       }
     }
-    for (const [name, value] of entries) setOrExplain(this.checker, name, value);
+    // Judged as the plant will take them: with everything it holds and everything queued, as one change.
+    setOrExplain(this.checker, Object.entries({ ...this.settings(), ...this.pendingInputs(), ...Object.fromEntries(entries) }) as [SettingName, number][]);
     // With the board attached its relays and actuator own these two (the status says so).
     const taken = entries.filter(([name]) => !(this.fw && isFirmwareOwned(name)));
     for (const [name, value] of taken) this.pending.set(name, value);
@@ -499,12 +510,13 @@ export class RideScheduler {
     }
     // Any write re-classifies the plant's modes and restarts its step cache, so a control that
     // re-sends an unchanged value is skipped and the ride stays bit-identical to the CLI's.
-    for (const [name, value] of queued) {
-      const from = this.plant.get(name);
-      if (Object.is(from, value)) continue;
-      setOrExplain(this.plant, name, value);
-      if (!preset?.names.has(name)) this.marks.push({ time_s, distance_m, name, from, to: value });
-    }
+    const changed = queued.filter(([name, value]) => !Object.is(this.plant.get(name), value));
+    const from = changed.map(([name]) => this.plant.get(name));
+    // One write for them all: a stop rule never sees half of the old bike with half of the new.
+    setOrExplain(this.plant, changed);
+    changed.forEach(([name, value], k) => {
+      if (!preset?.names.has(name)) this.marks.push({ time_s, distance_m, name, from: from[k], to: value });
+    });
   }
 
   /**

@@ -631,6 +631,71 @@ static void test_refusals(void) {
   plant_destroy(p);
 }
 
+/* ---- several settings as one change (plant_set_many) ------------------------------------------------- */
+
+/* A 14s NMC pack with its 42 V cut-off (the 750 W preset's battery) put back to the prototype's 24 VRLA
+ * cells and 43.6 V mid-ride. One setting at a time, in table order, the cut-off and the chemistry
+ * arrive before the cell count: 14 VRLA cells read about 29 V, under 43.6 V, and the ride ended
+ * (walkout a11). As one change the new pack, about 50 V, rides on. */
+static void test_set_many(void) {
+  const char *names[] = {"stop_below_v", "battery_chemistry", "battery_series_cells", "battery_parallel_strings",
+                         "battery_capacity_ah"};
+  const double nmc[] = {42.0, 1.0, 14.0, 5.0, 3.4}, vrla[] = {43.6, 0.0, 24.0, 1.0, 10.0};
+  int ids[5];
+  for (int k = 0; k < 5; ++k) ids[k] = plant_setting_by_name(names[k]);
+  plant *one = road_plant(), *many = road_plant();
+  plant *both[2] = {one, many};
+  for (int j = 0; j < 2; ++j) {
+    set(both[j], "rider_power_w", 100.0);
+    CHECK(plant_set_many(both[j], ids, nmc, 5) == 0, "the NMC pack taken: %s", plant_error(both[j]));
+    plant_reset(both[j]);
+    plant_advance_fixed(both[j], 0.05, 2000);
+    CHECK(plant_status_of(both[j]) == PLANT_RUNNING, "riding on the NMC pack (status %d)", plant_status_of(both[j]));
+  }
+  for (int k = 0; k < 5; ++k) plant_set(one, ids[k], vrla[k]);
+  CHECK(plant_status_of(one) == PLANT_STOP_VOLTAGE_LOW, "one at a time: the half-changed pack trips the cut-off");
+  CHECK(plant_set_many(many, ids, vrla, 5) == 0, "the VRLA pack taken as one change: %s", plant_error(many));
+  CHECK(plant_status_of(many) == PLANT_RUNNING, "as one change the ride goes on (status %d, %.3f V)",
+        plant_status_of(many), out(many, PLANT_O_VOLTAGE));
+  CHECK(out(many, PLANT_O_VOLTAGE) > 43.6 && out(many, PLANT_O_VOLTAGE) < 52.0, "the VRLA pack reads %.3f V",
+        out(many, PLANT_O_VOLTAGE));
+  plant_advance_fixed(many, 0.05, 200);
+  CHECK(plant_status_of(many) == PLANT_RUNNING, "and keeps riding (status %d)", plant_status_of(many));
+
+  /* One setting through the batch is plant_set, bit for bit. */
+  plant *a = road_plant(), *b = road_plant();
+  plant_advance_fixed(a, 0.05, 400);
+  plant_advance_fixed(b, 0.05, 400);
+  const int mass = plant_setting_by_name("rider_mass_kg");
+  const double m90 = 90.0;
+  plant_set(a, mass, m90);
+  plant_set_many(b, &mass, &m90, 1);
+  plant_advance_fixed(a, 0.05, 400);
+  plant_advance_fixed(b, 0.05, 400);
+  CHECK(memcmp(plant_outputs(a), plant_outputs(b), sizeof(double) * PLANT_NOUTPUTS) == 0,
+        "a batch of one is plant_set bit for bit");
+
+  /* All or nothing, a bad value named; cross-field rules on the whole combination. */
+  const int band[] = {plant_setting_by_name("rider_cadence_lo_rpm"), plant_setting_by_name("rider_cadence_hi_rpm")};
+  const double wide[] = {95.0, 120.0}, crossed[] = {130.0, 125.0};
+  CHECK(plant_set(a, band[0], 95.0) != 0, "alone, 95 rpm is above the old band's 90 rpm top");
+  CHECK(plant_set_many(a, band, wide, 2) == 0 && plant_get(a, band[0]) == 95.0 && plant_get(a, band[1]) == 120.0,
+        "the band 95–120 rpm taken as one change: %s", plant_error(a));
+  CHECK(plant_set_many(a, band, crossed, 2) != 0 && strstr(plant_error(a), "rider_cadence_lo_rpm") != NULL &&
+            plant_get(a, band[0]) == 95.0 && plant_get(a, band[1]) == 120.0,
+        "a crossed band refused whole: %s", plant_error(a));
+  const int mixed[] = {mass, plant_setting_by_name("battery_series_cells")};
+  const double mixed_v[] = {70.0, 2.5};
+  CHECK(plant_set_many(a, mixed, mixed_v, 2) != 0 && strstr(plant_error(a), "battery_series_cells") != NULL &&
+            plant_get(a, mass) == 90.0,
+        "a bad value refuses the batch, the good one not stored: %s", plant_error(a));
+  CHECK(plant_set_many(a, NULL, NULL, 0) == 0 && plant_set_many(a, NULL, NULL, 3) != 0, "empty batch; missing arrays");
+  plant_destroy(a);
+  plant_destroy(b);
+  plant_destroy(one);
+  plant_destroy(many);
+}
+
 /* ---- regeneration adds range, never cuts it ---------------------------------------------------------- */
 
 static void test_regen_fair(const fixture *f) {
@@ -753,6 +818,7 @@ int main(int argc, char **argv) {
   test_walk_and_rollback();
   test_elements();
   test_refusals();
+  test_set_many();
   if (have_route) {
     test_ledger_every_element(&f);
     test_regen_fair(&f);

@@ -17,6 +17,7 @@ export interface EbikeExports {
   plant_create(): number;
   plant_destroy(p: number): void;
   plant_set(p: number, id: number, value: number): number;
+  plant_set_many(p: number, idsPtr: number, valuesPtr: number, n: number): number;
   plant_get(p: number, id: number): number;
   plant_settings(p: number): number;
   plant_set_grade_table(p: number, xPtr: number, aPtr: number, n: number): number;

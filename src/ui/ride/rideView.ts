@@ -27,8 +27,8 @@ import { geoToStored, RouteSource, type RideRoad } from '../routeSource.ts';
 import { isSuperseded, RESTORE_BUDGET_MS } from '../routeImportClient.ts';
 import { BikeSection } from '../bike/bikeSection.ts';
 import { baseValue, modelById, presetById, type ModelId } from '../bike/catalog.ts';
-import { effectiveValues, plantSettings, presetEdits, withPreset } from '../bike/rideSettings.ts';
-import { PRESET_SETTING_NAMES } from '../../sim/presets.ts';
+import { plantSettings, presetEdits } from '../bike/rideSettings.ts';
+import { presetChange } from '../bike/presetChange.ts';
 import { riderEvents } from '../bike/riderState.ts';
 import { RouteFeaturesView } from '../bike/routeFeaturesView.ts';
 import { simRoadOf } from '../bike/simRoad.ts';
@@ -180,17 +180,17 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
   }
 
   function choosePreset(id: string): void {
-    if (!presetById(id)) return;
-    state = { ...state, preset: id, settings: { ...state.settings, road: withPreset(state.settings.road, 'road') } };
+    const change = presetChange(state, id);
+    if (!change) return;
+    state = change.state;
     remember();
     renderBike();
     if (lastRow.time_s === 0) {
       void loadRide();
       return;
     }
-    // Mid-ride: the new bike's values at once, marked on the charts as one change.
-    const values = effectiveValues(state);
-    const inputs = Object.fromEntries(PRESET_SETTING_NAMES.filter((n) => n in values).map((n) => [n, values[n]]));
+    // Mid-ride: the new bike's values at once, one batch the plant takes as one change, marked on the charts as one.
+    const { inputs } = change;
     void client.setInputs(inputs, id).then(
       () => Object.assign(rideSettings, inputs),
       (e: Error & { field?: string }) => showError(e.field, e.message),
