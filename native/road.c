@@ -595,7 +595,7 @@ static void fill_row(road *r, double t, const double *x, double *row) {
   row[PLANT_C_TIME] = t;
   row[PLANT_C_DISTANCE] = x[XX];
   row[PLANT_C_SPEED] = v;
-  row[PLANT_C_PEDAL_RPM] = fabs(e.w_c) * 60.0 / TWO_PI;
+  row[PLANT_C_PEDAL_RPM] = rr_cadence(e.w_c, e.tau_c) * 60.0 / TWO_PI;
   row[PLANT_C_VOLTAGE] = e.v_bus;
   row[PLANT_C_CURRENT] = e.i_b;
   row[PLANT_C_GRADE] = e.theta;
@@ -627,7 +627,7 @@ static void sample_stats(road *r, const double *x, double t) {
   const double v = state_speed(r, &r->m, x);
   const road_eval *e = eval_cached(r, x, v);
   (void)t;
-  const double av = fabs(v), rpm = fabs(e->w_c) * 60.0 / TWO_PI;
+  const double av = fabs(v), rpm = rr_cadence(e->w_c, e->tau_c) * 60.0 / TWO_PI;
   if (av > r->max_speed) r->max_speed = av;
   if (av < r->min_speed) r->min_speed = av;
   if (rpm > r->max_rpm) r->max_rpm = rpm;
@@ -945,7 +945,7 @@ static void refresh_outputs(road *r) {
   o[PLANT_O_DISTANCE] = x[XX];
   o[PLANT_O_SPEED] = v;
   o[PLANT_O_WHEEL_OMEGA] = e.omega;
-  o[PLANT_O_PEDAL_RPM] = fabs(e.w_c) * 60.0 / TWO_PI;
+  o[PLANT_O_PEDAL_RPM] = rr_cadence(e.w_c, e.tau_c) * 60.0 / TWO_PI;
   o[PLANT_O_VOLTAGE] = e.v_bus;
   o[PLANT_O_CURRENT] = e.i_b;
   o[PLANT_O_GRADE] = e.theta;
@@ -958,7 +958,7 @@ static void refresh_outputs(road *r) {
   o[PLANT_O_CLAMPED] = e.limited;
   /* Bonds, where the road model has them: crank (1), wheel (2), motor (13–16). */
   o[PLANT_O_E1] = e.tau_c;
-  o[PLANT_O_F1] = e.w_c;
+  o[PLANT_O_F1] = rr_cadence(e.w_c, e.tau_c); /* the crank's side of the freewheel (road_rider.h) */
   o[PLANT_O_E2] = e.f_rider * r->d.veh.r;
   o[PLANT_O_F2] = e.omega;
   o[PLANT_O_E13] = (e.f_motor - e.f_regen - e.f_chain) * r->d.veh.r;
@@ -1777,7 +1777,7 @@ void road_eval_point(road *r, double v_mps, int hold, const road_point_state *st
                     .t_loss = e.t_loss, .f_motor = e.f_motor, .f_chain = e.f_chain, .f_regen = e.f_regen,
                     .f_rider = e.f_rider, .f_brake = e.f_brake, .accel = e.accel, .i_m = e.i_m, .i_b = e.i_b,
                     .i_in = e.i_in, .i_chg = e.i_chg, .v_bus = e.v_bus, .v_m = e.v_m, .e = e.e, .ocv = e.ocv,
-                    .duty = e.duty, .gear = e.gear, .w_c = e.w_c, .p_crank = e.p_crank, .p_cu = e.p_cu,
+                    .duty = e.duty, .gear = e.gear, .w_c = e.w_c, .tau_c = e.tau_c, .p_crank = e.p_crank, .p_cu = e.p_cu,
                     .p_iron = e.p_iron, .p_ctrl = e.p_ctrl, .p_rect = e.p_rect, .p_conv = e.p_conv,
                     .p_bint = e.p_bint, .p_chem = e.p_chem, .p_regen = e.p_regen, .limited = e.limited};
 }

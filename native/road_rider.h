@@ -15,6 +15,14 @@
  *   in road.c (K_*), so no step straddles a kink.
  * Stop signs (road.c): once v² ≥ 2·a_stop·(x_s − x) the rider stops driving and brakes at a
  *   constant deceleration that stops at the sign.
+ * Freewheel: the cranks turn with the wheel only while the rider pushes them. The cadence reported
+ *   (pedal_rpm, its series column, max_pedal_rpm) is
+ *     n = ω_c·60/2π  while τ > 0 (after the target-speed and limit scaling) and ω_c > 0,
+ *     n = 0          otherwise: coasting,
+ *   so n = 0 where ω_c ≥ ω_cmax (the wheel outruns the legs), with no effort (P = 0: throttle only),
+ *   braking (a stop sign, the speed limit's brake), standing, held, walking or rolling back, and
+ *   n < ω_cmax·60/2π always. Only this output changes: τ is already 0 in each of those cases, so
+ *   the force, the crank power τ·ω_c and every state are the same whichever speed the cranks have.
  */
 #ifndef EBIKE_ROAD_RIDER_H
 #define EBIKE_ROAD_RIDER_H
@@ -48,6 +56,10 @@ static inline double rr_gear(const rr_params *p, double omega) {
   }
   return g;
 }
+
+/* The crank speed the rider really turns (rad/s, ≥ 0): ω_c while pushing with τ_c > 0, else 0
+ * (coasting on the freewheel). */
+static inline double rr_cadence(double w_c, double tau_c) { return tau_c > 0.0 && w_c > 0.0 ? w_c : 0.0; }
 
 /* Crank torque (N·m) at crank speed w_c ≥ 0 with effort power_w. */
 static inline double rr_crank_torque(const rr_params *p, double w_c, double power_w) {

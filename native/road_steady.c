@@ -7,6 +7,7 @@
 
 #include "plant.h"
 #include "road_battery.h"
+#include "road_rider.h"
 
 #include <math.h>
 
@@ -99,7 +100,7 @@ static void fill(const road_point *p, const road_point_state *st, road *r, doubl
   o[ROAD_ST_LIMITED] = p->limited;
   o[ROAD_ST_RIDER_POWER] = p->p_crank;
   o[ROAD_ST_GEAR] = p->gear;
-  o[ROAD_ST_PEDAL_RPM] = fabs(p->w_c) * 60.0 / 6.283185307179586;
+  o[ROAD_ST_PEDAL_RPM] = rr_cadence(p->w_c, p->tau_c) * 60.0 / 6.283185307179586; /* freewheel: road_rider.h */
   o[ROAD_ST_REGEN_POWER] = p->p_regen;
   o[ROAD_ST_COPPER_LOSS] = p->p_cu;
   o[ROAD_ST_CTRL_LOSS] = p->p_ctrl;

@@ -37,7 +37,7 @@ typedef struct {
   double v, omega, theta, rho, v_air, m_eff, r_wheel;
   double f_drag, f_roll, f_rear, f_front, f_iron, f_grade, t_loss;
   double f_motor, f_chain, f_regen, f_rider, f_brake, accel;
-  double i_m, i_b, i_in, i_chg, v_bus, v_m, e, ocv, duty, gear, w_c, p_crank;
+  double i_m, i_b, i_in, i_chg, v_bus, v_m, e, ocv, duty, gear, w_c, tau_c, p_crank;
   double p_cu, p_iron, p_ctrl, p_rect, p_conv, p_bint, p_chem, p_regen;
   int limited;
 } road_point;

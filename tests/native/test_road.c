@@ -631,6 +631,86 @@ static void test_refusals(void) {
   plant_destroy(p);
 }
 
+/* ---- the freewheel: cadence is the rider's, not the wheel's -------------------------------------------- */
+
+static double wheel_rpm_over_gear(const plant *p) { return out(p, PLANT_O_WHEEL_OMEGA) / out(p, PLANT_O_GEAR) * 60.0 / TWO_PI; }
+
+/* road_rider.h: pedal_rpm = ω/g·60/2π while the rider pushes (τ > 0), 0 while coasting. */
+static void test_cadence_freewheel(const fixture *f) {
+  const double n0 = 130.0; /* rider_cadence_max_rpm: the legs' zero-torque cadence */
+  /* A long 8 % descent, pedalling 150 W: the wheel would turn the cranks at over twice n0. */
+  plant *p = road_plant();
+  const double gx[] = {0.0}, down[] = {-0.08};
+  plant_set_grade_table(p, gx, down, 1);
+  set(p, "rider_power_w", 150.0);
+  set(p, "drive_mode", PLANT_MODE_OPEN);
+  plant_reset(p);
+  plant_advance_adaptive(p, 120.0);
+  CHECK(wheel_rpm_over_gear(p) > 2.0 * n0, "descent: the wheel is at %.1f rpm of crank (ω/g)", wheel_rpm_over_gear(p));
+  CHECK(out(p, PLANT_O_PEDAL_RPM) == 0.0 && out(p, PLANT_O_F1) == 0.0 && out(p, PLANT_O_RIDER_POWER_OUT) == 0.0,
+        "descent: the rider coasts, cadence %g rpm, crank flow %g, crank power %g W", out(p, PLANT_O_PEDAL_RPM),
+        out(p, PLANT_O_F1), out(p, PLANT_O_RIDER_POWER_OUT));
+  CHECK(out(p, PLANT_O_MAX_PEDAL_RPM) < n0 && out(p, PLANT_O_MAX_PEDAL_RPM) > 0.0,
+        "descent: the most cadence is the pedalling start's, %.3f rpm < %g", out(p, PLANT_O_MAX_PEDAL_RPM), n0);
+  plant_destroy(p);
+
+  /* A 3 % climb on the rider alone (no motor current): cadence is ω/g exactly. */
+  p = road_plant();
+  const double up[] = {0.03};
+  plant_set_grade_table(p, gx, up, 1);
+  set(p, "rider_power_w", 150.0);
+  set(p, "throttle", 0.0);
+  plant_reset(p);
+  plant_advance_adaptive(p, 300.0);
+  CHECK(plant_status_of(p) == PLANT_RUNNING && out(p, PLANT_O_RIDER_STATE) == 0.0, "climb: riding (status %d)",
+        plant_status_of(p));
+  CHECK(out(p, PLANT_O_PEDAL_RPM) > 20.0 && out(p, PLANT_O_PEDAL_RPM) == wheel_rpm_over_gear(p) &&
+            out(p, PLANT_O_F1) == out(p, PLANT_O_WHEEL_OMEGA) / out(p, PLANT_O_GEAR),
+        "climb: cadence %.6f rpm = ω/g %.6f rpm", out(p, PLANT_O_PEDAL_RPM), wheel_rpm_over_gear(p));
+  plant_destroy(p);
+
+  /* The throttle alone (no effort): the cranks stand still at any speed. */
+  p = road_plant();
+  plant_reset(p);
+  plant_advance_adaptive(p, 60.0);
+  CHECK(out(p, PLANT_O_SPEED) > 5.0 && out(p, PLANT_O_PEDAL_RPM) == 0.0 && out(p, PLANT_O_MAX_PEDAL_RPM) == 0.0,
+        "throttle only: %.2f m/s with cadence %g, most %g", out(p, PLANT_O_SPEED), out(p, PLANT_O_PEDAL_RPM),
+        out(p, PLANT_O_MAX_PEDAL_RPM));
+  plant_destroy(p);
+
+  if (!f) return;
+  /* Test drive 1 pedalling, every stop: the series and the statistic never pass n0; every row is ω/g or 0,
+   * 0 while braking for a sign, standing or walking. */
+  p = road_plant();
+  plant_set_grade_table(p, f->gx, f->ga, f->gn);
+  plant_set_stops(p, f->st, f->ns);
+  set(p, "max_distance_m", f->length);
+  set(p, "rider_power_w", 120.0);
+  plant_reset(p);
+  plant_record(p, 0.5);
+  plant_advance_adaptive(p, 1e6);
+  const double *rows = plant_series(p);
+  const int n = plant_series_rows(p), nc = plant_series_cols();
+  int bad = 0, pedalling = 0, coasting = 0;
+  double most = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double *row = rows + (size_t)k * nc;
+    const double rpm = row[PLANT_C_PEDAL_RPM], wheel = row[PLANT_C_SPEED] / 0.3345 / row[PLANT_C_GEAR] * 60.0 / TWO_PI;
+    most = fmax(most, rpm);
+    if (rpm == 0.0) {
+      coasting += row[PLANT_C_SPEED] > 0.0;
+      continue;
+    }
+    pedalling++;
+    if (row[PLANT_C_RIDER_STATE] != 0.0 || rel(rpm, wheel) > 1e-12 || rpm >= n0 || row[PLANT_C_RIDER_POWER] <= 0.0) bad++;
+  }
+  CHECK(bad == 0 && pedalling > 100 && coasting > 10, "test drive 1: %d rows pedalling at ω/g, %d coasting, %d bad",
+        pedalling, coasting, bad);
+  CHECK(most < n0 && out(p, PLANT_O_MAX_PEDAL_RPM) < n0 && out(p, PLANT_O_MAX_PEDAL_RPM) >= most,
+        "test drive 1: most cadence %.3f rpm (series %.3f) under %g", out(p, PLANT_O_MAX_PEDAL_RPM), most, n0);
+  plant_destroy(p);
+}
+
 /* ---- several settings as one change (plant_set_many) ------------------------------------------------- */
 
 /* A 14s NMC pack with its 42 V cut-off (the 750 W preset's battery) put back to the prototype's 24 VRLA
@@ -819,6 +899,7 @@ int main(int argc, char **argv) {
   test_elements();
   test_refusals();
   test_set_many();
+  test_cadence_freewheel(have_route ? &f : NULL);
   if (have_route) {
     test_ledger_every_element(&f);
     test_regen_fair(&f);

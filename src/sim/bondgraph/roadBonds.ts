@@ -82,8 +82,10 @@ export function roadBondValues(outputs: ArrayLike<number>, s: RoadSettings): Map
   const duty = o('controller_duty');
   const d = Icm < 0 && V !== 0 ? Vm / V : duty;
 
-  // Rider.
-  const wc = (o('pedal_rpm') * Math.PI) / 30;
+  // Rider. The crank junction's flow is the drivetrain's crank side, ω/g, the MTF's own kinematics:
+  // this graph has no freewheel element. The rider's cadence (pedal_rpm) is 0 while coasting
+  // (native/road_rider.h), and then Tc = 0, so bonds 21–24 carry no power either way.
+  const wc = w / o('gear_ratio');
   // The road model puts the crank torque on the thesis's pedal bond e1 (it is e1's meaning there).
   const Tc = o('e1');
   const etaD = s.drivetrain_efficiency;
