@@ -25,9 +25,9 @@ export function showReadouts(root: ParentNode, o: Float64Array, u: Units, road: 
   }
   for (const id of IDS) $(`readout-${id}`).removeAttribute('title');
   $('readout-speed').textContent = `${u.speed(get('speed_mps')).toFixed(2)} ${u.speedLabel}`;
-  // The road model's cadence is the rider's (native/road_rider.h): 0 on the freewheel while the bike rolls on.
-  const coasting = road && get('pedal_rpm') === 0 && get('speed_mps') > 0 && get('rider_state') === 0;
-  $('readout-rpm').textContent = `${get('pedal_rpm').toFixed(0)} rpm${coasting ? ' (coasting)' : ''}`;
+  // The road model's cadence is the rider's (native/road_rider.h): 0 on the freewheel while the bike rolls on (motor or momentum).
+  const freewheeling = road && get('pedal_rpm') === 0 && get('speed_mps') > 0 && get('rider_state') === 0;
+  $('readout-rpm').textContent = `${get('pedal_rpm').toFixed(0)} rpm${freewheeling ? ' (not pedalling)' : ''}`;
   $('readout-voltage').textContent = `${get('voltage_v').toFixed(2)} V`;
   $('readout-current').textContent = `${get('current_a').toFixed(3)} A`;
   $('readout-power').textContent = `${(get('voltage_v') * get('current_a')).toFixed(0)} W`;
