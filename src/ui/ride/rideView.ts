@@ -27,8 +27,8 @@ import { geoToStored, RouteSource, type RideRoad } from '../routeSource.ts';
 import { isSuperseded, RESTORE_BUDGET_MS } from '../routeImportClient.ts';
 import { BikeSection } from '../bike/bikeSection.ts';
 import { baseValue, modelById, presetById, type ModelId } from '../bike/catalog.ts';
-import { effectiveValues, plantSettings, presetEdits, withPreset } from '../bike/rideSettings.ts';
-import { PRESET_SETTING_NAMES } from '../../sim/presets.ts';
+import { effectiveValues, plantSettings, presetEdits } from '../bike/rideSettings.ts';
+import { presetChange } from '../bike/presetChange.ts';
 import { riderEvents } from '../bike/riderState.ts';
 import { actsAtReset, liveInputs, pendingAtReset } from '../bike/resetSettings.ts';
 import { RouteFeaturesView } from '../bike/routeFeaturesView.ts';
@@ -186,18 +186,18 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
   }
 
   function choosePreset(id: string): void {
-    if (!presetById(id)) return;
-    state = { ...state, preset: id, settings: { ...state.settings, road: withPreset(state.settings.road, 'road') } };
+    const change = presetChange(state, id);
+    if (!change) return;
+    state = change.state;
     remember();
     renderBike();
     if (!hasStarted()) {
       void loadRide();
       return;
     }
-    // Mid-ride: the new bike's values at once, marked on the charts as one change; its start charge
-    // and winding temperature wait for the next reset.
-    const values = effectiveValues(state);
-    const inputs = liveInputs(modelById(state.model).settings, Object.fromEntries(PRESET_SETTING_NAMES.filter((n) => n in values).map((n) => [n, values[n]])));
+    // Mid-ride: the new bike's values at once, one batch the plant takes as one change (plant_set_many),
+    // marked on the charts as one; its start charge and winding temperature wait for the next reset.
+    const inputs = liveInputs(modelById(state.model).settings, change.inputs);
     void client.setInputs(inputs, id).then(
       () => Object.assign(rideSettings, inputs),
       (e: Error & { field?: string }) => showError(e.field, e.message),
