@@ -130,7 +130,10 @@ describe.runIf(browserTestsEnabled)('the dashboard in Chromium, offline', () => 
     expect(await speedReadout.getAttribute('title')).toBeNull();
     const rpmReadout = page.getByTestId('readout-rpm');
     const rpm = parseFloat(await rpmReadout.innerText());
-    expect(await rpmReadout.innerText()).toBe(rpm > MAX_CADENCE_RPM ? `${rpm} rpm ⚠` : `${rpm} rpm`);
+    // 0 on the freewheel reads "(not pedalling)" (road model, native/road_rider.h).
+    const rpmText = await rpmReadout.innerText();
+    expect(rpmText.includes(' (not pedalling)')).toBe(rpm === 0);
+    expect(rpmText.replace(' (not pedalling)', '')).toBe(rpm > MAX_CADENCE_RPM ? `${rpm} rpm ⚠` : `${rpm} rpm`);
     expect(await rpmReadout.getAttribute('title')).toBe(rpm > MAX_CADENCE_RPM ? cadenceFlag(rpm)! : null);
     expect(errors).toEqual([]);
     await page.close();
