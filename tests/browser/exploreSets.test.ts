@@ -91,7 +91,7 @@ describe.runIf(browserTestsEnabled)('Explore: scenario sets in Chromium, offline
     const { page, errors } = await harness.openPage();
     await openSets(page);
     await showView(page, 'explore');
-    await page.getByTestId('sets-select').selectOption('Thesis scenario 3 with and without regeneration');
+    await page.getByTestId('sets-select').selectOption('Thesis scenario 3 (thesis model): battery mode against regeneration mode');
     await page.getByTestId('sets-compare').click();
     await page.getByTestId('sets-diff').locator('tr').nth(2).waitFor({ timeout: 60_000 });
     const cells = await page.getByTestId('sets-diff').locator('tr').evaluateAll((rows) => rows.map((r) => [...r.children].map((c) => c.textContent ?? '')));
