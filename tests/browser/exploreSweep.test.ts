@@ -173,6 +173,45 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
     await page.close();
   });
 
+  it('rebuilds every row\'s setting list on a model change, switching rider_weight_n to rider_mass_kg and flagging a setting the model does not read', async () => {
+    const { page, errors } = await harness.openPage();
+    await showView(page, 'explore');
+    const options = (k: number) => page.getByTestId(`explore-param-name-${k}`).locator('option').evaluateAll((os) => os.map((o) => (o as HTMLOptionElement).value));
+    // The form's first sweep: rider_weight_n 500…1000 N and drive_mode on the thesis model.
+    expect(await page.getByTestId('explore-param-name-0').inputValue()).toBe('rider_weight_n');
+    await page.getByTestId('explore-ride').selectOption('route:reconstructed-test-drive-2');
+    await page.getByTestId('explore-model').selectOption('road');
+    expect(await page.getByTestId('explore-param-name-0').inputValue()).toBe('rider_mass_kg');
+    const kg = (await page.getByTestId('explore-param-values-0').inputValue()).split(',').map(Number);
+    expect(kg).toHaveLength(6);
+    expect(Math.abs(kg[2] * 9.81 - 700)).toBeLessThan(0.01);
+    expect(await page.getByTestId('explore-param-note-0').innerText()).toMatch(/rider_weight_n is not read by the road model: switched to rider_mass_kg/);
+    expect(await page.getByTestId('explore-param-name-1').inputValue()).toBe('drive_mode');
+    for (const k of [0, 1]) {
+      const names = await options(k);
+      expect(names).toContain('rider_mass_kg');
+      expect(names).toContain('ctrl_regen_on');
+      expect(names).not.toContain('rider_weight_n');
+    }
+    await expect.poll(() => page.getByTestId('explore-size').innerText()).toBe('12 runs');
+    expect(await page.getByTestId('explore-run').isDisabled()).toBe(false);
+    // A road-only setting, then back to the thesis model: flagged at its row, and nothing runs.
+    await page.getByTestId('explore-param-name-1').selectOption('ctrl_regen_on');
+    await page.getByTestId('explore-param-values-1').fill('0, 1');
+    await expect.poll(() => page.getByTestId('explore-size').innerText()).toBe('12 runs');
+    await page.getByTestId('explore-model').selectOption('thesis');
+    expect(await page.getByTestId('explore-param-name-0').inputValue()).toBe('rider_mass_kg');
+    expect(await options(0)).not.toContain('ctrl_regen_on');
+    await expect.poll(() => page.getByTestId('explore-param-error-1').innerText()).toBe('ctrl_regen_on is not read by the thesis model: choose one of its settings');
+    expect(await page.getByTestId('explore-run').isDisabled()).toBe(true);
+    await page.getByTestId('explore-param-name-1').selectOption('drive_mode');
+    await page.getByTestId('explore-param-values-1').fill('battery, regen');
+    await expect.poll(() => page.getByTestId('explore-size').innerText()).toBe('12 runs');
+    expect(await page.getByTestId('explore-run').isDisabled()).toBe(false);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
   it('makes a report that opens offline with every chart, and a share link that reproduces the view', async () => {
     const { page, errors } = await harness.openPage();
     // The form's own first sweep: scenario 3 by rider weight, with and without regeneration.

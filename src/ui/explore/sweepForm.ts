@@ -16,6 +16,7 @@ import { sweepRangeProblem, sweepValuesProblem, type SweepValueContext } from '.
 import { SPECIAL_AXES, type SweepAxis, type SweepBase, type SweepRange, type SweepSpec } from '../../sim/sweep/types.ts';
 import { BUILTIN_STRATEGY_IDS, parseRule, RuleError } from '../../sim/rules/index.ts';
 import { parseStrategy } from '../../sim/strategies/strategySpec.ts';
+import { modelTakesInput, rowForModel } from '../../sim/sweep/modelSwitch.ts';
 import { h } from '../board/dom.ts';
 import { axisText, parseAxisValues, parseRange } from './axisText.ts';
 
@@ -33,6 +34,8 @@ interface ParamRow {
   name: HTMLSelectElement;
   values: HTMLInputElement;
   error: HTMLElement;
+  /** What a model change did to the row (a setting switched to its equivalent). */
+  note: HTMLElement;
 }
 
 const NON_NUMERIC = new Set<string>(['preset', 'route', 'scenario', 'strategy', 'model']);
@@ -82,34 +85,62 @@ export class SweepForm {
       add,
       this.size,
     );
-    for (const c of [this.ride, this.model, this.preset, this.kind, this.count, this.seed]) c.addEventListener('change', () => this.changed());
+    for (const c of [this.ride, this.preset, this.kind, this.count, this.seed]) c.addEventListener('change', () => this.changed());
+    this.model.addEventListener('change', () => this.modelChanged());
     this.strategy.addEventListener('change', () => this.changed());
     this.rule.addEventListener('change', () => this.changed());
     this.fill(defaultSpec());
   }
 
+  private get modelNow() {
+    return MODELS[this.model.value as keyof typeof MODELS] ?? MODELS.road;
+  }
+
   private paramNames(): string[] {
-    const model = MODELS[this.model.value as keyof typeof MODELS] ?? MODELS.road;
-    return [...SPECIAL_AXES, ...model.settings.map((s) => s.name).filter((n) => n !== 'model_variant' && n !== 'drive_mode')];
+    const model = this.modelNow;
+    // The thesis variants take rider_mass_kg as a weight m·g (settingValue.ts), so it is offered there too.
+    const extra = model.id === 'road' ? [] : ['rider_mass_kg'];
+    return [...SPECIAL_AXES, ...model.settings.map((s) => s.name).filter((n) => n !== 'model_variant' && n !== 'drive_mode'), ...extra];
+  }
+
+  /** The select's options: the model's inputs, and the row's own name if the model does not read it (flagged by read()). */
+  private fillNames(select: HTMLSelectElement, name: string): void {
+    select.replaceChildren(...this.paramNames().map((n) => new Option(n, n)));
+    if (![...select.options].some((o) => o.value === name)) select.add(new Option(`${name} (not read by this model)`, name));
+    select.value = name;
+  }
+
+  /** Every row's setting list rebuilt for the new model; a setting it does not read is switched to its equivalent or flagged. */
+  private modelChanged(): void {
+    const model = this.modelNow;
+    for (const r of this.rows) {
+      const next = rowForModel(model, r.name.value, r.values.value);
+      this.fillNames(r.name, next.name);
+      r.values.value = next.values;
+      r.note.textContent = next.kind === 'switched' ? next.note : '';
+    }
+    this.changed();
   }
 
   private addRow(name: string, values: string): void {
     const k = this.rows.length;
     const select = h('select', { 'data-testid': `explore-param-name-${k}`, 'aria-label': `parameter ${k + 1}` });
-    for (const n of this.paramNames()) select.add(new Option(n, n));
-    if (![...select.options].some((o) => o.value === name)) select.add(new Option(name, name));
-    select.value = name;
+    this.fillNames(select, name);
     const input = h('input', { type: 'text', value: values, 'data-testid': `explore-param-values-${k}`, 'aria-label': `values of parameter ${k + 1}` });
     const error = h('p', { class: 'error field-error', role: 'alert', 'data-testid': `explore-param-error-${k}` });
+    const note = h('p', { class: 'hint', 'aria-live': 'polite', 'data-testid': `explore-param-note-${k}` });
     const remove = h('button', { type: 'button', class: 'secondary small', 'aria-label': `remove parameter ${k + 1}`, text: '×' });
-    const el = h('div', { class: 'explore-param' }, select, input, remove, error);
-    const row = { el, name: select, values: input, error };
+    const el = h('div', { class: 'explore-param' }, select, input, remove, error, note);
+    const row = { el, name: select, values: input, error, note };
     remove.addEventListener('click', () => {
       this.rows.splice(this.rows.indexOf(row), 1);
       el.remove();
       this.changed();
     });
-    select.addEventListener('change', () => this.changed());
+    select.addEventListener('change', () => {
+      note.textContent = '';
+      this.changed();
+    });
     input.addEventListener('input', () => this.changed());
     this.rows.push(row);
     this.rowsEl.append(el);
@@ -163,8 +194,13 @@ export class SweepForm {
     const axes: SweepAxis[] = [];
     const ranges: SweepRange[] = [];
     const parsedRows: (SweepAxis | SweepRange)[] = [];
+    const modelValues = this.rows.find((r) => r.name.value === 'model')?.values.value;
+    const swept = modelValues === undefined ? undefined : parseAxisValues(modelValues);
+    const models = Array.isArray(swept) ? swept.filter((m): m is ModelId => typeof m === 'string' && isModelId(m)).map((m) => MODELS[m]) : [this.modelNow];
     for (const [k, r] of this.rows.entries()) {
       const name = r.name.value;
+      const unread = models.find((m) => !modelTakesInput(m, name));
+      if (unread) return this.rowError(k, `${name} is not read by the ${unread.id} model: choose one of its settings`);
       const sampled = kind !== 'grid' && !NON_NUMERIC.has(name) && name !== 'drive_mode' && /^\s*[^,]+:[^,:]+\s*$/.test(r.values.value);
       const parsed = sampled ? parseRange(r.values.value) : parseAxisValues(r.values.value);
       if (typeof parsed === 'string') return this.rowError(k, parsed);
