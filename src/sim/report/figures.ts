@@ -11,7 +11,8 @@
  */
 import type { SweepOutcome, SweepValue } from '../sweep/types.ts';
 import { METRICS, metricInfo, type MetricKey } from '../scenarioSets/diffTable.ts';
-import { grid2d, inputValues, metricOf, regenGain, slice, sortValues, varyingInputs } from './sweepTable.ts';
+import { drawnSeries, flatRange as flatRangeOf, flatValue, gainColourRange } from './flatValues.ts';
+import { grid2d, inputValues, metricOf, REGEN_OFF_TEXT, regenGain, regenSwitch, slice, sortValues, varyingInputs } from './sweepTable.ts';
 
 export type ChartKind = 'lines' | 'heatmap' | 'contour' | 'gain';
 export const CHART_KINDS: readonly ChartKind[] = ['lines', 'heatmap', 'contour', 'gain'];
@@ -48,10 +49,11 @@ export const inputsText = (inputs: Record<string, SweepValue>) => Object.entries
 export function fixedInputs(outcomes: readonly SweepOutcome[], view: ExploreView): Record<string, SweepValue> {
   const axes = new Set([view.x, view.y]);
   const out: Record<string, SweepValue> = {};
+  const gainInput = view.chart === 'gain' ? regenSwitch(outcomes)?.input : undefined;
   for (const [k, vs] of inputValues(outcomes)) {
     if (axes.has(k) || vs.length < 2) continue;
     // The gain's own on/off input is not held: the gain pairs its two values.
-    if (view.chart === 'gain' && (k === 'strategy' || k === 'drive_mode')) continue;
+    if (k === gainInput) continue;
     out[k] = view.fixed?.[k] !== undefined && vs.includes(view.fixed[k]) ? view.fixed[k] : vs[0];
   }
   return out;
@@ -71,14 +73,16 @@ function linesFigure(outcomes: readonly SweepOutcome[], view: ExploreView, fixed
   const s = slice(outcomes, fixed);
   const groups = view.y ? sortValues(inputValues(s).get(view.y) ?? []).slice(0, MAX_LINES) : [undefined];
   const data: object[] = [];
+  const ranges: ([number, number] | undefined)[] = [];
   LINE_METRICS.forEach((key, m) => {
     const info = metricInfo(key);
+    const traces: { y: (number | null)[] }[] = [];
     groups.forEach((g, k) => {
       const pts = s.filter((o) => g === undefined || o.inputs[view.y!] === g).sort((a, b) => {
         const xa = a.inputs[view.x], xb = b.inputs[view.x];
         return typeof xa === 'number' && typeof xb === 'number' ? xa - xb : String(xa).localeCompare(String(xb));
       });
-      data.push({
+      const trace = {
         type: 'scatter',
         mode: 'lines+markers',
         name: g === undefined ? info.label : `${view.y} = ${fmt(g)}`,
@@ -95,8 +99,15 @@ function linesFigure(outcomes: readonly SweepOutcome[], view: ExploreView, fixed
         line: { color: PALETTE[k % PALETTE.length] },
         xaxis: 'x',
         yaxis: m === 0 ? 'y' : `y${m + 1}`,
-      });
+      };
+      traces.push(trace);
+      data.push(trace);
     });
+    // Values the same but for round-off (flatValues.ts) are one flat line, across every line of the panel.
+    const drawn = drawnSeries(traces.flatMap((t) => t.y));
+    let at = 0;
+    for (const t of traces) t.y = drawn.values.slice(at, (at += t.y.length));
+    ranges.push(drawn.range);
   });
   const n = LINE_METRICS.length;
   const gap = 0.03;
@@ -113,7 +124,8 @@ function linesFigure(outcomes: readonly SweepOutcome[], view: ExploreView, fixed
     const info = metricInfo(key);
     const top = 1 - m * (h + gap);
     // '.4~g': a metric that hardly varies reads 108, not 108.0000001.
-    layout[m === 0 ? 'yaxis' : `yaxis${m + 1}`] = { title: { text: `${info.label} (${info.unit})`, font: { size: 11 } }, domain: [top - h, top], tickformat: '.4~g' };
+    const range = ranges[m];
+    layout[m === 0 ? 'yaxis' : `yaxis${m + 1}`] = { title: { text: `${info.label} (${info.unit})`, font: { size: 11 } }, domain: [top - h, top], tickformat: '.4~g', ...(range ? { range, autorange: false } : {}) };
   });
   return { title: `Range, time, energy, Wh/mi and regenerated Wh against ${view.x}`, data, layout };
 }
@@ -143,6 +155,10 @@ function mapFigure(outcomes: readonly SweepOutcome[], view: ExploreView, fixed: 
     };
   }
   const g = grid2d(s, view.x, y, value);
+  // A metric the same at every cell but for round-off is one colour, not a scale stretched over the noise.
+  const flat = flatValue(g.z.flat());
+  if (flat !== undefined) g.z = g.z.map((row) => row.map((v) => (v === null ? null : flat)));
+  const flatScale = flat === undefined ? {} : { zmin: flatRangeOf(flat)[0], zmax: flatRangeOf(flat)[1] };
   const byIndex = new Map(s.map((o) => [o.index, o]));
   const text = g.index.map((row) => row.map((k) => (k >= 0 ? inputsText(byIndex.get(k)!.inputs) : 'no run here')));
   return {
@@ -151,7 +167,7 @@ function mapFigure(outcomes: readonly SweepOutcome[], view: ExploreView, fixed: 
     data: [{
       type: view.chart === 'contour' ? 'contour' : 'heatmap',
       x: g.xs, y: g.ys, z: g.z, customdata: g.index, text,
-      colorscale: 'Viridis', colorbar: { title: { text: info.unit } },
+      colorscale: 'Viridis', colorbar: { title: { text: info.unit } }, ...flatScale,
       hovertemplate: `${info.label}: %{z:.4g} ${info.unit}<br>%{text}<extra></extra>`,
       ...(view.chart === 'contour' ? { contours: { showlabels: true }, connectgaps: false } : {}),
     }],
@@ -163,7 +179,7 @@ function gainFigure(outcomes: readonly SweepOutcome[], view: ExploreView, fixed:
   const gain = regenGain(slice(outcomes, fixed), view.metric, info.nearZero / info.scale);
   const what = `regeneration gain in ${info.label} (%)`;
   if (!gain) {
-    return { title: what, data: [], layout: { title: { text: `${what}: the sweep needs a strategy axis with "off" or a drive_mode axis with battery mode` }, height: 200 } };
+    return { title: what, data: [], layout: { title: { text: `${what}: the sweep needs ${REGEN_OFF_TEXT}` }, height: 200 } };
   }
   const title = `${what}: ${gain.input} ≠ ${fmt(gain.off)} against ${gain.input} = ${fmt(gain.off)}${sliceTitle(fixed)}`;
   const pts = gain.points.map((p) => ({ index: p.index, inputs: p.inputs, ok: true as const, metrics: undefined as never, gain: p }));
@@ -183,17 +199,20 @@ function gainFigure(outcomes: readonly SweepOutcome[], view: ExploreView, fixed:
         hovertemplate: `gain: %{y:.3g} %<br>%{text}<extra></extra>`, line: { color: PALETTE[k % PALETTE.length] },
       };
     });
-    return { title, data, layout: { title: { text: title, font: { size: 13 } }, xaxis: { title: { text: view.x } }, yaxis: { title: { text: 'gain (%)' }, zeroline: true }, height: 400, margin: { l: 70, r: 20, t: 40, b: 50 } } };
+    // Every gain 0 % (the runs the same but for round-off): a flat line at 0 on a ±1 % axis, not an axis zoomed into nothing.
+    const allZero = pts.length > 0 && pts.every((p) => p.gain.gain_pct === null || p.gain.gain_pct === 0);
+    return { title, data, layout: { title: { text: title, font: { size: 13 } }, xaxis: { title: { text: view.x } }, yaxis: { title: { text: 'gain (%)' }, zeroline: true, ...(allZero ? { range: [-1, 1], autorange: false } : {}) }, height: 400, margin: { l: 70, r: 20, t: 40, b: 50 } } };
   }
   const on = [...new Set(pts.map((p) => p.inputs[gain.input]))];
   const chosen = pts.filter((p) => p.inputs[gain.input] === (y === gain.input ? p.inputs[gain.input] : on[0]));
   const fake = chosen.map((p) => ({ index: p.index, inputs: p.inputs, ok: true, metrics: {} } as unknown as SweepOutcome));
   const byIndex = new Map(chosen.map((p) => [p.index, p]));
   const g = grid2d(fake, view.x, y, (o) => byIndex.get(o.index)!.gain.gain_pct);
+  const [zmin, zmax] = gainColourRange(g.z.flat());
   return {
     title,
     data: [{
-      type: 'heatmap', x: g.xs, y: g.ys, z: g.z, customdata: g.index, zmid: 0, colorscale: 'RdBu', reversescale: false,
+      type: 'heatmap', x: g.xs, y: g.ys, z: g.z, customdata: g.index, zmin, zmax, colorscale: 'RdBu', reversescale: false,
       text: g.index.map((row) => row.map((k) => (k >= 0 ? text(byIndex.get(k)!) : 'no pair here'))),
       colorbar: { title: { text: '%' } }, hovertemplate: `gain: %{z:.3g} %<br>%{text}<extra></extra>`,
     }],

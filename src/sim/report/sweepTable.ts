@@ -5,6 +5,7 @@
  */
 import type { SweepMetrics, SweepOutcome, SweepValue } from '../sweep/types.ts';
 import type { MetricKey } from '../scenarioSets/diffTable.ts';
+import { gainPct } from './flatValues.ts';
 
 export type OkOutcome = Extract<SweepOutcome, { ok: true }>;
 
@@ -75,14 +76,21 @@ export function grid2d(outcomes: readonly SweepOutcome[], x: string, y: string, 
 }
 
 /**
- * The inputs that switch regeneration off, and their "off" value: a strategy axis with
- * 'off', or a drive_mode axis with battery mode (by name or number 0) beside the regeneration
- * mode. The gain compares each point with its partner that differs only there.
+ * The inputs that switch regeneration off, and their "off" value: a strategy axis with 'off',
+ * a drive_mode axis with battery mode (by name or number 0) beside the regeneration mode, the
+ * road model's controller switch ctrl_regen_on or its passive chain's switch regen_chain_on
+ * with 0 (native/plant.h). The gain compares each point with its partner that differs only there;
+ * the first of these the sweep has is the one used.
  */
 export const REGEN_OFF: readonly { input: string; off: readonly SweepValue[] }[] = [
   { input: 'strategy', off: ['off'] },
   { input: 'drive_mode', off: ['battery', 0] },
+  { input: 'ctrl_regen_on', off: [0] },
+  { input: 'regen_chain_on', off: [0] },
 ];
+
+/** The accepted on/off inputs as a sentence, for the chart's message when a sweep has none. */
+export const REGEN_OFF_TEXT = 'a strategy axis with "off", a drive_mode axis with battery mode, or a ctrl_regen_on or regen_chain_on axis with 0 and 1';
 
 export interface RegenGain {
   /** The input that switches regeneration off, and the value that does. */
@@ -95,16 +103,25 @@ export interface RegenGain {
 const keyOf = (inputs: Record<string, SweepValue>, skip: string) =>
   JSON.stringify(Object.keys(inputs).filter((k) => k !== skip).sort().map((k) => [k, inputs[k]]));
 
+/** The on/off input the gain pairs by: the first of REGEN_OFF the sweep varies with its "off" value among the values. */
+export function regenSwitch(outcomes: readonly SweepOutcome[]): { input: string; off: SweepValue } | undefined {
+  const values = inputValues(outcomes);
+  for (const { input, off } of REGEN_OFF) {
+    const vs = values.get(input) ?? [];
+    const offValue = vs.find((v) => off.includes(v));
+    if (offValue !== undefined && vs.length >= 2) return { input, off: offValue };
+  }
+  return undefined;
+}
+
 /**
  * The regeneration gain in % of `metric` (range by default), or undefined when the sweep
  * has no on/off input. A gain against a baseline below nearZero is null, not a percentage.
  */
 export function regenGain(outcomes: readonly SweepOutcome[], metric: MetricKey, nearZero: number): RegenGain | undefined {
-  const values = inputValues(outcomes);
-  for (const { input, off } of REGEN_OFF) {
-    const vs = values.get(input) ?? [];
-    const offValue = vs.find((v) => off.includes(v));
-    if (offValue === undefined || vs.length < 2) continue;
+  const sw = regenSwitch(outcomes);
+  if (sw) {
+    const { input, off: offValue } = sw;
     const without = new Map<string, SweepOutcome>();
     for (const o of outcomes) if (o.inputs[input] === offValue) without.set(keyOf(o.inputs, input), o);
     const points: RegenGain['points'] = [];
@@ -114,7 +131,7 @@ export function regenGain(outcomes: readonly SweepOutcome[], metric: MetricKey, 
       if (!partner) continue;
       const a = metricOf(o, metric), b = metricOf(partner, metric);
       if (a === null || b === null) continue;
-      points.push({ index: o.index, partner: partner.index, inputs: o.inputs, with: a, without: b, gain_pct: Math.abs(b) < nearZero ? null : ((a - b) / Math.abs(b)) * 100 });
+      points.push({ index: o.index, partner: partner.index, inputs: o.inputs, with: a, without: b, gain_pct: Math.abs(b) < nearZero ? null : gainPct(a, b) });
     }
     return { input, off: offValue, points };
   }
