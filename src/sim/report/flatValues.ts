@@ -3,7 +3,7 @@
  * computed along different paths (a setting that does not act, a different order of sums)
  * differ by round-off: about 1e-12 relative after the integrator's thousands of steps (rtol 1e-10,
  * each step adding ~1e-16). Plotted as they are, a chart zooms into that noise: five y ticks all
- * reading "14.19", a zigzag, a gain map coloured deep red and blue on a ±1e-10 % scale.
+ * reading "14.19", a zigzag, a gain map coloured deep red and blue on a ±1e-11 % scale.
  *
  * Tolerance: a relative 1e-9 (SAME_REL_TOL). It is a thousand times the round-off above, and a
  * hundred thousand times below the 4 significant digits a chart or table shows (1e-4), so a
