@@ -1,5 +1,5 @@
 /**
- * Scenario sets: named sets of runs ("thesis scenario 2 with and without regeneration"),
+ * Scenario sets: named sets of runs ("thesis scenario 3: battery mode against regeneration mode"),
  * kept in the page and exchanged as versioned JSON files. A run is what a sweep point is:
  * a base ride (scenario or route, model, preset, strategy) plus settings by name, so a set
  * is re-run, not stored as results: the same inputs give the same ride bit for bit.
