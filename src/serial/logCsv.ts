@@ -13,6 +13,7 @@
 import { parseLine, telemetryToSample } from './codec.ts';
 import type { BoardMessage } from './messages.ts';
 import type { LogDirection, LogRecord } from './logRecord.ts';
+import { readableExcerpt } from './logText.ts';
 
 export const CSV_COLUMNS = ['time_ms', 'direction', 'type', 'raw', 'battery_v', 'battery_a', 'wheel_speed_mps', 'pot_adc', 'lcd_row', 'lcd_text'] as const;
 
@@ -83,7 +84,7 @@ function* csvRows(text: string): Generator<{ line: number; fields: string[] }> {
           }
         }
         if (i < text.length && text[i] !== ',' && text[i] !== '\r' && text[i] !== '\n') {
-          throw new LogFormatError(line, `unexpected ${JSON.stringify(text[i])} after a quoted field`);
+          throw new LogFormatError(line, `unexpected ${readableExcerpt(text[i])} after a quoted field`);
         }
       } else {
         while (i < text.length && text[i] !== ',' && text[i] !== '\r' && text[i] !== '\n') {
@@ -122,16 +123,16 @@ export function fromCsv(text: string): LogRecord[] {
     if (fields.length !== columns.length) throw new LogFormatError(line, `${fields.length} fields, the header has ${columns.length}`);
     const timeText = fields[iTime].trim();
     const time_ms = Number(timeText);
-    if (timeText === '' || !Number.isFinite(time_ms)) throw new LogFormatError(line, `time_ms ${JSON.stringify(fields[iTime])} is not a number`);
+    if (timeText === '' || !Number.isFinite(time_ms)) throw new LogFormatError(line, `time_ms ${readableExcerpt(fields[iTime])} is not a number`);
     if (time_ms < previous) throw new LogFormatError(line, `time_ms ${time_ms} is before the previous row's ${previous}`);
     previous = time_ms;
     const direction = fields[iDir];
-    if (direction !== 'in' && direction !== 'out') throw new LogFormatError(line, `direction ${JSON.stringify(direction)} is neither in nor out`);
+    if (direction !== 'in' && direction !== 'out') throw new LogFormatError(line, `direction ${readableExcerpt(direction)} is neither in nor out`);
     const raw = fields[iRaw];
     const parsed = parseLine(raw);
-    if (!parsed.ok) throw new LogFormatError(line, `raw line ${JSON.stringify(raw)} is not valid EB1/EB2 (${parsed.reason}: ${parsed.detail})`);
+    if (!parsed.ok) throw new LogFormatError(line, `raw line ${readableExcerpt(raw)} is not valid EB1/EB2 (${parsed.reason}: ${parsed.detail})`);
     if (iType >= 0 && fields[iType] !== parsed.message.type) {
-      throw new LogFormatError(line, `type ${JSON.stringify(fields[iType])} does not match the raw line, which is ${parsed.message.type}`);
+      throw new LogFormatError(line, `type ${readableExcerpt(fields[iType])} does not match the raw line, which is ${parsed.message.type}`);
     }
     out.push({ time_ms, direction: direction as LogDirection, raw });
   }
@@ -159,7 +160,7 @@ export function fromLines(text: string): LogRecord[] {
     const raw = full.endsWith('\r') ? full.slice(0, -1) : full;
     if (raw.trim() === '' || raw.startsWith('#')) return;
     const parsed = parseLine(raw);
-    if (!parsed.ok) throw new LogFormatError(index + 1, `${JSON.stringify(raw.length > 60 ? raw.slice(0, 60) + '…' : raw)} is not valid EB1/EB2 (${parsed.reason}: ${parsed.detail})`);
+    if (!parsed.ok) throw new LogFormatError(index + 1, `${readableExcerpt(raw)} is not valid EB1/EB2 (${parsed.reason}: ${parsed.detail})`);
     const m = parsed.message;
     if (m.type === 'telemetry') {
       if (lastBoard_ms !== undefined) time_ms += (m.t_ms - lastBoard_ms + 2 ** 32) % 2 ** 32;

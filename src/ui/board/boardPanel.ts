@@ -12,6 +12,7 @@ import { Connection, type ConnectionOptions, type ConnectionState } from '../../
 import type { BoardKey, TelemetrySample } from '../../serial/messages.ts';
 import { ReplayTransport, type ReplaySpeed } from '../../serial/replayTransport.ts';
 import { fromCsv, fromLines, LogFormatError, type LogRecord } from '../../serial/telemetryLog.ts';
+import { BinaryLogError, logFileText } from '../../serial/logText.ts';
 import { errorText, type SerialTransport } from '../../serial/transport.ts';
 import { VirtualTransport } from '../../serial/virtualTransport.ts';
 import { requestWebSerialPort, WebSerialTransport, webSerialSupport, type SupportedBaud } from '../../serial/webSerialTransport.ts';
@@ -232,11 +233,12 @@ export class BoardPanel {
     if (!file) return this.conn.showReplayError('Choose a log file first (a CSV from “Download log as CSV”, or a raw capture).');
     let records: LogRecord[];
     try {
-      const text = await file.text();
+      // Bytes, not file.text(): a binary file is refused by name, not decoded into mojibake.
+      const text = logFileText(new Uint8Array(await file.arrayBuffer()));
       // A CSV export starts with its header; anything else is taken as a raw capture, one line per line.
       records = /^\uFEFF?time_ms,/.test(text) ? fromCsv(text) : fromLines(text);
     } catch (e) {
-      return this.conn.showReplayError(`${file.name}, ${e instanceof LogFormatError ? e.message : errorText(e)}`);
+      return this.conn.showReplayError(`${file.name}, ${e instanceof LogFormatError || e instanceof BinaryLogError ? e.message : errorText(e)}`);
     }
     if (!records.some((r) => r.direction === 'in')) return this.conn.showReplayError(`${file.name} holds no lines from a board.`);
     this.conn.showReplayError('');
