@@ -38,7 +38,7 @@ import { checkSettingRules, type SettingViolation } from '../../sim/settingRules
 import type { ViewContext } from '../shell/context.ts';
 import { findControls, readNumber, writeControls } from './controls.ts';
 import { RIDE_MARKUP } from './rideMarkup.ts';
-import { stepNote } from '../rideTime.ts';
+import { rideStatusText, stepNote } from '../rideStatusText.ts';
 import { changeText } from './changeText.ts';
 import { valueText } from '../settingText.ts';
 import { nearestByDistance, pointAt, samplesOf } from './rideRows.ts';
@@ -547,9 +547,8 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
 
   function takeStatus(s: StatusEvent): void {
     bike.setOwned(boardOwned(s));
-    if (s.plantStatus !== 'running') say(`Ride ended: ${s.plantStatus} after ${(s.time_s / 60).toFixed(1)} min.`);
-    else if (s.playing) say(`Riding at ${s.warp}× …`);
-    else if (s.time_s > 0) say(`Paused at ${(s.time_s / 60).toFixed(1)} min.`);
+    const line = rideStatusText(s);
+    if (line !== undefined) say(line, s.plantStatus === 'numeric-error');
     if (latest) renderSummary(controls.summary, latest, units());
   }
 

@@ -5,6 +5,7 @@
  * their enabled state follows the ride's status.
  */
 import { showReadouts } from '../readouts.ts';
+import { isTerminalStatus } from '../rideStatusText.ts';
 import type { ViewContext } from './context.ts';
 
 const READOUTS: [id: string, label: string][] = [
@@ -42,7 +43,7 @@ export function mountRideBar(el: HTMLElement, ctx: ViewContext): () => void {
   const off = [
     ctx.bus.observeStatusLine(sayLine),
     ctx.bus.observeStatus((s) => {
-      run.disabled = s.playing || (s.plantStatus !== 'running' && s.plantStatus !== 'stalled');
+      run.disabled = s.playing || isTerminalStatus(s.plantStatus);
       pause.disabled = !s.playing;
     }),
     ctx.bus.observeSnapshots((snap) => showReadouts(el, snap.outputs, ctx.units(), ctx.ride.state?.().model === 'road')),
