@@ -4,7 +4,8 @@
  * (b) a USB board through a fake navigator.serial carrying lines made by the real codec:
  * connect, LCD, the exact bytes of a key press, telemetry, unplug and replug; (c) serial
  * text with markup stays text; (d) without Web Serial the panel says why and the ride still
- * runs; (e) the PID panel and the replay file errors; (f) the persisted log across a reload. Every wait polls for a condition.
+ * runs; (e) the PID panel and the replay file errors (a binary file refused as such); (f) the persisted log across a reload; (g) a stall
+ * the board can end reads "Standing", and a key pressed before Play says it waits for the ride's clock. Every wait polls for a condition.
  */
 import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
@@ -389,6 +390,43 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
     await page.close();
   });
 
+  it('(g) a stall the board can end is "Standing", never "Ride ended"; keys before Play say they wait for the ride\'s clock', async () => {
+    const { page, errors } = await harness.openPage();
+    const status = () => page.locator('#status').innerText();
+    const rideTime_s = async () => {
+      const [min, sec] = (await text(page, 'readout-time')).split(':').map(Number);
+      return 60 * min + sec;
+    };
+    await page.getByTestId('warp').selectOption('100');
+    await showView(page, 'board');
+    await page.getByTestId('transport-virtual').check();
+    await page.getByTestId('board-connect').click();
+    await expect.poll(() => badge(page), { timeout: 20_000 }).toBe('connected');
+    // Power-on: the relays are open, so the bike stands; the ride has not ended.
+    await expect.poll(status, { timeout: 20_000 }).toMatch(/^Standing at 0:00\.00: the board's relays have the drive off \(press 2, Pwr/);
+    expect(await text(page, 'keypad-note')).toBe('');
+    // A key before Play: sent, and the keypad says at once that it waits for the ride's clock.
+    await page.getByTestId('key-2').click();
+    await expect.poll(() => text(page, 'keypad-note')).toBe("Key 2 sent and waiting: the board runs on the ride's clock and reads it at its next 50 ms pass once the ride plays. Press Play.");
+    await expect.poll(() => logText(page)).toContain('$EBK,2');
+    expect(await text(page, 'board-mode')).toBe('OFF'); // not acted on yet
+    await page.getByTestId('run').click();
+    // Playing, the waiting key acts: power, riding, the note gone.
+    await expect.poll(() => text(page, 'board-mode'), { timeout: 20_000 }).toBe('POWER');
+    await expect.poll(status, { timeout: 20_000 }).toBe('Riding at 100× …');
+    expect(await text(page, 'keypad-note')).toBe('');
+    await expect.poll(() => page.getByTestId('readout-speed').innerText(), { timeout: 20_000 }).not.toMatch(/^0\.00 /);
+    // Key 0 opens the relays while playing: the bike coasts down and stands, and the clock runs on.
+    await page.getByTestId('key-0').click();
+    expect(await text(page, 'keypad-note')).toBe(''); // playing: the key acts at once
+    await expect.poll(status, { timeout: 60_000 }).toBe("Standing: the board's relays have the drive off (press 2, Pwr, on the board's keypad for power); the ride's clock runs on at 100×.");
+    const standing_s = await rideTime_s();
+    await expect.poll(rideTime_s, { timeout: 20_000 }).toBeGreaterThan(standing_s + 5);
+    expect(await status()).toMatch(/^Standing: /);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
   it('(e) the PID panel: thesis presets from the wasm loop, bad gains named; replay errors name the line', async () => {
     const { page, errors } = await harness.openPage();
     const loop = new ActuatorLoop(core);
@@ -433,6 +471,15 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
     await page.getByTestId('replay-file').setInputFiles(file);
     await page.getByTestId('board-connect').click();
     await expect.poll(() => text(page, 'replay-error')).toMatch(/^broken\.txt, line 2: /);
+    // A binary file is refused as such, at its first binary byte, not quoted as mojibake.
+    const noise = Uint8Array.from({ length: 4096 }, (_, i) => (i * 7919 + 13) % 251);
+    const binary = join(dir, 'image.bin');
+    writeFileSync(binary, noise);
+    await page.getByTestId('replay-file').setInputFiles(binary);
+    await page.getByTestId('board-connect').click();
+    // Byte 0 is 13 (a carriage return, text); byte 1 is 0x97, a UTF-8 continuation byte with no lead.
+    expect([noise[0], noise[1]]).toEqual([13, 0x97]);
+    await expect.poll(() => text(page, 'replay-error')).toBe('image.bin, this is not a text log (binary data at byte 1)');
     // A good capture replays: the LCD shows its rows, and at its end the link is disconnected for good.
     const capture = join(dir, 'capture.txt');
     writeFileSync(capture, [good, line({ type: 'lcd', row: 0, text: 'replayed row' }).trimEnd()].join('\n') + '\n');

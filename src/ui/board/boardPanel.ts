@@ -40,6 +40,8 @@ import { TelemetryChart } from './telemetryChart.ts';
 import { twinInputs, type TwinInputs } from './twinInputs.ts';
 import { TwinToggle } from './twinToggle.ts';
 import { virtualBoardLink } from './virtualBoardLink.ts';
+import { keyWaitText } from './keyWait.ts';
+import { isTerminalStatus } from '../rideStatusText.ts';
 import type { Units } from '../unitSystem.ts';
 import type { MountView } from '../shell/context.ts';
 
@@ -87,7 +89,12 @@ export class BoardPanel {
   private readonly logNote: HTMLElement;
   private mapping: BoardMapping | undefined;
   private readonly clockNote: HTMLElement;
+  /** At the keypad: what became of a key pressed while the virtual board's clock stands. */
+  private readonly keyNote: HTMLElement;
   private playing = false;
+  private rideOver = false;
+  /** Keys sent to the virtual board while the ride is paused, waiting for its next pass. */
+  private waitingKeys: BoardKey[] = [];
 
   private link: Connection | undefined;
   private linkKind: TransportChoice | undefined;
@@ -125,6 +132,7 @@ export class BoardPanel {
     this.chart = new TelemetryChart(plot);
     this.logNote = h('p', { class: 'hint', 'data-testid': 'log-note', 'aria-live': 'polite' });
     this.clockNote = h('p', { class: 'hint', 'data-testid': 'board-clock-note', 'aria-live': 'polite' });
+    this.keyNote = h('p', { class: 'keypad-note', 'data-testid': 'keypad-note', role: 'status', 'aria-live': 'polite' });
     this.boardLog = new BoardLog((text) => (this.logNote.textContent = text));
     const core = loadEbikeBrowser();
     this.pid = new PidPanel(core);
@@ -143,7 +151,7 @@ export class BoardPanel {
       h('div', { class: 'board-grid' },
         this.conn.el,
         h('div', { class: 'board-face', 'aria-label': 'Board LCD, keypad and relays' },
-          this.lcd.el, lcdLegend(), this.keypad.el,
+          this.lcd.el, lcdLegend(), this.keypad.el, this.keyNote,
           h('p', { class: 'hint', text: 'Keys: click, or type 0–9 * # while the pointer is over this panel or it has the focus.' }),
           this.clockNote,
           this.status.el),
@@ -169,6 +177,9 @@ export class BoardPanel {
     }));
     this.unsubscribe.push(deps.bus.observeStatus((s) => {
       this.playing = s.playing;
+      this.rideOver = isTerminalStatus(s.plantStatus);
+      // Playing, the board reads the waiting keys at its next pass: the note has done its job.
+      if (s.playing) this.showWaitingKeys([]);
       this.showClockNote();
       const attached = s.firmware !== undefined;
       if (attached !== this.firmwareAttached) this.onFirmwareChanged(attached);
@@ -337,6 +348,7 @@ export class BoardPanel {
   }
 
   private showSource(): void {
+    if (this.linkKind !== 'virtual') this.showWaitingKeys([]);
     this.showClockNote();
     const kind = this.linkKind;
     this.source.dataset.source = kind ?? 'none';
@@ -353,6 +365,13 @@ export class BoardPanel {
     const link = this.link;
     if (!link) return;
     link.sendKey(key).catch((e: Error) => this.logView.add('note', `key ${key} not sent: ${e.message}`));
+    // The virtual board only acts on the ride's clock (docs/serial-protocol.md, "The virtual board's clock").
+    if (this.linkKind === 'virtual' && (!this.playing || this.rideOver)) this.showWaitingKeys([...this.waitingKeys, key]);
+  }
+
+  private showWaitingKeys(keys: BoardKey[]): void {
+    this.waitingKeys = keys;
+    this.keyNote.textContent = keys.length === 0 ? '' : keyWaitText(keys, this.rideOver);
   }
 
   // ---- firmware in the loop -------------------------------------------------------------
