@@ -22,6 +22,7 @@ import { rideSettings, startSocForRestVoltage } from '../sim/sweep/rideSettings.
 import { roadOfRoute, withStops, type RideRoad } from '../sim/rideRoad.ts';
 import { RouteFormatError } from '../sim/routes.ts';
 import { plausibilityFlags } from '../sim/plausibility.ts';
+import { rideNotes } from '../sim/rideNotes.ts';
 import { stopReasonText, type RouteInfo } from '../sim/run.ts';
 import { parseStrategy, runStrategyRide, StrategyError, strategyPlan, type StrategyPlan } from '../sim/strategies/index.ts';
 import type { ModelDescription } from '../sim/models.ts';
@@ -125,13 +126,16 @@ function main(argv: string[]): number {
     stop_reason_text: stopReasonText(result.summary),
     // Numbers a bicycle cannot show, each with its reason (src/sim/plausibility.ts, docs/plausibility.md).
     plausibility_flags: plausibilityFlags(result.summary),
+    // Numbers that are right but read as a fault without their reason (src/sim/rideNotes.ts).
+    summary_notes: rideNotes(result.summary),
   };
   if (args.json) {
     console.log(JSON.stringify(summary, null, 2));
   } else {
     // A flag reads as a line, its value rounded as the table rounds numbers.
     const flags = summary.plausibility_flags.map((f) => `${f.field} = ${tableNumber(f.value)} ⚠ ${f.reason}`);
-    for (const [key, value] of Object.entries({ ...summary, plausibility_flags: flags })) printEntry(key, value);
+    const notes = summary.summary_notes.map((n) => `${n.field}: ${n.note}`);
+    for (const [key, value] of Object.entries({ ...summary, plausibility_flags: flags, summary_notes: notes })) printEntry(key, value);
   }
   return 0;
 }

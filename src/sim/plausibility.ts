@@ -11,6 +11,9 @@
  *   winding      ≤ MAX_WINDING_C           (150 °C)
  *   ride time    ≤ MAX_RIDE_DURATION_S     (24 h)
  *   a loss       ≥ −NEGATIVE_LOSS_TOLERANCE_WH (a loss is energy leaving the bike; below 0 it is not a loss)
+ *   distance     a road ride ended by the low-voltage cut-off with soc > CUTOFF_CHARGE_LEFT_SOC (0.15) is the
+ *                cut-off's range, not the pack's: the loaded voltage V_bus = OCV − v_rc − R·I sagged to
+ *                stop_below_v under the current I while OCV(soc) was still well above it
  *
  * Each check is a pure function of the value (SI units), so the summary, the compare table, the
  * live readouts and the CLI's JSON all give the same reason for the same number.
@@ -30,6 +33,17 @@ export const MAX_WINDING_C = 150;
 export const MAX_RIDE_DURATION_S = 24 * 3600;
 /** Half the last digit the summary shows (0.1 Wh): a loss that rounds to 0.0 is not flagged. */
 export const NEGATIVE_LOSS_TOLERANCE_WH = 0.05;
+
+/**
+ * Above this charge left, a ride the low-voltage cut-off ended was ended by the sag under its load, not by
+ * an empty pack. Below it the pack is near its end of discharge, where any load meets the cut-off: the road
+ * model's VRLA knee (R0 + K/soc) is set so that a C/2 discharge reaches its end voltage at 5 % (docs/model.md,
+ * "Battery"), the Li-ion curves fall steeply below 10 %, and the prototype's fitted pack on thesis scenario 2's
+ * road meets 43.6 V at 10 % under only 2 A. 15 % clears those (assumption; docs/plausibility.md).
+ */
+export const CUTOFF_CHARGE_LEFT_SOC = 0.15;
+/** A road steeper than this at the stop is called a climb (or a descent) in the reason. */
+const CLIMB_GRADE_PCT = 1;
 
 const kmh = (mps: number) => `${(mps * 3.6).toFixed(0)} km/h (${(mps / 0.44704).toFixed(0)} mph)`;
 
@@ -70,6 +84,23 @@ export function lossFlag(loss: 'drag' | string, loss_wh: number): string | undef
     : `negative: a loss cannot be below 0 (${work} gained); a numeric artefact of the ledger`;
 }
 
+/** A road ride stopped by the voltage cut-off with charge left: the reason, with the numbers at the stop. */
+export function cutoffChargeLeftFlag(
+  s: Pick<RunSummary, 'stop_reason' | 'final_voltage_v' | 'final_current_a' | 'final_grade_rad' | 'road'>,
+): string | undefined {
+  if (s.stop_reason !== 'voltage-low' || !s.road || !(s.road.final_soc > CUTOFF_CHARGE_LEFT_SOC)) return undefined;
+  const grade_pct = Math.tan(s.final_grade_rad) * 100;
+  const where =
+    grade_pct >= CLIMB_GRADE_PCT ? `on a ${grade_pct.toFixed(1)} % climb` : grade_pct <= -CLIMB_GRADE_PCT ? `on a ${(-grade_pct).toFixed(1)} % descent` : 'on the flat';
+  const rest = Number.isFinite(s.road.final_ocv_v) && s.road.final_ocv_v > 0 ? ` (${s.road.final_ocv_v.toFixed(1)} V at rest)` : '';
+  const sagged = grade_pct >= CLIMB_GRADE_PCT ? 'the pack sagged under load on the climb' : 'the pack sagged under load';
+  return (
+    `ended by the low-voltage cut-off with ${(s.road.final_soc * 100).toFixed(0)} % charge left: ` +
+    `${s.final_voltage_v.toFixed(1)} V under ${s.final_current_a.toFixed(1)} A ${where}${rest}; ` +
+    `${sagged}; it is not empty: this range is the cut-off's, not the battery's`
+  );
+}
+
 /** One number of a run's summary outside its bound: the summary's field (dotted path), its value, why. */
 export interface PlausibilityFlag {
   field: string;
@@ -91,6 +122,7 @@ export function plausibilityFlags(s: RunSummary): PlausibilityFlag[] {
     const reason = flag(value);
     if (reason) out.push({ field, value, reason });
   };
+  check('distance_m', s.distance_m, () => cutoffChargeLeftFlag(s));
   check('duration_s', s.duration_s, durationFlag);
   check('final_voltage_v', s.final_voltage_v, packVoltageFlag);
   check('max_speed_mps', s.max_speed_mps, speedFlag);

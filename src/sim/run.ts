@@ -67,6 +67,8 @@ export interface RoadEnergyWh {
 
 export interface RoadSummary {
   final_soc: number;
+  /** The pack's rest (open-circuit) voltage at the end: what it reads unloaded, beside the loaded final_voltage_v. */
+  final_ocv_v: number;
   energy_left_wh: number;
   min_voltage_v: number;
   max_motor_temp_c: number;
@@ -85,6 +87,10 @@ export interface RunSummary {
   duration_s: number;
   mean_current_a: number;
   final_voltage_v: number;
+  /** The battery current at the end (positive: discharging), the load the final voltage was read under. */
+  final_current_a: number;
+  /** The road's angle at the end (positive: climbing). */
+  final_grade_rad: number;
   final_speed_mph: number;
   min_speed_mph: number;
   max_speed_mph: number;
@@ -161,6 +167,8 @@ export function summarizeOutputs(
     duration_s: r('time_s'),
     mean_current_a: r('mean_current_a'),
     final_voltage_v: r('voltage_v'),
+    final_current_a: r('current_a'),
+    final_grade_rad: r('grade_rad'),
     final_speed_mph: mpsToMph(r('speed_mps')),
     min_speed_mph: mpsToMph(r('min_speed_mps')),
     max_speed_mph: mpsToMph(r('max_speed_mps')),
@@ -202,6 +210,7 @@ export function summarizeOutputs(
     } satisfies RoadEnergyWh);
     summary.road = {
       final_soc: r('soc'),
+      final_ocv_v: r('battery_ocv_v'),
       energy_left_wh: wh('energy_left_j'),
       min_voltage_v: r('min_voltage_v'),
       max_motor_temp_c: r('max_motor_temp_c'),

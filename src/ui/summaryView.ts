@@ -3,11 +3,13 @@
  * preset, route, every setting, the changes made mid-ride) beside what it did
  * (distance, time, energy, and for the road model charge, motor heat, stops, walks
  * and stalls), so two runs can be told apart from the table alone. A number outside the
- * plausibility bounds (sim/plausibility.ts, docs/plausibility.md) carries a ⚠ and its reason.
+ * plausibility bounds (sim/plausibility.ts, docs/plausibility.md) carries a ⚠ and its reason; a number
+ * that is right but reads as a fault (sim/rideNotes.ts) carries a note in brackets, without a ⚠.
  */
 import { OUTPUTS } from '../sim/plantLayout.generated.ts';
 import { DRIVE_MODES } from '../sim/plant.ts';
 import { flagOfField, plausibilityFlags, type PlausibilityFlag } from '../sim/plausibility.ts';
+import { noteOfField, rideNotes } from '../sim/rideNotes.ts';
 import type { RunSummary } from '../sim/run.ts';
 import { settingLabel, valueText } from './settingText.ts';
 import { UNITS, type Units, type UnitSystem } from './unitSystem.ts';
@@ -41,6 +43,8 @@ interface Line {
   road?: boolean;
   /** The summary field whose plausibility flag (sim/plausibility.ts) is shown beside the number. */
   field?: string;
+  /** The summary field whose note (sim/rideNotes.ts) is shown beside the number. */
+  note?: string;
 }
 
 const out = (r: RunRecord, name: (typeof OUTPUTS)[number]) => r.outputs[OUTPUTS.indexOf(name)];
@@ -49,7 +53,7 @@ const netWh = (s: RunSummary) => s.energy_wh.battery_out - s.energy_wh.battery_i
 const MIN_DISTANCE_FOR_RATE_M = 100;
 
 export const SUMMARY_LINES: Line[] = [
-  { label: 'distance', value: (r, u) => u.distance(r.summary.distance_m), unit: (u) => u.distanceLabel, digits: 2 },
+  { label: 'distance', value: (r, u) => u.distance(r.summary.distance_m), unit: (u) => u.distanceLabel, digits: 2, field: 'distance_m' },
   { label: 'time', value: (r) => r.summary.duration_min, unit: () => 'min', digits: 1, field: 'duration_s' },
   { label: 'energy out of the battery', value: (r) => r.summary.energy_wh.battery_out, unit: () => 'Wh', digits: 1 },
   { label: 'energy back into the battery', value: (r) => r.summary.energy_wh.battery_in, unit: () => 'Wh', digits: 1 },
@@ -78,17 +82,25 @@ export const SUMMARY_LINES: Line[] = [
   { label: 'time walking', value: (r) => out(r, 'walk_time_s') / 60, unit: () => 'min', digits: 1, road: true },
   { label: 'air drag loss', value: (r) => out(r, 'drag_loss_j') / 3600, unit: () => 'Wh', digits: 1, road: true, field: 'energy_wh.drag' },
   { label: 'friction brake loss', value: (r) => out(r, 'brake_loss_j') / 3600, unit: () => 'Wh', digits: 1, road: true, field: 'energy_wh.brakes' },
-  { label: 'regenerated into the battery', value: (r) => out(r, 'regen_energy_j') / 3600, unit: () => 'Wh', digits: 1, road: true },
+  { label: 'regenerated into the battery', value: (r) => out(r, 'regen_energy_j') / 3600, unit: () => 'Wh', digits: 1, road: true, note: 'energy_wh.regenerated' },
 ];
 
 /** Each run's flags, worked out once (a record is never changed after it is made). */
 const flagsOf = new WeakMap<RunRecord, PlausibilityFlag[]>();
-function flagOf(r: RunRecord, l: Line): string | undefined {
+function flagOf(r: RunRecord, l: Pick<Line, 'field'>): string | undefined {
   if (!l.field) return undefined;
   let flags = flagsOf.get(r);
   if (!flags) flagsOf.set(r, (flags = plausibilityFlags(r.summary)));
   return flagOfField(flags, l.field);
 }
+
+/** The ride's note on a line's number, or undefined (notes are cheap: worked out when shown). */
+const noteOf = (r: RunRecord, l: Line): string | undefined => (l.note ? noteOfField(rideNotes(r.summary), l.note) : undefined);
+const noted = (text: string, note: string | undefined) => (note ? `${text} (${note})` : text);
+
+/** The stop reason, with a ⚠ when the cut-off stopped a pack with charge left (the distance line says why). */
+const endedByCell = (r: RunRecord): string | Node =>
+  notStarted(r) ? NOT_STARTED : flagged(r.summary.stop_reason, flagOf(r, { field: 'distance_m' }) && 'the cut-off, not an empty pack: see distance');
 
 /** The number as shown, and beside it a ⚠ with the reason when it is not physically possible as shown. */
 function flagged(text: string, flag: string | undefined): string | Node {
@@ -208,14 +220,14 @@ export function renderSummary(table: HTMLTableElement, r: RunRecord | undefined,
     return;
   }
   table.replaceChildren(
-    row(['ended by', r.summary.stop_reason]),
+    row(['ended by', endedByCell(r)]),
     // After a mid-ride change the mode and the settings are the ride's last ones; the changes say what came before.
     row([r.changes.length ? 'model / mode at the end' : 'model / mode', `${r.model} / ${modeText(r.summary.mode)}`]),
     ...(r.preset ? [row(['preset', r.preset])] : []),
     row(['route', r.route]),
     ...linesFor(r).map((l) => {
       const v = l.value(r, u);
-      const text = withUnit(fmt(v, l.digits), v === undefined ? '' : l.unit(u));
+      const text = noted(withUnit(fmt(v, l.digits), v === undefined ? '' : l.unit(u)), noteOf(r, l));
       return row([l.label, flagged(text, v === undefined ? undefined : flagOf(r, l))]);
     }),
     row(['changed mid-ride', r.changes.length ? r.changes.join('; ') : 'nothing']),
@@ -249,7 +261,7 @@ export function renderCompare(table: HTMLTableElement, kept: RunRecord | undefin
     row(['model', kept.model, now.model, kept.model === now.model ? 'same' : 'differs']),
     row(['preset', kept.preset ?? '—', now.preset ?? '—', kept.preset === now.preset ? 'same' : 'differs']),
     row(['route', kept.route, now.route, kept.route === now.route ? 'same' : 'differs']),
-    row(['ended by', endedBy(kept), endedBy(now), endedBy(kept) === endedBy(now) ? 'same' : 'differs']),
+    row(['ended by', endedByCell(kept), endedByCell(now), endedBy(kept) === endedBy(now) ? 'same' : 'differs']),
     row(['changed mid-ride', kept.changes.join('; ') || 'nothing', now.changes.join('; ') || 'nothing', '']),
     ...inputs.differing.map(([label, a, b]) => row([label, a, b, 'differs'])),
     ...(inputs.same.length ? [spanning('settings the same in both', settingsList(inputs.same, 'the same in both', 'compare-same'))] : []),
@@ -258,7 +270,7 @@ export function renderCompare(table: HTMLTableElement, kept: RunRecord | undefin
       if (notStarted(kept) || notStarted(now)) return row([label, notStarted(kept) ? NOT_STARTED : fmt(l.value(kept, u), l.digits), notStarted(now) ? NOT_STARTED : fmt(l.value(now, u), l.digits), '—']);
       const a = l.value(kept, u), b = l.value(now, u);
       if (a === undefined || b === undefined) return row([label, fmt(a, l.digits), fmt(b, l.digits), '—']);
-      return row([label, flagged(fixed(a, l.digits), flagOf(kept, l)), flagged(fixed(b, l.digits), flagOf(now, l)), difference(a, b, l.digits)]);
+      return row([label, flagged(noted(fixed(a, l.digits), noteOf(kept, l)), flagOf(kept, l)), flagged(noted(fixed(b, l.digits), noteOf(now, l)), flagOf(now, l)), difference(a, b, l.digits)]);
     }),
   );
 }
