@@ -7,6 +7,8 @@
 import { readFileSync } from 'node:fs';
 import { UsageError } from './cliArgs.ts';
 import { parseSweepArgs, SWEEP_USAGE, type SweepArgs } from './sweepArgs.ts';
+import { CUTOFF_FLAG_FIELD } from '../sim/plausibility.ts';
+import { cutoffChargeLeftText } from '../sim/sweep/cutoffCount.ts';
 import { startSweep } from '../sim/sweep/nodePool.ts';
 import { planSweep } from '../sim/sweep/plan.ts';
 import type { SweepOutcome, SweepProgress } from '../sim/sweep/types.ts';
@@ -51,7 +53,9 @@ function printTable(outcomes: SweepOutcome[]): void {
     const m = o.metrics;
     return [
       String(o.index), ...inputs, m.distance_mi.toFixed(3), (m.time_s / 60).toFixed(1), m.energy_wh.toFixed(2),
-      m.wh_per_mi === null ? '—' : m.wh_per_mi.toFixed(2), m.regenerated_wh.toFixed(3), m.final_voltage_v.toFixed(2), m.stop_reason,
+      m.wh_per_mi === null ? '—' : m.wh_per_mi.toFixed(2), m.regenerated_wh.toFixed(3), m.final_voltage_v.toFixed(2),
+      // The cut-off with charge left: this range is the cut-off's (the JSONL's plausibility_flags say by how much).
+      m.stop_reason + (o.plausibility_flags?.some((f) => f.field === CUTOFF_FLAG_FIELD) ? ' ⚠ charge left' : ''),
     ];
   });
   const widths = head.map((h, k) => Math.max(h.length, ...rows.map((r) => (k < r.length - 1 || r.length === head.length ? (r[k] ?? '').length : 0))));
@@ -139,6 +143,8 @@ export async function sweepMain(argv: string[]): Promise<number> {
   else if (!args.jsonl) printTable(outcomes);
   const failed = outcomes.filter((o) => !o.ok).length;
   if (failed) process.stderr.write(`sweep: ${failed} of ${outcomes.length} points failed (each says why)\n`);
+  const cutoff = cutoffChargeLeftText(outcomes);
+  if (cutoff) process.stderr.write(`sweep: ${cutoff}\n`);
   if (interrupted) {
     process.stderr.write(`sweep: interrupted after ${outcomes.length} points\n`);
     return 130;

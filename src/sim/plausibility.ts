@@ -84,6 +84,9 @@ export function lossFlag(loss: 'drag' | string, loss_wh: number): string | undef
     : `negative: a loss cannot be below 0 (${work} gained); a numeric artefact of the ledger`;
 }
 
+/** The summary field the cut-off-with-charge-left flag is on (the distance, i.e. the range). */
+export const CUTOFF_FLAG_FIELD = 'distance_m';
+
 /** A road ride stopped by the voltage cut-off with charge left: the reason, with the numbers at the stop. */
 export function cutoffChargeLeftFlag(
   s: Pick<RunSummary, 'stop_reason' | 'final_voltage_v' | 'final_current_a' | 'final_grade_rad' | 'road'>,
@@ -122,7 +125,7 @@ export function plausibilityFlags(s: RunSummary): PlausibilityFlag[] {
     const reason = flag(value);
     if (reason) out.push({ field, value, reason });
   };
-  check('distance_m', s.distance_m, () => cutoffChargeLeftFlag(s));
+  check(CUTOFF_FLAG_FIELD, s.distance_m, () => cutoffChargeLeftFlag(s));
   check('duration_s', s.duration_s, durationFlag);
   check('final_voltage_v', s.final_voltage_v, packVoltageFlag);
   check('max_speed_mps', s.max_speed_mps, speedFlag);

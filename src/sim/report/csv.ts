@@ -30,6 +30,6 @@ export function outcomesToCsv(outcomes: readonly SweepOutcome[]): string {
 
 /** The sweep's spec and outcomes (without the full summaries, which the CSV lacks too, unless asked). */
 export function outcomesToJson(spec: SweepSpec, outcomes: readonly SweepOutcome[], withSummaries = false): string {
-  const slim = outcomes.map((o) => (o.ok && !withSummaries ? { index: o.index, inputs: o.inputs, ok: true, metrics: o.metrics } : o));
+  const slim = outcomes.map((o) => (o.ok && !withSummaries ? { index: o.index, inputs: o.inputs, ok: true, metrics: o.metrics, ...(o.plausibility_flags ? { plausibility_flags: o.plausibility_flags } : {}) } : o));
   return `${JSON.stringify({ format: 'ebike-sweep-results', version: 1, spec, outcomes: slim }, null, 1)}\n`;
 }

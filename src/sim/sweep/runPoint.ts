@@ -1,9 +1,10 @@
 /**
  * What a worker does with one job: the point's ride (pointRide.ts) run to its end under its
- * strategy, and its headline metrics. Never throws: a refused input, a plant refusal or a
+ * strategy, its headline metrics and its plausibility flags. Never throws: a refused input, a plant refusal or a
  * numeric failure becomes { ok: false, error, field }, so one bad point never stops a sweep.
  */
 import { PlantInputError } from '../plant.ts';
+import { plausibilityFlags } from '../plausibility.ts';
 import { RouteFormatError } from '../routes.ts';
 import type { RunSummary } from '../run.ts';
 import { FRESH_PLANTS, runStrategyRide, type PlantSource } from '../strategies/index.ts';
@@ -37,7 +38,7 @@ export function runSweepPoint(core: EbikeCore, spec: SweepSpec, point: SweepPoin
   try {
     const ride = pointRide(core, spec, point, roads);
     const { summary } = runStrategyRide(core, ride.model, ride.settings, ride.road, ride.plan, {}, ride.context, plants);
-    return { ...base, ok: true, metrics: sweepMetrics(summary), summary };
+    return { ...base, ok: true, metrics: sweepMetrics(summary), summary, plausibility_flags: plausibilityFlags(summary) };
   } catch (e) {
     const message = e instanceof Error ? e.message : String(e);
     if (e instanceof SweepInputError) return { ...base, ok: false, error: message, field: e.field };

@@ -8,6 +8,7 @@
  * 'cda_m2', 'battery_capacity_ah', ...) or one of SPECIAL_AXES. 'drive_mode' takes a mode's
  * name ('battery', 'regen', 'manual', 'open') or its number. docs/sweeps.md has the details.
  */
+import type { PlausibilityFlag } from '../plausibility.ts';
 import type { RideRoad } from '../rideRoad.ts';
 import type { RouteInfo, RunSummary } from '../run.ts';
 import type { EbikeCore } from '../wasm/ebikeCore.ts';
@@ -76,7 +77,18 @@ export interface SweepMetrics {
 }
 
 export type SweepOutcome =
-  | { index: number; inputs: Record<string, SweepValue>; ok: true; metrics: SweepMetrics; summary: RunSummary }
+  | {
+      index: number;
+      inputs: Record<string, SweepValue>;
+      ok: true;
+      metrics: SweepMetrics;
+      summary: RunSummary;
+      /**
+       * plausibilityFlags(summary) (src/sim/plausibility.ts): e.g. a range the low-voltage cut-off ended with
+       * charge left. Every sweep point has it; outcomes made elsewhere (a scenario set's own rides) may not.
+       */
+      plausibility_flags?: PlausibilityFlag[];
+    }
   | { index: number; inputs: Record<string, SweepValue>; ok: false; error: string; field?: string };
 
 export interface SweepProgress {

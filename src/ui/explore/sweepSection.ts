@@ -5,6 +5,7 @@
  * redraws at most a few times a second while they do. Cancel stops every worker at once
  * (the pool terminates them) and keeps what had finished.
  */
+import { showCutoffNote } from './cutoffNote.ts';
 import { outcomesToCsv, outcomesToJson } from '../../sim/report/csv.ts';
 import { buildReportHtml } from '../../sim/report/reportHtml.ts';
 import { encodeShareState, SHARE_PARAM, type ExploreShare } from '../../sim/report/shareState.ts';
@@ -146,6 +147,7 @@ export class SweepSection {
     }
     delete this.el.dataset.cancelled;
     this.showFailures(failed);
+    showCutoffNote(this.status, this.outcomes);
     this.chart.setOutcomes(this.outcomes, view);
     this.exports.hidden = this.outcomes.length === 0;
     this.el.dataset.state = cancelled ? 'cancelled' : 'done';
