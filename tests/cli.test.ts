@@ -282,6 +282,32 @@ describe.skipIf(!roadModelBuilt()).concurrent('sim CLI, road model (skipped whil
     ]);
   });
 
+  it('a ride the cut-off ended with charge left (the tester\'s 112.3 kg on test drive 2): the flag at the distance, in the JSON and as a text line', async () => {
+    const args = ['--route', `${ROUTES_DIR}reconstructed-test-drive-2.json`, '--rider-mass-kg', '112.3'];
+    const r = await sim(...args, '--json');
+    expect(r.code, r.err).toBe(0);
+    const j = JSON.parse(r.out);
+    expect(j.distance_mi).toBeCloseTo(2.125, 3);
+    expect([j.stop_reason, j.final_voltage_v, j.final_current_a]).toEqual(['voltage-low', expect.closeTo(43.6, 9), expect.closeTo(20, 9)]);
+    const grade = (Math.tan(j.final_grade_rad) * 100).toFixed(1);
+    const reason =
+      `ended by the low-voltage cut-off with ${(j.road.final_soc * 100).toFixed(0)} % charge left: 43.6 V under 20.0 A on a ${grade} % climb ` +
+      `(${j.road.final_ocv_v.toFixed(1)} V at rest); the pack sagged under load on the climb; it is not empty: this range is the cut-off's, not the battery's`;
+    expect(j.road.final_soc).toBeGreaterThan(0.7);
+    expect(j.plausibility_flags).toEqual([{ field: 'distance_m', value: j.distance_m, reason }]);
+    expect(j.summary_notes).toEqual([]);
+    const text = await sim(...args);
+    expect(text.out.split('\n')).toContain(`${'plausibility_flags[0]'.padEnd(36)} distance_m = ${Number(j.distance_m.toPrecision(6))} ⚠ ${reason}`);
+  });
+
+  it('a regeneration ride that never braked says why it regenerated nothing (scenario 2, road model, a note, not a flag)', async () => {
+    const r = await sim('--scenario', 'thesis-s2-regen', '--model', 'road', '--preset', 'prototype');
+    expect(r.code, r.err).toBe(0);
+    const line = r.out.split('\n').find((l) => l.startsWith('summary_notes[0]'))!;
+    expect(line).toMatch(/ energy_wh\.regenerated: no energy regenerated: regeneration acts when braking.*set a speed limit for descents or place stop signs$/);
+    expect(line).not.toContain('⚠');
+  });
+
   it('--route alone rides the road model with the prototype preset to the route end, recording every setting', async () => {
     const r = await sim('--route', shaker, '--json');
     expect(r.code, r.err).toBe(0);
