@@ -73,9 +73,11 @@ describe('sweep engine (Node)', () => {
         subset.map(async (k) => {
           const single = await sim(...singleRunArgs(spec, plan[k], ROUTES_DIR), '--json');
           expect(single.code, single.err).toBe(0);
-          const { scenario: _s, strategy: _t, stop_reason_text: _r, plausibility_flags: _f, ...summary } = JSON.parse(single.out);
+          const { scenario: _s, strategy: _t, stop_reason_text: _r, plausibility_flags: flags, summary_notes: _n, ...summary } = JSON.parse(single.out);
           const o = outcomes[k];
           expect(o.ok && o.summary).toEqual(summary);
+          // The point carries the single run's flags (a cut-off with charge left among them).
+          expect(o.ok && o.plausibility_flags).toEqual(flags);
         }),
       );
     }
