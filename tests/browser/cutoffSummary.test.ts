@@ -23,7 +23,7 @@ describe.runIf(browserTestsEnabled)('the cut-off with charge left in the Ride su
   });
 
   it('test drive 2 to the end: the distance carries the CLI\'s flag, the stop reason a ⚠', async () => {
-    const cli = runModelRide(core, MODELS.road, rideSettings(MODELS.road, 'prototype'), roadOfRoute(loadLibraryRoute('reconstructed-test-drive-2'))).summary;
+    const cli = runModelRide(core, MODELS.road, rideSettings(MODELS.road, 'prototype', undefined, {}), roadOfRoute(loadLibraryRoute('reconstructed-test-drive-2'))).summary;
     const flag = plausibilityFlags(cli).find((f) => f.field === CUTOFF_FLAG_FIELD)!;
     expect(flag.reason).toContain('this range is the cut-off\'s, not the battery\'s');
     const { page, errors } = await harness.openPage();
