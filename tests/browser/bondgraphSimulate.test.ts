@@ -88,6 +88,26 @@ describe.runIf(browserTestsEnabled)('simulating bond graphs in the panel (Chromi
     expect(errors).toEqual([]);
   }, 120_000);
 
+  it('figure 4.15 (the thesis plant\'s graph) runs before any ride, its plant sources held at the level ride\'s efforts, said beside the result', async () => {
+    const { page, errors } = await open();
+    await page.getByTestId('bg-graph-select').selectOption('fig4-15');
+    await page.getByTestId('bg-sim-kind-Se4').waitFor();
+    expect(await page.getByTestId('bg-sim-kind-Se4').inputValue()).toBe('plant');
+    await page.getByTestId('bg-sim-run').click();
+    await finished(page, 60_000);
+    expect(await page.getByTestId('bg-sim-ride-note').innerText()).toMatch(/^No ride recorded yet: Se1 at 0 N·m \(no pedalling\), Se4 at −0\.2806 N·m \(−Tfr\), Se8 at −4\.927 N/);
+    const g = parseBondGraph(readFileSync(fileURLToPath(new URL('../../public/bondgraphs/fig4-15.json', import.meta.url)), 'utf8'), 'fig4-15.json');
+    const held = { Se1: 0, Se4: -0.2806, Se8: -g.elements.find((e) => e.id === 'I7')!.parameters.inertance * 0.0045, Se12: -0.58115 };
+    const sources = Object.fromEntries(Object.entries(held).map(([k, value]) => [k, { kind: 'constant' as const, value }]));
+    const node = simulateBondGraph(g, { t_end_s: 10, samples: 1000, sources, initial: { q16: 50 * g.elements.find((e) => e.id === 'C16')!.parameters.capacitance } });
+    expect(node.final.outputs.f7).toBeGreaterThan(0); // the bike rides off forward
+    for (const [name, value] of [['p3', node.final.states.p3], ['f7', node.final.outputs.f7]] as const) {
+      const shown = Number(await page.locator(`[data-testid=bg-sim-final] tr[data-name=${name}]`).getAttribute('data-value'));
+      expect(Math.abs(shown - value) / Math.abs(value), name).toBeLessThan(1e-7);
+    }
+    expect(errors).toEqual([]);
+  }, 120_000);
+
   it('refuses an algebraic loop, a causal conflict, an unparsable law and a graph over the limit, naming them', async () => {
     const { page } = await open();
     const loop = file('loop.json', {

@@ -7,13 +7,14 @@
  * Export writes the same run as a Python (SciPy) or GNU Octave / MATLAB script (one .m file runs in both).
  *
  * Sources: each of the graph's sources gets a signal (constant, step, ramp, sine, table, or a plant
- * output recorded from the ride on the dashboard). Initial states and the end time are inputs too.
+ * output recorded from the ride on the dashboard; before a ride is recorded, such a source holds the
+ * level ride's effort, withoutRide in plantRun.ts, said in one line). Initial states and the end time are inputs too.
  * The view only observes: nothing here changes the graph or the ride.
  */
 import { Plotly } from '../plotly.ts';
 import type { EditableDoc } from '../../sim/bondgraph/editableGraph.ts';
 import { PLANT_BOND_DOMAIN, type LiveMapping } from '../../sim/bondgraph/plantBonds.ts';
-import { isPlantGraph } from '../../sim/bondgraph/simulate/plantRun.ts';
+import { isPlantGraph, withoutRide } from '../../sim/bondgraph/simulate/plantRun.ts';
 import type { SourceSignal } from '../../sim/bondgraph/types.ts';
 import { OUTPUTS } from '../../sim/plantLayout.generated.ts';
 import { outputId } from '../../sim/plant.ts';
@@ -67,6 +68,7 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
   const progress = h('span', { 'data-testid': 'bg-sim-progress', role: 'status' });
   const message = h('p', { class: 'bg-message', 'data-testid': 'bg-sim-message', role: 'alert' });
   const ledger = h('p', { class: 'hint', 'data-testid': 'bg-sim-ledger' });
+  const rideNote = h('p', { class: 'hint', 'data-testid': 'bg-sim-ride-note' });
   const finals = h('table', { class: 'bg-live-table', 'data-testid': 'bg-sim-final' });
   const plot = h('div', { class: 'bg-sim-plot', 'data-testid': 'bg-sim-plot' });
   const overlay = new LiveOverlay(host.svg);
@@ -86,6 +88,7 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
     sourcesBox,
     h('div', { class: 'bg-sim-row' }, run, ' ', cancel, ' ', bar, ' ', progress, ' ', exportPy, ' ', exportM),
     message,
+    rideNote,
     ledger,
     plot,
     h('div', { class: 'bg-grid' }, finals, liveTable),
@@ -191,7 +194,7 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
   refresh();
 
   /** The run's options from the form, or a message naming the field that is wrong. */
-  function options(): WireSimulateOptions | string {
+  function options(): (WireSimulateOptions & { rideNote?: string }) | string {
     const t = Number(tEnd.value);
     if (!(t > 0)) return `End time must be a positive number of seconds (got "${tEnd.value}")`;
     const init: Record<string, number> = {};
@@ -222,7 +225,12 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
         sources[id] = { kind: k, ...v } as SourceSignal;
       }
     }
-    if (usesRide && ride.t_s.length < 2) return 'A source replays a plant output, but no ride has been recorded yet: play a ride on the dashboard first, or choose another signal';
+    // A student opening the view first gets a run: the plant sources hold the level ride's efforts, said so beside the result.
+    if (usesRide && ride.t_s.length < 2) {
+      const g = host.graph();
+      const held = withoutRide(g?.doc ?? { elements: [] }, sources);
+      return { t_end_s: t, initial: init, sources: held.sources, samples: SAMPLES, rideNote: held.note };
+    }
     return {
       t_end_s: t,
       initial: init,
@@ -254,6 +262,8 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
     }
     message.textContent = '';
     message.classList.remove('error');
+    const { rideNote: note, ...wire } = opt;
+    rideNote.textContent = note ?? '';
     host.svg.markProblem(undefined);
     el.dataset.state = 'running';
     run.disabled = true;
@@ -277,7 +287,7 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
     lastPaint = -Infinity;
     overlay.setMapping(mapping);
     client
-      .simulate(g.doc, g.fileName, opt, {
+      .simulate(g.doc, g.fileName, wire, {
         onProgress: (p) => {
           bar.value = p.t_s / p.t_end_s;
           progress.textContent = `t = ${fmt(p.t_s, 4)} of ${fmt(p.t_end_s)} s, ${p.steps.toLocaleString('en-US')} steps`;
@@ -349,7 +359,8 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
       return;
     }
     try {
-      const text = await new BondGraphClient().exportScript(g.doc, g.fileName, format, opt);
+      const { rideNote: _note, ...wire } = opt;
+      const text = await new BondGraphClient().exportScript(g.doc, g.fileName, format, wire);
       const name = `${g.fileName.replace(/\.json$|\s.*$/g, '') || 'graph'}.${format === 'python' ? 'py' : 'm'}`;
       const a = h('a', { href: URL.createObjectURL(new Blob([text], { type: 'text/plain' })), download: name, 'data-testid': 'bg-sim-export-link' });
       el.dataset.exported = name;

@@ -6,7 +6,7 @@
  * the scenario's start voltage times Cb (docs/model.md).
  */
 import { OUTPUTS } from '../../plantLayout.generated.ts';
-import { Plant, type OutputName, type Settings } from '../../plant.ts';
+import { Plant, settingInfo, type OutputName, type Settings } from '../../plant.ts';
 import type { EbikeCore } from '../../wasm/ebikeCore.ts';
 import type { BondGraph, SourceSignal } from '../types.ts';
 import type { PlantColumns } from './signals.ts';
@@ -53,5 +53,51 @@ export function plantReplay(graph: BondGraph, startVoltage_v: number): { sources
   return {
     sources: Object.fromEntries(PLANT_SOURCE_OUTPUTS.map((o) => [`Se${o.slice(1)}`, { kind: 'plant', output: o } as SourceSignal])),
     initial: { q16: startVoltage_v * cb },
+  };
+}
+
+/**
+ * The plant's source efforts on the thesis's level battery ride (thesis-s1-battery-70: no
+ * pedalling, level road, moving forward, native/thesis.c): e1 = 0, e4 = −Tfr, e8 = −M·crr,
+ * e12 = −Tff, with M the graph's I7 (the weight in N the thesis uses as the mass) and Tfr, Tff, crr
+ * the plant's defaults (native/plant.h). While the bike moves forward these are exactly the
+ * plant's e_k, so a graph run with them is the plant's own run of that scenario.
+ */
+export function levelRideEfforts(graph: Pick<BondGraph, 'elements'>): Record<(typeof PLANT_SOURCE_OUTPUTS)[number], { value: number; unit: string; what: string }> {
+  const M = graph.elements.find((e) => e.id === 'I7')?.parameters.inertance ?? 40.257 * 9.81 + settingInfo('rider_weight_n').default;
+  return {
+    e1: { value: 0, unit: 'N·m', what: 'no pedalling' },
+    e4: { value: -settingInfo('tfr_nm').default, unit: 'N·m', what: '−Tfr' },
+    e8: { value: -M * settingInfo('rolling_coeff').default, unit: 'N', what: '−M·crr, level road' },
+    e12: { value: -settingInfo('tff_nm').default, unit: 'N·m', what: '−Tff' },
+  };
+}
+
+/**
+ * Before a ride is recorded, a source that replays a plant output holds a constant instead: the
+ * level-ride effort above for e1, e4, e8, e12 (times the source's scale), 0 for any other output.
+ * Returns the sources with those constants and one line saying what each is held at, or no note
+ * when no source reads the plant.
+ */
+export function withoutRide(graph: Pick<BondGraph, 'elements'>, sources: Record<string, SourceSignal>): { sources: Record<string, SourceSignal>; note?: string } {
+  const efforts = levelRideEfforts(graph);
+  const out: Record<string, SourceSignal> = {};
+  const held: string[] = [];
+  for (const [id, s] of Object.entries(sources)) {
+    if (s.kind !== 'plant') {
+      out[id] = s;
+      continue;
+    }
+    const known = efforts[s.output as keyof typeof efforts] as (typeof efforts)['e1'] | undefined;
+    const value = (known?.value ?? 0) * (s.scale ?? 1);
+    out[id] = { kind: 'constant', value };
+    const shown = Number(value.toPrecision(4)).toString().replace(/^-/, '−');
+    held.push(known ? `${id} at ${shown} ${known.unit} (${known.what})` : `${id} at 0 (the plant's ${s.output} has no default)`);
+  }
+  if (!held.length) return { sources: out };
+  const level = Object.values(sources).some((s) => s.kind === 'plant' && s.output in efforts);
+  return {
+    sources: out,
+    note: `No ride recorded yet: ${held.join(', ')}${level ? ', as on the thesis\'s level battery ride (scenario 1)' : ''}; play a ride on the dashboard to drive ${held.length > 1 ? 'them' : 'it'} from the plant.`,
   };
 }
