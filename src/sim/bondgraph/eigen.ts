@@ -11,6 +11,16 @@
  * When A is defective (repeated λ without a full set of eigenvectors) the participations are
  * taken from the normalised right eigenvector magnitudes instead, and `participationExact` is false.
  *
+ * A numerically zero eigenvalue, |λ| ≤ FREE_MODE_TOL · max|λ| (1e-12 of the fastest mode), is a
+ * free mode (an integrator: a combination of states nothing restores) and is given as λ = 0
+ * exactly, with no time constant (Infinity), ωn = 0 and no damping ratio (NaN): round-off leaves
+ * such a λ at ±1e-18 or so, where ζ = −σ/|λ| would read ±1, which means nothing (figure 4.15's free
+ * charge mode is 1.7e-18 against its 1.0e-2 mode: 1.7e-16 relative). Relative to the fastest mode,
+ * not to max|A_ij|: a badly scaled linearisation (the hydraulic line: max|A_ij| = 3.8e12, modes of
+ * 160–430 rad/s) has entries far above its eigenvalues. 1e-12, not nearer eps, for a zero resolved
+ * a little worse than eps; not larger, because a real slow mode of a stiff graph (a battery's
+ * hours against a winding's 0.1 ms) can be 1e-10 of the fastest and must keep its time constant.
+ *
  * Cost: O(n³) for n states; callers bound n (BOND_GRAPH_LIMITS) or run it in the worker.
  */
 import { complex, eigs, inv, type Complex, type MathNumericType } from 'mathjs';
@@ -22,17 +32,22 @@ export interface ComplexNumber {
 
 export interface Mode {
   eigenvalue: ComplexNumber;
-  /** −1/σ in s; Infinity for σ ≥ 0 (a marginal or unstable mode has no decay time). */
+  /** −1/σ in s; Infinity for σ ≥ 0 (a free, marginal or unstable mode has no decay time). */
   timeConstant_s: number;
   naturalFrequency_radps: number;
-  /** −σ/|λ|; 1 for a real stable pole, 0 for an undamped oscillation. NaN for λ = 0. */
+  /** −σ/|λ|; 1 for a real stable pole, 0 for an undamped oscillation. NaN for a free mode (λ = 0). */
   dampingRatio: number;
+  /** λ = 0 within FREE_MODE_TOL (then `eigenvalue` is exactly 0). */
+  free: boolean;
   /** Share of each state in the mode, summing to 1 (same order as A's rows). */
   participation: number[];
   /** Index of the state that dominates the mode. */
   dominantState: number;
   participationExact: boolean;
 }
+
+/** |λ| at or below this fraction of the largest |λ| is λ = 0 (a free mode). */
+export const FREE_MODE_TOL = 1e-12;
 
 const toC = (z: MathNumericType | Complex | number): ComplexNumber =>
   typeof z === 'number' ? { re: z, im: 0 } : { re: (z as Complex).re ?? Number(z), im: (z as Complex).im ?? 0 };
@@ -77,8 +92,10 @@ export function modes(A: number[][]): Mode[] {
     }
     if (!left) exact = false;
   }
+  const scale = Math.max(0, ...pairs.map((p) => abs(p.value)));
   const out = pairs.map((p, k): Mode => {
-    const lam = p.value;
+    const free = abs(p.value) <= FREE_MODE_TOL * scale;
+    const lam = free ? { re: 0, im: 0 } : p.value;
     let part: number[];
     if (left && p.vector.length === n) part = p.vector.map((v, i) => abs(mul(v, left![k][i])));
     else if (p.vector.length === n) part = p.vector.map(abs);
@@ -91,7 +108,8 @@ export function modes(A: number[][]): Mode[] {
       eigenvalue: lam,
       timeConstant_s: lam.re < 0 ? -1 / lam.re : Infinity,
       naturalFrequency_radps: mag,
-      dampingRatio: mag === 0 ? NaN : -lam.re / mag,
+      dampingRatio: free ? NaN : -lam.re / mag,
+      free,
       participation: part,
       dominantState,
       participationExact: exact,

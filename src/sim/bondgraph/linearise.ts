@@ -198,7 +198,7 @@ export interface NamedMode extends Mode {
   state: string;
   /** Dependent storages that move with the dominant one (derivative causality on the same path). */
   carries: string[];
-  /** λ = 0 within round-off (relative to the largest entry of A): a free integrator. */
+  /** λ = 0 within round-off (eigen.ts FREE_MODE_TOL, the `free` flag): a free integrator. */
   neutral: boolean;
 }
 
@@ -216,13 +216,12 @@ export function namedModes(
   carried: ReadonlyMap<string, string[]> = new Map(),
 ): NamedMode[] {
   const byId = new Map(elements.map((e) => [e.id, e]));
-  const scale = Math.max(0, ...A.flat().map(Math.abs));
   return modes(A).map((mode) => {
     const k = mode.dominantState;
     const el = byId.get(stateElements[k]);
     const domain = el ? storageDomain(el) : 'mechanical';
     const oscillates = Math.abs(mode.eigenvalue.im) > 1e-12 * Math.max(1, Math.abs(mode.eigenvalue.re));
-    const neutral = mode.naturalFrequency_radps <= 1e-9 * scale;
+    const neutral = mode.free;
     const kind = neutral
       ? `${domain} free mode (λ = 0 within round-off: a combination of states that nothing restores)`
       : mode.eigenvalue.re >= 0 && !oscillates
