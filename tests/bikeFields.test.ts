@@ -2,8 +2,8 @@
 import { describe, expect, it } from 'vitest';
 import { MODELS } from '../src/sim/models.ts';
 import { presetSettings, PRESETS } from '../src/sim/presets.ts';
-import { parseField, enumChoices } from '../src/ui/bike/fieldValue.ts';
-import { fieldUnit, shown } from '../src/ui/bike/settingUnits.ts';
+import { parseField, enumChoices, rangeText } from '../src/ui/bike/fieldValue.ts';
+import { fieldUnit, shown, shownRangeEnd } from '../src/ui/bike/settingUnits.ts';
 import { effectiveValues, plantSettings, presetEdits, withPreset } from '../src/ui/bike/rideSettings.ts';
 import { defaultState } from '../src/ui/dashboardState.ts';
 import { difference } from '../src/ui/summaryView.ts';
@@ -71,6 +71,58 @@ describe('Bike section fields', () => {
     // km/h on a metric page: 50 m/s is exactly 180 km/h.
     expect(parseField(speed, fieldUnit(speed.unit, 'si', speed.max), '180')).toEqual({ ok: true, value: 50 });
     expect(parseField(speed, fieldUnit(speed.unit, 'si', speed.max), '180.001').ok).toBe(false);
+  });
+
+  it('range hints after a conversion read 4 significant digits (the headwind: -67.11 to 67.11 mph), and each figure typed back is exactly its end', () => {
+    const wind = road.find((r) => r.name === 'headwind_mps')!; // -30 to 30 m/s
+    const mph = fieldUnit(wind.unit, 'imperial', wind.max);
+    expect(30 / 0.44704).toBeCloseTo(67.1081, 4);
+    expect(rangeText(wind, mph)).toBe('-67.11 to 67.11 mph');
+    expect(rangeText(wind, fieldUnit(wind.unit, 'si', wind.max))).toBe('-108 to 108 km/h');
+    // 67.11 mph is just past 30 m/s: the hint's figure is the end, exactly; so is the field's own 67.1081
+    expect(parseField(wind, mph, '67.11')).toEqual({ ok: true, value: 30 });
+    expect(parseField(wind, mph, '-67.11')).toEqual({ ok: true, value: -30 });
+    expect(parseField(wind, mph, '67.1081')).toEqual({ ok: true, value: 30 });
+    // past the true end (67.1081 mph) in any other figure: refused, with the hint in the message
+    for (const typed of ['67.109', '67.111', '67.12', '-67.12']) {
+      const r = parseField(wind, mph, typed);
+      expect(r.ok, typed).toBe(false);
+      if (!r.ok) expect(r.message).toContain('is outside -67.11 to 67.11 mph');
+    }
+    const inside = parseField(wind, mph, '67.1');
+    expect(inside.ok && inside.value).toBeCloseTo(67.1 * 0.44704, 12);
+    // Rounded inward (50 m/s = 111.8468 mph reads 111.8): the figure is still the end, not 111.8 mph
+    const speed = road.find((r) => r.name === 'start_speed_mps')!;
+    const smph = fieldUnit(speed.unit, 'imperial', speed.max);
+    expect(rangeText(speed, smph)).toBe('-111.8 to 111.8 mph');
+    expect(parseField(speed, smph, '111.8')).toEqual({ ok: true, value: 50 });
+    expect(parseField(speed, smph, '-111.8')).toEqual({ ok: true, value: -50 });
+    const below = parseField(speed, smph, '111.79');
+    expect(below.ok && below.value).toBeCloseTo(111.79 * 0.44704, 12);
+    // A short exact figure is the table's, not rounded to what it is not; 6+ digits of a conversion are
+    expect(shownRangeEnd(0.58115)).toBe('0.58115');
+    expect(shownRangeEnd(12345)).toBe('12345');
+    expect(shownRangeEnd(50 * 3.6)).toBe('180');
+    expect(shownRangeEnd(-30 / 0.44704)).toBe('-67.11');
+    expect(shownRangeEnd(1e9 / 1609.344)).toBe('621400');
+  });
+
+  it('every road setting in either unit system: the range text\'s figures are exactly its ends, and a figure 0.1% past an end is refused', () => {
+    for (const system of ['imperial', 'si'] as const) {
+      for (const row of road) {
+        if (row.unit === 'enum' || row.unit === 'bool') continue;
+        const u = fieldUnit(row.unit, system, row.max);
+        const m = new RegExp(`^(\\S+) to (\\S+)${u.label ? ` ${u.label.replace(/[.*+?^${}()|[\]\\]/g, '\\$&')}` : ''}$`).exec(rangeText(row, u));
+        expect(m, `${row.name} ${system}: ${rangeText(row, u)}`).not.toBeNull();
+        expect(parseField(row, u, m![1]), `${row.name} ${system} min`).toEqual({ ok: true, value: row.min });
+        expect(parseField(row, u, m![2]), `${row.name} ${system} max`).toEqual({ ok: true, value: row.max });
+        for (const [end, out] of [[row.min, -1], [row.max, 1]] as const) {
+          const v = u.toView(end);
+          const past = v === 0 ? out * 1e-3 * Math.max(1, Math.abs(u.toView(row.max) - u.toView(row.min))) : v + out * 1e-3 * Math.abs(v) * Math.sign(u.toView(row.max) - u.toView(row.min));
+          expect(parseField(row, u, String(past)).ok, `${row.name} ${system} ${past}`).toBe(false);
+        }
+      }
+    }
   });
 
   it('imperial fields convert: 75 kg shows as 165.3 lb, 10 m/s as 22.37 mph, and back', () => {

@@ -5,7 +5,7 @@
  */
 import type { SettingRow } from './catalog.ts';
 import { parseDecimal } from './decimalText.ts';
-import { shown, type FieldUnit } from './settingUnits.ts';
+import { shown, shownRangeEnd, type FieldUnit } from './settingUnits.ts';
 
 export type FieldResult = { ok: true; value: number } | { ok: false; message: string };
 
@@ -21,8 +21,15 @@ export function fieldLabel(row: SettingRow): string {
   return (!first.includes(' ') && whole ? whole[0] : first).replace(/\s*=\s*$/, '').trim();
 }
 
+/** The range ends as the range text shows them: 4 significant digits after a conversion (shownRangeEnd), 6 if those would read alike. */
+function rangeEnds(row: SettingRow, unit: FieldUnit): [string, string] {
+  const lo = shownRangeEnd(unit.toView(row.min)), hi = shownRangeEnd(unit.toView(row.max));
+  // Both ends must read apart, or typing the figure could not say which end it is.
+  return lo === hi && row.min !== row.max ? [shown(unit.toView(row.min)), shown(unit.toView(row.max))] : [lo, hi];
+}
+
 export function rangeText(row: SettingRow, unit: FieldUnit): string {
-  const lo = shown(unit.toView(row.min)), hi = shown(unit.toView(row.max));
+  const [lo, hi] = rangeEnds(row, unit);
   return `${lo} to ${hi}${unit.label ? ` ${unit.label}` : ''}`;
 }
 
@@ -35,12 +42,15 @@ export function parseField(row: SettingRow, unit: FieldUnit, text: string, local
     if (parsed.reason === 'empty') return { ok: false, message: `${name}: empty; give a value from ${rangeText(row, unit)}` };
     return { ok: false, message: `${name}: ${parsed.reason}; the ride keeps the old value` };
   }
+  // A range end typed as the page shows it is exactly that end, on whichever side of the true end
+  // its rounding fell: the range text's figure (shownRangeEnd, "67.11 mph" for 30 m/s) or the field's
+  // own while it holds the end (shown, "67.1081"). Anything else outside, however close, is refused.
+  const hint = rangeEnds(row, unit);
+  for (const [k, end] of [row.min, row.max].entries()) {
+    if (parsed.value === Number(hint[k]) || parsed.value === Number(shown(unit.toView(end)))) return { ok: true, value: end };
+  }
   const si = unit.fromView(parsed.value);
   if (si >= row.min && si <= row.max) return { ok: true, value: si };
-  // Outside: only a range end typed back as the range text shows it (a rounded mph, °F or lb figure)
-  // is that end; anything else, however close on a wide range, is a bad value and is refused.
-  const end = si < row.min ? row.min : row.max;
-  if (parsed.value === Number(shown(unit.toView(end)))) return { ok: true, value: end };
   return { ok: false, message: `${name}: ${t} is outside ${rangeText(row, unit)}; the ride keeps the old value` };
 }
 

@@ -49,3 +49,19 @@ export function shown(v: number): string {
   if (a >= 1e6 || a < 1e-4) return v.toPrecision(4);
   return String(Number(v.toPrecision(6)));
 }
+
+/**
+ * A range end as the range hint shows it: 4 significant digits where the unit's conversion gave
+ * a long figure (30 m/s reads "67.11 mph", not "67.1081"), the value as the table has it where it is
+ * short and exact in the shown unit (an SI 0.58115 N·m or 12345 s is not rounded to something it is
+ * not). parseField takes this figure, typed back, as exactly that end.
+ */
+export function shownRangeEnd(v: number): string {
+  if (v === 0 || !Number.isFinite(v)) return shown(v);
+  const a = Math.abs(v);
+  if (a >= 1e6 || a < 1e-4) return shown(v);
+  const six = Number(v.toPrecision(6));
+  // "exact": the 6-digit figure is the value up to the conversion's round-off (50 m/s = 180.00000000000003 km/h)
+  if (Math.abs(six - v) <= 1e-12 * a) return String(six);
+  return String(Number(v.toPrecision(4)));
+}
