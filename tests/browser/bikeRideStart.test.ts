@@ -72,13 +72,14 @@ describe.runIf(browserTestsEnabled)('Bike fields and the ride they start', () =>
     await type(page, 'max_time_s', '-5');
     await expect.poll(() => page.getByTestId('error-max_time_s').innerText()).toContain('-5 is outside 0 to 1.000e+9 s');
     await type(page, 'max_time_s', '1e6');
-    // 50 m/s shows as 111.847 mph, a hair above 50 m/s: typed back it is 50 m/s; one digit further is refused.
-    expect(await page.getByTestId('hint-start_speed_mps').innerText()).toMatch(/^-111\.847 to 111\.847 mph/);
+    // 50 m/s (111.8468 mph) reads 111.8 mph in the hint: typed back it is 50 m/s; a figure past the end is refused.
+    expect(await page.getByTestId('hint-start_speed_mps').innerText()).toMatch(/^-111\.8 to 111\.8 mph/);
     await type(page, 'start_speed_mps', '111.848');
-    await expect.poll(() => page.getByTestId('error-start_speed_mps').innerText()).toContain('111.848 is outside -111.847 to 111.847 mph');
-    await type(page, 'start_speed_mps', '111.847');
+    await expect.poll(() => page.getByTestId('error-start_speed_mps').innerText()).toContain('111.848 is outside -111.8 to 111.8 mph');
+    await type(page, 'start_speed_mps', '111.8');
     await expect.poll(() => stored(page, 'start_speed_mps')).toBe(50);
     expect(await page.getByTestId('error-start_speed_mps').innerText()).toBe('');
+    // the field then shows the end the ride gets, to six digits
     expect(await page.locator('#setting-start_speed_mps').inputValue()).toBe('111.847');
     expect(errors).toEqual([]);
     await page.close();
