@@ -103,6 +103,9 @@ describe.runIf(browserTestsEnabled)('bond-graph linear analysis in Chromium', ()
     // The 99 s mechanical time constant sets the horizon, not the free mode's 10 s fallback.
     expect(await page.getByTestId('bg-analysis-status').innerText()).toContain('free mode');
     expect((await traces())[0].x.at(-1)).toBeGreaterThan(400);
+    // The free mode's row: λ = 0 (eigs gives 1.7e-18), no time constant, ωn 0, no damping ratio (not ζ = −1).
+    const freeRow = page.getByTestId('bg-modes').locator('tbody tr', { hasText: 'free mode' });
+    expect((await freeRow.locator('td').allInnerTexts()).slice(0, 4)).toEqual(['0', '—', '0', '—']);
 
     // −Fh (Se8, posed as a road angle) to the battery current f16.
     const inputs = await page.getByTestId('bg-analysis-input').locator('option').allInnerTexts();
