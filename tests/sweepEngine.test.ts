@@ -112,6 +112,16 @@ describe('sweep engine (Node)', () => {
     expect(other.err).toMatch(/has inputs .* the plan .* \(a different sweep\?\)/);
   }, 600_000);
 
+  it('the CLI refuses a bad value before any point runs, naming its parameter and position (exit 2, no output)', async () => {
+    const bad = await sim('sweep', '--route', 'reconstructed-test-drive-1', '--param', 'rider-mass-kg=70,abc,80', '--jsonl');
+    expect(bad.code).toBe(2);
+    expect(bad.out).toBe('');
+    expect(bad.err).toMatch(/^sim: sweep: rider_mass_kg: value 2 of 3 \(abc\): rider_mass_kg: "abc" is not a number\n/);
+    const far = await sim('sweep', '--scenario', 'thesis-s3', '--param', 'gear=1.2,9');
+    expect(far.code).toBe(2);
+    expect(far.err).toMatch(/^sim: sweep: gear_ratio: value 2 of 2 \(9\): gear_ratio: 9 is outside the allowed range 1\.2 to 4\.6\n/);
+  }, 120_000);
+
   it('worker threads give what runSweepPoint gives in this thread, and bad points fail with their reason without stopping the sweep', async () => {
     const spec: SweepSpec = {
       version: 1,

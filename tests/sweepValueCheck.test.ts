@@ -12,7 +12,7 @@ import { nodeRoads } from '../src/sim/sweep/nodePool.ts';
 import { planSweep } from '../src/sim/sweep/plan.ts';
 import { runSweepPoint } from '../src/sim/sweep/runPoint.ts';
 import type { SweepSpec, SweepValue } from '../src/sim/sweep/types.ts';
-import { sweepRangeProblem, sweepValueProblem, sweepValuesProblem, type SweepValueContext } from '../src/sim/sweep/valueCheck.ts';
+import { sweepRangeProblem, sweepSpecProblem, sweepValueProblem, sweepValuesProblem, type SweepValueContext } from '../src/sim/sweep/valueCheck.ts';
 import { core } from './helpers.ts';
 
 const ctx = (...models: (keyof typeof MODELS)[]): SweepValueContext => ({ models: models.map((m) => MODELS[m]), routeIds: LIBRARY_ROUTES.map((r) => r.id), ruleNames: ['mine'] });
@@ -81,5 +81,30 @@ describe('sweep values checked before running', () => {
       expect(outcome.ok, name).toBe(false);
       expect(outcome.ok ? '' : outcome.error).toBe(sweepValueProblem(name, value, thesis));
     }
+  });
+});
+
+describe('a whole spec checked before running (the CLI sweep)', () => {
+  const ids = LIBRARY_ROUTES.map((r) => r.id);
+  const grid = (base: SweepSpec['base'], ...axes: { name: string; values: SweepValue[] }[]): SweepSpec => ({ version: 1, base, sampling: { kind: 'grid', axes } });
+  it('names the parameter and the value, against the models the spec rides', () => {
+    // No model and no scenario: the road model (as pointRide), whose rider_mass_kg range is the table's.
+    const { max } = table('rider_mass_kg');
+    expect(sweepSpecProblem(grid({ route: ids[0] }, { name: 'rider_mass_kg', values: [70, 1e308] }), ids)).toBe(
+      `rider_mass_kg: value 2 of 2 (1e+308): rider_mass_kg: 1e+308 is outside the allowed range 0 to ${max} kg`,
+    );
+    // A scenario: the thesis model, which does not read the road model's CdA.
+    const onThesis = sweepSpecProblem(grid({ scenario: 'thesis-s3' }, { name: 'cda_m2', values: [0.5] }), ids);
+    expect(onThesis).toBe(`cda_m2: ${sweepValuesProblem('cda_m2', [0.5], thesis)}`);
+    expect(onThesis).toMatch(/^cda_m2: value 1 of 1 \(0\.5\): /);
+    // A model axis: every model it names must ride every value; an unknown model is named.
+    expect(sweepSpecProblem(grid({ scenario: 'thesis-s3' }, { name: 'model', values: ['thesis', 'road'] }, { name: 'gear_ratio', values: [1.2, 9] }), ids)).toBe(
+      `gear_ratio: ${sweepValuesProblem('gear_ratio', [1.2, 9], ctx('thesis', 'road'))}`,
+    );
+    expect(sweepSpecProblem(grid({}, { name: 'model', values: ['bogus'] }), ids)).toMatch(/^model: "bogus" is not one of /);
+    // Sampled ranges are checked at their ends; fixed axes like grid axes.
+    const sampled: SweepSpec = { version: 1, base: { route: ids[0] }, sampling: { kind: 'random', count: 4, seed: 1, ranges: [{ name: 'rider_mass_kg', lo: 50, hi: 1e308 }], fixed: [{ name: 'gear_ratio', values: [2] }] } };
+    expect(sweepSpecProblem(sampled, ids)).toBe(`rider_mass_kg: ${sweepRangeProblem('rider_mass_kg', 50, 1e308, road)}`);
+    expect(sweepSpecProblem(grid({ route: ids[0] }, { name: 'rider_mass_kg', values: [60, 80] }, { name: 'strategy', values: ['off', 'stops'] }), ids)).toBeUndefined();
   });
 });

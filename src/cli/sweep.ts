@@ -6,6 +6,8 @@
  */
 import { readFileSync } from 'node:fs';
 import { UsageError } from './cliArgs.ts';
+import { sweepSpecProblem } from '../sim/sweep/valueCheck.ts';
+import { LIBRARY_ROUTES } from '../sim/routeLibrary.ts';
 import { parseSweepArgs, SWEEP_USAGE, type SweepArgs } from './sweepArgs.ts';
 import { CUTOFF_FLAG_FIELD } from '../sim/plausibility.ts';
 import { cutoffChargeLeftText } from '../sim/sweep/cutoffCount.ts';
@@ -114,6 +116,9 @@ export async function sweepMain(argv: string[]): Promise<number> {
     return 0;
   }
   if (args.merge) return merge(args);
+  // Every value checked before any point runs: a typo is one message, not a failure a point.
+  const problem = sweepSpecProblem(args.spec, LIBRARY_ROUTES.map((r) => r.id));
+  if (problem) throw new UsageError(`sweep: ${problem}`);
   const tty = process.stderr.isTTY;
   let lastShown = 0;
   const handle = startSweep(args.spec, {

@@ -7,12 +7,12 @@
  *
  * Cost: one check a value, linear in the values typed (at most MAX_AXIS_VALUES an axis).
  */
-import { isModelId, MODEL_IDS, type ModelDescription } from '../models.ts';
+import { isModelId, MODEL_IDS, MODELS, type ModelDescription, type ModelId } from '../models.ts';
 import { isPresetId, PRESET_IDS } from '../presets.ts';
 import { findScenario } from '../scenarios.ts';
 import { parseStrategy, StrategyError } from '../strategies/index.ts';
 import { settingOverride, SweepInputError } from './settingValue.ts';
-import type { SweepValue } from './types.ts';
+import type { SweepSpec, SweepValue } from './types.ts';
 
 export interface SweepValueContext {
   /** The models the sweep rides: the base's, or each one a model axis names. */
@@ -86,6 +86,33 @@ export function sweepRangeProblem(name: string, lo: number, hi: number, ctx: Swe
   for (const [end, v] of [['lo', lo], ['hi', hi]] as const) {
     const problem = sweepValueProblem(name, v, ctx);
     if (problem) return `${end} (${v}): ${problem}`;
+  }
+  return undefined;
+}
+
+/**
+ * A whole spec's values checked before any point runs (the CLI's `sweep`; the Explore form checks
+ * its rows one by one for their messages): the models ridden are a model axis's, else the base's,
+ * else, as pointRide.ts, thesis with a scenario and road without. The first problem, named by
+ * its parameter, or undefined.
+ */
+export function sweepSpecProblem(spec: SweepSpec, routeIds: readonly string[]): string | undefined {
+  const s = spec.sampling;
+  const axes = s.kind === 'grid' ? s.axes : (s.fixed ?? []);
+  const ranges = s.kind === 'grid' ? [] : s.ranges;
+  const modelAxis = axes.find((a) => a.name === 'model');
+  const hasScenario = spec.base.scenario !== undefined || axes.some((a) => a.name === 'scenario');
+  const ids = modelAxis ? modelAxis.values.map(String) : [spec.base.model ?? (hasScenario ? 'thesis' : 'road')];
+  const bad = ids.find((m) => !isModelId(m));
+  if (bad !== undefined) return `model: "${bad}" is not one of ${MODEL_IDS.join(', ')}`;
+  const ctx: SweepValueContext = { models: ids.map((m) => MODELS[m as ModelId]), routeIds, ruleNames: Object.keys(spec.rules ?? {}) };
+  for (const a of axes) {
+    const problem = sweepValuesProblem(a.name, a.values, ctx);
+    if (problem) return `${a.name}: ${problem}`;
+  }
+  for (const r of ranges) {
+    const problem = sweepRangeProblem(r.name, r.lo, r.hi, ctx);
+    if (problem) return `${r.name}: ${problem}`;
   }
   return undefined;
 }
