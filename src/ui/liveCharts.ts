@@ -299,6 +299,17 @@ export class LiveCharts {
     return this.kept;
   }
 
+  /** The kept overlay as stored before a reload (src/ui/state/keptRunStore.ts); drawn with the next redraw or reset. */
+  restoreKept(samples: Sample[], label: string): void {
+    this.kept = samples.slice();
+    this.keptLabel = label;
+    this.blankKey = undefined;
+  }
+
+  get keptSamples(): readonly Sample[] {
+    return this.kept;
+  }
+
   get samples(): readonly Sample[] {
     return this.current;
   }

@@ -252,7 +252,7 @@ const endedBy = (r: RunRecord) => (notStarted(r) ? NOT_STARTED : r.summary.stop_
 
 export function renderCompare(table: HTMLTableElement, kept: RunRecord | undefined, now: RunRecord | undefined, u: Units, keptLabel: string, nowLabel: string): void {
   if (!kept || !now) {
-    table.replaceChildren(row(['Keep a run, then ride again to compare.']));
+    table.replaceChildren(row([kept ? `${keptLabel || 'A run'} is kept: ride to compare.` : 'Keep a run, then ride again to compare.']));
     return;
   }
   const inputs = compareInputs(kept, now, systemOf(u));

@@ -25,6 +25,7 @@ export function findControls(root: HTMLElement) {
     defaults: $<HTMLButtonElement>('defaults'),
     inputError: $<HTMLParagraphElement>('input-error'),
     stateNotes: $<HTMLParagraphElement>('state-notes'),
+    reloadNotes: $<HTMLParagraphElement>('reload-notes'),
     routeInfo: $<HTMLParagraphElement>('route-info'),
     map: $<HTMLDivElement>('map'),
     mapNote: $<HTMLParagraphElement>('map-note'),

@@ -68,6 +68,7 @@ export const RIDE_MARKUP = `
 </section>
 <section class="panel summary-panel" aria-label="Ride summary">
   <h2>Summary</h2>
+  <p id="reload-notes" class="hint" aria-live="polite" data-testid="reload-notes"></p>
   <table id="summary" data-testid="summary"></table>
   <h2>Compare</h2>
   <table id="compare" data-testid="compare"></table>

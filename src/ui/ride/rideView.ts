@@ -42,6 +42,8 @@ import { rideStatusText, stepNote } from '../rideStatusText.ts';
 import { changeText } from './changeText.ts';
 import { valueText } from '../settingText.ts';
 import { nearestByDistance, pointAt, samplesOf } from './rideRows.ts';
+import { loadKeptRun, saveKeptRun } from '../state/keptRunStore.ts';
+import { loadRideProgress, rideProgressNote, saveRideProgress } from '../state/rideProgressStore.ts';
 
 export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
   el.classList.add('layout');
@@ -87,6 +89,23 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
   const units = () => UNITS[state.units];
   const charts = new LiveCharts(controls.plotLive);
   charts.setRoadChannels(state.model === 'road');
+  // What a reload keeps beyond the settings (docs/app-shell.md, "What a reload keeps"): the kept run, and where the ride had got.
+  const keptLoad = loadKeptRun();
+  if (keptLoad.kept) {
+    kept = { record: keptLoad.kept.record, label: keptLoad.kept.label };
+    charts.restoreKept(keptLoad.kept.samples, keptLoad.kept.label);
+  }
+  const progressBefore = loadRideProgress();
+  showReloadNotes([
+    ...(keptLoad.kept ? [`Restored after the reload: the run kept for compare (${keptLoad.kept.label}).`] : []),
+    ...(keptLoad.note ? [keptLoad.note] : []),
+    ...(progressBefore ? [rideProgressNote(progressBefore, units())] : []),
+  ], keptLoad.note !== undefined);
+
+  function showReloadNotes(lines: string[], error: boolean): void {
+    controls.reloadNotes.textContent = lines.join(' ');
+    controls.reloadNotes.classList.toggle('error', error);
+  }
   // A shared link's ?tiles= is checked (https only; an unknown host only if the user agrees): tileSource.ts.
   const tiles = tilesFromQuery(location.search, (question) => window.confirm(question));
   if (tiles.note) controls.stateNotes.textContent = [controls.stateNotes.textContent, tiles.note].filter(Boolean).join(' ');
@@ -534,8 +553,9 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
     for (const name of ['drive_mode', 'gear_ratio'] as const) if (bike.isOwned(name)) bike.showOwnedValue(name, snap.outputs[outputId(name)]);
     map.showBike(bikeAt(x));
     const now = performance.now();
-    if (now - lastSummaryPaint_ms > 250 || ended) {
+    if (now - lastSummaryPaint_ms > 250 || ended || snap.restart) {
       lastSummaryPaint_ms = now;
+      saveRideProgress({ routeName: rideRouteName, time_s: snap.outputs[outputId('time_s')], distance_m: x });
       renderSummary(controls.summary, latest, units());
       renderCompare(controls.compare, kept?.record, latest, units(), kept?.label ?? '', 'this run');
     }
@@ -601,8 +621,12 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
   controls.keep.addEventListener('click', () => {
     if (!latest) return;
     const label = `kept: ${latest.model}${latest.preset ? `, ${latest.preset}` : ''}, ${latest.summary.mode}`;
-    kept = { record: latest, label };
-    void charts.keep(label);
+    const record = latest;
+    kept = { record, label };
+    void charts.keep(label).then((samples) => {
+      const problem = saveKeptRun({ record, label, samples, integrator });
+      showReloadNotes(problem ? [problem] : [], problem !== undefined);
+    });
     renderCompare(controls.compare, kept.record, latest, units(), label, 'this run');
   });
   controls.importFile.addEventListener('change', () => {
@@ -689,7 +713,7 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
     });
   });
 
-  renderCompare(controls.compare, undefined, undefined, units(), '', '');
+  renderCompare(controls.compare, kept?.record, undefined, units(), kept?.label ?? '', '');
   off.push(ctx.bus.observeSnapshots(onSnapshot), ctx.bus.observeStatus(onStatus), ctx.bus.observeErrors((e) => showError(e.field, e.message)));
   // Leaflet and Plotly measured a hidden box (or none) while another view was shown.
   off.push(ctx.bus.observeShown((view) => {
