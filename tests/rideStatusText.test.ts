@@ -65,7 +65,10 @@ describe('the status line', () => {
 
   it('without the board a stall asks for a changed input; only terminal statuses end a ride', () => {
     const stalled: RideStatusInput = { plantStatus: 'stalled', playing: false, warp: 10, time_s: 75 };
-    expect(rideStatusText(stalled)).toBe('Standing at 1:15.00: at rest, nothing overcomes static friction. Change an input (rider power, throttle, drive mode, route) and press Play.');
+    // Nothing said of the model or its settings: at rest with nothing driving it (src/ui/atRest.ts; tests/atRestWords.test.ts words real rides).
+    expect(rideStatusText(stalled)).toBe('Standing at 1:15.00: nothing drives the bike, and static friction holds it at rest. Change an input (rider power, throttle, drive mode, route) and press Play.');
+    expect(rideStatusText({ ...stalled, model: 'road', settings: { drive_mode: 0, throttle: 0, rider_power_w: 0 } })).toMatch(/^Held at 1:15\.00: nothing asks the bike to move/);
+    expect(rideStatusText({ ...stalled, model: 'road', settings: { drive_mode: 0, throttle: 1, rider_power_w: 0 }, soc: 0 })).toMatch(/^Stalled at 1:15\.00: the battery is empty: the drive has nothing to give\./);
     expect(STATUS.filter(isTerminalStatus)).toEqual(['voltage-low', 'voltage-high', 'distance', 'time', 'numeric-error', 'walk']);
     for (const plantStatus of STATUS) {
       const line = rideStatusText({ plantStatus, playing: true, warp: 10, time_s: 75 })!;

@@ -2,7 +2,7 @@
  * Speed, pedal rpm, battery voltage and current against time or distance (and, for
  * the road model, state of charge and motor temperature), stacked Plotly subplots
  * streamed with extendTraces. Vertical marks show changes made mid-ride and the
- * stops, walks and stalls the rider made. A kept run is overlaid dashed
+ * stops, walks and rests the rider made. A kept run is overlaid dashed
  * for comparison (as the thesis's figures 5.15–5.19 overlay runs with and without
  * regeneration). A connected board's measured battery voltage and current can be
  * overlaid as markers (showMeasured/appendMeasured: the board panel's digital twin).
@@ -68,10 +68,11 @@ export interface ChartMark {
   time_s: number;
   distance_m: number;
   label: string;
-  kind: 'change' | 'stop' | 'walk' | 'stall';
+  /** rest: the bike at rest (plant status stalled), labelled held, standing or stalled (atRest.ts). */
+  kind: 'change' | 'stop' | 'walk' | 'rest';
 }
 
-const MARK_COLOR: Record<ChartMark['kind'], string> = { change: '#475569', stop: '#dc2626', walk: '#a16207', stall: '#7f1d1d' };
+const MARK_COLOR: Record<ChartMark['kind'], string> = { change: '#475569', stop: '#dc2626', walk: '#a16207', rest: '#7f1d1d' };
 /** Plotly draws every shape on every relayout: beyond this many, the oldest go (the summary still counts them). */
 const MAX_MARKS = 60;
 
@@ -173,7 +174,7 @@ export class LiveCharts {
     }));
   }
 
-  /** Adds marks (mid-ride changes, stops, walks, stalls) to the present run. */
+  /** Adds marks (mid-ride changes, stops, walks, rests) to the present run. */
   async addMarks(marks: ChartMark[]): Promise<void> {
     if (marks.length === 0 || !this.units) return;
     this.drawnVersion++;

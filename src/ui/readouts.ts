@@ -7,12 +7,16 @@
 import { outputId, type OutputName } from '../sim/plant.ts';
 import { cadenceFlag, packVoltageFlag, speedFlag, windingFlag } from '../sim/plausibility.ts';
 import { riderStateText } from './bike/riderState.ts';
+import { atRest, type AtRestInput } from './atRest.ts';
 import { formatRideTime } from './rideTime.ts';
 import type { Units } from './unitSystem.ts';
 
 const IDS = ['speed', 'rpm', 'voltage', 'current', 'power', 'soc', 'motor-temp', 'rider', 'distance', 'time'];
 
-export function showReadouts(root: ParentNode, o: Float64Array, u: Units, road: boolean): void {
+/** The status event's settings and whether the board is in the loop: what a bike at rest is (atRest.ts) depends on them. */
+export type RestContext = Pick<AtRestInput, 'settings' | 'board'>;
+
+export function showReadouts(root: ParentNode, o: Float64Array, u: Units, road: boolean, rest: RestContext = {}): void {
   const $ = (id: string) => root.querySelector<HTMLElement>(`#${id}`)!;
   const get = (name: OutputName) => o[outputId(name)];
   // Before the first step the outputs are the plant's algebra at rest (the thesis plant's stall current
@@ -42,7 +46,9 @@ export function showReadouts(root: ParentNode, o: Float64Array, u: Units, road: 
   if (road) show($('readout-motor-temp'), `${get('motor_temp_c').toFixed(1)} °C`, windingFlag(get('motor_temp_c')));
   else $('readout-motor-temp').textContent = '— (road model)';
   const status = get('status');
-  $('readout-rider').textContent = road ? (status === 5 ? 'stalled' : riderStateText(get('rider_state'))) : status === 5 ? 'stalled' : 'riding';
+  // plant.h PLANT_STALLED: at rest, worded as the status line words it (held, standing or stalled).
+  const still = status === 5 ? atRest({ road, settings: rest.settings, soc: road ? get('soc') : undefined, board: rest.board }).word : undefined;
+  $('readout-rider').textContent = still ?? (road ? riderStateText(get('rider_state')) : 'riding');
   $('readout-distance').textContent = `${u.distance(get('distance_m')).toFixed(3)} ${u.distanceLabel}`;
   $('readout-time').textContent = formatRideTime(get('time_s'));
 }

@@ -10,13 +10,17 @@
  */
 import type { PlantStatus } from '../sim/plant.ts';
 import type { StatusEvent } from '../sim/schedulerProtocol.ts';
+import { atRest, capitalized } from './atRest.ts';
 import { formatRideTime } from './rideTime.ts';
 
 /** plant.h PLANT_MODE_OPEN: no relay closed, the motor is off the battery. */
 const DRIVE_MODE_OPEN = 3;
 
 export type RideStatusInput = Pick<StatusEvent, 'plantStatus' | 'playing' | 'warp' | 'time_s'> &
-  Partial<Pick<StatusEvent, 'firmware' | 'settings'>>;
+  Partial<Pick<StatusEvent, 'firmware' | 'settings' | 'model'>> & {
+    /** The road model's state of charge now (the latest snapshot's), for a bike stalled on an empty pack. */
+    soc?: number;
+  };
 
 const TERMINAL: Record<Exclude<PlantStatus, 'running' | 'stalled'>, string> = {
   distance: 'the end of the route',
@@ -32,18 +36,20 @@ export function isTerminalStatus(status: PlantStatus): boolean {
   return status !== 'running' && status !== 'stalled';
 }
 
-/** Why the bike stands, and what sets it moving. */
+/** Why the bike stands (atRest.ts: standing, held or stalled), and what sets it moving. */
 function standingText(s: RideStatusInput): string {
   const at = s.playing ? '' : ` at ${formatRideTime(s.time_s)}`;
+  const rest = atRest({ road: s.model === 'road', settings: s.settings, soc: s.soc, board: s.firmware !== undefined });
+  const head = `${capitalized(rest.word)}${at}`;
   if (s.firmware) {
     const clock = s.playing ? `; the ride's clock runs on at ${s.warp}×` : '';
     if (s.settings?.drive_mode === DRIVE_MODE_OPEN) {
       const then = s.playing ? '' : ', and Play';
-      return `Standing${at}: the board's relays have the drive off (press 2, Pwr, on the board's keypad for power${then})${clock}.`;
+      return `${head}: the board's relays have the drive off (press 2, Pwr, on the board's keypad for power${then})${clock}.`;
     }
-    return `Standing${at}: at rest, the drive does not overcome static friction${clock}; the board may still change the mode or gear.`;
+    return `${head}: ${rest.why}${clock}; the board may still change the mode or gear.`;
   }
-  return `Standing${at}: at rest, nothing overcomes static friction. Change an input (rider power, throttle, drive mode, route) and press Play.`;
+  return `${head}: ${rest.why}. Change an input (rider power, throttle, drive mode, route) and press Play.`;
 }
 
 /**

@@ -12,6 +12,8 @@ import { flagOfField, plausibilityFlags, type PlausibilityFlag } from '../sim/pl
 import { noteOfField, rideNotes } from '../sim/rideNotes.ts';
 import type { RunSummary } from '../sim/run.ts';
 import { settingLabel, valueText } from './settingText.ts';
+import { atRest, type AtRest } from './atRest.ts';
+import { riderStateText } from './bike/riderState.ts';
 import { UNITS, type Units, type UnitSystem } from './unitSystem.ts';
 
 export interface RunRecord {
@@ -32,6 +34,8 @@ export interface RunRecord {
   /** Mid-ride changes, in order ("3.2 min: Drive mode: battery → regeneration"). */
   changes: string[];
   road: boolean;
+  /** The board was in the loop (its open relays make the bike stand, not stall: atRest.ts). */
+  board?: boolean;
 }
 
 interface Line {
@@ -98,9 +102,28 @@ function flagOf(r: RunRecord, l: Pick<Line, 'field'>): string | undefined {
 const noteOf = (r: RunRecord, l: Line): string | undefined => (l.note ? noteOfField(rideNotes(r.summary), l.note) : undefined);
 const noted = (text: string, note: string | undefined) => (note ? `${text} (${note})` : text);
 
+/** Why this run's bike stands, when its plant status is "stalled" (the words the status line and the chart mark use). */
+export const recordAtRest = (r: RunRecord): AtRest => atRest({ road: r.road, settings: r.settings, soc: r.road ? out(r, 'soc') : undefined, board: r.board });
+
+/**
+ * What ended the ride (its stop reason), or for a ride that has not ended what the bike is doing: a bike at
+ * rest is held, standing or stalled (atRest.ts), a ride paused mid-way is riding, walking or stopped at a
+ * stop sign, never "stalled" or "running".
+ */
+export function endedByText(r: RunRecord): string {
+  const reason = r.summary.stop_reason;
+  if (notStarted(r)) return NOT_STARTED;
+  if (reason === 'stalled') {
+    const rest = recordAtRest(r);
+    return `not ended: ${rest.word} (${rest.why}); a changed input sets it moving`;
+  }
+  if (reason === 'running') return `not ended: ${r.road ? riderStateText(out(r, 'rider_state')) : 'riding'}`;
+  return reason;
+}
+
 /** The stop reason, with a ⚠ when the cut-off stopped a pack with charge left (the distance line says why). */
 const endedByCell = (r: RunRecord): string | Node =>
-  notStarted(r) ? NOT_STARTED : flagged(r.summary.stop_reason, flagOf(r, { field: 'distance_m' }) && 'the cut-off, not an empty pack: see distance');
+  notStarted(r) ? NOT_STARTED : flagged(endedByText(r), flagOf(r, { field: 'distance_m' }) && 'the cut-off, not an empty pack: see distance');
 
 /** The number as shown, and beside it a ⚠ with the reason when it is not physically possible as shown. */
 function flagged(text: string, flag: string | undefined): string | Node {
@@ -248,7 +271,7 @@ export function difference(a: number, b: number, digits: number): string {
   return Math.abs(a) >= 100 * unitOfLastDigit ? `${d} (${fixed(((b - a) / Math.abs(a)) * 100, 1)} %)` : d;
 }
 
-const endedBy = (r: RunRecord) => (notStarted(r) ? NOT_STARTED : r.summary.stop_reason);
+const endedBy = (r: RunRecord) => endedByText(r);
 
 export function renderCompare(table: HTMLTableElement, kept: RunRecord | undefined, now: RunRecord | undefined, u: Units, keptLabel: string, nowLabel: string): void {
   if (!kept || !now) {

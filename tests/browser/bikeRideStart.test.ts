@@ -146,7 +146,7 @@ describe.runIf(browserTestsEnabled)('Bike fields and the ride they start', () =>
     await page.getByTestId('step').click();
     await expect.poll(() => page.getByTestId('readout-rider').innerText()).toBe('walking');
     await expect.poll(async () => (await summary(page)).walks).toBe('1');
-    expect((await summary(page))['ended by']).toBe('running');
+    expect((await summary(page))['ended by']).toBe('not ended: walking');
     await expect.poll(() => chartLabels(page)).toContain('walking');
     expect((await chartLabels(page)).filter((t) => t === 'walking')).toHaveLength(1);
     expect(errors).toEqual([]);

@@ -1,10 +1,13 @@
 /**
  * The road model's rider_state output as words, and the moments it changes: the
- * stops, walks and stalls the charts mark and the summary counts. The numbering is
+ * stops and walks the charts mark and the summary counts. The numbering is
  * road.c's (native/road.h documents it); the thesis variants always report 0.
+ * State 3 comes only with the plant's "stalled" status, whose mark and words (held,
+ * standing or stalled, by what asks the bike to move) are atRest.ts's: the chart marks
+ * the status's start once, not the rider state as well.
  */
-// road.c: RS_RIDE, RS_WALK, RS_STAND (at a stop sign), RS_HELD (the rider holds a stalled bike from rolling back).
-export const RIDER_STATES = ['riding', 'walking', 'at a stop sign', 'stalled'] as const;
+// road.c: RS_RIDE, RS_WALK, RS_STAND (standing a stop sign's dwell), RS_HELD (the rider holds the bike at rest: no roll-back).
+export const RIDER_STATES = ['riding', 'walking', 'stopped at a stop sign', 'held at rest'] as const;
 
 export const riderStateText = (v: number): string => RIDER_STATES[v] ?? `state ${v}`;
 
@@ -12,12 +15,12 @@ export interface RideEvent {
   time_s: number;
   distance_m: number;
   label: string;
-  kind: 'change' | 'stop' | 'walk' | 'stall';
+  kind: 'change' | 'stop' | 'walk' | 'rest';
 }
 
-const KIND: Record<number, RideEvent['kind'] | undefined> = { 1: 'walk', 2: 'stop', 3: 'stall' };
+const KIND: Record<number, RideEvent['kind'] | undefined> = { 1: 'walk', 2: 'stop' };
 
-/** Rows where the rider_state enters walking, a stop sign or a stall; `last` is the state before the first row. */
+/** Rows where the rider_state enters walking or a stop sign; `last` is the state before the first row. */
 export function riderEvents(rows: { time_s: number; distance_m: number; rider_state: number }[], last: number): { events: RideEvent[]; last: number } {
   const events: RideEvent[] = [];
   for (const r of rows) {

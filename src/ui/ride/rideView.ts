@@ -21,7 +21,7 @@ import { downloadText } from '../dom.ts';
 import { LiveCharts, type ChartMark, type Sample } from '../liveCharts.ts';
 import { MapView } from '../mapView.ts';
 import { ProfileView } from '../profileView.ts';
-import { renderCompare, renderSummary, type RunRecord } from '../summaryView.ts';
+import { recordAtRest, renderCompare, renderSummary, type RunRecord } from '../summaryView.ts';
 import { UNITS } from '../unitSystem.ts';
 import { geoToStored, RouteSource, type RideRoad } from '../routeSource.ts';
 import { isSuperseded, RESTORE_BUDGET_MS } from '../routeImportClient.ts';
@@ -74,6 +74,10 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
   let rideRouteName = '';
   let lastRow = { time_s: 0, distance_m: 0 };
   let lastRiderState = 0;
+  /** The plant's status was "stalled" at the last snapshot: the rest is marked once, when it starts. */
+  let wasAtRest = false;
+  /** The board is in the loop (the last status said so). */
+  let boardAttached = false;
   /** Play, Step or To the end went to this ride (or it has rows past t = 0): reset-time settings now wait for a reset. */
   let rideStarted = false;
   const hasStarted = () => rideStarted || lastRow.time_s > 0;
@@ -499,6 +503,7 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
       pending: pendingNow(),
       changes: rideChanges.slice(),
       road: model.id === 'road',
+      board: boardAttached,
     };
   }
 
@@ -524,6 +529,7 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
       pendingMarks = [];
       rideRows = [];
       lastRiderState = 0;
+      wasAtRest = false;
       heldMarks = [];
       chartQueue = chartQueue.then(() => charts.reset(units(), state.xAxis));
     }
@@ -539,7 +545,10 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
       heldMarks = [];
     }
     pendingMarks.push(...changes);
-    if (ended && latest.summary.stop_reason === 'stalled') pendingMarks.push({ time_s: latest.summary.duration_s, distance_m: x, label: 'stalled', kind: 'stall' });
+    // The bike comes to rest: one mark, worded as the status line and the summary word it (held, standing or stalled).
+    const atRestNow = latest.summary.stop_reason === 'stalled';
+    if (atRestNow && !wasAtRest) pendingMarks.push({ time_s: latest.summary.duration_s, distance_m: x, label: recordAtRest(latest).word, kind: 'rest' });
+    wasAtRest = atRestNow;
     if (samples.length) lastRow = { time_s: samples[samples.length - 1].time_s, distance_m: samples[samples.length - 1].distance_m };
     for (let r = 0; r < snap.rows; r++) {
       const row = Array.from(snap.data.subarray(r * snap.columns.length, (r + 1) * snap.columns.length));
@@ -568,7 +577,8 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
 
   function takeStatus(s: StatusEvent): void {
     bike.setOwned(boardOwned(s));
-    const line = rideStatusText(s);
+    boardAttached = s.firmware !== undefined;
+    const line = rideStatusText({ ...s, soc: latest?.road ? latest.outputs[outputId('soc')] : undefined });
     if (line !== undefined) say(line, s.plantStatus === 'numeric-error');
     if (latest) renderSummary(controls.summary, latest, units());
   }

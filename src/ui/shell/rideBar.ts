@@ -4,7 +4,7 @@
  * Pause are commands on the bus, which the ride view carries out (it checks its fields first);
  * their enabled state follows the ride's status.
  */
-import { showReadouts } from '../readouts.ts';
+import { showReadouts, type RestContext } from '../readouts.ts';
 import { isTerminalStatus } from '../rideStatusText.ts';
 import type { ViewContext } from './context.ts';
 
@@ -40,13 +40,16 @@ export function mountRideBar(el: HTMLElement, ctx: ViewContext): () => void {
   const onPause = () => ctx.bus.command('pause');
   run.addEventListener('click', onRun);
   pause.addEventListener('click', onPause);
+  /** The last status event's settings and board: a bike at rest is worded by them (atRest.ts). */
+  let rest: RestContext = {};
   const off = [
     ctx.bus.observeStatusLine(sayLine),
     ctx.bus.observeStatus((s) => {
+      rest = { settings: s.settings, board: s.firmware !== undefined };
       run.disabled = s.playing || isTerminalStatus(s.plantStatus);
       pause.disabled = !s.playing;
     }),
-    ctx.bus.observeSnapshots((snap) => showReadouts(el, snap.outputs, ctx.units(), ctx.ride.state?.().model === 'road')),
+    ctx.bus.observeSnapshots((snap) => showReadouts(el, snap.outputs, ctx.units(), ctx.ride.state?.().model === 'road', rest)),
   ];
   return () => {
     for (const stop of off) stop();

@@ -70,6 +70,7 @@ function stored(k: KeptRun, samples: Sample[]): string {
     settings: r.settings,
     pending: r.pending,
     changes: r.changes,
+    board: r.board === true,
     samples: { columns: SAMPLE_COLUMNS, rows: samples.map((s) => SAMPLE_COLUMNS.map((c) => s[c])) },
   });
 }
@@ -127,6 +128,7 @@ function checkKept(raw: unknown): KeptRun {
   const settings = numbers(s.settings, 'settings');
   const pending = s.pending === undefined ? undefined : numbers(s.pending, 'pending');
   if (!Array.isArray(s.changes) || s.changes.length > MAX_CHANGES || !s.changes.every(isText)) refuse(`changes is not a list of at most ${MAX_CHANGES} short texts`);
+  if (s.board !== undefined && typeof s.board !== 'boolean') refuse('board is not true or false');
   const sam = s.samples;
   if (!isObject(sam) || !Array.isArray(sam.columns) || sam.columns.join() !== SAMPLE_COLUMNS.join()) refuse(`samples.columns is not ${SAMPLE_COLUMNS.join(', ')}`);
   const rows = (sam as Record<string, unknown>).rows;
@@ -148,6 +150,7 @@ function checkKept(raw: unknown): KeptRun {
     pending,
     changes: (s.changes as string[]).slice(),
     road: model.id === 'road',
+    board: s.board === true,
   };
   return { label: s.label as string, record, samples, integrator };
 }
