@@ -2,7 +2,8 @@
  * The status line's words for the ride's state. Only a terminal status (the route's end, a
  * voltage limit, the time limit, a numeric error, a climb the rider will not walk) ends the
  * ride. "stalled" is a state the ride leaves: the bike stands at rest, static friction holding
- * it, until an input changes (native/plant.h, PLANT_STALLED; docs/model.md). With the board in
+ * it, until an input changes (native/plant.h, PLANT_STALLED; docs/model.md); the line calls it
+ * held, standing or stalled by what holds the bike (atRest.ts, as the summary and the chart do). With the board in
  * the loop the ride's clock runs on while it stands, since the board may switch the drive on;
  * its relays open (drive_mode 3, open) are the usual reason, and key 2 on the main screen is
  * power (native/firmware.c). A status event's time is the time of the change it reports, so

@@ -1,8 +1,9 @@
 /**
  * The ride summary and the compare table. Each run records what it used (model,
  * preset, route, every setting, the changes made mid-ride) beside what it did
- * (distance, time, energy, and for the road model charge, motor heat, stops, walks
- * and stalls), so two runs can be told apart from the table alone. A number outside the
+ * (distance, time, energy, and for the road model charge, motor heat, stops and
+ * walks), and what ended it or, for a ride not ended, what the bike is doing (held, standing
+ * or stalled at rest: atRest.ts), so two runs can be told apart from the table alone. A number outside the
  * plausibility bounds (sim/plausibility.ts, docs/plausibility.md) carries a ⚠ and its reason; a number
  * that is right but reads as a fault (sim/rideNotes.ts) carries a note in brackets, without a ⚠.
  */

@@ -546,7 +546,8 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
     }
     pendingMarks.push(...changes);
     // The bike comes to rest: one mark, worded as the status line and the summary word it (held, standing or stalled).
-    const atRestNow = latest.summary.stop_reason === 'stalled';
+    // Not before the ride runs (a board's power-on stands the bike at t = 0, as the readouts show nothing yet).
+    const atRestNow = latest.summary.stop_reason === 'stalled' && hasStarted();
     if (atRestNow && !wasAtRest) pendingMarks.push({ time_s: latest.summary.duration_s, distance_m: x, label: recordAtRest(latest).word, kind: 'rest' });
     wasAtRest = atRestNow;
     if (samples.length) lastRow = { time_s: samples[samples.length - 1].time_s, distance_m: samples[samples.length - 1].distance_m };
