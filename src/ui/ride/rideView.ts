@@ -21,7 +21,7 @@ import { downloadText } from '../dom.ts';
 import { LiveCharts, type ChartMark, type Sample } from '../liveCharts.ts';
 import { MapView } from '../mapView.ts';
 import { ProfileView } from '../profileView.ts';
-import { renderCompare, renderSummary, type RunRecord } from '../summaryView.ts';
+import { recordAtRest, renderCompare, renderSummary, type RunRecord } from '../summaryView.ts';
 import { UNITS } from '../unitSystem.ts';
 import { geoToStored, RouteSource, type RideRoad } from '../routeSource.ts';
 import { isSuperseded, RESTORE_BUDGET_MS } from '../routeImportClient.ts';
@@ -42,6 +42,8 @@ import { rideStatusText, stepNote } from '../rideStatusText.ts';
 import { changeText } from './changeText.ts';
 import { valueText } from '../settingText.ts';
 import { nearestByDistance, pointAt, samplesOf } from './rideRows.ts';
+import { loadKeptRun, saveKeptRun } from '../state/keptRunStore.ts';
+import { loadRideProgress, rideProgressNote, saveRideProgress } from '../state/rideProgressStore.ts';
 
 export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
   el.classList.add('layout');
@@ -72,6 +74,10 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
   let rideRouteName = '';
   let lastRow = { time_s: 0, distance_m: 0 };
   let lastRiderState = 0;
+  /** The plant's status was "stalled" at the last snapshot: the rest is marked once, when it starts. */
+  let wasAtRest = false;
+  /** The board is in the loop (the last status said so). */
+  let boardAttached = false;
   /** Play, Step or To the end went to this ride (or it has rows past t = 0): reset-time settings now wait for a reset. */
   let rideStarted = false;
   const hasStarted = () => rideStarted || lastRow.time_s > 0;
@@ -87,6 +93,23 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
   const units = () => UNITS[state.units];
   const charts = new LiveCharts(controls.plotLive);
   charts.setRoadChannels(state.model === 'road');
+  // What a reload keeps beyond the settings (docs/app-shell.md, "What a reload keeps"): the kept run, and where the ride had got.
+  const keptLoad = loadKeptRun();
+  if (keptLoad.kept) {
+    kept = { record: keptLoad.kept.record, label: keptLoad.kept.label };
+    charts.restoreKept(keptLoad.kept.samples, keptLoad.kept.label);
+  }
+  const progressBefore = loadRideProgress();
+  showReloadNotes([
+    ...(keptLoad.kept ? [`Restored after the reload: the run kept for compare (${keptLoad.kept.label}).`] : []),
+    ...(keptLoad.note ? [keptLoad.note] : []),
+    ...(progressBefore ? [rideProgressNote(progressBefore, units())] : []),
+  ], keptLoad.note !== undefined);
+
+  function showReloadNotes(lines: string[], error: boolean): void {
+    controls.reloadNotes.textContent = lines.join(' ');
+    controls.reloadNotes.classList.toggle('error', error);
+  }
   // A shared link's ?tiles= is checked (https only; an unknown host only if the user agrees): tileSource.ts.
   const tiles = tilesFromQuery(location.search, (question) => window.confirm(question));
   if (tiles.note) controls.stateNotes.textContent = [controls.stateNotes.textContent, tiles.note].filter(Boolean).join(' ');
@@ -480,6 +503,7 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
       pending: pendingNow(),
       changes: rideChanges.slice(),
       road: model.id === 'road',
+      board: boardAttached,
     };
   }
 
@@ -505,6 +529,7 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
       pendingMarks = [];
       rideRows = [];
       lastRiderState = 0;
+      wasAtRest = false;
       heldMarks = [];
       chartQueue = chartQueue.then(() => charts.reset(units(), state.xAxis));
     }
@@ -520,7 +545,11 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
       heldMarks = [];
     }
     pendingMarks.push(...changes);
-    if (ended && latest.summary.stop_reason === 'stalled') pendingMarks.push({ time_s: latest.summary.duration_s, distance_m: x, label: 'stalled', kind: 'stall' });
+    // The bike comes to rest: one mark, worded as the status line and the summary word it (held, standing or stalled).
+    // Not before the ride runs (a board's power-on stands the bike at t = 0, as the readouts show nothing yet).
+    const atRestNow = latest.summary.stop_reason === 'stalled' && hasStarted();
+    if (atRestNow && !wasAtRest) pendingMarks.push({ time_s: latest.summary.duration_s, distance_m: x, label: recordAtRest(latest).word, kind: 'rest' });
+    wasAtRest = atRestNow;
     if (samples.length) lastRow = { time_s: samples[samples.length - 1].time_s, distance_m: samples[samples.length - 1].distance_m };
     for (let r = 0; r < snap.rows; r++) {
       const row = Array.from(snap.data.subarray(r * snap.columns.length, (r + 1) * snap.columns.length));
@@ -534,6 +563,8 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
     for (const name of ['drive_mode', 'gear_ratio'] as const) if (bike.isOwned(name)) bike.showOwnedValue(name, snap.outputs[outputId(name)]);
     map.showBike(bikeAt(x));
     const now = performance.now();
+    // A hundred characters a snapshot: cheap enough to say exactly where the ride was whenever the page goes.
+    saveRideProgress({ routeName: rideRouteName, time_s: snap.outputs[outputId('time_s')], distance_m: x });
     if (now - lastSummaryPaint_ms > 250 || ended) {
       lastSummaryPaint_ms = now;
       renderSummary(controls.summary, latest, units());
@@ -547,7 +578,8 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
 
   function takeStatus(s: StatusEvent): void {
     bike.setOwned(boardOwned(s));
-    const line = rideStatusText(s);
+    boardAttached = s.firmware !== undefined;
+    const line = rideStatusText({ ...s, soc: latest?.road ? latest.outputs[outputId('soc')] : undefined });
     if (line !== undefined) say(line, s.plantStatus === 'numeric-error');
     if (latest) renderSummary(controls.summary, latest, units());
   }
@@ -601,8 +633,12 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
   controls.keep.addEventListener('click', () => {
     if (!latest) return;
     const label = `kept: ${latest.model}${latest.preset ? `, ${latest.preset}` : ''}, ${latest.summary.mode}`;
-    kept = { record: latest, label };
-    void charts.keep(label);
+    const record = latest;
+    kept = { record, label };
+    void charts.keep(label).then((samples) => {
+      const problem = saveKeptRun({ record, label, samples, integrator });
+      showReloadNotes(problem ? [problem] : [], problem !== undefined);
+    });
     renderCompare(controls.compare, kept.record, latest, units(), label, 'this run');
   });
   controls.importFile.addEventListener('change', () => {
@@ -689,7 +725,7 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
     });
   });
 
-  renderCompare(controls.compare, undefined, undefined, units(), '', '');
+  renderCompare(controls.compare, kept?.record, undefined, units(), kept?.label ?? '', '');
   off.push(ctx.bus.observeSnapshots(onSnapshot), ctx.bus.observeStatus(onStatus), ctx.bus.observeErrors((e) => showError(e.field, e.message)));
   // Leaflet and Plotly measured a hidden box (or none) while another view was shown.
   off.push(ctx.bus.observeShown((view) => {
