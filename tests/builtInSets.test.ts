@@ -61,3 +61,19 @@ describe('built-in scenario sets', () => {
     }
   });
 });
+
+describe('what the built-in sets say of the rides they avoid', () => {
+  it('thesis scenario 2 unpedalled crawls up its first +2 % climb until the 40 V cut-off at 2.98 mi, short of the 3 mi descent', () => {
+    const run: ScenarioRun = { label: 'unpedalled', scenario: 'thesis-s2-battery', model: 'thesis' };
+    const { summary } = rideRun(core, run, loadLibraryRoute(runRouteId(run)));
+    expect(summary.stop_reason).toBe('voltage-low');
+    expect(summary.final_voltage_v).toBeCloseTo(40, 6);
+    expect(summary.distance_mi).toBeGreaterThan(2.97);
+    expect(summary.distance_mi).toBeLessThan(3);
+    expect(summary.final_grade_rad).toBeCloseTo(0.02, 9);
+    expect(summary.final_speed_mph).toBeLessThan(0.1);
+    expect(summary.final_speed_mph).toBeGreaterThan(0);
+    const set = BUILT_IN_SETS.find((s) => s.name.startsWith('Thesis scenario 2'))!;
+    expect(set.description).toContain('40 V cut-off at 2.98 mi');
+  });
+});

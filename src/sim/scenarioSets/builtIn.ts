@@ -3,7 +3,7 @@
  * set brakes where the bike can regenerate, so its runs differ in regenerated and net energy
  * (tests/builtInSets.test.ts rides every run and checks it). The thesis scenarios themselves are
  * the thesis's and stay as they are (scenarios.ts); where one needs a change to show anything
- * (scenario 2 stalls on its first climb before the descent without pedalling), the set states it.
+ * (scenario 2, unpedalled, crawls up its first climb until the pack's cut-off, before the descent), the set states it.
  */
 import type { ScenarioSet } from './schema.ts';
 
@@ -43,7 +43,7 @@ export const BUILT_IN_SETS: readonly ScenarioSet[] = [
   {
     name: 'Thesis scenario 2 pedalled at 1.162 N·m (thesis model): battery mode against regeneration mode',
     description:
-      '§5.2.2, Table 5.3. As the thesis scenarios are defined here (no pedalling, its pedal torque is not given) the bike stalls on the first +2 % climb at 2.98 mi, ' +
+      '§5.2.2, Table 5.3. As the thesis scenarios are defined here (no pedalling, its pedal torque is not given) the bike crawls up the first +2 % climb (0.07 mph at the end) until its pack reaches the 40 V cut-off at 2.98 mi, ' +
       'before the descent at 3 mi, so the two modes ride identically. 1.162 N·m of pedalling, the constant torque that gives Table 5.3\'s 17 mi with regeneration ' +
       '(docs/validation.md), carries both over the climb, and regeneration acts on the descent.',
     runs: [
