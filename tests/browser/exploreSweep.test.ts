@@ -108,6 +108,8 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
   it('refuses a typed value no point could ride at its field, runs a sweep whose points equal the engine\'s single runs, lists a failed point, and opens a clicked point in the ride', async () => {
     const { page, errors } = await harness.openPage();
     await showView(page, 'explore');
+    // No sweep yet, so nothing to export: the buttons are not shown (they once were, and gave a CSV of no rows).
+    for (const id of ['explore-csv', 'explore-json', 'explore-png', 'explore-report', 'explore-share']) expect(await page.getByTestId(id).isVisible()).toBe(false);
     await page.getByTestId('explore-ride').selectOption('scenario:thesis-s3-regen');
     // Values each point would refuse: named at the field with their position, and nothing can run.
     await setParams(page, [['gear_ratio', '1.4, 1.8, 9'], ['drive_mode', 'battery, regen']]);
@@ -138,6 +140,7 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
     const core = loadEbikeNode();
     const roads = { 'thesis-s3': sweepRoadOfRoute(parseRouteText(readFileSync(join(root, 'public/routes/thesis-s3.json'), 'utf8'), 'thesis-s3')) };
     const expected = planSweep(spec).map((p) => runSweepPoint(core, spec, p, roads));
+    expect(await page.getByTestId('explore-csv').isVisible()).toBe(true);
     const [csvDl] = await Promise.all([page.waitForEvent('download'), page.getByTestId('explore-csv').click()]);
     const rows = readFileSync(await csvDl.path(), 'utf8').trim().split('\r\n').map((l) => l.split(','));
     expect(rows[0].slice(0, 5)).toEqual(['index', 'rider_weight_n', 'drive_mode', 'ok', 'distance_mi']);
