@@ -112,6 +112,57 @@ describe('sweep engine (Node)', () => {
     expect(other.err).toMatch(/has inputs .* the plan .* \(a different sweep\?\)/);
   }, 600_000);
 
+  it('sweeps a route file (GPX with and without elevations, as sim --route reads it): each point is the single run bit for bit, a route axis mixes files and library ids', async () => {
+    // Two hills 10 m high over 2.2 km (up to about 6 %, nothing to walk): elevations that change the energy.
+    const pts = Array.from({ length: 101 }, (_, k) => [41.5 + k * 0.0002, -81.6, 200 + 5 * Math.sin((k / 100) * 4 * Math.PI)]);
+    const gpx = (ele: boolean) =>
+      `<?xml version="1.0"?><gpx version="1.1" xmlns="http://www.topografix.com/GPX/1/1"><trk><name>two hills</name><trkseg>${pts
+        .map(([lat, lon, h]) => `<trkpt lat="${lat}" lon="${lon}">${ele ? `<ele>${h}</ele>` : ''}</trkpt>`)
+        .join('')}</trkseg></trk></gpx>`;
+    const hills = join(dir, 'hills.gpx');
+    const flat = join(dir, 'flat.gpx');
+    writeFileSync(hills, gpx(true));
+    writeFileSync(flat, gpx(false));
+    const args = ['--route', hills, '--param', 'rider-mass-kg=60,95'];
+    const spec = JSON.parse((await sim('sweep', ...args, '--print-spec')).out) as SweepSpec;
+    expect(spec.base.route).toBe(hills);
+    const swept = await sim('sweep', ...args, '--jsonl', '--workers', '1');
+    expect(swept.code, swept.err).toBe(0);
+    const outcomes = jsonl(swept.out);
+    expect(outcomes).toHaveLength(2);
+    for (const [k, p] of planSweep(spec).entries()) {
+      const single = await sim(...singleRunArgs(spec, p, ROUTES_DIR), '--json');
+      expect(single.code, single.err).toBe(0);
+      const { scenario: _s, strategy: _t, stop_reason_text: _r, plausibility_flags: _f, summary_notes: _n, ...summary } = JSON.parse(single.out);
+      expect(outcomes[k].ok && outcomes[k].summary).toEqual(summary);
+    }
+    // The whole route is ridden (its haversine length, about 2.2 km), and the heavier rider needs more energy on the hills.
+    const [light, heavy] = outcomes.map((o) => (o.ok ? o.metrics : undefined)!);
+    expect(light.stop_reason).toBe('distance');
+    expect(light.distance_mi * 1609.344).toBeGreaterThan(2200);
+    expect(heavy.energy_wh).toBeGreaterThan(light.energy_wh);
+    for (const o of outcomes) expect(o.ok && o.summary.road?.walks.count).toBe(0);
+
+    // A route axis of a file without elevations (flat, with the single run's note) and a library route.
+    const mixed = await sim('sweep', '--param', `route=${flat},thesis-s1-flat`, '--param', 'rider-mass-kg=70', '--jsonl', '--workers', '1');
+    expect(mixed.code, mixed.err).toBe(0);
+    expect(mixed.err).toContain(`sim: note: ${flat}: no point has an elevation, so the route is taken as flat`);
+    const [onFile, onLibrary] = jsonl(mixed.out);
+    expect(onFile.ok && onFile.summary.route).toMatchObject({ name: 'two hills' });
+    expect(onLibrary.ok && onLibrary.summary.route).toMatchObject({ id: 'thesis-s1-flat' });
+
+    // A file that is not there, or not a route, is named as it is, exit 2, and nothing runs.
+    const missing = await sim('sweep', '--route', join(dir, 'nope.gpx'), '--param', 'rider-mass-kg=60,95', '--jsonl');
+    expect(missing.code).toBe(2);
+    expect(missing.out).toBe('');
+    expect(missing.err).toBe(`sim: ${join(dir, 'nope.gpx')}: cannot read (ENOENT)\n`);
+    const broken = join(dir, 'broken.gpx');
+    writeFileSync(broken, gpx(true).slice(0, 400));
+    const bad = await sim('sweep', '--route', broken, '--param', 'rider-mass-kg=60,95', '--jsonl');
+    expect(bad.code).toBe(2);
+    expect(bad.err).toMatch(/^sim: .*broken\.gpx: not well-formed XML at line 1/);
+  }, 300_000);
+
   it('the CLI refuses a bad value before any point runs, naming its parameter and position (exit 2, no output)', async () => {
     const bad = await sim('sweep', '--route', 'reconstructed-test-drive-1', '--param', 'rider-mass-kg=70,abc,80', '--jsonl');
     expect(bad.code).toBe(2);

@@ -13,7 +13,10 @@ import { CUTOFF_FLAG_FIELD } from '../sim/plausibility.ts';
 import { cutoffChargeLeftText } from '../sim/sweep/cutoffCount.ts';
 import { startSweep } from '../sim/sweep/nodePool.ts';
 import { planSweep } from '../sim/sweep/plan.ts';
-import type { SweepOutcome, SweepProgress } from '../sim/sweep/types.ts';
+import { sweepRouteIds } from '../sim/sweep/roads.ts';
+import { loadRoadFile } from '../sim/node/loadRoad.ts';
+import type { SweepOutcome, SweepProgress, SweepRoads, SweepSpec } from '../sim/sweep/types.ts';
+import { isRouteFilePath } from './sweepArgs.ts';
 
 function readText(path: string): string {
   try {
@@ -105,6 +108,25 @@ function merge(args: SweepArgs): number {
   return 0;
 }
 
+/**
+ * The route files a sweep names (--route FILE, or a route axis of files) read here once, as
+ * `sim --route FILE` reads them (GPX, GeoJSON, KML or route JSON; no elevations: flat, with a
+ * note), and handed to every worker; the spec keeps the path as the route's name, so shards
+ * and merge plan the same points.
+ */
+function routeFileRoads(spec: SweepSpec): { roads: SweepRoads; notes: string[] } {
+  const library = new Set<string>(LIBRARY_ROUTES.map((r) => r.id));
+  const roads: SweepRoads = {};
+  const notes: string[] = [];
+  for (const id of sweepRouteIds(spec)) {
+    if (library.has(id) || !isRouteFilePath(id)) continue;
+    const loaded = loadRoadFile(id);
+    roads[id] = { road: loaded.road, route: loaded.route };
+    notes.push(...loaded.notes.map((n) => (n.startsWith(id) ? n : `${id}: ${n}`)));
+  }
+  return { roads, notes };
+}
+
 export async function sweepMain(argv: string[]): Promise<number> {
   const args = parseSweepArgs(argv, readText);
   if (args === 'help') {
@@ -116,12 +138,15 @@ export async function sweepMain(argv: string[]): Promise<number> {
     return 0;
   }
   if (args.merge) return merge(args);
+  const files = routeFileRoads(args.spec);
   // Every value checked before any point runs: a typo is one message, not a failure a point.
-  const problem = sweepSpecProblem(args.spec, LIBRARY_ROUTES.map((r) => r.id));
+  const problem = sweepSpecProblem(args.spec, [...LIBRARY_ROUTES.map((r) => r.id), ...Object.keys(files.roads)]);
   if (problem) throw new UsageError(`sweep: ${problem}`);
+  for (const note of files.notes) process.stderr.write(`sim: note: ${note}\n`);
   const tty = process.stderr.isTTY;
   let lastShown = 0;
   const handle = startSweep(args.spec, {
+    roads: files.roads,
     ...(args.workers !== undefined ? { workers: args.workers } : {}),
     ...(args.shard ? { shard: args.shard } : {}),
     onResult: (o) => {

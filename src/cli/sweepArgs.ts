@@ -7,7 +7,7 @@
  *       start-voltage-v. LO:HI:STEP is inclusive of HI when the steps land on it.
  *   --random N | --lhs N [--seed S]        sample N points instead: every LO:HI param is a range,
  *       every list param a fixed axis crossed with the sample
- *   --scenario ID, --route ID (a library route), --model M, --preset P, --strategy S: the base
+ *   --scenario ID, --route ID|FILE (a library route or a route file), --model M, --preset P, --strategy S: the base
  *   --set NAME=VALUE                       a base setting (repeat)
  *   --spec FILE                            the whole spec as JSON (then no --param)
  */
@@ -40,7 +40,9 @@ export const SWEEP_USAGE = `usage: npm run --silent sim -- sweep --param NAME=VA
                             list params are crossed with the sample
   --seed S                  the sample's seed (default 1)
   --scenario ID             base: a thesis scenario (its road; thesis model unless --model)
-  --route ID                base: a library route id (public/routes), e.g. reconstructed-test-drive-1
+  --route ID|FILE           base: a library route id (public/routes), e.g. reconstructed-test-drive-1,
+                            or a route file as sim --route reads it (GPX, GeoJSON, KML, route JSON: a path
+                            with a / or that extension); a route axis takes either too
   --model thesis|corrected|road   --preset NAME   --strategy S   (base values; a --param overrides)
   --set NAME=VALUE          a base setting, by option or setting name (repeat)
   --spec FILE               read the whole sweep spec (JSON, docs/sweeps.md) instead
@@ -202,7 +204,7 @@ export function parseSweepArgs(argv: string[], readFile: (path: string) => strin
       ...(Object.keys(settings).length ? { settings } : {}),
     };
     if (base.scenario === undefined && base.route === undefined && !seen.has('scenario') && !seen.has('route')) {
-      throw new UsageError('sweep: give --scenario ID or --route ID (or sweep one of them with --param)');
+      throw new UsageError('sweep: give --scenario ID or --route ID|FILE (or sweep one of them with --param)');
     }
     if (sample) {
       const count = wholeAtLeastOne(sample, (v.random ?? v.lhs)!);
@@ -242,6 +244,9 @@ export function parseSweepArgs(argv: string[], readFile: (path: string) => strin
   };
 }
 
+/** A route named by a path (a / or a route file's extension) rather than a library id: the sweep reads the file. */
+export const isRouteFilePath = (v: string): boolean => /[\\/]/.test(v) || /\.(gpx|kml|geojson|json)$/i.test(v);
+
 /** The single-run options that ride this point exactly as the sweep does (docs/sweeps.md: reproducing a point). */
 export function singleRunArgs(spec: SweepSpec, point: SweepPoint, routesDir: string): string[] {
   const all: Record<string, SweepValue> = { ...(spec.base.settings ?? {}) };
@@ -250,7 +255,7 @@ export function singleRunArgs(spec: SweepSpec, point: SweepPoint, routesDir: str
   const args: string[] = [];
   for (const [name, value] of Object.entries(all)) {
     const v = String(value);
-    if (name === 'route') args.push('--route', `${routesDir}${v}.json`);
+    if (name === 'route') args.push('--route', isRouteFilePath(v) ? v : `${routesDir}${v}.json`);
     else if (name === 'start_rest_voltage_v') args.push('--start-voltage-v', v);
     else if (['scenario', 'model', 'preset', 'strategy'].includes(name)) args.push(`--${name}`, v);
     else args.push(`--${optionOf(name as SettingName)}`, v);
