@@ -11,11 +11,12 @@
  * - the share link reproduces the view, and a tampered one is refused with a message.
  * Skipped where Chromium is missing, except under CI.
  */
-import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { loadRoadFile } from '../../src/sim/node/loadRoad.ts';
 import { loadEbikeNode } from '../../src/sim/node/loadWasm.ts';
 import { parseRouteText } from '../../src/sim/routes.ts';
 import { sweepRoadOfRoute } from '../../src/sim/sweep/roads.ts';
@@ -211,6 +212,67 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
     await page.getByTestId('explore-param-values-1').fill('battery, regen');
     await expect.poll(() => page.getByTestId('explore-size').innerText()).toBe('12 runs');
     expect(await page.getByTestId('explore-run').isDisabled()).toBe(false);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
+  it('sweeps the ride\'s imported route: offered by its name once the ride has it, each point as the engine rides that file in Node; the share link, which cannot carry it, is refused', async () => {
+    // Two hills 10 m high over 2.2 km (up to about 6 %): elevations that change the energy.
+    const pts = Array.from({ length: 101 }, (_, k) => [41.5 + k * 0.0002, -81.6, 200 + 5 * Math.sin((k / 100) * 4 * Math.PI)]);
+    const file = join(dir, 'two-hills.gpx');
+    writeFileSync(file, `<?xml version="1.0"?><gpx version="1.1" xmlns="http://www.topografix.com/GPX/1/1"><trk><name>two hills</name><trkseg>${pts.map(([lat, lon, h]) => `<trkpt lat="${lat}" lon="${lon}"><ele>${h}</ele></trkpt>`).join('')}</trkseg></trk></gpx>`);
+    const { page, errors } = await harness.openPage();
+    await showView(page, 'explore');
+    const rides = () => page.getByTestId('explore-ride').locator('option').allTextContents();
+    expect((await rides()).filter((t) => /drawn or imported/.test(t))).toEqual([]);
+
+    await showView(page, 'ride');
+    await page.getByTestId('route-import').setInputFiles(file);
+    await expect.poll(() => page.locator('#status').innerText(), { timeout: 60_000 }).toMatch(/^Ready: two hills/);
+    await showView(page, 'explore');
+    await page.getByTestId('explore-ride').focus();
+    expect((await rides()).filter((t) => /drawn or imported/.test(t))).toEqual(['route: the ride\'s drawn or imported route (two hills)']);
+    await page.getByTestId('explore-ride').selectOption('route:custom');
+    await page.getByTestId('explore-model').selectOption('road');
+    await setParams(page, [['rider_mass_kg', '60, 95']]);
+    await expect.poll(() => page.getByTestId('explore-size').innerText()).toBe('2 runs');
+    await page.getByTestId('explore-run').click();
+    await expect.poll(() => statusText(page), { timeout: 60_000 }).toMatch(/^Done: 2 runs in [\d.]+ s, 0 failed\./);
+
+    // The same file ridden by the engine in Node (sim --route FILE's road). The page's grade comes from
+    // Chromium's Math.sin/atan2 (last-bit differences), which move the adaptive integrator's steps: measured
+    // 3e-8 relative. 1e-6 is far below what another road would change (the flat file alone: percents).
+    const loaded = loadRoadFile(file);
+    const spec: SweepSpec = { version: 1, base: { route: 'custom', model: 'road', preset: 'prototype' }, sampling: { kind: 'grid', axes: [{ name: 'rider_mass_kg', values: [60, 95] }] } };
+    const expected = planSweep(spec).map((p) => runSweepPoint(loadEbikeNode(), spec, p, { custom: { road: loaded.road, route: { id: 'custom', ...loaded.route } } }));
+    const [csvDl] = await Promise.all([page.waitForEvent('download'), page.getByTestId('explore-csv').click()]);
+    const rows = readFileSync(await csvDl.path(), 'utf8').trim().split('\r\n').map((l) => l.split(','));
+    expect(rows[0].slice(0, 6)).toEqual(['index', 'rider_mass_kg', 'ok', 'distance_mi', 'time_s', 'energy_wh']);
+    for (const o of expected) {
+      if (!o.ok) throw new Error(o.error);
+      const row = rows[o.index + 1];
+      expect(row[2]).toBe('true');
+      for (const [k, v] of [[3, o.metrics.distance_mi], [4, o.metrics.time_s], [5, o.metrics.energy_wh]] as const) expect(Math.abs(Number(row[k]) - v) / v).toBeLessThan(1e-6);
+      expect(o.summary.route).toMatchObject({ id: 'custom', name: 'two hills' });
+    }
+    // The whole file ridden (about 2.2 km), and the heavier rider needs more energy on its hills.
+    expect(Number(rows[1][3]) * 1609.344).toBeGreaterThan(2200);
+    expect(Number(rows[2][5])).toBeGreaterThan(Number(rows[1][5]));
+
+    await page.getByTestId('explore-share').click();
+    await expect.poll(() => statusText(page)).toMatch(/^This sweep rides the ride's drawn or imported route, which a link does not carry/);
+    expect(page.url()).not.toMatch(/[?&]explore=/);
+
+    // Back on a library route: the choice stays, marked, and is refused rather than swapped for another road.
+    await showView(page, 'ride');
+    await page.getByTestId('route-select').selectOption('thesis-s1-flat');
+    await expect.poll(() => page.locator('#status').innerText(), { timeout: 60_000 }).toMatch(/^Ready: Thesis scenario 1/);
+    await showView(page, 'explore');
+    await page.getByTestId('explore-ride').focus();
+    expect((await rides()).filter((t) => /drawn or imported/.test(t))).toEqual(['route: the ride\'s drawn or imported route (none now)']);
+    await page.getByTestId('explore-param-values-0').fill('60, 95, 120');
+    await expect.poll(() => page.getByTestId('explore-size').innerText()).toBe('the ride has no drawn or imported route now: draw or import one in the Ride view, or choose another ride');
+    expect(await page.getByTestId('explore-run').isDisabled()).toBe(true);
     expect(errors).toEqual([]);
     await page.close();
   });

@@ -10,13 +10,16 @@ import { isPresetId } from '../../sim/presets.ts';
 import { LIBRARY_ROUTES } from '../../sim/routeLibrary.ts';
 import { baseValue, modelById, type ModelId } from '../bike/catalog.ts';
 import type { DashboardState } from '../dashboardState.ts';
+import { RIDE_ROUTE_ID } from './rideRoute.ts';
 
 export function dashboardStateOf(summary: RunSummary, current: DashboardState, strategy?: string): { state: DashboardState; notes: string[] } {
   const notes: string[] = [];
   const model = modelById(summary.model as ModelId);
   const routeId = summary.route?.id;
   const isLibrary = LIBRARY_ROUTES.some((r) => r.id === routeId);
-  if (!isLibrary) notes.push(`the run's route "${summary.route?.name ?? '?'}" is not a library route; the ride keeps its own`);
+  // A sweep of the ride's drawn or imported route: opened on it while the ride still has one.
+  const onRideRoute = routeId === RIDE_ROUTE_ID && current.routeId === RIDE_ROUTE_ID;
+  if (!isLibrary && !onRideRoute) notes.push(`the run's route "${summary.route?.name ?? '?'}" is not a library route; the ride keeps its own`);
   const preset = model.id === 'road' && summary.preset && isPresetId(summary.preset) ? summary.preset : current.preset;
   const edits: Record<string, number> = {};
   for (const row of model.settings) {

@@ -23,11 +23,14 @@ import { RideTraces } from './rideTraces.ts';
 import { RunRider } from './rideRuns.ts';
 import { runText, SetsView, type RiddenRun } from './setsView.ts';
 import { SweepSection } from './sweepSection.ts';
+import { RIDE_ROUTE_ID, type RideSweepRoad } from './rideRoute.ts';
 import './explore.css';
 
 export interface ExploreContext {
   /** The ride's snapshots (issue 12: the context's bus instance). */
   bus: { observeSnapshots(fn: (snap: SnapshotEvent) => void): () => void };
+  /** The ride's drawn or imported route as a sweep road, if it has one (rideRoute.ts). */
+  rideRoad?: () => RideSweepRoad | undefined;
   /** The dashboard, for "open in the ride". */
   dashboard?: { state(): DashboardState; open(next: DashboardState, notes: string[]): void };
   /** The dashboard's "Keep run for compare" button: the curves keep the same run. */
@@ -46,9 +49,15 @@ export function mountExplorePanel(el: HTMLElement, ctx: ExploreContext): () => v
   let sets: SetsView;
   const sweep = new SweepSection({
     startSweep: ctx.startSweep,
+    ...(ctx.rideRoad ? { rideRoad: ctx.rideRoad } : {}),
     open: (o) => openRun(o),
     addToSet: (o) => {
       const spec = sweep.shareState()?.spec;
+      // A set names its routes by id and rides them from the library: the ride's own route is not one.
+      if (spec && [spec.base.route, o.inputs.route].includes(RIDE_ROUTE_ID)) {
+        sweep.status.textContent = 'A run on the ride\'s drawn or imported route cannot go in a scenario set: sets ride library routes and thesis scenarios.';
+        return;
+      }
       const base = spec?.base ?? {};
       const settings = { ...(base.settings ?? {}) };
       const run: Record<string, unknown> = { ...base, label: Object.entries(o.inputs).map(([k, v]) => `${k} ${v}`).join(', ').slice(0, 120) || `run #${o.index}` };

@@ -19,6 +19,9 @@ import { parseStrategy } from '../../sim/strategies/strategySpec.ts';
 import { modelTakesInput, rowForModel } from '../../sim/sweep/modelSwitch.ts';
 import { h } from '../board/dom.ts';
 import { axisText, parseAxisValues, parseRange } from './axisText.ts';
+import { NO_RIDE_ROUTE, RIDE_ROUTE_ID } from './rideRoute.ts';
+
+const RIDE_ROUTE_OPTION = `route:${RIDE_ROUTE_ID}`;
 
 /** Strategy names the form suggests: the built-ins (with parameters, e.g. descent:2%) and the custom rule. */
 export const STRATEGY_SUGGESTIONS = [...BUILTIN_STRATEGY_IDS.filter((id) => id !== 'keypad'), 'keypad:0.5/1.5', 'above-speed:12', 'descent:2%', 'speed-limit:15', 'rule:mine'];
@@ -57,9 +60,16 @@ export class SweepForm {
   readonly size = h('p', { class: 'hint', 'data-testid': 'explore-size', 'aria-live': 'polite' });
   private readonly sampleFields = h('div', { class: 'explore-sample-fields' });
 
-  constructor(private readonly onChange: () => void) {
+  /** rideRouteName: the name of the ride's drawn or imported route, if it has one (offered as a ride). */
+  constructor(
+    private readonly onChange: () => void,
+    private readonly rideRouteName: () => string | undefined = () => undefined,
+  ) {
     for (const s of SCENARIOS) this.ride.add(new Option(`scenario: ${s.title}`, `scenario:${s.id}`));
     for (const r of LIBRARY_ROUTES) this.ride.add(new Option(`route: ${r.label}`, `route:${r.id}`));
+    this.refreshRideRoute();
+    // The ride's route can change while this view is mounted: the list is brought up to date as it is opened.
+    for (const type of ['focus', 'pointerdown']) this.ride.addEventListener(type, () => this.refreshRideRoute());
     for (const id of MODEL_IDS) this.model.add(new Option(MODELS[id].label, id));
     for (const p of PRESETS) this.preset.add(new Option(p.label, p.id));
     this.kind.add(new Option('grid (every combination)', 'grid'));
@@ -90,6 +100,19 @@ export class SweepForm {
     this.strategy.addEventListener('change', () => this.changed());
     this.rule.addEventListener('change', () => this.changed());
     this.fill(defaultSpec());
+  }
+
+  /**
+   * The option for the ride's drawn or imported route, named as it is now. Chosen and then gone (the
+   * ride went back to a library route), it stays, marked, and read() refuses it: nothing is swapped silently.
+   */
+  refreshRideRoute(keep = false): void {
+    const name = this.rideRouteName();
+    let option = [...this.ride.options].find((o) => o.value === RIDE_ROUTE_OPTION);
+    if (!name && !keep && option && this.ride.value !== RIDE_ROUTE_OPTION) return option.remove();
+    if (!name && !keep && !option) return;
+    if (!option) this.ride.add((option = new Option('', RIDE_ROUTE_OPTION)));
+    option.text = name ? `route: the ride's drawn or imported route (${name})` : 'route: the ride\'s drawn or imported route (none now)';
   }
 
   private get modelNow() {
@@ -162,6 +185,8 @@ export class SweepForm {
       r.values.removeAttribute('aria-invalid');
     }
     const [what, id] = this.ride.value.split(':');
+    const rideRoute = this.rideRouteName() !== undefined;
+    if (this.ride.value === RIDE_ROUTE_OPTION && !rideRoute) return NO_RIDE_ROUTE;
     const base: SweepBase = { [what]: id, model: this.model.value };
     if (this.model.value === 'road') base.preset = this.preset.value;
     if (this.strategy.value.trim()) base.strategy = this.strategy.value.trim();
@@ -210,7 +235,7 @@ export class SweepForm {
     // Every value as a point would check it, before anything runs; a model axis's models are the ones ridden.
     const modelAxis = parsedRows.find((p): p is SweepAxis => p.name === 'model' && 'values' in p);
     const ridden = modelAxis ? modelAxis.values.filter((m): m is ModelId => typeof m === 'string' && isModelId(m)) : [this.model.value as ModelId];
-    const ctx: SweepValueContext = { models: ridden.map((m) => MODELS[m]), routeIds: LIBRARY_ROUTES.map((r) => r.id), ruleNames: Object.keys(rules) };
+    const ctx: SweepValueContext = { models: ridden.map((m) => MODELS[m]), routeIds: [...LIBRARY_ROUTES.map((r) => r.id), ...(rideRoute ? [RIDE_ROUTE_ID] : [])], ruleNames: Object.keys(rules) };
     for (const [k, p] of parsedRows.entries()) {
       const problem = 'values' in p ? sweepValuesProblem(p.name, p.values, ctx) : sweepRangeProblem(p.name, p.lo, p.hi, ctx);
       if (problem) return this.rowError(k, problem);
@@ -251,6 +276,7 @@ export class SweepForm {
   /** The form as a spec describes it (a share link, an imported sweep). */
   fill(spec: SweepSpec): void {
     const b = spec.base;
+    if (b.route === RIDE_ROUTE_ID) this.refreshRideRoute(true);
     this.ride.value = b.scenario ? `scenario:${b.scenario}` : `route:${b.route ?? LIBRARY_ROUTES[0].id}`;
     this.model.value = b.model ?? (b.scenario ? 'thesis' : 'road');
     if (b.preset) this.preset.value = b.preset;

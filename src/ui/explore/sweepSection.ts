@@ -18,6 +18,8 @@ import { loadStartSweep } from './pool.ts';
 import { reportModel, specInputs } from './reportInputs.ts';
 import { SweepChart } from './sweepChart.ts';
 import { SweepForm } from './sweepForm.ts';
+import { sweepRouteIds } from '../../sim/sweep/roads.ts';
+import { NO_RIDE_ROUTE, RIDE_ROUTE_ID, type RideSweepRoad } from './rideRoute.ts';
 
 /** While results stream in, the chart is redrawn at most this often. */
 const STREAM_REDRAW_MS = 500;
@@ -28,6 +30,8 @@ export interface SweepSectionDeps {
   startSweep?: StartSweep;
   open(o: SweepOutcome): void;
   addToSet(o: SweepOutcome): void;
+  /** The ride's drawn or imported route, if it has one (rideRoute.ts). */
+  rideRoad?: () => RideSweepRoad | undefined;
 }
 
 const seconds = (s: number) => (s < 90 ? `${s.toFixed(1)} s` : `${(s / 60).toFixed(1)} min`);
@@ -49,7 +53,7 @@ export class SweepSection {
   private streamTimer = 0;
 
   constructor(private readonly deps: SweepSectionDeps) {
-    this.form = new SweepForm(() => this.formChanged());
+    this.form = new SweepForm(() => this.formChanged(), () => this.deps.rideRoad?.()?.name);
     this.chart = new SweepChart({ open: deps.open, addToSet: deps.addToSet, viewChanged: () => undefined });
     const button = (label: string, id: string, fn: () => void | Promise<void>) => {
       const b = h('button', { type: 'button', class: 'secondary', 'data-testid': id, text: label });
@@ -95,9 +99,13 @@ export class SweepSection {
   /** Starts the form's sweep (or the given one, from a share link), drawing with `view` once done. */
   async start(specIn?: SweepSpec, view?: ExploreView): Promise<void> {
     if (this.handle) return;
+    this.form.refreshRideRoute();
     if (specIn) this.form.fill(specIn);
     const read = this.form.read();
     if (typeof read === 'string') return this.say(read, true);
+    // The ride's route as it is now: the sweep keeps riding it if the ride's route changes meanwhile.
+    const rideRoad = sweepRouteIds(read.spec).includes(RIDE_ROUTE_ID) ? this.deps.rideRoad?.() : undefined;
+    if (sweepRouteIds(read.spec).includes(RIDE_ROUTE_ID) && !rideRoad) return this.say(`The sweep cannot start: ${NO_RIDE_ROUTE}.`, true);
     let startSweep: StartSweep;
     try {
       startSweep = this.deps.startSweep ?? (await loadStartSweep());
@@ -117,6 +125,7 @@ export class SweepSection {
     this.say(`Starting ${read.points} runs…`);
     const t0 = performance.now();
     const handle = startSweep(read.spec, {
+      ...(rideRoad ? { roads: { [RIDE_ROUTE_ID]: { road: rideRoad.road, route: rideRoad.route } } } : {}),
       onResult: (o) => {
         this.outcomes.push(o);
         this.streamed();
@@ -213,6 +222,10 @@ export class SweepSection {
   }
 
   private async share(): Promise<void> {
+    // The link carries the spec, not the drawn or imported route it names: another page would ride its own.
+    if (this.spec && sweepRouteIds(this.spec).includes(RIDE_ROUTE_ID)) {
+      return this.say('This sweep rides the ride\'s drawn or imported route, which a link does not carry: export the route ("Route as GPX" in the Ride view) and the sweep (Data as JSON) instead.', true);
+    }
     const url = this.shareUrl();
     if (!url) return;
     history.replaceState(null, '', url);

@@ -33,6 +33,7 @@ import { riderEvents } from '../bike/riderState.ts';
 import { actsAtReset, liveInputs, pendingAtReset } from '../bike/resetSettings.ts';
 import { RouteFeaturesView } from '../bike/routeFeaturesView.ts';
 import { simRoadOf } from '../bike/simRoad.ts';
+import { RIDE_ROUTE_ID, rideSweepRoad } from '../explore/rideRoute.ts';
 import { boardOwned } from '../bike/boardOwnership.ts';
 import { checkSettingRules, type SettingViolation } from '../../sim/settingRules.ts';
 import type { ViewContext } from '../shell/context.ts';
@@ -695,7 +696,8 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
   off.push(ctx.bus.observeShown((view) => {
     if (view === 'ride') map.invalidateSize();
   }));
-  Object.assign(ctx.ride, { state: () => state, open: (next: DashboardState) => (useState(next), ctx.show('ride')), charts, keepButton: controls.keep });
+  const sweepRoad = () => (state.routeId === RIDE_ROUTE_ID && road ? rideSweepRoad(road.name, simRoadOf(road, routeFeatures())) : undefined);
+  Object.assign(ctx.ride, { state: () => state, open: (next: DashboardState) => (useState(next), ctx.show('ride')), charts, keepButton: controls.keep, sweepRoad });
   // In a task of its own: the page's start-up (module evaluation, the panels) is one long task
   // whatever the route; the saved route's rebuild and redraws follow in tasks of their own.
   const firstRoute = setTimeout(() => void selectRoute());
@@ -705,7 +707,7 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
     clearTimeout(firstRoute);
     for (const stop of off.splice(0)) stop();
     routes.dispose();
-    for (const k of ['state', 'open', 'charts', 'keepButton', 'showRouteProgress'] as const) delete ctx.ride[k];
+    for (const k of ['state', 'open', 'charts', 'keepButton', 'showRouteProgress', 'sweepRoad'] as const) delete ctx.ride[k];
     map.dispose();
     Plotly.purge(controls.plotLive);
     Plotly.purge(controls.plotElevation);

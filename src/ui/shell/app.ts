@@ -26,6 +26,7 @@ const mountExploreView: MountView = (el, ctx) =>
     bus: ctx.bus,
     dashboard: { state: () => ctx.ride.state!(), open: (next, notes) => ctx.ride.open?.(next, notes) },
     keepButton: ctx.ride.keepButton,
+    rideRoad: () => ctx.ride.sweepRoad?.(),
   });
 
 /**

@@ -8,6 +8,7 @@
  */
 import type { SimClient } from '../../sim/worker/simClient.ts';
 import type { DashboardState } from '../dashboardState.ts';
+import type { RideSweepRoad } from '../explore/rideRoute.ts';
 import type { LiveCharts } from '../liveCharts.ts';
 import type { SnapshotBus } from '../snapshotBus.ts';
 import type { Units } from '../unitSystem.ts';
@@ -21,6 +22,8 @@ export interface RideLink {
   charts?: LiveCharts;
   /** "Keep run for compare": the explorer's curves keep the same run. */
   keepButton?: HTMLElement;
+  /** The ride's drawn or imported route as a sweep road (with the stops and surfaces placed on it); undefined on a library route. */
+  sweepRoad?: () => RideSweepRoad | undefined;
   /** Puts the ride's route-work progress line (with Cancel) after this element (the bar's status line). */
   showRouteProgress?: (after: HTMLElement) => void;
 }
