@@ -152,6 +152,27 @@ describe('import: bad files do no harm', () => {
     expect(r.needsElevation).toBe(false);
     expect(r.warnings.join(' ')).toMatch(/4 of 6 points had a missing, non-numeric or implausible elevation/);
   });
+  it('elevations steeper than any road (50 % over 20 m or more) are kept but named: how many points, the steepest, where; a 35 % street and GPS jitter between close points are not', () => {
+    // 50 points 0.0002° (22.24 m) apart, the elevation jumping 200 → 700 m → 200 m …: 2250 % grade, a file of noise.
+    const dy_m = haversine_m(41.5, -81.6, 41.5002, -81.6);
+    const saw = load(track(...Array.from({ length: 50 }, (_, k) => pt(41.5 + k * 0.0002, -81.6, String(k % 2 ? 700 : 200)))));
+    const [warning] = saw.warnings.filter((w) => /faster than 50 % grade/.test(w));
+    // Every step is as steep, to round-off in the haversine: the steepest is one of them.
+    expect(warning).toMatch(
+      new RegExp(
+        `^from 49 of 50 points the elevation changes faster than 50 % grade over the next 20 m or more \\(the steepest: [+−]500\\.0 m over ${dy_m.toFixed(1)} m, 1?\\d\\.\\d\\d km in\\): ` +
+          "no road is that steep, so the file's elevations are likely noisy or not in metres; the ride smooths them over the grade window, and its profile does not pass through them$",
+      ),
+    );
+    expect(saw.points.map((p) => p.elevation_m).slice(0, 3)).toEqual([200, 700, 200]);
+    // One cliff: 15 m down within one 22 m step of an otherwise flat road, 1.2 km in (point 55 of 100) → one point.
+    const cliff = load(track(...Array.from({ length: 100 }, (_, k) => pt(41.5 + k * 0.0002, -81.6, String(k < 55 ? 215 : 200)))));
+    expect(cliff.warnings.join(' ')).toMatch(new RegExp(`^from 1 of 100 points .*\\(the steepest: −15\\.0 m over ${dy_m.toFixed(1)} m, ${((54 * dy_m) / 1000).toFixed(2)} km in\\)`));
+    // Baldwin Street's 35 % over 200 m, and ±3 m of jitter between points 1.1 m apart on the flat: no warning.
+    const street = load(track(...Array.from({ length: 11 }, (_, k) => pt(41.5 + k * 0.0002, -81.6, String(100 + 0.35 * k * dy_m)))));
+    const jitter = load(track(...Array.from({ length: 200 }, (_, k) => pt(41.5 + k * 0.00001, -81.6, String(200 + (k % 2 ? 3 : -3))))));
+    for (const r of [street, jitter]) expect(r.warnings.filter((w) => /faster than/.test(w))).toEqual([]);
+  });
   it('a lone point in one segment is left out as togeojson leaves it out, in both readers', () => {
     const text = gpx(`<trk><trkseg>${pt(41.4, -81.6, '1')}</trkseg><trkseg>${pt(41.5, -81.6, '2')}${pt(41.6, -81.6, '3')}</trkseg></trk>`);
     const [r, d] = both(text);

@@ -6,7 +6,11 @@
  * - no usable elevation at all → needsElevation, no elevation_m on any point;
  * - some missing, NaN or implausible (outside [MIN_ELEVATION_M, MAX_ELEVATION_M]) →
  *   linear interpolation in distance between the nearest usable neighbours (the
- *   ends take the nearest usable value), with a warning that counts them.
+ *   ends take the nearest usable value), with a warning that counts them;
+ * - elevations that change faster than a road can (STEEP_JUMP_GRADE over STEEP_JUMP_SPAN_M or
+ *   more) are kept, but a warning counts the places and names the steepest: the grade window
+ *   smooths them into a gentler profile that no longer passes through the file's heights, and
+ *   without the warning a file of noise, or of feet read as metres, would ride as a plausible hill.
  */
 import { cumulativeDistance_m } from './geodesy.ts';
 import { NEEDS_ELEVATION_WARNING, RouteImportError, type GeoFormat, type GeoPoint, type GeoRoute } from './geoRoute.ts';
@@ -14,6 +18,10 @@ import { NEEDS_ELEVATION_WARNING, RouteImportError, type GeoFormat, type GeoPoin
 /** Lower than the Dead Sea shore, higher than any road: outside is a broken value, not a place. */
 export const MIN_ELEVATION_M = -500;
 export const MAX_ELEVATION_M = 9000;
+/** Steeper than the steepest streets (Ffordd Pen Llech and Baldwin Street, about 37 %). */
+export const STEEP_JUMP_GRADE = 0.5;
+/** Over at least this horizontal distance: nearer points' GPS noise is the grade window's to smooth. */
+export const STEEP_JUMP_SPAN_M = 20;
 /** Far above a day's GPS track at 1 Hz (86 400) and the 200 000-point benchmark. */
 export const DEFAULT_MAX_POINTS = 1_000_000;
 
@@ -85,6 +93,10 @@ export function checkTrack(raw: RawTrack, meta: RouteMeta): RouteTrack {
   const warnings = [...meta.warnings];
   const elevation_m = fillElevations(raw.elevation_m, distance_m, warnings);
   if (!elevation_m) warnings.push(NEEDS_ELEVATION_WARNING);
+  else {
+    const jump = steepJumpWarning(elevation_m, distance_m);
+    if (jump) warnings.push(jump);
+  }
   return { name: meta.name, source: meta.source, licence: meta.licence, format: meta.format, lat_deg, lon_deg, elevation_m, distance_m, warnings };
 }
 
@@ -134,6 +146,34 @@ export function trackOfRoute(route: GeoRoute): RouteTrack {
     }
   }
   return { name: route.name, source: route.source, licence: route.licence, format: route.format, lat_deg, lon_deg, elevation_m, distance_m, warnings: route.warnings };
+}
+
+/**
+ * From each point, the grade to the first point STEEP_JUMP_SPAN_M or more further on (one pass: that
+ * point only moves forward); counts the points it is over STEEP_JUMP_GRADE from, and keeps the steepest.
+ */
+function steepJumpWarning(h: Coordinates, x: Float64Array): string | undefined {
+  const n = h.length;
+  let count = 0;
+  let worst: { grade: number; dh: number; dx: number; at: number } | undefined;
+  let j = 0;
+  for (let i = 0; i < n; i++) {
+    if (j <= i) j = i + 1;
+    while (j < n && x[j] - x[i] < STEEP_JUMP_SPAN_M) j++;
+    if (j >= n) break;
+    const dx = x[j] - x[i];
+    const grade = Math.abs(h[j] - h[i]) / dx;
+    if (!(grade > STEEP_JUMP_GRADE)) continue;
+    count++;
+    if (!worst || grade > worst.grade) worst = { grade, dh: h[j] - h[i], dx, at: x[i] };
+  }
+  if (!worst) return undefined;
+  const sign = worst.dh > 0 ? '+' : '−';
+  return (
+    `from ${count} of ${n} points the elevation changes faster than ${STEEP_JUMP_GRADE * 100} % grade over the next ${STEEP_JUMP_SPAN_M} m or more ` +
+    `(the steepest: ${sign}${Math.abs(worst.dh).toFixed(1)} m over ${worst.dx.toFixed(1)} m, ${(worst.at / 1000).toFixed(2)} km in): no road is that steep, ` +
+    'so the file\'s elevations are likely noisy or not in metres; the ride smooths them over the grade window, and its profile does not pass through them'
+  );
 }
 
 /** The elevations with gaps interpolated, or undefined when there is nothing to interpolate from. */
