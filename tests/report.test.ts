@@ -152,10 +152,28 @@ describe('sweep tables', () => {
     const heat = sweepFigure(massStrategy, { ...view, chart: 'heatmap' }).data[0] as { type: string; z: number[][]; customdata: number[][] };
     expect(heat.type).toBe('heatmap');
     expect(heat.customdata).toEqual([[1, 3, 5], [0, 2, 4]]);
+    // A heatmap's numeric axis is ticked at its cells only (Plotly's own ticks run half a cell past the ends, to 50 and 110 kg here); names stay Plotly's.
+    const heatLayout = sweepFigure(massStrategy, { ...view, chart: 'heatmap' }).layout as { xaxis: { tickvals?: number[]; ticktext?: string[] }; yaxis: { tickvals?: unknown } };
+    expect(heatLayout.xaxis).toMatchObject({ tickmode: 'array', tickvals: [60, 80, 100], ticktext: ['60', '80', '100'] });
+    expect(heatLayout.yaxis.tickvals).toBeUndefined();
+    expect((sweepFigure(massStrategy, { ...view, chart: 'contour' }).layout as { xaxis: { tickvals?: unknown } }).xaxis.tickvals).toBeUndefined();
     const gain = sweepFigure(massStrategy, { chart: 'gain', metric: 'distance_mi', x: 'rider_mass_kg' }).data as { y: number[]; customdata: number[] }[];
     expect(gain).toHaveLength(1);
     expect(gain[0].customdata).toEqual([1, 3, 5]);
     gain[0].y.forEach((y) => expect(y).toBeCloseTo(5, 10));
+  });
+
+  it('ticks a regeneration-gain map at its cells: the controller on (1) against rider speed limits 0 and 6.7 m/s, not a scale from −2 to 10 m/s', () => {
+    const runs: SweepOutcome[] = [];
+    for (const [k, [regen, limit]] of [[0, 0], [0, 6.7], [1, 0], [1, 6.7]].entries()) runs.push(ok(k, { ctrl_regen_on: regen, rider_speed_limit_mps: limit }, metrics(20 + k)));
+    const fig = sweepFigure(runs, { chart: 'gain', metric: 'distance_mi', x: 'ctrl_regen_on', y: 'rider_speed_limit_mps' });
+    const layout = fig.layout as { xaxis: { tickvals: number[] }; yaxis: { tickvals: number[]; ticktext: string[] } };
+    expect(layout.xaxis.tickvals).toEqual([1]);
+    expect(layout.yaxis).toMatchObject({ tickvals: [0, 6.7], ticktext: ['0', '6.7'] });
+    // (20 + 2 − 20) / 20 and (20 + 3 − 21) / 21: each point against its partner without regeneration.
+    const z = (fig.data[0] as { z: number[][] }).z;
+    expect(z[0][0]).toBeCloseTo(10, 10);
+    expect(z[1][0]).toBeCloseTo((2 / 21) * 100, 10);
   });
 });
 

@@ -42,6 +42,20 @@ const PALETTE = ['#0b5cad', '#c2410c', '#15803d', '#7c3aed', '#b45309', '#0e7490
 
 const fmt = (v: SweepValue) => (typeof v === 'number' ? String(Number(v.toPrecision(6))) : v);
 
+/** Up to this many cells an axis is ticked at its cells' values only; more are dense enough for Plotly's own ticks. */
+const MAX_CELL_TICKS = 20;
+
+/**
+ * A heatmap's axis: a numeric one ticked at its cells' values. Plotly's own ticks fall between and
+ * beyond the cells, which reach half a cell past the end values: cells at 0 and 6.7 m/s read as a
+ * scale from −2 to 10, a speed limit no sweep had (and no setting allows).
+ */
+function cellAxis(title: string, values: readonly SweepValue[]): Record<string, unknown> {
+  const axis = { title: { text: title } };
+  if (values.length > MAX_CELL_TICKS || !values.every((v) => typeof v === 'number')) return axis;
+  return { ...axis, tickmode: 'array', tickvals: [...values], ticktext: values.map(fmt) };
+}
+
 /** "name = value" lines of a point's inputs, for its hover text. */
 export const inputsText = (inputs: Record<string, SweepValue>) => Object.entries(inputs).map(([k, v]) => `${k} = ${fmt(v)}`).join('<br>');
 
@@ -155,6 +169,7 @@ function mapFigure(outcomes: readonly SweepOutcome[], view: ExploreView, fixed: 
     };
   }
   const g = grid2d(s, view.x, y, value);
+  if (view.chart === 'heatmap') Object.assign(layout, { xaxis: cellAxis(view.x, g.xs), yaxis: cellAxis(y, g.ys) });
   // A metric the same at every cell but for round-off is one colour, not a scale stretched over the noise.
   const flat = flatValue(g.z.flat());
   if (flat !== undefined) g.z = g.z.map((row) => row.map((v) => (v === null ? null : flat)));
@@ -216,7 +231,7 @@ function gainFigure(outcomes: readonly SweepOutcome[], view: ExploreView, fixed:
       text: g.index.map((row) => row.map((k) => (k >= 0 ? text(byIndex.get(k)!) : 'no pair here'))),
       colorbar: { title: { text: '%' } }, hovertemplate: `gain: %{z:.3g} %<br>%{text}<extra></extra>`,
     }],
-    layout: { title: { text: `${title}${y === gain.input ? '' : `, ${gain.input} = ${fmt(on[0])}`}`, font: { size: 13 } }, xaxis: { title: { text: view.x } }, yaxis: { title: { text: y } }, height: 460, margin: { l: 70, r: 20, t: 40, b: 50 } },
+    layout: { title: { text: `${title}${y === gain.input ? '' : `, ${gain.input} = ${fmt(on[0])}`}`, font: { size: 13 } }, xaxis: cellAxis(view.x, g.xs), yaxis: cellAxis(y, g.ys), height: 460, margin: { l: 70, r: 20, t: 40, b: 50 } },
   };
 }
 
