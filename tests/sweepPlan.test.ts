@@ -106,4 +106,20 @@ describe('planSweep', () => {
   it('sweepSize counts the points without listing them', () => {
     expect(sweepSize(grid([{ name: 'rider_mass_kg', values: [1, 2, 3] }, { name: 'preset', values: ['a', 'b'] }]))).toBe(6);
   });
+
+  it('sweepSize refuses a count or seed planSweep refuses (the page\'s form asks only the size; a seed of 1.5 once passed it and then stopped the sweep as it started)', () => {
+    const sample = (count: number, seed: number): SweepSpec => ({ version: 1, base: {}, sampling: { kind: 'lhs', count, seed, ranges: [{ name: 'gear_ratio', lo: 1.2, hi: 2 }] } });
+    for (const [count, seed, field] of [[5, 1.5, 'sampling.seed'], [5, NaN, 'sampling.seed'], [2.5, 1, 'sampling.count'], [0, 1, 'sampling.count']] as const) {
+      let size: unknown;
+      try {
+        size = sweepSize(sample(count, seed));
+      } catch (e) {
+        size = e;
+      }
+      expect(size).toBeInstanceOf(SweepSpecError);
+      expect(size).toMatchObject({ field });
+      expect(() => planSweep(sample(count, seed))).toThrow((size as Error).message);
+    }
+    expect(sweepSize(sample(5, -7))).toBe(planSweep(sample(5, -7)).length);
+  });
 });

@@ -277,6 +277,35 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
     await page.close();
   });
 
+  it('refuses a sample\'s runs or seed that is not a whole number at its field, and runs once it is (a seed of 1.5 once left the page at "Starting…" for good)', async () => {
+    const { page, errors } = await harness.openPage();
+    await showView(page, 'explore');
+    await setParams(page, [['rider_weight_n', '500:1000']]);
+    await page.getByTestId('explore-kind').selectOption('lhs');
+    const type = async (id: 'explore-count' | 'explore-seed', v: string) => {
+      await page.getByTestId(id).fill(v);
+      await page.getByTestId(id).dispatchEvent('change');
+    };
+    await type('explore-count', '4');
+    for (const [seed, shown] of [['1.5', 'seed: "1.5" is not a whole number (the same seed gives the same sample)'], ['', 'seed: "" is not a whole number (the same seed gives the same sample)']]) {
+      await type('explore-seed', seed);
+      await expect.poll(() => page.getByTestId('explore-size').innerText()).toBe(shown);
+      expect(await page.getByTestId('explore-seed').getAttribute('aria-invalid')).toBe('true');
+      expect(await page.getByTestId('explore-run').isDisabled()).toBe(true);
+    }
+    await type('explore-seed', '7');
+    await type('explore-count', '');
+    await expect.poll(() => page.getByTestId('explore-size').innerText()).toBe('runs: "" is not a whole number ≥ 1');
+    expect(await page.getByTestId('explore-count').getAttribute('aria-invalid')).toBe('true');
+    await type('explore-count', '4');
+    await expect.poll(() => page.getByTestId('explore-size').innerText()).toBe('4 runs');
+    expect(await page.getByTestId('explore-seed').getAttribute('aria-invalid')).toBeNull();
+    await page.getByTestId('explore-run').click();
+    await expect.poll(() => statusText(page), { timeout: 60_000 }).toMatch(/^Done: 4 runs in [\d.]+ s, 0 failed\./);
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
   it('makes a report that opens offline with every chart, and a share link that reproduces the view', async () => {
     const { page, errors } = await harness.openPage();
     // The form's own first sweep: scenario 3 by rider weight, with and without regeneration.

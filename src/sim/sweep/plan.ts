@@ -137,8 +137,7 @@ export function planSweep(spec: SweepSpec, shard?: SweepShard): SweepPoint[] {
       throw new SweepSpecError(f, `${f}: "${r.name}" needs finite lo ≤ hi (got ${r.lo}, ${r.hi})`);
     }
   });
-  if (!Number.isInteger(s.count) || s.count < 1) throw new SweepSpecError('sampling.count', `sampling.count: ${s.count} is not a whole number ≥ 1`);
-  if (!Number.isInteger(s.seed)) throw new SweepSpecError('sampling.seed', `sampling.seed: ${s.seed} is not a whole number`);
+  checkCountAndSeed(s);
   const fixed = checkAxes('sampling.fixed', s.fixed ?? []);
   for (const a of fixed) {
     if (s.ranges.some((r) => r.name === a.name)) throw new SweepSpecError('sampling.fixed', `sampling.fixed: "${a.name}" is also a range`);
@@ -159,9 +158,16 @@ export function planSweep(spec: SweepSpec, shard?: SweepShard): SweepPoint[] {
   return points;
 }
 
-/** How many points the whole sweep has (no shard), without listing them. */
+/** A sample's count and seed, checked alike by the planner and the size (the page's form asks the size only). */
+function checkCountAndSeed(s: { count: number; seed: number }): void {
+  if (!Number.isInteger(s.count) || s.count < 1) throw new SweepSpecError('sampling.count', `sampling.count: ${s.count} is not a whole number ≥ 1`);
+  if (!Number.isInteger(s.seed)) throw new SweepSpecError('sampling.seed', `sampling.seed: ${s.seed} is not a whole number`);
+}
+
+/** How many points the whole sweep has (no shard), without listing them; throws where planSweep would. */
 export function sweepSize(spec: SweepSpec): number {
   const s = spec.sampling;
   if (s.kind === 'grid') return gridSize(checkAxes('sampling.axes', s.axes), 'sampling.axes');
+  checkCountAndSeed(s);
   return s.count * gridSize(checkAxes('sampling.fixed', s.fixed ?? []), 'sampling.fixed');
 }

@@ -184,6 +184,8 @@ export class SweepForm {
       r.error.textContent = '';
       r.values.removeAttribute('aria-invalid');
     }
+    this.count.removeAttribute('aria-invalid');
+    this.seed.removeAttribute('aria-invalid');
     const [what, id] = this.ride.value.split(':');
     const rideRoute = this.rideRouteName() !== undefined;
     if (this.ride.value === RIDE_ROUTE_OPTION && !rideRoute) return NO_RIDE_ROUTE;
@@ -246,13 +248,17 @@ export class SweepForm {
     if (kind === 'grid') sampling = { kind, axes };
     else {
       if (ranges.length === 0) return 'a random or Latin-hypercube sample needs at least one lo:hi range';
-      sampling = { kind, ranges, count: Number(this.count.value), seed: Number(this.seed.value), ...(axes.length ? { fixed: axes } : {}) };
+      // Number('') is 0: an emptied field would be a count or seed nobody typed.
+      const count = this.count.value.trim() === '' ? NaN : Number(this.count.value);
+      const seed = this.seed.value.trim() === '' ? NaN : Number(this.seed.value);
+      if (!Number.isInteger(count) || count < 1) return this.sampleError(this.count, `runs: "${this.count.value}" is not a whole number ≥ 1`);
+      if (!Number.isInteger(seed)) return this.sampleError(this.seed, `seed: "${this.seed.value}" is not a whole number (the same seed gives the same sample)`);
+      sampling = { kind, ranges, count, seed, ...(axes.length ? { fixed: axes } : {}) };
     }
     const spec: SweepSpec = { version: 1, base, sampling, ...(Object.keys(rules).length ? { rules } : {}) };
     try {
       const points = sweepSize(spec);
       if (points > MAX_PAGE_SWEEP_POINTS) return `${points.toLocaleString('en-US')} runs: the page runs at most ${MAX_PAGE_SWEEP_POINTS.toLocaleString('en-US')} (use the CLI's sweep with --shard for more)`;
-      if (!Number.isInteger(spec.sampling.kind === 'grid' ? 1 : spec.sampling.count) || (spec.sampling.kind !== 'grid' && spec.sampling.count < 1)) return 'runs must be a whole number ≥ 1';
       return { spec, points };
     } catch (e) {
       if (e instanceof SweepSpecError) {
@@ -262,6 +268,11 @@ export class SweepForm {
       }
       throw e;
     }
+  }
+
+  private sampleError(field: HTMLInputElement, message: string): string {
+    field.setAttribute('aria-invalid', 'true');
+    return message;
   }
 
   private rowError(k: number, message: string): string {

@@ -124,14 +124,22 @@ export class SweepSection {
     this.cancel.disabled = false;
     this.say(`Starting ${read.points} runs…`);
     const t0 = performance.now();
-    const handle = startSweep(read.spec, {
-      ...(rideRoad ? { roads: { [RIDE_ROUTE_ID]: { road: rideRoad.road, route: rideRoad.route } } } : {}),
-      onResult: (o) => {
-        this.outcomes.push(o);
-        this.streamed();
-      },
-      onProgress: (p) => this.showProgress(p),
-    });
+    let handle: SweepHandle;
+    try {
+      handle = startSweep(read.spec, {
+        ...(rideRoad ? { roads: { [RIDE_ROUTE_ID]: { road: rideRoad.road, route: rideRoad.route } } } : {}),
+        onResult: (o) => {
+          this.outcomes.push(o);
+          this.streamed();
+        },
+        onProgress: (p) => this.showProgress(p),
+      });
+    } catch (e) {
+      // A spec the planner refuses (the form checks first, but a share link or a caller may not): said, and the form usable again.
+      this.run.disabled = false;
+      this.cancel.disabled = true;
+      return this.say(`The sweep cannot start: ${(e as Error).message}`, true);
+    }
     this.handle = handle;
     let all: SweepOutcome[];
     try {
