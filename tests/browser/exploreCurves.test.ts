@@ -100,6 +100,30 @@ describe.runIf(browserTestsEnabled)('Explore: performance curves in Chromium, of
     await page.getByTestId('curves-settings-2').fill('gear_ratio = 99');
     await page.getByTestId('curves-settings-2').dispatchEvent('change');
     await expect.poll(() => page.getByTestId('curves-message').innerText()).toMatch(/^set-up 3: gear_ratio: 99 is outside/);
+
+    // An emptied field is refused, not read as 0 (a flat road); a top speed out of range is refused, not clamped to 80 mph.
+    const change = async (id: string, v: string) => {
+      await page.getByTestId(id).fill(v);
+      await page.getByTestId(id).dispatchEvent('change');
+    };
+    await change('curves-settings-2', '');
+    await change('curves-grade-0', '');
+    await expect.poll(() => page.getByTestId('curves-message').innerText()).toBe('set-up 1: grade (empty) % is outside −30 to 30 %');
+    await change('curves-grade-0', '3');
+    for (const [v, text] of [['200', '200'], ['', '(empty)']]) {
+      await change('curves-vmax', v);
+      await expect.poll(() => page.getByTestId('curves-message').innerText()).toBe(`top speed ${text} mph is outside 5 to 80 mph`);
+      expect(await page.getByTestId('curves-vmax').getAttribute('aria-invalid')).not.toBeNull();
+    }
+    await change('curves-vmax', '40');
+    await expect.poll(() => page.getByTestId('curves-message').innerText()).toMatch(/^prototype, 3 % climb: steady at [\d.]+ mph/);
+    expect(await page.getByTestId('curves-vmax').getAttribute('aria-invalid')).toBeNull();
+    // The speed axis ends at the 40 mph asked for.
+    const top = await page.evaluate(() => {
+      const d = (document.querySelector('[data-testid=curves-plot]') as unknown as { data: { x: number[] }[] }).data;
+      return Math.max(...d.flatMap((t) => t.x ?? []));
+    });
+    expect(top).toBeCloseTo(40, 6);
     expect(errors).toEqual([]);
     await page.close();
   });

@@ -24,6 +24,13 @@ const MPH = 0.44704;
 const PALETTE = ['#0b5cad', '#c2410c', '#15803d', '#7c3aed'];
 const RIDE_COLORS = { current: 'rgba(30, 41, 59, 0.45)', kept: 'rgba(190, 18, 60, 0.45)' };
 const RIDE_REFRESH_MS = 1000;
+/** The curves' speed axis ends between these (mph). */
+const MIN_VMAX_MPH = 5;
+const MAX_VMAX_MPH = 80;
+/** A number field's value; an emptied one is NaN, not Number('')'s 0 (an emptied grade read as flat). */
+const fieldNumber = (el: HTMLInputElement): number => (el.value.trim() === '' ? NaN : Number(el.value));
+const shown = (el: HTMLInputElement): string => (el.value.trim() === '' ? '(empty)' : el.value);
+
 /** Ride points drawn at most (every n-th row beyond): Plotly stays quick with a few thousand markers. */
 export const MAX_RIDE_POINTS = 3000;
 const ROAD_SETTINGS = new Map(SETTINGS.filter((s) => (s.models & 4) !== 0).map((s) => [s.name, s]));
@@ -58,7 +65,7 @@ export class CurvesView {
   readonly plot = h('div', { class: 'explore-plot', 'data-testid': 'curves-plot' });
   readonly message = h('p', { class: 'hint', role: 'status', 'data-testid': 'curves-message' });
   private readonly rowsEl = h('div', { class: 'curves-setups', 'data-testid': 'curves-setups' });
-  private readonly vmax = h('input', { type: 'number', min: 5, max: 80, step: 1, value: 30, 'data-testid': 'curves-vmax' });
+  private readonly vmax = h('input', { type: 'number', min: MIN_VMAX_MPH, max: MAX_VMAX_MPH, step: 1, value: 30, 'data-testid': 'curves-vmax' });
   private readonly rideOn = h('input', { type: 'checkbox', checked: true, 'data-testid': 'curves-ride' });
   private readonly add = h('button', { type: 'button', class: 'secondary', 'data-testid': 'curves-add', text: '+ set-up' });
   private readonly rows: SetupRow[] = [];
@@ -128,10 +135,10 @@ export class CurvesView {
     for (const [k, r] of this.rows.entries()) {
       const settings = parseSettingsText(r.settings.value);
       if (typeof settings === 'string') return `set-up ${k + 1}: ${settings}`;
-      const grade = Number(r.grade.value) / 100, throttle = Number(r.throttle.value), wind = Number(r.wind.value);
-      if (!(Math.abs(grade) <= 0.3)) return `set-up ${k + 1}: grade ${r.grade.value} % is outside −30 to 30 %`;
-      if (!(throttle >= 0 && throttle <= 1)) return `set-up ${k + 1}: throttle ${r.throttle.value} is outside 0 to 1`;
-      if (!(Math.abs(wind) <= 30)) return `set-up ${k + 1}: headwind ${r.wind.value} m/s is outside −30 to 30`;
+      const grade = fieldNumber(r.grade) / 100, throttle = fieldNumber(r.throttle), wind = fieldNumber(r.wind);
+      if (!(Math.abs(grade) <= 0.3)) return `set-up ${k + 1}: grade ${shown(r.grade)} % is outside −30 to 30 %`;
+      if (!(throttle >= 0 && throttle <= 1)) return `set-up ${k + 1}: throttle ${shown(r.throttle)} is outside 0 to 1`;
+      if (!(Math.abs(wind) <= 30)) return `set-up ${k + 1}: headwind ${shown(r.wind)} m/s is outside −30 to 30`;
       out.push({ label: r.label.value || `set-up ${k + 1}`, preset: r.preset.value as PresetId, settings, grade, throttle, headwind_mps: wind });
     }
     return out;
@@ -151,7 +158,10 @@ export class CurvesView {
 
   async compute(): Promise<void> {
     if (!this.active) return;
-    const setups = this.setups();
+    const vmax_mph = fieldNumber(this.vmax);
+    // Refused, not clamped: a top speed typed as 200 mph once drew to 80 without a word.
+    const setups = vmax_mph >= MIN_VMAX_MPH && vmax_mph <= MAX_VMAX_MPH ? this.setups() : `top speed ${shown(this.vmax)} mph is outside ${MIN_VMAX_MPH} to ${MAX_VMAX_MPH} mph`;
+    this.vmax.toggleAttribute('aria-invalid', typeof setups === 'string' && setups.startsWith('top speed'));
     if (typeof setups === 'string') {
       this.message.textContent = setups;
       this.message.classList.add('error');
@@ -166,7 +176,7 @@ export class CurvesView {
     try {
       this.core ??= loadEbikeBrowser();
       const core = await this.core;
-      const vmax_mps = Math.min(Math.max(Number(this.vmax.value) || 30, 5), 80) * MPH;
+      const vmax_mps = vmax_mph * MPH;
       this.curves = perfCurveSets(core, setups, { v_min_mps: 0.25, v_max_mps: vmax_mps, points: 120 });
       this.message.textContent = this.curves
         .map((c) => `${c.setup.label}: ${c.steady.status === 'found' ? `steady at ${(c.steady.speed_mps! / MPH).toFixed(1)} mph, ${c.steady.point.battery_current_a.toFixed(1)} A` : c.steady.status === 'above' ? 'still faster at the search limit' : 'slows at every speed (cannot hold any)'}`)
