@@ -103,6 +103,9 @@ export class LedgerChart {
       legend: { orientation: 'h', y: -0.12, yanchor: 'top', traceorder: 'normal', font: { size: 11 } },
       height: this.road ? 640 : 460,
     };
+    // The road ledger's 21 legend entries need the taller chart: the element must grow with it, or
+    // the chart spills over the sections below and covers their headings.
+    this.plot.style.height = `${layout.height}px`;
     await Plotly.react(this.plot, this.traces(bars, roadBars?.regenerated_j), layout, { displaylogo: false, responsive: true });
     this.drawn = true;
     if (bars) {
