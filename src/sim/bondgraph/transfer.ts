@@ -8,6 +8,12 @@
  *                      [Φ Γ; 0 1] = expm([A B; 0 0]·Δt) (mathjs expm, Padé with scaling and squaring),
  *                      so stiff graphs (the DC motor's 2 ms electrical mode) need no small steps.
  *
+ * Round-off: a coefficient that is the difference of nearly equal products (figure 4.15's
+ * Δ(0) = det A, exactly 0 because battery and bike balance at any speed, comes out as −1.9e−20) is
+ * set to 0 when it is at most COEFFICIENT_ROUNDOFF_TOL of the same recurrence run on |A|, |B|, |C|,
+ * |D| (the size of the products it sums): otherwise the page would show a constant term, a pole
+ * at +1e−18 and a zero at −5e−19 that the modes table calls λ = 0.
+ *
  * Units: ω in rad/s, magnitude in output units per input unit (and dB = 20·log10), phase in
  * degrees, t in s. Cost: LeVerrier O(n⁴) (bounded by TRANSFER_LIMITS.leverrierStates, where it
  * is also numerically sound), Bode O(n³) per frequency, step O(n³) once plus O(n²) per sample.
@@ -34,35 +40,58 @@ export interface TransferFunction {
   denominator: number[];
 }
 
-/** Characteristic polynomial and the adjugate coefficients Mₖ (k = 1..n) of sI − A. */
-export function leverrier(A: Matrix): { c: number[]; M: Matrix[] } {
+/**
+ * A coefficient at most this fraction of the magnitude of the products it sums is round-off (0).
+ * The same bound as a free mode's |λ| against the fastest (eigen.ts, FREE_MODE_TOL): Δ's last
+ * coefficient is Πλ, so a mode the modes table calls λ = 0 leaves a constant term this small.
+ */
+export const COEFFICIENT_ROUNDOFF_TOL = 1e-12;
+
+/**
+ * Characteristic polynomial and the adjugate coefficients Mₖ (k = 1..n) of sI − A. With
+ * `magnitudes`, the recurrence on |A| with |cₖ|: each result bounds the sum of the magnitudes of
+ * the products that make the corresponding coefficient, the scale its round-off is judged by.
+ */
+export function leverrier(A: Matrix, magnitudes = false): { c: number[]; M: Matrix[] } {
   const n = A.length;
+  const a = magnitudes ? A.map((row) => row.map(Math.abs)) : A;
   const c = [1];
   const M: Matrix[] = [];
   let Mk: Matrix = Array.from({ length: n }, (_, i) => Array.from({ length: n }, (_, j) => (i === j ? 1 : 0)));
   for (let k = 1; k <= n; k++) {
     M.push(Mk);
-    const AM = mul(A, Mk);
+    const AM = mul(a, Mk);
     let tr = 0;
     for (let i = 0; i < n; i++) tr += AM[i][i];
-    const ck = -tr / k;
+    const ck = magnitudes ? tr / k : -tr / k;
     c.push(ck);
     Mk = AM.map((row, i) => row.map((v, j) => v + (i === j ? ck : 0)));
   }
   return { c, M };
 }
 
+/** N(s) = C·adj(sI − A)·B + D·Δ(s) from LeVerrier's c and Mₖ (with magnitudes: its scale). */
+function numeratorOf(c: number[], M: Matrix[], C: Matrix, B: Matrix, D: Matrix, input: number, output: number, magnitudes: boolean): number[] {
+  const abs = magnitudes ? Math.abs : (x: number) => x;
+  const num = c.map((ck) => abs(D[output][input]) * ck);
+  for (let k = 1; k < c.length; k++) {
+    let v = 0;
+    for (let i = 0; i < c.length - 1; i++) for (let l = 0; l < c.length - 1; l++) v += abs(C[output][i]) * M[k - 1][i][l] * abs(B[l][input]);
+    num[k] += v;
+  }
+  return num;
+}
+
+/** Each coefficient set to 0 where it is round-off against its scale (COEFFICIENT_ROUNDOFF_TOL). */
+const snapRoundOff = (p: number[], scale: number[]) => p.map((x, k) => (Math.abs(x) <= COEFFICIENT_ROUNDOFF_TOL * scale[k] ? 0 : x));
+
 export function transferFunction(A: Matrix, B: Matrix, C: Matrix, D: Matrix, input: number, output: number): TransferFunction {
   const n = A.length;
   if (n > TRANSFER_LIMITS.leverrierStates) throw new Error(`${n} states: polynomial transfer functions are computed for up to ${TRANSFER_LIMITS.leverrierStates}`);
   const { c, M } = leverrier(A);
-  const num = c.map((ck) => D[output][input] * ck);
-  for (let k = 1; k <= n; k++) {
-    let v = 0;
-    for (let i = 0; i < n; i++) for (let l = 0; l < n; l++) v += C[output][i] * M[k - 1][i][l] * B[l][input];
-    num[k] += v;
-  }
-  return { input, output, numerator: trimLeading(num), denominator: c };
+  const size = leverrier(A, true);
+  const num = snapRoundOff(numeratorOf(c, M, C, B, D, input, output, false), numeratorOf(size.c, size.M, C, B, D, input, output, true));
+  return { input, output, numerator: trimLeading(num), denominator: snapRoundOff(c, size.c) };
 }
 
 /** Drops leading coefficients that are round-off against the largest (|c| ≤ 1e-12·max). */
