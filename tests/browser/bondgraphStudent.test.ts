@@ -2,8 +2,8 @@
  * The bond-graph panel as a student first meets it, in Chromium, offline: the page's default ride
  * is the road model, whose energy ledger has 21 entries, and nothing of the chart may lie over the
  * sections below it (their headings must be clickable); the Simulate form says at the field what
- * is wrong with a value, never runs an empty field as 0, and suggests the states of the graph on
- * screen. Skipped where Chromium is missing, except under CI.
+ * is wrong with a value, never runs an empty field as 0 or "12,5" as 125, and suggests the states
+ * of the graph on screen. Skipped where Chromium is missing, except under CI.
  */
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
@@ -49,6 +49,57 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel for a student, in Chro
       const expected = (await page.locator(`${sel} > summary`).textContent())!;
       expect(await hitAtSummary(page, sel), section).toBe(expected);
     }
+    expect(errors).toEqual([]);
+  });
+
+  it('Simulate on figure 4.11: the hint names p2, p6; an emptied value is refused at its field, not run as 0 V; the 12 V run ends at ω = α·V/(RA·Rb + α²)', async () => {
+    const { page, errors } = await harness.openPage({ path: '/?view=bondgraph' });
+    await showView(page, 'bondgraph');
+    await page.getByTestId('bg-graph-select').selectOption('fig4-11');
+    const initial = page.getByTestId('bg-sim-initial');
+    await expect.poll(() => initial.getAttribute('placeholder'), { timeout: 30_000 }).toBe('p2=0, p6=0');
+    const vin = page.getByTestId('bg-sim-Se1-value');
+    await page.getByTestId('bg-sim-tend').fill('1');
+    await vin.fill('');
+    await page.getByTestId('bg-sim-run').click();
+    const message = page.getByTestId('bg-sim-message');
+    expect(await message.innerText()).toBe('Source Se1, value: empty (give a number; an empty field is not taken as 0)');
+    expect(await vin.getAttribute('aria-invalid')).toBe('true');
+    expect(await vin.getAttribute('aria-describedby')).toBe(await message.getAttribute('id'));
+    expect(await vin.evaluate((el) => el === document.activeElement)).toBe(true);
+    expect(await page.getByTestId('bg-simulate').getAttribute('data-state')).toBe('refused');
+    // A decimal comma: a number input would have run 125 V; the text is read whole and refused.
+    await vin.pressSequentially('12,5');
+    expect(await vin.getAttribute('aria-invalid')).toBeNull();
+    expect(await vin.inputValue()).toBe('12,5');
+    await page.getByTestId('bg-sim-run').click();
+    expect(await message.innerText()).toBe('Source Se1, value: "12,5" is not a number: use a point for decimals, e.g. 12.5, and no thousands separator');
+    expect(await vin.getAttribute('aria-invalid')).toBe('true');
+    await vin.fill('1e400');
+    await page.getByTestId('bg-sim-run').click();
+    expect(await message.innerText()).toBe('Source Se1, value: "1e400" is not a finite number');
+    // A name that is not a state: the example is this graph's.
+    await vin.fill('12');
+    await initial.fill('omega=3');
+    await page.getByTestId('bg-sim-run').click();
+    expect(await message.innerText()).toBe('Initial states: "omega=3" is not NAME=number (e.g. p2=0)');
+    expect(await initial.getAttribute('aria-invalid')).toBe('true');
+    expect(await vin.getAttribute('aria-invalid')).toBeNull();
+    await initial.fill('');
+    await page.getByTestId('bg-sim-run').click();
+    await expect.poll(() => page.getByTestId('bg-simulate').getAttribute('data-state'), { timeout: 30_000 }).toBe('done');
+    expect(await message.innerText()).toBe('');
+    expect(await initial.getAttribute('aria-invalid')).toBeNull();
+    // After 12 mechanical time constants (τ = 0.0811 s) the shaft is at its steady speed.
+    const [alpha, RA, Rb] = [4.971, 20.0853, 0.01];
+    const f6 = Number(await page.locator('[data-testid=bg-sim-final] tr[data-name="f6"]').getAttribute('data-value'));
+    expect(f6 / ((alpha * 12) / (RA * Rb + alpha ** 2))).toBeCloseTo(1, 5);
+    // A run that fails says so beside the bar, not "starting…".
+    await initial.fill('p2=1e308, p6=1e308');
+    await page.getByTestId('bg-sim-run').click();
+    await expect.poll(() => page.getByTestId('bg-simulate').getAttribute('data-state'), { timeout: 30_000 }).toBe('failed');
+    expect(await page.getByTestId('bg-sim-progress').innerText()).toBe('failed');
+    expect(await message.innerText()).toMatch(/not finite/);
     expect(errors).toEqual([]);
   });
 });

@@ -391,5 +391,5 @@ async function mountInto(section: HTMLElement, bus: RideObservers, cleanup: (() 
   // so the two do not add up to one slow start; the shipped graphs are shown at once.
   if (stored.selected === EDITED && typeof requestIdleCallback === 'function') requestIdleCallback(start, { timeout: 1000 });
   else start();
-  cleanup.push(mountSimulateView(section, { graph: () => (current ? { doc: current.doc, fileName: fileNameFor(current.key) } : undefined), svg, bus }));
+  cleanup.push(mountSimulateView(section, { graph: () => (current ? { doc: current.doc, fileName: fileNameFor(current.key) } : undefined), states: () => view?.stateSpace?.states, svg, bus }));
 }

@@ -21,6 +21,7 @@ import { outputId } from '../../sim/plant.ts';
 import { BondGraphClient, BondGraphRequestFailed } from '../../sim/worker/bondGraphClient.ts';
 import type { WireSimulateOptions, WireSimulation } from '../../sim/worker/bondGraphProtocol.ts';
 import type { RideObservers } from '../snapshotBus.ts';
+import { parseDecimal, type DecimalResult } from '../bike/decimalText.ts';
 import { fmt, h, minus } from './dom.ts';
 import { LiveOverlay } from './liveOverlay.ts';
 import type { BondGraphSvg } from './svgView.ts';
@@ -29,6 +30,8 @@ export interface SimulateHost {
   /** The graph on screen and the name to report it by; undefined before one is shown. */
   graph(): { doc: EditableDoc; fileName: string } | undefined;
   svg: BondGraphSvg;
+  /** The states of the graph on screen (integral-causality storages), for the initial-states hint. */
+  states?(): readonly string[] | undefined;
   /** The page's ride, for plant-output sources. */
   bus: RideObservers;
 }
@@ -51,14 +54,16 @@ const PLOTTED = 8;
 /** Samples a run keeps for the plot. */
 const SAMPLES = 1_000;
 
+let messageIds = 0;
+
 /** Plant outputs a source may replay: every bond effort and flow of the thesis plant. */
 const PLANT_COLUMNS = (OUTPUTS as readonly string[]).filter((o) => /^[ef]\d+$/.test(o));
 
 /** Mounts the Simulate section; the returned function stops its worker and observers. */
 export function mountSimulateView(section: HTMLElement, host: SimulateHost): () => void {
   const client = new BondGraphClient();
-  const tEnd = h('input', { type: 'number', min: '0', step: 'any', value: '10', 'data-testid': 'bg-sim-tend', 'aria-label': 'End time (s)' });
-  const initial = h('input', { type: 'text', size: 28, placeholder: 'p3=0, q16=43200', 'data-testid': 'bg-sim-initial', 'aria-label': 'Initial states' });
+  const tEnd = h('input', { type: 'text', inputmode: 'decimal', size: 10, value: '10', 'data-testid': 'bg-sim-tend', 'aria-label': 'End time (s)' });
+  const initial = h('input', { type: 'text', size: 28, placeholder: 'NAME=value, e.g. p2=0', 'data-testid': 'bg-sim-initial', 'aria-label': 'Initial states' });
   const sourcesBox = h('div', { class: 'bg-sim-sources', 'data-testid': 'bg-sim-sources' });
   const run = h('button', { type: 'button', 'data-testid': 'bg-sim-run' }, 'Run');
   const cancel = h('button', { type: 'button', class: 'secondary', 'data-testid': 'bg-sim-cancel', disabled: '' }, 'Cancel');
@@ -129,6 +134,9 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
     if (g.doc.simulation?.t_end_s) tEnd.value = String(g.doc.simulation.t_end_s);
     // Another graph has other states: its own initial values (the plant's graphs start at the
     // thesis's 50 V), not the previous graph's. The same graph edited keeps what was typed.
+    // The hint names this graph's states (figure 4.15's p3, q16 are no state of the DC motor).
+    const states = host.states?.() ?? [];
+    initial.placeholder = states.length ? states.slice(0, 3).map((x) => `${x}=0`).join(', ') + (states.length > 3 ? ', …' : '') : 'no states';
     const sameGraph = shownName === g.fileName;
     shownName = g.fileName;
     if (!sameGraph) {
@@ -160,7 +168,7 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
           else {
             fields.replaceChildren(
               ...FIELDS[k].flatMap(([name, label]) => {
-                const input = inputs.get(`${k}.${name}`) ?? h('input', { type: 'number', step: 'any', size: 7, value: '0', 'data-testid': `bg-sim-${e.id}-${name}`, 'aria-label': `${e.id} ${label}` });
+                const input = inputs.get(`${k}.${name}`) ?? h('input', { type: 'text', inputmode: 'decimal', size: 9, value: '0', 'data-testid': `bg-sim-${e.id}-${name}`, 'aria-label': `${e.id} ${label}` });
                 inputs.set(`${k}.${name}`, input);
                 return [h('label', { class: 'inline' }, ` ${label} `, input)];
               }),
@@ -193,14 +201,23 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
   sectionChanges.observe(section, { childList: true, subtree: true });
   refresh();
 
-  /** The run's options from the form, or a message naming the field that is wrong. */
-  function options(): (WireSimulateOptions & { rideNote?: string }) | string {
-    const t = Number(tEnd.value);
-    if (!(t > 0)) return `End time must be a positive number of seconds (got "${tEnd.value}")`;
+  /**
+   * A field's number, or why it is none. The fields are text, read whole by parseDecimal: a number
+   * input would hand "12,5" over as 125 and "abc" as "" (then Number("") = 0), so the run would use
+   * a value the field does not show. An empty field is refused, not taken as 0.
+   */
+  const numberIn = (input: HTMLInputElement): DecimalResult => parseDecimal(input.value, navigator.language);
+  const why = (r: DecimalResult & { ok: false }) => (r.reason === 'empty' ? 'empty (give a number; an empty field is not taken as 0)' : r.reason);
+
+  /** The run's options from the form, or a message naming the field that is wrong (and the field). */
+  function options(): (WireSimulateOptions & { rideNote?: string }) | { problem: string; field: HTMLElement } {
+    const t = numberIn(tEnd);
+    if (!t.ok) return { problem: `End time: ${why(t)}`, field: tEnd };
+    if (!(t.value > 0) || !Number.isFinite(t.value)) return { problem: `End time must be a positive number of seconds (got "${tEnd.value}")`, field: tEnd };
     const init: Record<string, number> = {};
     for (const part of initial.value.split(/[,;\s]+/).filter(Boolean)) {
       const m = /^([pq]\d+)=(.+)$/.exec(part);
-      if (!m || !Number.isFinite(Number(m[2]))) return `Initial states: "${part}" is not NAME=number (e.g. q16=43200)`;
+      if (!m || !Number.isFinite(Number(m[2]))) return { problem: `Initial states: "${part}" is not NAME=number (e.g. ${initial.placeholder.includes('=') ? initial.placeholder.split(',')[0] : 'p2=0'})`, field: initial };
       init[m[1]] = Number(m[2]);
     }
     const sources: Record<string, SourceSignal> = {};
@@ -210,7 +227,7 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
       const k = r.kind.value as Kind;
       if (k === 'table') {
         const pts = r.table.value.split('\n').map((l) => l.trim()).filter(Boolean).map((l) => l.split(/[,;\s]+/).map(Number));
-        if (!pts.length || pts.some((p) => p.length !== 2 || !p.every(Number.isFinite))) return `Source ${id}: each table line is "t, value"`;
+        if (!pts.length || pts.some((p) => p.length !== 2 || !p.every(Number.isFinite))) return { problem: `Source ${id}: each table line is "t, value"`, field: r.table };
         sources[id] = { kind: 'table', t_s: pts.map((p) => p[0]), values: pts.map((p) => p[1]) };
       } else if (k === 'plant') {
         usesRide = true;
@@ -218,9 +235,11 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
       } else {
         const v: Record<string, number> = {};
         for (const [name, label] of FIELDS[k]) {
-          const x = Number(r.inputs.get(`${k}.${name}`)?.value);
-          if (!Number.isFinite(x)) return `Source ${id}: ${label} is not a number`;
-          v[name] = x;
+          const input = r.inputs.get(`${k}.${name}`)!;
+          const x = numberIn(input);
+          if (!x.ok) return { problem: `Source ${id}, ${label}: ${why(x)}`, field: input };
+          if (!Number.isFinite(x.value)) return { problem: `Source ${id}, ${label}: "${input.value.trim()}" is not a finite number`, field: input };
+          v[name] = x.value;
         }
         sources[id] = { kind: k, ...v } as SourceSignal;
       }
@@ -229,10 +248,10 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
     if (usesRide && ride.t_s.length < 2) {
       const g = host.graph();
       const held = withoutRide(g?.doc ?? { elements: [] }, sources);
-      return { t_end_s: t, initial: init, sources: held.sources, samples: SAMPLES, rideNote: held.note };
+      return { t_end_s: t.value, initial: init, sources: held.sources, samples: SAMPLES, rideNote: held.note };
     }
     return {
-      t_end_s: t,
+      t_end_s: t.value,
       initial: init,
       sources,
       samples: SAMPLES,
@@ -240,10 +259,35 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
     };
   }
 
+  /** A form value refused: said in the message, and the field that holds it marked and focused. */
+  let marked: HTMLElement | undefined;
+  function unmark(): void {
+    marked?.removeAttribute('aria-invalid');
+    marked?.removeAttribute('aria-describedby');
+    marked = undefined;
+  }
+  function refuse({ problem, field }: { problem: string; field: HTMLElement }): void {
+    unmark();
+    message.textContent = problem;
+    message.classList.add('error');
+    el.dataset.state = 'refused';
+    field.setAttribute('aria-invalid', 'true');
+    if (!message.id) message.id = `bg-sim-message-${++messageIds}`;
+    field.setAttribute('aria-describedby', message.id);
+    marked = field;
+    field.focus();
+  }
+  // Editing the field that was refused clears its mark; the message stays until the next Run.
+  el.addEventListener('input', (e) => {
+    if (e.target === marked) unmark();
+  });
+
   function fail(e: unknown): void {
     const err = e as BondGraphRequestFailed;
     if (err.reason === 'superseded') return;
     message.textContent = err.reason === 'cancelled' ? 'Simulation cancelled.' : err.message;
+    // Not "starting…" or the last t beside a run that has ended.
+    progress.textContent = err.reason === 'cancelled' ? 'cancelled' : 'failed';
     message.classList.toggle('error', err.reason !== 'cancelled');
     host.svg.markProblem(err.subject);
     el.dataset.state = err.reason === 'cancelled' ? 'cancelled' : 'failed';
@@ -255,11 +299,8 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
     const g = host.graph();
     if (!g) return;
     const opt = options();
-    if (typeof opt === 'string') {
-      message.textContent = opt;
-      message.classList.add('error');
-      return;
-    }
+    if ('problem' in opt) return refuse(opt);
+    unmark();
     message.textContent = '';
     message.classList.remove('error');
     const { rideNote: note, ...wire } = opt;
@@ -353,11 +394,7 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
     const g = host.graph();
     if (!g) return;
     const opt = options();
-    if (typeof opt === 'string') {
-      message.textContent = opt;
-      message.classList.add('error');
-      return;
-    }
+    if ('problem' in opt) return refuse(opt);
     try {
       const { rideNote: _note, ...wire } = opt;
       const text = await new BondGraphClient().exportScript(g.doc, g.fileName, format, wire);
