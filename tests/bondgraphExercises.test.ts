@@ -144,6 +144,18 @@ describe('equations, checked at random points of parameters, states and inputs',
     expect(shaft.check('constructor').correct).toBe(false);
     expect(shaft.check('p2/(LA-LA)').feedback).toMatch(/cannot be evaluated/);
   });
+
+  it('reads α as the equations view typesets it (the name listed is alpha), and an error’s column is the one typed', () => {
+    const shaft = task(prepared('dc-motor'), 'equation-p6');
+    expect(shaft.check('α*p2/LA − Rb·p6/J − e8').correct).toBe(true);
+    expect(shaft.check('dp6/dt = α·p2/LA − Rb·p6/J − e8').correct).toBe(true);
+    expect(shaft.check('α*p2/LA − Rb·p6/J + e8').correct).toBe(false);
+    // The error is at the 10th character typed ("$"), whatever α and "dp6/dt =" became for the parser.
+    expect(shaft.check('α*p2/LA +$').feedback).toMatch(/^Cannot read the expression: unexpected character '\$' at 1:10\./);
+    expect(shaft.check('dp6/dt = α*p2/LA +$').feedback).toMatch(/ at 1:19\./);
+    // A Greek letter that is no name of this graph is named as the student can read it.
+    expect(shaft.check('ω*J').feedback).toMatch(/unknown variable 'omega'.* at 1:1\./);
+  });
 });
 
 describe('time constants against the eigenvalues', () => {
@@ -187,6 +199,20 @@ describe('time constants against the eigenvalues', () => {
     expect(parseSeconds('0,08')).toMatch(/decimal point/);
     expect(parseSeconds('-1')).toMatch(/positive/);
     expect(parseSeconds('fast')).toMatch(/not a time/);
+  });
+
+  it('reads microseconds (µs, μs or us) and minutes: the DC motor’s electrical mode is 501 µs', () => {
+    expect(parseSeconds('500 µs')).toBeCloseTo(5e-4, 18);
+    expect(parseSeconds('500 μs')).toBeCloseTo(5e-4, 18);
+    expect(parseSeconds('500us')).toBeCloseTo(5e-4, 18);
+    expect(parseSeconds('1.5 min')).toBe(90);
+    expect(parseSeconds('500 ns')).toMatch(/not a time/);
+    // τ = −1/λ for the fast root of LA·J·s² + (LA·Rb + RA·J)·s + RA·Rb + α² (closed form above).
+    const [a, b, c] = [LA * J, LA * RB + RA * J, RA * RB + ALPHA ** 2];
+    const tauFast = -1 / ((-b - Math.sqrt(b * b - 4 * a * c)) / (2 * a));
+    const t = task(prepared('dc-motor'), 'tau-p2');
+    expect(t.check(`${(tauFast * 1e6).toFixed(0)} µs`).correct).toBe(true);
+    expect(t.check(`${(tauFast * 1e6 * 1.2).toFixed(0)} us`).correct).toBe(false);
   });
 });
 

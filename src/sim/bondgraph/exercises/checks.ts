@@ -22,7 +22,7 @@ import type { BondGraph } from '../types.ts';
 import { walkthroughSteps } from '../walkthrough.ts';
 import { evaluateExpression, parseExpression, RuleError, type Expression } from '../../rules/index.ts';
 import { mulberry32 as random } from '../../seededRandom.ts';
-import type { ExerciseNames } from './names.ts';
+import { asciiLetter, type ExerciseNames } from './names.ts';
 
 export interface CheckResult {
   correct: boolean;
@@ -122,6 +122,26 @@ export function statesHint(graph: BondGraph, c: Causality): Hint {
 /** The typographic signs a student may type, one character each. */
 export const normaliseTyped = (s: string) => s.replace(/[·×]/g, '*').replace(/[−–]/g, '-');
 
+/**
+ * What the parser reads from a typed equation: the typographic signs as ASCII, a Greek letter as
+ * the name the exercise lists for it (α, as the equations view typesets it, is `alpha`), and a
+ * leading "dp6/dt =" dropped; with, for each character read, the column it was typed at, so a
+ * parse error still points into the text the student sees.
+ */
+function forParser(source: string): { text: string; typedColumn: (column: number) => number } {
+  let text = '';
+  const from: number[] = [];
+  [...normaliseTyped(source)].forEach((c, i, all) => {
+    const offset = all.slice(0, i).join('').length;
+    const a = asciiLetter(c);
+    text += a;
+    for (let k = 0; k < a.length; k++) from.push(offset);
+  });
+  const lead = /^\s*d\w+\s*\/\s*dt\s*=/.exec(text)?.[0].length ?? 0;
+  const kept = from.slice(lead);
+  return { text: text.slice(lead), typedColumn: (column) => (column >= 1 && column <= kept.length ? kept[column - 1] + 1 : source.length + 1) };
+}
+
 /** The graph with its parameters replaced, named as the exercise names them. */
 function withParameters(graph: BondGraph, names: ExerciseNames, values: Map<string, number>): BondGraph {
   const byElement = new Map(names.parameters.map((p) => [p.element, p]));
@@ -162,12 +182,13 @@ function pointAt(graph: BondGraph, c: Causality, names: ExerciseNames, row: numb
 }
 
 export function parseEquation(names: ExerciseNames, source: string): Expression | CheckResult {
-  const text = normaliseTyped(source).replace(/^\s*d\w+\s*\/\s*dt\s*=/, '');
+  const { text, typedColumn } = forParser(source);
   try {
     return parseExpression(text, names.all);
   } catch (e) {
     if (!(e instanceof RuleError)) throw e;
-    return { correct: false, feedback: `Cannot read the expression: ${e.message}. Use ${names.all.join(', ')} with + − * / ^ and parentheses.` };
+    const where = e.line > 0 ? `${e.problem} at ${e.line}:${typedColumn(e.column)}` : e.message;
+    return { correct: false, feedback: `Cannot read the expression: ${where}. Use ${names.all.join(', ')} with + − * / ^ and parentheses.` };
   }
 }
 
@@ -243,13 +264,16 @@ export function timeConstantTarget(ss: StateSpace, state?: string): TimeConstant
   return pick && { tau_s: pick.timeConstant_s, state: ss.states[pick.dominantState], eigenvalue: pick.eigenvalue };
 }
 
-/** "0.08", "0.08 s", "80 ms", "8e-2": seconds. A decimal comma is refused, not misread. */
+/** Seconds per unit a time may be typed in: an electrical mode is naturally microseconds. */
+const TIME_UNITS: Record<string, number> = { s: 1, ms: 1e-3, 'µs': 1e-6, 'μs': 1e-6, us: 1e-6, min: 60 };
+
+/** "0.08", "0.08 s", "80 ms", "500 µs" (or us), "8e-2": seconds. A decimal comma is refused, not misread. */
 export function parseSeconds(text: string): number | string {
   const t = text.trim();
   if (/^[+-]?\d+,\d+/.test(t)) return `"${t}": write the decimal point as ".", not ","`;
-  const m = /^([+-]?(?:\d+\.?\d*|\.\d+)(?:e[+-]?\d+)?)\s*(ms|s)?$/i.exec(t);
-  if (!m) return `"${t}" is not a time: write a number of seconds, e.g. 0.08 or 80 ms`;
-  const v = Number(m[1]) * (m[2]?.toLowerCase() === 'ms' ? 1e-3 : 1);
+  const m = /^([+-]?(?:\d+\.?\d*|\.\d+)(?:e[+-]?\d+)?)\s*(ms|[µμu]s|s|min)?$/i.exec(t);
+  if (!m) return `"${t}" is not a time: write a number of seconds, e.g. 0.08, 80 ms or 500 µs`;
+  const v = Number(m[1]) * (m[2] ? TIME_UNITS[m[2].toLowerCase()] : 1);
   if (!(v > 0) || !Number.isFinite(v)) return `a time constant is a positive, finite time; "${t}" is not`;
   return v;
 }

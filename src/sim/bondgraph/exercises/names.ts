@@ -37,7 +37,9 @@ const VALID = /^[A-Za-z_][A-Za-z0-9_]*$/;
 /** The language's own words and functions cannot be variable names. */
 const reserved = (name: string) => KEYWORDS.has(name) || FUNCTIONS.has(name);
 
-const ascii = (s: string) => [...s].map((c) => GREEK[c] ?? GREEK[c.toLowerCase()] ?? c).join('');
+/** A Greek letter's ASCII name ("α" → "alpha"; the micro sign µ as μ), or the character itself. */
+export const asciiLetter = (c: string) => GREEK[c] ?? GREEK[c.toLowerCase()] ?? (c === 'µ' ? GREEK.μ : c);
+const ascii = (s: string) => [...s].map(asciiLetter).join('');
 
 export function exerciseNames(graph: BondGraph, ss: StateSpace, overrides: Readonly<Record<string, string>> = {}): ExerciseNames {
   const symbols = parameterSymbols(graph);
