@@ -3,7 +3,8 @@
  * is the road model, whose energy ledger has 21 entries, and nothing of the chart may lie over the
  * sections below it (their headings must be clickable); the Simulate form says at the field what
  * is wrong with a value, never runs an empty field as 0 or "12,5" as 125, and suggests the states
- * of the graph on screen. Skipped where Chromium is missing, except under CI.
+ * of the graph on screen; a run's results go when another graph is shown or the next run fails.
+ * Skipped where Chromium is missing, except under CI.
  */
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
@@ -100,6 +101,32 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel for a student, in Chro
     await expect.poll(() => page.getByTestId('bg-simulate').getAttribute('data-state'), { timeout: 30_000 }).toBe('failed');
     expect(await page.getByTestId('bg-sim-progress').innerText()).toBe('failed');
     expect(await message.innerText()).toMatch(/not finite/);
+    expect(errors).toEqual([]);
+  });
+
+  it('Simulate: another graph starts blank, and a refused run shows no final values of the run before it', async () => {
+    const { page, errors } = await harness.openPage({ path: '/?view=bondgraph' });
+    await showView(page, 'bondgraph');
+    await page.getByTestId('bg-graph-select').selectOption('fig4-11');
+    await expect.poll(() => page.getByTestId('bg-sim-initial').getAttribute('placeholder'), { timeout: 30_000 }).toBe('p2=0, p6=0');
+    await page.getByTestId('bg-sim-Se1-value').fill('12');
+    await page.getByTestId('bg-sim-tend').fill('1');
+    await page.getByTestId('bg-sim-run').click();
+    const sim = page.getByTestId('bg-simulate');
+    await expect.poll(() => sim.getAttribute('data-state'), { timeout: 30_000 }).toBe('done');
+    const finals = page.locator('[data-testid=bg-sim-final] tr[data-name]');
+    expect(await finals.evaluateAll((rows) => rows.map((r) => (r as HTMLElement).dataset.name))).toContain('p6');
+    // The road model's graph: R_0 closes an algebraic loop, which a run refuses (docs/bondgraph.md).
+    await page.getByTestId('bg-graph-select').selectOption('road');
+    await expect.poll(() => page.getByTestId('bg-sim-initial').getAttribute('placeholder'), { timeout: 30_000 }).toBe('q5=0, p25=0');
+    expect(await finals.count()).toBe(0);
+    expect(await page.getByTestId('bg-sim-ledger').innerText()).toBe('');
+    expect(await page.locator('[data-testid=bg-sim-plot] .main-svg').count()).toBe(0);
+    await page.getByTestId('bg-sim-run').click();
+    await expect.poll(() => sim.getAttribute('data-state'), { timeout: 30_000 }).toBe('failed');
+    expect(await page.getByTestId('bg-sim-message').innerText()).toMatch(/algebraic loop at R_0/);
+    expect(await finals.count()).toBe(0);
+    expect(await page.getByTestId('bg-sim-ledger').innerText()).toBe('');
     expect(errors).toEqual([]);
   });
 });

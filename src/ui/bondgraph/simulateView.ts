@@ -80,6 +80,9 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
   // The bond-value table of a large graph is hundreds of rows rebuilt four times a second: the
   // drawing carries the values (and their tooltips), the table is kept for graphs up to LIVE_TABLE_BONDS.
   const liveTable = h('div', { class: 'bg-live' });
+  // The field a refusal marked, and the run whose bonds are on the drawing.
+  let marked: HTMLElement | undefined;
+  let live: { numbers: number[]; mapping: LiveMapping } | undefined;
   const el = h(
     'section',
     { class: 'bg-simulate', 'data-testid': 'bg-simulate', 'aria-label': 'Simulate the graph' },
@@ -130,6 +133,14 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
   function refresh(): void {
     const g = host.graph();
     if (!g || g.doc === shownFor) return;
+    // A run's results belong to the graph it ran: another graph, or this one edited, starts blank.
+    if (shownFor) {
+      clearResults();
+      unmark();
+      message.textContent = '';
+      message.classList.remove('error');
+      delete el.dataset.state;
+    }
     shownFor = g.doc;
     if (g.doc.simulation?.t_end_s) tEnd.value = String(g.doc.simulation.t_end_s);
     // Another graph has other states: its own initial values (the plant's graphs start at the
@@ -260,7 +271,6 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
   }
 
   /** A form value refused: said in the message, and the field that holds it marked and focused. */
-  let marked: HTMLElement | undefined;
   function unmark(): void {
     marked?.removeAttribute('aria-invalid');
     marked?.removeAttribute('aria-describedby');
@@ -282,18 +292,30 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
     if (e.target === marked) unmark();
   });
 
+  /** Final values, ledger line, ride note and plot of the last run: gone when they are not this graph's. */
+  function clearResults(): void {
+    finals.replaceChildren();
+    ledger.textContent = '';
+    ledger.classList.remove('error');
+    delete ledger.dataset.residualRel;
+    rideNote.textContent = '';
+    progress.textContent = '';
+    bar.value = 0;
+    live = undefined;
+    liveTable.replaceChildren();
+    Plotly.purge(plot);
+    plot.replaceChildren();
+  }
+
   function fail(e: unknown): void {
     const err = e as BondGraphRequestFailed;
     if (err.reason === 'superseded') return;
     message.textContent = err.reason === 'cancelled' ? 'Simulation cancelled.' : err.message;
-    // Not "starting…" or the last t beside a run that has ended.
-    progress.textContent = err.reason === 'cancelled' ? 'cancelled' : 'failed';
     message.classList.toggle('error', err.reason !== 'cancelled');
     host.svg.markProblem(err.subject);
     el.dataset.state = err.reason === 'cancelled' ? 'cancelled' : 'failed';
   }
 
-  let live: { numbers: number[]; mapping: LiveMapping } | undefined;
   run.addEventListener('click', () => {
     refresh();
     const g = host.graph();
@@ -337,7 +359,13 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
       })
       .then(
         (r) => show(r),
-        fail,
+        (e: unknown) => {
+          if ((e as BondGraphRequestFailed).reason === 'superseded') return;
+          // The results shown were another run's: they go, and the bar says how this one ended.
+          clearResults();
+          progress.textContent = (e as BondGraphRequestFailed).reason === 'cancelled' ? 'cancelled' : 'failed';
+          fail(e);
+        },
       )
       .finally(() => {
         run.disabled = false;
