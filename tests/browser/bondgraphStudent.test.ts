@@ -129,4 +129,30 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel for a student, in Chro
     expect(await page.getByTestId('bg-sim-ledger').innerText()).toBe('');
     expect(errors).toEqual([]);
   });
+
+  it('the editor refuses "20,5" Ω at its field (a number input read it as 205 Ω) and keeps RA; "25" gives A11 = −RA/LA = −2500', async () => {
+    const { page, errors } = await harness.openPage({ path: '/?view=bondgraph' });
+    await showView(page, 'bondgraph');
+    await page.getByTestId('bg-graph-select').selectOption('fig4-11');
+    const rows = page.getByTestId('bg-state-rows');
+    // ṗ2 = −(RA/LA)·p2 − (α/J)·p6 + e1 with RA = 20.0853 Ω, LA = 0.01 H.
+    await expect.poll(() => rows.innerText(), { timeout: 30_000 }).toMatch(/−\s*2008\.53\s*·\s*𝑝\s*2/u);
+    await page.locator('[data-testid=bg-editor] > summary').click();
+    const ra = page.getByTestId('bg-param-R3');
+    await ra.fill('20,5');
+    await ra.press('Tab');
+    const message = page.getByTestId('bg-message');
+    await expect.poll(() => message.innerText()).toBe('Resistance of R3: "20,5" is not a number: use a point for decimals, e.g. 20.5, and no thousands separator; the graph keeps its value.');
+    expect(await ra.getAttribute('aria-invalid')).toBe('true');
+    expect(await ra.inputValue()).toBe('20,5');
+    expect(await rows.innerText()).toMatch(/−\s*2008\.53\s*·\s*𝑝\s*2/u);
+    await ra.fill('');
+    await ra.press('Tab');
+    await expect.poll(() => message.innerText()).toBe('Resistance of R3 is empty (give a number); the graph keeps its value.');
+    await page.getByTestId('bg-param-R3').fill('25');
+    await page.getByTestId('bg-param-R3').press('Tab');
+    await expect.poll(() => rows.innerText(), { timeout: 30_000 }).toMatch(/−\s*2500\s*·\s*𝑝\s*2/u);
+    expect(await page.getByTestId('bg-param-R3').getAttribute('aria-invalid')).toBeNull();
+    expect(errors).toEqual([]);
+  });
 });

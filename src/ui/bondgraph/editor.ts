@@ -17,8 +17,27 @@ import {
   type EditableDoc,
 } from '../../sim/bondgraph/editableGraph.ts';
 import { ELEMENT_TYPES, REQUIRED_PARAMETER, type ElementType } from '../../sim/bondgraph/types.ts';
+import { parseDecimal } from '../bike/decimalText.ts';
 import { appendInChunks } from './chunked.ts';
 import { h } from './dom.ts';
+
+const numberField = (value: string, label: string, testid?: string) =>
+  h('input', { type: 'text', inputmode: 'decimal', size: 9, value, 'aria-label': label, 'data-testid': testid }) as HTMLInputElement;
+
+/** The field's number, or the refusal naming the field; the field is marked until it reads. */
+function readNumber(input: HTMLInputElement, label: string): number | string {
+  const r = parseDecimal(input.value, navigator.language);
+  const problem = !r.ok ? (r.reason === 'empty' ? 'is empty (give a number)' : `: ${r.reason}`) : Number.isFinite(r.value) ? undefined : `: "${input.value.trim()}" is not a finite number`;
+  if (problem === undefined) {
+    input.removeAttribute('aria-invalid');
+    input.removeAttribute('title');
+    return (r as { value: number }).value;
+  }
+  const message = `${label[0].toUpperCase()}${label.slice(1)}${problem.startsWith(':') ? problem : ` ${problem}`}; the graph keeps its value.`;
+  input.setAttribute('aria-invalid', 'true');
+  input.title = message;
+  return message;
+}
 
 /** Rows per page of the element and bond tables. */
 const PAGE = 50;
@@ -83,9 +102,19 @@ export class GraphEditor {
     }
   }
 
+  /**
+   * A number field of the tables. Text read whole (parseDecimal, as the Bike section reads its
+   * fields): a number input hands "20,5" over as 205 and "1e400" as "", so an edit would use a value
+   * the field does not show. Text that is no number is refused at the field (marked, with the
+   * reason as its title and in the panel's message); the graph keeps its value.
+   */
   private numberInput(value: number, label: string, onChange: (v: number) => void, testid?: string): HTMLInputElement {
-    const input = h('input', { type: 'number', step: 'any', value: String(value), 'aria-label': label, 'data-testid': testid });
-    input.addEventListener('change', () => onChange(input.value.trim() === '' ? NaN : Number(input.value)));
+    const input = numberField(String(value), label, testid);
+    input.addEventListener('change', () => {
+      const v = readNumber(input, label);
+      if (typeof v === 'string') return this.on.refuse(v);
+      onChange(v);
+    });
     return input;
   }
 
@@ -149,15 +178,20 @@ export class GraphEditor {
   private addElementForm(): HTMLElement {
     const id = h('input', { type: 'text', placeholder: 'id, e.g. R17', 'aria-label': 'new element id', 'data-testid': 'bg-new-id' });
     const type = h('select', { 'aria-label': 'new element type', 'data-testid': 'bg-new-type' }, ...ELEMENT_TYPES.map((t) => h('option', { value: t }, t)));
-    const param = h('input', { type: 'number', step: 'any', value: '1', 'aria-label': 'new element parameter', 'data-testid': 'bg-new-param' });
-    const x = h('input', { type: 'number', step: 'any', value: '0', 'aria-label': 'new element x', 'data-testid': 'bg-new-x' });
-    const y = h('input', { type: 'number', step: 'any', value: '3', 'aria-label': 'new element y', 'data-testid': 'bg-new-y' });
+    const param = numberField('1', 'new element parameter', 'bg-new-param');
+    const x = numberField('0', 'new element x', 'bg-new-x');
+    const y = numberField('3', 'new element y', 'bg-new-y');
     const add = h('button', { type: 'button', 'data-testid': 'bg-add-element' }, 'Add element');
     add.addEventListener('click', () => {
       const t = type.value as ElementType;
       const need = REQUIRED_PARAMETER[t];
+      const p = need ? readNumber(param, `the new element's ${need}`) : 0;
+      const px = readNumber(x, "the new element's x");
+      const py = readNumber(y, "the new element's y");
+      const bad = [p, px, py].find((v): v is string => typeof v === 'string');
+      if (bad) return this.on.refuse(bad);
       this.apply(
-        (d) => addElement(d, { id: id.value.trim(), type: t, parameters: need ? { [need]: Number(param.value) } : {}, position: { x: Number(x.value), y: Number(y.value) } }),
+        (d) => addElement(d, { id: id.value.trim(), type: t, parameters: need ? { [need]: p as number } : {}, position: { x: px as number, y: py as number } }),
         `added element ${id.value.trim()}`,
       );
     });
@@ -184,11 +218,15 @@ export class GraphEditor {
 
   private addBondForm(doc: EditableDoc): HTMLElement {
     const options = () => doc.elements.map((e) => h('option', { value: e.id }, e.id));
-    const number = h('input', { type: 'number', step: '1', min: '1', value: String(nextBondNumber(doc)), 'aria-label': 'new bond number', 'data-testid': 'bg-new-bond-number' });
+    const number = numberField(String(nextBondNumber(doc)), 'new bond number', 'bg-new-bond-number');
     const from = h('select', { 'aria-label': 'new bond from', 'data-testid': 'bg-new-bond-from' }, ...options());
     const to = h('select', { 'aria-label': 'new bond to', 'data-testid': 'bg-new-bond-to' }, ...options());
     const add = h('button', { type: 'button', 'data-testid': 'bg-add-bond' }, 'Add bond');
-    add.addEventListener('click', () => this.apply((d) => addBond(d, { number: Number(number.value), from: from.value, to: to.value }), `added bond ${number.value}`));
+    add.addEventListener('click', () => {
+      const k = readNumber(number, 'the new bond number');
+      if (typeof k === 'string') return this.on.refuse(k);
+      this.apply((d) => addBond(d, { number: k, from: from.value, to: to.value }), `added bond ${k}`);
+    });
     return h('div', { class: 'bg-editor-add' }, h('strong', {}, 'New bond: '), number, from, ' → ', to, add);
   }
 }
