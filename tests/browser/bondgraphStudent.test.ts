@@ -130,6 +130,27 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel for a student, in Chro
     expect(errors).toEqual([]);
   });
 
+  it('figure 4.15: its symbolic transfer function (minutes of mathjs) is stopped at the time limit with the reason, and does not hold up the state equations in symbols', async () => {
+    const { page, errors } = await harness.openPage({ path: '/?view=bondgraph' });
+    await showView(page, 'bondgraph');
+    await page.getByTestId('bg-graph-select').selectOption('fig4-15');
+    await expect.poll(() => page.getByTestId('bg-sim-initial').getAttribute('placeholder'), { timeout: 30_000 }).toBe('p3=0, q16=0');
+    await page.locator('[data-testid=bg-analysis] > summary').click();
+    const tf = page.getByTestId('bg-tf');
+    // The numeric form at once, with Δ(0) = det A = 0 exactly (transfer.ts's round-off rule).
+    await expect.poll(() => tf.textContent(), { timeout: 30_000 }).toMatch(/0\.0100819/);
+    expect(await tf.textContent()).not.toMatch(/10\s*−\s*20/);
+    const sym = page.getByTestId('bg-tf-symbolic');
+    expect(await sym.innerText()).toBe('Symbolic transfer function: deriving in the background…');
+    // The symbols section has a worker of its own: ready in seconds, not after the transfer function.
+    await page.getByTestId('bg-symbolic').locator('summary').click();
+    await expect.poll(() => page.getByTestId('bg-symbolic').getAttribute('data-ready'), { timeout: 15_000 }).toBe('true');
+    await expect
+      .poll(() => sym.innerText(), { timeout: 40_000 })
+      .toBe('No symbolic transfer function: mathjs did not finish simplifying within 20 s, so it was stopped (the numeric form is exact without it)');
+    expect(errors).toEqual([]);
+  });
+
   it('the editor refuses "20,5" Ω at its field (a number input read it as 205 Ω) and keeps RA; "25" gives A11 = −RA/LA = −2500', async () => {
     const { page, errors } = await harness.openPage({ path: '/?view=bondgraph' });
     await showView(page, 'bondgraph');
