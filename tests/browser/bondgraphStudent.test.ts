@@ -151,6 +151,31 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel for a student, in Chro
     expect(errors).toEqual([]);
   });
 
+  it('road ride: the inspector of R_drag says its live e/f is not the secant R, and by how much: about v/5, (½ρCdA·v²/v)/(½ρCdA·5 m/s)', async () => {
+    const { page, errors } = await harness.openPage({ path: '/?view=bondgraph' });
+    await showView(page, 'bondgraph');
+    await expect.poll(() => page.getByTestId('bg-ledger').getAttribute('data-model'), { timeout: 30_000 }).toBe('road');
+    await page.getByRole('button', { name: 'Play' }).first().click();
+    await expect.poll(async () => Number((await page.locator('[data-testid=bg-svg] g[data-bond="30"]').getAttribute('data-flow')) ?? 0), { timeout: 30_000 }).toBeGreaterThan(1);
+    await page.getByRole('button', { name: 'Pause' }).first().click();
+    await page.locator('[data-testid=bg-svg] [data-element="R_drag"]').click();
+    const note = page.getByTestId('bg-inspector-secant');
+    await expect.poll(() => note.getAttribute('data-ratio'), { timeout: 10_000 }).not.toBeNull();
+    const R = Number(await page.getByTestId('bg-parameter-value').innerText());
+    const live = page.locator('[data-testid=bg-inspector-live] p[data-bond="30"]');
+    const [, e, v] = /e = ([\d.]+) N, f = ([\d.]+) m\/s/.exec(await live.innerText())!.map(Number);
+    const ratio = Number(await note.getAttribute('data-ratio'));
+    // The live line's own numbers (4 significant figures), and not the secant.
+    expect(ratio / (e / v)).toBeCloseTo(1, 3);
+    expect(Math.abs(ratio - R) / R).toBeGreaterThan(0.01);
+    // No wind by default, so e/f = ½ρCdA·v against R = ½ρCdA·5 m/s: about v/5 (the plant's ρ follows the
+    // altitude and temperature settings, air_density_auto; the secant uses air_density_kgm3: 2 % apart).
+    expect(ratio / R / (v / 5)).toBeGreaterThan(0.9);
+    expect(ratio / R / (v / 5)).toBeLessThan(1.1);
+    expect(await note.innerText()).toMatch(/^Live \|e\/f\| = [\d.]+, not R = 1\.4307: this element's law is nonlinear, and R is its secant/);
+    expect(errors).toEqual([]);
+  });
+
   it('the editor refuses "20,5" Ω at its field (a number input read it as 205 Ω) and keeps RA; "25" gives A11 = −RA/LA = −2500', async () => {
     const { page, errors } = await harness.openPage({ path: '/?view=bondgraph' });
     await showView(page, 'bondgraph');

@@ -166,8 +166,31 @@ export class Inspector {
         const d = mappingDomain(mapping, v.bond);
         const u = d ? DOMAIN_UNITS[d] : { effort: '', flow: '' };
         block.push(h('p', { 'data-bond': v.bond }, `bond ${v.bond}: e = ${minus(fmt(v.effort, 4))} ${u.effort}, f = ${minus(fmt(v.flow, 4))} ${u.flow}, e·f = ${minus(fmt(v.power_w, 4))} W`));
+        // The law above is linear in the file's value; the road model's drag, rolling, losses are not.
+        if (el.type === 'R' && bonds.length === 1) block.push(secantNote(el, v.effort, v.flow));
       }
     }
     this.liveBlock.replaceChildren(...block);
   }
+}
+
+/** How far an R's file value is from e/f on its bond right now (relative), above which the page says so. */
+const SECANT_NOTE_REL = 1e-3;
+
+/**
+ * An R's live e/f beside its parameter: a student checks "e = R·f" against the live numbers, and for
+ * the road model's drag (½ρCdA·v|v|: secant 1.43 N·s/m at 5 m/s, 1.24 at 4.4 m/s) they differ; the
+ * line says it is the law, not the numbers, that is linearised. Nothing is said while f is 0.
+ */
+function secantNote(el: BondElement, effort: number, flow: number): HTMLElement {
+  const R = el.parameters.resistance;
+  const p = h('p', { class: 'hint', 'data-testid': 'bg-inspector-secant' });
+  if (!(Math.abs(flow) > 0) || R === undefined) return p;
+  const ratio = Math.abs(effort / flow);
+  p.dataset.ratio = String(ratio);
+  p.textContent =
+    Math.abs(ratio - R) <= SECANT_NOTE_REL * Math.max(R, ratio)
+      ? `Live |e/f| = ${fmt(ratio, 5)}: the law e = R·f with R = ${fmt(R, 5)} holds.`
+      : `Live |e/f| = ${fmt(ratio, 5)}, not R = ${fmt(R, 5)}: this element's law is nonlinear, and R is its secant at the graph's nominal point (the notes above), the value the state equations use; the live numbers are the model's own.`;
+  return p;
 }
