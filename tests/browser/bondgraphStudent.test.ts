@@ -142,11 +142,12 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel for a student, in Chro
     expect(await tf.textContent()).not.toMatch(/10\s*−\s*20/);
     const sym = page.getByTestId('bg-tf-symbolic');
     expect(await sym.innerText()).toBe('Symbolic transfer function: deriving in the background…');
-    // The symbols section has a worker of its own: ready in seconds, not after the transfer function.
+    // The symbols section has a worker of its own: ready in seconds (a few on a loaded machine), not after
+    // the transfer function's minutes (tests/bondgraphSymbolicClient.test.ts holds the channels apart exactly).
     await page.getByTestId('bg-symbolic').locator('summary').click();
-    await expect.poll(() => page.getByTestId('bg-symbolic').getAttribute('data-ready'), { timeout: 15_000 }).toBe('true');
+    await expect.poll(() => page.getByTestId('bg-symbolic').getAttribute('data-ready'), { timeout: 60_000 }).toBe('true');
     await expect
-      .poll(() => sym.innerText(), { timeout: 40_000 })
+      .poll(() => sym.innerText(), { timeout: 60_000 })
       .toBe('No symbolic transfer function: mathjs did not finish simplifying within 20 s, so it was stopped (the numeric form is exact without it)');
     expect(errors).toEqual([]);
   });
