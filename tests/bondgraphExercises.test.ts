@@ -93,6 +93,10 @@ describe('states', () => {
     expect(motor.check('p2, p6').correct).toBe(true);
     expect(motor.check('I6 I2').correct).toBe(true);
     expect(motor.check('p2').feedback).toContain('1 state is missing');
+    // A storage named twice (by its state, or by its state and its element) is not a right answer.
+    expect(motor.check('p2 p6 p6').correct).toBe(false);
+    expect(motor.check('p2 p6 p6').feedback).toContain('p6 is named twice');
+    expect(motor.check('p2, I2, p6').feedback).toContain('p2 is named twice');
     expect(motor.check('').correct).toBe(false);
     const slope = task(prepared('wheel-slope'), 'states');
     expect(slope.check('p3').correct).toBe(true);

@@ -84,12 +84,14 @@ export function checkStates(graph: BondGraph, c: Causality, ss: StateSpace, answ
   const byElement = new Map(ss.stateElements.map((e, i) => [e, ss.states[i]]));
   const given = new Set<string>();
   const wrong: string[] = [];
+  const twice = new Set<string>();
   for (const w of words) {
     const s = byElement.get(w) ?? w;
-    if (ss.states.includes(s)) given.add(s);
-    else wrong.push(w);
+    if (!ss.states.includes(s)) wrong.push(w);
+    else if (given.has(s)) twice.add(s);
+    else given.add(s);
   }
-  if (!wrong.length && given.size === ss.states.length) return { correct: true, feedback: `Right: the states are ${ss.states.join(', ')}, one for each storage in integral causality.` };
+  if (!wrong.length && !twice.size && given.size === ss.states.length) return { correct: true, feedback: `Right: the states are ${ss.states.join(', ')}, one for each storage in integral causality.` };
   const why = wrong.map((w) => {
     const storage = graph.elements.find((e) => (e.type === 'I' || e.type === 'C') && (e.id === w || storageState(graph, e.id) === w));
     if (storage && c.derivativeCausality.includes(storage.id)) return `${w} is not a state: ${storage.id} is in derivative causality`;
@@ -97,7 +99,9 @@ export function checkStates(graph: BondGraph, c: Causality, ss: StateSpace, answ
     return `${w} is not the momentum or displacement of a storage in this graph`;
   });
   const missing = ss.states.length - given.size;
-  const parts = [...why, ...(missing > 0 ? [`${missing} state${missing > 1 ? 's are' : ' is'} missing`] : [])];
+  // A state named twice would be a second row of A for the same storage: the count of states is the point.
+  const repeated = [...twice].map((st) => `${st} is named twice (one state for each storage)`);
+  const parts = [...why, ...repeated, ...(missing > 0 ? [`${missing} state${missing > 1 ? 's are' : ' is'} missing`] : [])];
   return { correct: false, feedback: `Not yet: ${parts.join('; ')}.` };
 }
 
