@@ -117,10 +117,12 @@ describe.runIf(browserTestsEnabled)('simulating bond graphs in the panel (Chromi
     });
     await importFile(page, loop);
     await expect.poll(() => page.getByTestId('bg-message').innerText(), { timeout: 30_000 }).toMatch(/Imported loop\.json/);
-    await page.getByTestId('bg-sim-run').click();
-    await expect.poll(() => state(page), { timeout: 30_000 }).toBe('failed');
-    expect(await page.getByTestId('bg-sim-message').innerText()).toMatch(/algebraic loop at Ra/);
-    expect(await page.locator('[data-testid=bg-svg] [data-element=Ra]').getAttribute('class')).toMatch(/bg-problem/);
+    // Run is not offered for a graph it can only refuse: it is off, with the reason, before any click.
+    await expect.poll(() => state(page), { timeout: 30_000 }).toBe('blocked');
+    expect(await page.getByTestId('bg-sim-run').isDisabled()).toBe(true);
+    expect(await page.getByTestId('bg-sim-export-python').isDisabled()).toBe(true);
+    expect(await page.getByTestId('bg-sim-message').innerText()).toMatch(/Run is off for this graph\. .*algebraic loop at Ra/);
+    await expect.poll(() => page.locator('[data-testid=bg-svg] [data-element=Ra]').getAttribute('class'), { timeout: 30_000 }).toMatch(/bg-problem/);
 
     const conflict = file('conflict.json', {
       name: 'conflict',
@@ -129,8 +131,12 @@ describe.runIf(browserTestsEnabled)('simulating bond graphs in the panel (Chromi
     });
     await importFile(page, conflict);
     await expect.poll(() => page.getByTestId('bg-message').innerText(), { timeout: 30_000 }).toMatch(/Imported conflict\.json/);
-    await page.getByTestId('bg-sim-run').click();
-    await expect.poll(() => page.getByTestId('bg-sim-message').innerText(), { timeout: 30_000 }).toMatch(/causal conflict at J0/);
+    await expect.poll(() => page.getByTestId('bg-sim-message').innerText(), { timeout: 30_000 }).toMatch(/Run is off for this graph\. .*causal conflict at J0/);
+    expect(await page.getByTestId('bg-sim-run').isDisabled()).toBe(true);
+    // A graph that can run gives Run back, without the other graph's reason.
+    await page.getByTestId('bg-graph-select').selectOption('fig4-11');
+    await expect.poll(() => page.getByTestId('bg-sim-run').isDisabled(), { timeout: 30_000 }).toBe(false);
+    expect(await page.getByTestId('bg-sim-message').innerText()).toBe('');
 
     const badLaw = file('bad-law.json', {
       name: 'bad law',

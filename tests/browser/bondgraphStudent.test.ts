@@ -104,7 +104,7 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel for a student, in Chro
     expect(errors).toEqual([]);
   });
 
-  it('Simulate: another graph starts blank, and a refused run shows no final values of the run before it', async () => {
+  it('Simulate: another graph starts blank, and a graph Simulate cannot run shows no final values of the run before it, and no Run', async () => {
     const { page, errors } = await harness.openPage({ path: '/?view=bondgraph' });
     await showView(page, 'bondgraph');
     await page.getByTestId('bg-graph-select').selectOption('fig4-11');
@@ -122,9 +122,10 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel for a student, in Chro
     expect(await finals.count()).toBe(0);
     expect(await page.getByTestId('bg-sim-ledger').innerText()).toBe('');
     expect(await page.locator('[data-testid=bg-sim-plot] .main-svg').count()).toBe(0);
-    await page.getByTestId('bg-sim-run').click();
-    await expect.poll(() => sim.getAttribute('data-state'), { timeout: 30_000 }).toBe('failed');
-    expect(await page.getByTestId('bg-sim-message').innerText()).toMatch(/algebraic loop at R_0/);
+    // A run it can only refuse is not offered: Run is off, with the reason, before any click.
+    await expect.poll(() => sim.getAttribute('data-state'), { timeout: 30_000 }).toBe('blocked');
+    expect(await page.getByTestId('bg-sim-run').isDisabled()).toBe(true);
+    expect(await page.getByTestId('bg-sim-message').innerText()).toMatch(/Run is off for this graph\. .*algebraic loop at R_0/);
     expect(await finals.count()).toBe(0);
     expect(await page.getByTestId('bg-sim-ledger').innerText()).toBe('');
     expect(errors).toEqual([]);

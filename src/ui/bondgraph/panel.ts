@@ -37,6 +37,7 @@ import { ProgressView } from './progressView.ts';
 import { BondGraphSvg } from './svgView.ts';
 import { WalkthroughController } from './walkthroughController.ts';
 import { mountSimulateView } from './simulateView.ts';
+import { simulationBlocker } from '../../sim/bondgraph/simulate/blocker.ts';
 
 const download = (name: string, text: string) => downloadText(name, 'application/json', text);
 
@@ -267,7 +268,8 @@ async function mountInto(section: HTMLElement, bus: RideObservers, cleanup: (() 
       walkthrough.load(shown.steps);
       overlay.setMapping(shown.mapping, shown.problem?.message);
       svg.select(selectedElement);
-      svg.markProblem(shown.problem?.subject);
+      // A graph Simulate cannot run marks the element that stops it (simulateView says why).
+      svg.markProblem(shown.problem?.subject ?? (shown.causality ? simulationBlocker(fileNameFor(key), shown.causality)?.subject : undefined));
     });
     notes.textContent = doc.notes;
     // A large graph's equations are typeset in a task of their own, after the drawing's first slice.
@@ -391,5 +393,5 @@ async function mountInto(section: HTMLElement, bus: RideObservers, cleanup: (() 
   // so the two do not add up to one slow start; the shipped graphs are shown at once.
   if (stored.selected === EDITED && typeof requestIdleCallback === 'function') requestIdleCallback(start, { timeout: 1000 });
   else start();
-  cleanup.push(mountSimulateView(section, { graph: () => (current ? { doc: current.doc, fileName: fileNameFor(current.key) } : undefined), states: () => view?.stateSpace?.states, svg, bus }));
+  cleanup.push(mountSimulateView(section, { graph: () => (current ? { doc: current.doc, fileName: fileNameFor(current.key) } : undefined), states: () => view?.stateSpace?.states, runBlocker: () => (current && view?.causality ? simulationBlocker(fileNameFor(current.key), view.causality) : undefined), svg, bus }));
 }

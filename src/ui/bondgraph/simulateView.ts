@@ -15,6 +15,7 @@ import { Plotly } from '../plotly.ts';
 import type { EditableDoc } from '../../sim/bondgraph/editableGraph.ts';
 import { PLANT_BOND_DOMAIN, type LiveMapping } from '../../sim/bondgraph/plantBonds.ts';
 import { isPlantGraph, withoutRide } from '../../sim/bondgraph/simulate/plantRun.ts';
+import type { SimulationBlocker } from '../../sim/bondgraph/simulate/blocker.ts';
 import type { SourceSignal } from '../../sim/bondgraph/types.ts';
 import { OUTPUTS } from '../../sim/plantLayout.generated.ts';
 import { outputId } from '../../sim/plant.ts';
@@ -32,6 +33,8 @@ export interface SimulateHost {
   svg: BondGraphSvg;
   /** The states of the graph on screen (integral-causality storages), for the initial-states hint. */
   states?(): readonly string[] | undefined;
+  /** Why the graph on screen cannot be simulated at all (its causality), before any run. */
+  runBlocker?(): SimulationBlocker | undefined;
   /** The page's ride, for plant-output sources. */
   bus: RideObservers;
 }
@@ -126,6 +129,7 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
   });
 
   let shownFor: EditableDoc | undefined;
+  let blocked: SimulationBlocker | undefined;
   let shownName: string | undefined;
   const rows = new Map<string, { kind: HTMLSelectElement; inputs: Map<string, HTMLInputElement>; table: HTMLTextAreaElement; column: HTMLSelectElement; box: HTMLElement }>();
 
@@ -142,6 +146,17 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
       delete el.dataset.state;
     }
     shownFor = g.doc;
+    // A graph the simulator can only refuse (an algebraic loop, a causal conflict) says so here, and
+    // Run stays off for it, instead of offering a run that fails.
+    blocked = host.runBlocker?.();
+    if (blocked) {
+      message.textContent = `Run is off for this graph. ${blocked.message}.`;
+      message.classList.add('error');
+      host.svg.markProblem(blocked.subject);
+      el.dataset.state = 'blocked';
+    }
+    if (el.dataset.state !== 'running') run.disabled = !!blocked;
+    exportPy.disabled = exportM.disabled = !!blocked;
     if (g.doc.simulation?.t_end_s) tEnd.value = String(g.doc.simulation.t_end_s);
     // Another graph has other states: its own initial values (the plant's graphs start at the
     // thesis's 50 V), not the previous graph's. The same graph edited keeps what was typed.
@@ -368,7 +383,7 @@ export function mountSimulateView(section: HTMLElement, host: SimulateHost): () 
         },
       )
       .finally(() => {
-        run.disabled = false;
+        run.disabled = !!blocked;
         cancel.disabled = true;
       });
   });

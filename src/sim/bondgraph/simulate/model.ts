@@ -30,6 +30,7 @@ import { evaluateExpression, RuleError, type Expression } from '../../rules/inde
 import { assignCausality } from '../causality.ts';
 import { deriveStateSpace, type StateSpace } from '../derive.ts';
 import { BondGraphError } from '../errors.ts';
+import { simulationBlocker } from './blocker.ts';
 import type { Bond, BondElement, BondGraph, CausalBond, SourceSignal } from '../types.ts';
 import { lawContext, ownNames, parseLaw } from './lawNames.ts';
 import { compileSignal, type PlantColumns } from './signals.ts';
@@ -197,18 +198,8 @@ function columnMap(kind: ColumnMap, id: string): (L: number, X: number) => numbe
 export function compileModel(graph: BondGraph, opt: CompileOptions = {}): SimModel {
   const where = graph.fileName;
   const causality = assignCausality(graph);
-  if (causality.conflicts.length > 0) {
-    const c = causality.conflicts[0];
-    throw new SimulationError(`${where}: cannot simulate: causal conflict at ${c.element}: ${c.explanation}`, c.element);
-  }
-  if (causality.algebraicLoops.length > 0) {
-    const l = causality.algebraicLoops[0];
-    throw new SimulationError(
-      `${where}: cannot simulate: algebraic loop at ${l.element} (bond ${l.bonds.join(', ')}): its causality had to be chosen arbitrarily, ` +
-        'so its equations are implicit; a small storage (I or C) in the loop makes them explicit',
-      l.element,
-    );
-  }
+  const blocker = simulationBlocker(where, causality);
+  if (blocker) throw new SimulationError(blocker.message, blocker.subject);
   const byId = new Map(graph.elements.map((e) => [e.id, e]));
   const bondsSorted = [...graph.bonds].sort((a, b) => a.number - b.number);
   const bondIndex = new Map(bondsSorted.map((b, k) => [b.number, k]));
