@@ -8,25 +8,17 @@
  * (LCD rows, decoded plain text). Import reads only time_ms, direction and raw (the
  * decoded columns are derived, and checked only for type), so a derived lcd_text that
  * starts with = + - @ may be prefixed with ' to keep spreadsheets from running it as a
- * formula without losing anything.
+ * formula without losing anything. Raw captures are read by logCapture.ts (fromLines, re-exported here).
  */
 import { parseLine, telemetryToSample } from './codec.ts';
 import type { BoardMessage } from './messages.ts';
-import type { LogDirection, LogRecord } from './logRecord.ts';
+import { LogFormatError, type LogDirection, type LogRecord } from './logRecord.ts';
 import { readableExcerpt } from './logText.ts';
 
-export const CSV_COLUMNS = ['time_ms', 'direction', 'type', 'raw', 'battery_v', 'battery_a', 'wheel_speed_mps', 'pot_adc', 'lcd_row', 'lcd_text'] as const;
+export { LogFormatError };
+export { fromLines, readCapture, type CaptureRead, type SkippedLine } from './logCapture.ts';
 
-/** A log file that cannot be read; the message names the line. */
-export class LogFormatError extends Error {
-  override name = 'LogFormatError';
-  constructor(
-    readonly line: number,
-    message: string,
-  ) {
-    super(`line ${line}: ${message}`);
-  }
-}
+export const CSV_COLUMNS = ['time_ms', 'direction', 'type', 'raw', 'battery_v', 'battery_a', 'wheel_speed_mps', 'pot_adc', 'lcd_row', 'lcd_text'] as const;
 
 function csvField(value: string): string {
   return /[",\r\n]|^\s|\s$/.test(value) ? `"${value.replace(/"/g, '""')}"` : value;
@@ -136,37 +128,5 @@ export function fromCsv(text: string): LogRecord[] {
     }
     out.push({ time_ms, direction: direction as LogDirection, raw });
   }
-  return out;
-}
-
-/** The messages only the page sends. */
-function fromPage(m: BoardMessage): boolean {
-  return m.type === 'query' || m.type === 'pid' || (m.type === 'key' && m.source === undefined);
-}
-
-/**
- * Reads a raw capture: one EB1 or EB2 line per text line ("\r\n" or "\n"); blank lines and lines
- * starting with '#' are skipped. A capture has no page times, so they come from the board's
- * clock: each telemetry line's t_ms (relative to the first, across 2³² wraps), and every
- * other line takes the time of the line before; a capture without telemetry is all at 0.
- * Q, P and K without a source are page → board ('out'), the rest board → page ('in').
- * Throws LogFormatError naming the first line that is not valid EB1 or EB2.
- */
-export function fromLines(text: string): LogRecord[] {
-  const out: LogRecord[] = [];
-  let time_ms = 0;
-  let lastBoard_ms: number | undefined;
-  text.split('\n').forEach((full, index) => {
-    const raw = full.endsWith('\r') ? full.slice(0, -1) : full;
-    if (raw.trim() === '' || raw.startsWith('#')) return;
-    const parsed = parseLine(raw);
-    if (!parsed.ok) throw new LogFormatError(index + 1, `${readableExcerpt(raw)} is not valid EB1/EB2 (${parsed.reason}: ${parsed.detail})`);
-    const m = parsed.message;
-    if (m.type === 'telemetry') {
-      if (lastBoard_ms !== undefined) time_ms += (m.t_ms - lastBoard_ms + 2 ** 32) % 2 ** 32;
-      lastBoard_ms = m.t_ms;
-    }
-    out.push({ time_ms, direction: fromPage(m) ? 'out' : 'in', raw });
-  });
   return out;
 }

@@ -12,3 +12,14 @@ export interface LogRecord {
   /** The line from '$' to the checksum, without "\r\n". */
   raw: string;
 }
+
+/** A log file that cannot be read; the message names the line. */
+export class LogFormatError extends Error {
+  override name = 'LogFormatError';
+  constructor(
+    readonly line: number,
+    message: string,
+  ) {
+    super(`line ${line}: ${message}`);
+  }
+}

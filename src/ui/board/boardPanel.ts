@@ -11,7 +11,8 @@ import { telemetryToSample } from '../../serial/codec.ts';
 import { Connection, type ConnectionOptions, type ConnectionState } from '../../serial/connection.ts';
 import type { BoardKey, TelemetrySample } from '../../serial/messages.ts';
 import { ReplayTransport, type ReplaySpeed } from '../../serial/replayTransport.ts';
-import { fromCsv, fromLines, LogFormatError, type LogRecord } from '../../serial/telemetryLog.ts';
+import { fromCsv, LogFormatError, type LogRecord } from '../../serial/telemetryLog.ts';
+import { captureNote, readCapture } from '../../serial/logCapture.ts';
 import { BinaryLogError, logFileText } from '../../serial/logText.ts';
 import { errorText, type SerialTransport } from '../../serial/transport.ts';
 import { VirtualTransport } from '../../serial/virtualTransport.ts';
@@ -243,16 +244,29 @@ export class BoardPanel {
     const file = this.conn.replayFile.files?.[0];
     if (!file) return this.conn.showReplayError('Choose a log file first (a CSV from “Download log as CSV”, or a raw capture).');
     let records: LogRecord[];
+    let note = '';
+    this.conn.showReplayNote('');
     try {
       // Bytes, not file.text(): a binary file is refused by name, not decoded into mojibake.
       const text = logFileText(new Uint8Array(await file.arrayBuffer()));
       // A CSV export starts with its header; anything else is taken as a raw capture, one line per line.
-      records = /^\uFEFF?time_ms,/.test(text) ? fromCsv(text) : fromLines(text);
+      if (/^\uFEFF?time_ms,/.test(text)) records = fromCsv(text);
+      else {
+        // A capture skips what the receiver would drop (a partial first or last line, noise) and says so.
+        const read = readCapture(text);
+        records = read.records;
+        if (!records.some((r) => r.direction === 'in')) {
+          const first = read.skipped[0];
+          return this.conn.showReplayError(`${file.name} holds no lines from a board${first ? ` (line ${first.line}: ${first.text})` : ''}.`);
+        }
+        note = captureNote(file.name, read);
+      }
     } catch (e) {
       return this.conn.showReplayError(`${file.name}, ${e instanceof LogFormatError || e instanceof BinaryLogError ? e.message : errorText(e)}`);
     }
     if (!records.some((r) => r.direction === 'in')) return this.conn.showReplayError(`${file.name} holds no lines from a board.`);
     this.conn.showReplayError('');
+    this.conn.showReplayNote(note);
     this.startReplay(records, file.name);
   }
 

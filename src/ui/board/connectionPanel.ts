@@ -40,6 +40,7 @@ export class ConnectionPanel {
   private readonly badge: HTMLElement;
   private readonly reason: HTMLElement;
   private readonly replayError: HTMLElement;
+  private readonly replayNote: HTMLElement;
   private readonly usbNote: HTMLElement;
   private state: ConnectionState = 'idle';
   private readonly usbSupported: boolean;
@@ -54,6 +55,7 @@ export class ConnectionPanel {
     this.replaySpeed = h('select', { 'data-testid': 'replay-speed', 'aria-label': 'Replay speed' },
       h('option', { value: '1', text: 'as recorded' }), h('option', { value: '10', text: '10× faster' }), h('option', { value: 'max', text: 'as fast as possible' }));
     this.replayError = h('p', { class: 'error', role: 'alert', 'data-testid': 'replay-error' });
+    this.replayNote = h('p', { class: 'hint', 'data-testid': 'replay-note', 'aria-live': 'polite' });
     this.connectButton = h('button', { type: 'button', 'data-testid': 'board-connect', text: 'Connect' });
     this.reconnectButton = h('button', { type: 'button', class: 'secondary', 'data-testid': 'board-reconnect', text: 'Reconnect' });
     this.disconnectButton = h('button', { type: 'button', class: 'secondary', 'data-testid': 'board-disconnect', text: 'Disconnect' });
@@ -76,7 +78,7 @@ export class ConnectionPanel {
         h('label', { class: 'inline' }, this.radios.usb, 'USB board (Web Serial)'),
         h('div', { class: 'transport-detail' }, this.baud, this.usbNote),
         h('label', { class: 'inline' }, this.radios.replay, 'Replay a log file'),
-        h('div', { class: 'transport-detail' }, this.replayFile, this.replaySpeed, this.replayError)),
+        h('div', { class: 'transport-detail' }, this.replayFile, this.replaySpeed, this.replayError, this.replayNote)),
       h('div', { class: 'conn-buttons' }, this.connectButton, this.reconnectButton, this.disconnectButton),
       h('div', { class: 'conn-state' }, this.badge),
       this.reason);
@@ -87,6 +89,7 @@ export class ConnectionPanel {
     this.disconnectButton.addEventListener('click', () => this.handlers.onDisconnect());
     this.replayFile.addEventListener('change', () => {
       this.replayError.textContent = '';
+      this.replayNote.textContent = '';
       this.radios.replay.checked = true;
       this.refresh();
     });
@@ -113,6 +116,11 @@ export class ConnectionPanel {
 
   showReplayError(text: string): void {
     this.replayError.textContent = text;
+  }
+
+  /** What a replay leaves out or bridges (skipped lines, a board restart), beside the file. */
+  showReplayNote(text: string): void {
+    this.replayNote.textContent = text;
   }
 
   private refresh(): void {
