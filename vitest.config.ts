@@ -9,6 +9,7 @@ import { configDefaults, defineConfig } from 'vitest/config';
  */
 const TIMED = [
   'tests/browser/import.test.ts',
+  'tests/browser/boardReplayLarge.test.ts',
   'tests/browser/bondgraphLimits.test.ts',
   'tests/browser/bondgraphSimulate.test.ts',
   'tests/browser/exploreSweep.test.ts',

@@ -171,6 +171,11 @@ export class Connection {
     return this.reasonValue;
   }
 
+  /** Disconnected for good: the transport ended itself (a replay at its end); nothing more will come. */
+  get final(): boolean {
+    return this.finalValue;
+  }
+
   /** The last hello of a known version: board name, ADC resolution, control period. */
   get board(): HelloMessage | undefined {
     return this.boardValue;
@@ -354,6 +359,10 @@ export class Connection {
   /** V from the board: it speaks up to `max`. With EB2 on both sides, ask again in EB2 framing. */
   private onOffer(max: number): void {
     if (this.maxProtocol < 2 || max < 2 || this.protocolValue === 2 || this.stateValue === 'unsupported') return;
+    // A recording cannot answer the EB2 Q: holding its EB1 hello for an H,2 that never comes
+    // left a replay "connecting" for 2 s after each V, for ever when V recurs faster (a long
+    // capture at full speed). Its hello connects as recorded; a recorded H,2 then moves it to 2.
+    if (this.transport.kind === 'replay') return;
     this.txFraming = 2;
     this.upgradePending = true;
     const gen = this.generation;

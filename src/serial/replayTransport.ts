@@ -42,7 +42,8 @@ export class ReplayTransport implements SerialTransport {
   private ignoredBytes = 0;
 
   constructor(records: readonly LogRecord[], options: ReplayOptions = {}) {
-    this.lines = records.filter((r) => r.direction === 'in');
+    // No copy of a million-line log that holds board lines only (a file read for replay).
+    this.lines = records.every((r) => r.direction === 'in') ? records : records.filter((r) => r.direction === 'in');
     this.clock = options.clock ?? systemClock;
     this.linesPerSlice = options.linesPerSlice ?? 200;
     this.speedValue = checkSpeed(options.speed ?? 1);

@@ -464,13 +464,25 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
       await page.getByTestId(id).dispatchEvent('change');
       await expect.poll(() => text(page, 'pid-error')).toMatch(new RegExp(`^${field}`));
     }
-    // A replay file with a broken line: the message names the file and the line.
+    // A capture with a broken line replays without it, as the receiver drops it; the note names the file and the line.
     const good = line({ type: 'hello', version: 1, board: 'b', adc_bits: 8, period_ms: 50 }).trimEnd();
     const file = join(dir, 'broken.txt');
     writeFileSync(file, `${good}\n$EBG,3,100*42\n`);
     await page.getByTestId('replay-file').setInputFiles(file);
     await page.getByTestId('board-connect').click();
-    await expect.poll(() => text(page, 'replay-error')).toMatch(/^broken\.txt, line 2: /);
+    await expect.poll(() => text(page, 'replay-note')).toMatch(/^broken\.txt: 1 line is not valid EB1\/EB2 and skipped, as the receiver drops them \(line 2: /);
+    await expect.poll(() => badge(page)).toBe('disconnected');
+    // The replay is over: another file (or the same again) may be played without a Disconnect first.
+    expect(await page.getByTestId('board-connect').isEnabled()).toBe(true);
+    expect(await page.getByTestId('replay-file').isEnabled()).toBe(true);
+    expect(await page.getByTestId('transport-virtual').isEnabled()).toBe(true);
+    expect(await page.getByTestId('board-reconnect').isEnabled()).toBe(false);
+    // A CSV, the page's own file, is still refused at its first bad row.
+    const csv = join(dir, 'broken.csv');
+    writeFileSync(csv, `time_ms,direction,raw\r\n1,in,"${good}"\r\n2,in,"$EBG,3,100*42"\r\n`);
+    await page.getByTestId('replay-file').setInputFiles(csv);
+    await page.getByTestId('board-connect').click();
+    await expect.poll(() => text(page, 'replay-error')).toMatch(/^broken\.csv, line 3: /);
     // A binary file is refused as such, at its first binary byte, not quoted as mojibake.
     const noise = Uint8Array.from({ length: 4096 }, (_, i) => (i * 7919 + 13) % 251);
     const binary = join(dir, 'image.bin');

@@ -1,6 +1,7 @@
 /** Replay of a recorded log: original spacing over a speed factor, or as fast as possible. */
 import { describe, expect, it } from 'vitest';
-import { LineDecoder } from '../../src/serial/codec.ts';
+import { encodeMessage, LineDecoder } from '../../src/serial/codec.ts';
+import { Connection } from '../../src/serial/connection.ts';
 import { ReplayTransport } from '../../src/serial/replayTransport.ts';
 import { fromCsv, toCsv, type LogRecord } from '../../src/serial/telemetryLog.ts';
 import { ManualClock } from './fakes.ts';
@@ -91,5 +92,31 @@ describe('replay', () => {
     await clock.advance(5000);
     expect(got.length).toBe(4);
     expect(() => t.setSpeed(0)).toThrow(/positive factor/);
+  });
+});
+
+describe('a replayed capture of an EB2 board (V before each EB1 hello)', () => {
+  const V = '$EBV,2*4F';
+  const H1 = '$EBH,1,PIC16F877A ebike,8,50*61';
+  const T = (seq: number, t_ms: number) =>
+    encodeMessage({ type: 'telemetry', seq, t_ms, vbat_adc: 853, ibat_adc: 640, hall_period_us: 250_000, pot_adc: 100, rx_bad: 0 }).slice(0, -2);
+
+  it('connects on its recorded hello at once: a recording cannot answer the EB2 query', async () => {
+    const clock = new ManualClock();
+    // vboard's capture starts V, H,1, …; a long one restarted the board (and V) every 700 ms here.
+    const raws = [0, 1, 2].flatMap((k) => [V, H1, ...Array.from({ length: 7 }, (_, i) => T(i, 100 + i * 100))]);
+    const records = raws.map((raw, i) => ({ time_ms: i * 100, direction: 'in' as const, raw }));
+    const conn = new Connection(new ReplayTransport(records, { clock }), { clock });
+    const states: string[] = [];
+    conn.on('state', (e) => {
+      if (states.at(-1) !== e.state) states.push(e.state);
+    });
+    await conn.connect();
+    await clock.advance(150);
+    expect(conn.state).toBe('connected');
+    expect(conn.protocol).toBe(1);
+    await clock.advance(records.length * 100);
+    expect(states).toEqual(['connecting', 'connected', 'disconnected']);
+    expect(conn.reason).toContain('end of the recording');
   });
 });

@@ -11,9 +11,7 @@ import { telemetryToSample } from '../../serial/codec.ts';
 import { Connection, type ConnectionOptions, type ConnectionState } from '../../serial/connection.ts';
 import type { BoardKey, TelemetrySample } from '../../serial/messages.ts';
 import { ReplayTransport, type ReplaySpeed } from '../../serial/replayTransport.ts';
-import { fromCsv, LogFormatError, type LogRecord } from '../../serial/telemetryLog.ts';
-import { captureNote, readCapture } from '../../serial/logCapture.ts';
-import { BinaryLogError, logFileText } from '../../serial/logText.ts';
+import type { LogRecord } from '../../serial/telemetryLog.ts';
 import { errorText, type SerialTransport } from '../../serial/transport.ts';
 import { VirtualTransport } from '../../serial/virtualTransport.ts';
 import { requestWebSerialPort, WebSerialTransport, webSerialSupport, type SupportedBaud } from '../../serial/webSerialTransport.ts';
@@ -33,6 +31,7 @@ import { downloadText } from '../dom.ts';
 import { FirmwareToggle } from './firmwareToggle.ts';
 import { Keypad } from './keypad.ts';
 import { LcdView } from './lcdView.ts';
+import { LogFileReader } from './logFileClient.ts';
 import { lcdLegend } from './lcdLegend.ts';
 import { LogView } from './logView.ts';
 import { describeMessage } from './messageText.ts';
@@ -84,6 +83,7 @@ export class BoardPanel {
   private readonly twin: TwinToggle;
   private readonly chart: TelemetryChart;
   private readonly logView = new LogView();
+  private readonly fileReader = new LogFileReader();
   private readonly boardLog: BoardLog;
   private readonly pid: PidPanel;
   private readonly source: HTMLElement;
@@ -199,6 +199,7 @@ export class BoardPanel {
     clearTimeout(this.overlayTimer);
     cancelAnimationFrame(this.renderFrame);
     this.keypad.dispose();
+    this.fileReader.stop();
     this.boardLog.dispose();
     // Plotly's responsive charts (telemetry, PID step) each listen to the window's resize.
     for (const plot of this.el.querySelectorAll<HTMLElement>('.js-plotly-plot')) Plotly.purge(plot);
@@ -208,7 +209,9 @@ export class BoardPanel {
   // ---- connecting ---------------------------------------------------------------------
 
   private connect(choice: TransportChoice): void {
-    if (this.link && this.link.state !== 'idle' && this.link.state !== 'error') return;
+    if (this.link && this.link.state !== 'idle' && this.link.state !== 'error' && !this.link.final) return;
+    // A file still being read must not start its replay over the link chosen now.
+    this.fileReader.stop();
     this.dropLink();
     if (choice === 'usb') {
       // Web Serial opens its port chooser only inside the click, before any await.
@@ -243,31 +246,19 @@ export class BoardPanel {
   private async startReplayFile(): Promise<void> {
     const file = this.conn.replayFile.files?.[0];
     if (!file) return this.conn.showReplayError('Choose a log file first (a CSV from “Download log as CSV”, or a raw capture).');
-    let records: LogRecord[];
-    let note = '';
-    this.conn.showReplayNote('');
-    try {
-      // Bytes, not file.text(): a binary file is refused by name, not decoded into mojibake.
-      const text = logFileText(new Uint8Array(await file.arrayBuffer()));
-      // A CSV export starts with its header; anything else is taken as a raw capture, one line per line.
-      if (/^\uFEFF?time_ms,/.test(text)) records = fromCsv(text);
-      else {
-        // A capture skips what the receiver would drop (a partial first or last line, noise) and says so.
-        const read = readCapture(text);
-        records = read.records;
-        if (!records.some((r) => r.direction === 'in')) {
-          const first = read.skipped[0];
-          return this.conn.showReplayError(`${file.name} holds no lines from a board${first ? ` (line ${first.line}: ${first.text})` : ''}.`);
-        }
-        note = captureNote(file.name, read);
-      }
-    } catch (e) {
-      return this.conn.showReplayError(`${file.name}, ${e instanceof LogFormatError || e instanceof BinaryLogError ? e.message : errorText(e)}`);
-    }
-    if (!records.some((r) => r.direction === 'in')) return this.conn.showReplayError(`${file.name} holds no lines from a board.`);
     this.conn.showReplayError('');
-    this.conn.showReplayNote(note);
-    this.startReplay(records, file.name);
+    this.conn.showReplayNote('');
+    // Connecting, so that Disconnect cancels a long read.
+    this.conn.showState('connecting', `reading ${file.name} (${(file.size / 1024 / 1024).toFixed(1)} MiB)`);
+    // In a worker: a 50 MB capture takes seconds to read, and the page (and its links) must not stall meanwhile.
+    const read = await this.fileReader.read(file);
+    if (!read) return; // cancelled, or superseded by a newer choice
+    if (!read.ok) {
+      this.onLinkState('idle', 'not connected');
+      return this.conn.showReplayError(read.message);
+    }
+    this.conn.showReplayNote(read.note);
+    this.startReplay(read.records, file.name);
   }
 
   private startReplay(records: readonly LogRecord[], name: string): void {
@@ -317,6 +308,10 @@ export class BoardPanel {
   }
 
   private async disconnect(): Promise<void> {
+    if (this.fileReader.busy) {
+      this.fileReader.stop();
+      this.onLinkState('idle', 'not connected');
+    }
     const link = this.link;
     if (!link) return;
     await link.close();
@@ -337,7 +332,8 @@ export class BoardPanel {
   }
 
   private onLinkState(state: ConnectionState, reason: string): void {
-    this.conn.showState(state, reason);
+    // A replay at its end is over: the chooser, the file and Connect come back without a Disconnect first.
+    this.conn.showState(state, reason, this.link?.final ?? false);
     const connected = state === 'connected';
     // A replay cannot hear the page; its keypad only mirrors the recorded presses.
     const talks = connected && this.linkKind !== 'replay';

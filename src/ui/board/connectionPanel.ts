@@ -43,6 +43,7 @@ export class ConnectionPanel {
   private readonly replayNote: HTMLElement;
   private readonly usbNote: HTMLElement;
   private state: ConnectionState = 'idle';
+  private ended = false;
   private readonly usbSupported: boolean;
 
   constructor(webSerial: { ok: true } | { ok: false; message: string }, private readonly handlers: ConnectionPanelHandlers) {
@@ -106,8 +107,10 @@ export class ConnectionPanel {
     this.refresh();
   }
 
-  showState(state: ConnectionState, reason: string): void {
+  /** final: the link ended for good (a replay at its end): a new source, or the same log again, may be chosen. */
+  showState(state: ConnectionState, reason: string, final = false): void {
     this.state = state;
+    this.ended = final;
     this.badge.dataset.state = state;
     this.badge.textContent = BADGE_TEXT[state];
     this.reason.textContent = reason;
@@ -124,7 +127,7 @@ export class ConnectionPanel {
   }
 
   private refresh(): void {
-    const active = this.state !== 'idle' && this.state !== 'error';
+    const active = this.state !== 'idle' && this.state !== 'error' && !this.ended;
     const c = this.choice;
     this.connectButton.textContent = c === 'usb' ? 'Choose the USB port…' : c === 'replay' ? 'Play the log' : 'Connect the virtual board';
     this.connectButton.disabled = active || (c === 'replay' && !this.replayFile.files?.length);
