@@ -98,6 +98,8 @@ export class BoardPanel {
   private waitingKeys: BoardKey[] = [];
 
   private link: Connection | undefined;
+  /** Counts Connect and Disconnect presses: what an earlier press still awaits (a port, a file) is dropped. */
+  private attempt = 0;
   private linkKind: TransportChoice | undefined;
   private replayName = '';
   private board: BoardState = emptyBoardState();
@@ -210,8 +212,9 @@ export class BoardPanel {
 
   private connect(choice: TransportChoice): void {
     if (this.link && this.link.state !== 'idle' && this.link.state !== 'error' && !this.link.final) return;
-    // A file still being read must not start its replay over the link chosen now.
+    // A file still being read, or a port still being chosen, must not start over the link chosen now.
     this.fileReader.stop();
+    const attempt = ++this.attempt;
     this.dropLink();
     if (choice === 'usb') {
       // Web Serial opens its port chooser only inside the click, before any await.
@@ -219,25 +222,26 @@ export class BoardPanel {
       const picked = requestWebSerialPort();
       this.conn.showState('connecting', 'choose the port in the browser’s dialog');
       picked.then(
-        (port) => this.start(new WebSerialTransport(port, { baudRate }), 'usb'),
-        (e: Error) => this.conn.showState('error', e.message),
+        (port) => attempt === this.attempt && this.start(new WebSerialTransport(port, { baudRate }), 'usb'),
+        (e: Error) => attempt === this.attempt && this.conn.showState('error', e.message),
       );
     } else if (choice === 'virtual') {
-      void this.startVirtual();
+      void this.startVirtual(attempt);
     } else {
       void this.startReplayFile();
     }
   }
 
-  private async startVirtual(): Promise<void> {
+  private async startVirtual(attempt: number): Promise<void> {
     if (!this.firmwareAttached) {
       this.conn.showState('connecting', 'powering up the virtual board in the ride');
       try {
         await this.client.setFirmware({ enabled: true });
       } catch (e) {
-        this.conn.showState('error', `the virtual board could not start: ${errorText(e)}`);
+        if (attempt === this.attempt) this.conn.showState('error', `the virtual board could not start: ${errorText(e)}`);
         return;
       }
+      if (attempt !== this.attempt) return; // Disconnect pressed while it powered up
     }
     const transport = new VirtualTransport(virtualBoardLink(this.client, this.bus, (text) => this.logView.add('note', text)));
     this.start(transport, 'virtual', { lineTimeout_ms: VIRTUAL_LINE_TIMEOUT_MS });
@@ -308,12 +312,14 @@ export class BoardPanel {
   }
 
   private async disconnect(): Promise<void> {
-    if (this.fileReader.busy) {
+    ++this.attempt;
+    const link = this.link;
+    if (!link) {
+      // Nothing open yet (a file being read, a port being chosen, the board powering up): stop waiting for it.
       this.fileReader.stop();
       this.onLinkState('idle', 'not connected');
+      return;
     }
-    const link = this.link;
-    if (!link) return;
     await link.close();
     // close() from 'idle' or 'error' emits nothing: forget the link here too.
     if (this.link === link) this.dropLink();
@@ -400,8 +406,12 @@ export class BoardPanel {
     this.firmware.show(attached);
     if (!attached) {
       this.cvtRatio = undefined;
-      // The virtual board is the one in the ride: detached, it is gone.
-      if (this.linkKind === 'virtual') void this.disconnect();
+      // The virtual board is the one in the ride: detached, it is gone, and the badge says why (not just "closed").
+      if (this.linkKind === 'virtual') {
+        void this.disconnect().then(() => {
+          if (!this.link) this.conn.showState('idle', "the virtual board was taken out of the ride (“Drive the bike from the board's firmware” is off)");
+        });
+      }
     } else if (this.twinOn) {
       // The board in the loop now owns mode and gear; the twin would fight it.
       this.setTwin(false);
