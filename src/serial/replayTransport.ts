@@ -5,6 +5,12 @@
  * cannot hear the page: write() accepts and discards the bytes, and says so once per
  * session through onNotice. At the end of the log the session ends as 'closed'
  * ("end of the recording"), which the connection takes as final.
+ *
+ * A pause in the recording longer than maxGap_ms (60 s) plays as bridge_ms (1 s, under the
+ * link's 1.5 s watchdog): the page's log keeps every session since the storage was cleared, so
+ * "Replay this log" after a reload would otherwise stand silent for the hours between two
+ * visits, and a capture for however long its cable was out. Each such pause is counted
+ * (bridgedGaps) and said once through onNotice.
  */
 import { asciiBytes } from './codec.ts';
 import { systemClock, type Clock, type TimerHandle } from './clock.ts';
@@ -20,7 +26,13 @@ export interface ReplayOptions {
   label?: string;
   /** With speed 'max', lines handed over per slice. */
   linesPerSlice?: number;
+  /** A longer pause between two lines plays as bridge_ms. */
+  maxGap_ms?: number;
+  bridge_ms?: number;
 }
+
+export const MAX_REPLAY_GAP_MS = 60_000;
+export const REPLAY_BRIDGE_MS = 1_000;
 
 export class ReplayTransport implements SerialTransport {
   readonly kind = 'replay' as const;
@@ -30,6 +42,10 @@ export class ReplayTransport implements SerialTransport {
   onNotice?: (text: string) => void;
 
   private readonly lines: readonly LogRecord[];
+  /** Each line's time on the replay's clock: its log time with the long pauses before it shortened. */
+  private readonly at_ms: Float64Array;
+  /** Pauses over maxGap_ms that play as bridge_ms. */
+  readonly bridgedGaps: number;
   private readonly clock: Clock;
   private readonly linesPerSlice: number;
   private speedValue: ReplaySpeed;
@@ -48,6 +64,20 @@ export class ReplayTransport implements SerialTransport {
     this.linesPerSlice = options.linesPerSlice ?? 200;
     this.speedValue = checkSpeed(options.speed ?? 1);
     this.label = options.label ?? `replay of ${this.lines.length} lines`;
+    const maxGap_ms = options.maxGap_ms ?? MAX_REPLAY_GAP_MS;
+    const bridge_ms = options.bridge_ms ?? REPLAY_BRIDGE_MS;
+    this.at_ms = new Float64Array(this.lines.length);
+    let cut_ms = 0;
+    let bridged = 0;
+    for (let i = 0; i < this.lines.length; ++i) {
+      const gap_ms = i === 0 ? 0 : this.lines[i].time_ms - this.lines[i - 1].time_ms;
+      if (gap_ms > maxGap_ms) {
+        cut_ms += gap_ms - bridge_ms;
+        ++bridged;
+      }
+      this.at_ms[i] = this.lines[i].time_ms - cut_ms;
+    }
+    this.bridgedGaps = bridged;
   }
 
   get isOpen(): boolean {
@@ -74,8 +104,11 @@ export class ReplayTransport implements SerialTransport {
     this.open_ = true;
     this.next = 0;
     this.ignoredBytes = 0;
-    this.logTime_ms = this.lines[0]?.time_ms ?? 0;
+    this.logTime_ms = this.at_ms[0] ?? 0;
     this.wallAt_ms = this.clock.now();
+    if (this.bridgedGaps > 0) {
+      this.onNotice?.(`${this.label}: ${this.bridgedGaps} pause${this.bridgedGaps === 1 ? '' : 's'} of over ${MAX_REPLAY_GAP_MS / 1000} s in the recording (between sessions, or the line down) play${this.bridgedGaps === 1 ? 's' : ''} as ${REPLAY_BRIDGE_MS / 1000} s`);
+    }
     this.schedule();
   }
 
@@ -114,7 +147,7 @@ export class ReplayTransport implements SerialTransport {
       this.end('closed', 'end of the recording');
       return;
     }
-    const delay_ms = this.speedValue === 'max' ? 0 : Math.max(0, (this.lines[this.next].time_ms - this.logNow()) / this.speedValue);
+    const delay_ms = this.speedValue === 'max' ? 0 : Math.max(0, (this.at_ms[this.next] - this.logNow()) / this.speedValue);
     this.timer = this.clock.setTimeout(() => {
       this.timer = undefined;
       this.deliver();
@@ -128,12 +161,12 @@ export class ReplayTransport implements SerialTransport {
     let text = '';
     const slice = this.speedValue === 'max' ? this.linesPerSlice : Infinity;
     let n = 0;
-    while (this.next < this.lines.length && n < slice && (this.speedValue === 'max' || this.lines[this.next].time_ms <= now + 1e-9 || n === 0)) {
+    while (this.next < this.lines.length && n < slice && (this.speedValue === 'max' || this.at_ms[this.next] <= now + 1e-9 || n === 0)) {
       text += this.lines[this.next].raw + '\r\n';
       ++this.next;
       ++n;
     }
-    if (this.speedValue === 'max') this.logTime_ms = this.lines[this.next - 1].time_ms;
+    if (this.speedValue === 'max') this.logTime_ms = this.at_ms[this.next - 1];
     this.onData?.(asciiBytes(text));
     this.schedule();
   }

@@ -120,3 +120,25 @@ describe('a replayed capture of an EB2 board (V before each EB1 hello)', () => {
     expect(conn.reason).toContain('end of the recording');
   });
 });
+
+describe('long pauses in a recording', () => {
+  it('a pause of over 60 s (two sessions of the page log, hours apart) plays as 1 s, counted and said', async () => {
+    const clock = new ManualClock();
+    const hours3 = 3 * 3600 * 1000;
+    const recs: LogRecord[] = [0, 100, hours3 + 200, hours3 + 300].map((t, i) => ({ time_ms: 1_700_000_000_000 + t, direction: 'in', raw: `$EBT,${i},${t % 1000},853,512,0,100,0*00` }));
+    const replay = new ReplayTransport(recs, { clock, speed: 1 });
+    const got: number[] = [];
+    const notices: string[] = [];
+    replay.onData = () => got.push(clock.now());
+    replay.onNotice = (t) => notices.push(t);
+    await replay.open();
+    expect(replay.bridgedGaps).toBe(1);
+    expect(notices).toEqual(['replay of 4 lines: 1 pause of over 60 s in the recording (between sessions, or the line down) plays as 1 s']);
+    await clock.advance(1300);
+    // 0, 100, then the pause as 1 s, then the 100 ms after it, as recorded.
+    expect(got).toEqual([0, 100, 1100, 1200]);
+    // A pause of exactly 60 s is kept as recorded.
+    const kept = new ReplayTransport([{ ...recs[0] }, { ...recs[1], time_ms: recs[0].time_ms + 60_000 }], { clock });
+    expect(kept.bridgedGaps).toBe(0);
+  });
+});

@@ -10,7 +10,7 @@ import { Plotly } from '../plotly.ts';
 import { telemetryToSample } from '../../serial/codec.ts';
 import { Connection, type ConnectionOptions, type ConnectionState } from '../../serial/connection.ts';
 import type { BoardKey, TelemetrySample } from '../../serial/messages.ts';
-import { ReplayTransport, type ReplaySpeed } from '../../serial/replayTransport.ts';
+import { MAX_REPLAY_GAP_MS, REPLAY_BRIDGE_MS, ReplayTransport, type ReplaySpeed } from '../../serial/replayTransport.ts';
 import type { LogRecord } from '../../serial/telemetryLog.ts';
 import { errorText, type SerialTransport } from '../../serial/transport.ts';
 import { VirtualTransport } from '../../serial/virtualTransport.ts';
@@ -261,15 +261,19 @@ export class BoardPanel {
       this.onLinkState('idle', 'not connected');
       return this.conn.showReplayError(read.message);
     }
-    this.conn.showReplayNote(read.note);
-    this.startReplay(read.records, file.name);
+    this.startReplay(read.records, file.name, read.note);
   }
 
-  private startReplay(records: readonly LogRecord[], name: string): void {
+  /** note: what reading the file left out, said beside it with the pauses the replay shortens. */
+  private startReplay(records: readonly LogRecord[], name: string, note = ''): void {
     const v = this.conn.replaySpeed.value;
     const speed: ReplaySpeed = v === 'max' ? 'max' : Number(v);
     this.replayName = name;
-    this.start(new ReplayTransport(records, { speed, label: `replay of ${name}` }), 'replay');
+    const transport = new ReplayTransport(records, { speed, label: `replay of ${name}` });
+    const n = transport.bridgedGaps;
+    const gaps = n === 0 ? '' : `${n} pause${n === 1 ? '' : 's'} of over ${MAX_REPLAY_GAP_MS / 1000} s in ${name} (between sessions, or the line down) play${n === 1 ? 's' : ''} as ${REPLAY_BRIDGE_MS / 1000} s.`;
+    this.conn.showReplayNote([note, gaps].filter(Boolean).join(' '));
+    this.start(transport, 'replay');
   }
 
   private start(transport: SerialTransport, kind: TransportChoice, options: ConnectionOptions = {}): void {
