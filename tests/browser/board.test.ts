@@ -378,6 +378,9 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
     await page.reload();
     await page.getByText('Ready').first().waitFor({ timeout: 60_000 });
     await expect.poll(() => text(page, 'log-note'), { timeout: 20_000 }).toContain('restored from browser storage');
+    // The log view shows the stored log's last lines again, with a note saying where they came from.
+    await expect.poll(() => logText(page)).toContain(first.at(-1)!.raw);
+    expect(await logText(page)).toContain(`above: the last ${Math.min(200, first.length)} of ${first.length} lines restored from browser storage`);
     await session();
     // fromCsv refuses a log whose times go back: this one parses, so it is in order.
     const both = await csvNow();

@@ -7,7 +7,7 @@
  * no physics: the board, the firmware and the loop are C, in wasm.
  */
 import { Plotly } from '../plotly.ts';
-import { telemetryToSample } from '../../serial/codec.ts';
+import { parseLine, telemetryToSample } from '../../serial/codec.ts';
 import { Connection, type ConnectionOptions, type ConnectionState } from '../../serial/connection.ts';
 import type { BoardKey, TelemetrySample } from '../../serial/messages.ts';
 import { MAX_REPLAY_GAP_MS, REPLAY_BRIDGE_MS, ReplayTransport, type ReplaySpeed } from '../../serial/replayTransport.ts';
@@ -33,7 +33,7 @@ import { Keypad } from './keypad.ts';
 import { LcdView } from './lcdView.ts';
 import { LogFileReader } from './logFileClient.ts';
 import { lcdLegend } from './lcdLegend.ts';
-import { LogView } from './logView.ts';
+import { LOG_ROWS, LogView } from './logView.ts';
 import { describeMessage } from './messageText.ts';
 import { PidPanel } from './pidPanel.ts';
 import { TelemetryChart } from './telemetryChart.ts';
@@ -137,6 +137,7 @@ export class BoardPanel {
     this.clockNote = h('p', { class: 'hint', 'data-testid': 'board-clock-note', 'aria-live': 'polite' });
     this.keyNote = h('p', { class: 'keypad-note', 'data-testid': 'keypad-note', role: 'status', 'aria-live': 'polite' });
     this.boardLog = new BoardLog((text) => (this.logNote.textContent = text));
+    void this.boardLog.ready.then(() => this.showRestoredLog());
     const core = loadEbikeBrowser();
     this.pid = new PidPanel(core);
     // The twin maps what a board reports with board.h's own C, from the page's wasm.
@@ -492,6 +493,18 @@ export class BoardPanel {
     await this.disconnect();
     this.conn.select('replay');
     this.startReplay(records, 'this log');
+  }
+
+  /** After a reload the log view shows the stored log's last lines, as it did before, not an empty box beside "N lines restored". */
+  private showRestoredLog(): void {
+    const records = this.boardLog.records;
+    if (records.length === 0 || this.logView.rows > 0) return;
+    const tail = records.slice(-LOG_ROWS);
+    for (const r of tail) {
+      const parsed = parseLine(r.raw);
+      this.logView.add(r.direction === 'in' ? 'rx' : 'tx', r.raw, parsed.ok ? describeMessage(parsed.message) : '', new Date(r.time_ms));
+    }
+    this.logView.add('note', `above: the last ${tail.length} of ${records.length} lines restored from browser storage`);
   }
 
   private async clearLog(): Promise<void> {

@@ -63,6 +63,11 @@ export class LogView {
     if (this.autoScroll) this.list.scrollTop = this.list.scrollHeight;
   }
 
+  /** Rows shown or waiting to be drawn. */
+  get rows(): number {
+    return this.list.childElementCount + this.pending.length;
+  }
+
   clear(): void {
     this.pending = [];
     window.clearTimeout(this.timer);
