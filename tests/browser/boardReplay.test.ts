@@ -67,6 +67,11 @@ describe.runIf(browserTestsEnabled)('replaying real captures', () => {
     expect(await text(page, 'replay-error')).toBe('');
     await expect.poll(() => badge(page)).toBe('disconnected');
     expect(await text(page, 'conn-reason')).toContain('end of the recording');
+    // The keypad and "Send gains" are off during a replay, and say why.
+    expect(await page.getByTestId('key-1').isDisabled()).toBe(true);
+    expect(await text(page, 'keys-hint')).toBe('A replay cannot hear the page: the keypad lights the keys pressed in the recording.');
+    expect(await page.getByTestId('pid-send').isDisabled()).toBe(true);
+    expect(await text(page, 'pid-send-note')).toBe('A replay cannot hear the page: connect a board to send it these gains (a P line).');
     // The recording's hello connected it (a replay cannot answer the EB2 query it offers).
     expect(await page.evaluate(() => (window as unknown as { __states: string[] }).__states)).toContain('connected');
     expect(await lcdRows(page)).toEqual(['1Gear 2Pwr 3Reg ', expect.stringMatching(/^OFF {3}G3 y \d{3} {2}$/)]);
@@ -92,6 +97,9 @@ describe.runIf(browserTestsEnabled)('replaying real captures', () => {
   it('a file with no board line is refused, quoting its first line', async () => {
     const { page } = await harness.openPage();
     await showView(page, 'board');
+    // Before any board: the keypad is off and says how to turn it on.
+    expect(await page.getByTestId('key-1').isDisabled()).toBe(true);
+    expect(await text(page, 'keys-hint')).toBe('The keypad works once a board is connected (Connect, above): then click, or type 0–9 * #.');
     await replay(page, 'notes.txt', 'my ride on Sunday\nbattery felt weak\n', '1');
     await expect.poll(() => text(page, 'replay-error')).toMatch(/^notes\.txt holds no lines from a board \(line 1: "my ride on Sunday" is not valid EB1\/EB2/);
     expect(await badge(page)).toBe('not connected');

@@ -64,6 +64,10 @@ const VIRTUAL_LINE_TIMEOUT_MS = 24 * 3600 * 1000;
 const TWIN_INPUT_INTERVAL_MS = 100;
 const TWIN_OVERLAY_INTERVAL_MS = 250;
 
+const KEYS_HINT = 'Keys: click, or type 0–9 * # while the pointer is over this panel or it has the focus.';
+const IDLE_KEYS_HINT = 'The keypad works once a board is connected (Connect, above): then click, or type 0–9 * #.';
+const REPLAY_KEYS_HINT = 'A replay cannot hear the page: the keypad lights the keys pressed in the recording.';
+
 const SOURCE_TEXT: Record<TransportChoice, string> = { virtual: 'virtual board (in this page)', usb: 'USB board (Web Serial)', replay: 'replay' };
 
 /** The view contract (src/ui/shell/context.ts): mount, and the function that takes it all down again. */
@@ -92,6 +96,8 @@ export class BoardPanel {
   private readonly clockNote: HTMLElement;
   /** At the keypad: what became of a key pressed while the virtual board's clock stands. */
   private readonly keyNote: HTMLElement;
+  /** Under the keypad: how to use it, or why it is off. */
+  private readonly keysHint: HTMLElement;
   private playing = false;
   private rideOver = false;
   /** Keys sent to the virtual board while the ride is paused, waiting for its next pass. */
@@ -135,6 +141,7 @@ export class BoardPanel {
     this.chart = new TelemetryChart(plot);
     this.logNote = h('p', { class: 'hint', 'data-testid': 'log-note', 'aria-live': 'polite' });
     this.clockNote = h('p', { class: 'hint', 'data-testid': 'board-clock-note', 'aria-live': 'polite' });
+    this.keysHint = h('p', { class: 'hint', 'data-testid': 'keys-hint', text: IDLE_KEYS_HINT });
     this.keyNote = h('p', { class: 'keypad-note', 'data-testid': 'keypad-note', role: 'status', 'aria-live': 'polite' });
     this.boardLog = new BoardLog((text) => (this.logNote.textContent = text));
     void this.boardLog.ready.then(() => this.showRestoredLog());
@@ -156,7 +163,7 @@ export class BoardPanel {
         this.conn.el,
         h('div', { class: 'board-face', 'aria-label': 'Board LCD, keypad and relays' },
           this.lcd.el, lcdLegend(), this.keypad.el, this.keyNote,
-          h('p', { class: 'hint', text: 'Keys: click, or type 0–9 * # while the pointer is over this panel or it has the focus.' }),
+          this.keysHint,
           this.clockNote,
           this.status.el),
         h('div', { class: 'board-monitor' },
@@ -349,7 +356,13 @@ export class BoardPanel {
     // A replay cannot hear the page; its keypad only mirrors the recorded presses.
     const talks = connected && this.linkKind !== 'replay';
     this.keypad.setEnabled(talks);
-    this.pid.setSendGains(talks ? (g) => this.link!.sendPid(g.kp, kiMilli(g.ki), g.kd) : undefined);
+    // Disabled controls say why: nothing to talk to, or a recording that cannot hear.
+    const replaying = this.linkKind === 'replay' && state !== 'idle';
+    this.keysHint.textContent = talks ? KEYS_HINT : replaying ? REPLAY_KEYS_HINT : IDLE_KEYS_HINT;
+    this.pid.setSendGains(
+      talks ? (g) => this.link!.sendPid(g.kp, kiMilli(g.ki), g.kd) : undefined,
+      replaying ? 'A replay cannot hear the page: connect a board to send it these gains (a P line).' : undefined,
+    );
     this.el.dataset.linkState = state;
     if (state === 'idle' && this.link) {
       // Closed (Disconnect, or before a replay of the log): no board any more.

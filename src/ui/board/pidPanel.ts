@@ -50,7 +50,7 @@ export class PidPanel {
     this.plot = new StepPlot(plotEl);
     this.table = h('tbody');
     this.sendButton = h('button', { type: 'button', class: 'secondary', 'data-testid': 'pid-send', disabled: true, text: 'Send gains to the board' });
-    this.sendNote = h('span', { class: 'hint' });
+    this.sendNote = h('span', { class: 'hint', 'data-testid': 'pid-send-note' });
 
     const label = (field: Field, control: HTMLElement) => h('label', {}, LABELS[field], control);
     const presets = h('div', { class: 'pid-presets', role: 'group', 'aria-label': 'Thesis gain sets' },
@@ -93,11 +93,11 @@ export class PidPanel {
     );
   }
 
-  /** Enables "Send gains to the board" while a board is connected. */
-  setSendGains(send: PidPanelOptions['sendGains']): void {
+  /** Enables "Send gains to the board" while a board is connected; else why not (a replay cannot hear). */
+  setSendGains(send: PidPanelOptions['sendGains'], why = 'Connect a board to send it these gains (a P line).'): void {
     this.sendGains = send;
     this.sendButton.disabled = !send;
-    this.sendNote.textContent = send ? '' : 'Connect a board to send it these gains (an EB1 P line).';
+    this.sendNote.textContent = send ? '' : why;
   }
 
   applyPreset(p: PidPreset): void {
