@@ -69,6 +69,8 @@ describe.runIf(browserTestsEnabled)('the app shell in Chromium, offline', () => 
         // The page's other parameters stay (?tiles=, a sweep link's).
         expect(new URL(page.url()).searchParams.get('x')).toBe('1');
         await expectShown(page, v.name);
+        // No view is wider than the screen (a fieldset is min-content wide by default: a long option pushed the Explore form to 551 px on a phone).
+        expect(await page.evaluate(() => document.documentElement.scrollWidth), `${v.name} is no wider than the viewport`).toBeLessThanOrEqual(vp.width);
       }
       // Back: the view before (bond graph), and Forward again.
       await page.goBack();
