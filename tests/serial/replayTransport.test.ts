@@ -104,7 +104,7 @@ describe('a replayed capture of an EB2 board (V before each EB1 hello)', () => {
   it('connects on its recorded hello at once: a recording cannot answer the EB2 query', async () => {
     const clock = new ManualClock();
     // vboard's capture starts V, H,1, …; a long one restarted the board (and V) every 700 ms here.
-    const raws = [0, 1, 2].flatMap((k) => [V, H1, ...Array.from({ length: 7 }, (_, i) => T(i, 100 + i * 100))]);
+    const raws = [0, 1, 2].flatMap(() => [V, H1, ...Array.from({ length: 7 }, (_, i) => T(i, 100 + i * 100))]);
     const records = raws.map((raw, i) => ({ time_ms: i * 100, direction: 'in' as const, raw }));
     const conn = new Connection(new ReplayTransport(records, { clock }), { clock });
     const states: string[] = [];
