@@ -94,6 +94,19 @@ describe.runIf(browserTestsEnabled)('replaying real captures', () => {
     await page.close();
   });
 
+  it('the speed chosen mid-replay applies to the replay playing', async () => {
+    const { page, errors } = await harness.openPage();
+    await showView(page, 'board');
+    // 20 sessions of 6 s: two minutes as recorded.
+    await replay(page, 'long.txt', Array.from({ length: 20 }, () => session.join('\r\n')).join('\r\n') + '\r\n', '1');
+    await expect.poll(() => badge(page), { timeout: 20_000 }).toBe('connected');
+    await page.getByTestId('replay-speed').selectOption('max');
+    await expect.poll(() => badge(page), { timeout: 20_000 }).toBe('disconnected');
+    expect(await text(page, 'conn-reason')).toContain('end of the recording');
+    expect(errors).toEqual([]);
+    await page.close();
+  });
+
   it('a file with no board line is refused, quoting its first line', async () => {
     const { page } = await harness.openPage();
     await showView(page, 'board');

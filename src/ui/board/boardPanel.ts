@@ -108,6 +108,8 @@ export class BoardPanel {
   private attempt = 0;
   private linkKind: TransportChoice | undefined;
   private replayName = '';
+  /** The replay playing now, so the speed chosen mid-way applies to it. */
+  private replay: ReplayTransport | undefined;
   private board: BoardState = emptyBoardState();
   private firmwareAttached = false;
   private cvtRatio: number | undefined;
@@ -144,6 +146,11 @@ export class BoardPanel {
     this.keysHint = h('p', { class: 'hint', 'data-testid': 'keys-hint', text: IDLE_KEYS_HINT });
     this.keyNote = h('p', { class: 'keypad-note', 'data-testid': 'keypad-note', role: 'status', 'aria-live': 'polite' });
     this.boardLog = new BoardLog((text) => (this.logNote.textContent = text));
+    // The speed is the replay's, not only its start's: a long log played as recorded can be hurried along.
+    this.conn.replaySpeed.addEventListener('change', () => {
+      const v = this.conn.replaySpeed.value;
+      if (this.replay?.isOpen) this.replay.setSpeed(v === 'max' ? 'max' : Number(v));
+    });
     void this.boardLog.ready.then(() => this.showRestoredLog());
     const core = loadEbikeBrowser();
     this.pid = new PidPanel(core);
@@ -278,6 +285,7 @@ export class BoardPanel {
     const speed: ReplaySpeed = v === 'max' ? 'max' : Number(v);
     this.replayName = name;
     const transport = new ReplayTransport(records, { speed, label: `replay of ${name}` });
+    this.replay = transport;
     const n = transport.bridgedGaps;
     const gaps = n === 0 ? '' : `${n} pause${n === 1 ? '' : 's'} of over ${MAX_REPLAY_GAP_MS / 1000} s in ${name} (between sessions, or the line down) play${n === 1 ? 's' : ''} as ${REPLAY_BRIDGE_MS / 1000} s.`;
     this.conn.showReplayNote([note, gaps].filter(Boolean).join(' '));
