@@ -7,12 +7,11 @@
  * no physics: the board, the firmware and the loop are C, in wasm.
  */
 import { Plotly } from '../plotly.ts';
-import { telemetryToSample } from '../../serial/codec.ts';
+import { parseLine, telemetryToSample } from '../../serial/codec.ts';
 import { Connection, type ConnectionOptions, type ConnectionState } from '../../serial/connection.ts';
 import type { BoardKey, TelemetrySample } from '../../serial/messages.ts';
-import { ReplayTransport, type ReplaySpeed } from '../../serial/replayTransport.ts';
-import { fromCsv, fromLines, LogFormatError, type LogRecord } from '../../serial/telemetryLog.ts';
-import { BinaryLogError, logFileText } from '../../serial/logText.ts';
+import { MAX_REPLAY_GAP_MS, REPLAY_BRIDGE_MS, ReplayTransport, type ReplaySpeed } from '../../serial/replayTransport.ts';
+import type { LogRecord } from '../../serial/telemetryLog.ts';
 import { errorText, type SerialTransport } from '../../serial/transport.ts';
 import { VirtualTransport } from '../../serial/virtualTransport.ts';
 import { requestWebSerialPort, WebSerialTransport, webSerialSupport, type SupportedBaud } from '../../serial/webSerialTransport.ts';
@@ -32,8 +31,9 @@ import { downloadText } from '../dom.ts';
 import { FirmwareToggle } from './firmwareToggle.ts';
 import { Keypad } from './keypad.ts';
 import { LcdView } from './lcdView.ts';
+import { LogFileReader } from './logFileClient.ts';
 import { lcdLegend } from './lcdLegend.ts';
-import { LogView } from './logView.ts';
+import { LOG_ROWS, LogView } from './logView.ts';
 import { describeMessage } from './messageText.ts';
 import { PidPanel } from './pidPanel.ts';
 import { TelemetryChart } from './telemetryChart.ts';
@@ -64,6 +64,10 @@ const VIRTUAL_LINE_TIMEOUT_MS = 24 * 3600 * 1000;
 const TWIN_INPUT_INTERVAL_MS = 100;
 const TWIN_OVERLAY_INTERVAL_MS = 250;
 
+const KEYS_HINT = 'Keys: click, or type 0–9 * # while the pointer is over this panel or it has the focus.';
+const IDLE_KEYS_HINT = 'The keypad works once a board is connected (Connect, above): then click, or type 0–9 * #.';
+const REPLAY_KEYS_HINT = 'A replay cannot hear the page: the keypad lights the keys pressed in the recording.';
+
 const SOURCE_TEXT: Record<TransportChoice, string> = { virtual: 'virtual board (in this page)', usb: 'USB board (Web Serial)', replay: 'replay' };
 
 /** The view contract (src/ui/shell/context.ts): mount, and the function that takes it all down again. */
@@ -83,6 +87,7 @@ export class BoardPanel {
   private readonly twin: TwinToggle;
   private readonly chart: TelemetryChart;
   private readonly logView = new LogView();
+  private readonly fileReader = new LogFileReader();
   private readonly boardLog: BoardLog;
   private readonly pid: PidPanel;
   private readonly source: HTMLElement;
@@ -91,14 +96,20 @@ export class BoardPanel {
   private readonly clockNote: HTMLElement;
   /** At the keypad: what became of a key pressed while the virtual board's clock stands. */
   private readonly keyNote: HTMLElement;
+  /** Under the keypad: how to use it, or why it is off. */
+  private readonly keysHint: HTMLElement;
   private playing = false;
   private rideOver = false;
   /** Keys sent to the virtual board while the ride is paused, waiting for its next pass. */
   private waitingKeys: BoardKey[] = [];
 
   private link: Connection | undefined;
+  /** Counts Connect and Disconnect presses: what an earlier press still awaits (a port, a file) is dropped. */
+  private attempt = 0;
   private linkKind: TransportChoice | undefined;
   private replayName = '';
+  /** The replay playing now, so the speed chosen mid-way applies to it. */
+  private replay: ReplayTransport | undefined;
   private board: BoardState = emptyBoardState();
   private firmwareAttached = false;
   private cvtRatio: number | undefined;
@@ -132,8 +143,15 @@ export class BoardPanel {
     this.chart = new TelemetryChart(plot);
     this.logNote = h('p', { class: 'hint', 'data-testid': 'log-note', 'aria-live': 'polite' });
     this.clockNote = h('p', { class: 'hint', 'data-testid': 'board-clock-note', 'aria-live': 'polite' });
+    this.keysHint = h('p', { class: 'hint', 'data-testid': 'keys-hint', text: IDLE_KEYS_HINT });
     this.keyNote = h('p', { class: 'keypad-note', 'data-testid': 'keypad-note', role: 'status', 'aria-live': 'polite' });
     this.boardLog = new BoardLog((text) => (this.logNote.textContent = text));
+    // The speed is the replay's, not only its start's: a long log played as recorded can be hurried along.
+    this.conn.replaySpeed.addEventListener('change', () => {
+      const v = this.conn.replaySpeed.value;
+      if (this.replay?.isOpen) this.replay.setSpeed(v === 'max' ? 'max' : Number(v));
+    });
+    void this.boardLog.ready.then(() => this.showRestoredLog());
     const core = loadEbikeBrowser();
     this.pid = new PidPanel(core);
     // The twin maps what a board reports with board.h's own C, from the page's wasm.
@@ -152,7 +170,7 @@ export class BoardPanel {
         this.conn.el,
         h('div', { class: 'board-face', 'aria-label': 'Board LCD, keypad and relays' },
           this.lcd.el, lcdLegend(), this.keypad.el, this.keyNote,
-          h('p', { class: 'hint', text: 'Keys: click, or type 0–9 * # while the pointer is over this panel or it has the focus.' }),
+          this.keysHint,
           this.clockNote,
           this.status.el),
         h('div', { class: 'board-monitor' },
@@ -198,6 +216,7 @@ export class BoardPanel {
     clearTimeout(this.overlayTimer);
     cancelAnimationFrame(this.renderFrame);
     this.keypad.dispose();
+    this.fileReader.stop();
     this.boardLog.dispose();
     // Plotly's responsive charts (telemetry, PID step) each listen to the window's resize.
     for (const plot of this.el.querySelectorAll<HTMLElement>('.js-plotly-plot')) Plotly.purge(plot);
@@ -207,7 +226,10 @@ export class BoardPanel {
   // ---- connecting ---------------------------------------------------------------------
 
   private connect(choice: TransportChoice): void {
-    if (this.link && this.link.state !== 'idle' && this.link.state !== 'error') return;
+    if (this.link && this.link.state !== 'idle' && this.link.state !== 'error' && !this.link.final) return;
+    // A file still being read, or a port still being chosen, must not start over the link chosen now.
+    this.fileReader.stop();
+    const attempt = ++this.attempt;
     this.dropLink();
     if (choice === 'usb') {
       // Web Serial opens its port chooser only inside the click, before any await.
@@ -215,25 +237,26 @@ export class BoardPanel {
       const picked = requestWebSerialPort();
       this.conn.showState('connecting', 'choose the port in the browser’s dialog');
       picked.then(
-        (port) => this.start(new WebSerialTransport(port, { baudRate }), 'usb'),
-        (e: Error) => this.conn.showState('error', e.message),
+        (port) => attempt === this.attempt && this.start(new WebSerialTransport(port, { baudRate }), 'usb'),
+        (e: Error) => attempt === this.attempt && this.conn.showState('error', e.message),
       );
     } else if (choice === 'virtual') {
-      void this.startVirtual();
+      void this.startVirtual(attempt);
     } else {
       void this.startReplayFile();
     }
   }
 
-  private async startVirtual(): Promise<void> {
+  private async startVirtual(attempt: number): Promise<void> {
     if (!this.firmwareAttached) {
       this.conn.showState('connecting', 'powering up the virtual board in the ride');
       try {
         await this.client.setFirmware({ enabled: true });
       } catch (e) {
-        this.conn.showState('error', `the virtual board could not start: ${errorText(e)}`);
+        if (attempt === this.attempt) this.conn.showState('error', `the virtual board could not start: ${errorText(e)}`);
         return;
       }
+      if (attempt !== this.attempt) return; // Disconnect pressed while it powered up
     }
     const transport = new VirtualTransport(virtualBoardLink(this.client, this.bus, (text) => this.logView.add('note', text)));
     this.start(transport, 'virtual', { lineTimeout_ms: VIRTUAL_LINE_TIMEOUT_MS });
@@ -242,25 +265,31 @@ export class BoardPanel {
   private async startReplayFile(): Promise<void> {
     const file = this.conn.replayFile.files?.[0];
     if (!file) return this.conn.showReplayError('Choose a log file first (a CSV from “Download log as CSV”, or a raw capture).');
-    let records: LogRecord[];
-    try {
-      // Bytes, not file.text(): a binary file is refused by name, not decoded into mojibake.
-      const text = logFileText(new Uint8Array(await file.arrayBuffer()));
-      // A CSV export starts with its header; anything else is taken as a raw capture, one line per line.
-      records = /^\uFEFF?time_ms,/.test(text) ? fromCsv(text) : fromLines(text);
-    } catch (e) {
-      return this.conn.showReplayError(`${file.name}, ${e instanceof LogFormatError || e instanceof BinaryLogError ? e.message : errorText(e)}`);
-    }
-    if (!records.some((r) => r.direction === 'in')) return this.conn.showReplayError(`${file.name} holds no lines from a board.`);
     this.conn.showReplayError('');
-    this.startReplay(records, file.name);
+    this.conn.showReplayNote('');
+    // Connecting, so that Disconnect cancels a long read.
+    this.conn.showState('connecting', `reading ${file.name} (${(file.size / 1024 / 1024).toFixed(1)} MiB)`);
+    // In a worker: a 50 MB capture takes seconds to read, and the page (and its links) must not stall meanwhile.
+    const read = await this.fileReader.read(file);
+    if (!read) return; // cancelled, or superseded by a newer choice
+    if (!read.ok) {
+      this.onLinkState('idle', 'not connected');
+      return this.conn.showReplayError(read.message);
+    }
+    this.startReplay(read.records, file.name, read.note);
   }
 
-  private startReplay(records: readonly LogRecord[], name: string): void {
+  /** note: what reading the file left out, said beside it with the pauses the replay shortens. */
+  private startReplay(records: readonly LogRecord[], name: string, note = ''): void {
     const v = this.conn.replaySpeed.value;
     const speed: ReplaySpeed = v === 'max' ? 'max' : Number(v);
     this.replayName = name;
-    this.start(new ReplayTransport(records, { speed, label: `replay of ${name}` }), 'replay');
+    const transport = new ReplayTransport(records, { speed, label: `replay of ${name}` });
+    this.replay = transport;
+    const n = transport.bridgedGaps;
+    const gaps = n === 0 ? '' : `${n} pause${n === 1 ? '' : 's'} of over ${MAX_REPLAY_GAP_MS / 1000} s in ${name} (between sessions, or the line down) play${n === 1 ? 's' : ''} as ${REPLAY_BRIDGE_MS / 1000} s.`;
+    this.conn.showReplayNote([note, gaps].filter(Boolean).join(' '));
+    this.start(transport, 'replay');
   }
 
   private start(transport: SerialTransport, kind: TransportChoice, options: ConnectionOptions = {}): void {
@@ -303,8 +332,14 @@ export class BoardPanel {
   }
 
   private async disconnect(): Promise<void> {
+    ++this.attempt;
     const link = this.link;
-    if (!link) return;
+    if (!link) {
+      // Nothing open yet (a file being read, a port being chosen, the board powering up): stop waiting for it.
+      this.fileReader.stop();
+      this.onLinkState('idle', 'not connected');
+      return;
+    }
     await link.close();
     // close() from 'idle' or 'error' emits nothing: forget the link here too.
     if (this.link === link) this.dropLink();
@@ -323,12 +358,19 @@ export class BoardPanel {
   }
 
   private onLinkState(state: ConnectionState, reason: string): void {
-    this.conn.showState(state, reason);
+    // A replay at its end is over: the chooser, the file and Connect come back without a Disconnect first.
+    this.conn.showState(state, reason, this.link?.final ?? false);
     const connected = state === 'connected';
     // A replay cannot hear the page; its keypad only mirrors the recorded presses.
     const talks = connected && this.linkKind !== 'replay';
     this.keypad.setEnabled(talks);
-    this.pid.setSendGains(talks ? (g) => this.link!.sendPid(g.kp, kiMilli(g.ki), g.kd) : undefined);
+    // Disabled controls say why: nothing to talk to, or a recording that cannot hear.
+    const replaying = this.linkKind === 'replay' && state !== 'idle';
+    this.keysHint.textContent = talks ? KEYS_HINT : replaying ? REPLAY_KEYS_HINT : IDLE_KEYS_HINT;
+    this.pid.setSendGains(
+      talks ? (g) => this.link!.sendPid(g.kp, kiMilli(g.ki), g.kd) : undefined,
+      replaying ? 'A replay cannot hear the page: connect a board to send it these gains (a P line).' : undefined,
+    );
     this.el.dataset.linkState = state;
     if (state === 'idle' && this.link) {
       // Closed (Disconnect, or before a replay of the log): no board any more.
@@ -390,8 +432,12 @@ export class BoardPanel {
     this.firmware.show(attached);
     if (!attached) {
       this.cvtRatio = undefined;
-      // The virtual board is the one in the ride: detached, it is gone.
-      if (this.linkKind === 'virtual') void this.disconnect();
+      // The virtual board is the one in the ride: detached, it is gone, and the badge says why (not just "closed").
+      if (this.linkKind === 'virtual') {
+        void this.disconnect().then(() => {
+          if (!this.link) this.conn.showState('idle', "the virtual board was taken out of the ride (“Drive the bike from the board's firmware” is off)");
+        });
+      }
     } else if (this.twinOn) {
       // The board in the loop now owns mode and gear; the twin would fight it.
       this.setTwin(false);
@@ -468,6 +514,18 @@ export class BoardPanel {
     await this.disconnect();
     this.conn.select('replay');
     this.startReplay(records, 'this log');
+  }
+
+  /** After a reload the log view shows the stored log's last lines, as it did before, not an empty box beside "N lines restored". */
+  private showRestoredLog(): void {
+    const records = this.boardLog.records;
+    if (records.length === 0 || this.logView.rows > 0) return;
+    const tail = records.slice(-LOG_ROWS);
+    for (const r of tail) {
+      const parsed = parseLine(r.raw);
+      this.logView.add(r.direction === 'in' ? 'rx' : 'tx', r.raw, parsed.ok ? describeMessage(parsed.message) : '', new Date(r.time_ms));
+    }
+    this.logView.add('note', `above: the last ${tail.length} of ${records.length} lines restored from browser storage`);
   }
 
   private async clearLog(): Promise<void> {

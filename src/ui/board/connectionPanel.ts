@@ -40,8 +40,10 @@ export class ConnectionPanel {
   private readonly badge: HTMLElement;
   private readonly reason: HTMLElement;
   private readonly replayError: HTMLElement;
+  private readonly replayNote: HTMLElement;
   private readonly usbNote: HTMLElement;
   private state: ConnectionState = 'idle';
+  private ended = false;
   private readonly usbSupported: boolean;
 
   constructor(webSerial: { ok: true } | { ok: false; message: string }, private readonly handlers: ConnectionPanelHandlers) {
@@ -54,6 +56,7 @@ export class ConnectionPanel {
     this.replaySpeed = h('select', { 'data-testid': 'replay-speed', 'aria-label': 'Replay speed' },
       h('option', { value: '1', text: 'as recorded' }), h('option', { value: '10', text: '10× faster' }), h('option', { value: 'max', text: 'as fast as possible' }));
     this.replayError = h('p', { class: 'error', role: 'alert', 'data-testid': 'replay-error' });
+    this.replayNote = h('p', { class: 'hint', 'data-testid': 'replay-note', 'aria-live': 'polite' });
     this.connectButton = h('button', { type: 'button', 'data-testid': 'board-connect', text: 'Connect' });
     this.reconnectButton = h('button', { type: 'button', class: 'secondary', 'data-testid': 'board-reconnect', text: 'Reconnect' });
     this.disconnectButton = h('button', { type: 'button', class: 'secondary', 'data-testid': 'board-disconnect', text: 'Disconnect' });
@@ -76,7 +79,7 @@ export class ConnectionPanel {
         h('label', { class: 'inline' }, this.radios.usb, 'USB board (Web Serial)'),
         h('div', { class: 'transport-detail' }, this.baud, this.usbNote),
         h('label', { class: 'inline' }, this.radios.replay, 'Replay a log file'),
-        h('div', { class: 'transport-detail' }, this.replayFile, this.replaySpeed, this.replayError)),
+        h('div', { class: 'transport-detail' }, this.replayFile, this.replaySpeed, this.replayError, this.replayNote)),
       h('div', { class: 'conn-buttons' }, this.connectButton, this.reconnectButton, this.disconnectButton),
       h('div', { class: 'conn-state' }, this.badge),
       this.reason);
@@ -87,6 +90,7 @@ export class ConnectionPanel {
     this.disconnectButton.addEventListener('click', () => this.handlers.onDisconnect());
     this.replayFile.addEventListener('change', () => {
       this.replayError.textContent = '';
+      this.replayNote.textContent = '';
       this.radios.replay.checked = true;
       this.refresh();
     });
@@ -103,8 +107,10 @@ export class ConnectionPanel {
     this.refresh();
   }
 
-  showState(state: ConnectionState, reason: string): void {
+  /** final: the link ended for good (a replay at its end): a new source, or the same log again, may be chosen. */
+  showState(state: ConnectionState, reason: string, final = false): void {
     this.state = state;
+    this.ended = final;
     this.badge.dataset.state = state;
     this.badge.textContent = BADGE_TEXT[state];
     this.reason.textContent = reason;
@@ -115,8 +121,13 @@ export class ConnectionPanel {
     this.replayError.textContent = text;
   }
 
+  /** What a replay leaves out or bridges (skipped lines, a board restart), beside the file. */
+  showReplayNote(text: string): void {
+    this.replayNote.textContent = text;
+  }
+
   private refresh(): void {
-    const active = this.state !== 'idle' && this.state !== 'error';
+    const active = this.state !== 'idle' && this.state !== 'error' && !this.ended;
     const c = this.choice;
     this.connectButton.textContent = c === 'usb' ? 'Choose the USB port…' : c === 'replay' ? 'Play the log' : 'Connect the virtual board';
     this.connectButton.disabled = active || (c === 'replay' && !this.replayFile.files?.length);
