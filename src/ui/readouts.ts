@@ -32,13 +32,18 @@ export function showReadouts(root: ParentNode, o: Float64Array, u: Units, road: 
   for (const id of IDS) {
     const el = $(`readout-${id}`);
     el.removeAttribute('title');
-    el.classList.remove('flagged');
+    el.classList.remove('flagged', 'wraps');
     delete el.dataset.flag;
   }
   show($('readout-speed'), `${u.speed(get('speed_mps')).toFixed(2)} ${u.speedLabel}`, speedFlag(get('speed_mps')));
   // The road model's cadence is the rider's (native/road_rider.h): 0 on the freewheel while the bike rolls on (motor or momentum).
   const freewheeling = road && get('pedal_rpm') === 0 && get('speed_mps') > 0 && get('rider_state') === 0;
   show($('readout-rpm'), `${get('pedal_rpm').toFixed(0)} rpm${freewheeling ? ' (not pedalling)' : ''}`, cadenceFlag(get('pedal_rpm')));
+  // The note wraps rather than ending in an ellipsis ("0 rpm (not pedall…") in a narrow readout column.
+  if (freewheeling) {
+    $('readout-rpm').classList.add('wraps');
+    $('readout-rpm').title = 'Not pedalling: the cranks stand on the freewheel while the bike rolls on.';
+  }
   show($('readout-voltage'), `${get('voltage_v').toFixed(2)} V`, packVoltageFlag(get('voltage_v')));
   $('readout-current').textContent = `${get('current_a').toFixed(3)} A`;
   $('readout-power').textContent = `${(get('voltage_v') * get('current_a')).toFixed(0)} W`;

@@ -134,7 +134,9 @@ describe.runIf(browserTestsEnabled)('the dashboard in Chromium, offline', () => 
     const rpmText = await rpmReadout.innerText();
     expect(rpmText.includes(' (not pedalling)')).toBe(rpm === 0);
     expect(rpmText.replace(' (not pedalling)', '')).toBe(rpm > MAX_CADENCE_RPM ? `${rpm} rpm ⚠` : `${rpm} rpm`);
-    expect(await rpmReadout.getAttribute('title')).toBe(rpm > MAX_CADENCE_RPM ? cadenceFlag(rpm)! : null);
+    expect(await rpmReadout.getAttribute('title')).toBe(rpm > MAX_CADENCE_RPM ? cadenceFlag(rpm)! : rpm === 0 ? 'Not pedalling: the cranks stand on the freewheel while the bike rolls on.' : null);
+    // Whole, not cut to an ellipsis by its column.
+    expect(await rpmReadout.evaluate((el) => el.scrollWidth <= el.clientWidth)).toBe(true);
     expect(errors).toEqual([]);
     await page.close();
   });

@@ -7,7 +7,7 @@
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from './harness.ts';
 
-describe.runIf(browserTestsEnabled)('flagged readouts at a phone’s width', () => {
+describe.runIf(browserTestsEnabled)('flagged and annotated readouts at a phone’s width', () => {
   let harness: BrowserHarness;
   beforeAll(async () => {
     harness = await startBrowserHarness();
@@ -46,6 +46,23 @@ describe.runIf(browserTestsEnabled)('flagged readouts at a phone’s width', () 
       expect(r.fits, `${r.id} "${r.text}" fits its column`).toBe(true);
     }
     expect(shown[0].text).toBe('111.85 mph ⚠');
+    // The freewheel's note (road model: 0 rpm while the bike rolls on, riding) is whole too, with its reason.
+    const coasting: { text: string; title: string | null; fits: boolean } = await page.evaluate(`(async () => {
+      const { showReadouts } = await import('/src/ui/readouts.ts');
+      const { outputId } = await import('/src/sim/plant.ts');
+      const { UNITS } = await import('/src/ui/unitSystem.ts');
+      const o = new Float64Array(1024);
+      o[outputId('time_s')] = 600;
+      o[outputId('speed_mps')] = 9;
+      o[outputId('voltage_v')] = 50;
+      o[outputId('soc')] = 0.5;
+      showReadouts(document, o, UNITS.imperial, true);
+      const el = document.getElementById('readout-rpm');
+      return { text: el.textContent, title: el.getAttribute('title'), fits: el.scrollWidth <= el.clientWidth };
+    })()`);
+    expect(coasting.text).toBe('0 rpm (not pedalling)');
+    expect(coasting.title).toMatch(/^Not pedalling: the cranks stand on the freewheel/);
+    expect(coasting.fits).toBe(true);
     expect(errors).toEqual([]);
     await context.close();
   });
