@@ -11,6 +11,7 @@ import { CUTOFF_CHARGE_LEFT_SOC, CUTOFF_FLAG_FIELD, cutoffChargeLeftFlag, plausi
 import { noRegenNote, rideNotes } from '../src/sim/rideNotes.ts';
 import type { RunSummary } from '../src/sim/run.ts';
 import { cutoffChargeLeftCount, cutoffChargeLeftText } from '../src/sim/sweep/cutoffCount.ts';
+import { noRegenCount, noRegenText } from '../src/sim/sweep/noRegenCount.ts';
 import { nodeRoads } from '../src/sim/sweep/nodePool.ts';
 import { runSweepPoint } from '../src/sim/sweep/runPoint.ts';
 import type { SweepBase, SweepOutcome, SweepSpec } from '../src/sim/sweep/types.ts';
@@ -113,5 +114,19 @@ describe('a regeneration ride that regenerated nothing', () => {
     const battery = ride({ scenario: 'thesis-s2-battery', preset: 'prototype' }, {}).summary;
     expect(battery.mode).toBe('battery');
     expect(rideNotes(battery)).toEqual([]);
+  });
+
+  it('a sweep counts its regeneration rides that regenerated nothing and gives the first one\'s reason; battery rides and rides that braked are not counted', () => {
+    const never = ride({ scenario: 'thesis-s2-regen', preset: 'prototype' }, {});
+    const battery = ride({ scenario: 'thesis-s2-battery', preset: 'prototype' }, {});
+    const braked = ride({ scenario: 'thesis-s3-regen', preset: 'prototype' }, { rider_speed_limit_mps: 5 });
+    const failed: SweepOutcome = { index: 3, inputs: {}, ok: false, error: 'refused' } as SweepOutcome;
+    expect(noRegenCount([never, battery, braked, failed])).toEqual({ none: 1, regen: 2, first: noRegenNote(never.summary) });
+    expect(noRegenText([never, battery, braked, failed])).toBe(
+      '1 of 2 rides in regeneration mode regenerated nothing (the first: regeneration acts when braking, and this rider never braked ' +
+        '(the rider brakes only to the speed limit on descents and for stop signs) — set a speed limit for descents or place stop signs).',
+    );
+    expect(noRegenText([battery, braked])).toBe('');
+    expect(noRegenText([])).toBe('');
   });
 });

@@ -151,6 +151,13 @@ describe('sweep engine (Node)', () => {
     expect(onFile.ok && onFile.summary.route).toMatchObject({ name: 'two hills' });
     expect(onLibrary.ok && onLibrary.summary.route).toMatchObject({ id: 'thesis-s1-flat' });
 
+    // Battery against regeneration on the hills, no speed limit, no stop signs: the rider never brakes, so
+    // the two rows are alike, and the sweep says why beside them (src/sim/sweep/noRegenCount.ts).
+    const modes = await sim('sweep', '--route', hills, '--param', 'mode=battery,regen', '--jsonl', '--workers', '1');
+    expect(modes.code, modes.err).toBe(0);
+    expect(modes.err).toContain('sweep: 1 of 1 rides in regeneration mode regenerated nothing (the first: regeneration acts when braking, and this rider never braked');
+    expect(jsonl(modes.out).map((o) => o.ok && o.metrics.regenerated_wh)).toEqual([0, 0]);
+
     // A file that is not there, or not a route, is named as it is, exit 2, and nothing runs.
     const missing = await sim('sweep', '--route', join(dir, 'nope.gpx'), '--param', 'rider-mass-kg=60,95', '--jsonl');
     expect(missing.code).toBe(2);

@@ -11,6 +11,7 @@ import { LIBRARY_ROUTES } from '../sim/routeLibrary.ts';
 import { parseSweepArgs, SWEEP_USAGE, type SweepArgs } from './sweepArgs.ts';
 import { CUTOFF_FLAG_FIELD } from '../sim/plausibility.ts';
 import { cutoffChargeLeftText } from '../sim/sweep/cutoffCount.ts';
+import { noRegenText } from '../sim/sweep/noRegenCount.ts';
 import { startSweep } from '../sim/sweep/nodePool.ts';
 import { planSweep } from '../sim/sweep/plan.ts';
 import { sweepRouteIds } from '../sim/sweep/roads.ts';
@@ -175,6 +176,8 @@ export async function sweepMain(argv: string[]): Promise<number> {
   if (failed) process.stderr.write(`sweep: ${failed} of ${outcomes.length} points failed (each says why)\n`);
   const cutoff = cutoffChargeLeftText(outcomes);
   if (cutoff) process.stderr.write(`sweep: ${cutoff}\n`);
+  const noRegen = noRegenText(outcomes);
+  if (noRegen) process.stderr.write(`sweep: ${noRegen}\n`);
   if (interrupted) {
     process.stderr.write(`sweep: interrupted after ${outcomes.length} points\n`);
     return 130;
