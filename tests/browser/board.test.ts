@@ -332,6 +332,9 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
     expect(await text(page, 'usb-support')).toBe(expected.ok ? '' : expected.message);
     expect(await page.getByTestId('transport-virtual').isDisabled()).toBe(false);
     expect(await page.getByTestId('transport-replay').isDisabled()).toBe(false);
+    // Before any board, the telemetry chart says what fills it instead of standing as a blank box.
+    const placeholder = () => page.getByTestId('board-telemetry-plot').evaluate((el) => getComputedStyle(el, '::before').content);
+    expect(await placeholder()).toMatch(/^"No telemetry yet: connect a board \(USB\), start the virtual board, or replay a log\."$/);
     await showView(page, 'ride');
     await page.getByTestId('to-end').click();
     await page.getByText('Ride ended').waitFor({ timeout: 60_000 });
@@ -341,6 +344,8 @@ describe.runIf(browserTestsEnabled)('the board panel in Chromium, offline', () =
     await page.getByTestId('board-connect').click();
     await expect.poll(() => badge(page), { timeout: 20_000 }).toBe('connected');
     await expect.poll(() => lcdRows(page)).toEqual(firmware(8, 3, 100, '')[0].lcd);
+    // Once the board streams, the chart is drawn and the note is gone.
+    await expect.poll(placeholder, { timeout: 20_000 }).toBe('none');
     expect(errors).toEqual([]);
     await page.close();
   });
