@@ -8,7 +8,7 @@
  */
 import { describe, expect, it } from 'vitest';
 import { CUTOFF_CHARGE_LEFT_SOC, CUTOFF_FLAG_FIELD, cutoffChargeLeftFlag, plausibilityFlags } from '../src/sim/plausibility.ts';
-import { noRegenNote, rideNotes } from '../src/sim/rideNotes.ts';
+import { noRegenNote, rideNotes, UNBRAKED_NOTE_MPS, unbrakedNote } from '../src/sim/rideNotes.ts';
 import type { RunSummary } from '../src/sim/run.ts';
 import { cutoffChargeLeftCount, cutoffChargeLeftText } from '../src/sim/sweep/cutoffCount.ts';
 import { noRegenCount, noRegenText } from '../src/sim/sweep/noRegenCount.ts';
@@ -128,5 +128,23 @@ describe('a regeneration ride that regenerated nothing', () => {
     );
     expect(noRegenText([battery, braked])).toBe('');
     expect(noRegenText([])).toBe('');
+  });
+});
+
+describe('a ride that nothing slowed on its descents', () => {
+  it('the Shaker route, prototype preset, no speed limit: above 45 km/h, and the note says why; with a limit, neither', () => {
+    const free = ride({ route: 'reconstructed-shaker-to-downtown', preset: 'prototype' }, {}).summary;
+    expect(free.settings!.rider_speed_limit_mps).toBe(0);
+    expect(free.max_speed_mps).toBeGreaterThan(UNBRAKED_NOTE_MPS);
+    expect(free.max_speed_mps * 3.6).toBeGreaterThan(45);
+    expect(rideNotes(free)).toContainEqual({ field: 'max_speed_mps', note: unbrakedNote(free) });
+    expect(unbrakedNote(free)).toMatch(/^above 45 km\/h \(28 mph\) with no speed limit set: .*set a speed limit for descents/);
+    // No ⚠: a bicycle can go so fast (docs/plausibility.md's 100 km/h bound is the flag's).
+    expect(plausibilityFlags(free).some((f) => f.field === 'max_speed_mps')).toBe(false);
+    const held = ride({ route: 'reconstructed-shaker-to-downtown', preset: 'prototype' }, { rider_speed_limit_mps: 8 }).summary;
+    expect(held.max_speed_mps).toBeLessThan(UNBRAKED_NOTE_MPS);
+    expect(unbrakedNote(held)).toBeUndefined();
+    // The thesis variants have no rider who could brake: no note.
+    expect(unbrakedNote({ ...free, road: undefined })).toBeUndefined();
   });
 });

@@ -71,7 +71,7 @@ export const SUMMARY_LINES: Line[] = [
   },
   { label: 'mean current', value: (r) => r.summary.mean_current_a, unit: () => 'A', digits: 3 },
   { label: 'final voltage', value: (r) => r.summary.final_voltage_v, unit: () => 'V', digits: 2, field: 'final_voltage_v' },
-  { label: 'max speed', value: (r, u) => u.speed(r.summary.max_speed_mps), unit: (u) => u.speedLabel, digits: 2, field: 'max_speed_mps' },
+  { label: 'max speed', value: (r, u) => u.speed(r.summary.max_speed_mps), unit: (u) => u.speedLabel, digits: 2, field: 'max_speed_mps', note: 'max_speed_mps' },
   { label: 'max cadence', value: (r) => r.summary.max_pedal_rpm, unit: () => 'rpm', digits: 0, field: 'max_pedal_rpm' },
   { label: 'state of charge at the end', value: (r) => out(r, 'soc') * 100, unit: () => '%', digits: 1, road: true },
   {
