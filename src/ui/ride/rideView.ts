@@ -564,10 +564,10 @@ export function mountRideView(el: HTMLElement, ctx: ViewContext): () => void {
     for (const name of ['drive_mode', 'gear_ratio'] as const) if (bike.isOwned(name)) bike.showOwnedValue(name, snap.outputs[outputId(name)]);
     map.showBike(bikeAt(x));
     const now = performance.now();
-    if (now - lastSummaryPaint_ms > 250 || ended || snap.restart) {
+    // A hundred characters a snapshot: cheap enough to say exactly where the ride was whenever the page goes.
+    saveRideProgress({ routeName: rideRouteName, time_s: snap.outputs[outputId('time_s')], distance_m: x });
+    if (now - lastSummaryPaint_ms > 250 || ended) {
       lastSummaryPaint_ms = now;
-      // A hundred characters, at the summary's pace: where the ride was, to a quarter second, whenever the page goes.
-      saveRideProgress({ routeName: rideRouteName, time_s: snap.outputs[outputId('time_s')], distance_m: x });
       renderSummary(controls.summary, latest, units());
       renderCompare(controls.compare, kept?.record, latest, units(), kept?.label ?? '', 'this run');
     }
