@@ -4,7 +4,7 @@
  * units the field shows.
  */
 import type { SettingRow } from './catalog.ts';
-import { parseDecimal } from './decimalText.ts';
+import { parseDecimal } from '../decimalText.ts';
 import { shown, shownRangeEnd, type FieldUnit } from './settingUnits.ts';
 
 export type FieldResult = { ok: true; value: number } | { ok: false; message: string };

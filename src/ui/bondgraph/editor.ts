@@ -17,7 +17,7 @@ import {
   type EditableDoc,
 } from '../../sim/bondgraph/editableGraph.ts';
 import { ELEMENT_TYPES, REQUIRED_PARAMETER, type ElementType } from '../../sim/bondgraph/types.ts';
-import { parseDecimal } from '../bike/decimalText.ts';
+import { parseDecimal } from '../decimalText.ts';
 import { appendInChunks } from './chunked.ts';
 import { h } from './dom.ts';
 

@@ -22,7 +22,7 @@ import { outputId } from '../../sim/plant.ts';
 import { BondGraphClient, BondGraphRequestFailed } from '../../sim/worker/bondGraphClient.ts';
 import type { WireSimulateOptions, WireSimulation } from '../../sim/worker/bondGraphProtocol.ts';
 import type { RideObservers } from '../snapshotBus.ts';
-import { parseDecimal, type DecimalResult } from '../bike/decimalText.ts';
+import { parseDecimal, type DecimalResult } from '../decimalText.ts';
 import { fmt, h, minus } from './dom.ts';
 import { LiveOverlay } from './liveOverlay.ts';
 import type { BondGraphSvg } from './svgView.ts';
