@@ -47,7 +47,7 @@ async function onScreen(page: Page, testid: string, height: number) {
 describe.runIf(browserTestsEnabled)('the app shell in Chromium, offline', () => {
   let harness: BrowserHarness;
   beforeAll(async () => {
-    harness = await startBrowserHarness();
+    harness = await startBrowserHarness({ dev: true });
   });
   afterAll(async () => {
     await harness?.close();

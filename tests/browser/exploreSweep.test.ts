@@ -67,7 +67,7 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
   const dir = mkdtempSync(join(tmpdir(), 'ebike-sweep-'));
 
   beforeAll(async () => {
-    harness = await startBrowserHarness();
+    harness = await startBrowserHarness({ dev: true });
   });
   afterAll(async () => {
     await harness?.close();

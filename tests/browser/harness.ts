@@ -23,9 +23,10 @@ export interface BrowserHarness {
   close(): Promise<void>;
 }
 
-export async function startBrowserHarness(): Promise<BrowserHarness> {
+/** dev: the Vite dev server, for a test that imports /src/ modules into the page; else the run's production build. */
+export async function startBrowserHarness(options: { dev?: boolean } = {}): Promise<BrowserHarness> {
   // The run's shared server (tests/browser/sharedServer.ts) when there is one; else one of this file's own.
-  const shared = inject('browserBase');
+  const shared = (!options.dev && inject('browserBuiltBase')) || inject('browserBase');
   let server: ViteDevServer | undefined;
   if (!shared) {
     server = await createServer({ root, logLevel: 'error', server: { host: '127.0.0.1', port: 0, hmr: false } });

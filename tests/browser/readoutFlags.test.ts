@@ -10,7 +10,7 @@ import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from '.
 describe.runIf(browserTestsEnabled)('flagged and annotated readouts at a phone’s width', () => {
   let harness: BrowserHarness;
   beforeAll(async () => {
-    harness = await startBrowserHarness();
+    harness = await startBrowserHarness({ dev: true });
   });
   afterAll(async () => {
     await harness?.close();

@@ -55,7 +55,7 @@ describe.skipIf(!browserTestsEnabled)('sweep pool in Chromium', () => {
   let h: BrowserHarness;
   let page: Page;
   beforeAll(async () => {
-    h = await startBrowserHarness();
+    h = await startBrowserHarness({ dev: true });
     ({ page } = await h.openPage({ path: '/routes/thesis-s3.json', waitForReady: false, initScript: COUNT_WORKERS }));
     // The pool as the page would import it (a module script: the test file's own import() is rewritten by vitest).
     // A dynamic import from the app's own origin (an inline module script would break the page's CSP),
