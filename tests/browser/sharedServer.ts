@@ -24,6 +24,17 @@ declare module 'vitest' {
   }
 }
 
+/**
+ * Whether this run may include a browser file: no file filter on the command line (`vitest run`,
+ * `-t name`), or one that names a browser file. `vitest run tests/cli.test.ts` skips the build.
+ */
+function mayRunBrowserFiles(argv: readonly string[] = process.argv): boolean {
+  const from = argv.indexOf('run') + 1;
+  const args = argv.slice(from > 0 ? from : 2);
+  const filters = args.filter((a, k) => !a.startsWith('-') && !(k > 0 && /^(-t|--testNamePattern|--exclude|--project|--reporter|--shard)$/.test(args[k - 1])));
+  return filters.length === 0 || filters.some((f) => f.includes('browser'));
+}
+
 export default async function setup(project: TestProject): Promise<() => Promise<void>> {
   if (!browserTestsEnabled) {
     project.provide('browserBase', '');
@@ -34,6 +45,10 @@ export default async function setup(project: TestProject): Promise<() => Promise
   const server = await createServer({ root, logLevel: 'error', server: { host: '127.0.0.1', port: 0, hmr: false } });
   await server.listen();
   project.provide('browserBase', `http://127.0.0.1:${(server.httpServer!.address() as AddressInfo).port}`);
+  if (!mayRunBrowserFiles()) {
+    project.provide('browserBuiltBase', '');
+    return () => server.close();
+  }
   // The app as users get it: one build for the run, in a directory of its own (never the repo's dist/).
   const outDir = mkdtempSync(join(tmpdir(), 'ebike-built-'));
   await build({ root, logLevel: 'error', build: { outDir, emptyOutDir: true } });
