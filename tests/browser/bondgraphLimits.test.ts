@@ -121,10 +121,14 @@ describe.runIf(browserTestsEnabled)('bond graphs at the limits in Chromium', () 
     await showView(page, 'bondgraph');
     await page.getByTestId('bg-svg').locator('[data-element]').first().waitFor({ timeout: 30_000 });
     const before = await elementsShown(page);
-    // The worker's script is held back, so the analysis cannot finish within 200 ms.
+    // The worker's script is held back, so the analysis cannot finish within 200 ms: the module on
+    // the dev server (bondGraphWorker.ts), the hashed chunk in a build (assets/bondGraphWorker-<hash>.js).
     let release!: () => void;
     const held = new Promise<void>((r) => (release = r));
-    await page.route(/bondGraphWorker\.ts/, async (route) => {
+    const WORKER_SCRIPT = /\/bondGraphWorker(-[\w-]+)?\.(ts|js)(\?|$)/;
+    let heldRequests = 0;
+    await page.route(WORKER_SCRIPT, async (route) => {
+      heldRequests++;
       await held;
       await route.continue();
     });
@@ -132,13 +136,15 @@ describe.runIf(browserTestsEnabled)('bond graphs at the limits in Chromium', () 
     await page.getByTestId('bg-import').setInputFiles(atLimitFile);
     const bar = page.getByTestId('bg-progress');
     await bar.waitFor({ state: 'visible', timeout: 10_000 });
+    // The premise: the analysis waits on the held script, not on its own size.
+    expect(heldRequests).toBeGreaterThan(0);
     expect(await page.getByTestId('bg-progress-text').innerText()).toMatch(/^Analysing ladder-at-limit\.json: /);
     await page.getByTestId('bg-cancel').click();
     await expect.poll(() => message(page)).toMatch(/^Import cancelled: ladder-at-limit\.json: cancelled during [a-z ]+\. The graph shown is unchanged\.$/);
     expect(await bar.isVisible()).toBe(false);
     expect(await elementsShown(page)).toBe(before);
     release();
-    await page.unroute(/bondGraphWorker\.ts/);
+    await page.unroute(WORKER_SCRIPT);
     await page.getByTestId('bg-import').setInputFiles(atLimitFile);
     await expect.poll(() => elementsShown(page), { timeout: 30_000 }).toBe(String(L.elements));
     expect(errors).toEqual([]);
