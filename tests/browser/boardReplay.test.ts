@@ -75,7 +75,10 @@ describe.runIf(browserTestsEnabled)('replaying real captures', () => {
     // The recording's hello connected it (a replay cannot answer the EB2 query it offers).
     expect(await page.evaluate(() => (window as unknown as { __states: string[] }).__states)).toContain('connected');
     expect(await lcdRows(page)).toEqual(['1Gear 2Pwr 3Reg ', expect.stringMatching(/^OFF {3}G3 y \d{3} {2}$/)]);
-    expect(await page.getByTestId('board-telemetry-plot').getAttribute('data-samples')).toBe(String(session.filter((l) => l.startsWith('$EBT')).length));
+    // Every T line reaches the chart. The chart draws in batches (8 a second, src/ui/board/telemetryChart.ts),
+    // so the last batch can land after the badge says disconnected: a wait for the count, not a read.
+    const telemetryLines = session.filter((l) => l.startsWith('$EBT')).length;
+    await expect.poll(() => page.getByTestId('board-telemetry-plot').getAttribute('data-samples'), { timeout: 10_000 }).toBe(String(telemetryLines));
     expect(errors).toEqual([]);
     await page.close();
   });
