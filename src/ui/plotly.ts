@@ -82,4 +82,20 @@ export function loadPlotly(): Promise<PlotlyModule> {
   return plotly;
 }
 
+/**
+ * Fits the drawn charts inside `container` to their boxes now, for a view just shown. A chart
+ * drawn while its view was hidden measured no box and took Plotly's default 700 px width; Plotly's
+ * own responsive resize runs 100 ms after the window's resize event, and until then a phone's
+ * Board view was 717 px wide at 390 px. A chart still hidden (a closed <details>) keeps its size:
+ * it has no box to fit yet.
+ */
+export function fitCharts(container: HTMLElement): void {
+  if (!loaded) return;
+  for (const el of container.querySelectorAll<HTMLElement>('.js-plotly-plot')) {
+    const drawn_px = Number(el.querySelector('svg.main-svg')?.getAttribute('width'));
+    const box_px = el.clientWidth;
+    if (box_px > 0 && Number.isFinite(drawn_px) && Math.abs(drawn_px - box_px) >= 1) void loaded.relayout(el, { autosize: true });
+  }
+}
+
 export const PLOT_CONFIG = { responsive: true, displaylogo: false, modeBarButtonsToRemove: ['select2d', 'lasso2d'] };

@@ -3,7 +3,8 @@
  * tab and by its address (?view=…, other parameters kept, Back returns); a ride keeps running and
  * keeps its state while another view is shown; on a phone, Play, the readouts and the map are on
  * the first screen and Play and Pause work from there without scrolling, and stay on screen
- * (sticky) when the page is scrolled; the bond graph fits the width and zooms and pans by buttons,
+ * (sticky) when the page is scrolled; a chart drawn while its view was hidden fits the phone
+ * from the first frame the view is shown; the bond graph fits the width and zooms and pans by buttons,
  * wheel and drag; and a mounted app, disposed, leaves no bus observer, window or document
  * listener, interval, IntersectionObserver or Worker behind (its route work included: each app has
  * its own route worker and progress line, not a module's).
@@ -47,7 +48,7 @@ async function onScreen(page: Page, testid: string, height: number) {
 describe.runIf(browserTestsEnabled)('the app shell in Chromium, offline', () => {
   let harness: BrowserHarness;
   beforeAll(async () => {
-    harness = await startBrowserHarness({ dev: true });
+    harness = await startBrowserHarness();
   });
   afterAll(async () => {
     await harness?.close();
@@ -140,6 +141,30 @@ describe.runIf(browserTestsEnabled)('the app shell in Chromium, offline', () => 
     await context.close();
   }, 120_000);
 
+  it('a chart drawn while its view was hidden fits a phone the moment the view is shown', async () => {
+    const { page, errors, context } = await open(390, 844);
+    // The Board's step-response chart is drawn at start on the hidden Board view: no box to
+    // measure, so Plotly's default 700 px (the Board view was 717 px wide until Plotly's own resize, 100 ms on).
+    await page.locator('[data-testid=pid-plot] svg.main-svg').first().waitFor({ state: 'attached', timeout: 30_000 });
+    expect(Number(await page.locator('[data-testid=pid-plot] svg.main-svg').first().getAttribute('width'))).toBeGreaterThan(390);
+    for (const v of [...VIEWS.slice(1), VIEWS[0]]) {
+      // Clicked and measured in one task: what the first frame after the click paints.
+      const shown = await page.evaluate((name) => {
+        (document.querySelector(`[data-testid=nav-${name}]`) as HTMLElement).click();
+        const charts = [...document.querySelectorAll<HTMLElement>('.js-plotly-plot')]
+          .filter((el) => el.clientWidth > 0 && el.querySelector('svg.main-svg'))
+          .map((el) => ({ chart: el.dataset.testid ?? el.className, box_px: el.clientWidth, drawn_px: Number(el.querySelector('svg.main-svg')!.getAttribute('width')) }));
+        return { pageWidth_px: document.documentElement.scrollWidth, charts };
+      }, v.name);
+      expect(viewParam(page)).toBe(v.name);
+      expect(shown.pageWidth_px, `${v.name} view: ${JSON.stringify(shown.charts)}`).toBeLessThanOrEqual(390);
+      for (const c of shown.charts) expect(Math.abs(c.drawn_px - c.box_px), `${v.name} view, ${c.chart}: drawn ${c.drawn_px} px in a ${c.box_px} px box`).toBeLessThan(1);
+      if (v.name === 'board') expect(shown.charts.map((c) => c.chart)).toContain('pid-plot');
+    }
+    expect(errors).toEqual([]);
+    await context.close();
+  }, 120_000);
+
   for (const vp of VIEWPORTS) {
     it(`fits the bond graph to the width and zooms and pans it, at ${vp.name}`, async () => {
       const { page, errors, context } = await open(vp.width, vp.height, '/?view=bondgraph');
@@ -185,102 +210,113 @@ describe.runIf(browserTestsEnabled)('the app shell in Chromium, offline', () => 
     }, 120_000);
   }
 
-  it('leaves nothing subscribed after a mounted app is disposed', async () => {
-    const { page, errors, context } = await open(1400, 900);
-    await page.evaluate(() => {
-      // Every window and document listener, interval and IntersectionObserver started from here on.
-      const live = new Set<string>();
-      const ids = new WeakMap<object, number>();
-      let next = 0;
-      const key = (target: EventTarget, type: string, fn: unknown, options?: boolean | AddEventListenerOptions) => {
-        if (!ids.has(fn as object)) ids.set(fn as object, next++);
-        const capture = typeof options === 'boolean' ? options : !!options?.capture;
-        return `${target === window ? 'window' : 'document'} ${type} ${ids.get(fn as object)} ${capture}`;
-      };
-      const add = EventTarget.prototype.addEventListener;
-      const remove = EventTarget.prototype.removeEventListener;
-      EventTarget.prototype.addEventListener = function (this: EventTarget, type: string, fn: EventListenerOrEventListenerObject | null, options?: boolean | AddEventListenerOptions) {
-        const once = typeof options === 'object' && (options.once || options.signal);
-        if ((this === window || this === document) && fn && !once) live.add(key(this, type, fn, options));
-        return add.call(this, type, fn, options);
-      };
-      EventTarget.prototype.removeEventListener = function (this: EventTarget, type: string, fn: EventListenerOrEventListenerObject | null, options?: boolean | EventListenerOptions) {
-        if ((this === window || this === document) && fn) live.delete(key(this, type, fn, options));
-        return remove.call(this, type, fn, options);
-      };
-      const intervals = new Set<number>();
-      const setI = window.setInterval.bind(window);
-      const clearI = window.clearInterval.bind(window);
-      window.setInterval = ((fn: TimerHandler, ms?: number, ...rest: unknown[]) => {
-        const id = setI(fn, ms, ...rest);
-        intervals.add(id);
-        return id;
-      }) as typeof setInterval;
-      window.clearInterval = ((id?: number) => {
-        if (id !== undefined) intervals.delete(id);
-        clearI(id);
-      }) as typeof clearInterval;
-      let observing = 0;
-      const observe = IntersectionObserver.prototype.observe;
-      const disconnect = IntersectionObserver.prototype.disconnect;
-      const watched = new WeakSet<IntersectionObserver>();
-      IntersectionObserver.prototype.observe = function (this: IntersectionObserver, el: Element) {
-        if (!watched.has(this)) observing++;
-        watched.add(this);
-        return observe.call(this, el);
-      };
-      IntersectionObserver.prototype.disconnect = function (this: IntersectionObserver) {
-        if (watched.has(this)) observing--;
-        watched.delete(this);
-        return disconnect.call(this);
-      };
-      // Every Worker started from here on, until it is terminated.
-      const workers = new Set<Worker>();
-      const BaseWorker = window.Worker;
-      window.Worker = class extends BaseWorker {
-        constructor(url: string | URL, options?: WorkerOptions) {
-          super(url, options);
-          workers.add(this);
-        }
-        override terminate() {
-          workers.delete(this);
-          super.terminate();
-        }
-      };
-      (window as unknown as { __probe: object }).__probe = { live, intervals, observing: () => observing, workers };
+  describe('on the dev server: it imports /src/ modules into the page', () => {
+    let dev: BrowserHarness;
+    beforeAll(async () => {
+      dev = await startBrowserHarness({ dev: true });
     });
-    // A string, so the test runner does not rewrite the page's dynamic import.
-    await page.evaluate("import('/src/ui/shell/app.ts').then((m) => { window.__shell = m; })");
-    const result = await page.evaluate(async () => {
-      type Probe = { live: Set<string>; intervals: Set<number>; observing: () => number; workers: Set<Worker> };
-      const { live, intervals, observing: observers, workers } = (window as unknown as { __probe: Probe }).__probe;
-      const { mountApp } = (window as unknown as { __shell: typeof import('../../src/ui/shell/app.ts') }).__shell;
-      const root = document.createElement('div');
-      document.body.append(root);
-      const app = mountApp(root);
-      const until = async (ok: () => boolean) => {
-        for (let k = 0; k < 600 && !ok(); k++) await new Promise((r) => setTimeout(r, 100));
-        return ok();
-      };
-      const ready = await until(() => app.bus.lastLine.text.startsWith('Ready') && !!root.querySelector('[data-testid=bg-svg][data-complete]'));
-      const mounted = {
-        bus: app.bus.listenerCount(), listeners: live.size, intervals: intervals.size, observers: observers(), workers: workers.size,
-        // The app's own route work shows its progress in its own bar (not in the first app's).
-        routeProgress: root.querySelectorAll('[data-testid=ride-bar] [data-testid=route-progress]').length,
-      };
-      app.dispose();
-      return { ready, mounted, disposed: { bus: app.bus.listenerCount(), listeners: [...live], intervals: intervals.size, observers: observers(), workers: workers.size, children: root.childElementCount } };
+    afterAll(async () => {
+      await dev?.close();
     });
-    expect(result.ready).toBe(true);
-    // Mounted, the views observe the bus and the page (else the counts below would prove nothing).
-    expect(result.mounted.bus).toBeGreaterThanOrEqual(8);
-    expect(result.mounted.listeners).toBeGreaterThan(0);
-    expect(result.mounted.observers).toBeGreaterThan(0);
-    // Its own ride worker and route worker at least (the route one was the page's, shared, before).
-    expect(result.mounted.workers).toBeGreaterThanOrEqual(2);
-    expect(result.mounted.routeProgress).toBe(1);
-    expect(result.disposed).toEqual({ bus: 0, listeners: [], intervals: 0, observers: 0, workers: 0, children: 0 });
-    expect(errors).toEqual([]);
-    await context.close();
-  }, 120_000);
+
+    it('leaves nothing subscribed after a mounted app is disposed', async () => {
+      const context = await dev.browser.newContext({ viewport: { width: 1400, height: 900 } });
+      const { page, errors } = await dev.openPage({ context });
+      await page.evaluate(() => {
+        // Every window and document listener, interval and IntersectionObserver started from here on.
+        const live = new Set<string>();
+        const ids = new WeakMap<object, number>();
+        let next = 0;
+        const key = (target: EventTarget, type: string, fn: unknown, options?: boolean | AddEventListenerOptions) => {
+          if (!ids.has(fn as object)) ids.set(fn as object, next++);
+          const capture = typeof options === 'boolean' ? options : !!options?.capture;
+          return `${target === window ? 'window' : 'document'} ${type} ${ids.get(fn as object)} ${capture}`;
+        };
+        const add = EventTarget.prototype.addEventListener;
+        const remove = EventTarget.prototype.removeEventListener;
+        EventTarget.prototype.addEventListener = function (this: EventTarget, type: string, fn: EventListenerOrEventListenerObject | null, options?: boolean | AddEventListenerOptions) {
+          const once = typeof options === 'object' && (options.once || options.signal);
+          if ((this === window || this === document) && fn && !once) live.add(key(this, type, fn, options));
+          return add.call(this, type, fn, options);
+        };
+        EventTarget.prototype.removeEventListener = function (this: EventTarget, type: string, fn: EventListenerOrEventListenerObject | null, options?: boolean | EventListenerOptions) {
+          if ((this === window || this === document) && fn) live.delete(key(this, type, fn, options));
+          return remove.call(this, type, fn, options);
+        };
+        const intervals = new Set<number>();
+        const setI = window.setInterval.bind(window);
+        const clearI = window.clearInterval.bind(window);
+        window.setInterval = ((fn: TimerHandler, ms?: number, ...rest: unknown[]) => {
+          const id = setI(fn, ms, ...rest);
+          intervals.add(id);
+          return id;
+        }) as typeof setInterval;
+        window.clearInterval = ((id?: number) => {
+          if (id !== undefined) intervals.delete(id);
+          clearI(id);
+        }) as typeof clearInterval;
+        let observing = 0;
+        const observe = IntersectionObserver.prototype.observe;
+        const disconnect = IntersectionObserver.prototype.disconnect;
+        const watched = new WeakSet<IntersectionObserver>();
+        IntersectionObserver.prototype.observe = function (this: IntersectionObserver, el: Element) {
+          if (!watched.has(this)) observing++;
+          watched.add(this);
+          return observe.call(this, el);
+        };
+        IntersectionObserver.prototype.disconnect = function (this: IntersectionObserver) {
+          if (watched.has(this)) observing--;
+          watched.delete(this);
+          return disconnect.call(this);
+        };
+        // Every Worker started from here on, until it is terminated.
+        const workers = new Set<Worker>();
+        const BaseWorker = window.Worker;
+        window.Worker = class extends BaseWorker {
+          constructor(url: string | URL, options?: WorkerOptions) {
+            super(url, options);
+            workers.add(this);
+          }
+          override terminate() {
+            workers.delete(this);
+            super.terminate();
+          }
+        };
+        (window as unknown as { __probe: object }).__probe = { live, intervals, observing: () => observing, workers };
+      });
+      // A string, so the test runner does not rewrite the page's dynamic import.
+      await page.evaluate("import('/src/ui/shell/app.ts').then((m) => { window.__shell = m; })");
+      const result = await page.evaluate(async () => {
+        type Probe = { live: Set<string>; intervals: Set<number>; observing: () => number; workers: Set<Worker> };
+        const { live, intervals, observing: observers, workers } = (window as unknown as { __probe: Probe }).__probe;
+        const { mountApp } = (window as unknown as { __shell: typeof import('../../src/ui/shell/app.ts') }).__shell;
+        const root = document.createElement('div');
+        document.body.append(root);
+        const app = mountApp(root);
+        const until = async (ok: () => boolean) => {
+          for (let k = 0; k < 600 && !ok(); k++) await new Promise((r) => setTimeout(r, 100));
+          return ok();
+        };
+        const ready = await until(() => app.bus.lastLine.text.startsWith('Ready') && !!root.querySelector('[data-testid=bg-svg][data-complete]'));
+        const mounted = {
+          bus: app.bus.listenerCount(), listeners: live.size, intervals: intervals.size, observers: observers(), workers: workers.size,
+          // The app's own route work shows its progress in its own bar (not in the first app's).
+          routeProgress: root.querySelectorAll('[data-testid=ride-bar] [data-testid=route-progress]').length,
+        };
+        app.dispose();
+        return { ready, mounted, disposed: { bus: app.bus.listenerCount(), listeners: [...live], intervals: intervals.size, observers: observers(), workers: workers.size, children: root.childElementCount } };
+      });
+      expect(result.ready).toBe(true);
+      // Mounted, the views observe the bus and the page (else the counts below would prove nothing).
+      expect(result.mounted.bus).toBeGreaterThanOrEqual(8);
+      expect(result.mounted.listeners).toBeGreaterThan(0);
+      expect(result.mounted.observers).toBeGreaterThan(0);
+      // Its own ride worker and route worker at least (the route one was the page's, shared, before).
+      expect(result.mounted.workers).toBeGreaterThanOrEqual(2);
+      expect(result.mounted.routeProgress).toBe(1);
+      expect(result.disposed).toEqual({ bus: 0, listeners: [], intervals: 0, observers: 0, workers: 0, children: 0 });
+      expect(errors).toEqual([]);
+      await context.close();
+    }, 120_000);
+  });
 });

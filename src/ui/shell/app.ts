@@ -9,6 +9,7 @@ import { SimClient } from '../../sim/worker/simClient.ts';
 import { mountBoardPanel } from '../board/boardPanel.ts';
 import { mountBondGraphPanel } from '../bondgraph/panel.ts';
 import { h } from '../dom.ts';
+import { fitCharts } from '../plotly.ts';
 import { mountExplorePanel } from '../explore/panel.ts';
 import { mountRideView } from '../ride/rideView.ts';
 import { SnapshotBus } from '../snapshotBus.ts';
@@ -87,6 +88,8 @@ export function mountApp(root: HTMLElement, client?: SimClient): App {
     for (const [name, el] of Object.entries(views)) el.hidden = name !== view;
     nav.mark(view);
     document.title = `${VIEW_LABEL[view]} · E-bike regeneration simulator`;
+    // Before anything paints: a chart drawn while the view was hidden is 700 px wide until fitted.
+    fitCharts(views[view]);
     bus.publishShown(view);
     // Plotly's responsive charts measure their box on window resize; they were drawn hidden or narrower.
     dispatchEvent(new Event('resize'));
