@@ -50,7 +50,8 @@ describe.runIf(browserTestsEnabled)('route import in Chromium, against Node', ()
   let harness: BrowserHarness;
   let page: Page;
   beforeAll(async () => {
-    harness = await startBrowserHarness();
+    // The dev server: the page imports the route-import modules themselves (/src/…), which a build does not serve.
+    harness = await startBrowserHarness({ dev: true });
     ({ page } = await harness.openPage({ waitForReady: false }));
     // A string, so the test runner does not rewrite the page's import() as its own.
     await page.evaluate(`(async () => {

@@ -1,5 +1,6 @@
 /**
- * Shared set-up for the Chromium tests: a Vite dev server on localhost and Debian's
+ * Shared set-up for the Chromium tests: the app from the run's production build (or the Vite dev
+ * server, for a file that imports /src/ modules into the page) on localhost, and Debian's
  * Chromium driven by playwright-core, with every request off localhost refused, as on
  * a machine without network. Browser test files are skipped where Chromium is missing,
  * except under CI, which installs it.
@@ -26,7 +27,8 @@ export interface BrowserHarness {
 /** dev: the Vite dev server, for a test that imports /src/ modules into the page; else the run's production build. */
 export async function startBrowserHarness(options: { dev?: boolean } = {}): Promise<BrowserHarness> {
   // The run's shared server (tests/browser/sharedServer.ts) when there is one; else one of this file's own.
-  const shared = (!options.dev && inject('browserBuiltBase')) || inject('browserBase');
+  const built = options.dev ? '' : inject('browserBuiltBase');
+  const shared = built || inject('browserBase');
   let server: ViteDevServer | undefined;
   if (!shared) {
     server = await createServer({ root, logLevel: 'error', server: { host: '127.0.0.1', port: 0, hmr: false } });
@@ -44,7 +46,19 @@ export async function startBrowserHarness(options: { dev?: boolean } = {}): Prom
       const page = await context.newPage({ viewport: { width: 1300, height: 1400 } });
       const errors: string[] = [];
       page.on('pageerror', (e) => errors.push(e.message));
-      await page.route('**/*', (route) => (route.request().url().startsWith(base) ? route.continue() : route.abort()));
+      await page.route('**/*', (route) => {
+        const url = route.request().url();
+        if (!url.startsWith(base)) return route.abort();
+        // A build has no /src/ (its preview would answer with index.html): say which harness the file needs.
+        if (built && new URL(url).pathname.startsWith('/src/')) {
+          const why = `${new URL(url).pathname}: the production build serves no /src/ modules; a file that imports them into the page starts its harness with { dev: true }`;
+          // In the page's errors, and on stderr for a test that fails first on the import itself.
+          errors.push(why);
+          console.warn(why);
+          return route.fulfill({ status: 404, contentType: 'text/plain', body: 'not in the build' });
+        }
+        return route.continue();
+      });
       if (initScript) await page.addInitScript(initScript);
       await page.goto(base + path);
       // Generous: on a two-core machine three browser files start servers and Chromium at once.

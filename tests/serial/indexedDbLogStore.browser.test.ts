@@ -9,7 +9,8 @@ import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from '.
 describe.runIf(browserTestsEnabled)('IndexedDbLogStore in Chromium', () => {
   let harness: BrowserHarness;
   beforeAll(async () => {
-    harness = await startBrowserHarness();
+    // The dev server: the page imports the store's modules themselves (/src/…), which a build does not serve.
+    harness = await startBrowserHarness({ dev: true });
   });
   afterAll(async () => {
     await harness?.close();
