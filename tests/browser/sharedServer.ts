@@ -35,28 +35,57 @@ function mayRunBrowserFiles(argv: readonly string[] = process.argv): boolean {
   return filters.length === 0 || filters.some((f) => f.includes('browser'));
 }
 
+interface Servers {
+  browserBase: string;
+  browserBuiltBase: string;
+  close(): Promise<void>;
+}
+
+async function startServers(): Promise<Servers> {
+  const root = fileURLToPath(new URL('../..', import.meta.url));
+  const server = await createServer({ root, logLevel: 'error', server: { host: '127.0.0.1', port: 0, hmr: false } });
+  await server.listen();
+  const browserBase = `http://127.0.0.1:${(server.httpServer!.address() as AddressInfo).port}`;
+  if (!mayRunBrowserFiles()) return { browserBase, browserBuiltBase: '', close: () => server.close() };
+  // The app as users get it: one build for the run, in a directory of its own (never the repo's dist/).
+  const outDir = mkdtempSync(join(tmpdir(), 'ebike-built-'));
+  await build({ root, logLevel: 'error', build: { outDir, emptyOutDir: true } });
+  const built = await preview({ root, logLevel: 'error', build: { outDir }, preview: { host: '127.0.0.1', port: 0, strictPort: false } });
+  return {
+    browserBase,
+    browserBuiltBase: `http://127.0.0.1:${(built.httpServer.address() as AddressInfo).port}`,
+    async close() {
+      await server.close();
+      await new Promise<void>((done) => built.httpServer.close(() => done()));
+      rmSync(outDir, { recursive: true, force: true });
+    },
+  };
+}
+
+/**
+ * vitest calls a global setup once per project (vitest.config.ts has two, and the root config
+ * makes a third): one set of servers for all of them, kept on globalThis since each project may
+ * load this module afresh, and closed by the last teardown. Three builds cost ~20 s of wall time
+ * on two cores before the first test.
+ */
+const SHARED = Symbol.for('ebike-regen-sim.browserServers');
+type Shared = { servers: Promise<Servers>; users: number };
+
 export default async function setup(project: TestProject): Promise<() => Promise<void>> {
   if (!browserTestsEnabled) {
     project.provide('browserBase', '');
     project.provide('browserBuiltBase', '');
     return async () => {};
   }
-  const root = fileURLToPath(new URL('../..', import.meta.url));
-  const server = await createServer({ root, logLevel: 'error', server: { host: '127.0.0.1', port: 0, hmr: false } });
-  await server.listen();
-  project.provide('browserBase', `http://127.0.0.1:${(server.httpServer!.address() as AddressInfo).port}`);
-  if (!mayRunBrowserFiles()) {
-    project.provide('browserBuiltBase', '');
-    return () => server.close();
-  }
-  // The app as users get it: one build for the run, in a directory of its own (never the repo's dist/).
-  const outDir = mkdtempSync(join(tmpdir(), 'ebike-built-'));
-  await build({ root, logLevel: 'error', build: { outDir, emptyOutDir: true } });
-  const built = await preview({ root, logLevel: 'error', build: { outDir }, preview: { host: '127.0.0.1', port: 0, strictPort: false } });
-  project.provide('browserBuiltBase', `http://127.0.0.1:${(built.httpServer.address() as AddressInfo).port}`);
+  const g = globalThis as { [SHARED]?: Shared };
+  const shared = (g[SHARED] ??= { servers: startServers(), users: 0 });
+  shared.users++;
+  const servers = await shared.servers;
+  project.provide('browserBase', servers.browserBase);
+  project.provide('browserBuiltBase', servers.browserBuiltBase);
   return async () => {
-    await server.close();
-    await new Promise<void>((done) => built.httpServer.close(() => done()));
-    rmSync(outDir, { recursive: true, force: true });
+    if (--shared.users > 0) return;
+    delete g[SHARED];
+    await servers.close();
   };
 }
