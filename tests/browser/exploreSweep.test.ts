@@ -67,7 +67,7 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
   const dir = mkdtempSync(join(tmpdir(), 'ebike-sweep-'));
 
   beforeAll(async () => {
-    harness = await startBrowserHarness({ dev: true });
+    harness = await startBrowserHarness();
   });
   afterAll(async () => {
     await harness?.close();
@@ -355,35 +355,6 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
     await page.close();
   });
 
-  it('mounts to the views\' contract: after dispose nothing is subscribed, no pool worker lives and the element is empty', async () => {
-    const { page, errors } = await harness.openPage({ initScript: WORKER_PROBE });
-    const before = await probe(page);
-    // A string, so the test runner does not rewrite the page's dynamic import.
-    const result = (await page.evaluate(`(async () => {
-      const { mountExplorePanel } = await import('/src/ui/explore/panel.ts');
-      let subscribed = 0;
-      const bus = { observeSnapshots: () => (subscribed++, () => void subscribed--) };
-      const el = document.createElement('section');
-      document.body.append(el);
-      const dispose = mountExplorePanel(el, { bus, keepButton: document.createElement('button') });
-      const during = subscribed;
-      const q = (id) => el.querySelector('[data-testid=' + id + ']');
-      q('explore-curves').open = true;
-      q('explore-run').click();
-      const probe = window.__poolProbe;
-      for (let k = 0; k < 600 && probe.live === 0; k++) await new Promise((r) => setTimeout(r, 50));
-      const workersDuring = probe.live;
-      dispose();
-      return { during, after: subscribed, workersDuring, workersAfter: probe.live, children: el.childElementCount };
-    })()`)) as { during: number; after: number; workersDuring: number; workersAfter: number; children: number };
-    expect(before.live).toBe(0);
-    expect(result.during).toBe(1);
-    expect(result.workersDuring).toBeGreaterThan(0);
-    expect(result).toMatchObject({ after: 0, workersAfter: 0, children: 0 });
-    expect(errors).toEqual([]);
-    await page.close();
-  });
-
   it('rides a custom rule as a strategy, and refuses a malformed one at its line and column', async () => {
     const { page, errors } = await harness.openPage();
     await showView(page, 'explore');
@@ -406,5 +377,44 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
     await expect.poll(() => statusText(page), { timeout: 60_000 }).toMatch(/^Done: 2 runs in [\d.]+ s, 0 failed\./);
     expect(errors).toEqual([]);
     await page.close();
+  });
+
+  describe('on the dev server: it imports /src/ modules into the page', () => {
+    let dev: BrowserHarness;
+    beforeAll(async () => {
+      dev = await startBrowserHarness({ dev: true });
+    });
+    afterAll(async () => {
+      await dev?.close();
+    });
+
+    it('mounts to the views\' contract: after dispose nothing is subscribed, no pool worker lives and the element is empty', async () => {
+      const { page, errors } = await dev.openPage({ initScript: WORKER_PROBE });
+      const before = await probe(page);
+      // A string, so the test runner does not rewrite the page's dynamic import.
+      const result = (await page.evaluate(`(async () => {
+        const { mountExplorePanel } = await import('/src/ui/explore/panel.ts');
+        let subscribed = 0;
+        const bus = { observeSnapshots: () => (subscribed++, () => void subscribed--) };
+        const el = document.createElement('section');
+        document.body.append(el);
+        const dispose = mountExplorePanel(el, { bus, keepButton: document.createElement('button') });
+        const during = subscribed;
+        const q = (id) => el.querySelector('[data-testid=' + id + ']');
+        q('explore-curves').open = true;
+        q('explore-run').click();
+        const probe = window.__poolProbe;
+        for (let k = 0; k < 600 && probe.live === 0; k++) await new Promise((r) => setTimeout(r, 50));
+        const workersDuring = probe.live;
+        dispose();
+        return { during, after: subscribed, workersDuring, workersAfter: probe.live, children: el.childElementCount };
+      })()`)) as { during: number; after: number; workersDuring: number; workersAfter: number; children: number };
+      expect(before.live).toBe(0);
+      expect(result.during).toBe(1);
+      expect(result.workersDuring).toBeGreaterThan(0);
+      expect(result).toMatchObject({ after: 0, workersAfter: 0, children: 0 });
+      expect(errors).toEqual([]);
+      await page.close();
+    });
   });
 });
