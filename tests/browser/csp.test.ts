@@ -12,7 +12,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { build, preview, type PreviewServer } from 'vite';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import { CSP_HEADER, CSP_META } from '../../vite.csp.ts';
 import { browserTestsEnabled, root, startBrowserHarness, type BrowserHarness, showView } from './harness.ts';
 import { cspViolations, RECORD_CSP_VIOLATIONS, watchCspConsole } from './helpers/csp.ts';
@@ -34,7 +34,10 @@ describe.runIf(browserTestsEnabled)('Content-Security-Policy in Chromium', () =>
   });
 
   it('the dev server sends the policy as a header and in a meta, and the meta leaves out frame-ancestors', async () => {
-    const response = await fetch(`${harness.base}/`);
+    // The run's dev server (tests/browser/sharedServer.ts); the harness's pages load from the build.
+    const devBase = inject('browserBase');
+    expect(devBase).not.toBe('');
+    const response = await fetch(`${devBase}/`);
     expect(response.headers.get('content-security-policy')).toBe(CSP_HEADER);
     expect(response.headers.get('x-frame-options')).toBe('DENY');
     expect(CSP_HEADER).toMatch(/^default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; /);
@@ -127,17 +130,25 @@ describe.runIf(browserTestsEnabled)('Content-Security-Policy in Chromium', () =>
   });
 
   describe('the production build', () => {
-    let server: PreviewServer;
+    let server: PreviewServer | undefined;
     let out: string;
     let base: string;
     beforeAll(async () => {
+      // The run's build when there is one (tests/browser/sharedServer.ts), else one of this file's own.
+      if (inject('browserBuiltBase') && inject('browserBuiltDir')) {
+        out = inject('browserBuiltDir');
+        base = inject('browserBuiltBase');
+        return;
+      }
       out = mkdtempSync(join(tmpdir(), 'ebike-dist-'));
       await build({ root, logLevel: 'error', build: { outDir: out, emptyOutDir: true } });
       server = await preview({ root, logLevel: 'error', build: { outDir: out }, preview: { host: '127.0.0.1', port: 0 } });
       base = `http://127.0.0.1:${(server.httpServer.address() as AddressInfo).port}`;
     }, 240_000);
     afterAll(async () => {
-      await new Promise<void>((resolve) => server?.httpServer.close(() => resolve()));
+      const own = server;
+      if (!own) return;
+      await new Promise<void>((resolve) => own.httpServer.close(() => resolve()));
       rmSync(out, { recursive: true, force: true });
     });
 

@@ -21,6 +21,8 @@ declare module 'vitest' {
     browserBase: string;
     /** A production build of the app, served once for the run (pages load in ~2 s instead of ~3.3 s); '' when off. */
     browserBuiltBase: string;
+    /** That build's directory (index.html, _headers), for a test that reads the files; '' when off. */
+    browserBuiltDir: string;
   }
 }
 
@@ -38,6 +40,7 @@ function mayRunBrowserFiles(argv: readonly string[] = process.argv): boolean {
 interface Servers {
   browserBase: string;
   browserBuiltBase: string;
+  browserBuiltDir: string;
   close(): Promise<void>;
 }
 
@@ -46,7 +49,7 @@ async function startServers(): Promise<Servers> {
   const server = await createServer({ root, logLevel: 'error', server: { host: '127.0.0.1', port: 0, hmr: false } });
   await server.listen();
   const browserBase = `http://127.0.0.1:${(server.httpServer!.address() as AddressInfo).port}`;
-  if (!mayRunBrowserFiles()) return { browserBase, browserBuiltBase: '', close: () => server.close() };
+  if (!mayRunBrowserFiles()) return { browserBase, browserBuiltBase: '', browserBuiltDir: '', close: () => server.close() };
   // The app as users get it: one build for the run, in a directory of its own (never the repo's dist/).
   const outDir = mkdtempSync(join(tmpdir(), 'ebike-built-'));
   await build({ root, logLevel: 'error', build: { outDir, emptyOutDir: true } });
@@ -54,6 +57,7 @@ async function startServers(): Promise<Servers> {
   return {
     browserBase,
     browserBuiltBase: `http://127.0.0.1:${(built.httpServer.address() as AddressInfo).port}`,
+    browserBuiltDir: outDir,
     async close() {
       await server.close();
       await new Promise<void>((done) => built.httpServer.close(() => done()));
@@ -75,6 +79,7 @@ export default async function setup(project: TestProject): Promise<() => Promise
   if (!browserTestsEnabled) {
     project.provide('browserBase', '');
     project.provide('browserBuiltBase', '');
+    project.provide('browserBuiltDir', '');
     return async () => {};
   }
   const g = globalThis as { [SHARED]?: Shared };
@@ -83,6 +88,7 @@ export default async function setup(project: TestProject): Promise<() => Promise
   const servers = await shared.servers;
   project.provide('browserBase', servers.browserBase);
   project.provide('browserBuiltBase', servers.browserBuiltBase);
+  project.provide('browserBuiltDir', servers.browserBuiltDir);
   return async () => {
     if (--shared.users > 0) return;
     delete g[SHARED];
