@@ -183,8 +183,10 @@ describe.runIf(browserTestsEnabled)('the dashboard in Chromium, offline', () => 
     await expect.poll(() => readAmps(page), { timeout: 10_000 }).toBeLessThan(-0.3);
     // The change is a mark on the charts and a line of the summary.
     await expect.poll(() => page.getByTestId('summary').innerText()).toMatch(/Drive mode: battery → regeneration/);
-    const marks = await page.evaluate(() => ((document.getElementById('plot-live') as unknown as { layout: { shapes?: { x0: number }[] } }).layout.shapes ?? []).length);
-    expect(marks).toBeGreaterThanOrEqual(1);
+    // The charts draw their marks at their own pace (4 times a second, after the rows: src/ui/ride/rideView.ts),
+    // so the mark can land after the summary's line: a wait for it, not a read.
+    const marks = () => page.evaluate(() => ((document.getElementById('plot-live') as unknown as { layout: { shapes?: { x0: number }[] } }).layout.shapes ?? []).length);
+    await expect.poll(marks, { timeout: 10_000 }).toBeGreaterThanOrEqual(1);
     expect(errors).toEqual([]);
     await page.close();
   });
