@@ -56,12 +56,17 @@ enum {
 };
 /* The drive's kinks (road_eval.sw): each a continuous switching function of the state whose
  * zero is where a min/max of the drive changes branch. */
-enum { K_GLO, K_GHI, K_GMIN, K_GMAX, K_TAUP, K_TAU0, K_PAS, K_CMD, K_POS, K_PH, K_IB, K_T0, K_TMIN, K_LMIN, K_BRK, K_RGATE, NK };
-enum { G_VLOW, G_VHIGH, G_XMAX, G_TMAX, G_SURF, G_GSTEP, G_STOP, G_WALK, G_CHAIN, G_MOTION, G_EMPTY, G_FULL, G_K0,
+enum { K_GLO, K_GHI, K_GMIN, K_GMAX, K_TAUP, K_TAU0, K_PAS, K_CMD, K_POS, K_PH, K_IB, K_HT0, K_HTF, K_HLT, K_BRK, K_RGATE, NK };
+enum { G_VLOW, G_VHIGH, G_XMAX, G_TMAX, G_SURF, G_GSTEP, G_STOP, G_WALK, G_CHAIN, G_MOTION, G_EMPTY, G_FULL, G_ZONE, G_K0,
        NG = G_K0 + NK };
 _Static_assert(NG <= ROAD_PROFILE_GUARDS, "road_profile counts every guard");
 enum { RS_RIDE = 0, RS_WALK = 1, RS_STAND = 2, RS_HELD = 3 };
 enum { BR_NONE = 0, BR_STOP = 1 };
+/* The speed rules' zones (road_rider.h): full drive below the first level; held exactly on the
+ * target (drive between 0 and the full drive) or on the limit (brakes below, drive up to the full
+ * drive if no lower target); coasting between a target and a higher limit; braking down to the
+ * limit at the stop-sign deceleration from above it. Z_NONE: not yet chosen (classify_modes). */
+enum { Z_NONE = -1, Z_FULL = 0, Z_HOLD_T = 1, Z_COAST = 2, Z_HOLD_L = 3, Z_ABOVE_L = 4 };
 
 #define MAX_EVENTS_PER_STEP 64
 #define MAX_STEPS_PER_CALL 2000000L
@@ -73,6 +78,9 @@ enum { BR_NONE = 0, BR_STOP = 1 };
 /* The first adaptive step after a dwell: 1/16 s, what the integrated dwell handed on (five times
  * the sliver its located end left); 1e-3 s, 0.01, 0.03, 0.1, 0.2 s measured no better (docs/model.md). */
 #define PULL_AWAY_STEP_S 0.0625
+#ifndef ZONE_NEWTON_ITERS
+#define ZONE_NEWTON_ITERS 1
+#endif
 
 typedef struct {
   int rstate, brake, motion;
@@ -80,6 +88,7 @@ typedef struct {
   int stop_k;    /* the next stop sign */
   int chain;     /* the regeneration chain conducts */
   int empty, full;
+  int zone;      /* riding forward, not braking for a sign: where the speed rules put the drive (Z_*) */
   double t_go;   /* standing: the dwell ends */
   double a_brake; /* braking to a stop sign: the planned deceleration, m/s² */
   double crr;    /* rolling coefficient of the locked surface segment */
@@ -164,15 +173,14 @@ static void derive(road *r) {
   d->throttle = s[PLANT_S_THROTTLE];
   d->pas_per_unit = s[PLANT_S_PAS_LEVEL] * s[PLANT_S_PAS_GAIN];
   /* Fastest dynamics an explicit fixed step must resolve: the RC pair, the winding's
-   * thermal time, the motor's back-EMF damping of the bike m_eff·r²·R/Ke², the speed-limit
-   * and target-speed tracking rate. */
+   * thermal time, the motor's back-EMF damping of the bike m_eff·r²·R/Ke² (the speed rules
+   * hold exactly: no time constant of their own). */
   double tf = s[PLANT_S_BATT_TAU];
   const double tth = s[PLANT_S_MOTOR_RTH] * s[PLANT_S_MOTOR_CTH];
   if (tth < tf) tf = tth;
   const double ke = d->mot.ke, rr = d->veh.r;
   const double tm = d->veh.m_eff_kg * rr * rr * (d->mot.r20 * 0.5 + d->bat.r0) / (ke * ke);
   if (tm < tf) tf = tm;
-  if ((d->rid.v_target > 0.0 || d->rid.v_limit > 0.0) && 1.0 / RR_TRACK_RATE_PER_S < tf) tf = 1.0 / RR_TRACK_RATE_PER_S;
   d->tau_fast_s = tf;
   r->soc_rate_i = NAN; /* the battery's constants may have changed: nothing reused */
 }
@@ -267,7 +275,8 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   const int riding = m->rstate == RS_RIDE && motion >= 0;
   const int driving = riding && (best || m->brake == BR_NONE);
   e->tau_c = driving ? rr_crank_torque(&d->rid, e->w_c > 0.0 ? e->w_c : 0.0, d->rid.power_w) : 0.0;
-  const int kinks = driving && !best && motion > 0;
+  /* Only under the full drive do its kinks move v̇: held or coasting, they only split the drive. */
+  const int kinks = driving && !best && motion > 0 && m->zone == Z_FULL;
   if (kinks) {
     /* Where rr_gear's clamps and rr_crank_torque's bounds change branch. */
     if (d->rid.shifts) {
@@ -328,30 +337,34 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
       e->sw[K_IB] = c_full.sw_ib;
     }
   }
-  /* The rider's speed rules, continuous in v (no events): toward the target speed the drive
-   * eases to what holds v̇ = −k·(v − v_t); at the speed limit the drive, then the brakes,
-   * hold v̇ = −k·(v − v_lim). Both start from the resistance, so on the target or limit the
-   * speed is held exactly. */
+  /* The rider's speed rules by zone (road_rider.h; the zone is a mode, switched at events). On a
+   * hold the drive is the resistance, so v̇ = 0 exactly; the K_HOLD_* guards end the hold where
+   * the drive it needs leaves [0, top]. Clamped there, so the right-hand side stays continuous
+   * through a guard's zero within the step that crosses it. */
   const double f_full = d->mot.ke * i_full * vp->inv_r + e->f_rider;
   double f_want = f_full, f_b = 0.0;
-  if (driving && !best && motion > 0) {
-    const double mk = vp->m_eff_kg * RR_TRACK_RATE_PER_S;
-    if (d->rid.v_target > 0.0) {
-      double ft = e->resist - mk * (v - d->rid.v_target);
-      e->sw[K_T0] = ft;
-      if (ft < 0.0) ft = 0.0;
-      e->sw[K_TMIN] = f_want - ft;
-      if (ft < f_want) f_want = ft;
-    }
-    if (d->rid.v_limit > 0.0) {
-      const double fl = e->resist - mk * (v - d->rid.v_limit);
-      e->sw[K_LMIN] = f_want - fl;
-      if (fl < f_want) f_want = fl;
-    }
-    e->sw[K_BRK] = f_want;
-    if (f_want < 0.0) {
-      f_b = -f_want;
+  if (driving && !best && motion > 0 && m->zone > Z_FULL) {
+    const double f_top = rr_drives_at_limit(&d->rid) ? f_full : 0.0;
+    if (m->zone == Z_HOLD_T) {
+      e->sw[K_HT0] = e->resist;
+      e->sw[K_HTF] = f_full - e->resist;
+      f_want = e->resist < f_full ? e->resist : f_full;
+      if (f_want < 0.0) f_want = 0.0;
+    } else if (m->zone == Z_COAST) {
       f_want = 0.0;
+    } else {
+      if (m->zone == Z_HOLD_L) {
+        e->sw[K_HLT] = f_top - e->resist;
+        f_want = e->resist;
+      } else {
+        f_want = e->resist - vp->m_eff_kg * d->rid.a_stop;
+      }
+      if (f_want > f_top) f_want = f_top;
+      e->sw[K_BRK] = f_want;
+      if (f_want < 0.0) {
+        f_b = -f_want;
+        f_want = 0.0;
+      }
     }
   }
   const double scale = f_full > 0.0 ? (f_want < f_full ? f_want / f_full : 1.0) : 0.0;
@@ -553,6 +566,19 @@ static void guards_of(road *r, double t, const double *x, double *g, int with_ev
   g[G_MOTION] = 1.0;
   if (m->rstate == RS_RIDE && m->motion > 0) g[G_MOTION] = x[XV];
   if (m->rstate == RS_RIDE && m->motion < 0) g[G_MOTION] = -x[XV];
+  g[G_ZONE] = 1.0;
+  if (m->rstate == RS_RIDE && m->motion > 0 && m->brake == BR_NONE) {
+    const rr_params *rp = &r->d.rid;
+    if (m->zone == Z_FULL) {
+      const double lv = rr_first_level(rp);
+      if (lv > 0.0) g[G_ZONE] = lv - v;
+    } else if (m->zone == Z_COAST) {
+      g[G_ZONE] = v - rp->v_target;
+      if (rp->v_limit > 0.0 && rp->v_limit - v < g[G_ZONE]) g[G_ZONE] = rp->v_limit - v;
+    } else if (m->zone == Z_ABOVE_L) {
+      g[G_ZONE] = v - rp->v_limit;
+    }
+  }
   g[G_EMPTY] = m->empty ? EMPTY_RESUME_SOC - x[XSOC] : x[XSOC];
   g[G_FULL] = m->full ? x[XSOC] - FULL_RESUME_SOC : 1.0 - x[XSOC];
   if (!with_eval) return;
@@ -828,6 +854,60 @@ static void classify_modes(road *r) {
   }
 }
 
+/* ---- the speed rules' zones ------------------------------------------------------------- */
+
+/* The zone a speed is in by the levels alone (exactly on a level: its hold). */
+static int zone_by_speed(const rr_params *p, double v, double tol) {
+  const double lv = rr_first_level(p);
+  if (!(lv > 0.0) || v < lv - tol) return Z_FULL;
+  if (rr_target_first(p)) {
+    if (v <= p->v_target + tol) return Z_HOLD_T;
+    if (!(p->v_limit > 0.0) || v < p->v_limit - tol) return Z_COAST;
+  }
+  return v <= p->v_limit + tol ? Z_HOLD_L : Z_ABOVE_L;
+}
+
+/* A hold the drive cannot keep gives way at once: to coasting where the resistance is below the
+ * drive's floor, to the full drive where it is above its top. */
+static int settle_zone(road *r, const double *x, double v, int z) {
+  if (z != Z_HOLD_T && z != Z_HOLD_L) return z;
+  road_modes m = r->m;
+  m.zone = z;
+  road_eval e;
+  eval_at(r, &m, x, v, 0, &e);
+  if (z == Z_HOLD_T) return e.sw[K_HT0] < 0.0 ? Z_COAST : e.sw[K_HTF] < 0.0 ? Z_FULL : Z_HOLD_T;
+  return e.sw[K_HLT] < 0.0 ? (rr_drives_at_limit(&r->d.rid) ? Z_FULL : Z_COAST) : Z_HOLD_L;
+}
+
+/* After an event: a zone guard or a hold's bound crossed moves the zone explicitly (the located
+ * state may sit a rounding short of the level, where classifying by speed would find the old zone);
+ * otherwise a zone not yet chosen is chosen from the speed, within 1e-9 of a level. */
+static void update_zone(road *r, const int *crossed) {
+  road_modes *m = &r->m;
+  const double *x = r->y.x;
+  if (!(m->rstate == RS_RIDE && m->motion > 0 && m->brake == BR_NONE)) {
+    m->zone = Z_NONE;
+    return;
+  }
+  const rr_params *p = &r->d.rid;
+  const double v = x[XV];
+  int z = m->zone;
+  if (z == Z_NONE) {
+    z = zone_by_speed(p, v, 1e-9 * rr_first_level(p));
+  } else if (crossed && crossed[G_ZONE]) {
+    if (z == Z_FULL) z = rr_target_first(p) ? Z_HOLD_T : Z_HOLD_L;
+    else if (z == Z_COAST) z = !(p->v_limit > 0.0) || v - p->v_target <= p->v_limit - v ? Z_HOLD_T : Z_HOLD_L;
+    else if (z == Z_ABOVE_L) z = Z_HOLD_L;
+  } else if (crossed && z == Z_HOLD_T && crossed[G_K0 + K_HT0]) {
+    z = Z_COAST;
+  } else if (crossed && z == Z_HOLD_T && crossed[G_K0 + K_HTF]) {
+    z = Z_FULL;
+  } else if (crossed && z == Z_HOLD_L && crossed[G_K0 + K_HLT]) {
+    z = rr_drives_at_limit(p) ? Z_FULL : Z_COAST;
+  }
+  m->zone = settle_zone(r, x, v, z);
+}
+
 /* The side of each drive kink the state is on (a kink just crossed: on_events_cb). */
 static void set_ksides(road *r) {
   road_modes *m = &r->m;
@@ -845,7 +925,9 @@ static int modes_differ(const road_modes *a, const road_modes *b) {
 /* After a table or setting changed: nothing cached holds. */
 static void classify(road *r) {
   r->mode_gen++;
+  r->m.zone = Z_NONE;
   classify_modes(r);
+  update_zone(r, NULL);
   set_ksides(r);
 }
 
@@ -911,7 +993,9 @@ static void on_events_cb(void *ctx, hy_state *y, const int *crossed) {
   for (int k = 0; k < NK; ++k) kold[k] = m->kside[k];
   const int chain_old = m->chain, surf_old = m->surf, fwd_old = m->rstate == RS_WALK || m->motion >= 0;
   const double step_old = m->step_next_x;
+  const int zone_old = m->zone;
   classify_modes(r);
+  update_zone(r, crossed);
   /* A boundary located on its near side (the located state a hair short of it) is passed
    * all the same, or it would be found again a hair on: the chain's window, a surface
    * boundary, a grade step, a kink. */
@@ -920,7 +1004,8 @@ static void on_events_cb(void *ctx, hy_state *y, const int *crossed) {
   if (crossed[G_GSTEP] && m->step_next_x == step_old) m->step_next_x = next_grade_step(r, step_old);
   if (modes_differ(&before, m)) r->mode_gen++;
   set_ksides(r);
-  for (int k = 0; k < NK; ++k)
+  /* (A zone changed, the kinks' sides are the new zone's, read afresh.) */
+  for (int k = 0; k < NK && m->zone == zone_old; ++k)
     if (crossed[G_K0 + k] && m->kside[k] == kold[k]) m->kside[k] = -kold[k];
   check_status(r);
 }
@@ -1350,6 +1435,41 @@ static int landed(const road *r, int guard, const double *x0, const double *g1) 
  * stages). The event state is the 4th-order extension at the root, as accurate as the step.
  * Returns HY_REJECTED, HY_STEP, HY_EVENT (crossed[] set) or HY_NONFINITE.
  */
+/* The zone guard's rate, dg/dt, at a state whose acceleration is a (guards_of's branches). */
+static double zone_guard_rate(const road *r, double v, double a) {
+  const road_modes *m = &r->m;
+  const rr_params *p = &r->d.rid;
+  if (m->zone == Z_FULL) return -a;
+  if (m->zone == Z_COAST) return p->v_limit > 0.0 && p->v_limit - v < v - p->v_target ? -a : a;
+  return a;
+}
+
+static void zone_newton(road *r, hy_state *y, const double *k0, double t0, double h, double *hi, double *xh, double *gh,
+                        const int *live, const int *hunt) {
+  const hy_system *s = &ROAD_SYSTEM;
+  double xn[HY_MAX_STATES], gn[NG];
+  for (int it = 0; it < ZONE_NEWTON_ITERS; ++it) {
+    const double a = r->cache_e.accel; /* guards_cb at xh left xh's evaluation in the cache */
+    const double rate = zone_guard_rate(r, xh[XV], a);
+    if (!(fabs(rate) > 0.0)) return;
+    const double dt = -gh[G_ZONE] / rate;
+    if (!(fabs(dt) > 0.1 * y->rtol * 1e-3)) return;
+    const double th = *hi + dt / h;
+    if (!(th > 0.0 && th < 1.0)) return;
+    hy_stages sn;
+    hy_copy(sn.k[0], k0, NX);
+    hy_dp_step(s, r, y, &sn, th * h, xn, 0, NULL);
+    guards_cb(r, t0 + th * h, xn, gn);
+    /* Kept only if no other guard crossed before the corrected time. */
+    for (int j = 0; j < NG; ++j)
+      if (j != G_ZONE && live[j] && !hunt[j] && gn[j] < 0.0) return;
+    *hi = th;
+    hy_copy(xh, xn, NX);
+    hy_copy(gh, gn, NG);
+    r->prof.zone_newton++;
+  }
+}
+
 static int road_attempt(road *r, double h, int adaptive, double *h_taken, double *h_suggest, int *crossed) {
   const hy_system *s = &ROAD_SYSTEM;
   hy_state *y = &r->y;
@@ -1491,6 +1611,11 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
     hy_copy(st_full.k[0], st->k[0], NX);
     hy_dp_step(s, r, y, &st_full, hi * h, xh, 0, NULL);
     guards_cb(r, t0 + hi * h, xh, gh);
+    /* Reaching a speed level starts a hold at the speed the event state has, so its time must be
+     * the re-step's, not the extension's (after a pull-away's kinks the extension's speed can be
+     * off by 10× the tolerance, and the hold would keep that error). Newton on the re-steps:
+     * the guard is ±(v − level), its rate ±v̇. */
+    if (hunt[G_ZONE]) zone_newton(r, y, st->k[0], t0, h, &hi, xh, gh, live, hunt);
     for (int j = 0; j < NG; ++j)
       if (hunted_neg[j] && !(gh[j] < 0.0)) gh[j] = -0.0 - 1e-300;
   }
@@ -1660,7 +1785,9 @@ int road_advance_adaptive(road *r, double t_end_s) {
      * of magnitude in distance error: the step after the stop-sign plan and the pull-away's
      * kinks are where the lag builds up); a step clipped to land on t_end does not shrink
      * the next. */
-    if (taken < h) sug = fmin(sug, 5.0 * taken);
+    /* (An event at the step's very start, two guards meeting at one state, takes nothing: the next
+     * step still has a length.) */
+    if (taken < h) sug = fmin(sug, fmax(5.0 * taken, 1e-9 * (1.0 + fabs(y->t))));
     if (!clipped || sug > y->h_next) y->h_next = sug;
     if (y->h_next > max_step) y->h_next = max_step;
     if (clipped && taken == h) y->t = t_end_s;
@@ -1727,9 +1854,9 @@ const road_profile *road_get_profile(const road *r) { return &r->prof; }
 
 const char *road_guard_name(int k) {
   static const char *const names[] = {"v_low", "v_high", "x_max", "t_max", "surface", "grade_step", "stop",
-                                        "walk", "chain", "motion", "empty", "full", "k_gear_lo", "k_gear_hi",
+                                        "walk", "chain", "motion", "empty", "full", "zone", "k_gear_lo", "k_gear_hi",
                                         "k_gear_min", "k_gear_max", "k_tau_power", "k_tau_zero", "k_pas", "k_cmd",
-                                        "k_pos", "k_phase", "k_batt", "k_target0", "k_target_min", "k_limit_min",
+                                        "k_pos", "k_phase", "k_batt", "k_hold_t0", "k_hold_t_full", "k_hold_l_top",
                                         "k_brake", "k_rgate"};
   /* A name per guard: a missing one read as NULL and dropped k_rgate from the event counts' names. */
   _Static_assert(sizeof names / sizeof names[0] == NG, "one name per guard");
@@ -1768,6 +1895,8 @@ void road_eval_point(road *r, double v_mps, int hold, const road_point_state *st
   }
   const rr_params rid = r->d.rid;
   if (hold) r->d.rid.v_target = v_mps, r->d.rid.v_limit = v_mps;
+  /* (Within 1e-7 of a level is on it: a run holds the level to the event location's precision.) */
+  m.zone = zone_by_speed(&r->d.rid, v_mps, 1e-7 * rr_first_level(&r->d.rid));
   road_eval e;
   eval_at(r, &m, x, v_mps, 0, &e);
   r->d.rid = rid;

@@ -29,9 +29,6 @@
 
 #define RR_GEAR_MIN 1.2
 #define RR_GEAR_MAX 4.6
-/* How fast the rider brings the speed to the target or the limit, 1/s: a 3 s time constant,
- * slow enough that an explicit step of 10 s stays stable. */
-#define RR_TRACK_RATE_PER_S 0.3
 
 typedef struct {
   double tau_max, inv_w_cmax, power_w, g_set, inv_w_lo, inv_w_hi, eta_dt, inv_r;
@@ -41,6 +38,15 @@ typedef struct {
 } rr_params;
 
 void rr_derive(rr_params *p, const double *set);
+
+/* The limit is the first level reached from below unless a target lies below it; then the
+ * rider drives only up to the target and at the limit only brakes. */
+static inline int rr_target_first(const rr_params *p) {
+  return p->v_target > 0.0 && (!(p->v_limit > 0.0) || p->v_target < p->v_limit);
+}
+static inline int rr_drives_at_limit(const rr_params *p) { return !rr_target_first(p); }
+/* The first level the full drive rides up to, m/s (0: none). */
+static inline double rr_first_level(const rr_params *p) { return rr_target_first(p) ? p->v_target : p->v_limit > 0.0 ? p->v_limit : 0.0; }
 
 /* Continuous in ω, through ω = 0 too (a step's stages may probe a hair below zero): at rest
  * the shifting rider sits in the lowest gear. */
