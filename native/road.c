@@ -107,6 +107,7 @@ typedef struct {
   int drive_mode, chain_on, ctrl_regen;
   double throttle, pas_per_unit; /* pas_level·pas_assist_per_level */
   double tau_fast_s;             /* the fastest time constant, for fixed-step sub-steps */
+  double tau_hold_s;             /* a hold's first adaptive step: half the RC pair's or the winding's */
 } road_derived;
 
 /* One evaluation of every element at a state. */
@@ -182,6 +183,7 @@ static void derive(road *r) {
   const double tm = d->veh.m_eff_kg * rr * rr * (d->mot.r20 * 0.5 + d->bat.r0) / (ke * ke);
   if (tm < tf) tf = tm;
   d->tau_fast_s = tf;
+  d->tau_hold_s = 0.5 * (tth < s[PLANT_S_BATT_TAU] ? tth : s[PLANT_S_BATT_TAU]);
   r->soc_rate_i = NAN; /* the battery's constants may have changed: nothing reused */
 }
 
@@ -1415,6 +1417,16 @@ static double landing_dt(road *r, int *guard) {
       }
     }
   }
+  /* Held on a level, v is constant (v̇ = 0 to rounding, checked on the first stage), so braking for
+   * the next stop sign starts where v² = 2·a_stop·(x_s − x), at a known time. */
+  if (m->rstate == RS_RIDE && m->motion > 0 && m->brake == BR_NONE && (m->zone == Z_HOLD_T || m->zone == Z_HOLD_L) &&
+      m->stop_k < r->nstops) {
+    const double v = y->x[XV];
+    if (v > 0.0 && fabs(y->st.k[0][XV]) <= 1e-12 * v) {
+      const double dts = (r->stops[m->stop_k] - v * v / (2.0 * r->d.rid.a_stop) - y->x[XX]) / v;
+      if (dts > 0.0 && dts < dt) dt = dts, *guard = G_STOP;
+    }
+  }
   const double dtt = r->set[PLANT_S_MAX_TIME] - y->t;
   if (dtt > 0.0 && dtt < dt) dt = dtt, *guard = G_TMAX;
   if (!(dt > 1e-9 * (1.0 + fabs(y->t)))) dt = INFINITY, *guard = -1;
@@ -1425,6 +1437,7 @@ static double landing_dt(road *r, int *guard) {
 static int landed(const road *r, int guard, const double *x0, const double *g1) {
   if (guard == G_MOTION) return fabs(g1[G_MOTION]) <= 1e-9 * x0[XV];
   if (guard == G_CHAIN) return fabs(g1[G_CHAIN]) <= 1e-9 * (r->d.chn.vin_min + 1.0);
+  if (guard == G_STOP) return fabs(g1[G_STOP]) <= 1e-9 * (x0[XV] * x0[XV] + 1.0);
   return guard == G_TMAX && fabs(g1[G_TMAX]) <= 1e-9 * (1.0 + fabs(r->y.t));
 }
 
@@ -1779,7 +1792,9 @@ int road_advance_adaptive(road *r, double t_end_s) {
       numeric_error(r, "the state became non-finite");
       break;
     }
+    const int zone_before = r->m.zone;
     if (rc == HY_EVENT) on_events_cb(r, y, crossed);
+    const int hold_entered = r->m.zone != zone_before && (r->m.zone == Z_HOLD_T || r->m.zone == Z_HOLD_L);
     /* As hybrid.h: after an event the next step grows from the length taken (letting it
      * keep the attempted length saves a few steps but, on the bench's ride, costs an order
      * of magnitude in distance error: the step after the stop-sign plan and the pull-away's
@@ -1788,6 +1803,9 @@ int road_advance_adaptive(road *r, double t_end_s) {
     /* (An event at the step's very start, two guards meeting at one state, takes nothing: the next
      * step still has a length.) */
     if (taken < h) sug = fmin(sug, fmax(5.0 * taken, 1e-9 * (1.0 + fabs(y->t))));
+    /* A hold leaves the battery's RC pair and the winding's heat as the fastest dynamics: its first
+     * step starts from half the faster of their time constants, not from the pull-away's last. */
+    if (hold_entered && sug < r->d.tau_hold_s) sug = r->d.tau_hold_s;
     if (!clipped || sug > y->h_next) y->h_next = sug;
     if (y->h_next > max_step) y->h_next = max_step;
     if (clipped && taken == h) y->t = t_end_s;
