@@ -78,9 +78,7 @@ enum { Z_NONE = -1, Z_FULL = 0, Z_HOLD_T = 1, Z_COAST = 2, Z_HOLD_L = 3, Z_ABOVE
 /* The first adaptive step after a dwell: 1/16 s, what the integrated dwell handed on (five times
  * the sliver its located end left); 1e-3 s, 0.01, 0.03, 0.1, 0.2 s measured no better (docs/model.md). */
 #define PULL_AWAY_STEP_S 0.0625
-#ifndef ZONE_NEWTON_ITERS
-#define ZONE_NEWTON_ITERS 1
-#endif
+
 
 typedef struct {
   int rstate, brake, motion;
@@ -148,6 +146,8 @@ struct road {
   double cache_x[NXC], cache_v;
   unsigned cache_gen, mode_gen;
   double stops_made, walk_time, walk_dist, walk_count;
+  long zone_snaps;
+  double zone_snap_max;
   double max_speed, min_speed, max_rpm, min_voltage, max_temp;
   double *series;
   int srows, scap, sclosed;
@@ -280,8 +280,18 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   /* Only under the full drive do its kinks move v̇: held or coasting, they only split the drive. */
   const int kinks = driving && !best && motion > 0 && m->zone == Z_FULL;
   if (kinks) {
-    /* Where rr_gear's clamps and rr_crank_torque's bounds change branch. */
-    if (d->rid.shifts) {
+    /* Where rr_gear's clamps and rr_crank_torque's bounds change branch. Held to its power bound
+     * the rider's wheel force is η·P/v whatever the gear (τ = P/ω_c = P·g/ω), and so is pedal
+     * assist's current (∝ τ/g): there a gear clamp is no kink, and gets no event. */
+    int gear_matters = 1;
+    if (d->rid.power_w > 0.0) {
+      const double wc = e->w_c > 0.0 ? e->w_c : 0.0;
+      const double tl = d->rid.tau_max * (1.0 - wc * d->rid.inv_w_cmax);
+      e->sw[K_TAU0] = tl;
+      e->sw[K_TAUP] = tl * wc - d->rid.power_w;
+      gear_matters = !(e->sw[K_TAUP] > 0.0);
+    }
+    if (d->rid.shifts && gear_matters) {
       const double w = e->omega > 0.0 ? e->omega : 0.0, g_lo = w * d->rid.inv_w_hi, g_hi = w * d->rid.inv_w_lo;
       const double g1 = d->rid.g_set > g_lo ? d->rid.g_set : g_lo, g2 = g1 < g_hi ? g1 : g_hi;
       const double g3 = g2 > RR_GEAR_MIN ? g2 : RR_GEAR_MIN;
@@ -289,12 +299,6 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
       e->sw[K_GHI] = g_hi - g1;
       e->sw[K_GMIN] = g2 - RR_GEAR_MIN;
       e->sw[K_GMAX] = RR_GEAR_MAX - g3;
-    }
-    if (d->rid.power_w > 0.0) {
-      const double wc = e->w_c > 0.0 ? e->w_c : 0.0;
-      const double tl = d->rid.tau_max * (1.0 - wc * d->rid.inv_w_cmax);
-      e->sw[K_TAU0] = tl;
-      e->sw[K_TAUP] = tl * wc - d->rid.power_w;
     }
   }
   const double inv_gear = 1.0 / e->gear;
@@ -881,6 +885,22 @@ static int settle_zone(road *r, const double *x, double v, int z) {
   return e.sw[K_HLT] < 0.0 ? (rr_drives_at_limit(&r->d.rid) ? Z_FULL : Z_COAST) : Z_HOLD_L;
 }
 
+/* A hold starts on its level exactly. The located state is a hair off it (the crossing's time is
+ * located to 0.1 s·rtol on the step's extension, whose speed after a pull-away's kinks can be off
+ * by several tolerances): the difference in kinetic energy is an exact ledger entry, the brake's if
+ * the bike was a hair fast, the rider's if a hair slow. Moving the speed by δv where the crossing
+ * was off by δt moves the distance by only ~½·δv·δt, and every hold after it rides the level
+ * exactly, as a tight run does. */
+static void snap_to_level(road *r, double level) {
+  double *x = r->y.x;
+  const double dke = kinetic_j(r, level) - kinetic_j(r, x[XV]);
+  if (dke > 0.0) x[LPED] += dke;
+  else x[LBRAKE] -= dke;
+  r->zone_snaps++;
+  if (fabs(level - x[XV]) > r->zone_snap_max) r->zone_snap_max = fabs(level - x[XV]);
+  x[XV] = level;
+}
+
 /* After an event: a zone guard or a hold's bound crossed moves the zone explicitly (the located
  * state may sit a rounding short of the level, where classifying by speed would find the old zone);
  * otherwise a zone not yet chosen is chosen from the speed, within 1e-9 of a level. */
@@ -907,7 +927,9 @@ static void update_zone(road *r, const int *crossed) {
   } else if (crossed && z == Z_HOLD_L && crossed[G_K0 + K_HLT]) {
     z = rr_drives_at_limit(p) ? Z_FULL : Z_COAST;
   }
-  m->zone = settle_zone(r, x, v, z);
+  z = settle_zone(r, x, v, z);
+  if (z != m->zone && (z == Z_HOLD_T || z == Z_HOLD_L) && crossed && crossed[G_ZONE]) snap_to_level(r, z == Z_HOLD_T ? p->v_target : p->v_limit);
+  m->zone = z;
 }
 
 /* The side of each drive kink the state is on (a kink just crossed: on_events_cb). */
@@ -1448,41 +1470,6 @@ static int landed(const road *r, int guard, const double *x0, const double *g1) 
  * stages). The event state is the 4th-order extension at the root, as accurate as the step.
  * Returns HY_REJECTED, HY_STEP, HY_EVENT (crossed[] set) or HY_NONFINITE.
  */
-/* The zone guard's rate, dg/dt, at a state whose acceleration is a (guards_of's branches). */
-static double zone_guard_rate(const road *r, double v, double a) {
-  const road_modes *m = &r->m;
-  const rr_params *p = &r->d.rid;
-  if (m->zone == Z_FULL) return -a;
-  if (m->zone == Z_COAST) return p->v_limit > 0.0 && p->v_limit - v < v - p->v_target ? -a : a;
-  return a;
-}
-
-static void zone_newton(road *r, hy_state *y, const double *k0, double t0, double h, double *hi, double *xh, double *gh,
-                        const int *live, const int *hunt) {
-  const hy_system *s = &ROAD_SYSTEM;
-  double xn[HY_MAX_STATES], gn[NG];
-  for (int it = 0; it < ZONE_NEWTON_ITERS; ++it) {
-    const double a = r->cache_e.accel; /* guards_cb at xh left xh's evaluation in the cache */
-    const double rate = zone_guard_rate(r, xh[XV], a);
-    if (!(fabs(rate) > 0.0)) return;
-    const double dt = -gh[G_ZONE] / rate;
-    if (!(fabs(dt) > 0.1 * y->rtol * 1e-3)) return;
-    const double th = *hi + dt / h;
-    if (!(th > 0.0 && th < 1.0)) return;
-    hy_stages sn;
-    hy_copy(sn.k[0], k0, NX);
-    hy_dp_step(s, r, y, &sn, th * h, xn, 0, NULL);
-    guards_cb(r, t0 + th * h, xn, gn);
-    /* Kept only if no other guard crossed before the corrected time. */
-    for (int j = 0; j < NG; ++j)
-      if (j != G_ZONE && live[j] && !hunt[j] && gn[j] < 0.0) return;
-    *hi = th;
-    hy_copy(xh, xn, NX);
-    hy_copy(gh, gn, NG);
-    r->prof.zone_newton++;
-  }
-}
-
 static int road_attempt(road *r, double h, int adaptive, double *h_taken, double *h_suggest, int *crossed) {
   const hy_system *s = &ROAD_SYSTEM;
   hy_state *y = &r->y;
@@ -1624,11 +1611,6 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
     hy_copy(st_full.k[0], st->k[0], NX);
     hy_dp_step(s, r, y, &st_full, hi * h, xh, 0, NULL);
     guards_cb(r, t0 + hi * h, xh, gh);
-    /* Reaching a speed level starts a hold at the speed the event state has, so its time must be
-     * the re-step's, not the extension's (after a pull-away's kinks the extension's speed can be
-     * off by 10× the tolerance, and the hold would keep that error). Newton on the re-steps:
-     * the guard is ±(v − level), its rate ±v̇. */
-    if (hunt[G_ZONE]) zone_newton(r, y, st->k[0], t0, h, &hi, xh, gh, live, hunt);
     for (int j = 0; j < NG; ++j)
       if (hunted_neg[j] && !(gh[j] < 0.0)) gh[j] = -0.0 - 1e-300;
   }
