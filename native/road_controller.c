@@ -4,6 +4,7 @@
  */
 #include "road_controller.h"
 #include "plant.h"
+#include "road_blend.h"
 
 #include <math.h>
 
@@ -13,50 +14,74 @@ void rc_derive(rc_params *p, const double *s) {
   p->eta = s[PLANT_S_CTRL_EFF];
   p->inv_eta = 1.0 / p->eta;
   p->ireg_max = s[PLANT_S_CTRL_REGEN_MAX];
+  p->w_cmd = RC_CMD_BLEND * p->iph_max;
+  p->w_ph = RC_PHASE_BLEND * p->iph_max;
+  p->w_ib = RC_BATT_BLEND * p->ib_max;
 }
 
 double rc_duty_current(const rc_params *p, double d, double ve, double e, double rw, double r0) {
   return (d * ve - e) / (rw + d * d * r0 * p->inv_eta);
 }
 
-void rc_motoring(const rc_params *p, double ve, double e, double rw, double r0, double i_cmd, rc_out *o) {
-  double im = rc_duty_current(p, 1.0, ve, e, rw, r0);
-  o->limited = 0;
-  o->sw_cmd = i_cmd - im;
-  if (i_cmd < im) im = i_cmd;
-  o->sw_pos = im;
-  o->sw_ph = im - p->iph_max;
-  o->sw_ib = -1.0;
-  if (im > p->iph_max) {
-    im = p->iph_max;
-    o->limited = 1;
-  }
-  if (!(im > 0.0)) {
-    o->i_m = 0.0;
-    o->i_b = 0.0;
-    o->v_m = e;
-    o->v_bus = ve;
-    return;
-  }
-  double vm = e + rw * im;
-  double pm = vm * im;
+/* From a motor current the limits allow: terminal voltage and power, the battery current of
+ * η·V_bus·I_b = P_m in closed form. */
+static double motoring_ib(const rc_params *p, double ve, double e, double rw, double r0, double im, rc_out *o) {
+  const double vm = e + rw * im;
+  const double pm = vm * im;
   double disc = ve * ve - 4.0 * r0 * pm * p->inv_eta;
   if (disc < 0.0) disc = 0.0;
-  double ib = 2.0 * pm * p->inv_eta / (ve + sqrt(disc));
-  o->sw_ib = ib - p->ib_max;
-  if (ib > p->ib_max) {
-    ib = p->ib_max;
+  o->i_m = im;
+  o->v_m = vm;
+  return 2.0 * pm * p->inv_eta / (ve + sqrt(disc));
+}
+
+static void motoring_off(double ve, double e, rc_out *o) {
+  o->i_m = 0.0;
+  o->i_b = 0.0;
+  o->v_m = e;
+  o->v_bus = ve;
+}
+
+void rc_motoring(const rc_params *p, double ve, double e, double rw, double r0, double i_cmd, rc_out *o) {
+  const double inat = rc_duty_current(p, 1.0, ve, e, rw, r0);
+  o->sw_cmd = i_cmd - inat;
+  double im = bl_min_sat(i_cmd, inat, p->w_cmd);
+  o->sw_pos = im;
+  o->sw_ph = im - p->iph_max;
+  o->limited = o->sw_ph > -p->w_ph;
+  im = bl_min(im, p->iph_max, p->w_ph);
+  im = bl_pos(im, p->w_cmd);
+  o->sw_ib = -1.0;
+  if (!(im > 0.0)) {
+    motoring_off(ve, e, o);
+    return;
+  }
+  const double ib_raw = motoring_ib(p, ve, e, rw, r0, im, o);
+  o->sw_ib = ib_raw - p->ib_max;
+  const double ib = bl_min(ib_raw, p->ib_max, p->w_ib);
+  if (ib < ib_raw) {
+    /* Battery-limited (or in the limit's blend): the motor gets what that battery current delivers. */
     o->limited = 1;
     const double vbus = ve - r0 * ib;
-    pm = p->eta * vbus * ib;
+    double pm = p->eta * vbus * ib;
     if (pm < 0.0) pm = 0.0;
     im = 2.0 * pm / (e + sqrt(e * e + 4.0 * rw * pm));
-    vm = e + rw * im;
+    o->i_m = im;
+    o->v_m = e + rw * im;
   }
-  o->i_m = im;
   o->i_b = ib;
-  o->v_m = vm;
   o->v_bus = ve - r0 * ib;
+}
+
+void rc_motoring_at(const rc_params *p, double ve, double e, double rw, double r0, double i_m, rc_out *o) {
+  o->limited = 0;
+  o->sw_cmd = o->sw_pos = o->sw_ph = o->sw_ib = -1.0;
+  if (!(i_m > 0.0)) {
+    motoring_off(ve, e, o);
+    return;
+  }
+  o->i_b = motoring_ib(p, ve, e, rw, r0, i_m, o);
+  o->v_bus = ve - r0 * o->i_b;
 }
 
 void rc_regen(const rc_params *p, double ve, double e, double rw, double r0, double v_charge_max, double i_req,

@@ -17,8 +17,23 @@
 #ifndef EBIKE_ROAD_CONTROLLER_H
 #define EBIKE_ROAD_CONTROLLER_H
 
+/* Smooth limits (road_blend.h, docs/model.md "Smooth limits"), assumptions: the controller's
+ * current limiting is soft over ± these fractions of the phase limit (the command against
+ * I_nat(1), the assist against the throttle and max(0, ·); the phase limit) and of the battery
+ * limit. A width of zero is the exact limit, whose kink road.c then locates as an event. */
+#ifndef RC_CMD_BLEND
+#define RC_CMD_BLEND 0.0
+#endif
+#ifndef RC_PHASE_BLEND
+#define RC_PHASE_BLEND 0.1
+#endif
+#ifndef RC_BATT_BLEND
+#define RC_BATT_BLEND 0.1
+#endif
+
 typedef struct {
   double iph_max, ib_max, eta, inv_eta, ireg_max;
+  double w_cmd, w_ph, w_ib; /* blend widths, A */
 } rc_params;
 
 typedef struct {
@@ -37,6 +52,9 @@ void rc_derive(rc_params *p, const double *set);
 /* I_nat(d): the current duty d drives, before limits. */
 double rc_duty_current(const rc_params *p, double d, double ve, double e, double rw, double r0);
 void rc_motoring(const rc_params *p, double ve, double e, double rw, double r0, double i_cmd, rc_out *o);
+/* Motoring at a motor current i_m the limits already allow (rc_motoring's own I_m scaled down by
+ * a speed rule): the battery side only, no limit applied again. */
+void rc_motoring_at(const rc_params *p, double ve, double e, double rw, double r0, double i_m, rc_out *o);
 void rc_regen(const rc_params *p, double ve, double e, double rw, double r0, double v_charge_max, double i_req,
               rc_out *o);
 
