@@ -281,20 +281,18 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   /* Only under the full drive do its kinks move v̇: held or coasting, they only split the drive. */
   const int kinks = driving && !best && motion > 0 && m->zone == Z_FULL;
   if (kinks) {
-    /* Where rr_gear's clamps and rr_crank_torque's bounds change branch, for those not blended
-     * smooth (a width of zero: road_blend.h). Held to its power bound the rider's wheel force is
+    /* Where rr_gear's clamps and rr_crank_torque's bounds change branch. Held to its power bound the rider's wheel force is
      * η·P/v whatever the gear (τ = P/ω_c = P·g/ω), and so is pedal assist's current (∝ τ/g):
      * there a gear clamp is no kink, and gets no event. */
     int gear_matters = 1;
     if (d->rid.power_w > 0.0) {
       const double wc = e->w_c > 0.0 ? e->w_c : 0.0;
       const double tl = d->rid.tau_max * (1.0 - wc * d->rid.inv_w_cmax);
-      if (d->rid.w_tau0 == 0.0) e->sw[K_TAU0] = tl;
-      const double sp = bl_pos(tl, d->rid.w_tau0) * wc - d->rid.power_w;
-      if (d->rid.w_tau == 0.0) e->sw[K_TAUP] = sp;
-      gear_matters = !(sp > 0.0);
+      e->sw[K_TAU0] = tl;
+      e->sw[K_TAUP] = tl * wc - d->rid.power_w;
+      gear_matters = !(e->sw[K_TAUP] > 0.0);
     }
-    if (d->rid.shifts && gear_matters && d->rid.w_gear == 0.0) {
+    if (d->rid.shifts && gear_matters) {
       const double w = e->omega > 0.0 ? e->omega : 0.0, g_lo = w * d->rid.inv_w_hi, g_hi = w * d->rid.inv_w_lo;
       const double g1 = d->rid.g_set > g_lo ? d->rid.g_set : g_lo, g2 = g1 < g_hi ? g1 : g_hi;
       const double g3 = g2 > RR_GEAR_MIN ? g2 : RR_GEAR_MIN;
@@ -336,14 +334,13 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
     double i_cmd = d->throttle > 0.0 ? rc_duty_current(&d->ctl, d->throttle, e->ve, e->e, e->rw, r_dis) : 0.0;
     const double i_pas = d->pas_per_unit * e->tau_c * inv_gear / d->mot.ke;
     const rc_params *cp = &d->ctl;
-    if (kinks && d->throttle > 0.0 && d->pas_per_unit > 0.0 && cp->w_cmd == 0.0) e->sw[K_PAS] = i_pas - i_cmd;
-    /* max(I_throttle, I_pas), one-sided smooth: the throttle takes over from the assist over
-     * the command's blend (road_blend.h); exactly the assist wherever that is larger. */
-    i_cmd = d->throttle > 0.0 ? bl_max_over(i_cmd, i_pas, cp->w_cmd) : i_pas;
+    if (kinks && d->throttle > 0.0 && d->pas_per_unit > 0.0) e->sw[K_PAS] = i_pas - i_cmd;
+    if (i_pas > i_cmd) i_cmd = i_pas;
     rc_motoring(cp, e->ve, e->e, e->rw, r_dis, i_cmd, &c_full);
     i_full = c_full.i_m;
     if (kinks) {
-      if (cp->w_cmd == 0.0) e->sw[K_CMD] = c_full.sw_cmd, e->sw[K_POS] = c_full.sw_pos;
+      e->sw[K_CMD] = c_full.sw_cmd;
+      e->sw[K_POS] = c_full.sw_pos;
       if (cp->w_ph == 0.0) e->sw[K_PH] = c_full.sw_ph;
       if (cp->w_ib == 0.0) e->sw[K_IB] = c_full.sw_ib;
     }

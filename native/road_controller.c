@@ -14,7 +14,6 @@ void rc_derive(rc_params *p, const double *s) {
   p->eta = s[PLANT_S_CTRL_EFF];
   p->inv_eta = 1.0 / p->eta;
   p->ireg_max = s[PLANT_S_CTRL_REGEN_MAX];
-  p->w_cmd = RC_CMD_BLEND * p->iph_max;
   p->w_ph = RC_PHASE_BLEND * p->iph_max;
   p->w_ib = RC_BATT_BLEND * p->ib_max;
 }
@@ -45,12 +44,11 @@ static void motoring_off(double ve, double e, rc_out *o) {
 void rc_motoring(const rc_params *p, double ve, double e, double rw, double r0, double i_cmd, rc_out *o) {
   const double inat = rc_duty_current(p, 1.0, ve, e, rw, r0);
   o->sw_cmd = i_cmd - inat;
-  double im = bl_min_sat(i_cmd, inat, p->w_cmd);
+  double im = i_cmd < inat ? i_cmd : inat;
   o->sw_pos = im;
   o->sw_ph = im - p->iph_max;
   o->limited = o->sw_ph > -p->w_ph;
   im = bl_min(im, p->iph_max, p->w_ph);
-  im = bl_pos(im, p->w_cmd);
   o->sw_ib = -1.0;
   if (!(im > 0.0)) {
     motoring_off(ve, e, o);

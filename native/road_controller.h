@@ -21,9 +21,6 @@
  * current limiting is soft over ± these fractions of the phase limit (the command against
  * I_nat(1), the assist against the throttle and max(0, ·); the phase limit) and of the battery
  * limit. A width of zero is the exact limit, whose kink road.c then locates as an event. */
-#ifndef RC_CMD_BLEND
-#define RC_CMD_BLEND 0.0
-#endif
 #ifndef RC_PHASE_BLEND
 #define RC_PHASE_BLEND 0.1
 #endif
@@ -33,7 +30,7 @@
 
 typedef struct {
   double iph_max, ib_max, eta, inv_eta, ireg_max;
-  double w_cmd, w_ph, w_ib; /* blend widths, A */
+  double w_ph, w_ib; /* blend widths, A */
 } rc_params;
 
 typedef struct {

@@ -12,9 +12,6 @@ void rr_derive(rr_params *p, const double *s) {
   p->inv_w_cmax = 1.0 / (s[PLANT_S_RIDER_CADENCE_MAX] * rpm);
   p->power_w = s[PLANT_S_RIDER_POWER];
   p->g_set = s[PLANT_S_GEAR];
-  p->w_gear = RR_GEAR_BLEND * p->g_set;
-  p->w_tau = RR_TORQUE_BLEND * p->tau_max;
-  p->w_tau0 = RR_TORQUE0_BLEND * p->tau_max;
   p->shifts = s[PLANT_S_SHIFT_ON] != 0.0;
   p->inv_w_lo = 1.0 / (s[PLANT_S_CADENCE_LO] * rpm);
   p->inv_w_hi = 1.0 / (s[PLANT_S_CADENCE_HI] * rpm);

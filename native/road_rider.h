@@ -27,29 +27,11 @@
 #ifndef EBIKE_ROAD_RIDER_H
 #define EBIKE_ROAD_RIDER_H
 
-#include "road_blend.h"
-
 #define RR_GEAR_MIN 1.2
 #define RR_GEAR_MAX 4.6
-/* Smooth limits (road_blend.h, docs/model.md "Smooth limits"), assumptions: the shifting rider
- * eases into each gear clamp over ± RR_GEAR_BLEND of the clamp's ratio (g_set against the cadence
- * band, 1.2, 4.6); the legs' torque fades into zero over the last RR_TORQUE0_BLEND·τ_max. The power
- * bound min(τ, P/ω_c) is kept exact (RR_TORQUE_BLEND = 0) and event-located: P/ω_c is so steep
- * at the corner that any sensible blend lasts ~0.1 s, which a step straddles blind. A width of
- * zero is the exact kink, which road.c then locates as an event. */
-#ifndef RR_GEAR_BLEND
-#define RR_GEAR_BLEND 0.0
-#endif
-#ifndef RR_TORQUE_BLEND
-#define RR_TORQUE_BLEND 0.0
-#endif
-#ifndef RR_TORQUE0_BLEND
-#define RR_TORQUE0_BLEND 0.0
-#endif
 
 typedef struct {
   double tau_max, inv_w_cmax, power_w, g_set, inv_w_lo, inv_w_hi, eta_dt, inv_r;
-  double w_gear, w_tau, w_tau0; /* blend widths: the cadence band's clamps (1), the power bound and zero torque (N·m) */
   int shifts;
   double v_target, v_limit, a_stop, dwell_s, v_walk;
   int walk_on, rollback;
@@ -67,17 +49,16 @@ static inline int rr_drives_at_limit(const rr_params *p) { return !rr_target_fir
 static inline double rr_first_level(const rr_params *p) { return rr_target_first(p) ? p->v_target : p->v_limit > 0.0 ? p->v_limit : 0.0; }
 
 /* Continuous in ω, through ω = 0 too (a step's stages may probe a hair below zero): at rest
- * the shifting rider sits in the lowest gear. Each clamp is a smooth one of width
- * RR_GEAR_BLEND × the clamp's value (road_blend.h), so the gear has no kink. */
+ * the shifting rider sits in the lowest gear. */
 static inline double rr_gear(const rr_params *p, double omega) {
   double g = p->g_set;
   if (p->shifts) {
     const double w = omega > 0.0 ? omega : 0.0;
     const double g_lo = w * p->inv_w_hi, g_hi = w * p->inv_w_lo;
-    g = bl_max(g, g_lo, p->w_gear);
-    g = bl_min(g, g_hi, p->w_gear);
-    g = bl_max(g, RR_GEAR_MIN, RR_GEAR_BLEND * RR_GEAR_MIN);
-    g = bl_min(g, RR_GEAR_MAX, RR_GEAR_BLEND * RR_GEAR_MAX);
+    if (g < g_lo) g = g_lo;
+    if (g > g_hi) g = g_hi;
+    if (g < RR_GEAR_MIN) g = RR_GEAR_MIN;
+    if (g > RR_GEAR_MAX) g = RR_GEAR_MAX;
   }
   return g;
 }
@@ -86,13 +67,12 @@ static inline double rr_gear(const rr_params *p, double omega) {
  * (coasting on the freewheel). */
 static inline double rr_cadence(double w_c, double tau_c) { return tau_c > 0.0 && w_c > 0.0 ? w_c : 0.0; }
 
-/* Crank torque (N·m) at crank speed w_c ≥ 0 with effort power_w: zero torque blended one-sided
- * (w_tau0), the power bound blended over w_tau (exact at 0); road_blend.h. */
+/* Crank torque (N·m) at crank speed w_c ≥ 0 with effort power_w. */
 static inline double rr_crank_torque(const rr_params *p, double w_c, double power_w) {
   if (!(power_w > 0.0)) return 0.0;
-  double tau = bl_pos(p->tau_max * (1.0 - w_c * p->inv_w_cmax), p->w_tau0);
-  /* P/w_c is needed only near or above the power bound (τ − P/w_c > −w_tau). */
-  if (w_c > 0.0 && (tau + p->w_tau) * w_c > power_w) tau = bl_min(tau, power_w / w_c, p->w_tau);
+  double tau = p->tau_max * (1.0 - w_c * p->inv_w_cmax);
+  if (tau < 0.0) tau = 0.0;
+  if (tau * w_c > power_w) tau = power_w / w_c;
   return tau;
 }
 
