@@ -79,6 +79,9 @@ enum { Z_NONE = -1, Z_FULL = 0, Z_HOLD_T = 1, Z_COAST = 2, Z_HOLD_L = 3, Z_ABOVE
 /* The first adaptive step after a dwell: 1/16 s, what the integrated dwell handed on (five times
  * the sliver its located end left); 1e-3 s, 0.01, 0.03, 0.1, 0.2 s measured no better (docs/model.md). */
 #define PULL_AWAY_STEP_S 0.0625
+#ifndef ZONE_SNAP_REL
+#define ZONE_SNAP_REL 1e-3
+#endif
 
 
 typedef struct {
@@ -144,6 +147,7 @@ struct road {
   /* The right-hand side's last evaluation: the guards at a step's end reuse f(x1)'s. */
   road_eval cache_e;
   double soc_rate_i, soc_rate; /* rhs_cb's last battery current and its d soc/dt */
+  double zone_a_prev, zone_v_prev, zone_a_prev_h; /* the last step's starting v̇ and length (landing on a level) */
   double cache_x[NXC], cache_v;
   unsigned cache_gen, mode_gen;
   double stops_made, walk_time, walk_dist, walk_count;
@@ -767,6 +771,7 @@ static void enter_stand(road *r) {
   r->m.rstate = RS_STAND;
   r->m.brake = BR_NONE;
   r->m.t_go = r->y.t + r->d.rid.dwell_s;
+  r->zone_a_prev_h = 0.0; /* the pull-away has no previous step to estimate v̈ from */
   r->m.stop_k++;
   r->stops_made += 1.0;
 }
@@ -1451,6 +1456,28 @@ static double landing_dt(road *r, int *guard) {
       if (dts > 0.0 && dts < dt) dt = dts, *guard = G_STOP;
     }
   }
+  /* Riding up to a level under the full drive: the time v reaches it, from the speed, the
+   * acceleration at the step's start and its rate over the last step (a quadratic); the hold that
+   * starts there snaps onto the level (snap_to_level), so the prediction need only be good to
+   * ZONE_SNAP_REL of the level: the step ends on it and the hold starts with no crossing attempt,
+   * root-finding or re-step. */
+  if (m->rstate == RS_RIDE && m->motion > 0 && m->brake == BR_NONE && m->zone == Z_FULL && r->zone_a_prev_h > 0.0) {
+    const double lv = rr_first_level(&r->d.rid), v = y->x[XV], a = y->st.k[0][XV];
+    if (lv > v && a > 0.0) {
+      /* The cubic through (−H, v_p, a_p) and (0, v, a), Hermite's, solved for v(τ) = level by
+       * Newton from the linear guess. */
+      const double H = r->zone_a_prev_h, dv = lv - v;
+      const double c3 = (2.0 * (r->zone_v_prev - v) + (a + r->zone_a_prev) * H) / (H * H * H);
+      const double c2 = (a - r->zone_a_prev + 3.0 * c3 * H * H) / (2.0 * H);
+      double tz = dv / a;
+      for (int it = 0; it < 4; ++it) {
+        const double f = tz * (a + tz * (c2 + tz * c3)) - dv, fp = a + tz * (2.0 * c2 + 3.0 * tz * c3);
+        if (!(fp > 0.0)) break;
+        tz -= f / fp;
+      }
+      if (tz > 0.0 && tz < dt) dt = tz, *guard = G_ZONE;
+    }
+  }
   const double dtt = r->set[PLANT_S_MAX_TIME] - y->t;
   if (dtt > 0.0 && dtt < dt) dt = dtt, *guard = G_TMAX;
   if (!(dt > 1e-9 * (1.0 + fabs(y->t)))) dt = INFINITY, *guard = -1;
@@ -1462,6 +1489,7 @@ static int landed(const road *r, int guard, const double *x0, const double *g1) 
   if (guard == G_MOTION) return fabs(g1[G_MOTION]) <= 1e-9 * x0[XV];
   if (guard == G_CHAIN) return fabs(g1[G_CHAIN]) <= 1e-9 * (r->d.chn.vin_min + 1.0);
   if (guard == G_STOP) return fabs(g1[G_STOP]) <= 1e-9 * (x0[XV] * x0[XV] + 1.0);
+  if (guard == G_ZONE) return fabs(g1[G_ZONE]) <= ZONE_SNAP_REL * rr_first_level(&r->d.rid);
   return guard == G_TMAX && fabs(g1[G_TMAX]) <= 1e-9 * (1.0 + fabs(r->y.t));
 }
 
@@ -1515,7 +1543,8 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
   else
     guards_cb(r, y->t, y->x, g0);
   guards_cb(r, y->t + h, x1, g1);
-  if (land >= 0 && g0[land] >= 0.0 && landed(r, land, y->x, g1) && !(g1[land] < 0.0)) g1[land] = -0.0 - 1e-300;
+  const int land_ok = land >= 0 && g0[land] >= 0.0 && landed(r, land, y->x, g1);
+  if (land_ok && !(g1[land] < 0.0)) g1[land] = -0.0 - 1e-300;
   /* The live guards hold at the start; those of them below zero at the end crossed. Only
    * these enter the root-finding: a guard that stays positive would flatten the minimum and
    * stall the secant. */
@@ -1532,6 +1561,9 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
   double x0[HY_MAX_STATES];
   const double t0 = y->t;
   hy_copy(x0, y->x, NX);
+  r->zone_a_prev = st->k[0][XV];
+  r->zone_v_prev = x0[XV];
+  r->zone_a_prev_h = h;
   if (!any) {
     hy_copy(y->x, x1, NX);
     y->t += h;
@@ -1559,7 +1591,7 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
    * a kink moved by δt changes the state by O(δt²). */
   const double tol = (4.0 * DBL_EPSILON * fabs(y->t + h) + 1e-12 + 0.1 * y->rtol) / h;
   /* Only the landed guard crossed: its event is the step's end. */
-  int only_land = land >= 0 && hunt[land];
+  int only_land = land_ok && hunt[land];
   for (int j = 0; only_land && j < NG; ++j) only_land = j == land || !hunt[j];
   if (only_land) lo = hi;
   /* One gear clamp alone crossed while the bike speeds up: its switching function is linear in v
@@ -1750,7 +1782,7 @@ int road_advance_adaptive(road *r, double t_end_s) {
   int crossed[NG];
   const double max_step = r->set[PLANT_S_MAX_STEP];
   long budget = MAX_STEPS_PER_CALL;
-  if (y->h_next <= 0.0) y->h_next = 1e-3;
+  if (y->h_next <= 0.0) y->h_next = y->x[XV] == 0.0 ? PULL_AWAY_STEP_S : 1e-3; /* from rest as every pull-away */
   while (r->status == PLANT_RUNNING && y->t < t_end_s) {
     if (--budget < 0) {
       numeric_error(r, "adaptive integrator: too many steps (stiff settings?)");
