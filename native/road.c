@@ -294,7 +294,8 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
       const double tl = d->rid.tau_max * (1.0 - wc * d->rid.inv_w_cmax);
       e->sw[K_TAU0] = tl;
       e->sw[K_TAUP] = tl * wc - d->rid.power_w;
-      gear_matters = !(e->sw[K_TAUP] > 0.0);
+      /* (By the mode's side, not the sign here, so the guards change only at events.) */
+      gear_matters = m->kside[K_TAUP] < 0.0;
     }
     if (d->rid.shifts && gear_matters) {
       const double w = e->omega > 0.0 ? e->omega : 0.0, g_lo = w * d->rid.inv_w_hi, g_hi = w * d->rid.inv_w_lo;
