@@ -14,19 +14,20 @@
  * with the elements' forces from road_vehicle.h, road_motor.h, road_controller.h,
  * road_regen_chain.h, road_battery.h and road_rider.h.
  *
- * Discrete modes, locked during a step and switched only at located events (hybrid.h):
- * the rider's state (riding, walking, standing at a stop sign, held), the braking plan
- * (none, to a stop sign, to the speed limit), the direction of motion, the surface segment,
- * the next stop sign, the regeneration chain conducting or not, and the battery empty or
- * full. Controller current limits, the rider's torque and power bounds, cadence shifting,
- * target-speed easing and the brake split (regeneration first, then friction) are
- * continuous min/max in the right-hand side; where those of the drive change branch (a kink
- * in v̇, which a step straddling it integrates badly, its error estimate blind to it) is an
- * event guard (road_eval.sw, K_*), so steps end on them; the rest are left to step-size
- * control. Standing at a stop sign is advanced in closed form (road_stand), and events whose
- * time is known before a step are landed on (landing_dt). The grade's kinks
- * (a row every ~10 m) are continuous and get no event; its steps do. docs/model.md lists
- * every rule and which kind it is.
+ * Discrete modes, locked during a step and switched only at located or landed events (hybrid.h):
+ * the rider's state (riding, walking, standing at a stop sign, held), the braking plan (none, to a
+ * stop sign), the speed rules' zone (full drive, held on the target or the limit, coasting, braking
+ * down to the limit: road_rider.h), the direction of motion, the surface segment, the next stop
+ * sign, the regeneration chain conducting or not, and the battery empty or full. The controller's
+ * phase and battery current limits are C² blends (road_blend.h, no events). The other limits of the
+ * drive, the rider's torque and power bounds, cadence shifting and the brake split are continuous
+ * min/max in the right-hand side; where those of the full drive change branch (a kink in v̇, which a
+ * step straddling it integrates badly, its error estimate blind to it) is an event guard
+ * (road_eval.sw, K_*), so steps end on them; the rest are left to step-size control. Standing at a
+ * stop sign is advanced in closed form (road_stand), and events whose time is known or predicted
+ * before a step are landed on (landing_dt): rest and the chain's window while braking, the braking
+ * point while held, the hold's start. The grade's kinks (a row every ~10 m) are continuous and get
+ * no event; its steps do. docs/model.md lists every rule and which kind it is.
  *
  * Pure C, no I/O, no mutable globals; det_* maths only, so native and wasm agree bit for bit.
  */

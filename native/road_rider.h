@@ -7,12 +7,20 @@
  *   τ_c     = τ_max·max(0, 1 − ω_c/ω_cmax)            what the legs can do, N·m
  *   τ       = min(τ_c, P/ω_c)                         the chosen effort P (W) bounds the power
  *   F_rider = η_dt·τ/(g·r)                            at the wheel, N;  crank power τ·ω_c
- * Target speed v_t (optional): motor current and crank torque scale by one factor s ∈ [0, 1]
- *   so that the drive is min(F_full, max(0, F_res − m_eff·k·(v − v_t))), k = RR_TRACK_RATE_PER_S.
- * Speed limit v_lim (optional): the drive is capped at F_res − m_eff·k·(v − v_lim); below zero
- *   the cap is a brake demand (regeneration first, then friction). On target or limit v̇ = 0.
- *   Every branch change of these mins/maxes, the gear clamps and the torque bounds is an event
- *   in road.c (K_*), so no step straddles a kink.
+ * Speed rules, held exactly (road.c's zones, switched at events): with a target speed v_t and/or a
+ *   speed limit v_lim, the first level reached from below is v_ref = v_t if v_t < v_lim (or no
+ *   limit), else v_lim. Below it the drive is the full drive F_full (rider and motor as above).
+ *   On it the drive is the resistance F_res, so v̇ = 0 exactly: motor current and crank torque
+ *   scale by one factor s ∈ [0, 1] on the target (drive between 0 and F_full); on the limit the
+ *   drive may also turn into a brake demand −F_res (regeneration first, then friction), and a rider
+ *   whose target lies below the limit only brakes there. The hold ends where the drive it needs
+ *   leaves those bounds (a climb beyond F_full: the full drive, v falls; a descent on the target:
+ *   coasting, v rises to the limit). Between a target and a higher limit the rider coasts; above
+ *   the limit (a set-up or a change mid-ride) the rider brakes at a_stop down to it. The hold starts
+ *   on the level exactly: the hair of kinetic energy the event state is off it is an exact ledger
+ *   entry (road.c snap_to_level).
+ * The drive's kinks (gear clamps, torque bounds, the controller's command and limits) are events
+ *   in road.c (K_*) while they move v̇ (under the full drive), so no step straddles one.
  * Stop signs (road.c): once v² ≥ 2·a_stop·(x_s − x) the rider stops driving and brakes at a
  *   constant deceleration that stops at the sign.
  * Freewheel: the cranks turn with the wheel only while the rider pushes them. The cadence reported

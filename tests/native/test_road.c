@@ -7,6 +7,8 @@
 #include "detmath.h"
 #include "hybrid.h"
 #include "plant.h"
+#include "road_blend.h"
+#include "road_controller.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -565,6 +567,144 @@ static void test_walk_and_rollback(void) {
   plant_destroy(p);
 }
 
+/* ---- the speed rules, held exactly ---------------------------------------------------------------- */
+
+/* A rider with a target, on a route of flat, a climb too steep to hold it, flat, a descent past a
+ * higher limit and flat again: held exactly on the target (v = v_t to rounding, not approached),
+ * the full drive below it on the climb, coasting from the target up to the limit on the descent and
+ * braking there only (the target lies below the limit), then back on the target. */
+static void test_speed_hold(void) {
+  const double vt = 6.0, vl = 9.0;
+  const double gx[] = {0.0, 600.0, 600.0, 1400.0, 1400.0, 2200.0, 2200.0, 3000.0, 3000.0};
+  const double ga[] = {0.0, 0.0, 0.15, 0.15, 0.0, 0.0, -0.06, -0.06, 0.0};
+  plant *p = road_plant();
+  plant_set_grade_table(p, gx, ga, 9);
+  set(p, "rider_power_w", 100.0);
+  set(p, "rider_target_speed_mps", vt);
+  set(p, "rider_speed_limit_mps", vl);
+  set(p, "max_distance_m", 4000.0);
+  plant_reset(p);
+  double hold_err = 0.0, climb_min = 1e9, desc_max = 0.0, back_err = 0.0;
+  int brakes_on_limit = 0;
+  for (int k = 1; k <= 4000 && plant_status_of(p) == PLANT_RUNNING; ++k) {
+    plant_advance_adaptive(p, k * 0.5);
+    const double x = out(p, PLANT_O_DISTANCE), v = out(p, PLANT_O_SPEED);
+    if (x > 300.0 && x < 590.0) hold_err = fmax(hold_err, fabs(v - vt));
+    if (x > 700.0 && x < 1390.0) climb_min = fmin(climb_min, v);
+    if (x > 2300.0 && x < 2990.0) desc_max = fmax(desc_max, v);
+    if (x > 2600.0 && x < 2990.0 && v == vl && (out(p, PLANT_O_BRAKE_POWER) > 0.0 || out(p, PLANT_O_CURRENT) < 0.0)) brakes_on_limit = 1;
+    if (x > 3700.0) back_err = fmax(back_err, fabs(v - vt));
+  }
+  CHECK(hold_err < 1e-12, "held on the target on the flat: |v − v_t| ≤ %g", hold_err);
+  CHECK(climb_min < vt - 0.5, "a 15 %% climb beyond the full drive: the speed falls to %.3f m/s", climb_min);
+  CHECK(desc_max <= vl * (1.0 + 1e-9) && desc_max > vl * (1.0 - 1e-9), "a 6 %% descent: coasts up to the limit and holds it (max %.15g)", desc_max);
+  CHECK(brakes_on_limit, "on the limit the rider brakes (regeneration or friction)");
+  CHECK(back_err < 1e-12, "back on the target after the descent: |v − v_t| ≤ %g", back_err);
+  CHECK(out(p, PLANT_O_BALANCE) < 1e-9, "the ledger closes through the holds (%g)", out(p, PLANT_O_BALANCE));
+  CHECK(out(p, PLANT_O_MIN_SPEED) >= 0.0 && out(p, PLANT_O_MAX_SPEED) <= vl * (1.0 + 1e-9), "speed in [0, v_lim]: %.6g–%.15g",
+        out(p, PLANT_O_MIN_SPEED), out(p, PLANT_O_MAX_SPEED));
+  plant_destroy(p);
+  /* The limit below the target: the full drive up to the limit, held there, braking on the descent. */
+  p = road_plant();
+  plant_set_grade_table(p, gx, ga, 9);
+  set(p, "rider_power_w", 100.0);
+  set(p, "rider_target_speed_mps", 12.0);
+  set(p, "rider_speed_limit_mps", 5.0);
+  set(p, "max_distance_m", 4000.0);
+  plant_reset(p);
+  double lim_err = 0.0;
+  for (int k = 1; k <= 4000 && plant_status_of(p) == PLANT_RUNNING; ++k) {
+    plant_advance_adaptive(p, k * 0.5);
+    const double x = out(p, PLANT_O_DISTANCE), v = out(p, PLANT_O_SPEED);
+    if ((x > 300.0 && x < 590.0) || (x > 2300.0 && x < 2990.0)) lim_err = fmax(lim_err, fabs(v - 5.0));
+  }
+  CHECK(lim_err < 1e-12, "held on the limit below the target, on the flat and braking downhill: |v − v_lim| ≤ %g", lim_err);
+  CHECK(out(p, PLANT_O_BALANCE) < 1e-9, "the ledger closes on the limit (%g)", out(p, PLANT_O_BALANCE));
+  plant_destroy(p);
+  /* Starting above the limit: brakes down to it at the stop-sign deceleration, then holds. */
+  p = road_plant();
+  set(p, "start_speed_mps", 10.0);
+  set(p, "rider_speed_limit_mps", 6.0);
+  set(p, "rider_stop_decel_mps2", 2.0);
+  plant_reset(p);
+  plant_advance_adaptive(p, 1.0);
+  CHECK(fabs(out(p, PLANT_O_SPEED) - 8.0) < 1e-9, "from 10 m/s above a 6 m/s limit: 8 m/s after 1 s at 2 m/s² (%.12g)",
+        out(p, PLANT_O_SPEED));
+  plant_advance_adaptive(p, 30.0);
+  CHECK(out(p, PLANT_O_SPEED) == 6.0, "then on the limit exactly (%.17g)", out(p, PLANT_O_SPEED));
+  CHECK(out(p, PLANT_O_BALANCE) < 1e-9, "the ledger closes braking to the limit (%g)", out(p, PLANT_O_BALANCE));
+  plant_destroy(p);
+}
+
+/* ---- smooth limits (road_blend.h) and the controller's blended limits ------------------------- */
+
+static void test_blends(void) {
+  const double w = 0.7;
+  int exact = 1, bounded = 1;
+  for (int i = -400; i <= 400; ++i) {
+    const double a = 3.0 + i * 0.00731, b = 3.0;
+    const double lo = bl_min(a, b, w);
+    if (fabs(a - b) >= w) exact &= lo == fmin(a, b);
+    bounded &= lo <= fmin(a, b) && lo >= fmin(a, b) - 0.1875 * w - 1e-15;
+  }
+  CHECK(exact, "bl_min is exactly min where |a − b| ≥ w");
+  CHECK(bounded, "bl_min ≤ min, at most 3w/16 below it");
+  /* C²: the blend meets |d| with value, slope and curvature at d = ±w, so what is left just inside
+   * is third order: A(w − ε) − (w − ε) = ε³/(2w²) + O(ε⁴). */
+  const double eps = 1e-3 * w, r3 = bl_excess(w - eps, w) / (eps * eps * eps) * 2.0 * w * w;
+  CHECK(fabs(r3 - 1.0) < 2e-3 && bl_excess(w, w) == 0.0 && bl_excess(-w - eps, w) == 0.0,
+        "blend C² at its edge: excess/(ε³/2w²) = %.6f", r3);
+  CHECK(fabs(bl_excess(0.0, w) - 0.375 * w) < 1e-16, "A(0) = 3w/8");
+
+  /* The controller's battery limit, blended: at every back EMF through the limit the power balance
+   * η·V_bus·I_b = V_m·I_m holds, I_b never exceeds the limit, and it is the unlimited closed form
+   * wherever that is a width below it (the phase limit holds I_m at 35 A from a large command). */
+  plant *pl = road_plant();
+  double set_v[PLANT_NSETTINGS];
+  for (int id = 0; id < PLANT_NSETTINGS; ++id) set_v[id] = plant_get(pl, id);
+  plant_destroy(pl);
+  rc_params cp;
+  rc_derive(&cp, set_v);
+  const double ve = 50.0, rw = 0.5, r0 = 0.1, eta = cp.eta;
+  int balance = 1, below = 1, open = 1, flag = 1, smooth = 1, at = 1, blended = 0;
+  double ib_prev = NAN, dib_prev = NAN;
+  for (int k = 0; k <= 2000; ++k) {
+    const double e = k * 0.01;
+    rc_out o, oa;
+    rc_motoring(&cp, ve, e, rw, r0, 100.0, &o);
+    const double im = 35.0, pm = (e + rw * im) * im;
+    const double ib_raw = 2.0 * pm / eta / (ve + sqrt(ve * ve - 4.0 * r0 * pm / eta));
+    balance &= fabs(eta * o.v_bus * o.i_b - o.v_m * o.i_m) < 1e-11 * o.v_m * o.i_m && fabs(o.v_m - (e + rw * o.i_m)) < 1e-12;
+    below &= o.i_b <= cp.ib_max && o.i_b <= ib_raw * (1.0 + 1e-15);
+    if (ib_raw <= cp.ib_max - cp.w_ib) open &= fabs(o.i_b - ib_raw) < 1e-13 * ib_raw && o.i_m == 35.0;
+    if (ib_raw >= cp.ib_max + cp.w_ib) open &= o.i_b == cp.ib_max;
+    if (fabs(ib_raw - cp.ib_max) < cp.w_ib) blended++;
+    flag &= o.limited == 1; /* phase-limited throughout (35 A from a 100 A command) */
+    /* I_b(e) continuous with a continuous slope: second differences stay small. */
+    if (k > 0) {
+      const double dib = o.i_b - ib_prev;
+      if (k > 1) smooth &= fabs(dib - dib_prev) < 2e-4;
+      dib_prev = dib;
+    }
+    ib_prev = o.i_b;
+    rc_motoring_at(&cp, ve, e, rw, r0, o.i_m, &oa);
+    at &= fabs(oa.i_b - o.i_b) < 1e-12 * fmax(1.0, o.i_b) && oa.limited == 0;
+  }
+  CHECK(blended > 50, "the sweep crosses the battery limit's blend (%d points in it)", blended);
+  CHECK(balance, "power balance η·V_bus·I_b = V_m·I_m through the blended battery limit");
+  CHECK(below, "I_b never above the limit nor above the unlimited closed form");
+  CHECK(open, "exact closed form a width below the limit, exactly the limit a width above it");
+  CHECK(flag, "limited reported while a limit (or its blend) holds");
+  CHECK(smooth, "I_b continuous in slope through the blend");
+  CHECK(at, "rc_motoring_at at rc_motoring's own I_m gives its I_b");
+  /* Far from every limit (a small command), limited is 0 and I_m is the command exactly. */
+  rc_out o;
+  rc_motoring(&cp, ve, 20.0, rw, r0, 5.0, &o);
+  CHECK(o.i_m == 5.0 && o.limited == 0, "a small command is served exactly (I_m %.17g, limited %d)", o.i_m, o.limited);
+  rc_motoring(&cp, ve, 20.0, rw, r0, 0.95 * cp.iph_max, &o);
+  CHECK(o.limited == 1 && o.i_m < 0.95 * cp.iph_max, "within the phase limit's blend: limited, I_m %.6f < the command", o.i_m);
+}
+
 /* ---- battery, motor and controller pieces -------------------------------------------------------- */
 
 static void test_elements(void) {
@@ -897,6 +1037,8 @@ int main(int argc, char **argv) {
   test_stand_closed_form();
   test_walk_and_rollback();
   test_elements();
+  test_speed_hold();
+  test_blends();
   test_refusals();
   test_set_many();
   test_cadence_freewheel(have_route ? &f : NULL);
