@@ -80,8 +80,8 @@ enum { Z_NONE = -1, Z_FULL = 0, Z_HOLD_T = 1, Z_COAST = 2, Z_HOLD_L = 3, Z_ABOVE
 /* The first adaptive step after a dwell: 1/16 s, what the integrated dwell handed on (five times
  * the sliver its located end left); 1e-3 s, 0.01, 0.03, 0.1, 0.2 s measured no better (docs/model.md). */
 #define PULL_AWAY_STEP_S 0.0625
-#ifndef ZONE_SNAP_REL
-#define ZONE_SNAP_REL 1e-3
+#ifndef ZONE_LAND_RTOL
+#define ZONE_LAND_RTOL 30.0
 #endif
 
 
@@ -894,19 +894,23 @@ static int settle_zone(road *r, const double *x, double v, int z) {
   return e.sw[K_HLT] < 0.0 ? (rr_drives_at_limit(&r->d.rid) ? Z_FULL : Z_COAST) : Z_HOLD_L;
 }
 
-/* A hold starts on its level exactly. The located state is a hair off it (the crossing's time is
- * located to 0.1 s·rtol on the step's extension, whose speed after a pull-away's kinks can be off
- * by several tolerances): the difference in kinetic energy is an exact ledger entry, the brake's if
- * the bike was a hair fast, the rider's if a hair slow. Moving the speed by δv where the crossing
- * was off by δt moves the distance by only ~½·δv·δt, and every hold after it rides the level
- * exactly, as a tight run does. */
+/* A hold starts on its level exactly. The event state is a hair off it (a landed hold start within
+ * ZONE_LAND_RTOL·rtol of the level, a located crossing within its location tolerance): the state
+ * is taken back along its own rates, x − f(x)·δt with δt = (v − level)/v̇, to where v is the level
+ * (t moves by δt too). All states move together, so the energy ledger's balance moves only by
+ * ½·m_eff·δv² (its rates balance to rounding), and the distance by the same first order as the
+ * time: the run is as if the crossing had been located there. */
 static void snap_to_level(road *r, double level) {
-  double *x = r->y.x;
-  const double dke = kinetic_j(r, level) - kinetic_j(r, x[XV]);
-  if (dke > 0.0) x[LPED] += dke;
-  else x[LBRAKE] -= dke;
-  r->zone_snaps++;
-  if (fabs(level - x[XV]) > r->zone_snap_max) r->zone_snap_max = fabs(level - x[XV]);
+  double *x = r->y.x, f[NX];
+  rhs_cb(r, x, f); /* the full drive's rates at the event state (its evaluation is cached) */
+  const double dv = x[XV] - level;
+  if (dv != 0.0 && fabs(f[XV]) > 0.0) {
+    const double dt = dv / f[XV];
+    for (int j = 0; j < NX; ++j) x[j] -= f[j] * dt;
+    r->y.t -= dt;
+    r->zone_snaps++;
+    if (fabs(dv) > r->zone_snap_max) r->zone_snap_max = fabs(dv);
+  }
   x[XV] = level;
 }
 
@@ -1459,10 +1463,10 @@ static double landing_dt(road *r, int *guard) {
     }
   }
   /* Riding up to a level under the full drive: the time v reaches it, from the speed, the
-   * acceleration at the step's start and its rate over the last step (a quadratic); the hold that
-   * starts there snaps onto the level (snap_to_level), so the prediction need only be good to
-   * ZONE_SNAP_REL of the level: the step ends on it and the hold starts with no crossing attempt,
-   * root-finding or re-step. */
+   * acceleration at the step's start and the last step's (a Hermite cubic); the hold that starts
+   * there is taken back onto the level along its rates (snap_to_level), so the prediction need only
+   * be good to ZONE_LAND_RTOL·rtol of the level: the step ends on it and the hold starts with no
+   * crossing attempt, root-finding or re-step. */
   if (m->rstate == RS_RIDE && m->motion > 0 && m->brake == BR_NONE && m->zone == Z_FULL && r->zone_a_prev_h > 0.0) {
     const double lv = rr_first_level(&r->d.rid), v = y->x[XV], a = y->st.k[0][XV];
     if (lv > v && a > 0.0) {
@@ -1491,7 +1495,7 @@ static int landed(const road *r, int guard, const double *x0, const double *g1) 
   if (guard == G_MOTION) return fabs(g1[G_MOTION]) <= 1e-9 * x0[XV];
   if (guard == G_CHAIN) return fabs(g1[G_CHAIN]) <= 1e-9 * (r->d.chn.vin_min + 1.0);
   if (guard == G_STOP) return fabs(g1[G_STOP]) <= 1e-9 * (x0[XV] * x0[XV] + 1.0);
-  if (guard == G_ZONE) return fabs(g1[G_ZONE]) <= ZONE_SNAP_REL * rr_first_level(&r->d.rid);
+  if (guard == G_ZONE) return fabs(g1[G_ZONE]) <= ZONE_LAND_RTOL * r->y.rtol * rr_first_level(&r->d.rid);
   return guard == G_TMAX && fabs(g1[G_TMAX]) <= 1e-9 * (1.0 + fabs(r->y.t));
 }
 

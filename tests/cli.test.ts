@@ -287,15 +287,16 @@ describe.skipIf(!roadModelBuilt()).concurrent('sim CLI, road model (skipped whil
     const r = await sim(...args, '--json');
     expect(r.code, r.err).toBe(0);
     const j = JSON.parse(r.out);
-    expect(j.distance_mi).toBeCloseTo(2.125, 3);
+    expect(j.distance_mi).toBeCloseTo(3.170, 3);
     expect([j.stop_reason, j.final_voltage_v, j.final_current_a]).toEqual(['voltage-low', expect.closeTo(43.6, 9), expect.closeTo(20, 9)]);
     const grade = (Math.tan(j.final_grade_rad) * 100).toFixed(1);
     const reason =
       `ended by the low-voltage cut-off with ${(j.road.final_soc * 100).toFixed(0)} % charge left: 43.6 V under 20.0 A on a ${grade} % climb ` +
       `(${j.road.final_ocv_v.toFixed(1)} V at rest); the pack sagged under load on the climb; it is not empty: this range is the cut-off's, not the battery's`;
-    expect(j.road.final_soc).toBeGreaterThan(0.7);
+    expect(j.road.final_soc).toBeGreaterThan(0.6);
     expect(j.plausibility_flags).toEqual([{ field: 'distance_m', value: j.distance_m, reason }]);
-    expect(j.summary_notes).toEqual([]);
+    // Ridden this far (past 2.125 mi since the hold is exact) it meets a descent past 45 km/h unbraked: that note, no other.
+    expect(j.summary_notes.map((n: { field: string }) => n.field)).toEqual(['max_speed_mps']);
     const text = await sim(...args);
     expect(text.out.split('\n')).toContain(`${'plausibility_flags[0]'.padEnd(36)} distance_m = ${Number(j.distance_m.toPrecision(6))} ⚠ ${reason}`);
   });

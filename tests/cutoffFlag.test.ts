@@ -4,7 +4,8 @@
  * route's end, is not. And a regeneration ride that never braked says why it regenerated nothing
  * (src/sim/rideNotes.ts). Real rides through the sweep's point runner, which tests/sweepEngine.test.ts shows
  * gives the CLI's summary to the bit; the tester's repro (test drive 2, prototype preset, 112.3 kg rider:
- * 2.125 mi, soc 0.77 at 43.6 V and 20 A on a climb) is the first case.
+ * 3.170 mi since the speed rules hold exactly (2.125 mi on the 3 s rule), soc 0.68 at 43.6 V and 20 A on a
+ * climb) is the first case.
  */
 import { describe, expect, it } from 'vitest';
 import { CUTOFF_CHARGE_LEFT_SOC, CUTOFF_FLAG_FIELD, cutoffChargeLeftFlag, plausibilityFlags } from '../src/sim/plausibility.ts';
@@ -30,18 +31,18 @@ describe('a ride the low-voltage cut-off ended with charge left', () => {
   const light = ride(TD2, { rider_mass_kg: 112.3 });
   const heavier = ride(TD2, { rider_mass_kg: 112.4 });
 
-  it('the tester\'s repro: 2.125 mi and 2.609 mi, both cut off by the sag with most of the charge left', () => {
+  it('the tester\'s repro (now 3.170 mi and 3.481 mi; 2.125 and 2.609 on the 3 s rule), both cut off by the sag with most of the charge left', () => {
     const s = light.summary;
-    expect(s.distance_mi).toBeCloseTo(2.125, 3);
-    expect(heavier.summary.distance_mi).toBeCloseTo(2.609, 3);
+    expect(s.distance_mi).toBeCloseTo(3.170, 3);
+    expect(heavier.summary.distance_mi).toBeCloseTo(3.481, 3);
     expect(s.stop_reason).toBe('voltage-low');
     // Stopped at the preset's cut-off, drawing the controller's battery current limit, on a climb.
     expect(s.final_voltage_v).toBeCloseTo(s.settings!.stop_below_v, 9);
     expect(s.final_voltage_v).toBeCloseTo(43.6, 9);
     expect(s.final_current_a).toBeCloseTo(s.settings!.ctrl_batt_current_max_a, 9);
     expect(s.final_grade_rad).toBeGreaterThan(0.01);
-    // Not empty: three quarters of the charge left, and the rest voltage well above the cut-off (the sag is the load's).
-    expect(s.road!.final_soc).toBeGreaterThan(0.7);
+    // Not empty: two thirds of the charge left, and the rest voltage well above the cut-off (the sag is the load's).
+    expect(s.road!.final_soc).toBeGreaterThan(0.6);
     expect(s.road!.energy_left_wh).toBeGreaterThan(300);
     expect(s.road!.final_ocv_v - s.final_voltage_v).toBeGreaterThan(5);
   });
@@ -56,7 +57,7 @@ describe('a ride the low-voltage cut-off ended with charge left', () => {
         `43.6 V under 20.0 A on a ${grade_pct.toFixed(1)} % climb (${s.road!.final_ocv_v.toFixed(1)} V at rest); ` +
         'the pack sagged under load on the climb; it is not empty: this range is the cut-off\'s, not the battery\'s',
     );
-    expect(flag.reason).toContain('with 77 % charge left');
+    expect(flag.reason).toContain('with 68 % charge left');
     expect(light.plausibility_flags).toEqual(plausibilityFlags(s));
     expect(cutoffFlag(heavier.summary)).toBeDefined();
     expect(cutoffChargeLeftCount([light, heavier])).toEqual({ flagged: 2, ok: 2 });
