@@ -14,19 +14,20 @@
  * with the elements' forces from road_vehicle.h, road_motor.h, road_controller.h,
  * road_regen_chain.h, road_battery.h and road_rider.h.
  *
- * Discrete modes, locked during a step and switched only at located events (hybrid.h):
- * the rider's state (riding, walking, standing at a stop sign, held), the braking plan
- * (none, to a stop sign, to the speed limit), the direction of motion, the surface segment,
- * the next stop sign, the regeneration chain conducting or not, and the battery empty or
- * full. Controller current limits, the rider's torque and power bounds, cadence shifting,
- * target-speed easing and the brake split (regeneration first, then friction) are
- * continuous min/max in the right-hand side; where those of the drive change branch (a kink
- * in v̇, which a step straddling it integrates badly, its error estimate blind to it) is an
- * event guard (road_eval.sw, K_*), so steps end on them; the rest are left to step-size
- * control. Standing at a stop sign is advanced in closed form (road_stand), and events whose
- * time is known before a step are landed on (landing_dt). The grade's kinks
- * (a row every ~10 m) are continuous and get no event; its steps do. docs/model.md lists
- * every rule and which kind it is.
+ * Discrete modes, locked during a step and switched only at located or landed events (hybrid.h):
+ * the rider's state (riding, walking, standing at a stop sign, held), the braking plan (none, to a
+ * stop sign), the speed rules' zone (full drive, held on the target or the limit, coasting, braking
+ * down to the limit: road_rider.h), the direction of motion, the surface segment, the next stop
+ * sign, the regeneration chain conducting or not, and the battery empty or full. The controller's
+ * phase and battery current limits are C² blends (road_blend.h, no events). The other limits of the
+ * drive, the rider's torque and power bounds, cadence shifting and the brake split are continuous
+ * min/max in the right-hand side; where those of the full drive change branch (a kink in v̇, which a
+ * step straddling it integrates badly, its error estimate blind to it) is an event guard
+ * (road_eval.sw, K_*), so steps end on them; the rest are left to step-size control. Standing at a
+ * stop sign is advanced in closed form (road_stand), and events whose time is known or predicted
+ * before a step are landed on (landing_dt): rest and the chain's window while braking, the braking
+ * point while held, the hold's start. The grade's kinks (a row every ~10 m) are continuous and get
+ * no event; its steps do. docs/model.md lists every rule and which kind it is.
  *
  * Pure C, no I/O, no mutable globals; det_* maths only, so native and wasm agree bit for bit.
  */
@@ -35,6 +36,7 @@
 #include "hybrid.h"
 #include "plant.h"
 #include "road_battery.h"
+#include "road_blend.h"
 #include "road_controller.h"
 #include "road_motor.h"
 #include "road_regen_chain.h"
@@ -56,12 +58,17 @@ enum {
 };
 /* The drive's kinks (road_eval.sw): each a continuous switching function of the state whose
  * zero is where a min/max of the drive changes branch. */
-enum { K_GLO, K_GHI, K_GMIN, K_GMAX, K_TAUP, K_TAU0, K_PAS, K_CMD, K_POS, K_PH, K_IB, K_T0, K_TMIN, K_LMIN, K_BRK, K_RGATE, NK };
-enum { G_VLOW, G_VHIGH, G_XMAX, G_TMAX, G_SURF, G_GSTEP, G_STOP, G_WALK, G_CHAIN, G_MOTION, G_EMPTY, G_FULL, G_K0,
+enum { K_GLO, K_GHI, K_GMIN, K_GMAX, K_TAUP, K_TAU0, K_PAS, K_CMD, K_POS, K_PH, K_IB, K_HT0, K_HTF, K_HLT, K_BRK, K_RGATE, NK };
+enum { G_VLOW, G_VHIGH, G_XMAX, G_TMAX, G_SURF, G_GSTEP, G_STOP, G_WALK, G_CHAIN, G_MOTION, G_EMPTY, G_FULL, G_ZONE, G_K0,
        NG = G_K0 + NK };
 _Static_assert(NG <= ROAD_PROFILE_GUARDS, "road_profile counts every guard");
 enum { RS_RIDE = 0, RS_WALK = 1, RS_STAND = 2, RS_HELD = 3 };
 enum { BR_NONE = 0, BR_STOP = 1 };
+/* The speed rules' zones (road_rider.h): full drive below the first level; held exactly on the
+ * target (drive between 0 and the full drive) or on the limit (brakes below, drive up to the full
+ * drive if no lower target); coasting between a target and a higher limit; braking down to the
+ * limit at the stop-sign deceleration from above it. Z_NONE: not yet chosen (classify_modes). */
+enum { Z_NONE = -1, Z_FULL = 0, Z_HOLD_T = 1, Z_COAST = 2, Z_HOLD_L = 3, Z_ABOVE_L = 4 };
 
 #define MAX_EVENTS_PER_STEP 64
 #define MAX_STEPS_PER_CALL 2000000L
@@ -73,6 +80,10 @@ enum { BR_NONE = 0, BR_STOP = 1 };
 /* The first adaptive step after a dwell: 1/16 s, what the integrated dwell handed on (five times
  * the sliver its located end left); 1e-3 s, 0.01, 0.03, 0.1, 0.2 s measured no better (docs/model.md). */
 #define PULL_AWAY_STEP_S 0.0625
+#ifndef ZONE_LAND_RTOL
+#define ZONE_LAND_RTOL 30.0
+#endif
+
 
 typedef struct {
   int rstate, brake, motion;
@@ -80,6 +91,7 @@ typedef struct {
   int stop_k;    /* the next stop sign */
   int chain;     /* the regeneration chain conducts */
   int empty, full;
+  int zone;      /* riding forward, not braking for a sign: where the speed rules put the drive (Z_*) */
   double t_go;   /* standing: the dwell ends */
   double a_brake; /* braking to a stop sign: the planned deceleration, m/s² */
   double crr;    /* rolling coefficient of the locked surface segment */
@@ -98,6 +110,7 @@ typedef struct {
   int drive_mode, chain_on, ctrl_regen;
   double throttle, pas_per_unit; /* pas_level·pas_assist_per_level */
   double tau_fast_s;             /* the fastest time constant, for fixed-step sub-steps */
+  double tau_hold_s;             /* a hold's first adaptive step: half the RC pair's or the winding's */
 } road_derived;
 
 /* One evaluation of every element at a state. */
@@ -135,9 +148,12 @@ struct road {
   /* The right-hand side's last evaluation: the guards at a step's end reuse f(x1)'s. */
   road_eval cache_e;
   double soc_rate_i, soc_rate; /* rhs_cb's last battery current and its d soc/dt */
+  double zone_a_prev, zone_v_prev, zone_a_prev_h; /* the last step's starting v̇ and length (landing on a level) */
   double cache_x[NXC], cache_v;
   unsigned cache_gen, mode_gen;
   double stops_made, walk_time, walk_dist, walk_count;
+  long zone_snaps;
+  double zone_snap_max;
   double max_speed, min_speed, max_rpm, min_voltage, max_temp;
   double *series;
   int srows, scap, sclosed;
@@ -164,16 +180,16 @@ static void derive(road *r) {
   d->throttle = s[PLANT_S_THROTTLE];
   d->pas_per_unit = s[PLANT_S_PAS_LEVEL] * s[PLANT_S_PAS_GAIN];
   /* Fastest dynamics an explicit fixed step must resolve: the RC pair, the winding's
-   * thermal time, the motor's back-EMF damping of the bike m_eff·r²·R/Ke², the speed-limit
-   * and target-speed tracking rate. */
+   * thermal time, the motor's back-EMF damping of the bike m_eff·r²·R/Ke² (the speed rules
+   * hold exactly: no time constant of their own). */
   double tf = s[PLANT_S_BATT_TAU];
   const double tth = s[PLANT_S_MOTOR_RTH] * s[PLANT_S_MOTOR_CTH];
   if (tth < tf) tf = tth;
   const double ke = d->mot.ke, rr = d->veh.r;
   const double tm = d->veh.m_eff_kg * rr * rr * (d->mot.r20 * 0.5 + d->bat.r0) / (ke * ke);
   if (tm < tf) tf = tm;
-  if ((d->rid.v_target > 0.0 || d->rid.v_limit > 0.0) && 1.0 / RR_TRACK_RATE_PER_S < tf) tf = 1.0 / RR_TRACK_RATE_PER_S;
   d->tau_fast_s = tf;
+  d->tau_hold_s = 0.5 * (tth < s[PLANT_S_BATT_TAU] ? tth : s[PLANT_S_BATT_TAU]);
   r->soc_rate_i = NAN; /* the battery's constants may have changed: nothing reused */
 }
 
@@ -267,10 +283,22 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   const int riding = m->rstate == RS_RIDE && motion >= 0;
   const int driving = riding && (best || m->brake == BR_NONE);
   e->tau_c = driving ? rr_crank_torque(&d->rid, e->w_c > 0.0 ? e->w_c : 0.0, d->rid.power_w) : 0.0;
-  const int kinks = driving && !best && motion > 0;
+  /* Only under the full drive do its kinks move v̇: held or coasting, they only split the drive. */
+  const int kinks = driving && !best && motion > 0 && m->zone == Z_FULL;
   if (kinks) {
-    /* Where rr_gear's clamps and rr_crank_torque's bounds change branch. */
-    if (d->rid.shifts) {
+    /* Where rr_gear's clamps and rr_crank_torque's bounds change branch. Held to its power bound the rider's wheel force is
+     * η·P/v whatever the gear (τ = P/ω_c = P·g/ω), and so is pedal assist's current (∝ τ/g):
+     * there a gear clamp is no kink, and gets no event. */
+    int gear_matters = 1;
+    if (d->rid.power_w > 0.0) {
+      const double wc = e->w_c > 0.0 ? e->w_c : 0.0;
+      const double tl = d->rid.tau_max * (1.0 - wc * d->rid.inv_w_cmax);
+      e->sw[K_TAU0] = tl;
+      e->sw[K_TAUP] = tl * wc - d->rid.power_w;
+      /* (By the mode's side, not the sign here, so the guards change only at events.) */
+      gear_matters = m->kside[K_TAUP] < 0.0;
+    }
+    if (d->rid.shifts && gear_matters) {
       const double w = e->omega > 0.0 ? e->omega : 0.0, g_lo = w * d->rid.inv_w_hi, g_hi = w * d->rid.inv_w_lo;
       const double g1 = d->rid.g_set > g_lo ? d->rid.g_set : g_lo, g2 = g1 < g_hi ? g1 : g_hi;
       const double g3 = g2 > RR_GEAR_MIN ? g2 : RR_GEAR_MIN;
@@ -278,12 +306,6 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
       e->sw[K_GHI] = g_hi - g1;
       e->sw[K_GMIN] = g2 - RR_GEAR_MIN;
       e->sw[K_GMAX] = RR_GEAR_MAX - g3;
-    }
-    if (d->rid.power_w > 0.0) {
-      const double wc = e->w_c > 0.0 ? e->w_c : 0.0;
-      const double tl = d->rid.tau_max * (1.0 - wc * d->rid.inv_w_cmax);
-      e->sw[K_TAU0] = tl;
-      e->sw[K_TAUP] = tl * wc - d->rid.power_w;
     }
   }
   const double inv_gear = 1.0 / e->gear;
@@ -317,41 +339,46 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
     /* The motor current throttle and pedal assist ask for; the controller's limits follow. */
     double i_cmd = d->throttle > 0.0 ? rc_duty_current(&d->ctl, d->throttle, e->ve, e->e, e->rw, r_dis) : 0.0;
     const double i_pas = d->pas_per_unit * e->tau_c * inv_gear / d->mot.ke;
+    const rc_params *cp = &d->ctl;
     if (kinks && d->throttle > 0.0 && d->pas_per_unit > 0.0) e->sw[K_PAS] = i_pas - i_cmd;
     if (i_pas > i_cmd) i_cmd = i_pas;
-    rc_motoring(&d->ctl, e->ve, e->e, e->rw, r_dis, i_cmd, &c_full);
+    rc_motoring(cp, e->ve, e->e, e->rw, r_dis, i_cmd, &c_full);
     i_full = c_full.i_m;
     if (kinks) {
       e->sw[K_CMD] = c_full.sw_cmd;
       e->sw[K_POS] = c_full.sw_pos;
-      e->sw[K_PH] = c_full.sw_ph;
-      e->sw[K_IB] = c_full.sw_ib;
+      if (cp->w_ph == 0.0) e->sw[K_PH] = c_full.sw_ph;
+      if (cp->w_ib == 0.0) e->sw[K_IB] = c_full.sw_ib;
     }
   }
-  /* The rider's speed rules, continuous in v (no events): toward the target speed the drive
-   * eases to what holds v̇ = −k·(v − v_t); at the speed limit the drive, then the brakes,
-   * hold v̇ = −k·(v − v_lim). Both start from the resistance, so on the target or limit the
-   * speed is held exactly. */
+  /* The rider's speed rules by zone (road_rider.h; the zone is a mode, switched at events). On a
+   * hold the drive is the resistance, so v̇ = 0 exactly; the K_HOLD_* guards end the hold where
+   * the drive it needs leaves [0, top]. Clamped there, so the right-hand side stays continuous
+   * through a guard's zero within the step that crosses it. */
   const double f_full = d->mot.ke * i_full * vp->inv_r + e->f_rider;
   double f_want = f_full, f_b = 0.0;
-  if (driving && !best && motion > 0) {
-    const double mk = vp->m_eff_kg * RR_TRACK_RATE_PER_S;
-    if (d->rid.v_target > 0.0) {
-      double ft = e->resist - mk * (v - d->rid.v_target);
-      e->sw[K_T0] = ft;
-      if (ft < 0.0) ft = 0.0;
-      e->sw[K_TMIN] = f_want - ft;
-      if (ft < f_want) f_want = ft;
-    }
-    if (d->rid.v_limit > 0.0) {
-      const double fl = e->resist - mk * (v - d->rid.v_limit);
-      e->sw[K_LMIN] = f_want - fl;
-      if (fl < f_want) f_want = fl;
-    }
-    e->sw[K_BRK] = f_want;
-    if (f_want < 0.0) {
-      f_b = -f_want;
+  if (driving && !best && motion > 0 && m->zone > Z_FULL) {
+    const double f_top = rr_drives_at_limit(&d->rid) ? f_full : 0.0;
+    if (m->zone == Z_HOLD_T) {
+      e->sw[K_HT0] = e->resist;
+      e->sw[K_HTF] = f_full - e->resist;
+      f_want = e->resist < f_full ? e->resist : f_full;
+      if (f_want < 0.0) f_want = 0.0;
+    } else if (m->zone == Z_COAST) {
       f_want = 0.0;
+    } else {
+      if (m->zone == Z_HOLD_L) {
+        e->sw[K_HLT] = f_top - e->resist;
+        f_want = e->resist;
+      } else {
+        f_want = e->resist - vp->m_eff_kg * d->rid.a_stop;
+      }
+      if (f_want > f_top) f_want = f_top;
+      e->sw[K_BRK] = f_want;
+      if (f_want < 0.0) {
+        f_b = -f_want;
+        f_want = 0.0;
+      }
     }
   }
   const double scale = f_full > 0.0 ? (f_want < f_full ? f_want / f_full : 1.0) : 0.0;
@@ -362,7 +389,7 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   e->p_crank = e->tau_c * e->w_c;
   if (motoring && i_full > 0.0) {
     rc_out c = c_full;
-    if (scale < 1.0) rc_motoring(&d->ctl, e->ve, e->e, e->rw, r_dis, i_full * scale, &c);
+    if (scale < 1.0) rc_motoring_at(&d->ctl, e->ve, e->e, e->rw, r_dis, i_full * scale, &c);
     e->i_m = c.i_m;
     e->i_b = c.i_b;
     e->v_m = c.v_m;
@@ -553,6 +580,19 @@ static void guards_of(road *r, double t, const double *x, double *g, int with_ev
   g[G_MOTION] = 1.0;
   if (m->rstate == RS_RIDE && m->motion > 0) g[G_MOTION] = x[XV];
   if (m->rstate == RS_RIDE && m->motion < 0) g[G_MOTION] = -x[XV];
+  g[G_ZONE] = 1.0;
+  if (m->rstate == RS_RIDE && m->motion > 0 && m->brake == BR_NONE) {
+    const rr_params *rp = &r->d.rid;
+    if (m->zone == Z_FULL) {
+      const double lv = rr_first_level(rp);
+      if (lv > 0.0) g[G_ZONE] = lv - v;
+    } else if (m->zone == Z_COAST) {
+      g[G_ZONE] = v - rp->v_target;
+      if (rp->v_limit > 0.0 && rp->v_limit - v < g[G_ZONE]) g[G_ZONE] = rp->v_limit - v;
+    } else if (m->zone == Z_ABOVE_L) {
+      g[G_ZONE] = v - rp->v_limit;
+    }
+  }
   g[G_EMPTY] = m->empty ? EMPTY_RESUME_SOC - x[XSOC] : x[XSOC];
   g[G_FULL] = m->full ? x[XSOC] - FULL_RESUME_SOC : 1.0 - x[XSOC];
   if (!with_eval) return;
@@ -733,6 +773,7 @@ static void enter_stand(road *r) {
   r->m.rstate = RS_STAND;
   r->m.brake = BR_NONE;
   r->m.t_go = r->y.t + r->d.rid.dwell_s;
+  r->zone_a_prev_h = 0.0; /* the pull-away has no previous step to estimate v̈ from */
   r->m.stop_k++;
   r->stops_made += 1.0;
 }
@@ -828,6 +869,82 @@ static void classify_modes(road *r) {
   }
 }
 
+/* ---- the speed rules' zones ------------------------------------------------------------- */
+
+/* The zone a speed is in by the levels alone (exactly on a level: its hold). */
+static int zone_by_speed(const rr_params *p, double v, double tol) {
+  const double lv = rr_first_level(p);
+  if (!(lv > 0.0) || v < lv - tol) return Z_FULL;
+  if (rr_target_first(p)) {
+    if (v <= p->v_target + tol) return Z_HOLD_T;
+    if (!(p->v_limit > 0.0) || v < p->v_limit - tol) return Z_COAST;
+  }
+  return v <= p->v_limit + tol ? Z_HOLD_L : Z_ABOVE_L;
+}
+
+/* A hold the drive cannot keep gives way at once: to coasting where the resistance is below the
+ * drive's floor, to the full drive where it is above its top. */
+static int settle_zone(road *r, const double *x, double v, int z) {
+  if (z != Z_HOLD_T && z != Z_HOLD_L) return z;
+  road_modes m = r->m;
+  m.zone = z;
+  road_eval e;
+  eval_at(r, &m, x, v, 0, &e);
+  if (z == Z_HOLD_T) return e.sw[K_HT0] < 0.0 ? Z_COAST : e.sw[K_HTF] < 0.0 ? Z_FULL : Z_HOLD_T;
+  return e.sw[K_HLT] < 0.0 ? (rr_drives_at_limit(&r->d.rid) ? Z_FULL : Z_COAST) : Z_HOLD_L;
+}
+
+/* A hold starts on its level exactly. The event state is a hair off it (a landed hold start within
+ * ZONE_LAND_RTOL·rtol of the level, a located crossing within its location tolerance): the state
+ * is taken back along its own rates, x − f(x)·δt with δt = (v − level)/v̇, to where v is the level
+ * (t moves by δt too). All states move together, so the energy ledger's balance moves only by
+ * ½·m_eff·δv² (its rates balance to rounding), and the distance by the same first order as the
+ * time: the run is as if the crossing had been located there. */
+static void snap_to_level(road *r, double level) {
+  double *x = r->y.x, f[NX];
+  rhs_cb(r, x, f); /* the full drive's rates at the event state (its evaluation is cached) */
+  const double dv = x[XV] - level;
+  if (dv != 0.0 && fabs(f[XV]) > 0.0) {
+    const double dt = dv / f[XV];
+    for (int j = 0; j < NX; ++j) x[j] -= f[j] * dt;
+    r->y.t -= dt;
+    r->zone_snaps++;
+    if (fabs(dv) > r->zone_snap_max) r->zone_snap_max = fabs(dv);
+  }
+  x[XV] = level;
+}
+
+/* After an event: a zone guard or a hold's bound crossed moves the zone explicitly (the located
+ * state may sit a rounding short of the level, where classifying by speed would find the old zone);
+ * otherwise a zone not yet chosen is chosen from the speed, within 1e-9 of a level. */
+static void update_zone(road *r, const int *crossed) {
+  road_modes *m = &r->m;
+  const double *x = r->y.x;
+  if (!(m->rstate == RS_RIDE && m->motion > 0 && m->brake == BR_NONE)) {
+    m->zone = Z_NONE;
+    return;
+  }
+  const rr_params *p = &r->d.rid;
+  const double v = x[XV];
+  int z = m->zone;
+  if (z == Z_NONE) {
+    z = zone_by_speed(p, v, 1e-9 * rr_first_level(p));
+  } else if (crossed && crossed[G_ZONE]) {
+    if (z == Z_FULL) z = rr_target_first(p) ? Z_HOLD_T : Z_HOLD_L;
+    else if (z == Z_COAST) z = !(p->v_limit > 0.0) || v - p->v_target <= p->v_limit - v ? Z_HOLD_T : Z_HOLD_L;
+    else if (z == Z_ABOVE_L) z = Z_HOLD_L;
+  } else if (crossed && z == Z_HOLD_T && crossed[G_K0 + K_HT0]) {
+    z = Z_COAST;
+  } else if (crossed && z == Z_HOLD_T && crossed[G_K0 + K_HTF]) {
+    z = Z_FULL;
+  } else if (crossed && z == Z_HOLD_L && crossed[G_K0 + K_HLT]) {
+    z = rr_drives_at_limit(p) ? Z_FULL : Z_COAST;
+  }
+  z = settle_zone(r, x, v, z);
+  if (z != m->zone && (z == Z_HOLD_T || z == Z_HOLD_L) && crossed && crossed[G_ZONE]) snap_to_level(r, z == Z_HOLD_T ? p->v_target : p->v_limit);
+  m->zone = z;
+}
+
 /* The side of each drive kink the state is on (a kink just crossed: on_events_cb). */
 static void set_ksides(road *r) {
   road_modes *m = &r->m;
@@ -845,7 +962,9 @@ static int modes_differ(const road_modes *a, const road_modes *b) {
 /* After a table or setting changed: nothing cached holds. */
 static void classify(road *r) {
   r->mode_gen++;
+  r->m.zone = Z_NONE;
   classify_modes(r);
+  update_zone(r, NULL);
   set_ksides(r);
 }
 
@@ -911,7 +1030,9 @@ static void on_events_cb(void *ctx, hy_state *y, const int *crossed) {
   for (int k = 0; k < NK; ++k) kold[k] = m->kside[k];
   const int chain_old = m->chain, surf_old = m->surf, fwd_old = m->rstate == RS_WALK || m->motion >= 0;
   const double step_old = m->step_next_x;
+  const int zone_old = m->zone;
   classify_modes(r);
+  update_zone(r, crossed);
   /* A boundary located on its near side (the located state a hair short of it) is passed
    * all the same, or it would be found again a hair on: the chain's window, a surface
    * boundary, a grade step, a kink. */
@@ -920,7 +1041,8 @@ static void on_events_cb(void *ctx, hy_state *y, const int *crossed) {
   if (crossed[G_GSTEP] && m->step_next_x == step_old) m->step_next_x = next_grade_step(r, step_old);
   if (modes_differ(&before, m)) r->mode_gen++;
   set_ksides(r);
-  for (int k = 0; k < NK; ++k)
+  /* (A zone changed, the kinks' sides are the new zone's, read afresh.) */
+  for (int k = 0; k < NK && m->zone == zone_old; ++k)
     if (crossed[G_K0 + k] && m->kside[k] == kold[k]) m->kside[k] = -kold[k];
   check_status(r);
 }
@@ -1330,6 +1452,38 @@ static double landing_dt(road *r, int *guard) {
       }
     }
   }
+  /* Held on a level, v is constant (v̇ = 0 to rounding, checked on the first stage), so braking for
+   * the next stop sign starts where v² = 2·a_stop·(x_s − x), at a known time. */
+  if (m->rstate == RS_RIDE && m->motion > 0 && m->brake == BR_NONE && (m->zone == Z_HOLD_T || m->zone == Z_HOLD_L) &&
+      m->stop_k < r->nstops) {
+    const double v = y->x[XV];
+    if (v > 0.0 && fabs(y->st.k[0][XV]) <= 1e-12 * v) {
+      const double dts = (r->stops[m->stop_k] - v * v / (2.0 * r->d.rid.a_stop) - y->x[XX]) / v;
+      if (dts > 0.0 && dts < dt) dt = dts, *guard = G_STOP;
+    }
+  }
+  /* Riding up to a level under the full drive: the time v reaches it, from the speed, the
+   * acceleration at the step's start and the last step's (a Hermite cubic); the hold that starts
+   * there is taken back onto the level along its rates (snap_to_level), so the prediction need only
+   * be good to ZONE_LAND_RTOL·rtol of the level: the step ends on it and the hold starts with no
+   * crossing attempt, root-finding or re-step. */
+  if (m->rstate == RS_RIDE && m->motion > 0 && m->brake == BR_NONE && m->zone == Z_FULL && r->zone_a_prev_h > 0.0) {
+    const double lv = rr_first_level(&r->d.rid), v = y->x[XV], a = y->st.k[0][XV];
+    if (lv > v && a > 0.0) {
+      /* The cubic through (−H, v_p, a_p) and (0, v, a), Hermite's, solved for v(τ) = level by
+       * Newton from the linear guess. */
+      const double H = r->zone_a_prev_h, dv = lv - v;
+      const double c3 = (2.0 * (r->zone_v_prev - v) + (a + r->zone_a_prev) * H) / (H * H * H);
+      const double c2 = (a - r->zone_a_prev + 3.0 * c3 * H * H) / (2.0 * H);
+      double tz = dv / a;
+      for (int it = 0; it < 4; ++it) {
+        const double f = tz * (a + tz * (c2 + tz * c3)) - dv, fp = a + tz * (2.0 * c2 + 3.0 * tz * c3);
+        if (!(fp > 0.0)) break;
+        tz -= f / fp;
+      }
+      if (tz > 0.0 && tz < dt) dt = tz, *guard = G_ZONE;
+    }
+  }
   const double dtt = r->set[PLANT_S_MAX_TIME] - y->t;
   if (dtt > 0.0 && dtt < dt) dt = dtt, *guard = G_TMAX;
   if (!(dt > 1e-9 * (1.0 + fabs(y->t)))) dt = INFINITY, *guard = -1;
@@ -1340,6 +1494,8 @@ static double landing_dt(road *r, int *guard) {
 static int landed(const road *r, int guard, const double *x0, const double *g1) {
   if (guard == G_MOTION) return fabs(g1[G_MOTION]) <= 1e-9 * x0[XV];
   if (guard == G_CHAIN) return fabs(g1[G_CHAIN]) <= 1e-9 * (r->d.chn.vin_min + 1.0);
+  if (guard == G_STOP) return fabs(g1[G_STOP]) <= 1e-9 * (x0[XV] * x0[XV] + 1.0);
+  if (guard == G_ZONE) return fabs(g1[G_ZONE]) <= ZONE_LAND_RTOL * r->y.rtol * rr_first_level(&r->d.rid);
   return guard == G_TMAX && fabs(g1[G_TMAX]) <= 1e-9 * (1.0 + fabs(r->y.t));
 }
 
@@ -1393,7 +1549,8 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
   else
     guards_cb(r, y->t, y->x, g0);
   guards_cb(r, y->t + h, x1, g1);
-  if (land >= 0 && g0[land] >= 0.0 && landed(r, land, y->x, g1) && !(g1[land] < 0.0)) g1[land] = -0.0 - 1e-300;
+  const int land_ok = land >= 0 && g0[land] >= 0.0 && landed(r, land, y->x, g1);
+  if (land_ok && !(g1[land] < 0.0)) g1[land] = -0.0 - 1e-300;
   /* The live guards hold at the start; those of them below zero at the end crossed. Only
    * these enter the root-finding: a guard that stays positive would flatten the minimum and
    * stall the secant. */
@@ -1410,6 +1567,9 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
   double x0[HY_MAX_STATES];
   const double t0 = y->t;
   hy_copy(x0, y->x, NX);
+  r->zone_a_prev = st->k[0][XV];
+  r->zone_v_prev = x0[XV];
+  r->zone_a_prev_h = h;
   if (!any) {
     hy_copy(y->x, x1, NX);
     y->t += h;
@@ -1437,7 +1597,7 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
    * a kink moved by δt changes the state by O(δt²). */
   const double tol = (4.0 * DBL_EPSILON * fabs(y->t + h) + 1e-12 + 0.1 * y->rtol) / h;
   /* Only the landed guard crossed: its event is the step's end. */
-  int only_land = land >= 0 && hunt[land];
+  int only_land = land_ok && hunt[land];
   for (int j = 0; only_land && j < NG; ++j) only_land = j == land || !hunt[j];
   if (only_land) lo = hi;
   /* One gear clamp alone crossed while the bike speeds up: its switching function is linear in v
@@ -1628,7 +1788,7 @@ int road_advance_adaptive(road *r, double t_end_s) {
   int crossed[NG];
   const double max_step = r->set[PLANT_S_MAX_STEP];
   long budget = MAX_STEPS_PER_CALL;
-  if (y->h_next <= 0.0) y->h_next = 1e-3;
+  if (y->h_next <= 0.0) y->h_next = y->x[XV] == 0.0 ? PULL_AWAY_STEP_S : 1e-3; /* from rest as every pull-away */
   while (r->status == PLANT_RUNNING && y->t < t_end_s) {
     if (--budget < 0) {
       numeric_error(r, "adaptive integrator: too many steps (stiff settings?)");
@@ -1654,13 +1814,20 @@ int road_advance_adaptive(road *r, double t_end_s) {
       numeric_error(r, "the state became non-finite");
       break;
     }
+    const int zone_before = r->m.zone;
     if (rc == HY_EVENT) on_events_cb(r, y, crossed);
+    const int hold_entered = r->m.zone != zone_before && (r->m.zone == Z_HOLD_T || r->m.zone == Z_HOLD_L);
     /* As hybrid.h: after an event the next step grows from the length taken (letting it
      * keep the attempted length saves a few steps but, on the bench's ride, costs an order
      * of magnitude in distance error: the step after the stop-sign plan and the pull-away's
      * kinks are where the lag builds up); a step clipped to land on t_end does not shrink
      * the next. */
-    if (taken < h) sug = fmin(sug, 5.0 * taken);
+    /* (An event at the step's very start, two guards meeting at one state, takes nothing: the next
+     * step still has a length.) */
+    if (taken < h) sug = fmin(sug, fmax(5.0 * taken, 1e-9 * (1.0 + fabs(y->t))));
+    /* A hold leaves the battery's RC pair and the winding's heat as the fastest dynamics: its first
+     * step starts from half the faster of their time constants, not from the pull-away's last. */
+    if (hold_entered && sug < r->d.tau_hold_s) sug = r->d.tau_hold_s;
     if (!clipped || sug > y->h_next) y->h_next = sug;
     if (y->h_next > max_step) y->h_next = max_step;
     if (clipped && taken == h) y->t = t_end_s;
@@ -1727,9 +1894,9 @@ const road_profile *road_get_profile(const road *r) { return &r->prof; }
 
 const char *road_guard_name(int k) {
   static const char *const names[] = {"v_low", "v_high", "x_max", "t_max", "surface", "grade_step", "stop",
-                                        "walk", "chain", "motion", "empty", "full", "k_gear_lo", "k_gear_hi",
+                                        "walk", "chain", "motion", "empty", "full", "zone", "k_gear_lo", "k_gear_hi",
                                         "k_gear_min", "k_gear_max", "k_tau_power", "k_tau_zero", "k_pas", "k_cmd",
-                                        "k_pos", "k_phase", "k_batt", "k_target0", "k_target_min", "k_limit_min",
+                                        "k_pos", "k_phase", "k_batt", "k_hold_t0", "k_hold_t_full", "k_hold_l_top",
                                         "k_brake", "k_rgate"};
   /* A name per guard: a missing one read as NULL and dropped k_rgate from the event counts' names. */
   _Static_assert(sizeof names / sizeof names[0] == NG, "one name per guard");
@@ -1768,6 +1935,8 @@ void road_eval_point(road *r, double v_mps, int hold, const road_point_state *st
   }
   const rr_params rid = r->d.rid;
   if (hold) r->d.rid.v_target = v_mps, r->d.rid.v_limit = v_mps;
+  /* (Within 1e-7 of a level is on it: a run holds the level to the event location's precision.) */
+  m.zone = zone_by_speed(&r->d.rid, v_mps, 1e-7 * rr_first_level(&r->d.rid));
   road_eval e;
   eval_at(r, &m, x, v_mps, 0, &e);
   r->d.rid = rid;
