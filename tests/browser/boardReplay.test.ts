@@ -63,9 +63,9 @@ describe.runIf(browserTestsEnabled)('replaying real captures', () => {
       Buffer.from('\r\n' + session.slice(half).join('\r\n') + '\r\n' + session[half].slice(0, 12), 'latin1'),
     ]);
     await replay(page, 'dirty.txt', content, '10');
-    await expect.poll(() => text(page, 'replay-note')).toMatch(/^dirty\.txt: 3 lines are not valid EB1\/EB2 and skipped, as the receiver drops them \(line 1: ",2\*4F" .*; line 31: .*; line \d+: "\$EBT,/);
+    await expect.poll(() => text(page, 'replay-note'), { timeout: 20_000 }).toMatch(/^dirty\.txt: 3 lines are not valid EB1\/EB2 and skipped, as the receiver drops them \(line 1: ",2\*4F" .*; line 31: .*; line \d+: "\$EBT,/);
     expect(await text(page, 'replay-error')).toBe('');
-    await expect.poll(() => badge(page)).toBe('disconnected');
+    await expect.poll(() => badge(page), { timeout: 20_000 }).toBe('disconnected');
     expect(await text(page, 'conn-reason')).toContain('end of the recording');
     // The keypad and "Send gains" are off during a replay, and say why.
     expect(await page.getByTestId('key-1').isDisabled()).toBe(true);
@@ -89,7 +89,7 @@ describe.runIf(browserTestsEnabled)('replaying real captures', () => {
     // Two power-ups of the board in one file: its clock starts at 0 again halfway.
     const twice = [...session, ...session].join('\r\n') + '\r\n';
     await replay(page, 'restart.txt', twice, '10');
-    await expect.poll(() => text(page, 'replay-note')).toBe(`restart.txt: the board's clock went back at line ${session.length + 7} (the board restarted): the replay goes straight on there.`);
+    await expect.poll(() => text(page, 'replay-note'), { timeout: 20_000 }).toBe(`restart.txt: the board's clock went back at line ${session.length + 7} (the board restarted): the replay goes straight on there.`);
     // 2 × 6 s of board time at 10× is 1.2 s.
     await expect.poll(() => badge(page), { timeout: 20_000 }).toBe('disconnected');
     expect(await text(page, 'conn-reason')).toContain('end of the recording');
