@@ -8,6 +8,7 @@
  */
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { CALIBRATED_PROTOTYPE } from '../../src/sim/calibratedPrototype.ts';
 import { browserTestsEnabled, startBrowserHarness, type BrowserHarness, showView } from './harness.ts';
 
 /** The element the user would hit at the centre of `testid`'s summary line, by its text. */
@@ -174,7 +175,9 @@ describe.runIf(browserTestsEnabled)('the bond-graph panel for a student, in Chro
     // altitude and temperature settings, air_density_auto; the secant uses air_density_kgm3: 2 % apart).
     expect(ratio / R / (v / 5)).toBeGreaterThan(0.9);
     expect(ratio / R / (v / 5)).toBeLessThan(1.1);
-    expect(await note.innerText()).toMatch(/^Live \|e\/f\| = [\d.]+, not R = 1\.4307: this element's law is nonlinear, and R is its secant/);
+    // R is the secant at 5 m/s of the calibrated prototype's drag: ½·1.204 kg/m³·CdA·5 m/s (1.4314 at CdA 0.4755).
+    const secant = (0.5 * 1.204 * CALIBRATED_PROTOTYPE.cda_m2! * 5).toFixed(4).replace('.', '\\.');
+    expect(await note.innerText()).toMatch(new RegExp(`^Live \\|e/f\\| = [\\d.]+, not R = ${secant}: this element's law is nonlinear, and R is its secant`));
     expect(errors).toEqual([]);
   });
 
