@@ -152,8 +152,6 @@ struct road {
   double cache_x[NXC], cache_v;
   unsigned cache_gen, mode_gen;
   double stops_made, walk_time, walk_dist, walk_count;
-  long zone_snaps;
-  double zone_snap_max;
   double max_speed, min_speed, max_rpm, min_voltage, max_temp;
   double *series;
   int srows, scap, sclosed;
@@ -908,8 +906,6 @@ static void snap_to_level(road *r, double level) {
     const double dt = dv / f[XV];
     for (int j = 0; j < NX; ++j) x[j] -= f[j] * dt;
     r->y.t -= dt;
-    r->zone_snaps++;
-    if (fabs(dv) > r->zone_snap_max) r->zone_snap_max = fabs(dv);
   }
   x[XV] = level;
 }
