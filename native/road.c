@@ -1248,6 +1248,7 @@ void road_reset(road *r) {
   r->status = PLANT_RUNNING;
   r->rhs_evals = r->events = 0;
   memset(&r->prof, 0, sizeof r->prof);
+  r->zone_a_prev = r->zone_v_prev = r->zone_a_prev_h = 0.0; /* no last step: a reset forgets the last ride */
   r->stops_made = r->walk_time = r->walk_dist = r->walk_count = 0.0;
   r->max_speed = 0.0;
   r->min_speed = INFINITY;

@@ -634,6 +634,30 @@ static void test_speed_hold(void) {
   CHECK(out(p, PLANT_O_SPEED) == 6.0, "then on the limit exactly (%.17g)", out(p, PLANT_O_SPEED));
   CHECK(out(p, PLANT_O_BALANCE) < 1e-9, "the ledger closes braking to the limit (%g)", out(p, PLANT_O_BALANCE));
   plant_destroy(p);
+  /* A reset forgets the last ride: the hold's start, predicted from the steps before it, is the
+   * same on a fresh plant and on one that rode before (a sweep resets one plant per ride). */
+  double first[2], steps[2], rhs[2];
+  for (int rode = 0; rode < 2; ++rode) {
+    p = road_plant();
+    set(p, "rider_target_speed_mps", 6.0);
+    set(p, "rtol", 3e-5);
+    set(p, "atol_scale", 3e-5);
+    if (rode) {
+      set(p, "start_speed_mps", 0.0);
+      plant_reset(p);
+      plant_advance_adaptive(p, 40.0);
+    }
+    set(p, "start_speed_mps", 5.9999);
+    plant_reset(p);
+    plant_advance_adaptive(p, 30.0);
+    first[rode] = out(p, PLANT_O_DISTANCE);
+    steps[rode] = out(p, PLANT_O_STEPS);
+    rhs[rode] = out(p, PLANT_O_RHS_EVALS);
+    plant_destroy(p);
+  }
+  CHECK(first[0] == first[1] && steps[0] == steps[1] && rhs[0] == rhs[1],
+        "a reset ride is the same run whatever the plant rode before: %.17g vs %.17g m, %g vs %g steps, %g vs %g right-hand sides",
+        first[0], first[1], steps[0], steps[1], rhs[0], rhs[1]);
 }
 
 /* ---- smooth limits (road_blend.h) and the controller's blended limits ------------------------- */
