@@ -135,6 +135,7 @@ struct road {
   double ke0, ec0; /* kinetic and RC-capacitor energy the ledger counts from, J */
   dist_table grade, heading, wind, surface;
   double *gslope; /* the grade table's segment slopes, rad/m (0 across a step) */
+  double *gtrig;  /* sin and cos of each row's angle, interleaved (road_grade's addition formula) */
   double *wslope; /* the wind fraction's segment slopes, 1/m (set with the wind table) */
   int hint_grade, hint_wind;
   int wind_fresh;        /* the wind table is the heading table's at wind_built_rad */
@@ -150,6 +151,9 @@ struct road {
   double soc_rate_i, soc_rate; /* rhs_cb's last battery current and its d soc/dt */
   double zone_a_prev, zone_v_prev, zone_a_prev_h; /* the last step's starting v̇ and length (landing on a level) */
   double cache_x[NXC], cache_v;
+  /* level_time's last result and the state it was taken at (a rejected step's retry reuses it). */
+  double level_t, level_t_at, level_v_at;
+  unsigned level_gen;
   unsigned cache_gen, mode_gen;
   double stops_made, walk_time, walk_dist, walk_count;
   double max_speed, min_speed, max_rpm, min_voltage, max_temp;
@@ -214,8 +218,25 @@ static inline void road_grade(road *r, double xq, double *th, double *sn, double
   while (k >= 0 && xq < t->x[k] && moves < 16) --k, ++moves;
   if (moves == 16) k = dist_table_segment(t, xq, 1);
   r->hint_grade = k;
-  const double a = k < 0 ? t->v[0] : k >= n - 1 ? t->v[n - 1] : t->v[k] + r->gslope[k] * (xq - t->x[k]);
+  if (k < 0 || k >= n - 1) {
+    const int j = k < 0 ? 0 : n - 1;
+    *th = t->v[j];
+    *sn = r->gtrig[2 * j];
+    *cs = r->gtrig[2 * j + 1];
+    return;
+  }
+  const double d = r->gslope[k] * (xq - t->x[k]), a = t->v[k] + d;
   *th = a;
+  if (d < 0.02 && d > -0.02) {
+    /* sin and cos of the row's angle plus d, from the row's (two series in d to d⁷ and d⁸: the
+     * first omitted terms < 1e-19 relative at 0.02): a third of det_sin's and det_cos's work. */
+    const double d2 = d * d, sk = r->gtrig[2 * k], ck = r->gtrig[2 * k + 1];
+    const double sd = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
+    const double cd = 1.0 - d2 * 0.5 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
+    *sn = sk * cd + ck * sd;
+    *cs = ck * cd - sk * sd;
+    return;
+  }
   *sn = det_sin(a);
   *cs = det_cos(a);
 }
@@ -287,16 +308,15 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
     /* Where rr_gear's clamps and rr_crank_torque's bounds change branch. Held to its power bound the rider's wheel force is
      * η·P/v whatever the gear (τ = P/ω_c = P·g/ω), and so is pedal assist's current (∝ τ/g):
      * there a gear clamp is no kink, and gets no event. */
-    int gear_matters = 1;
     if (d->rid.power_w > 0.0) {
       const double wc = e->w_c > 0.0 ? e->w_c : 0.0;
       const double tl = d->rid.tau_max * (1.0 - wc * d->rid.inv_w_cmax);
       e->sw[K_TAU0] = tl;
       e->sw[K_TAUP] = tl * wc - d->rid.power_w;
-      /* (By the mode's side, not the sign here, so the guards change only at events.) */
-      gear_matters = m->kside[K_TAUP] < 0.0;
     }
-    if (d->rid.shifts && gear_matters) {
+    /* (guards_of leaves the clamps out while power-bound, by the mode's side: the evaluation does
+     * not depend on the kinks' sides, so it stays valid when they flip.) */
+    if (d->rid.shifts) {
       const double w = e->omega > 0.0 ? e->omega : 0.0, g_lo = w * d->rid.inv_w_hi, g_hi = w * d->rid.inv_w_lo;
       const double g1 = d->rid.g_set > g_lo ? d->rid.g_set : g_lo, g2 = g1 < g_hi ? g1 : g_hi;
       const double g3 = g2 > RR_GEAR_MIN ? g2 : RR_GEAR_MIN;
@@ -318,7 +338,9 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   e->limited = 0;
   /* The pack's series resistance with the end-of-discharge knee (road_battery.h): one value
    * discharging, one charging, each used by the closed-form currents, V_bus and the loss. */
-  const double r_dis = rb_r_discharge(&d->bat, soc), r_chg = rb_r_charge(&d->bat, soc);
+  /* (The charging one only where a charge flows: a division an evaluation saved while motoring.) */
+  const double r_dis = rb_r_discharge(&d->bat, soc);
+#define R_CHG rb_r_charge(&d->bat, soc)
   const int mode = d->drive_mode;
   const int electric = riding && (motion > 0 || m->brake == BR_NONE);
   const int motoring = driving && !m->empty && (mode == PLANT_MODE_BATTERY || mode == PLANT_MODE_REGEN);
@@ -327,7 +349,7 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   if (electric && mode == PLANT_MODE_MANUAL && chain_usable(r) && m->chain && motion > 0) {
     /* Pedal charging: the motor is always on the chain, which takes all it can. */
     rg_out g;
-    rg_charge(&d->chn, e->e, e->rw, e->ve, r_chg, 1e300, &g);
+    rg_charge(&d->chn, e->e, e->rw, e->ve, R_CHG, 1e300, &g);
     e->i_in = g.i_in;
     e->v_rect = g.v_rect;
     e->i_chg = g.i_chg;
@@ -335,12 +357,15 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
     e->resist += e->f_chain;
   } else if (motoring) {
     /* The motor current throttle and pedal assist ask for; the controller's limits follow. */
-    double i_cmd = d->throttle > 0.0 ? rc_duty_current(&d->ctl, d->throttle, e->ve, e->e, e->rw, r_dis) : 0.0;
+    const double i_nat = rc_duty_current(&d->ctl, 1.0, e->ve, e->e, e->rw, r_dis);
+    double i_cmd = d->throttle == 1.0 ? i_nat
+                   : d->throttle > 0.0 ? rc_duty_current(&d->ctl, d->throttle, e->ve, e->e, e->rw, r_dis)
+                                       : 0.0;
     const double i_pas = d->pas_per_unit * e->tau_c * inv_gear / d->mot.ke;
     const rc_params *cp = &d->ctl;
     if (kinks && d->throttle > 0.0 && d->pas_per_unit > 0.0) e->sw[K_PAS] = i_pas - i_cmd;
     if (i_pas > i_cmd) i_cmd = i_pas;
-    rc_motoring(cp, e->ve, e->e, e->rw, r_dis, i_cmd, &c_full);
+    rc_motoring_nat(cp, e->ve, e->e, e->rw, r_dis, i_cmd, i_nat, &c_full);
     i_full = c_full.i_m;
     if (kinks) {
       e->sw[K_CMD] = c_full.sw_cmd;
@@ -386,14 +411,15 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   }
   e->p_crank = e->tau_c * e->w_c;
   if (motoring && i_full > 0.0) {
-    rc_out c = c_full;
-    if (scale < 1.0) rc_motoring_at(&d->ctl, e->ve, e->e, e->rw, r_dis, i_full * scale, &c);
-    e->i_m = c.i_m;
-    e->i_b = c.i_b;
-    e->v_m = c.v_m;
-    e->limited = c.limited;
-    e->duty = e->ve > 0.0 && c.i_m > 0.0 ? c.v_m / c.v_bus : 0.0;
-    e->f_motor = d->mot.ke * c.i_m * vp->inv_r;
+    /* Scaled in place (c_full is not read again; a struct copy is a call to memcpy in wasm). */
+    rc_out *c = &c_full;
+    if (scale < 1.0) rc_motoring_at(&d->ctl, e->ve, e->e, e->rw, r_dis, i_full * scale, c);
+    e->i_m = c->i_m;
+    e->i_b = c->i_b;
+    e->v_m = c->v_m;
+    e->limited = c->limited;
+    e->duty = e->ve > 0.0 && c->i_m > 0.0 ? c->v_m / c->v_bus : 0.0;
+    e->f_motor = d->mot.ke * c->i_m * vp->inv_r;
   }
   if (riding && motion > 0 && m->brake == BR_STOP && !best) {
     /* Braking to a stop sign: a constant deceleration that stops at it (fixed when the
@@ -411,7 +437,7 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
     } else if (mode == PLANT_MODE_REGEN && chain_usable(r)) {
       if (m->chain) {
         rg_out g;
-        rg_charge(&d->chn, e->e, e->rw, e->ve, r_chg, i_req, &g);
+        rg_charge(&d->chn, e->e, e->rw, e->ve, R_CHG, i_req, &g);
         e->i_in = g.i_in;
         e->v_rect = g.v_rect;
         e->i_chg = g.i_chg;
@@ -419,7 +445,7 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
       }
     } else if (d->ctrl_regen && !m->full && (mode == PLANT_MODE_REGEN || mode == PLANT_MODE_BATTERY)) {
       rc_out c;
-      rc_regen(&d->ctl, e->ve, e->e, e->rw, r_chg, d->bat.v_charge_max, i_req, &c);
+      rc_regen(&d->ctl, e->ve, e->e, e->rw, R_CHG, d->bat.v_charge_max, i_req, &c);
       e->i_m = c.i_m;
       e->i_b = c.i_b;
       e->v_m = c.v_m;
@@ -437,17 +463,18 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
     e->i_b = -e->i_chg;
     e->p_cu = e->rw * e->i_in * e->i_in;
     e->p_rect = (d->chn.vd2 + d->chn.r_rect * e->i_in) * e->i_in;
-    e->v_bus = e->ve + r_chg * e->i_chg;
+    e->v_bus = e->ve + R_CHG * e->i_chg;
     e->p_conv = e->v_rect * e->i_in - e->v_bus * e->i_chg;
     e->p_regen = e->v_bus * e->i_chg;
   } else {
-    e->v_bus = e->ve - (e->i_b < 0.0 ? r_chg : r_dis) * e->i_b;
+    e->v_bus = e->ve - (e->i_b < 0.0 ? R_CHG : r_dis) * e->i_b;
     e->p_cu = e->rw * e->i_m * e->i_m;
     if (e->i_b > 0.0) e->p_ctrl = e->v_bus * e->i_b - e->v_m * e->i_m;
   }
   e->p_iron = e->t_loss * e->omega;
   e->p_chem = e->ocv * e->i_b;
-  e->p_bint = (e->i_b < 0.0 ? r_chg : r_dis) * e->i_b * e->i_b + x[XVRC] * e->i_b;
+  e->p_bint = (e->i_b < 0.0 ? R_CHG : r_dis) * e->i_b * e->i_b + x[XVRC] * e->i_b;
+#undef R_CHG
   e->p_walk = 0.0;
   e->accel = 0.0;
   if (m->rstate == RS_WALK) {
@@ -468,12 +495,16 @@ static inline double state_speed(const road *r, const road_modes *m, const doubl
 /* Every element at x under the current modes, from the right-hand side's last evaluation
  * when that was at the same state (a step's end: f(x1) was just evaluated). */
 static const road_eval *eval_cached(road *r, const double *x, double v) {
-  int hit = r->cache_gen == r->mode_gen && r->cache_v == v;
-  for (int j = 0; hit && j < NXC; ++j) hit = r->cache_x[j] == x[j];
+  /* Unrolled (gcc -O2 kept the loops: ~60 instructions a call). */
+  _Static_assert(NXC == 6, "one comparison per controlled state");
+  const double *c = r->cache_x;
+  const int hit = r->cache_gen == r->mode_gen && r->cache_v == v && c[0] == x[0] && c[1] == x[1] && c[2] == x[2] &&
+                  c[3] == x[3] && c[4] == x[4] && c[5] == x[5];
   if (!hit) {
     eval_at(r, &r->m, x, v, 0, &r->cache_e);
     r->cache_v = v;
-    for (int j = 0; j < NXC; ++j) r->cache_x[j] = x[j];
+    double *w = r->cache_x;
+    w[0] = x[0], w[1] = x[1], w[2] = x[2], w[3] = x[3], w[4] = x[4], w[5] = x[5];
     r->cache_gen = r->mode_gen;
   }
   return &r->cache_e;
@@ -523,12 +554,15 @@ static void rhs_cb(void *ctx, const double *x, double *dx) {
 /* The best forward force minus the resistance at twice the walking speed: riding is
  * possible while it is > 0 (the walk's hysteresis: a walk starts at the walking speed). */
 static double ride_margin(road *r, const double *x) {
-  road_modes m = r->m;
-  m.rstate = RS_RIDE;
-  m.brake = BR_NONE;
-  m.motion = 1;
+  /* The modes changed in place and put back (a copy of road_modes is a call to memcpy in wasm). */
+  road_modes *m = &r->m;
+  const int rstate = m->rstate, brake = m->brake, motion = m->motion;
+  m->rstate = RS_RIDE;
+  m->brake = BR_NONE;
+  m->motion = 1;
   road_eval e;
-  eval_at(r, &m, x, 2.0 * r->d.rid.v_walk, 1, &e);
+  eval_at(r, m, x, 2.0 * r->d.rid.v_walk, 1, &e);
+  m->rstate = rstate, m->brake = brake, m->motion = motion;
   return e.f_motor + e.f_rider - e.resist;
 }
 
@@ -613,6 +647,10 @@ static void guards_of(road *r, double t, const double *x, double *g, int with_ev
   }
   /* The drive's kinks: a step ends on each, so no step straddles a change of branch. */
   for (int k = 0; k < NK; ++k) g[G_K0 + k] = m->kside[k] * e->sw[k];
+  /* Held to its power bound, the rider's wheel force is η·P/v whatever the gear (eval_at): the gear
+   * clamps are no kinks there and get no events. */
+  if (r->d.rid.power_w > 0.0 && !(m->kside[K_TAUP] < 0.0))
+    g[G_K0 + K_GLO] = g[G_K0 + K_GHI] = g[G_K0 + K_GMIN] = g[G_K0 + K_GMAX] = 1.0;
 }
 
 static void guards_cb(void *ctx, double t, const double *x, double *g) { guards_of((road *)ctx, t, x, g, 1); }
@@ -884,10 +922,11 @@ static int zone_by_speed(const rr_params *p, double v, double tol) {
  * drive's floor, to the full drive where it is above its top. */
 static int settle_zone(road *r, const double *x, double v, int z) {
   if (z != Z_HOLD_T && z != Z_HOLD_L) return z;
-  road_modes m = r->m;
-  m.zone = z;
+  const int zone = r->m.zone;
+  r->m.zone = z;
   road_eval e;
-  eval_at(r, &m, x, v, 0, &e);
+  eval_at(r, &r->m, x, v, 0, &e);
+  r->m.zone = zone;
   if (z == Z_HOLD_T) return e.sw[K_HT0] < 0.0 ? Z_COAST : e.sw[K_HTF] < 0.0 ? Z_FULL : Z_HOLD_T;
   return e.sw[K_HLT] < 0.0 ? (rr_drives_at_limit(&r->d.rid) ? Z_FULL : Z_COAST) : Z_HOLD_L;
 }
@@ -1180,6 +1219,7 @@ void road_destroy(road *r) {
   dist_table_free(&r->surface);
   free(r->gsteps);
   free(r->gslope);
+  free(r->gtrig);
   free(r->wslope);
   free(r->stops);
   free(r->series);
@@ -1249,6 +1289,7 @@ void road_reset(road *r) {
   r->rhs_evals = r->events = 0;
   memset(&r->prof, 0, sizeof r->prof);
   r->zone_a_prev = r->zone_v_prev = r->zone_a_prev_h = 0.0; /* no last step: a reset forgets the last ride */
+  r->level_t_at = NAN;
   r->stops_made = r->walk_time = r->walk_dist = r->walk_count = 0.0;
   r->max_speed = 0.0;
   r->min_speed = INFINITY;
@@ -1317,14 +1358,22 @@ int road_set_grade_table(road *r, const double *x_m, const double *a, int n) {
   if (dist_table_set(&r->grade, x_m, a, n, &GRADE_SPEC, r->err, sizeof r->err) != 0) return -1;
   r->hint_grade = DIST_HINT_START;
   free(r->gslope);
+  free(r->gtrig);
   r->gslope = n > 0 ? (double *)malloc(sizeof(double) * (size_t)n) : NULL;
-  if (n > 0 && !r->gslope) {
+  r->gtrig = n > 0 ? (double *)malloc(sizeof(double) * 2 * (size_t)n) : NULL;
+  if (n > 0 && (!r->gslope || !r->gtrig)) {
+    free(r->gslope);
+    free(r->gtrig);
+    r->gslope = r->gtrig = NULL;
     dist_table_free(&r->grade);
     snprintf(r->err, sizeof r->err, "grade table: out of memory for %d points", n);
     return -1;
   }
-  for (int k = 0; k < n; ++k)
+  for (int k = 0; k < n; ++k) {
     r->gslope[k] = (k + 1 < n && x_m[k + 1] > x_m[k]) ? (a[k + 1] - a[k]) / (x_m[k + 1] - x_m[k]) : 0.0;
+    r->gtrig[2 * k] = det_sin(r->grade.v[k]);
+    r->gtrig[2 * k + 1] = det_cos(r->grade.v[k]);
+  }
   int ns = 0;
   for (int k = 1; k < n; ++k)
     if (x_m[k] == x_m[k - 1]) ns++;
@@ -1431,7 +1480,50 @@ static inline void road_ab_update(double p, double gm, double *lo, double *hi, d
  * the chain leaves its input window, V_oc = Ke·v/r − 2V_d = V_in,min, at t + (V_oc − V_in,min)·r/(Ke·a);
  * the time limit is a time. Returns the time to it (s) and the guard, or INFINITY and −1.
  */
-static double landing_dt(road *r, int *guard) {
+/* eval_at's sw[K_TAUP] at speed v (riding forward under the full drive), the same arithmetic. */
+static double rider_taup_sw(const road *r, double v) {
+  const double omega = v * r->d.veh.inv_r, w_c = omega / rr_gear(&r->d.rid, omega);
+  const double wc = w_c > 0.0 ? w_c : 0.0;
+  const double tl = r->d.rid.tau_max * (1.0 - wc * r->d.rid.inv_w_cmax);
+  return tl * wc - r->d.rid.power_w;
+}
+
+/* v̇ under the current modes at the present state with the speed set to v and the position moved on
+ * by dx (the grade, wind and surface there; the battery's and winding's states as they are). */
+static double accel_at(road *r, double v, double dx) {
+  double xq[HY_MAX_STATES];
+  hy_copy(xq, r->y.x, NXC);
+  xq[XX] += dx;
+  xq[XV] = v;
+  road_eval e;
+  eval_at(r, &r->m, xq, v, 0, &e);
+  return e.accel;
+}
+
+/* The time from speed v0 (v̇ = a0 there) up to speed lv under the full drive, t = ∫ dv/v̇(v): v̇ is
+ * evaluated at the midpoint speed and at lv (each where the bike will be by then, from the guess
+ * tz), the quadratic through the three is integrated by 4-point Gauss–Legendre. v̇(v) is smooth
+ * and nearly linear on this branch, so this is good to ~1e-4 of t, where a cubic in time
+ * extrapolated from the last step was off by up to 10 %. Returns tz where v̇ is not positive. */
+static double level_time(road *r, double lv, double v0, double a0, double tz) {
+  const double vm = 0.5 * (v0 + lv);
+  const double am = accel_at(r, vm, 0.5 * (v0 + vm) * 0.5 * tz);
+  const double al = accel_at(r, lv, vm * tz);
+  if (!(al > 0.0) || !(am > 0.0)) return tz;
+  static const double gx[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
+  static const double gw[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
+  double t = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    const double s = 0.5 * (1.0 + gx[i]); /* (v − v0)/(lv − v0) at the node */
+    const double a = a0 * (2.0 * s - 1.0) * (s - 1.0) - 4.0 * am * s * (s - 1.0) + al * s * (2.0 * s - 1.0);
+    if (!(a > 0.0)) return tz;
+    t += gw[i] / a;
+  }
+  return 0.5 * (lv - v0) * t;
+}
+
+/* h_try: the step about to be tried (the level's quadrature is spent only when the level is near). */
+static double landing_dt(road *r, int *guard, double h_try) {
   const road_modes *m = &r->m;
   const hy_state *y = &r->y;
   double dt = INFINITY;
@@ -1459,24 +1551,38 @@ static double landing_dt(road *r, int *guard) {
       if (dts > 0.0 && dts < dt) dt = dts, *guard = G_STOP;
     }
   }
-  /* Riding up to a level under the full drive: the time v reaches it, from the speed, the
-   * acceleration at the step's start and the last step's (a Hermite cubic); the hold that starts
-   * there is taken back onto the level along its rates (snap_to_level), so the prediction need only
-   * be good to ZONE_LAND_RTOL·rtol of the level: the step ends on it and the hold starts with no
-   * crossing attempt, root-finding or re-step. */
-  if (m->rstate == RS_RIDE && m->motion > 0 && m->brake == BR_NONE && m->zone == Z_FULL && r->zone_a_prev_h > 0.0) {
-    const double lv = rr_first_level(&r->d.rid), v = y->x[XV], a = y->st.k[0][XV];
+  /* Riding up to a level under the full drive: the time v reaches it, by quadrature (level_time)
+   * once the guess (the cubic through the last plain step's start and this one's speed and v̇,
+   * Hermite's, solved by Newton; the linear guess after an event) puts it within two steps. The
+   * hold that starts there is taken back onto the level along its rates (snap_to_level), so the
+   * prediction need only be good to ZONE_LAND_RTOL·rtol of the level: the step ends on it and the
+   * hold starts with no crossing attempt, root-finding or re-step. The aim is half that tolerance
+   * past the level, and only a step that reaches the level counts as landed (landed()): the snap
+   * then only ever goes back in time, never on past the run's end or a guard. */
+  if (m->rstate == RS_RIDE && m->motion > 0 && m->brake == BR_NONE && m->zone == Z_FULL) {
+    const double lv = rr_first_level(&r->d.rid) * (1.0 + 0.5 * ZONE_LAND_RTOL * y->rtol), v = y->x[XV];
+    const double a = y->st.k[0][XV];
     if (lv > v && a > 0.0) {
-      /* The cubic through (−H, v_p, a_p) and (0, v, a), Hermite's, solved for v(τ) = level by
-       * Newton from the linear guess. */
       const double H = r->zone_a_prev_h, dv = lv - v;
-      const double c3 = (2.0 * (r->zone_v_prev - v) + (a + r->zone_a_prev) * H) / (H * H * H);
-      const double c2 = (a - r->zone_a_prev + 3.0 * c3 * H * H) / (2.0 * H);
       double tz = dv / a;
-      for (int it = 0; it < 4; ++it) {
-        const double f = tz * (a + tz * (c2 + tz * c3)) - dv, fp = a + tz * (2.0 * c2 + 3.0 * tz * c3);
-        if (!(fp > 0.0)) break;
-        tz -= f / fp;
+      if (H > 0.0) {
+        const double c3 = (2.0 * (r->zone_v_prev - v) + (a + r->zone_a_prev) * H) / (H * H * H);
+        const double c2 = (a - r->zone_a_prev + 3.0 * c3 * H * H) / (2.0 * H);
+        for (int it = 0; it < 4; ++it) {
+          const double f = tz * (a + tz * (c2 + tz * c3)) - dv, fp = a + tz * (2.0 * c2 + 3.0 * tz * c3);
+          if (!(fp > 0.0)) break;
+          tz -= f / fp;
+        }
+      }
+      /* (Only where the guess lands within the step: wider gates spent two evaluations a pull-away for
+       * landings that did not happen.) */
+      if (tz > 0.0 && tz < dt && tz < h_try) {
+        if (r->level_t_at != y->t || r->level_v_at != v || r->level_gen != r->mode_gen) {
+          r->level_t = level_time(r, lv, v, a, tz);
+          r->level_t_at = y->t, r->level_v_at = v, r->level_gen = r->mode_gen;
+          r->prof.level_quads++;
+        }
+        tz = r->level_t;
       }
       if (tz > 0.0 && tz < dt) dt = tz, *guard = G_ZONE;
     }
@@ -1492,7 +1598,7 @@ static int landed(const road *r, int guard, const double *x0, const double *g1) 
   if (guard == G_MOTION) return fabs(g1[G_MOTION]) <= 1e-9 * x0[XV];
   if (guard == G_CHAIN) return fabs(g1[G_CHAIN]) <= 1e-9 * (r->d.chn.vin_min + 1.0);
   if (guard == G_STOP) return fabs(g1[G_STOP]) <= 1e-9 * (x0[XV] * x0[XV] + 1.0);
-  if (guard == G_ZONE) return fabs(g1[G_ZONE]) <= ZONE_LAND_RTOL * r->y.rtol * rr_first_level(&r->d.rid);
+  if (guard == G_ZONE) return g1[G_ZONE] <= 0.0 && -g1[G_ZONE] <= ZONE_LAND_RTOL * r->y.rtol * rr_first_level(&r->d.rid);
   return guard == G_TMAX && fabs(g1[G_TMAX]) <= 1e-9 * (1.0 + fabs(r->y.t));
 }
 
@@ -1514,9 +1620,15 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
     rhs_cb(r, y->x, st->k[0]);
     y->k1_valid = 1;
   }
+  /* The guards at the start, now, while the evaluation f(x0) just made is the cached one (after the
+   * stages it would have to be made again), and kept for a rejected step's retry. */
+  if (y->k1_valid != 2) {
+    guards_cb(r, y->t, y->x, y->g_start);
+    y->k1_valid = 2;
+  }
   int land = -1;
   if (adaptive) {
-    const double dt_land = landing_dt(r, &land);
+    const double dt_land = landing_dt(r, &land, h);
     if (land >= 0 && dt_land <= h)
       h = dt_land;
     else
@@ -1541,10 +1653,7 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
     *h_taken = 0.0;
     return HY_NONFINITE;
   }
-  if (y->k1_valid == 2)
-    hy_copy(g0, y->g_start, NG);
-  else
-    guards_cb(r, y->t, y->x, g0);
+  hy_copy(g0, y->g_start, NG);
   guards_cb(r, y->t + h, x1, g1);
   const int land_ok = land >= 0 && g0[land] >= 0.0 && landed(r, land, y->x, g1);
   if (land_ok && !(g1[land] < 0.0)) g1[land] = -0.0 - 1e-300;
@@ -1564,10 +1673,12 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
   double x0[HY_MAX_STATES];
   const double t0 = y->t;
   hy_copy(x0, y->x, NX);
-  r->zone_a_prev = st->k[0][XV];
-  r->zone_v_prev = x0[XV];
-  r->zone_a_prev_h = h;
+  /* The level's prediction reads the last plain step (an event's step may straddle a kink). */
+  r->zone_a_prev_h = 0.0;
   if (!any) {
+    r->zone_a_prev = st->k[0][XV];
+    r->zone_v_prev = x0[XV];
+    r->zone_a_prev_h = h;
     hy_copy(y->x, x1, NX);
     y->t += h;
     *h_taken = h;
@@ -1609,6 +1720,10 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
     vlin = -1;
   for (int k = 0; vlin >= 0 && k < 7; ++k)
     if (!(st->k[k][XV] > 0.0)) vlin = -1;
+  /* The power bound alone crossed under the full drive: its switching function is one of v alone
+   * (rider_taup_sw), so the probes need only the extension's v, not the elements. */
+  const int taup = nhunt == 1 && hunt[G_K0 + K_TAUP] && r->m.rstate == RS_RIDE && r->m.motion > 0 &&
+                   r->m.brake == BR_NONE && r->m.zone == Z_FULL && r->d.rid.power_w > 0.0;
   for (int it = 0; it < 200 && hi - lo > tol; ++it) {
     double th = hi - ghi * (hi - lo) / (ghi - glo);
     if (th != th) th = 0.5 * (lo + hi);
@@ -1623,6 +1738,11 @@ static int road_attempt(road *r, double h, int adaptive, double *h_taken, double
       const double gm = g0[vlin] + (g1[vlin] - g0[vlin]) * ((xs[XV] - x0[XV]) / (x1[XV] - x0[XV]));
       road_ab_update(th, gm, &lo, &hi, &glo, &ghi, &side);
       continue; /* the event state and its guards come from the re-step (or are x1's) */
+    }
+    if (taup) {
+      hy_dense_n(x0, x1, st, h, th, xs, XV + 1);
+      road_ab_update(th, r->m.kside[K_TAUP] * rider_taup_sw(r, xs[XV]), &lo, &hi, &glo, &ghi, &side);
+      continue;
     }
     hy_dense_n(x0, x1, st, h, th, xs, NXC); /* the guards read only the controlled states */
     project_cb(r, xs);
@@ -1825,7 +1945,9 @@ int road_advance_adaptive(road *r, double t_end_s) {
     /* A hold leaves the battery's RC pair and the winding's heat as the fastest dynamics: its first
      * step starts from half the faster of their time constants, not from the pull-away's last. */
     if (hold_entered && sug < r->d.tau_hold_s) sug = r->d.tau_hold_s;
-    if (!clipped || sug > y->h_next) y->h_next = sug;
+    /* (An event inside a clipped step still limits the next: clipped or not, the step after an event
+     * grows from the length taken.) */
+    if (!clipped || rc == HY_EVENT || sug > y->h_next) y->h_next = sug;
     if (y->h_next > max_step) y->h_next = max_step;
     if (clipped && taken == h) y->t = t_end_s;
   }

@@ -49,7 +49,7 @@ const char *road_error(const road *r);
  * guards, classification, outputs) and guard evaluations in event location. */
 #define ROAD_PROFILE_GUARDS 32
 typedef struct {
-  long attempts, rejected, event_steps, evals_all, probes, restarts, stand_jumps;
+  long attempts, rejected, event_steps, evals_all, probes, restarts, stand_jumps, level_quads;
   long events_by_guard[ROAD_PROFILE_GUARDS];
 } road_profile;
 const road_profile *road_get_profile(const road *r);

@@ -42,7 +42,11 @@ static void motoring_off(double ve, double e, rc_out *o) {
 }
 
 void rc_motoring(const rc_params *p, double ve, double e, double rw, double r0, double i_cmd, rc_out *o) {
-  const double inat = rc_duty_current(p, 1.0, ve, e, rw, r0);
+  rc_motoring_nat(p, ve, e, rw, r0, i_cmd, rc_duty_current(p, 1.0, ve, e, rw, r0), o);
+}
+
+void rc_motoring_nat(const rc_params *p, double ve, double e, double rw, double r0, double i_cmd, double inat,
+                     rc_out *o) {
   o->sw_cmd = i_cmd - inat;
   double im = i_cmd < inat ? i_cmd : inat;
   o->sw_pos = im;

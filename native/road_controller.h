@@ -53,6 +53,9 @@ void rc_derive(rc_params *p, const double *set);
 /* I_nat(d): the current duty d drives, before limits. */
 double rc_duty_current(const rc_params *p, double d, double ve, double e, double rw, double r0);
 void rc_motoring(const rc_params *p, double ve, double e, double rw, double r0, double i_cmd, rc_out *o);
+/* The same with I_nat(1) = rc_duty_current(p, 1, …) given (a full throttle has already computed it). */
+void rc_motoring_nat(const rc_params *p, double ve, double e, double rw, double r0, double i_cmd, double inat,
+                     rc_out *o);
 /* Motoring at a motor current i_m the limits already allow (rc_motoring's own I_m scaled down by
  * a speed rule): the battery side only, no limit applied again. */
 void rc_motoring_at(const rc_params *p, double ve, double e, double rw, double r0, double i_m, rc_out *o);

@@ -80,8 +80,9 @@ int main(int argc, char **argv) {
     road_reset(rd);
     road_advance_adaptive(rd, 1e300);
     const road_profile *pr = road_get_profile(rd);
-    printf("attempts %ld, rejected %ld, event steps %ld, element evals %ld, probes %ld, closed-form dwells %ld\nevents:",
-           pr->attempts, pr->rejected, pr->event_steps, pr->evals_all, pr->probes, pr->stand_jumps);
+    printf("attempts %ld, rejected %ld, event steps %ld, element evals %ld, probes %ld, closed-form dwells %ld, level "
+           "quadratures %ld\nevents:",
+           pr->attempts, pr->rejected, pr->event_steps, pr->evals_all, pr->probes, pr->stand_jumps, pr->level_quads);
     for (int k = 0; k < ROAD_PROFILE_GUARDS; ++k)
       if (pr->events_by_guard[k]) printf(" %s %ld", road_guard_name(k), pr->events_by_guard[k]);
     printf("\n");

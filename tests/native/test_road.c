@@ -662,6 +662,61 @@ static void test_speed_hold(void) {
 
 /* ---- smooth limits (road_blend.h) and the controller's blended limits ------------------------- */
 
+/* A run that ends at any time ends there, and a run advanced in the dashboard's frame windows is the
+ * run advanced at once (to the integrator's tolerance): the landed hold start may move the state back
+ * along its rates but never on past the end asked for, and an event inside a window's clipped step
+ * still limits the next step. A 100 W rider with pedal assist pulls away from two stop signs up to
+ * an 8 m/s limit (as the bench's ride), at the bench's rtol 3e-5, against an rtol 1e-12 run. */
+static plant *pull_away_plant(double rtol) {
+  plant *p = road_plant();
+  const double st[] = {400.0, 900.0};
+  plant_set_stops(p, st, 2);
+  set(p, "max_distance_m", 1400.0);
+  set(p, "rider_power_w", 100.0);
+  set(p, "pas_level", 1.0);
+  set(p, "rider_shifts_cvt", 1.0);
+  set(p, "rider_speed_limit_mps", 8.0);
+  set(p, "rider_target_speed_mps", 8.5);
+  set(p, "rtol", rtol);
+  set(p, "atol_scale", rtol);
+  plant_reset(p);
+  return p;
+}
+
+static void test_run_ends(void) {
+  plant *tight = pull_away_plant(1e-12), *p = pull_away_plant(3e-5);
+  /* Where the speed first reaches the limit, from a fine scan of the tight run. */
+  double t_level = 0.0;
+  for (int k = 1; k <= 4000 && t_level == 0.0; ++k) {
+    plant_advance_adaptive(tight, k * 0.01);
+    if (out(tight, PLANT_O_SPEED) >= 8.0) t_level = k * 0.01;
+  }
+  CHECK(t_level > 1.0, "the tight run reaches the limit at %.2f s", t_level);
+  double worst_dt = 0.0, worst_dx = 0.0;
+  for (int k = -100; k <= 100; ++k) {
+    const double t = t_level + 0.002 * k;
+    plant_reset(tight);
+    plant_advance_adaptive(tight, t);
+    plant_reset(p);
+    plant_advance_adaptive(p, t);
+    worst_dt = fmax(worst_dt, fabs(out(p, PLANT_O_TIME) - t));
+    worst_dx = fmax(worst_dx, fabs(out(p, PLANT_O_DISTANCE) - out(tight, PLANT_O_DISTANCE)));
+  }
+  CHECK(worst_dt == 0.0, "201 runs ending within 0.2 s of the hold's start each end at their time (worst %g s off)", worst_dt);
+  /* (A hold started a landing's 10 ms on would put the bike 8 cm on.) */
+  CHECK(worst_dx < 1e-3, "and their distance is the tight run's to %.2g mm (< 1 mm)", 1e3 * worst_dx);
+  /* Frame windows of 1/60 s at 100× (1.667 s of ride each) against one call, through both pull-aways. */
+  plant_reset(tight);
+  plant_advance_adaptive(tight, 150.0);
+  plant_reset(p);
+  for (int k = 1; k <= 90; ++k) plant_advance_adaptive(p, k * (100.0 / 60.0));
+  const double windows = fabs(out(p, PLANT_O_DISTANCE) - out(tight, PLANT_O_DISTANCE));
+  CHECK(out(p, PLANT_O_TIME) == 150.0 && windows < 1e-3, "advanced in 90 frame windows to 150 s: distance within %.2g mm of the tight run",
+        1e3 * windows);
+  plant_destroy(p);
+  plant_destroy(tight);
+}
+
 static void test_blends(void) {
   const double w = 0.7;
   int exact = 1, bounded = 1;
@@ -1062,6 +1117,7 @@ int main(int argc, char **argv) {
   test_walk_and_rollback();
   test_elements();
   test_speed_hold();
+  test_run_ends();
   test_blends();
   test_refusals();
   test_set_many();
