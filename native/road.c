@@ -1496,7 +1496,10 @@ static double accel_at(road *r, double v, double dx) {
   xq[XX] += dx;
   xq[XV] = v;
   road_eval e;
+  /* (The table walks' hints stay where the steps are: this point is metres on.) */
+  const int hg = r->hint_grade, hw = r->hint_wind;
   eval_at(r, &r->m, xq, v, 0, &e);
+  r->hint_grade = hg, r->hint_wind = hw;
   return e.accel;
 }
 

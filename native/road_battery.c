@@ -39,6 +39,14 @@ void rb_derive(rb_params *p, const double *s) {
   p->c1 = p->r1 > 0.0 ? p->tau / p->r1 : 0.0;
   p->i_rated_pack = np * s[PLANT_S_BATT_CAP] / s[PLANT_S_BATT_RATED_H];
   p->peukert_m1 = s[PLANT_S_PEUKERT] - 1.0;
+  {
+    const double m = p->peukert_m1;
+    static const double LN2 = 0.6931471805599453;
+    for (int e = 0; e < RB_PK_E; ++e) p->pk_pow2[e] = det_exp(m * (double)e * LN2);
+    for (int j = 0; j < 64; ++j) p->pk_c[j] = det_exp(m * (DET_LOG_LOGC[j] + DET_LOG_LOGC_LO[j]));
+    p->pk_binom[0] = 1.0;
+    for (int n = 1; n <= RB_PK_TERMS; ++n) p->pk_binom[n] = p->pk_binom[n - 1] * (m - (n - 1)) / n;
+  }
   p->v_charge_max = ns * k_charge_cell[chem];
 }
 

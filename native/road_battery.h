@@ -24,6 +24,8 @@
 
 #define RB_TABLE_N 11 /* OCV points at soc = 0, 0.1, …, 1 */
 #define RB_SOC_FLOOR 0.01 /* the polarization resistance K/soc stops rising below 1 % charge */
+#define RB_PK_E 24        /* rb_peukert's table covers I/I_rated < 2^24 (beyond it, det_exp and det_log) */
+#define RB_PK_TERMS 8     /* (1 + r)^(k−1) to r^8, |r| < 1/128: the first omitted term < 1e-19 */
 
 typedef struct {
   double ocv[RB_TABLE_N];    /* pack OCV, V */
@@ -32,6 +34,9 @@ typedef struct {
   double kpol;               /* pack polarization resistance at full charge K_pack, Ω */
   double q_c, inv_q, i_rated_pack, peukert_m1; /* C, 1/C, A, k − 1 */
   double v_charge_max;       /* the chemistry's charge voltage limit for the pack, V */
+  /* rb_peukert's tables for this k: (2^e)^(k−1), c_j^(k−1) (c_j det_log's table points) and the
+   * binomial coefficients C(k − 1, n) of (1 + r)^(k−1). */
+  double pk_pow2[RB_PK_E], pk_c[64], pk_binom[RB_PK_TERMS + 1];
 } rb_params;
 
 void rb_derive(rb_params *p, const double *set);
@@ -54,10 +59,25 @@ static inline double rb_r_charge(const rb_params *p, double soc) {
   return p->r0 + p->kpol / (1.1 - (soc < 1.0 ? soc : 1.0));
 }
 
+/* z^(k−1) for z ≥ 1: det_exp((k − 1)·det_log(z))'s value to a few ulp at a third of its work (every
+ * evaluation above the rated current pays it). z = 2^e·u, u ∈ [1, 2) split as det_log splits it,
+ * u = c_j·(1 + r) with |r| < 1/128, so z^(k−1) = (2^e)^(k−1)·c_j^(k−1)·(1 + r)^(k−1): the first two
+ * from tables made once per setting (rb_derive), the last by its binomial series. */
+static inline double rb_peukert(const rb_params *p, double z) {
+  union { double d; uint64_t u; } b = {.d = z};
+  const int e = (int)((b.u >> 52) & 0x7ff) - 1023, j = (int)((b.u >> 46) & 63);
+  if (!(z >= 1.0) || e >= RB_PK_E) return det_exp(p->peukert_m1 * det_log(z));
+  b.u = (b.u & 0x000fffffffffffffULL) | 0x3ff0000000000000ULL;
+  const double r = b.d * DET_LOG_INVC[j] - 1.0;
+  const double *c = p->pk_binom;
+  double s = c[RB_PK_TERMS];
+  for (int n = RB_PK_TERMS - 1; n >= 1; --n) s = s * r + c[n];
+  return p->pk_pow2[e] * p->pk_c[j] * (1.0 + r * s);
+}
+
 /* d soc/dt at battery current I_b (A). */
 static inline double rb_soc_rate(const rb_params *p, double i_b) {
-  if (i_b > p->i_rated_pack && p->peukert_m1 != 0.0)
-    return -i_b * det_exp(p->peukert_m1 * det_log(i_b / p->i_rated_pack)) * p->inv_q;
+  if (i_b > p->i_rated_pack && p->peukert_m1 != 0.0) return -i_b * rb_peukert(p, i_b / p->i_rated_pack) * p->inv_q;
   return -i_b * p->inv_q;
 }
 

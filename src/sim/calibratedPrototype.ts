@@ -5,7 +5,7 @@
 import type { Settings } from './plant.ts';
 
 export const CALIBRATED_PROTOTYPE: Settings = {
-  cda_m2: 0.47553176911453243, // ± 0.098 m²
-  rider_target_speed_mps: 4.397513764007391, // ± 0.24 m/s
-  battery_cell_rpol_ohm: 0.0067189156945638194, // ± 0.00071 Ω
+  cda_m2: 0.4755317790530081, // ± 0.098 m²
+  rider_target_speed_mps: 4.397513775723153, // ± 0.24 m/s
+  battery_cell_rpol_ohm: 0.006718915392911346, // ± 0.00071 Ω
 };
