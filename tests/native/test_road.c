@@ -7,6 +7,7 @@
 #include "detmath.h"
 #include "hybrid.h"
 #include "plant.h"
+#include "road_battery.h"
 #include "road_blend.h"
 #include "road_controller.h"
 
@@ -90,6 +91,21 @@ static void test_detmath(void) {
   CHECK(wl < 1e-15, "det_log off libm by %g (relative, absolute below 1)", wl);
   CHECK(wc < 1e-14, "det_cos_any off libm by %g", wc);
   CHECK(det_exp(-800.0) == 0.0 && isfinite(det_exp(800.0)) && isfinite(det_log(0.0)), "det_exp/det_log clamp");
+  /* Peukert's factor from its tables (road_battery.h rb_peukert) against libm's pow, for lead-acid's
+   * k and beyond, z = I/I_rated from 1 to past its table (2^24). */
+  double set[PLANT_NSETTINGS];
+  plant *p = plant_create();
+  for (int id = 0; id < PLANT_NSETTINGS; ++id) set[id] = plant_get(p, id);
+  plant_destroy(p);
+  const double ks[] = {1.0001, 1.05, 1.15, 1.3, 1.5};
+  double wp = 0.0;
+  for (int q = 0; q < 5; ++q) {
+    set[PLANT_S_PEUKERT] = ks[q];
+    rb_params bp;
+    rb_derive(&bp, set);
+    for (double z = 1.0; z < 1e8; z *= 1.0007) wp = fmax(wp, rel(rb_peukert(&bp, z), pow(z, ks[q] - 1.0)));
+  }
+  CHECK(wp < 2e-15, "Peukert's (I/I_rated)^(k−1) off libm's pow by %g relative (k 1.0001–1.5, z 1–1e8)", wp);
 }
 
 /* ---- closed forms --------------------------------------------------------------------------- */
