@@ -338,9 +338,7 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   e->limited = 0;
   /* The pack's series resistance with the end-of-discharge knee (road_battery.h): one value
    * discharging, one charging, each used by the closed-form currents, V_bus and the loss. */
-  /* (The charging one only where a charge flows: a division an evaluation saved while motoring.) */
-  const double r_dis = rb_r_discharge(&d->bat, soc);
-#define R_CHG rb_r_charge(&d->bat, soc)
+  const double r_dis = rb_r_discharge(&d->bat, soc), r_chg = rb_r_charge(&d->bat, soc);
   const int mode = d->drive_mode;
   const int electric = riding && (motion > 0 || m->brake == BR_NONE);
   const int motoring = driving && !m->empty && (mode == PLANT_MODE_BATTERY || mode == PLANT_MODE_REGEN);
@@ -349,7 +347,7 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
   if (electric && mode == PLANT_MODE_MANUAL && chain_usable(r) && m->chain && motion > 0) {
     /* Pedal charging: the motor is always on the chain, which takes all it can. */
     rg_out g;
-    rg_charge(&d->chn, e->e, e->rw, e->ve, R_CHG, 1e300, &g);
+    rg_charge(&d->chn, e->e, e->rw, e->ve, r_chg, 1e300, &g);
     e->i_in = g.i_in;
     e->v_rect = g.v_rect;
     e->i_chg = g.i_chg;
@@ -437,7 +435,7 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
     } else if (mode == PLANT_MODE_REGEN && chain_usable(r)) {
       if (m->chain) {
         rg_out g;
-        rg_charge(&d->chn, e->e, e->rw, e->ve, R_CHG, i_req, &g);
+        rg_charge(&d->chn, e->e, e->rw, e->ve, r_chg, i_req, &g);
         e->i_in = g.i_in;
         e->v_rect = g.v_rect;
         e->i_chg = g.i_chg;
@@ -445,7 +443,7 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
       }
     } else if (d->ctrl_regen && !m->full && (mode == PLANT_MODE_REGEN || mode == PLANT_MODE_BATTERY)) {
       rc_out c;
-      rc_regen(&d->ctl, e->ve, e->e, e->rw, R_CHG, d->bat.v_charge_max, i_req, &c);
+      rc_regen(&d->ctl, e->ve, e->e, e->rw, r_chg, d->bat.v_charge_max, i_req, &c);
       e->i_m = c.i_m;
       e->i_b = c.i_b;
       e->v_m = c.v_m;
@@ -463,18 +461,17 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
     e->i_b = -e->i_chg;
     e->p_cu = e->rw * e->i_in * e->i_in;
     e->p_rect = (d->chn.vd2 + d->chn.r_rect * e->i_in) * e->i_in;
-    e->v_bus = e->ve + R_CHG * e->i_chg;
+    e->v_bus = e->ve + r_chg * e->i_chg;
     e->p_conv = e->v_rect * e->i_in - e->v_bus * e->i_chg;
     e->p_regen = e->v_bus * e->i_chg;
   } else {
-    e->v_bus = e->ve - (e->i_b < 0.0 ? R_CHG : r_dis) * e->i_b;
+    e->v_bus = e->ve - (e->i_b < 0.0 ? r_chg : r_dis) * e->i_b;
     e->p_cu = e->rw * e->i_m * e->i_m;
     if (e->i_b > 0.0) e->p_ctrl = e->v_bus * e->i_b - e->v_m * e->i_m;
   }
   e->p_iron = e->t_loss * e->omega;
   e->p_chem = e->ocv * e->i_b;
-  e->p_bint = (e->i_b < 0.0 ? R_CHG : r_dis) * e->i_b * e->i_b + x[XVRC] * e->i_b;
-#undef R_CHG
+  e->p_bint = (e->i_b < 0.0 ? r_chg : r_dis) * e->i_b * e->i_b + x[XVRC] * e->i_b;
   e->p_walk = 0.0;
   e->accel = 0.0;
   if (m->rstate == RS_WALK) {
