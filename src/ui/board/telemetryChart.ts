@@ -23,6 +23,9 @@ const WRAP_MS = 2 ** 32;
 
 export class TelemetryChart {
   private pending: TelemetrySample[] = [];
+  /** What the chart shows (the last MAX_POINTS samples, t_ms on the unwrapped clock): a redraw after a
+   * failed Plotly call puts them all back. */
+  private shown: TelemetrySample[] = [];
   private count = 0;
   private origin_ms: number | undefined;
   private last_ms = 0;
@@ -59,19 +62,37 @@ export class TelemetryChart {
 
   async clear(): Promise<void> {
     this.pending = [];
+    this.shown = [];
     this.count = 0;
     this.origin_ms = undefined;
     this.offset_s = 0;
     this.lastX_s = 0;
     this.last_ms = 0;
-    this.queue = this.queue.then(() => this.draw());
-    await this.queue;
+    const none = this.shown;
+    await this.run(() => this.draw(none));
   }
 
-  private async draw(): Promise<void> {
+  /** Chart calls in order. One that fails (Plotly throws on a detached or hidden element, say) is
+   * reported on the element and the next call redraws from `shown`: a rejected link would otherwise
+   * skip every call after it, and the chart would stop for good while the board kept streaming. */
+  private run(job: () => Promise<void>): Promise<void> {
+    this.queue = this.queue.then(job).then(
+      () => void delete this.el.dataset.chartError,
+      (err: unknown) => {
+        this.drawn = false;
+        this.el.dataset.chartError = err instanceof Error ? err.message : String(err);
+      },
+    );
+    return this.queue;
+  }
+
+  /** The whole chart afresh, with rows (`shown` as it was when the call was queued: later rows come
+   * by their own calls). */
+  private async draw(rows: TelemetrySample[]): Promise<void> {
     this.drawn = true;
+    const xs = rows.map((r) => r.t_ms / 1000);
     const data = CHANNELS.map((c, k) => ({
-      x: [] as number[], y: [] as number[], name: c.label, type: 'scatter', mode: 'lines', line: { color: c.color, width: 1.5 },
+      x: xs, y: rows.map((r) => r[c.key]), name: c.label, type: 'scatter', mode: 'lines', line: { color: c.color, width: 1.5 },
       xaxis: 'x', yaxis: k === 0 ? 'y' : `y${k + 1}`, showlegend: false,
     }));
     const axes: Record<string, object> = {};
@@ -85,11 +106,17 @@ export class TelemetryChart {
     this.pending = [];
     if (rows.length === 0) return;
     this.count += rows.length;
-    this.queue = this.queue.then(async () => {
-      if (!this.drawn) await this.draw();
-      const xs = rows.map((r) => r.t_ms / 1000);
-      await Plotly.extendTraces(this.el, { x: CHANNELS.map(() => xs), y: CHANNELS.map((c) => rows.map((r) => r[c.key])) }, [0, 1, 2, 3], MAX_POINTS);
-      this.el.dataset.samples = String(this.count);
+    this.shown = this.shown.concat(rows);
+    if (this.shown.length > MAX_POINTS) this.shown = this.shown.slice(this.shown.length - MAX_POINTS);
+    const count = this.count, upTo = this.shown;
+    void this.run(async () => {
+      // A chart not drawn yet (or to be drawn again) gets these rows with the rest.
+      if (!this.drawn) await this.draw(upTo);
+      else {
+        const xs = rows.map((r) => r.t_ms / 1000);
+        await Plotly.extendTraces(this.el, { x: CHANNELS.map(() => xs), y: CHANNELS.map((c) => rows.map((r) => r[c.key])) }, [0, 1, 2, 3], MAX_POINTS);
+      }
+      this.el.dataset.samples = String(count);
     });
   }
 }
