@@ -68,15 +68,18 @@ describe('telemetry chart', () => {
 
   it('goes on after a failed call: the failure is shown, the next batch redraws all it kept', async () => {
     const el = { dataset: {} as Record<string, string> } as unknown as HTMLElement;
-    const chart = new TelemetryChart(el);
+    const notes: string[] = [];
+    const chart = new TelemetryChart(el, (text) => notes.push(text));
     await batch(chart, 0, 2);
     failNext = 1;
     await batch(chart, 200, 2);
     expect(el.dataset.chartError).toMatch(/not attached/);
+    expect(notes).toEqual([expect.stringMatching(/could not draw \(Plotly: element is not attached\).*draws again/)]);
     expect(el.dataset.samples).toBe('2');
     await batch(chart, 400, 2);
     await batch(chart, 600, 1);
     expect(el.dataset.chartError).toBeUndefined();
+    expect(notes.at(-1)).toBe('');
     expect(el.dataset.samples).toBe('7');
     // After the failure a redraw with every sample so far, then appends: each x exactly once.
     expect(calls.map((c) => c.op)).toEqual(['react', 'extend', 'react', 'extend']);

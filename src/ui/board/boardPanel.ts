@@ -140,7 +140,8 @@ export class BoardPanel {
     this.firmware = new FirmwareToggle((on) => void this.setFirmware(on));
     this.twin = new TwinToggle((on) => this.setTwin(on));
     const plot = h('div', { class: 'board-telemetry-plot', 'data-testid': 'board-telemetry-plot' });
-    this.chart = new TelemetryChart(plot);
+    const chartNote = h('p', { class: 'hint', 'data-testid': 'telemetry-chart-note', 'aria-live': 'polite' });
+    this.chart = new TelemetryChart(plot, (text) => (chartNote.textContent = text));
     this.logNote = h('p', { class: 'hint', 'data-testid': 'log-note', 'aria-live': 'polite' });
     this.clockNote = h('p', { class: 'hint', 'data-testid': 'board-clock-note', 'aria-live': 'polite' });
     this.keysHint = h('p', { class: 'hint', 'data-testid': 'keys-hint', text: IDLE_KEYS_HINT });
@@ -174,7 +175,7 @@ export class BoardPanel {
           this.clockNote,
           this.status.el),
         h('div', { class: 'board-monitor' },
-          h('h3', { text: 'Telemetry (board clock)' }), plot,
+          h('h3', { text: 'Telemetry (board clock)' }), plot, chartNote,
           this.twin.el,
           h('h3', { text: 'Serial log (last 200 lines)' }), this.logView.el,
           h('div', { class: 'log-buttons' },

@@ -35,7 +35,11 @@ export class TelemetryChart {
   private drawn = false;
   private queue: Promise<void> = Promise.resolve();
 
-  constructor(private readonly el: HTMLElement) {}
+  /** note: a sentence for the user while a chart call has failed, '' once one succeeds again. */
+  constructor(
+    private readonly el: HTMLElement,
+    private readonly note: (text: string) => void = () => undefined,
+  ) {}
 
   /** The board's clock as seconds since the first sample, across wraps and restarts. */
   private time_s(t_ms: number): number {
@@ -77,10 +81,16 @@ export class TelemetryChart {
    * skip every call after it, and the chart would stop for good while the board kept streaming. */
   private run(job: () => Promise<void>): Promise<void> {
     this.queue = this.queue.then(job).then(
-      () => void delete this.el.dataset.chartError,
+      () => {
+        if (this.el.dataset.chartError === undefined) return;
+        delete this.el.dataset.chartError;
+        this.note('');
+      },
       (err: unknown) => {
         this.drawn = false;
-        this.el.dataset.chartError = err instanceof Error ? err.message : String(err);
+        const why = err instanceof Error ? err.message : String(err);
+        this.el.dataset.chartError = why;
+        this.note(`The telemetry chart could not draw (${why}); it draws again, with the last ${MAX_POINTS} samples, when the next ones come. The serial log below has every line.`);
       },
     );
     return this.queue;
