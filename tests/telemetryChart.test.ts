@@ -96,6 +96,15 @@ describe('telemetry chart', () => {
     expect(plotted()).toEqual([0, 0.1, 0.2, 0.3, 0.4]);
   });
 
+  it("plots the board's time across a wrap of its clock and straight on across a restart", async () => {
+    const el = { dataset: {} as Record<string, string> } as unknown as HTMLElement;
+    const chart = new TelemetryChart(el);
+    for (const t of [2 ** 32 - 200, 2 ** 32 - 100, 0, 100, 5, 105]) chart.push(sample(t));
+    await vi.advanceTimersByTimeAsync(200);
+    const xs = plotted().map((x) => Math.round(x * 1000) / 1000);
+    expect(xs).toEqual([0, 0.1, 0.2, 0.3, 0.3, 0.4]);
+  });
+
   it('clear starts an empty chart and the clock afresh', async () => {
     const el = { dataset: {} as Record<string, string> } as unknown as HTMLElement;
     const chart = new TelemetryChart(el);

@@ -19,6 +19,7 @@
  * read from its own '$', as the receiver would. fromLines is the strict form, for a file that
  * must be clean: it throws a LogFormatError naming the first such line.
  */
+import { boardClockStep } from './boardClock.ts';
 import { parseLine } from './codec.ts';
 import type { BoardMessage } from './messages.ts';
 import { LogFormatError, type LogRecord } from './logRecord.ts';
@@ -27,7 +28,6 @@ import { readableExcerpt } from './logText.ts';
 /** Skipped lines described one by one; past these only the count grows. */
 export const SKIPPED_LISTED = 5;
 
-const WRAP_MS = 2 ** 32;
 
 export interface SkippedLine {
   /** 1-based text line. */
@@ -84,10 +84,9 @@ export function readCapture(text: string, { strict = false } = {}): CaptureRead 
     const m = parsed.message;
     if (m.type === 'telemetry') {
       if (lastBoard_ms !== undefined) {
-        const back_ms = lastBoard_ms - m.t_ms;
-        if (back_ms <= 0) time_ms += -back_ms;
-        else if (back_ms > WRAP_MS / 2) time_ms += WRAP_MS - back_ms;
-        else read.restarts.push(index + 1);
+        const step = boardClockStep(lastBoard_ms, m.t_ms);
+        time_ms += step.step_ms;
+        if (step.restart) read.restarts.push(index + 1);
       }
       lastBoard_ms = m.t_ms;
     }

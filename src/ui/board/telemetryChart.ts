@@ -5,6 +5,7 @@
  * streams whether or not a ride is playing. Redraws at most CHART_HZ times a second.
  */
 import { Plotly } from '../plotly.ts';
+import { boardClockStep } from '../../serial/boardClock.ts';
 import type { TelemetrySample } from '../../serial/messages.ts';
 
 const CHANNELS = [
@@ -18,8 +19,6 @@ const CONFIG = { responsive: true, displaylogo: false };
 const CHART_HZ = 8;
 /** 10 Hz telemetry: the last 100 s. */
 const MAX_POINTS = 1000;
-/** t_ms wraps at 2³²; a jump back by less than half of that is a board restart, not a wrap. */
-const WRAP_MS = 2 ** 32;
 
 export class TelemetryChart {
   private pending: TelemetrySample[] = [];
@@ -27,10 +26,9 @@ export class TelemetryChart {
    * failed Plotly call puts them all back. */
   private shown: TelemetrySample[] = [];
   private count = 0;
-  private origin_ms: number | undefined;
-  private last_ms = 0;
-  private offset_s = 0;
-  private lastX_s = 0;
+  /** The last sample's board time, and the board time since the first sample (whole ms: exact). */
+  private last_ms: number | undefined;
+  private elapsed_ms = 0;
   private timer = 0;
   private drawn = false;
   private queue: Promise<void> = Promise.resolve();
@@ -41,18 +39,11 @@ export class TelemetryChart {
     private readonly note: (text: string) => void = () => undefined,
   ) {}
 
-  /** The board's clock as seconds since the first sample, across wraps and restarts. */
+  /** The board's clock as seconds since the first sample, across wraps and restarts (boardClock.ts). */
   private time_s(t_ms: number): number {
-    if (this.origin_ms === undefined) this.origin_ms = t_ms;
-    else if (t_ms < this.last_ms) {
-      // A wrap goes on by the time it implies; a restart goes on from the last point.
-      const gap_ms = this.last_ms - t_ms > WRAP_MS / 2 ? t_ms + WRAP_MS - this.last_ms : 0;
-      this.offset_s = this.lastX_s + gap_ms / 1000;
-      this.origin_ms = t_ms;
-    }
+    if (this.last_ms !== undefined) this.elapsed_ms += boardClockStep(this.last_ms, t_ms).step_ms;
     this.last_ms = t_ms;
-    this.lastX_s = this.offset_s + (t_ms - this.origin_ms) / 1000;
-    return this.lastX_s;
+    return this.elapsed_ms / 1000;
   }
 
   push(s: TelemetrySample): void {
@@ -68,10 +59,8 @@ export class TelemetryChart {
     this.pending = [];
     this.shown = [];
     this.count = 0;
-    this.origin_ms = undefined;
-    this.offset_s = 0;
-    this.lastX_s = 0;
-    this.last_ms = 0;
+    this.last_ms = undefined;
+    this.elapsed_ms = 0;
     const none = this.shown;
     await this.run(() => this.draw(none));
   }
