@@ -143,8 +143,8 @@ describe.runIf(browserTestsEnabled)('the app shell in Chromium, offline', () => 
 
   it('a chart drawn while its view was hidden fits a phone the moment the view is shown', async () => {
     const { page, errors, context } = await open(390, 844);
-    // The Board's step-response chart is drawn at start on the hidden Board view: no box to
-    // measure, so Plotly's default 700 px (the Board view was 717 px wide until Plotly's own resize, 100 ms on).
+    // The Board's step-response chart is drawn once the ride is ready, on the hidden Board view: no box
+    // to measure, so Plotly's default 700 px (the Board view was 717 px wide until Plotly's own resize, 100 ms on).
     await page.locator('[data-testid=pid-plot] svg.main-svg').first().waitFor({ state: 'attached', timeout: 30_000 });
     expect(Number(await page.locator('[data-testid=pid-plot] svg.main-svg').first().getAttribute('width'))).toBeGreaterThan(390);
     for (const v of [...VIEWS.slice(1), VIEWS[0]]) {

@@ -53,6 +53,9 @@ export interface BoardPanelDeps {
   charts?: LiveCharts;
   /** The page's units, for the board's wheel speed. */
   units?: () => Units;
+  /** Settles when the PID step responses (the actuator loop's runs and their chart) may run: the ride
+   * ready or the Board view shown (mountBoardPanel; default: at once). */
+  firstShown?: Promise<void>;
 }
 
 /**
@@ -72,8 +75,23 @@ const SOURCE_TEXT: Record<TransportChoice, string> = { virtual: 'virtual board (
 
 /** The view contract (src/ui/shell/context.ts): mount, and the function that takes it all down again. */
 export const mountBoardPanel: MountView = (el, ctx) => {
-  const panel = new BoardPanel(el, { client: ctx.client, bus: ctx.bus, charts: ctx.ride.charts, units: ctx.units });
-  return () => panel.dispose();
+  // The PID step responses (the actuator loop's runs and their chart, ~0.15 s of the main thread) wait
+  // for the ride to be ready or for this view to be shown, whichever comes first: not the page's load.
+  const stops: (() => void)[] = [];
+  const stopAll = () => stops.splice(0).forEach((stop) => stop());
+  const firstShown = new Promise<void>((resolve) => {
+    const go = () => {
+      resolve();
+      queueMicrotask(stopAll);
+    };
+    stops.push(ctx.bus.observeShown((view) => view === 'board' && go()));
+    stops.push(ctx.bus.observeStatusLine((line) => line.text.startsWith('Ready') && go()));
+  });
+  const panel = new BoardPanel(el, { client: ctx.client, bus: ctx.bus, charts: ctx.ride.charts, units: ctx.units, firstShown });
+  return () => {
+    stopAll();
+    panel.dispose();
+  };
 };
 
 export class BoardPanel {
@@ -154,7 +172,7 @@ export class BoardPanel {
     });
     void this.boardLog.ready.then(() => this.showRestoredLog());
     const core = loadEbikeBrowser();
-    this.pid = new PidPanel(core);
+    this.pid = new PidPanel(core, deps.firstShown);
     // The twin maps what a board reports with board.h's own C, from the page's wasm.
     void core.then((c) => (this.mapping = boardMapping(c)), () => undefined);
     this.pid.setSendGains(undefined);

@@ -39,7 +39,8 @@ export class PidPanel {
   private sendGains: PidPanelOptions['sendGains'];
   private lastGood: PidGains | undefined;
 
-  constructor(corePromise: Promise<EbikeCore>) {
+  /** firstShown: the presets run and the chart draws once it settles (the panel's view shown). */
+  constructor(corePromise: Promise<EbikeCore>, firstShown: Promise<void> = Promise.resolve()) {
     const num = (field: Exclude<Field, 'adcBits'>, value: string, step: string) =>
       h('input', { type: 'number', step, value, 'data-testid': `pid-${field}`, name: field, 'aria-label': LABELS[field] });
     this.inputs = { kp: num('kp', '20', '1'), ki: num('ki', '0', '0.001'), kd: num('kd', '0', '1'), from_adc: num('from_adc', '100', '1'), to_adc: num('to_adc', '150', '1') };
@@ -82,8 +83,8 @@ export class PidPanel {
     this.sendButton.addEventListener('click', () => void this.send());
 
     this.error.textContent = 'Loading the actuator loop…';
-    corePromise.then(
-      (core) => {
+    Promise.all([corePromise, firstShown]).then(
+      ([core]) => {
         this.loop = new ActuatorLoop(core, DEFAULT_DURATION_S);
         this.presetRows = PID_PRESETS.map((preset) => ({ preset, result: this.loop!.run({ ...preset, ...THESIS_STEP }, false).result }));
         this.error.textContent = '';

@@ -52,7 +52,10 @@ export class LedgerChart {
   private latest: Float64Array | undefined;
   private road: RoadSettings | undefined;
   private drawn = false;
-  private readonly throttle = new Throttle(REDRAW_INTERVAL_MS, () => void this.draw());
+  /** Drawn at all only once init() has run (the panel first seen): until then a status or snapshot only
+   * updates what the first draw shows. */
+  private live = false;
+  private readonly throttle = new Throttle(REDRAW_INTERVAL_MS, () => void (this.live && this.draw()));
 
   constructor() {
     this.el = h('div', { class: 'bg-ledger', 'data-testid': 'bg-ledger' }, h('h3', {}, 'Energy ledger: where the battery and pedal energy went'), this.plot, this.caption);
@@ -71,8 +74,10 @@ export class LedgerChart {
     this.throttle.request();
   }
 
-  /** An empty chart before the first ride, so the panel's layout does not jump. */
+  /** The chart as it stands (empty before the first ride, so the panel's layout does not jump), and
+   * from now on every update. */
   async init(): Promise<void> {
+    this.live = true;
     if (!this.drawn) await this.draw();
   }
 

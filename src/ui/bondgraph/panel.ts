@@ -99,7 +99,6 @@ async function mountInto(section: HTMLElement, bus: RideObservers, cleanup: (() 
     editor.el,
   );
   mountExercisesView(section);
-  void ledger.init();
   mountAnalysisView(equations);
   // While the panel is scrolled out of view it draws nothing (a ride at 1000× streams snapshots at
   // frame rate and the page's other views need the main thread); the latest snapshot is drawn as
@@ -115,8 +114,15 @@ async function mountInto(section: HTMLElement, bus: RideObservers, cleanup: (() 
     if (visible) forward(snap.outputs);
     else unseen = snap.outputs;
   }));
+  // The empty ledger chart (so the panel's layout does not jump) is drawn when the panel is first
+  // seen, not while the page loads with the panel hidden.
+  let ledgerInit = false;
   const seen = new IntersectionObserver((entries) => {
     visible = entries[entries.length - 1].isIntersecting;
+    if (visible && !ledgerInit) {
+      ledgerInit = true;
+      void ledger.init();
+    }
     if (visible && unseen) {
       forward(unseen);
       unseen = undefined;
