@@ -310,7 +310,7 @@ static void eval_at(road *r, const road_modes *m, const double *x, double v, int
      * there a gear clamp is no kink, and gets no event. */
     if (d->rid.power_w > 0.0) {
       const double wc = e->w_c > 0.0 ? e->w_c : 0.0;
-      const double tl = d->rid.tau_max * (1.0 - wc * d->rid.inv_w_cmax);
+      const double tl = rr_legs_torque(&d->rid, wc);
       e->sw[K_TAU0] = tl;
       e->sw[K_TAUP] = tl * wc - d->rid.power_w;
     }
@@ -1481,8 +1481,7 @@ static inline void road_ab_update(double p, double gm, double *lo, double *hi, d
 static double rider_taup_sw(const road *r, double v) {
   const double omega = v * r->d.veh.inv_r, w_c = omega / rr_gear(&r->d.rid, omega);
   const double wc = w_c > 0.0 ? w_c : 0.0;
-  const double tl = r->d.rid.tau_max * (1.0 - wc * r->d.rid.inv_w_cmax);
-  return tl * wc - r->d.rid.power_w;
+  return rr_legs_torque(&r->d.rid, wc) * wc - r->d.rid.power_w;
 }
 
 /* v̇ under the current modes at the present state with the speed set to v and the position moved on

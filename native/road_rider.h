@@ -75,10 +75,13 @@ static inline double rr_gear(const rr_params *p, double omega) {
  * (coasting on the freewheel). */
 static inline double rr_cadence(double w_c, double tau_c) { return tau_c > 0.0 && w_c > 0.0 ? w_c : 0.0; }
 
+/* What the legs can do at crank speed w_c ≥ 0, τ_max·(1 − ω_c/ω_cmax), N·m (negative past ω_cmax). */
+static inline double rr_legs_torque(const rr_params *p, double w_c) { return p->tau_max * (1.0 - w_c * p->inv_w_cmax); }
+
 /* Crank torque (N·m) at crank speed w_c ≥ 0 with effort power_w. */
 static inline double rr_crank_torque(const rr_params *p, double w_c, double power_w) {
   if (!(power_w > 0.0)) return 0.0;
-  double tau = p->tau_max * (1.0 - w_c * p->inv_w_cmax);
+  double tau = rr_legs_torque(p, w_c);
   if (tau < 0.0) tau = 0.0;
   if (tau * w_c > power_w) tau = power_w / w_c;
   return tau;
