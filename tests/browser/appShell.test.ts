@@ -11,7 +11,7 @@
  */
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from './harness.ts';
+import { browserTestsEnabled, startBrowserHarness, useBrowserHarness, type BrowserHarness } from './harness.ts';
 
 const VIEWPORTS = [
   { name: 'desktop 1400×900', width: 1400, height: 900 },
@@ -211,13 +211,7 @@ describe.runIf(browserTestsEnabled)('the app shell in Chromium, offline', () => 
   }
 
   describe('on the dev server: it imports /src/ modules into the page', () => {
-    let dev: BrowserHarness;
-    beforeAll(async () => {
-      dev = await startBrowserHarness({ dev: true });
-    });
-    afterAll(async () => {
-      await dev?.close();
-    });
+    const dev = useBrowserHarness({ dev: true });
 
     it('leaves nothing subscribed after a mounted app is disposed', async () => {
       const context = await dev.browser.newContext({ viewport: { width: 1400, height: 900 } });

@@ -23,7 +23,7 @@ import { sweepRoadOfRoute } from '../../src/sim/sweep/roads.ts';
 import { runSweepPoint } from '../../src/sim/sweep/runPoint.ts';
 import { planSweep } from '../../src/sim/sweep/plan.ts';
 import type { SweepSpec } from '../../src/sim/sweep/types.ts';
-import { browserTestsEnabled, root, startBrowserHarness, type BrowserHarness, showView } from './harness.ts';
+import { browserTestsEnabled, root, startBrowserHarness, useBrowserHarness, type BrowserHarness, showView } from './harness.ts';
 import { openReportOffline } from './helpers/offlineReport.ts';
 
 /** Counts the pool's Workers (sweepWorker) alive, and when each was terminated; notes the Cancel click's time. */
@@ -380,13 +380,7 @@ describe.runIf(browserTestsEnabled)('Explore: sweeps in Chromium, offline, on th
   });
 
   describe('on the dev server: it imports /src/ modules into the page', () => {
-    let dev: BrowserHarness;
-    beforeAll(async () => {
-      dev = await startBrowserHarness({ dev: true });
-    });
-    afterAll(async () => {
-      await dev?.close();
-    });
+    const dev = useBrowserHarness({ dev: true });
 
     it('mounts to the views\' contract: after dispose nothing is subscribed, no pool worker lives and the element is empty', async () => {
       const { page, errors } = await dev.openPage({ initScript: WORKER_PROBE });

@@ -10,7 +10,7 @@ import type { AddressInfo } from 'node:net';
 import { fileURLToPath } from 'node:url';
 import { chromium, type Browser, type BrowserContext, type Page } from 'playwright-core';
 import { createServer, type ViteDevServer } from 'vite';
-import { inject } from 'vitest';
+import { afterAll, beforeAll, inject } from 'vitest';
 
 export const CHROMIUM = '/usr/bin/chromium';
 export const root = fileURLToPath(new URL('../..', import.meta.url));
@@ -78,4 +78,33 @@ export type AppView = 'ride' | 'explore' | 'board' | 'bondgraph';
 export async function showView(page: Page, view: AppView): Promise<void> {
   const tab = page.getByTestId(`nav-${view}`);
   if ((await tab.getAttribute('aria-current')) !== 'page') await tab.click();
+}
+
+/**
+ * A harness for the enclosing describe: started before its tests and closed after them (the
+ * beforeAll/afterAll pair every browser file wrote out). The object stands for the started
+ * harness: read it inside the tests, not while the describe is collected.
+ */
+export function useBrowserHarness(options: { dev?: boolean } = {}): BrowserHarness {
+  let started: BrowserHarness | undefined;
+  beforeAll(async () => {
+    started = await startBrowserHarness(options);
+  });
+  afterAll(async () => {
+    await started?.close();
+  });
+  const now = (): BrowserHarness => {
+    if (!started) throw new Error('the browser harness is used before its beforeAll has run');
+    return started;
+  };
+  return {
+    get base() {
+      return now().base;
+    },
+    get browser() {
+      return now().browser;
+    },
+    openPage: (options) => now().openPage(options),
+    close: () => now().close(),
+  };
 }

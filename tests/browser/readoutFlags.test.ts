@@ -4,17 +4,11 @@
  * ("111.85 mph ⚠" read "111.85 …"), leaving a number no bicycle shows unflagged. The values
  * are drawn by the page's own showReadouts (src/ui/readouts.ts) with its plausibility bounds.
  */
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from './harness.ts';
+import { describe, expect, it } from 'vitest';
+import { browserTestsEnabled, useBrowserHarness } from './harness.ts';
 
 describe.runIf(browserTestsEnabled)('flagged and annotated readouts at a phone’s width', () => {
-  let harness: BrowserHarness;
-  beforeAll(async () => {
-    harness = await startBrowserHarness({ dev: true });
-  });
-  afterAll(async () => {
-    await harness?.close();
-  });
+  const harness = useBrowserHarness({ dev: true });
 
   it('show the whole value and its ⚠', async () => {
     const context = await harness.browser.newContext({ viewport: { width: 390, height: 844 } });

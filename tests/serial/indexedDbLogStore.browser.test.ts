@@ -3,18 +3,12 @@
  * with the oldest dropped (whole batch rows, and the oldest survivor cut), a batch over the bound, records surviving a reopen, and the error when there is no IndexedDB.
  * Skipped where Chromium is missing, except under CI, which installs it.
  */
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { browserTestsEnabled, startBrowserHarness, type BrowserHarness } from '../browser/harness.ts';
+import { describe, expect, it } from 'vitest';
+import { browserTestsEnabled, useBrowserHarness } from '../browser/harness.ts';
 
 describe.runIf(browserTestsEnabled)('IndexedDbLogStore in Chromium', () => {
-  let harness: BrowserHarness;
-  beforeAll(async () => {
-    // The dev server: the page imports the store's modules themselves (/src/…), which a build does not serve.
-    harness = await startBrowserHarness({ dev: true });
-  });
-  afterAll(async () => {
-    await harness?.close();
-  });
+  // The dev server: the page imports the store's modules themselves (/src/…), which a build does not serve.
+  const harness = useBrowserHarness({ dev: true });
 
   it('stores batches in order, keeps the newest maxRecords, survives a reopen, reports no IndexedDB', async () => {
     // Any same-origin document will do; this one does not start the app.
